@@ -1,0 +1,45 @@
+// Vietoris–Rips d-skeleton (thesis Def. 4) of a point set: every simplex of dimension <= D whose
+// vertices are pairwise within R (inclusive, decided exactly).
+#pragma once
+#include <array>
+#include <span>
+#include <vector>
+
+#include "geometry/types.hpp"
+
+namespace ripsnav {
+
+template <int D>
+class RipsComplex {
+ public:
+  // Builds the complex; OpenMP-parallel, result independent of the thread count.
+  static RipsComplex build(std::span<const Vec<D>> pts, double R);
+
+  int num_vertices() const { return static_cast<int>(adj_start_.size()) - 1; }
+  double radius() const { return R_; }
+  // Neighbours of i in the communication graph, ascending ids.
+  std::span<const int> neighbors(int i) const {
+    return {adj_.data() + adj_start_[i], adj_.data() + adj_start_[i + 1]};
+  }
+  // All simplices with ascending vertex ids, each list sorted lexicographically.
+  const std::vector<std::array<int, 2>>& edges() const { return edges_; }
+  const std::vector<std::array<int, 3>>& triangles() const { return triangles_; }
+  const std::vector<std::array<int, 4>>& tetrahedra() const { return tetrahedra_; }  // 3D only
+
+  // Apexes of the D-dimensional cofaces of a (D-1)-simplex (ascending ids): the common neighbours
+  // of all its vertices. Appends into out (cleared first). O(sum of degrees).
+  void coface_apexes(std::span<const int> simplex, std::vector<int>& out) const;
+
+  // The (D-1)-simplices: edges in 2D, triangles in 3D.
+  std::span<const std::array<int, D>> ridges() const;
+
+ private:
+  double R_ = 0.0;
+  std::vector<int> adj_start_{0};
+  std::vector<int> adj_;
+  std::vector<std::array<int, 2>> edges_;
+  std::vector<std::array<int, 3>> triangles_;
+  std::vector<std::array<int, 4>> tetrahedra_;
+};
+
+}  // namespace ripsnav
