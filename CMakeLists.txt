@@ -21,7 +21,8 @@ if(CCACHE_PROGRAM)
 endif()
 
 # Bit-identical results across x86-64 machines: no FMA contraction, no -march=native.
-add_compile_options(-ffp-contract=off -Wall -Wextra -Wno-unused-parameter)
+# -Wno-restrict: GCC 12 reports false positives inside std::string concatenation.
+add_compile_options(-ffp-contract=off -Wall -Wextra -Wno-unused-parameter -Wno-restrict)
 if(RIPSNAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
@@ -53,6 +54,9 @@ endif()
 # Every module library is named ripsnav_<module> with alias ripsnav::<module>.
 function(ripsnav_module name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  if(NOT srcs)
+    message(FATAL_ERROR "module ${name} has no sources")
+  endif()
   add_library(ripsnav_${name} STATIC ${srcs})
   add_library(ripsnav::${name} ALIAS ripsnav_${name})
   target_include_directories(ripsnav_${name} PUBLIC ${CMAKE_SOURCE_DIR})

@@ -1,0 +1,26 @@
+// Parameter structs of the coordination layer (config is data: defaults here, overrides from the
+// scenario file).
+#pragma once
+#include <cstdint>
+#include <string>
+
+namespace ripsnav {
+
+enum class HeuristicKind : std::uint8_t { Geodesic, Euclidean };
+enum class TailRule : std::uint8_t { Deepest, Naive };
+
+struct RobotDef {
+  double radius = 1.0;     // body radius r
+  double max_speed = 1.0;  // map units per second
+};
+
+struct PlannerDef {
+  double R = 10.0;        // communication = sensing radius
+  double delta = 1.5;     // virtual nodes sit at R - delta from their fence; delta >= r required
+  double eta = 1e-6;      // progress threshold: a tail must be farther from the goal than f by eta
+  TailRule tail = TailRule::Deepest;
+  int max_candidates = 48;  // frontier candidates tried per kind and step (speed cap)
+  int max_leaves = 256;     // leaves tried per candidate (speed cap)
+};
+
+}  // namespace ripsnav

@@ -1,0 +1,265 @@
+#include "coordination/planner.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include "geometry/assert.hpp"
+#include "geometry/predicates.hpp"
+#include "geometry/virtual_node.hpp"
+#include "topology/degenerate.hpp"
+#include "topology/fences.hpp"
+
+namespace ripsnav {
+
+const char* to_string(FrontierKind k) {
+  switch (k) {
+    case FrontierKind::Fence: return "fence";
+    case FrontierKind::Degenerate1: return "degenerate-1";
+    case FrontierKind::Degenerate0: return "degenerate-0";
+  }
+  return "?";
+}
+
+const char* to_string(Reject r) {
+  switch (r) {
+    case Reject::None: return "chosen";
+    case Reject::NoVirtualNode: return "no_virtual_node";
+    case Reject::Obstacle: return "obstacle_or_bounds";
+    case Reject::BodyOverlap: return "body_overlap";
+    case Reject::CutsSensingEdge: return "cuts_sensing_edge";
+    case Reject::NotVisible: return "not_visible";
+    case Reject::NoProgress: return "no_progress";
+    case Reject::PushBlocked: return "push_blocked";
+    case Reject::CapReached: return "cap_reached";
+  }
+  return "?";
+}
+
+template <int D>
+Planner<D>::Planner(const PlannerDef& pdef, const RobotDef& rdef, Environment<D>& env)
+    : pdef_(pdef), rdef_(rdef), env_(env) {}
+
+template <int D>
+void Planner<D>::sense(std::span<const Vec<D>> pos) {
+  const int n = static_cast<int>(pos.size());
+  cx_ = RipsComplex<D>::build(pos, pdef_.R);
+  const auto& edges = cx_.edges();
+  env_.sensing(pos, edges, los_);
+  sens_edges_.clear();
+  for (std::size_t e = 0; e < edges.size(); ++e)
+    if (los_[e]) sens_edges_.push_back(edges[e]);
+  // Motion-clear: a body can travel the sensing edge (decided per edge, in parallel, in place).
+  std::vector<std::uint8_t> clear(sens_edges_.size());
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::int64_t e = 0; e < static_cast<std::int64_t>(sens_edges_.size()); ++e) {
+    const auto& ed = sens_edges_[static_cast<std::size_t>(e)];
+    clear[static_cast<std::size_t>(e)] = env_.swept_clear(pos[ed[0]], pos[ed[1]]);
+  }
+  motion_edges_.clear();
+  for (std::size_t e = 0; e < sens_edges_.size(); ++e)
+    if (clear[e]) motion_edges_.push_back(sens_edges_[e]);
+  sensing_ = CsrGraph::from_edges(n, sens_edges_);
+  motion_ = CsrGraph::from_edges(n, motion_edges_);
+  articulation_points(sensing_, is_cut_);
+  hk_.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) hk_[static_cast<std::size_t>(i)] = h_->value(pos[i]);
+  bodies_.build(pos, pdef_.R);
+  mid_.resize(sens_edges_.size());
+  for (std::size_t e = 0; e < sens_edges_.size(); ++e)
+    mid_[e] = 0.5 * (pos[sens_edges_[e][0]] + pos[sens_edges_[e][1]]);
+  mids_.build(mid_, pdef_.R);
+  moved_.assign(static_cast<std::size_t>(n), 0);
+}
+
+template <int D>
+void Planner<D>::fence_candidates(std::span<const Vec<D>> pos, std::vector<Candidate>& out,
+                                  int& nf) {
+  const auto fences = find_fences<D>(cx_, pos, pdef_.R, pdef_.delta);
+  nf = static_cast<int>(fences.size());
+  out.clear();
+  for (const auto& f : fences) {
+    for (const Side side : {Side::Positive, Side::Negative}) {
+      const bool outer = side == Side::Positive ? f.outer_positive : f.outer_negative;
+      const VirtualNode<D>& vn = side == Side::Positive ? f.node_positive : f.node_negative;
+      if (!outer || !vn.ok()) continue;
+      Candidate c;
+      c.kind = FrontierKind::Fence;
+      c.p = vn.p;
+      c.key.key = h_->value(vn.p);
+      c.key.kind = 0;
+      for (int d = 0; d < D; ++d) c.key.simplex[static_cast<std::size_t>(d)] = f.simplex[static_cast<std::size_t>(d)];
+      c.key.side = static_cast<std::int8_t>(to_int(side));
+      out.push_back(c);
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) { return a.key < b.key; });
+}
+
+template <int D>
+void Planner<D>::degenerate_candidates(std::span<const Vec<D>> pos, int k,
+                                       std::vector<Candidate>& out) {
+  const Heuristic<D>* h = h_;
+  const PointKeyFn<D> key = [h](const Vec<D>& p) { return h->value(p); };
+  const DescentDirectionFn<D> dir = [h, pos](std::span<const int> ids) {
+    Vec<D> c = Vec<D>::Zero();
+    for (const int i : ids) c += pos[static_cast<std::size_t>(i)];
+    return h->descent(c / static_cast<double>(ids.size()));
+  };
+  const auto found = ripsnav::degenerate_candidates<D>(cx_, pos, k, pdef_.R, pdef_.delta, key, dir);
+  out.clear();
+  out.reserve(found.size());
+  const FrontierKind kind = k == 0 ? FrontierKind::Degenerate0 : FrontierKind::Degenerate1;
+  for (const auto& dc : found) out.push_back({dc.key, kind, dc.p});
+}
+
+template <int D>
+Reject Planner<D>::feasible(std::span<const Vec<D>> pos, const Candidate& c,
+                            std::vector<int>& viewers) const {
+  const double r = rdef_.radius;
+  if (!env_.body_fits(c.p)) return Reject::Obstacle;
+  if (bodies_.any_closer_than(c.p, 2 * r)) return Reject::BodyOverlap;
+  // Theorem 1 needs the tree's edges to survive: no sensing segment may touch the new body.
+  bool cuts = false;
+  const Vec<D> m = Vec<D>::Constant(0.5 * pdef_.R + r);
+  mids_.for_each_in_box(c.p - m, c.p + m, [&](int e) {
+    if (cuts) return;
+    const auto& ed = sens_edges_[static_cast<std::size_t>(e)];
+    if (compare_point_segment_distance<D>(c.p, pos[ed[0]], pos[ed[1]], r) != Sign::Positive)
+      cuts = true;
+  });
+  if (cuts) return Reject::CutsSensingEdge;
+  viewers.clear();
+  for (const int v : c.key.simplex) {
+    if (v < 0) continue;
+    if (!env_.swept_clear(pos[v], c.p)) continue;
+    if (bodies_.segment_near_body(pos[v], c.p, r, false, v, -1)) continue;
+    viewers.push_back(v);
+  }
+  return viewers.empty() ? Reject::NotVisible : Reject::None;
+}
+
+template <int D>
+bool Planner<D>::push_clear(std::span<const Vec<D>> pos, const std::vector<int>& path,
+                            const Vec<D>& f, std::vector<Move<D>>& moves) {
+  const double r2 = 2 * rdef_.radius;
+  moves.clear();
+  bool ok = true;
+  for (std::size_t k = path.size(); k-- > 0 && ok;) {
+    Move<D> mv;
+    mv.robot = path[k];
+    mv.from = pos[mv.robot];
+    mv.to = k + 1 == path.size() ? f : pos[path[k + 1]];
+    if (!env_.swept_clear(mv.from, mv.to)) ok = false;
+    // Bodies still at their start positions, then the ones that already arrived.
+    if (ok && bodies_.segment_near_body(mv.from, mv.to, r2, true, mv.robot, -1, moved_)) ok = false;
+    for (const Move<D>& done : moves) {
+      if (!ok) break;
+      if (compare_point_segment_distance<D>(done.to, mv.from, mv.to, r2) == Sign::Negative) ok = false;
+    }
+    moves.push_back(mv);
+    moved_[static_cast<std::size_t>(mv.robot)] = 1;
+  }
+  for (const Move<D>& mv : moves) moved_[static_cast<std::size_t>(mv.robot)] = 0;
+  if (!ok) moves.clear();
+  return ok;
+}
+
+template <int D>
+Reject Planner<D>::find_tail(std::span<const Vec<D>> pos, const Candidate& c,
+                             const std::vector<int>& viewers, StepPlan<D>& plan) {
+  bfs_hop_tree(motion_, viewers, hk_, tree_);
+  const int n = static_cast<int>(pos.size());
+  leaves_.clear();
+  if (pdef_.tail == TailRule::Naive) {
+    // Thesis Fig. 4.4 counterexample: farthest robot from the goal, no cut-vertex test.
+    for (int i = 0; i < n; ++i)
+      if (tree_.depth[static_cast<std::size_t>(i)] > 0) leaves_.push_back(i);
+    std::sort(leaves_.begin(), leaves_.end(), [&](int a, int b) {
+      if (hk_[a] != hk_[b]) return hk_[a] > hk_[b];
+      return a < b;
+    });
+    if (leaves_.size() > 1) leaves_.erase(leaves_.begin() + 1, leaves_.end());
+  } else {
+    for (int i = 0; i < n; ++i)
+      if (tree_.is_leaf[static_cast<std::size_t>(i)]) leaves_.push_back(i);
+    std::sort(leaves_.begin(), leaves_.end(), [&](int a, int b) {
+      const int da = tree_.depth[static_cast<std::size_t>(a)], db = tree_.depth[static_cast<std::size_t>(b)];
+      if (da != db) return da > db;
+      if (hk_[a] != hk_[b]) return hk_[a] > hk_[b];
+      return a < b;
+    });
+  }
+  const double hf = c.key.key;
+  bool any_progress = false;
+  int tried = 0;
+  std::vector<int> path;
+  for (const int leaf : leaves_) {
+    if (!(hk_[static_cast<std::size_t>(leaf)] > hf + pdef_.eta)) continue;
+    if (pdef_.tail == TailRule::Deepest && is_cut_[static_cast<std::size_t>(leaf)]) continue;
+    any_progress = true;
+    if (++tried > pdef_.max_leaves) break;
+    path.clear();
+    for (int u = leaf; u >= 0; u = tree_.parent[static_cast<std::size_t>(u)]) path.push_back(u);
+    if (!push_clear(pos, path, c.p, plan.moves)) continue;
+    plan.status = PlanStatus::Moved;
+    plan.kind = c.kind;
+    plan.key = c.key;
+    plan.frontier = c.p;
+    plan.simplex.clear();
+    for (const int v : c.key.simplex)
+      if (v >= 0) plan.simplex.push_back(v);
+    plan.viewers = viewers;
+    plan.tail = leaf;
+    plan.path = path;
+    return Reject::None;
+  }
+  return any_progress ? Reject::PushBlocked : Reject::NoProgress;
+}
+
+template <int D>
+bool Planner<D>::try_kind(std::span<const Vec<D>> pos, std::vector<Candidate>& cands, bool record,
+                          StepPlan<D>& plan) {
+  std::vector<int> viewers;
+  int searched = 0;
+  for (const Candidate& c : cands) {
+    Reject why;
+    if (searched >= pdef_.max_candidates) {
+      why = Reject::CapReached;
+    } else {
+      ++plan.candidates_examined;
+      why = feasible(pos, c, viewers);
+      if (why == Reject::None) {
+        ++searched;
+        why = find_tail(pos, c, viewers, plan);
+      }
+    }
+    if (record) plan.records.push_back({c.key, c.kind, c.p, why});
+    if (why == Reject::None) return true;
+    if (why == Reject::CapReached && !record) return false;
+  }
+  return false;
+}
+
+template <int D>
+StepPlan<D> Planner<D>::plan(std::span<const Vec<D>> pos, bool record) {
+  RIPSNAV_ASSERT(h_ != nullptr, "planner needs a heuristic");
+  StepPlan<D> plan;
+  sense(pos);
+  plan.comm_components = connected_components(CsrGraph::from_edges(static_cast<int>(pos.size()), cx_.edges()), labels_);
+  plan.sensing_components = connected_components(sensing_, labels_);
+  std::vector<Candidate> cands;
+  fence_candidates(pos, cands, plan.num_fences);
+  if (try_kind(pos, cands, record, plan)) return plan;
+  for (int k = D - 2; k >= 0; --k) {
+    degenerate_candidates(pos, k, cands);
+    if (try_kind(pos, cands, record, plan)) return plan;
+  }
+  plan.status = PlanStatus::FixedPoint;
+  return plan;
+}
+
+template class Planner<2>;
+template class Planner<3>;
+
+}  // namespace ripsnav

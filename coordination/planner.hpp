@@ -1,0 +1,119 @@
+// One centralized planning step (thesis Ch. 4 with the project's fixes):
+//  sense -> frontier candidates (fence, then degenerate k = d-2 .. 0) -> for each candidate in the
+//  total order: feasibility, BFS hop tree of the extended motion-clear graph, first qualifying
+//  leaf as tail -> sequential push checked for bodies of radius r.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "coordination/body_index.hpp"
+#include "coordination/defs.hpp"
+#include "coordination/environment.hpp"
+#include "coordination/heuristic.hpp"
+#include "coordination/move.hpp"
+#include "topology/graph.hpp"
+#include "topology/order.hpp"
+#include "topology/rips.hpp"
+
+namespace ripsnav {
+
+enum class FrontierKind : std::uint8_t { Fence, Degenerate1, Degenerate0 };
+const char* to_string(FrontierKind k);  // "fence", "degenerate-1", "degenerate-0"
+
+// Why a candidate was not used. Feasibility reasons first, then tail reasons.
+enum class Reject : std::uint8_t {
+  None,
+  NoVirtualNode,     // fence with an outer side but no point at R - delta (too wide / degenerate)
+  Obstacle,          // body does not fit: out of bounds or within r of an obstacle
+  BodyOverlap,       // within 2r of another robot
+  CutsSensingEdge,   // a current sensing segment passes within r of the node
+  NotVisible,        // no fence robot has a motion-clear, body-free line to the node
+  NoProgress,        // no reachable leaf is farther from the goal than the node by eta
+  PushBlocked,       // every progressing, non-cut leaf had a blocked push
+  CapReached,        // not examined: per-step candidate cap
+};
+const char* to_string(Reject r);
+
+enum class PlanStatus : std::uint8_t { Moved, FixedPoint };
+
+template <int D>
+struct CandidateRecord {
+  CandidateKey key;
+  FrontierKind kind;
+  Vec<D> p;
+  Reject reason = Reject::None;
+};
+
+template <int D>
+struct StepPlan {
+  PlanStatus status = PlanStatus::FixedPoint;
+  FrontierKind kind = FrontierKind::Fence;
+  CandidateKey key;
+  Vec<D> frontier = Vec<D>::Zero();
+  std::vector<int> simplex;   // fence / degenerate simplex of the frontier node
+  std::vector<int> viewers;   // its robots that link to the node
+  int tail = -1;
+  std::vector<int> path;          // tail, ..., head
+  std::vector<Move<D>> moves;     // execution order: head first, tail last
+  // Pre-step facts, for steps.csv and explain.
+  int comm_components = 0;
+  int sensing_components = 0;
+  int num_fences = 0;
+  int candidates_examined = 0;
+  std::vector<CandidateRecord<D>> records;  // filled only when recording
+};
+
+template <int D>
+class Planner {
+ public:
+  Planner(const PlannerDef& pdef, const RobotDef& rdef, Environment<D>& env);
+  void set_heuristic(const Heuristic<D>* h) { h_ = h; }
+
+  // Plans one step on `pos`. With record, every examined candidate is kept with its reason.
+  StepPlan<D> plan(std::span<const Vec<D>> pos, bool record = false);
+
+  const RipsComplex<D>& complex() const { return cx_; }
+  const std::vector<std::array<int, 2>>& sensing_edges() const { return sens_edges_; }
+
+ private:
+  struct Candidate {
+    CandidateKey key;
+    FrontierKind kind;
+    Vec<D> p;
+  };
+  void sense(std::span<const Vec<D>> pos);
+  void fence_candidates(std::span<const Vec<D>> pos, std::vector<Candidate>& out, int& nf);
+  void degenerate_candidates(std::span<const Vec<D>> pos, int k, std::vector<Candidate>& out);
+  Reject feasible(std::span<const Vec<D>> pos, const Candidate& c, std::vector<int>& viewers) const;
+  Reject find_tail(std::span<const Vec<D>> pos, const Candidate& c, const std::vector<int>& viewers,
+                   StepPlan<D>& plan);
+  bool push_clear(std::span<const Vec<D>> pos, const std::vector<int>& path, const Vec<D>& f,
+                  std::vector<Move<D>>& moves);
+  bool try_kind(std::span<const Vec<D>> pos, std::vector<Candidate>& cands, bool record,
+                StepPlan<D>& plan);
+
+  PlannerDef pdef_;
+  RobotDef rdef_;
+  Environment<D>& env_;
+  const Heuristic<D>* h_ = nullptr;
+
+  // Per-step state, reused across steps.
+  RipsComplex<D> cx_;
+  std::vector<std::uint8_t> los_;
+  std::vector<std::array<int, 2>> sens_edges_, motion_edges_;
+  CsrGraph sensing_, motion_;
+  std::vector<std::uint8_t> is_cut_;
+  std::vector<int> labels_;
+  std::vector<double> hk_;
+  BodyIndex<D> bodies_;
+  std::vector<Vec<D>> mid_;  // sensing-edge midpoints
+  BodyIndex<D> mids_;
+  HopTree tree_;
+  std::vector<int> leaves_;
+  std::vector<std::uint8_t> moved_;
+};
+
+}  // namespace ripsnav

@@ -1,0 +1,57 @@
+// The run folder sink: streams trajectory.csv, steps.csv, paths.csv and events.jsonl while the
+// mission runs, and writes summary.json atomically (write, then rename) at the end, so an
+// interrupted run still leaves a valid folder. world.json and scenario.resolved.yaml are written
+// by the caller, which owns the world and the scenario.
+//
+// steps.csv: step,frontier_kind,frontier_x,frontier_y[,frontier_z],tail,path_length,moved,
+//   duration_s,compute_ms,certify_ms,comm_components,sensing_components,min_separation,
+//   min_clearance,fence,viewers,path
+//   Row k is planned on the positions after step k-1; fence, viewers and path are robot ids
+//   joined by ';' (path runs tail -> head), which the renderer uses to colour roles.
+#pragma once
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "coordination/mission.hpp"
+#include "coordination/run_io.hpp"
+
+namespace ripsnav {
+
+struct RunMeta {
+  std::string scenario;   // scenario name
+  std::string version;    // ripsnav version (git describe)
+  std::uint64_t seed = 0;
+  std::uint64_t map_seed = 0;
+  double R = 0, r = 0, delta = 0, goal_radius = 0;
+  std::vector<double> goal;
+  std::string heuristic;
+  std::string mode = "centralized";
+};
+
+template <int D>
+class RunFolderSink final : public MissionSink<D> {
+ public:
+  RunFolderSink(const std::string& dir, RunMeta meta);
+  ~RunFolderSink() override;
+  void begin(std::span<const Vec<D>> pos) override;
+  void step(const StepPlan<D>& plan, const StepStats& st, std::span<const Vec<D>> pos) override;
+  void event(const std::string& json_object) override;
+  void violation(int step, const CertifyResult<D>& v, std::span<const Vec<D>> before,
+                 std::span<const Vec<D>> after) override;
+  void finish(const MissionSummary& s) override;
+
+ private:
+  std::string dir_;
+  RunMeta meta_;
+  std::unique_ptr<TrajectoryWriter<D>> traj_;
+  std::unique_ptr<PathsWriter<D>> paths_;
+  std::FILE* steps_ = nullptr;
+  std::FILE* events_ = nullptr;
+  std::vector<RobotState> state_;
+};
+
+// Formats a double so that it reads back bit-identical (%.17g).
+std::string fmt_double(double v);
+
+}  // namespace ripsnav

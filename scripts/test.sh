@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Sets up (installs missing Debian packages), builds, and runs the whole ctest suite.
+# Exits non-zero on any failure. BUILD_DIR overrides the build folder (default: build).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+build=${BUILD_DIR:-build}
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build" -j2
+ctest --test-dir "$build" --output-on-failure -j2 -LE long
