@@ -5,7 +5,7 @@
 #include <limits>
 #include <numbers>
 
-#include "coordination/body_index.hpp"
+#include "coordination/point_grid.hpp"
 
 namespace ripsnav {
 
@@ -29,7 +29,7 @@ double goal_radius_auto(int dim, int n, double s, double slack) {
 
 template <int D>
 double min_separation(std::span<const Vec<D>> pos, double R) {
-  BodyIndex<D> idx;
+  PointGrid<D> idx;
   idx.build(pos, R);
   double best = R;
   const Vec<D> m = Vec<D>::Constant(R);

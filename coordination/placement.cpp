@@ -4,7 +4,7 @@
 #include <numbers>
 #include <unordered_map>
 
-#include "coordination/body_index.hpp"
+#include "coordination/point_grid.hpp"
 #include "geometry/predicates.hpp"
 #include "geometry/rng.hpp"
 #include "topology/graph.hpp"

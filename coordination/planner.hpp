@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "coordination/body_index.hpp"
+#include "coordination/point_grid.hpp"
 #include "coordination/defs.hpp"
 #include "coordination/environment.hpp"
 #include "coordination/heuristic.hpp"
@@ -108,9 +108,9 @@ class Planner {
   std::vector<std::uint8_t> is_cut_;
   std::vector<int> labels_;
   std::vector<double> hk_;
-  BodyIndex<D> bodies_;
+  PointGrid<D> bodies_;
   std::vector<Vec<D>> mid_;  // sensing-edge midpoints
-  BodyIndex<D> mids_;
+  PointGrid<D> mids_;
   HopTree tree_;
   std::vector<int> leaves_;
   std::vector<std::uint8_t> moved_;

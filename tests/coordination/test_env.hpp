@@ -4,7 +4,7 @@
 #pragma once
 #include <algorithm>
 
-#include "coordination/body_index.hpp"
+#include "coordination/point_grid.hpp"
 #include "coordination/environment.hpp"
 
 namespace ripsnav::test {
@@ -24,7 +24,7 @@ class FreeBox final : public Environment<D> {
   bool sight_clear(const Vec<D>&, const Vec<D>&) const override { return true; }
   void sensing(std::span<const Vec<D>> pos, std::span<const std::array<int, 2>> edges,
                std::vector<std::uint8_t>& los) override {
-    BodyIndex<D> idx;
+    PointGrid<D> idx;
     idx.build(pos, 4 * r_);
     los.resize(edges.size());
     for (std::size_t e = 0; e < edges.size(); ++e) {

@@ -1,4 +1,4 @@
-// Spatial index of robot bodies for the planner's exact body questions (2r separation, sight lines
+// Spatial index of points (robot centres, sensing-edge midpoints) for the planner's exact body questions (2r separation, sight lines
 // blocked by bodies, moves passing other bodies). Cells of size `cell`, sorted keys: no hashing, no
 // per-query allocation.
 #pragma once
@@ -12,7 +12,7 @@
 namespace ripsnav {
 
 template <int D>
-class BodyIndex {
+class PointGrid {
  public:
   void build(std::span<const Vec<D>> pos, double cell);
 
@@ -40,7 +40,7 @@ class BodyIndex {
 
 template <int D>
 template <class F>
-void BodyIndex<D>::for_each_in_box(const Vec<D>& lo, const Vec<D>& hi, F&& f) const {
+void PointGrid<D>::for_each_in_box(const Vec<D>& lo, const Vec<D>& hi, F&& f) const {
   const Cell c0 = cell_of(lo), c1 = cell_of(hi);
   Cell c = c0;
   while (true) {

@@ -1,4 +1,4 @@
-#include "coordination/body_index.hpp"
+#include "coordination/point_grid.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 namespace ripsnav {
 
 template <int D>
-typename BodyIndex<D>::Cell BodyIndex<D>::cell_of(const Vec<D>& p) const {
+typename PointGrid<D>::Cell PointGrid<D>::cell_of(const Vec<D>& p) const {
   Cell c;
   for (int d = 0; d < D; ++d) {
     // Clamp so that absurd coordinates cannot overflow the 21-bit key fields.
@@ -20,14 +20,14 @@ typename BodyIndex<D>::Cell BodyIndex<D>::cell_of(const Vec<D>& p) const {
 }
 
 template <int D>
-std::uint64_t BodyIndex<D>::key_of(const Cell& c) {
+std::uint64_t PointGrid<D>::key_of(const Cell& c) {
   std::uint64_t k = 0;
   for (int d = D - 1; d >= 0; --d) k = (k << 21) | static_cast<std::uint64_t>(c[d] + 1048576);
   return k;
 }
 
 template <int D>
-void BodyIndex<D>::build(std::span<const Vec<D>> pos, double cell) {
+void PointGrid<D>::build(std::span<const Vec<D>> pos, double cell) {
   cell_ = cell;
   pos_ = pos;
   const std::size_t n = pos.size();
@@ -43,7 +43,7 @@ void BodyIndex<D>::build(std::span<const Vec<D>> pos, double cell) {
 }
 
 template <int D>
-bool BodyIndex<D>::any_closer_than(const Vec<D>& p, double c, int skip_a, int skip_b) const {
+bool PointGrid<D>::any_closer_than(const Vec<D>& p, double c, int skip_a, int skip_b) const {
   const Vec<D> m = Vec<D>::Constant(c);
   bool found = false;
   for_each_in_box(p - m, p + m, [&](int k) {
@@ -54,7 +54,7 @@ bool BodyIndex<D>::any_closer_than(const Vec<D>& p, double c, int skip_a, int sk
 }
 
 template <int D>
-bool BodyIndex<D>::segment_near_body(const Vec<D>& a, const Vec<D>& b, double c, bool strict,
+bool PointGrid<D>::segment_near_body(const Vec<D>& a, const Vec<D>& b, double c, bool strict,
                                      int skip_a, int skip_b,
                                      std::span<const std::uint8_t> ignore) const {
   const Vec<D> m = Vec<D>::Constant(c);
@@ -69,7 +69,7 @@ bool BodyIndex<D>::segment_near_body(const Vec<D>& a, const Vec<D>& b, double c,
   return found;
 }
 
-template class BodyIndex<2>;
-template class BodyIndex<3>;
+template class PointGrid<2>;
+template class PointGrid<3>;
 
 }  // namespace ripsnav
