@@ -4,10 +4,10 @@
 #include <cstdint>
 #include <string>
 
+#include "maps/scenario.hpp"  // TailRule, Heuristic: the scenario's enums are the planner's
+
 namespace ripsnav {
 
-enum class HeuristicKind : std::uint8_t { Geodesic, Euclidean };
-enum class TailRule : std::uint8_t { Deepest, Naive };
 
 struct RobotDef {
   double radius = 1.0;     // body radius r

@@ -12,7 +12,7 @@ namespace {
 constexpr double kUnreachable = 1e9;
 
 template <int D>
-class Euclidean final : public Heuristic<D> {
+class Euclidean final : public GoalHeuristic<D> {
  public:
   explicit Euclidean(const Vec<D>& g) : goal_(g) {}
   double value(const Vec<D>& p) const override { return (p - goal_).norm(); }
@@ -28,7 +28,7 @@ class Euclidean final : public Heuristic<D> {
 };
 
 template <int D>
-class Geodesic final : public Heuristic<D> {
+class Geodesic final : public GoalHeuristic<D> {
  public:
   Geodesic(const Environment<D>& env, const Vec<D>& goal, const GeodesicDef& def, double r)
       : goal_(goal), min_(env.bounds_min()) {
@@ -205,21 +205,21 @@ class Geodesic final : public Heuristic<D> {
 }  // namespace
 
 template <int D>
-std::unique_ptr<Heuristic<D>> make_euclidean(const Vec<D>& goal) {
+std::unique_ptr<GoalHeuristic<D>> make_euclidean(const Vec<D>& goal) {
   return std::make_unique<Euclidean<D>>(goal);
 }
 
 template <int D>
-std::unique_ptr<Heuristic<D>> make_geodesic(const Environment<D>& env, const Vec<D>& goal,
+std::unique_ptr<GoalHeuristic<D>> make_geodesic(const Environment<D>& env, const Vec<D>& goal,
                                             const GeodesicDef& def, double robot_radius) {
   return std::make_unique<Geodesic<D>>(env, goal, def, robot_radius);
 }
 
-template std::unique_ptr<Heuristic<2>> make_euclidean<2>(const Vec2&);
-template std::unique_ptr<Heuristic<3>> make_euclidean<3>(const Vec3&);
-template std::unique_ptr<Heuristic<2>> make_geodesic<2>(const Environment<2>&, const Vec2&,
+template std::unique_ptr<GoalHeuristic<2>> make_euclidean<2>(const Vec2&);
+template std::unique_ptr<GoalHeuristic<3>> make_euclidean<3>(const Vec3&);
+template std::unique_ptr<GoalHeuristic<2>> make_geodesic<2>(const Environment<2>&, const Vec2&,
                                                         const GeodesicDef&, double);
-template std::unique_ptr<Heuristic<3>> make_geodesic<3>(const Environment<3>&, const Vec3&,
+template std::unique_ptr<GoalHeuristic<3>> make_geodesic<3>(const Environment<3>&, const Vec3&,
                                                         const GeodesicDef&, double);
 
 }  // namespace ripsnav

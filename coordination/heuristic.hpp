@@ -15,9 +15,9 @@
 namespace ripsnav {
 
 template <int D>
-class Heuristic {
+class GoalHeuristic {
  public:
-  virtual ~Heuristic() = default;
+  virtual ~GoalHeuristic() = default;
   virtual double value(const Vec<D>& p) const = 0;
   // Unit descent direction at p (towards decreasing value); goal - p normalised as a fallback.
   virtual Vec<D> descent(const Vec<D>& p) const = 0;
@@ -31,11 +31,11 @@ struct GeodesicDef {
 };
 
 template <int D>
-std::unique_ptr<Heuristic<D>> make_euclidean(const Vec<D>& goal);
+std::unique_ptr<GoalHeuristic<D>> make_euclidean(const Vec<D>& goal);
 
 // Unreachable points get value unreachable_base + euclidean distance, so they sort last.
 template <int D>
-std::unique_ptr<Heuristic<D>> make_geodesic(const Environment<D>& env, const Vec<D>& goal,
+std::unique_ptr<GoalHeuristic<D>> make_geodesic(const Environment<D>& env, const Vec<D>& goal,
                                             const GeodesicDef& def = {}, double robot_radius = 1.0);
 
 }  // namespace ripsnav

@@ -69,7 +69,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 template <int D>
-MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const Heuristic<D>& h,
+MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const GoalHeuristic<D>& h,
                            std::vector<Vec<D>> pos, const CertifyFn<D>& certify,
                            MissionSink<D>& sink, const std::atomic<bool>* interrupt) {
   MissionSummary sum;
@@ -160,10 +160,10 @@ MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const 
 
 template double min_separation<2>(std::span<const Vec2>, double);
 template double min_separation<3>(std::span<const Vec3>, double);
-template MissionSummary run_mission<2>(const MissionDef<2>&, Environment<2>&, const Heuristic<2>&,
+template MissionSummary run_mission<2>(const MissionDef<2>&, Environment<2>&, const GoalHeuristic<2>&,
                                        std::vector<Vec2>, const CertifyFn<2>&, MissionSink<2>&,
                                        const std::atomic<bool>*);
-template MissionSummary run_mission<3>(const MissionDef<3>&, Environment<3>&, const Heuristic<3>&,
+template MissionSummary run_mission<3>(const MissionDef<3>&, Environment<3>&, const GoalHeuristic<3>&,
                                        std::vector<Vec3>, const CertifyFn<3>&, MissionSink<3>&,
                                        const std::atomic<bool>*);
 

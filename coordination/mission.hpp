@@ -100,7 +100,7 @@ class MissionSink {
 };
 
 template <int D>
-MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const Heuristic<D>& h,
+MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const GoalHeuristic<D>& h,
                            std::vector<Vec<D>> pos, const CertifyFn<D>& certify,
                            MissionSink<D>& sink, const std::atomic<bool>* interrupt = nullptr);
 

@@ -99,7 +99,7 @@ void Planner<D>::fence_candidates(std::span<const Vec<D>> pos, std::vector<Candi
 template <int D>
 void Planner<D>::degenerate_candidates(std::span<const Vec<D>> pos, int k,
                                        std::vector<Candidate>& out) {
-  const Heuristic<D>* h = h_;
+  const GoalHeuristic<D>* h = h_;
   const PointKeyFn<D> key = [h](const Vec<D>& p) { return h->value(p); };
   const DescentDirectionFn<D> dir = [h, pos](std::span<const int> ids) {
     Vec<D> c = Vec<D>::Zero();

@@ -70,7 +70,7 @@ template <int D>
 class Planner {
  public:
   Planner(const PlannerDef& pdef, const RobotDef& rdef, Environment<D>& env);
-  void set_heuristic(const Heuristic<D>* h) { h_ = h; }
+  void set_heuristic(const GoalHeuristic<D>* h) { h_ = h; }
 
   // Plans one step on `pos`. With record, every examined candidate is kept with its reason.
   StepPlan<D> plan(std::span<const Vec<D>> pos, bool record = false);
@@ -98,7 +98,7 @@ class Planner {
   PlannerDef pdef_;
   RobotDef rdef_;
   Environment<D>& env_;
-  const Heuristic<D>* h_ = nullptr;
+  const GoalHeuristic<D>* h_ = nullptr;
 
   // Per-step state, reused across steps.
   RipsComplex<D> cx_;

@@ -17,8 +17,10 @@ struct CandidateKey {
   std::int8_t side = 0;             // Side as int for fences (-1/+1), 0 for degenerate
   int sample = 0;                   // degenerate sampling index, 0 for fences
 
-  friend auto operator<=>(const CandidateKey& a, const CandidateKey& b) {
-    if (auto c = a.key <=> b.key; c != 0) return c;  // keys are never NaN
+  // weak_ordering: keys are never NaN, and -0.0 == 0.0 as for operator==.
+  friend std::weak_ordering operator<=>(const CandidateKey& a, const CandidateKey& b) {
+    if (a.key < b.key) return std::weak_ordering::less;
+    if (b.key < a.key) return std::weak_ordering::greater;
     if (auto c = a.kind <=> b.kind; c != 0) return c;
     if (auto c = a.simplex <=> b.simplex; c != 0) return c;
     if (auto c = a.side <=> b.side; c != 0) return c;

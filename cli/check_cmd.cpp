@@ -1,0 +1,176 @@
+// ripsnav check DIR [--per-component]
+// Re-verifies a run folder step by step with the certificate (coordination/certificate.hpp),
+// from world.json, trajectory.csv, paths.csv and R, r from summary.json ("radius",
+// "robot_radius"). Prints the first violation or "clean: N steps, M robots" (N = steps after the
+// initial configuration). Exit 0 clean, 1 violation, 2 bad input (missing or malformed file).
+// Files are streamed, so a malformed row after the first violation is not reported.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "coordination/certificate.hpp"
+#include "coordination/run_io.hpp"
+#include "maps/input_error.hpp"
+#include "maps/world_json.hpp"
+
+namespace ripsnav::cli {
+namespace {
+
+constexpr int kExitViolation = 1;
+
+struct CheckOptions {
+  std::string dir;
+  bool per_component = false;
+};
+
+struct Radii {
+  double R = 0, r = 0;
+};
+
+int line_of_byte(const std::string& text, std::size_t byte) {
+  int line = 1;
+  for (std::size_t i = 0; i < byte && i < text.size(); ++i) line += text[i] == '\n';
+  return line;
+}
+
+double number_key(const nlohmann::json& root, const std::string& path, const char* key,
+                  bool allow_zero, const char* meaning) {
+  const auto it = root.find(key);
+  if (it == root.end()) {
+    throw InputError(path, std::string("missing key '") + key + "' (" + meaning + ")");
+  }
+  const bool ok = it->is_number() && std::isfinite(it->get<double>()) &&
+                  (allow_zero ? it->get<double>() >= 0 : it->get<double>() > 0);
+  if (!ok) {
+    throw InputError(path, std::string("expected a finite number ") + (allow_zero ? ">= 0" : "> 0") +
+                               " for '" + key + "', got " + it->dump());
+  }
+  return it->get<double>();
+}
+
+Radii read_radii(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open file (needed for radius and robot_radius)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  nlohmann::json root;
+  try {
+    root = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path, line_of_byte(text, e.byte), "expected valid JSON");
+  }
+  if (!root.is_object()) throw InputError(path, 1, "expected a JSON object");
+  Radii out;
+  out.R = number_key(root, path, "radius", false, "the communication radius R");
+  out.r = number_key(root, path, "robot_radius", true, "the robot radius r");
+  return out;
+}
+
+std::string describe(const Violation& v) {
+  std::string robots;
+  for (std::size_t i = 0; i < v.robots.size(); ++i) {
+    robots += (i ? ", " : "") + std::to_string(v.robots[i]);
+  }
+  return "violation at step " + std::to_string(v.step) + ": " + to_string(v.kind) + " (robots " +
+         robots + "): " + v.detail + "\n";
+}
+
+std::vector<std::uint8_t> active_flags(const std::vector<RobotState>& state) {
+  std::vector<std::uint8_t> a(state.size());
+  for (std::size_t i = 0; i < state.size(); ++i) a[i] = state[i] == RobotState::Active;
+  return a;
+}
+
+// Step-by-step verification; returns the exit code and writes the one result line.
+template <int D>
+int check_run(const WorldOf<D>& world, const Radii& radii, const std::string& dir,
+              bool per_component) {
+  const std::string tpath = dir + "/trajectory.csv";
+  const std::string ppath = dir + "/paths.csv";
+  TrajectoryReader<D> traj(tpath);
+  PathsReader<D> paths(ppath);
+  Certifier<D> cert(world, CertDef{radii.R, radii.r});
+
+  TrajectoryStep<D> prev, cur;
+  traj.next(prev);  // at least one step, or InputError
+  const int n = static_cast<int>(prev.positions.size());
+  std::vector<std::uint8_t> active(static_cast<std::size_t>(n), 1);
+  std::vector<int> partition;
+  // Failures change the declared partition: the components of the active robots at that step.
+  auto flags_for = [&](const TrajectoryStep<D>& s) {
+    auto now = active_flags(s.state);
+    if (per_component && now != active) {
+      partition = communication_components<D>(s.positions, radii.R, now);
+    }
+    active = std::move(now);
+    return TeamFlags{active, partition};
+  };
+
+  CertificateResult res = cert.configuration(0, prev.positions, flags_for(prev));
+  StepMoves<D> pm;
+  bool have_moves = paths.next(pm);
+  const std::vector<Move<D>> none;
+  while (res.ok() && traj.next(cur)) {
+    const bool mine = have_moves && pm.step == cur.step;
+    if (mine) {
+      for (std::size_t k = 0; k < pm.moves.size(); ++k) {
+        if (pm.moves[k].robot >= n) {
+          throw InputError(ppath, pm.lines[k],
+                           "expected a robot id < " + std::to_string(n) + " (" + tpath + " has " +
+                               std::to_string(n) + " robots), got " +
+                               std::to_string(pm.moves[k].robot));
+        }
+      }
+    }
+    res = cert.step(cur.step, prev.positions, mine ? pm.moves : none, cur.positions,
+                    flags_for(cur));
+    if (mine) have_moves = paths.next(pm);
+    std::swap(prev, cur);
+  }
+  if (!res.ok()) {
+    write_stdout(describe(res.violation));
+    return kExitViolation;
+  }
+  if (have_moves) {
+    throw InputError(ppath, pm.lines.front(),
+                     "expected no moves after step " + std::to_string(prev.step) + " (the last step of " +
+                         tpath + "), got moves of step " + std::to_string(pm.step));
+  }
+  write_stdout("clean: " + std::to_string(prev.step) + " steps, " + std::to_string(n) +
+               " robots\n");
+  return 0;
+}
+
+int run_check(const CheckOptions& o) {
+  // summary.json first: without R and r nothing can be checked.
+  const Radii radii = read_radii(o.dir + "/summary.json");
+  const AnyWorld world = read_world_json(o.dir + "/world.json");
+  if (const auto* w2 = std::get_if<World2>(&world)) {
+    return check_run<2>(*w2, radii, o.dir, o.per_component);
+  }
+  return check_run<3>(std::get<World3>(world), radii, o.dir, o.per_component);
+}
+
+}  // namespace
+
+Command register_check(CLI::App& parent) {
+  auto opts = std::make_shared<CheckOptions>();
+  CLI::App* app = parent.add_subcommand(
+      "check", "Re-verify a run folder step by step with the safety certificate");
+  app->add_option("dir", opts->dir, "run folder (world.json, trajectory.csv, paths.csv, summary.json)")
+      ->required();
+  app->add_flag("--per-component", opts->per_component,
+                "after failures, require connectivity only within each component of the active "
+                "robots at the step the failure appears");
+  return {app, [opts] { return run_check(*opts); }};
+}
+
+}  // namespace ripsnav::cli

@@ -1,0 +1,210 @@
+// ripsnav run: loads a scenario (or the built-in thesis-dense preset), places the team, runs the
+// centralized mission with the certificate after every step, and writes the run folder.
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <unistd.h>
+
+#include "cli/commands.hpp"
+#include "cli/run_support.hpp"
+#include "coordination/certificate.hpp"
+#include "coordination/mission.hpp"
+#include "coordination/placement.hpp"
+#include "coordination/run_folder.hpp"
+#include "coordination/world_env.hpp"
+#include "maps/scenario.hpp"
+#include "maps/world_json.hpp"
+
+namespace ripsnav::cli {
+namespace {
+
+std::atomic<bool> g_interrupt{false};
+extern "C" void on_sigint(int) { g_interrupt.store(true); }
+
+struct RunOptions {
+  std::string scenario;
+  std::optional<std::int64_t> robots;
+  std::optional<std::uint64_t> seed, map_seed;
+  std::optional<std::int64_t> max_steps;
+  std::string heuristic;
+  std::string out;
+  bool no_certify = false;
+  std::string progress = "auto";
+  bool quiet = false;
+  bool render = false;
+  std::string video;
+};
+
+// Progress on stderr (TTY only unless forced), forwarding everything to the run folder.
+template <int D>
+class ProgressSink final : public MissionSink<D> {
+ public:
+  ProgressSink(MissionSink<D>& inner, bool show, Vec<D> goal, double goal_r)
+      : inner_(inner), show_(show), goal_(goal), goal_r_(goal_r), t0_(std::chrono::steady_clock::now()) {}
+  void begin(std::span<const Vec<D>> p) override { inner_.begin(p); }
+  void step(const StepPlan<D>& plan, const StepStats& st, std::span<const Vec<D>> pos) override {
+    inner_.step(plan, st, pos);
+    if (!show_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(250)) return;
+    last_ = now;
+    int near = 0;
+    for (const auto& p : pos) near += (p - goal_).norm() <= goal_r_;
+    const double secs = std::chrono::duration<double>(now - t0_).count();
+    std::fprintf(stderr, "\rstep %d  %s  %d/%zu near goal  %.1f steps/s   ", st.step,
+                 to_string(plan.kind), near, pos.size(), secs > 0 ? st.step / secs : 0.0);
+  }
+  void event(const std::string& e) override { inner_.event(e); }
+  void violation(int s, const CertifyResult<D>& v, std::span<const Vec<D>> b,
+                 std::span<const Vec<D>> a) override {
+    inner_.violation(s, v, b, a);
+  }
+  void finish(const MissionSummary& s) override {
+    if (show_) std::fprintf(stderr, "\n");
+    inner_.finish(s);
+  }
+
+ private:
+  MissionSink<D>& inner_;
+  bool show_;
+  Vec<D> goal_;
+  double goal_r_;
+  std::chrono::steady_clock::time_point t0_, last_{};
+};
+
+template <int D>
+Vec<D> to_vec(const std::vector<double>& v) {
+  Vec<D> p;
+  for (int d = 0; d < D; ++d) p[d] = v[static_cast<std::size_t>(d)];
+  return p;
+}
+
+template <int D>
+int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
+  const auto& world = std::get<WorldOf<D>>(sw.world);
+  const double R = s.radius, r = s.robots.radius;
+  WorldEnvironment<D> env(world, r, R);
+  RobotDef robot{r, s.robots.max_speed};
+  std::vector<Vec<D>> pos;
+  if (s.robots.count > 0) {
+    PlacementDef pd;
+    pd.count = static_cast<int>(s.robots.count);
+    pd.density = s.robots.density;
+    pd.seed = s.robots.seed;
+    try {
+      pos = place_robots<D>(pd, to_vec<D>(s.robots.start), R, robot, env);
+    } catch (const PlacementError& e) {
+      throw scenario_error(s, "robots.start", e.what());
+    }
+  } else {
+    for (const auto& p : load_robot_positions(s)) pos.push_back(to_vec<D>(p));
+  }
+  MissionDef<D> def;
+  def.planner.R = R;
+  def.planner.delta = s.delta;
+  def.planner.eta = s.planner.eta;
+  def.planner.tail = s.planner.tail;
+  def.planner.max_candidates = static_cast<int>(s.planner.max_candidates);
+  def.robot = robot;
+  def.goal = to_vec<D>(s.goal.position);
+  def.goal_radius = goal_radius(s, static_cast<std::int64_t>(pos.size()));
+  def.max_steps = static_cast<int>(s.max_steps);
+  def.certify = !opt.no_certify;
+
+  std::unique_ptr<GoalHeuristic<D>> h =
+      s.heuristic == Heuristic::Geodesic ? make_geodesic<D>(env, def.goal, {}, r)
+                                         : make_euclidean<D>(def.goal);
+  const std::string dir = opt.out.empty() ? default_run_dir(s, opt.seed.value_or(s.robots.seed)) : opt.out;
+  std::filesystem::create_directories(dir);
+  write_resolved_scenario(dir + "/scenario.resolved.yaml", s);
+  write_world_json(dir + "/world.json", world);
+  if (!sw.warnings.empty() && !opt.quiet)
+    for (const auto& w : sw.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+
+  RunMeta meta;
+  meta.scenario = scenario_name(s);
+  meta.version = RIPSNAV_VERSION;
+  meta.seed = s.robots.seed;
+  meta.map_seed = s.map.seed;
+  meta.R = R;
+  meta.r = r;
+  meta.delta = s.delta;
+  meta.goal_radius = def.goal_radius;
+  meta.goal = s.goal.position;
+  meta.heuristic = to_string(s.heuristic);
+  RunFolderSink<D> folder(dir, meta);
+  const bool tty = isatty(STDERR_FILENO);
+  const bool show = !opt.quiet && (opt.progress == "always" || (opt.progress == "auto" && tty));
+  ProgressSink<D> sink(folder, show, def.goal, def.goal_radius);
+
+  Certifier<D> cert(world, CertDef{R, r});
+  const CertifyFn<D> certify = [&cert](int step, std::span<const Vec<D>> before,
+                                       std::span<const Move<D>> moves,
+                                       std::span<const Vec<D>> after) {
+    CertifyResult<D> out;
+    const CertificateResult res = cert.step(step, before, moves, after);
+    if (!res.ok()) {
+      out.ok = false;
+      out.kind = to_string(res.violation.kind);
+      out.robots = res.violation.robots;
+      out.detail = res.violation.detail;
+    }
+    return out;
+  };
+  const CertificateResult initial = cert.configuration(0, pos);
+  if (!initial.ok())
+    throw scenario_error(s, "robots.positions",
+                         std::string("the initial configuration violates the certificate: ") +
+                             initial.violation.detail);
+
+  g_interrupt.store(false);
+  auto prev = std::signal(SIGINT, on_sigint);
+  const MissionSummary sum = run_mission<D>(def, env, *h, std::move(pos), certify, sink, &g_interrupt);
+  std::signal(SIGINT, prev);
+  if (!opt.quiet)
+    std::fprintf(stderr, "%s after %d steps, %d robots, mean distance to goal %.2f (goal radius %.2f)\n",
+                 to_string(sum.status), sum.steps, sum.robots, sum.final_mean_distance, def.goal_radius);
+  if (opt.render) render_run(dir, opt.video);
+  write_stdout(dir + "\n");
+  return sum.status == MissionStatus::Violation ? 1 : 0;
+}
+
+}  // namespace
+
+Command register_run(CLI::App& parent) {
+  auto opt = std::make_shared<RunOptions>();
+  CLI::App* app = parent.add_subcommand("run", "Run a mission and write its run folder");
+  app->add_option("scenario", opt->scenario, "Scenario YAML (default: built-in thesis-dense, 35 robots)");
+  app->add_option("--robots", opt->robots, "Number of robots (overrides robots.count)");
+  app->add_option("--seed", opt->seed, "Robot placement seed (robots.seed)");
+  app->add_option("--map-seed", opt->map_seed, "Built-in map seed (map.seed)");
+  app->add_option("--max-steps", opt->max_steps, "Step limit (max_steps)");
+  app->add_option("--heuristic", opt->heuristic, "geodesic | euclidean")
+      ->check(CLI::IsMember({"geodesic", "euclidean"}));
+  app->add_option("--out", opt->out, "Run folder (default runs/<scenario>-s<seed>-<UTC time>/)");
+  app->add_flag("--no-certify", opt->no_certify, "Skip the per-step certificate (benchmarks)");
+  app->add_option("--progress", opt->progress, "auto | always | never")
+      ->check(CLI::IsMember({"auto", "always", "never"}));
+  app->add_flag("--quiet", opt->quiet, "Print only the run folder");
+  app->add_flag("--render", opt->render, "Render the run's frames after the mission");
+  app->add_option("--video", opt->video, "With --render: also encode FILE.mp4 or FILE.gif");
+  return {app, [opt]() {
+            Scenario s = opt->scenario.empty() ? default_scenario() : load_scenario(opt->scenario);
+            apply_overrides(s, opt->robots, opt->seed, opt->map_seed, opt->max_steps, opt->heuristic);
+            if (s.mode != PlannerMode::Centralized)
+              throw scenario_error(s, "mode", "only mode: centralized is available in this version");
+            if (!s.events.empty())
+              throw scenario_error(s, "events", "scenario events are not available in this version");
+            const ScenarioWorld sw = load_world(s);
+            check_against_world(s, sw);
+            return s.dim == 2 ? run_dim<2>(s, sw, *opt) : run_dim<3>(s, sw, *opt);
+          }};
+}
+
+}  // namespace ripsnav::cli

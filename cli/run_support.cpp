@@ -1,0 +1,98 @@
+#include "cli/run_support.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+extern char** environ;
+
+namespace ripsnav::cli {
+
+Scenario default_scenario() {
+  static constexpr const char* kText =
+      "dim: 2\n"
+      "map: {builtin: thesis-dense, seed: 1}\n"
+      "robots: {count: 35, seed: 1}\n"
+      "heuristic: geodesic\n"
+      "mode: centralized\n"
+      "max_steps: 5000\n";
+  return parse_scenario(kText, "thesis-dense");
+}
+
+void apply_overrides(Scenario& s, std::optional<std::int64_t> robots,
+                     std::optional<std::uint64_t> seed, std::optional<std::uint64_t> map_seed,
+                     std::optional<std::int64_t> max_steps, const std::string& heuristic) {
+  if (robots) {
+    if (*robots < 1 || *robots > kMaxScenarioRobots)
+      throw InputError("--robots", 0, 0, "expected a robot count in 1..1000000");
+    if (s.robots.count == 0)
+      throw InputError("--robots", 0, 0, "the scenario gives robots.positions; a count cannot apply");
+    s.robots.count = *robots;
+  }
+  if (seed) s.robots.seed = *seed;
+  if (map_seed) {
+    if (s.map.source != MapSource::Builtin)
+      throw InputError("--map-seed", 0, 0, "only built-in maps have a seed");
+    s.map.seed = *map_seed;
+  }
+  if (max_steps) {
+    if (*max_steps < 1 || *max_steps > kMaxScenarioSteps)
+      throw InputError("--max-steps", 0, 0, "expected a step limit in 1..100000000");
+    s.max_steps = *max_steps;
+  }
+  if (heuristic == "geodesic") s.heuristic = Heuristic::Geodesic;
+  if (heuristic == "euclidean") s.heuristic = Heuristic::Euclidean;
+}
+
+std::string scenario_name(const Scenario& s) {
+  const std::string stem = std::filesystem::path(s.file).stem().string();
+  return stem.empty() ? "scenario" : stem;
+}
+
+std::string default_run_dir(const Scenario& s, std::uint64_t seed) {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &tm);
+  std::string base = "runs/" + scenario_name(s) + "-s" + std::to_string(seed) + "-" + stamp;
+  std::string dir = base;
+  for (int k = 2; std::filesystem::exists(dir); ++k) dir = base + "-" + std::to_string(k);
+  return dir;
+}
+
+void write_resolved_scenario(const std::string& path, const Scenario& s) {
+  std::ofstream f(path);
+  if (!f) throw InputError(path, 0, 0, "cannot create file");
+  f << "# ripsnav " << RIPSNAV_VERSION << "\n" << resolved_yaml(s);
+  if (!f) throw InputError(path, 0, 0, "cannot write file");
+}
+
+void render_run(const std::string& dir, const std::string& video) {
+  std::vector<std::string> args{"/proc/self/exe", "render", dir};
+  if (!video.empty()) {
+    args.push_back("--video");
+    args.push_back(video);
+  }
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  // The child's stdout (frame locations) goes to stderr: our stdout's last line is the run folder.
+  posix_spawn_file_actions_adddup2(&fa, STDERR_FILENO, STDOUT_FILENO);
+  const int rc = posix_spawn(&pid, "/proc/self/exe", &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw InputError(dir, 0, 0, "cannot start the renderer");
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw InputError(dir, 0, 0, "rendering the run failed (see the message above)");
+}
+
+}  // namespace ripsnav::cli

@@ -1,0 +1,76 @@
+// Reads a run folder (written by the mission runner) for rendering: world.json, summary.json,
+// trajectory.csv, steps.csv and paths.csv. Only the selected trajectory steps and the plans and
+// moves that their frames show are kept, so long runs stream through in bounded memory.
+//
+// Columns are found by header name (unknown extra columns are ignored). Readers accept LF or
+// CRLF, a UTF-8 BOM and blank lines; numbers are parsed strictly. Every problem is an InputError
+// naming the file and, where it applies, the 1-based line: "RUN/steps.csv:7: expected ...".
+#pragma once
+#include <map>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "geometry/types.hpp"
+#include "maps/world_json.hpp"
+
+namespace ripsnav::render {
+
+struct StepSelection {
+  int from = 0;
+  std::optional<int> to;  // inclusive; default: the last step
+  int every = 1;          // >= 1
+};
+
+struct RunSummary {
+  std::string status;  // e.g. "reached"; "" when absent
+  std::string mode;    // e.g. "centralized"
+  int dim = 2;
+  double R = 0;  // communication radius
+  double r = 0;  // robot body radius
+  double delta = 0;
+  Vec3 goal = Vec3::Zero();  // z = 0 in 2D
+  double goal_radius = 0;
+  std::optional<int> steps;  // planning steps of the whole run, when recorded
+};
+
+// One trajectory step. Positions always have three coordinates (z = 0 in 2D).
+struct RobotFrame {
+  int step = 0;
+  std::vector<Vec3> pos;
+  std::vector<bool> failed;
+};
+
+// Row k of steps.csv: planned on trajectory step k-1; its moves produced trajectory step k.
+struct PlanRow {
+  int step = 0;
+  std::string frontier_kind;
+  std::optional<Vec3> frontier;  // absent when the row has no finite frontier
+  int tail = -1;                 // -1: none
+  std::vector<int> fence, viewers, path;  // path runs tail -> head
+};
+
+struct MoveRow {
+  int order = 0;
+  int robot = 0;
+  Vec3 from = Vec3::Zero(), to = Vec3::Zero();
+};
+
+struct RunData {
+  std::string dir;
+  int dim = 2;
+  int num_robots = 0;
+  int last_step = 0;  // the last complete step read (reading stops after --to)
+  RunSummary summary;
+  std::optional<AnyWorld> world;  // always set by read_run
+  std::vector<RobotFrame> frames;            // the selected steps, ascending
+  std::map<int, PlanRow> plans;              // keyed by row step (frame step + 1)
+  std::map<int, std::vector<MoveRow>> moves;  // keyed by step, in execution order
+};
+
+// Reads and validates everything the selected frames need. Throws InputError (also for a
+// selection that picks no step: "--from: ...").
+RunData read_run(const std::string& dir, const StepSelection& sel = {});
+
+}  // namespace ripsnav::render

@@ -1,0 +1,158 @@
+#include "render/sequence.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <climits>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <system_error>
+#include <vector>
+
+namespace ripsnav::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string frame_name(int index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "frame_%06d.png", index);
+  return buf;
+}
+
+bool is_frame_file(const fs::path& p) {
+  const std::string n = p.filename().string();
+  return n.size() == 16 && n.rfind("frame_", 0) == 0 && n.substr(12) == ".png";
+}
+
+// Moves the finished frames from tmp into out (replacing old frames there) and removes tmp.
+void publish(const fs::path& tmp, const fs::path& out) {
+  if (!fs::exists(out)) {
+    fs::rename(tmp, out);
+    return;
+  }
+  if (!fs::is_directory(out)) throw std::runtime_error(out.string() + ": exists and is not a directory");
+  std::vector<fs::path> old;
+  for (const auto& e : fs::directory_iterator(out)) {
+    if (e.is_regular_file() && is_frame_file(e.path())) old.push_back(e.path());
+  }
+  for (const auto& p : old) fs::remove(p);
+  for (const auto& e : fs::directory_iterator(tmp)) fs::rename(e.path(), out / e.path().filename());
+  fs::remove(tmp);
+}
+
+// First error of a parallel section, by frame index so that the report is deterministic.
+struct FirstError {
+  int frame = INT_MAX;
+  std::string message;
+  void record(int f, const std::string& msg) {
+#pragma omp critical(ripsnav_render_error)
+    {
+      if (f < frame) {
+        frame = f;
+        message = msg;
+      }
+    }
+  }
+  bool any() const { return frame != INT_MAX; }
+};
+
+}  // namespace
+
+Camera frame_camera(const Scene& s, const CameraDef& def, bool three_d, int index, int width,
+                    int height) {
+  if (three_d) {
+    Orbit o = def.orbit;
+    o.azimuth_deg += def.orbit_deg_per_frame * index;
+    return orbit_camera(s, o, width, height);
+  }
+  const Rect2 r = def.viewport ? *def.viewport : fit_rect(s, def.fit);
+  return ortho_camera(r, width, height, s.bounds_min[2], s.bounds_max[2]);
+}
+
+SequenceResult render_sequence(const SequenceDef& d) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const RunData run = read_run(d.run_dir, d.steps);
+  const bool three_d = d.camera.view == View::ThreeD || (d.camera.view == View::Auto && run.dim == 3);
+  RenderDef rdef = d.render;
+  if (rdef.supersample == 0) rdef.supersample = three_d ? 2 : 1;
+  SceneDef sdef = d.scene;
+  sdef.grid = sdef.grid || (three_d && d.auto_grid);
+
+  const fs::path out = d.out_dir.empty() ? fs::path(d.run_dir) / "frames" : fs::path(d.out_dir);
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  const fs::path tmp =
+      parent / ("." + out.filename().string() + ".partial-" + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  fs::remove_all(tmp, ec);
+  if (!fs::create_directory(tmp, ec)) {
+    throw std::runtime_error(tmp.string() + ": cannot create the temporary frame folder: " +
+                             ec.message());
+  }
+
+  SequenceResult res;
+  res.out_dir = out.string();
+  res.width = rdef.width;
+  res.height = rdef.height;
+  res.frames = int(run.frames.size());
+  res.first_step = run.frames.front().step;
+  res.last_step = run.frames.back().step;
+  FirstError err;
+  try {
+    GlRenderer renderer(rdef);
+    const std::size_t batch = std::size_t(std::max(d.batch, 1));
+    const PngDef png = d.png;
+    renderer.release_current();
+#pragma omp parallel
+#pragma omp single
+    {
+      // The implicit task of `single` is tied to this thread for its whole duration.
+      std::vector<std::shared_ptr<const Image>> pending;
+      std::size_t base = 0;
+      try {
+        renderer.make_current();
+        for (std::size_t i = 0; i < run.frames.size() && !err.any(); ++i) {
+          const Scene scene = build_scene(run, i, sdef);
+          const Camera cam = frame_camera(scene, d.camera, three_d, int(i), rdef.width, rdef.height);
+          pending.push_back(std::make_shared<const Image>(renderer.render(scene, cam)));
+          if (pending.size() < batch && i + 1 < run.frames.size()) continue;
+          // Bound memory: the previous batch is encoded before this one is handed out.
+#pragma omp taskwait
+          for (std::size_t j = 0; j < pending.size(); ++j) {
+            std::shared_ptr<const Image> img = pending[j];
+            const int index = int(base + j);
+            const std::string path = (tmp / frame_name(index)).string();
+#pragma omp task firstprivate(img, index, path) shared(err, png)
+            {
+              try {
+                write_file(path, encode_png(*img, png));
+              } catch (const std::exception& e) {
+                err.record(index, e.what());
+              }
+            }
+          }
+          base += pending.size();
+          pending.clear();
+        }
+      } catch (const std::exception& e) {
+        err.record(int(base + pending.size()), e.what());
+      }
+#pragma omp taskwait
+      renderer.release_current();
+    }
+    renderer.make_current();
+    if (err.any()) throw std::runtime_error(err.message);
+    publish(tmp, out);
+  } catch (const std::exception& e) {
+    fs::remove_all(tmp, ec);
+    throw std::runtime_error(std::string(e.what()) + " (no frames written; partial output " +
+                             tmp.string() + " removed)");
+  }
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace ripsnav::render

@@ -1,0 +1,139 @@
+#include "topology/graph.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "geometry/assert.hpp"
+
+namespace ripsnav {
+
+CsrGraph CsrGraph::from_edges(int n, std::span<const std::array<int, 2>> edges) {
+  RIPSNAV_ASSERT(n >= 0, "vertex count must be >= 0");
+  CsrGraph g;
+  g.start.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (const auto& e : edges) {
+    RIPSNAV_ASSERT(e[0] >= 0 && e[0] < n && e[1] >= 0 && e[1] < n, "edge vertex out of range");
+    RIPSNAV_ASSERT(e[0] != e[1], "self-loop in edge list");
+    ++g.start[e[0] + 1];
+    ++g.start[e[1] + 1];
+  }
+  for (int v = 0; v < n; ++v) g.start[v + 1] += g.start[v];
+  g.adj.resize(g.start[n]);
+  std::vector<int> fill(g.start.begin(), g.start.end() - 1);
+  for (const auto& e : edges) {
+    g.adj[fill[e[0]]++] = e[1];
+    g.adj[fill[e[1]]++] = e[0];
+  }
+  for (int v = 0; v < n; ++v) {
+    const auto first = g.adj.begin() + g.start[v];
+    const auto last = g.adj.begin() + g.start[v + 1];
+    std::sort(first, last);
+    RIPSNAV_ASSERT(std::adjacent_find(first, last) == last, "duplicate edge in edge list");
+  }
+  return g;
+}
+
+int connected_components(const CsrGraph& g, std::vector<int>& label) {
+  const int n = g.num_vertices();
+  label.assign(n, -1);
+  std::vector<int> queue;
+  queue.reserve(n);
+  int count = 0;
+  for (int s = 0; s < n; ++s) {
+    if (label[s] != -1) continue;
+    label[s] = count;
+    queue.clear();
+    queue.push_back(s);
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      for (int u : g.neighbors(queue[head])) {
+        if (label[u] == -1) {
+          label[u] = count;
+          queue.push_back(u);
+        }
+      }
+    }
+    ++count;
+  }
+  return count;
+}
+
+void bfs_hop_tree(const CsrGraph& g, std::span<const int> root_links, std::span<const double> key,
+                  HopTree& out) {
+  const int n = g.num_vertices();
+  RIPSNAV_ASSERT(static_cast<int>(key.size()) == n, "one key per vertex");
+  out.depth.assign(n, -1);
+  out.parent.assign(n, -1);
+  out.is_leaf.assign(n, 0);
+  std::vector<int> queue;
+  queue.reserve(n);
+  for (int r : root_links) {
+    RIPSNAV_ASSERT(r >= 0 && r < n, "root link out of range");
+    if (out.depth[r] == -1) {
+      out.depth[r] = 1;
+      queue.push_back(r);
+    }
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const int v = queue[head];
+    for (int u : g.neighbors(v)) {
+      if (out.depth[u] == -1) {
+        out.depth[u] = out.depth[v] + 1;
+        queue.push_back(u);
+      }
+    }
+  }
+  // Parents are chosen after all depths are known, so the choice cannot depend on visiting order.
+  std::vector<std::uint8_t> has_child(n, 0);
+  for (int v : queue) {
+    if (out.depth[v] < 2) continue;
+    int best = -1;
+    for (int u : g.neighbors(v)) {
+      if (out.depth[u] != out.depth[v] - 1) continue;
+      RIPSNAV_ASSERT(!std::isnan(key[u]), "hop-tree keys must not be NaN");
+      if (best == -1 || key[u] < key[best] || (key[u] == key[best] && u < best)) best = u;
+    }
+    RIPSNAV_ASSERT(best != -1, "BFS vertex without a parent");
+    out.parent[v] = best;
+    has_child[best] = 1;
+  }
+  for (int v : queue) out.is_leaf[v] = has_child[v] ? 0 : 1;
+}
+
+void articulation_points(const CsrGraph& g, std::vector<std::uint8_t>& is_cut) {
+  const int n = g.num_vertices();
+  is_cut.assign(n, 0);
+  std::vector<int> disc(n, -1), low(n, 0), parent(n, -1), next(g.start.begin(), g.start.end() - 1);
+  std::vector<int> stack;
+  stack.reserve(n);
+  int timer = 0;
+  // Iterative Tarjan: next[v] is the position of the next neighbour of v to explore.
+  for (int s = 0; s < n; ++s) {
+    if (disc[s] != -1) continue;
+    disc[s] = low[s] = timer++;
+    stack.push_back(s);
+    int root_children = 0;
+    while (!stack.empty()) {
+      const int v = stack.back();
+      if (next[v] < g.start[v + 1]) {
+        const int u = g.adj[next[v]++];
+        if (disc[u] == -1) {
+          parent[u] = v;
+          disc[u] = low[u] = timer++;
+          stack.push_back(u);
+          if (v == s) ++root_children;
+        } else if (u != parent[v]) {
+          low[v] = std::min(low[v], disc[u]);
+        }
+        continue;
+      }
+      stack.pop_back();
+      const int p = parent[v];
+      if (p == -1) continue;
+      low[p] = std::min(low[p], low[v]);
+      if (p != s && low[v] >= disc[p]) is_cut[p] = 1;
+    }
+    if (root_children > 1) is_cut[s] = 1;
+  }
+}
+
+}  // namespace ripsnav

@@ -1,0 +1,175 @@
+#include "topology/rips.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "geometry/assert.hpp"
+#include "geometry/predicates.hpp"
+#include "topology/chunked_parallel.hpp"
+#include "topology/neighbor_grid.hpp"
+
+namespace ripsnav {
+
+namespace {
+
+// Writes the common elements of two ascending ranges to out (room for the shorter range) and
+// returns their number. Branch-free merge: the comparisons are data-dependent and would
+// mispredict about half the time.
+int intersect_into(const int* a, const int* a_end, const int* b, const int* b_end, int* out) {
+  int* w = out;
+  while (a != a_end && b != b_end) {
+    const int x = *a, y = *b;
+    *w = x;
+    w += x == y;
+    a += x <= y;
+    b += y <= x;
+  }
+  return static_cast<int>(w - out);
+}
+
+// Upper neighbour lists are short (a fraction of the degree), where insertion sort wins.
+void sort_by_second(std::array<int, 2>* first, std::array<int, 2>* last) {
+  for (auto* p = first + (first != last); p < last; ++p) {
+    const auto v = *p;
+    auto* q = p;
+    for (; q != first && (*(q - 1))[1] > v[1]; --q) *q = *(q - 1);
+    *q = v;
+  }
+}
+
+}  // namespace
+
+template <int D>
+RipsComplex<D> RipsComplex<D>::build(std::span<const Vec<D>> pts, double R) {
+  RIPSNAV_ASSERT(std::isfinite(R) && R >= 0.0, "Rips radius must be finite and >= 0");
+  const int n = static_cast<int>(pts.size());
+  RipsComplex cx;
+  cx.R_ = R;
+
+  // Edges (i, j > i): one exact test per unordered candidate pair, sorted per i, so the list is
+  // lexicographic. The grid is kept per thread so repeated builds reuse its storage.
+  static thread_local NeighborGrid<D> tls_grid;
+  NeighborGrid<D>& grid = tls_grid;  // a named reference: worker threads must see this one
+  grid.assign(pts, R);
+  std::vector<int> up_count(n, 0);
+  detail::collect_chunks(
+      n,
+      [&](int lo, int hi, std::vector<std::array<int, 2>>& out) {
+        for (int i = lo; i < hi; ++i) {
+          const std::size_t first = out.size();
+          const Vec<D>& p = pts[i];
+          grid.for_each_candidate_point(p, [&](int j, const Vec<D>& pj) {
+            if (j > i && within<D>(p, pj, R)) out.push_back({i, j});
+          });
+          sort_by_second(out.data() + first, out.data() + out.size());
+          up_count[i] = static_cast<int>(out.size() - first);
+        }
+      },
+      cx.edges_);
+  const auto num_edges = static_cast<int>(cx.edges_.size());
+
+  // Full adjacency: lower neighbours (ascending, as edges are scanned in order) followed by the
+  // upper ones (ascending per vertex).
+  std::vector<int> low_fill(n, 0);
+  for (const auto& e : cx.edges_) ++low_fill[e[1]];
+  cx.adj_start_.assign(n + 1, 0);
+  for (int i = 0; i < n; ++i) cx.adj_start_[i + 1] = cx.adj_start_[i] + low_fill[i] + up_count[i];
+  cx.adj_.resize(2 * static_cast<std::size_t>(num_edges));
+  std::vector<int> up_begin(n);  // start of the upper part of i in adj_
+  for (int i = 0; i < n; ++i) {
+    up_begin[i] = cx.adj_start_[i] + low_fill[i];
+    low_fill[i] = cx.adj_start_[i];
+  }
+  for (int e = 0; e < num_edges;) {
+    const int i = cx.edges_[e][0];
+    int* up = cx.adj_.data() + up_begin[i];
+    for (; e < num_edges && cx.edges_[e][0] == i; ++e) {
+      const int j = cx.edges_[e][1];
+      cx.adj_[low_fill[j]++] = i;
+      *up++ = j;
+    }
+  }
+
+  // Higher simplices per lowest vertex i: common upper neighbours (> j) of i and j close
+  // triangles, common upper neighbours of those with k close tetrahedra. Lexicographic output.
+  const int* adj = cx.adj_.data();
+  const int* adj_end = cx.adj_start_.data() + 1;  // adj_end[i] = end of i's list
+  int max_up = 0;
+  for (int i = 0; i < n; ++i) max_up = std::max(max_up, cx.adj_start_[i + 1] - up_begin[i]);
+  detail::collect_chunks(
+      n,
+      [&](int lo, int hi, std::vector<std::array<int, 3>>& tris,
+          std::vector<std::array<int, 4>>& tets) {
+        std::vector<int> common(max_up), common2(max_up);
+        // Pairs of upper neighbours bound the triangles: reserving it avoids regrowth copies
+        // (it over-reserves by about a third on typical sets; untouched capacity costs no pages).
+        std::size_t bound = 0;
+        for (int i = lo; i < hi; ++i) {
+          const auto d = static_cast<std::size_t>(adj_end[i] - up_begin[i]);
+          bound += d * (d - (d > 0)) / 2;
+        }
+        tris.reserve(tris.size() + bound);
+        for (int i = lo; i < hi; ++i) {
+          const int* ui_end = adj + adj_end[i];
+          for (const int* pj = adj + up_begin[i]; pj != ui_end; ++pj) {
+            const int j = *pj;
+            const int nc = intersect_into(pj + 1, ui_end, adj + up_begin[j], adj + adj_end[j],
+                                          common.data());
+            for (int a = 0; a < nc; ++a) {
+              const int k = common[a];
+              tris.push_back({i, j, k});
+              if constexpr (D == 3) {
+                const int nc2 = intersect_into(common.data() + a + 1, common.data() + nc,
+                                               adj + up_begin[k], adj + adj_end[k], common2.data());
+                for (int b = 0; b < nc2; ++b) tets.push_back({i, j, k, common2[b]});
+              }
+            }
+          }
+        }
+      },
+      cx.triangles_, cx.tetrahedra_);
+  return cx;
+}
+
+template <int D>
+void RipsComplex<D>::coface_apexes(std::span<const int> simplex, std::vector<int>& out) const {
+  out.clear();
+  RIPSNAV_ASSERT(simplex.size() >= 2, "coface_apexes needs at least two vertices");
+  const auto n0 = neighbors(simplex[0]);
+  const auto n1 = neighbors(simplex[1]);
+  out.resize(std::min(n0.size(), n1.size()));
+  out.resize(intersect_into(n0.data(), n0.data() + n0.size(), n1.data(), n1.data() + n1.size(),
+                            out.data()));
+  for (std::size_t m = 2; m < simplex.size() && !out.empty(); ++m) {
+    // In-place intersection: the write position never passes the read position.
+    const auto nm = neighbors(simplex[m]);
+    const int* b = nm.data();
+    const int* b_end = b + nm.size();
+    std::size_t w = 0;
+    for (std::size_t r = 0; r < out.size() && b != b_end;) {
+      if (out[r] < *b) {
+        ++r;
+      } else if (*b < out[r]) {
+        ++b;
+      } else {
+        out[w++] = out[r++];
+        ++b;
+      }
+    }
+    out.resize(w);
+  }
+}
+
+template <int D>
+std::span<const std::array<int, D>> RipsComplex<D>::ridges() const {
+  if constexpr (D == 2) {
+    return edges_;
+  } else {
+    return triangles_;
+  }
+}
+
+template class RipsComplex<2>;
+template class RipsComplex<3>;
+
+}  // namespace ripsnav
