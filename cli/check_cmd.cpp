@@ -49,8 +49,9 @@ double number_key(const nlohmann::json& root, const std::string& path, const cha
   const bool ok = it->is_number() && std::isfinite(it->get<double>()) &&
                   (allow_zero ? it->get<double>() >= 0 : it->get<double>() > 0);
   if (!ok) {
-    throw InputError(path, std::string("expected a finite number ") + (allow_zero ? ">= 0" : "> 0") +
-                               " for '" + key + "', got " + it->dump());
+    throw InputError(path, std::string("expected a finite number ") +
+                               (allow_zero ? ">= 0" : "> 0") + " for '" + key + "', got " +
+                               it->dump());
   }
   return it->get<double>();
 }
@@ -79,8 +80,9 @@ std::string describe(const Violation& v) {
   for (std::size_t i = 0; i < v.robots.size(); ++i) {
     robots += (i ? ", " : "") + std::to_string(v.robots[i]);
   }
-  return "violation at step " + std::to_string(v.step) + ": " + to_string(v.kind) + " (robots " +
-         robots + "): " + v.detail + "\n";
+  if (!robots.empty()) robots = " (robots " + robots + ")";
+  return "violation at step " + std::to_string(v.step) + ": " + to_string(v.kind) + robots + ": " +
+         v.detail + "\n";
 }
 
 std::vector<std::uint8_t> active_flags(const std::vector<RobotState>& state) {
@@ -130,8 +132,8 @@ int check_run(const WorldOf<D>& world, const Radii& radii, const std::string& di
         }
       }
     }
-    res = cert.step(cur.step, prev.positions, mine ? pm.moves : none, cur.positions,
-                    flags_for(cur));
+    res =
+        cert.step(cur.step, prev.positions, mine ? pm.moves : none, cur.positions, flags_for(cur));
     if (mine) have_moves = paths.next(pm);
     std::swap(prev, cur);
   }
@@ -141,8 +143,9 @@ int check_run(const WorldOf<D>& world, const Radii& radii, const std::string& di
   }
   if (have_moves) {
     throw InputError(ppath, pm.lines.front(),
-                     "expected no moves after step " + std::to_string(prev.step) + " (the last step of " +
-                         tpath + "), got moves of step " + std::to_string(pm.step));
+                     "expected no moves after step " + std::to_string(prev.step) +
+                         " (the last step of " + tpath + "), got moves of step " +
+                         std::to_string(pm.step));
   }
   write_stdout("clean: " + std::to_string(prev.step) + " steps, " + std::to_string(n) +
                " robots\n");
@@ -165,7 +168,8 @@ Command register_check(CLI::App& parent) {
   auto opts = std::make_shared<CheckOptions>();
   CLI::App* app = parent.add_subcommand(
       "check", "Re-verify a run folder step by step with the safety certificate");
-  app->add_option("dir", opts->dir, "run folder (world.json, trajectory.csv, paths.csv, summary.json)")
+  app->add_option("dir", opts->dir,
+                  "run folder (world.json, trajectory.csv, paths.csv, summary.json)")
       ->required();
   app->add_flag("--per-component", opts->per_component,
                 "after failures, require connectivity only within each component of the active "

@@ -32,6 +32,9 @@ Command register_complex(CLI::App& parent);
 
 // ripsnav run: runs a mission and writes its run folder.
 Command register_run(CLI::App& parent);
+
+// ripsnav explain: what the planner saw at one step of a run.
+Command register_explain(CLI::App& parent);
 // ripsnav check DIR: re-verify a run folder with the safety certificate (exit 0/1/2).
 Command register_check(CLI::App& parent);
 // ripsnav render: PNG frames (and optionally a video) of a run folder.

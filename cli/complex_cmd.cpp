@@ -43,8 +43,8 @@ double parse_radius(const std::string& text) {
 double parse_delta(const std::string& text, double R) {
   const ParsedNumber n = parse_number(text);
   if (n.ok() && n.value > 0.0 && n.value < R / 2) return n.value;
-  std::string msg = "expected a number in (0, R/2) = (0, " + format_double(R / 2) + "), got " +
-                    quote_arg(text);
+  std::string msg =
+      "expected a number in (0, R/2) = (0, " + format_double(R / 2) + "), got " + quote_arg(text);
   if (text == kDefaultDelta) msg += " (the default; pass a smaller --delta)";
   throw InputError("--delta", msg);
 }

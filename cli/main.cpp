@@ -12,13 +12,17 @@
 
 namespace {
 
-// Add new subcommands here (and declare their register function in cli/commands.hpp).
+// Add new subcommands here, one per line (and declare their register function in
+// cli/commands.hpp).
+// clang-format off
 constexpr ripsnav::cli::RegisterFn kCommands[] = {
     ripsnav::cli::register_complex,
     ripsnav::cli::register_run,
+    ripsnav::cli::register_explain,
     ripsnav::cli::register_check,
     ripsnav::cli::register_render,
 };
+// clang-format on
 
 constexpr int kExitInputError = 2;
 constexpr int kExitInternalError = 1;

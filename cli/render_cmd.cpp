@@ -220,7 +220,7 @@ Command register_render(CLI::App& parent) {
   app->add_option("--view", o->view, "2d (top-down) or 3d (orbit camera); default: the run's dim");
   app->add_option("--camera", o->camera, "3D camera AZIMUTH,ELEVATION[,DISTANCE] (degrees, world units)");
   app->add_option("--orbit", o->orbit, "3D: azimuth degrees added per frame (default 0)");
-  app->add_option("--fit", o->fit, "2D: fit the view to the world or the team (default world)");
+  app->add_option("--fit", o->fit, "fit the view to the world or to the team with a margin of R (default world)");
   app->add_option("--viewport", o->viewport, "2D: world rectangle XMIN,YMIN,XMAX,YMAX to show");
   app->add_option("--show", o->show,
                   std::string("layers to draw, comma-separated: ") + kShowItems +

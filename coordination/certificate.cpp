@@ -18,14 +18,22 @@ namespace ripsnav {
 
 const char* to_string(ViolationKind k) {
   switch (k) {
-    case ViolationKind::CommDisconnected: return "CommDisconnected";
-    case ViolationKind::SensingDisconnected: return "SensingDisconnected";
-    case ViolationKind::Collision: return "Collision";
-    case ViolationKind::ObstacleClearance: return "ObstacleClearance";
-    case ViolationKind::OutOfBounds: return "OutOfBounds";
-    case ViolationKind::SweptObstacle: return "SweptObstacle";
-    case ViolationKind::SweptCollision: return "SweptCollision";
-    case ViolationKind::MoveMismatch: return "MoveMismatch";
+    case ViolationKind::CommDisconnected:
+      return "CommDisconnected";
+    case ViolationKind::SensingDisconnected:
+      return "SensingDisconnected";
+    case ViolationKind::Collision:
+      return "Collision";
+    case ViolationKind::ObstacleClearance:
+      return "ObstacleClearance";
+    case ViolationKind::OutOfBounds:
+      return "OutOfBounds";
+    case ViolationKind::SweptObstacle:
+      return "SweptObstacle";
+    case ViolationKind::SweptCollision:
+      return "SweptCollision";
+    case ViolationKind::MoveMismatch:
+      return "MoveMismatch";
   }
   return "Unknown";
 }
@@ -142,8 +150,6 @@ struct UnionFind {
   std::vector<int> parent;
 };
 
-using Edge = std::array<int, 2>;
-
 // Communication edges (i < j, both active, within R exactly), sorted lexicographically.
 template <int D>
 std::vector<Edge> comm_edges(std::span<const Vec<D>> pos, double R, const TeamFlags& team) {
@@ -239,23 +245,21 @@ struct Certifier<D>::Impl {
 
 template <int D>
 std::optional<CertificateResult> Certifier<D>::Impl::check_static(int step,
-                                                                   std::span<const Vec<D>> pos,
-                                                                   const TeamFlags& team) {
+                                                                  std::span<const Vec<D>> pos,
+                                                                  const TeamFlags& team) {
   const int n = static_cast<int>(pos.size());
   const double r = def.r;
   auto at = [&](int i) -> const Vec<D>& { return pos[static_cast<std::size_t>(i)]; };
 
-  if (const int i = first_index(n, [&](int k) {
-        return !inside_shrunk_bounds<D>(world.bounds(), at(k), r);
-      });
+  if (const int i =
+          first_index(n, [&](int k) { return !inside_shrunk_bounds<D>(world.bounds(), at(k), r); });
       i >= 0) {
     return violated(ViolationKind::OutOfBounds, step, {i},
                     "robot " + std::to_string(i) + " at " + point<D>(at(i)) +
                         " is not inside the bounds shrunk by r = " + num(r));
   }
-  if (const int i = first_index(n, [&](int k) {
-        return !point_clear_of_obstacles(world, at(k), r);
-      });
+  if (const int i =
+          first_index(n, [&](int k) { return !point_clear_of_obstacles(world, at(k), r); });
       i >= 0) {
     return violated(ViolationKind::ObstacleClearance, step, {i},
                     "robot " + std::to_string(i) + " at " + point<D>(at(i)) +
@@ -299,9 +303,9 @@ std::optional<CertificateResult> Certifier<D>::Impl::check_static(int step,
 
 template <int D>
 std::optional<CertificateResult> Certifier<D>::Impl::check_match(int step,
-                                                                  std::span<const Vec<D>> before,
-                                                                  std::span<const Move<D>> moves,
-                                                                  std::span<const Vec<D>> after) {
+                                                                 std::span<const Vec<D>> before,
+                                                                 std::span<const Move<D>> moves,
+                                                                 std::span<const Vec<D>> after) {
   const int n = static_cast<int>(before.size());
   std::vector<Vec<D>> cur(before.begin(), before.end());
   for (std::size_t k = 0; k < moves.size(); ++k) {
@@ -315,8 +319,7 @@ std::optional<CertificateResult> Certifier<D>::Impl::check_match(int step,
     if (m.from != p) {
       return violated(ViolationKind::MoveMismatch, step, {m.robot},
                       "move " + std::to_string(k) + " of robot " + std::to_string(m.robot) +
-                          " starts at " + point<D>(m.from) + " but the robot is at " +
-                          point<D>(p));
+                          " starts at " + point<D>(m.from) + " but the robot is at " + point<D>(p));
     }
     p = m.to;
   }
@@ -334,8 +337,8 @@ std::optional<CertificateResult> Certifier<D>::Impl::check_match(int step,
 
 template <int D>
 std::optional<CertificateResult> Certifier<D>::Impl::check_push(int step,
-                                                                 std::span<const Vec<D>> before,
-                                                                 std::span<const Move<D>> moves) {
+                                                                std::span<const Vec<D>> before,
+                                                                std::span<const Move<D>> moves) {
   const int n = static_cast<int>(before.size());
   const double r = def.r;
   std::vector<Vec<D>> cur(before.begin(), before.end());
@@ -353,9 +356,9 @@ std::optional<CertificateResult> Certifier<D>::Impl::check_push(int step,
                              " from " + point<D>(m.from) + " to " + point<D>(m.to);
     for (const Vec<D>* p : {&m.from, &m.to}) {
       if (!inside_shrunk_bounds<D>(world.bounds(), *p, r)) {
-        return violated(ViolationKind::OutOfBounds, step, {m.robot},
-                        what + ": " + point<D>(*p) + " is not inside the bounds shrunk by r = " +
-                            num(r));
+        return violated(
+            ViolationKind::OutOfBounds, step, {m.robot},
+            what + ": " + point<D>(*p) + " is not inside the bounds shrunk by r = " + num(r));
       }
     }
     if (!swept_clear(world, m.from, m.to, r)) {
@@ -430,8 +433,8 @@ CertificateResult Certifier<D>::configuration(int step, std::span<const Vec<D>> 
 
 template <int D>
 CertificateResult Certifier<D>::step(int step, std::span<const Vec<D>> before,
-                                     std::span<const Move<D>> moves,
-                                     std::span<const Vec<D>> after, const TeamFlags& team) {
+                                     std::span<const Move<D>> moves, std::span<const Vec<D>> after,
+                                     const TeamFlags& team) {
   RIPSNAV_ASSERT(before.size() == after.size(), "same robots before and after a step");
   check_team<D>(after.size(), team);
   if (auto v = impl_->check_static(step, after, team)) return *v;

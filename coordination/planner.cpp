@@ -60,11 +60,23 @@ void Planner<D>::sense(std::span<const Vec<D>> pos) {
     if (clear[e]) motion_edges_.push_back(sens_edges_[e]);
   sensing_ = CsrGraph::from_edges(n, sens_edges_);
   motion_ = CsrGraph::from_edges(n, motion_edges_);
+  bodies_.build(pos, pdef_.R);
+  clear.assign(motion_edges_.size(), 0);
+  const double r2 = 2 * rdef_.radius;
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::int64_t e = 0; e < static_cast<std::int64_t>(motion_edges_.size()); ++e) {
+    const auto& ed = motion_edges_[static_cast<std::size_t>(e)];
+    clear[static_cast<std::size_t>(e)] =
+        !bodies_.segment_near_body(pos[ed[0]], pos[ed[1]], r2, true, ed[0], ed[1]);
+  }
+  push_edges_.clear();
+  for (std::size_t e = 0; e < motion_edges_.size(); ++e)
+    if (clear[e]) push_edges_.push_back(motion_edges_[e]);
+  push_ = CsrGraph::from_edges(n, push_edges_);
   articulation_points(sensing_, is_cut_);
   hk_.resize(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) hk_[static_cast<std::size_t>(i)] = h_->value(pos[i]);
-  bodies_.build(pos, pdef_.R);
   mid_.resize(sens_edges_.size());
   for (std::size_t e = 0; e < sens_edges_.size(); ++e)
     mid_[e] = 0.5 * (pos[sens_edges_[e][0]] + pos[sens_edges_[e][1]]);
@@ -168,7 +180,17 @@ bool Planner<D>::push_clear(std::span<const Vec<D>> pos, const std::vector<int>&
 template <int D>
 Reject Planner<D>::find_tail(std::span<const Vec<D>> pos, const Candidate& c,
                              const std::vector<int>& viewers, StepPlan<D>& plan) {
-  bfs_hop_tree(motion_, viewers, hk_, tree_);
+  const Reject first = tail_in(push_, pos, c, viewers, plan);
+  if (first == Reject::None || push_edges_.size() == motion_edges_.size()) return first;
+  const Reject second = tail_in(motion_, pos, c, viewers, plan);
+  if (second == Reject::None) return second;
+  return first == Reject::PushBlocked || second == Reject::PushBlocked ? Reject::PushBlocked : second;
+}
+
+template <int D>
+Reject Planner<D>::tail_in(const CsrGraph& g, std::span<const Vec<D>> pos, const Candidate& c,
+                           const std::vector<int>& viewers, StepPlan<D>& plan) {
+  bfs_hop_tree(g, viewers, hk_, tree_);
   const int n = static_cast<int>(pos.size());
   leaves_.clear();
   if (pdef_.tail == TailRule::Naive) {

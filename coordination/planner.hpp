@@ -90,6 +90,8 @@ class Planner {
   Reject feasible(std::span<const Vec<D>> pos, const Candidate& c, std::vector<int>& viewers) const;
   Reject find_tail(std::span<const Vec<D>> pos, const Candidate& c, const std::vector<int>& viewers,
                    StepPlan<D>& plan);
+  Reject tail_in(const CsrGraph& g, std::span<const Vec<D>> pos, const Candidate& c,
+                 const std::vector<int>& viewers, StepPlan<D>& plan);
   bool push_clear(std::span<const Vec<D>> pos, const std::vector<int>& path, const Vec<D>& f,
                   std::vector<Move<D>>& moves);
   bool try_kind(std::span<const Vec<D>> pos, std::vector<Candidate>& cands, bool record,
@@ -103,8 +105,10 @@ class Planner {
   // Per-step state, reused across steps.
   RipsComplex<D> cx_;
   std::vector<std::uint8_t> los_;
-  std::vector<std::array<int, 2>> sens_edges_, motion_edges_;
-  CsrGraph sensing_, motion_;
+  std::vector<std::array<int, 2>> sens_edges_, motion_edges_, push_edges_;
+  // push_: motion-clear edges that also keep 2r from every other body at the current positions;
+  // trees from it rarely need a push rejected (tried first, then motion_).
+  CsrGraph sensing_, motion_, push_;
   std::vector<std::uint8_t> is_cut_;
   std::vector<int> labels_;
   std::vector<double> hk_;

@@ -87,9 +87,9 @@ void expect_header(detail::CsvLines& lines, const std::vector<std::string>& cols
     throw InputError(lines.path(), "empty file, expected header '" + join(cols) + "'");
   }
   if (!header_is(line, cols)) {
-    throw InputError(lines.path(), lines.line_no(),
-                     "expected header '" + join(cols) + "' (" + std::to_string(dim) +
-                         "D), got " + echo(line));
+    throw InputError(
+        lines.path(), lines.line_no(),
+        "expected header '" + join(cols) + "' (" + std::to_string(dim) + "D), got " + echo(line));
   }
 }
 
@@ -100,9 +100,9 @@ int parse_index(const Field& f, const char* name, const detail::CsvLines& lines)
   const char* e = b + f.text.size();
   const auto [ptr, ec] = std::from_chars(b, e, v);
   if (f.text.empty() || ec != std::errc() || ptr != e || v < 0) {
-    throw InputError(lines.path(), lines.line_no(), f.col,
-                     std::string("expected a non-negative integer for ") + name + ", got " +
-                         echo(f.text));
+    throw InputError(
+        lines.path(), lines.line_no(), f.col,
+        std::string("expected a non-negative integer for ") + name + ", got " + echo(f.text));
   }
   return v;
 }
@@ -111,8 +111,8 @@ double parse_coord(const Field& f, const std::string& name, const detail::CsvLin
   const ParsedNumber n = parse_number(f.text);
   if (!n.ok() || std::abs(n.value) > kMaxAbsCoordinate) {
     const char* why = !n.ok() && n.status == NumberStatus::NotFinite ? "a finite number"
-                      : n.ok()                                      ? "a number within 1e12"
-                                                                    : "a number";
+                      : n.ok()                                       ? "a number within 1e12"
+                                                                     : "a number";
     throw InputError(lines.path(), lines.line_no(), f.col,
                      std::string("expected ") + why + " for " + name + ", got " + echo(f.text));
   }

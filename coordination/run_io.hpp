@@ -120,8 +120,7 @@ class TrajectoryWriter {
   ~TrajectoryWriter();
   TrajectoryWriter(const TrajectoryWriter&) = delete;
   TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
-  void write_step(int step, std::span<const Vec<D>> positions,
-                  std::span<const RobotState> state);
+  void write_step(int step, std::span<const Vec<D>> positions, std::span<const RobotState> state);
 
  private:
   std::string path_;

@@ -3,8 +3,9 @@
 //  * Scenes. The static scene holds the obstacles: in 2D every boundary edge becomes a vertical
 //    quad spanning z in [-Z, Z] (Z = world scale, so the z-extent never drowns in round-off) and
 //    rays run in z = 0; in 3D the obstacle triangles. The robot scene (a second scene, rebuilt
-//    alone by update_robots with RTC_BUILD_QUALITY_LOW) holds one SPHERE_POINT of radius r + m per
-//    robot. A query traces the static scene first, then the robot scene.
+//    alone by update_robots; RTC_BUILD_QUALITY_MEDIUM measured faster overall than LOW/DYNAMIC
+//    for 10k robots) holds one SPHERE_POINT of radius r + m per robot. A query traces the static
+//    scene (RTC_BUILD_QUALITY_HIGH) first, then the robot scene; both are RTC_SCENE_FLAG_ROBUST.
 //  * No false "blocked". Every hit goes through a filter function that re-checks it exactly
 //    (segments_intersect / segment_meets_triangle / compare_point_segment_distance <= r) and
 //    rejects it otherwise, so traversal continues; robots excluded by id (the endpoints) are
@@ -18,8 +19,9 @@
 //    primitives it stands for. What padding cannot cover is a segment endpoint within a few m of
 //    a primitive (the crossing then sits at the very end of the ray, or the whole ray lies in a
 //    padded sphere). Such endpoints are flagged exactly (obstacle within 4m, other robot centre
-//    within r + 6m) and their "clear" answers are confirmed by the exact grid tests of
-//    clearance.hpp. A "blocked" answer never needs confirmation.
+//    within r + 6m, or outside the box |x_i| <= scale that m is relative to) and their "clear"
+//    answers are confirmed by the exact grid tests of clearance.hpp. A "blocked" answer never
+//    needs confirmation.
 #include "geometry/sensing.hpp"
 
 #include <embree3/rtcore.h>
@@ -129,6 +131,9 @@ template <int D>
 struct SensingScene<D>::Impl {
   const WorldOf<D>* world = nullptr;
   double r = 0, m = 0;
+  // Largest |coordinate| of the world (and r): float round-off is ~ulp(2 scale) for anything a
+  // segment between points within the scale box can touch.
+  double scale = 1;
   RTCScene statics = nullptr;
   RTCScene robots = nullptr;
   RTCGeometry robot_geom = nullptr;
@@ -144,8 +149,9 @@ struct SensingScene<D>::Impl {
 
   Impl(const WorldOf<D>& w, double radius, const SensingDef& def) : world(&w), r(radius) {
     RIPSNAV_ASSERT(std::isfinite(radius) && radius >= 0, "robot radius must be finite and >= 0");
-    RIPSNAV_ASSERT(def.margin_rel > 1e-7 && def.margin_rel < 1e-2, "margin_rel out of range");
-    m = def.margin_rel * world_scale(w);
+    RIPSNAV_ASSERT(def.margin_rel >= 1e-6 && def.margin_rel <= 1e-2, "margin_rel out of range");
+    scale = std::max(world_scale(w), radius);
+    m = def.margin_rel * scale;
     RTCDevice dev = embree_device();
     statics = rtcNewScene(dev);
     rtcSetSceneFlags(statics, RTC_SCENE_FLAG_ROBUST);
@@ -181,7 +187,7 @@ struct SensingScene<D>::Impl {
   void build_static(const World2& w) {
     const auto& segs = w.segments();
     if (segs.empty()) return;
-    const float z = static_cast<float>(world_scale(w));
+    const float z = static_cast<float>(scale);
     const double arm = 1.5 * m;
     const std::size_t n = segs.size();
     prev_segment.resize(n);
@@ -366,6 +372,8 @@ struct SensingScene<D>::Impl {
   }
 
   std::uint8_t endpoint_flags(const Vec<D>& p, std::span<const int> exclude) const {
+    // Beyond the scale box round-off can exceed m: decide such segments exactly.
+    if (p.cwiseAbs().maxCoeff() > scale) return kNearObstacle | kNearBody;
     std::uint8_t f = 0;
     if (!point_clear_of_obstacles(*world, p, 4 * m)) f |= kNearObstacle;
     if (!bodies.segment_clear(p, p, exclude, r + 6 * m)) f |= kNearBody;
@@ -444,7 +452,9 @@ struct SensingScene<D>::Impl {
 
   bool visible(const Vec<D>& a, const Vec<D>& b, std::span<const int> exclude,
                std::uint8_t endpoint_flag_bits) const {
-    if (a == b)
+    // A segment shorter than the padding is cheap to decide exactly (and its float direction
+    // could underflow).
+    if (!((b - a).norm() > m))
       return !segment_touches_obstacle(*world, a, b) && !bodies.segment_touches(a, b, exclude, r);
     const QueryData<D> q{a, b, exclude, Mode::Exact};
     const RTCRay ray = make_ray(a, b);
@@ -469,6 +479,7 @@ struct SensingScene<D>::Impl {
     const int lo = std::min(i, j), hi = std::max(i, j);
     const int ex[2] = {lo, hi};
     const QueryData<D> q{centres[lo], centres[hi], ex, Mode::Baseline};
+    if (!((q.b - q.a).norm() > m)) return true;
     const RTCRay ray = make_ray(q.a, q.b);
     return occluded(statics, ray, q) || occluded(robots, ray, q);
   }

@@ -30,8 +30,9 @@
 namespace ripsnav {
 
 struct SensingDef {
-  // Embree padding m = margin_rel * (largest absolute world coordinate, at least 1). Only speed
-  // depends on it (more exact re-checks when larger); it must dwarf float round-off (~6e-8).
+  // Embree padding m = margin_rel * max(1, r, largest absolute world coordinate), in
+  // [1e-6, 1e-2]. Only speed depends on it (more exact re-checks when larger); it must dwarf
+  // float round-off (~6e-8 relative).
   double margin_rel = 1e-5;
 };
 

@@ -150,7 +150,9 @@ void ClearanceGrid<D>::init(const Aabb<D>& bounds, const FreeSpaceDef& def) {
   }
   size_ = 1;
   for (int k = 0; k < D; ++k) size_ *= static_cast<std::size_t>(n_[k]);
-  RIPSNAV_ASSERT(size_ < (std::size_t{1} << 32), "grid too large for 32-bit cell ids");
+  double padded = 1.0;
+  for (int k = 0; k < D; ++k) padded *= n_[k] + 2;
+  RIPSNAV_ASSERT(padded < 4294967296.0, "grid too large for 32-bit cell ids");
 }
 
 template <int D>
@@ -271,17 +273,49 @@ double ClearanceGrid<D>::bounds_distance(std::size_t i) const {
   return best;
 }
 
+// The mask in padded layout: every axis gets one extra cell on both ends, always 0, so the
+// search needs no bounds checks. free(i, bounds_distance) decides cell i (unpadded index).
+template <int D>
+template <class F>
+std::vector<std::uint8_t> ClearanceGrid<D>::padded_mask(F&& free) const {
+  std::array<std::vector<double>, D> axis_dist;
+  for (int k = 0; k < D; ++k)
+    for (int x = 0; x < n_[k]; ++x) {
+      const double c = bounds_.min[k] + (x + 0.5) * h_;
+      axis_dist[k].push_back(std::min(c - bounds_.min[k], bounds_.max[k] - c));
+    }
+  std::size_t padded = 1;
+  for (int k = 0; k < D; ++k) padded *= static_cast<std::size_t>(n_[k] + 2);
+  std::vector<std::uint8_t> m(padded, 0);
+  const int nz = D == 3 ? n_[D - 1] : 1;
+  const std::size_t px = n_[0] + 2, py = n_[1] + 2;
+  std::size_t i = 0;
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < n_[1]; ++y) {
+      const double dyz = D == 3 ? std::min(axis_dist[1][y], axis_dist[D - 1][z]) : axis_dist[1][y];
+      const std::size_t row = ((D == 3 ? std::size_t(z + 1) : 0) * py + (y + 1)) * px + 1;
+      for (int x = 0; x < n_[0]; ++x, ++i)
+        m[row + x] = free(i, std::min(dyz, axis_dist[0][x])) ? 1 : 0;
+    }
+  return m;
+}
+
+template <int D>
+std::size_t ClearanceGrid<D>::padded_index(const std::array<int, D>& c) const {
+  std::size_t i = 0;
+  for (int k = D - 1; k >= 0; --k) i = i * (n_[k] + 2) + (c[k] + 1);
+  return i;
+}
+
 template <int D>
 std::vector<std::uint8_t> ClearanceGrid<D>::sure_mask(double r) const {
   const double diag = h_ * std::sqrt(double(D));
   const double t = (r + diag) / h_;
   RIPSNAV_ASSERT(t * t < kCap, "radius too large for the grid cell");
-  std::vector<std::uint8_t> m(size_);
-  for (std::size_t i = 0; i < size_; ++i) {
+  return padded_mask([&](std::size_t i, double bd) {
     const std::uint16_t d2 = edt_conservative_[i];
-    m[i] = (d2 == kFar || double(d2) > t * t) && bounds_distance(i) - diag / 2 > r;
-  }
-  return m;
+    return (d2 == kFar || double(d2) > t * t) && bd - diag / 2 > r;
+  });
 }
 
 template <int D>
@@ -289,57 +323,46 @@ std::vector<std::uint8_t> ClearanceGrid<D>::possible_mask(double r) const {
   const double half_diag = h_ * std::sqrt(double(D)) / 2;
   const double t = (r - half_diag) / h_;
   RIPSNAV_ASSERT(t <= 0.0 || t * t < kCap, "radius too large for the grid cell");
-  std::vector<std::uint8_t> m(size_);
-  for (std::size_t i = 0; i < size_; ++i) {
+  return padded_mask([&](std::size_t i, double bd) {
     const std::uint16_t d2 = edt_strict_[i];
     const bool far = t <= 0.0 || d2 == kFar || double(d2) >= t * t;
-    m[i] = far && bounds_distance(i) >= r - half_diag;
-  }
-  return m;
+    return far && bd >= r - half_diag;
+  });
 }
 
 template <int D>
 Reach ClearanceGrid<D>::search(const Vec<D>& a, const Vec<D>& b, std::vector<std::uint8_t> open,
                                bool corner_adjacency) const {
-  // open: 1 = free and not yet visited.
+  // open (padded layout): 1 = free and not yet visited.
   std::array<int, D> ca{}, cb{};
-  if (!cell_of(a, ca) || !open[index(ca)]) return Reach::StartBlocked;
-  if (!cell_of(b, cb) || !open[index(cb)]) return Reach::GoalBlocked;
-  const std::size_t target = index(cb);
-  std::vector<std::uint32_t> queue{static_cast<std::uint32_t>(index(ca))};
-  open[queue[0]] = 0;
+  if (!cell_of(a, ca) || !open[padded_index(ca)]) return Reach::StartBlocked;
+  if (!cell_of(b, cb) || !open[padded_index(cb)]) return Reach::GoalBlocked;
+  const std::size_t target = padded_index(cb);
   // Neighbour offsets: faces only, or every cell sharing at least a corner.
-  std::vector<std::array<int, D>> offs;
-  std::array<int, D> o{};
+  std::array<std::ptrdiff_t, D> stride{};
+  stride[0] = 1;
+  for (int k = 1; k < D; ++k) stride[k] = stride[k - 1] * (n_[k - 1] + 2);
+  std::vector<std::ptrdiff_t> offs;
   const int total = D == 2 ? 9 : 27;
   for (int code = 0; code < total; ++code) {
     int c = code, nonzero = 0;
+    std::ptrdiff_t off = 0;
     for (int k = 0; k < D; ++k) {
-      o[k] = c % 3 - 1;
+      const int o = c % 3 - 1;
       c /= 3;
-      nonzero += o[k] != 0;
+      nonzero += o != 0;
+      off += o * stride[k];
     }
     if (nonzero == 0 || (!corner_adjacency && nonzero != 1)) continue;
-    offs.push_back(o);
+    offs.push_back(off);
   }
+  std::vector<std::uint32_t> queue{static_cast<std::uint32_t>(padded_index(ca))};
+  open[queue[0]] = 0;
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::size_t cur = queue[head];
     if (cur == target) return Reach::Connected;
-    std::array<int, D> c{};
-    std::size_t rest = cur;
-    for (int k = 0; k < D; ++k) {
-      c[k] = static_cast<int>(rest % n_[k]);
-      rest /= n_[k];
-    }
-    for (const auto& off : offs) {
-      std::array<int, D> nb{};
-      bool inside = true;
-      for (int k = 0; k < D; ++k) {
-        nb[k] = c[k] + off[k];
-        inside = inside && nb[k] >= 0 && nb[k] < n_[k];
-      }
-      if (!inside) continue;
-      const std::size_t ni = index(nb);
+    for (const std::ptrdiff_t off : offs) {
+      const std::size_t ni = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(cur) + off);
       if (!open[ni]) continue;
       open[ni] = 0;
       queue.push_back(static_cast<std::uint32_t>(ni));

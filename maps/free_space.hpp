@@ -68,6 +68,9 @@ class ClearanceGrid {
   std::size_t index(const std::array<int, D>& c) const;
   bool cell_of(const Vec<D>& p, std::array<int, D>& c) const;
   double bounds_distance(std::size_t i) const;
+  std::size_t padded_index(const std::array<int, D>& c) const;
+  template <class F>
+  std::vector<std::uint8_t> padded_mask(F&& free) const;
   std::vector<std::uint8_t> sure_mask(double r) const;
   std::vector<std::uint8_t> possible_mask(double r) const;
   Reach search(const Vec<D>& a, const Vec<D>& b, std::vector<std::uint8_t> open,

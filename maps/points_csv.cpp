@@ -79,14 +79,13 @@ std::string too_large(std::size_t max_bytes) {
 }
 
 // Parses one data row into coords[0..dim); throws on any problem.
-void parse_row(std::string_view line, int dim, double max_abs, const std::string& file,
-               int line_no, std::array<double, 3>& coords) {
+void parse_row(std::string_view line, int dim, double max_abs, const std::string& file, int line_no,
+               std::array<double, 3>& coords) {
   const auto fields = split_fields(line);
   if (static_cast<int>(fields.size()) != dim) {
     throw InputError(file, line_no,
                      "expected " + std::to_string(dim) + " comma-separated fields (" +
-                         (dim == 2 ? "x,y" : "x,y,z") + "), got " +
-                         std::to_string(fields.size()));
+                         (dim == 2 ? "x,y" : "x,y,z") + "), got " + std::to_string(fields.size()));
   }
   std::size_t offset = 0;  // of the current field within the line
   for (int k = 0; k < dim; ++k) {
@@ -98,15 +97,15 @@ void parse_row(std::string_view line, int dim, double max_abs, const std::string
       case NumberStatus::Ok:
         break;
       case NumberStatus::NotANumber:
-        throw InputError(file, line_no, col, "expected a number for " + axis + ", got " +
-                                                 echo(trim(f)));
+        throw InputError(file, line_no, col,
+                         "expected a number for " + axis + ", got " + echo(trim(f)));
       case NumberStatus::NotFinite:
         throw InputError(file, line_no, col,
                          "expected a finite number for " + axis + ", got " + echo(trim(f)));
       case NumberStatus::OutOfRange:  // overflow or underflow of a double
-        throw InputError(file, line_no, col,
-                         "expected a number representable as a double for " + axis + ", got " +
-                             echo(trim(f)));
+        throw InputError(
+            file, line_no, col,
+            "expected a number representable as a double for " + axis + ", got " + echo(trim(f)));
     }
     if (std::fabs(n.value) > max_abs) {
       throw InputError(file, line_no, col,
@@ -177,8 +176,7 @@ PointSet parse_points_csv(std::string_view text, const std::string& file,
     throw InputError(file, 1, "empty file; expected the header 'x,y' (2D) or 'x,y,z' (3D)");
   }
   if (ps.size() == 0) {
-    throw InputError(file, header_line + 1,
-                     "expected at least one data row after the header");
+    throw InputError(file, header_line + 1, "expected at least one data row after the header");
   }
   return ps;
 }

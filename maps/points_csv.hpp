@@ -30,9 +30,9 @@ struct PointsCsvLimits {
 };
 
 struct PointSet {
-  int dim = 0;            // 2 or 3, from the header
-  std::vector<Vec2> p2;   // filled when dim == 2
-  std::vector<Vec3> p3;   // filled when dim == 3
+  int dim = 0;           // 2 or 3, from the header
+  std::vector<Vec2> p2;  // filled when dim == 2
+  std::vector<Vec3> p3;  // filled when dim == 3
   std::size_t size() const { return dim == 2 ? p2.size() : p3.size(); }
 };
 

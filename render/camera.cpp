@@ -85,21 +85,39 @@ Rect2 fit_rect(const Scene& s, Fit fit) {
   return {r.xmin - pad, r.ymin - pad, r.xmax + pad, r.ymax + pad};
 }
 
-Camera orbit_camera(const Scene& s, const Orbit& o, int width, int height) {
+Camera orbit_camera(const Scene& s, const Orbit& o, int width, int height, Fit fit) {
   Camera cam;
   cam.width = width;
   cam.height = height;
   cam.perspective = true;
-  const Eigen::Vector3d lo(s.bounds_min[0], s.bounds_min[1], s.bounds_min[2]);
-  const Eigen::Vector3d hi(s.bounds_max[0], s.bounds_max[1], s.bounds_max[2]);
+  Eigen::Vector3d lo(s.bounds_min[0], s.bounds_min[1], s.bounds_min[2]);
+  Eigen::Vector3d hi(s.bounds_max[0], s.bounds_max[1], s.bounds_max[2]);
+  if (fit == Fit::Team) {
+    const Eigen::Vector3d m = Eigen::Vector3d::Constant(s.team_margin);
+    lo = Eigen::Vector3d(s.team_min[0], s.team_min[1], s.team_min[2]) - m;
+    hi = Eigen::Vector3d(s.team_max[0], s.team_max[1], s.team_max[2]) + m;
+  }
   const Eigen::Vector3d target = 0.5 * (lo + hi);
   const double radius = std::max(0.5 * (hi - lo).norm(), 1e-6);
   const double aspect = double(width) / double(height);
   const double fov_y = o.fov_y_deg * kDeg;
-  const double half_fov = std::min(fov_y / 2, std::atan(std::tan(fov_y / 2) * aspect));
-  const double dist = o.distance > 0 ? o.distance : 1.02 * radius / std::sin(half_fov);
+  const double ty = std::tan(fov_y / 2), tx = ty * aspect;
   const double az = o.azimuth_deg * kDeg, el = o.elevation_deg * kDeg;
   const Eigen::Vector3d dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  double dist = o.distance;
+  if (!(dist > 0)) {
+    // Nearest distance at which every corner of the box is inside the view (5% margin).
+    Eigen::Matrix4d v = look_at(target + dir, target, Eigen::Vector3d(0, 0, 1));
+    dist = 1e-6;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d c((k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1], (k & 4) ? hi[2] : lo[2]);
+      const Eigen::Vector3d rel = c - target;
+      const double xv = rel.dot(v.block<1, 3>(0, 0).transpose());
+      const double yv = rel.dot(v.block<1, 3>(1, 0).transpose());
+      const double zv = rel.dot(dir);  // towards the eye
+      dist = std::max({dist, zv + 1.05 * std::abs(xv) / tx, zv + 1.05 * std::abs(yv) / ty});
+    }
+  }
   cam.view = look_at(target + dist * dir, target, Eigen::Vector3d(0, 0, 1));
   const double znear = std::max(dist - 1.5 * radius, 0.01 * dist);
   const double zfar = dist + 1.5 * radius;

@@ -36,10 +36,11 @@ Rect2 fit_rect(const Scene& s, Fit fit);
 struct Orbit {
   double azimuth_deg = -60;   // around +z, from +x
   double elevation_deg = 30;  // above the xy plane
-  double distance = 0;        // from the target; <= 0: fit the scene's bounds
+  double distance = 0;        // from the target; <= 0: the nearest that shows the whole box
   double fov_y_deg = 40;
 };
-// Looks at the centre of the scene's bounds; +z is up.
-Camera orbit_camera(const Scene& s, const Orbit& o, int width, int height);
+// Looks at the centre of the world's bounds (Fit::World) or of the team's box grown by the team
+// margin (Fit::Team); +z is up.
+Camera orbit_camera(const Scene& s, const Orbit& o, int width, int height, Fit fit = Fit::World);
 
 }  // namespace ripsnav::render

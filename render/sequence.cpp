@@ -66,7 +66,7 @@ Camera frame_camera(const Scene& s, const CameraDef& def, bool three_d, int inde
   if (three_d) {
     Orbit o = def.orbit;
     o.azimuth_deg += def.orbit_deg_per_frame * index;
-    return orbit_camera(s, o, width, height);
+    return orbit_camera(s, o, width, height, def.fit);
   }
   const Rect2 r = def.viewport ? *def.viewport : fit_rect(s, def.fit);
   return ortho_camera(r, width, height, s.bounds_min[2], s.bounds_max[2]);

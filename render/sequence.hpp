@@ -22,7 +22,7 @@ enum class View : std::uint8_t { Auto, TwoD, ThreeD };  // Auto: the run's dimen
 
 struct CameraDef {
   View view = View::Auto;
-  Fit fit = Fit::World;               // 2D views
+  Fit fit = Fit::World;
   std::optional<Rect2> viewport;      // 2D views: overrides fit
   Orbit orbit;                        // 3D views
   double orbit_deg_per_frame = 0;     // added to the azimuth per frame

@@ -16,13 +16,17 @@ namespace ripsnav::detail {
 // Below this many items a parallel team costs more than it saves.
 inline constexpr int kMinParallelItems = 1024;
 
-inline bool run_serial(int n) { return n < kMinParallelItems || omp_get_max_threads() == 1; }
+// Small inputs, one thread, or already inside a parallel region (no nested teams).
+inline bool run_serial(int n) {
+  return n < kMinParallelItems || omp_get_max_threads() == 1 || omp_in_parallel();
+}
 
 // Runs body(lo, hi, bufs...) over contiguous chunks of [0, n); each call appends its items for
 // indices lo..hi-1 to its buffers (one per output). outs receive the concatenations in chunk order.
 // Serial runs append straight into outs. Parallel runs use thread-local buffers that keep their
 // capacity across calls (one set per call site, as Body is a distinct lambda type), so repeated
-// calls touch no fresh memory for them; each thread then copies its part into place.
+// calls touch no fresh memory for them (they hold the largest chunk seen, per thread); each
+// thread then copies its part into place.
 template <class Body, class... T>
 void collect_chunks(int n, Body&& body, std::vector<T>&... outs) {
   (outs.clear(), ...);
@@ -61,21 +65,6 @@ void collect_chunks(int n, Body&& body, std::vector<T>&... outs) {
           (std::copy(b.begin(), b.end(), outs.begin() + offset[t][m++]), ...);
         },
         bufs);
-  }
-}
-
-// Calls body(lo, hi) over contiguous chunks of [0, n) (for work that writes disjoint slots).
-template <class Body>
-void for_each_chunk(int n, Body&& body) {
-  if (run_serial(n)) {
-    body(0, n);
-    return;
-  }
-#pragma omp parallel
-  {
-    const int nt = omp_get_num_threads();
-    const int t = omp_get_thread_num();
-    body(static_cast<int>(std::int64_t{n} * t / nt), static_cast<int>(std::int64_t{n} * (t + 1) / nt));
   }
 }
 

@@ -61,8 +61,7 @@ std::vector<DegenerateFrontierCandidate<D>> degenerate_candidates(
         }
       },
       all);
-  std::sort(all.begin(), all.end(),
-            [](const auto& x, const auto& y) { return x.key < y.key; });
+  std::sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.key < y.key; });
   return all;
 }
 

@@ -2,7 +2,8 @@
 //  * every robot (0-simplex) may propose degenerate-0 candidates, and in 3D every edge of the
 //    complex may propose degenerate-1 candidates; no projection test is applied, the planner's
 //    ordering and checks decide which one is used;
-//  * candidate points come from geometry (degenerate_vertex_candidates / degenerate_edge_candidates)
+//  * candidate points come from geometry (degenerate_vertex_candidates /
+//  degenerate_edge_candidates)
 //    with the descent direction g supplied by the caller per simplex;
 //  * each candidate gets the CandidateKey (key(p), kind = 1 + (D-2-k), simplex ids, side 0,
 //    geometry sample index) and the result is sorted by that total order.
@@ -36,9 +37,11 @@ using DescentDirectionFn = std::function<Vec<D>(std::span<const int>)>;
 // and dir are called concurrently and must be thread-safe; the result does not depend on the
 // thread count.
 template <int D>
-std::vector<DegenerateFrontierCandidate<D>> degenerate_candidates(
-    const RipsComplex<D>& cx, std::span<const Vec<D>> pts, int k, double R, double delta,
-    const PointKeyFn<D>& key, const DescentDirectionFn<D>& dir);
+std::vector<DegenerateFrontierCandidate<D>> degenerate_candidates(const RipsComplex<D>& cx,
+                                                                  std::span<const Vec<D>> pts,
+                                                                  int k, double R, double delta,
+                                                                  const PointKeyFn<D>& key,
+                                                                  const DescentDirectionFn<D>& dir);
 
 // Euclidean descent towards goal: goal - p for a vertex, goal - midpoint for an edge. Keeps a
 // view of pts, which must outlive the returned function.

@@ -52,8 +52,8 @@ class NeighborGrid {
   double inv_cell_ = 1.0;
   Vec<D> origin_ = Vec<D>::Zero();
   Eigen::Matrix<std::int64_t, D, 1> dims_ = Eigen::Matrix<std::int64_t, D, 1>::Zero();
-  std::vector<int> cell_start_;  // CSR over cells, size = #cells + 1
-  std::vector<int> items_;       // point ids, ascending within each cell
+  std::vector<int> cell_start_;   // CSR over cells, size = #cells + 1
+  std::vector<int> items_;        // point ids, ascending within each cell
   std::vector<Vec<D>> item_pts_;  // coordinates of items_[t]
   bool hashed_ = false;
   std::uint64_t bucket_mask_ = 0;  // hashed: #buckets - 1 (power of two)

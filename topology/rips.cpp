@@ -37,21 +37,16 @@ void sort_by_second(std::array<int, 2>* first, std::array<int, 2>* last) {
   }
 }
 
-}  // namespace
-
+// Edges (i, j > i): one exact test per unordered candidate pair, sorted per i, so the list is
+// lexicographic; up_count[i] = number of edges starting at i.
 template <int D>
-RipsComplex<D> RipsComplex<D>::build(std::span<const Vec<D>> pts, double R) {
-  RIPSNAV_ASSERT(std::isfinite(R) && R >= 0.0, "Rips radius must be finite and >= 0");
+void collect_edges(std::span<const Vec<D>> pts, double R, std::vector<std::array<int, 2>>& edges,
+                   std::vector<int>& up_count) {
   const int n = static_cast<int>(pts.size());
-  RipsComplex cx;
-  cx.R_ = R;
-
-  // Edges (i, j > i): one exact test per unordered candidate pair, sorted per i, so the list is
-  // lexicographic. The grid is kept per thread so repeated builds reuse its storage.
-  static thread_local NeighborGrid<D> tls_grid;
-  NeighborGrid<D>& grid = tls_grid;  // a named reference: worker threads must see this one
+  static thread_local NeighborGrid<D> tls_grid;  // kept so repeated builds reuse its storage
+  NeighborGrid<D>& grid = tls_grid;              // named: worker threads must use this one
   grid.assign(pts, R);
-  std::vector<int> up_count(n, 0);
+  up_count.assign(n, 0);
   detail::collect_chunks(
       n,
       [&](int lo, int hi, std::vector<std::array<int, 2>>& out) {
@@ -65,37 +60,46 @@ RipsComplex<D> RipsComplex<D>::build(std::span<const Vec<D>> pts, double R) {
           up_count[i] = static_cast<int>(out.size() - first);
         }
       },
-      cx.edges_);
-  const auto num_edges = static_cast<int>(cx.edges_.size());
+      edges);
+}
 
-  // Full adjacency: lower neighbours (ascending, as edges are scanned in order) followed by the
-  // upper ones (ascending per vertex).
+// CSR adjacency: lower neighbours (ascending, as edges are scanned in order) followed by the upper
+// ones; up_begin[i] is where the upper part of i starts.
+void build_adjacency(const std::vector<std::array<int, 2>>& edges, const std::vector<int>& up_count,
+                     std::vector<int>& start, std::vector<int>& adj, std::vector<int>& up_begin) {
+  const int n = static_cast<int>(up_count.size());
   std::vector<int> low_fill(n, 0);
-  for (const auto& e : cx.edges_) ++low_fill[e[1]];
-  cx.adj_start_.assign(n + 1, 0);
-  for (int i = 0; i < n; ++i) cx.adj_start_[i + 1] = cx.adj_start_[i] + low_fill[i] + up_count[i];
-  cx.adj_.resize(2 * static_cast<std::size_t>(num_edges));
-  std::vector<int> up_begin(n);  // start of the upper part of i in adj_
+  for (const auto& e : edges) ++low_fill[e[1]];
+  start.assign(n + 1, 0);
+  for (int i = 0; i < n; ++i) start[i + 1] = start[i] + low_fill[i] + up_count[i];
+  adj.resize(2 * edges.size());
+  up_begin.resize(n);
   for (int i = 0; i < n; ++i) {
-    up_begin[i] = cx.adj_start_[i] + low_fill[i];
-    low_fill[i] = cx.adj_start_[i];
+    up_begin[i] = start[i] + low_fill[i];
+    low_fill[i] = start[i];
   }
-  for (int e = 0; e < num_edges;) {
-    const int i = cx.edges_[e][0];
-    int* up = cx.adj_.data() + up_begin[i];
-    for (; e < num_edges && cx.edges_[e][0] == i; ++e) {
-      const int j = cx.edges_[e][1];
-      cx.adj_[low_fill[j]++] = i;
+  for (std::size_t e = 0; e < edges.size();) {
+    const int i = edges[e][0];
+    int* up = adj.data() + up_begin[i];
+    for (; e < edges.size() && edges[e][0] == i; ++e) {
+      const int j = edges[e][1];
+      adj[low_fill[j]++] = i;
       *up++ = j;
     }
   }
+}
 
-  // Higher simplices per lowest vertex i: common upper neighbours (> j) of i and j close
-  // triangles, common upper neighbours of those with k close tetrahedra. Lexicographic output.
-  const int* adj = cx.adj_.data();
-  const int* adj_end = cx.adj_start_.data() + 1;  // adj_end[i] = end of i's list
+// Triangles (and in 3D tetrahedra) per lowest vertex i: common upper neighbours (> j) of i and j
+// close triangles, common upper neighbours of those with k close tetrahedra. Lexicographic.
+template <int D>
+void collect_cofaces(const std::vector<int>& start, const std::vector<int>& adj_v,
+                     const std::vector<int>& up_begin, std::vector<std::array<int, 3>>& triangles,
+                     std::vector<std::array<int, 4>>& tetrahedra) {
+  const int n = static_cast<int>(up_begin.size());
+  const int* adj = adj_v.data();
+  const int* up_end = start.data() + 1;  // up_end[i] = end of i's list
   int max_up = 0;
-  for (int i = 0; i < n; ++i) max_up = std::max(max_up, cx.adj_start_[i + 1] - up_begin[i]);
+  for (int i = 0; i < n; ++i) max_up = std::max(max_up, up_end[i] - up_begin[i]);
   detail::collect_chunks(
       n,
       [&](int lo, int hi, std::vector<std::array<int, 3>>& tris,
@@ -105,29 +109,42 @@ RipsComplex<D> RipsComplex<D>::build(std::span<const Vec<D>> pts, double R) {
         // (it over-reserves by about a third on typical sets; untouched capacity costs no pages).
         std::size_t bound = 0;
         for (int i = lo; i < hi; ++i) {
-          const auto d = static_cast<std::size_t>(adj_end[i] - up_begin[i]);
+          const auto d = static_cast<std::size_t>(up_end[i] - up_begin[i]);
           bound += d * (d - (d > 0)) / 2;
         }
         tris.reserve(tris.size() + bound);
         for (int i = lo; i < hi; ++i) {
-          const int* ui_end = adj + adj_end[i];
+          const int* ui_end = adj + up_end[i];
           for (const int* pj = adj + up_begin[i]; pj != ui_end; ++pj) {
             const int j = *pj;
-            const int nc = intersect_into(pj + 1, ui_end, adj + up_begin[j], adj + adj_end[j],
-                                          common.data());
+            const int nc =
+                intersect_into(pj + 1, ui_end, adj + up_begin[j], adj + up_end[j], common.data());
             for (int a = 0; a < nc; ++a) {
               const int k = common[a];
               tris.push_back({i, j, k});
               if constexpr (D == 3) {
                 const int nc2 = intersect_into(common.data() + a + 1, common.data() + nc,
-                                               adj + up_begin[k], adj + adj_end[k], common2.data());
+                                               adj + up_begin[k], adj + up_end[k], common2.data());
                 for (int b = 0; b < nc2; ++b) tets.push_back({i, j, k, common2[b]});
               }
             }
           }
         }
       },
-      cx.triangles_, cx.tetrahedra_);
+      triangles, tetrahedra);
+}
+
+}  // namespace
+
+template <int D>
+RipsComplex<D> RipsComplex<D>::build(std::span<const Vec<D>> pts, double R) {
+  RIPSNAV_ASSERT(std::isfinite(R) && R >= 0.0, "Rips radius must be finite and >= 0");
+  RipsComplex cx;
+  cx.R_ = R;
+  std::vector<int> up_count, up_begin;
+  collect_edges<D>(pts, R, cx.edges_, up_count);
+  build_adjacency(cx.edges_, up_count, cx.adj_start_, cx.adj_, up_begin);
+  collect_cofaces<D>(cx.adj_start_, cx.adj_, up_begin, cx.triangles_, cx.tetrahedra_);
   return cx;
 }
 

@@ -12,7 +12,10 @@ namespace ripsnav {
 template <int D>
 class RipsComplex {
  public:
-  // Builds the complex; OpenMP-parallel, result independent of the thread count.
+  // Builds the complex; OpenMP-parallel, result independent of the thread count. O(N * degree)
+  // neighbour search (NeighborGrid) plus output-sensitive simplex enumeration. Scratch (the grid,
+  // per-thread chunk buffers) is kept thread-local between calls, so repeated builds touch no
+  // fresh memory for it.
   static RipsComplex build(std::span<const Vec<D>> pts, double R);
 
   int num_vertices() const { return static_cast<int>(adj_start_.size()) - 1; }

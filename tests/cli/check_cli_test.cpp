@@ -147,13 +147,14 @@ TEST_F(CheckCli, MalformedInputsExitTwo) {
   write("summary.json", R"({"radius":10.0})");
   CliRun r = check();
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err, run_path("summary.json") +
-                       ": missing key 'robot_radius' (the robot radius r)\n");
+  EXPECT_EQ(r.err,
+            run_path("summary.json") + ": missing key 'robot_radius' (the robot radius r)\n");
 
   write("summary.json", R"({"radius":-1,"robot_radius":1})");
   r = check();
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err, run_path("summary.json") + ": expected a finite number > 0 for 'radius', got -1\n");
+  EXPECT_EQ(r.err,
+            run_path("summary.json") + ": expected a finite number > 0 for 'radius', got -1\n");
 
   write("summary.json", "{\n\"radius\": 10,\n oops }");
   r = check();
@@ -177,8 +178,8 @@ TEST_F(CheckCli, MalformedInputsExitTwo) {
   write("trajectory.csv", "step,robot,x,y,z,state\n0,0,0,0,0,active\n");
   r = check();
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err.rfind(run_path("trajectory.csv") + ":1: expected header 'step,robot,x,y,state'", 0),
-            0u)
+  EXPECT_EQ(
+      r.err.rfind(run_path("trajectory.csv") + ":1: expected header 'step,robot,x,y,state'", 0), 0u)
       << r.err;
 }
 

@@ -119,7 +119,8 @@ class ComplexCliTest : public ::testing::Test {
     ASSERT_FALSE(r.err.empty());
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_EQ(r.err.back(), '\n');
-    EXPECT_NE(r.err.find(expect), std::string::npos) << "stderr: " << r.err << "expected: " << expect;
+    EXPECT_NE(r.err.find(expect), std::string::npos)
+        << "stderr: " << r.err << "expected: " << expect;
   }
 
   std::filesystem::path dir_;
@@ -161,7 +162,8 @@ P outer_edge_node(const P& a, const P& b, const P& apex, double R, double d) {
 TEST_F(ComplexCliTest, EquilateralTriangle) {
   const double s = 6, R = 10, d = 0.5;
   const std::vector<P> pts = {{0, 0}, {s, 0}, {s / 2, s * std::sqrt(3.0) / 2}};
-  const json out = run_json({"complex", "--points", write_points("tri.csv", pts), "--radius", "10"});
+  const json out =
+      run_json({"complex", "--points", write_points("tri.csv", pts), "--radius", "10"});
   EXPECT_EQ(out.at("dim").get<int>(), 2);
   EXPECT_EQ(out.at("radius").get<double>(), 10.0);
   EXPECT_EQ(out.at("delta").get<double>(), 0.5);
@@ -190,8 +192,8 @@ TEST_F(ComplexCliTest, EquilateralTriangle) {
 
 TEST_F(ComplexCliTest, DoublesAreWrittenAsRoundTripFloats) {
   const std::vector<P> pts = {{0, 0}, {1, 0}};
-  const RunResult r = run({"complex", "--points", write_points("p.csv", pts), "--radius", "10",
-                           "--delta", "0.1"});
+  const RunResult r =
+      run({"complex", "--points", write_points("p.csv", pts), "--radius", "10", "--delta", "0.1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("\"radius\":10.0,"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"delta\":0.10000000000000001,"), std::string::npos) << r.out;
@@ -203,9 +205,20 @@ TEST_F(ComplexCliTest, SquareWithDiagonals) {
   const double R = 2, d = 0.5;
   const std::vector<P> pts = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   const json out = run_json({"complex", "--points", write_points("sq.csv", pts), "--radius", "2"});
-  EXPECT_EQ(out.at("simplices").get<Simplices>(),
-            (Simplices{{0}, {1}, {2}, {3}, {0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3},
-                       {0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}}));
+  EXPECT_EQ(out.at("simplices").get<Simplices>(), (Simplices{{0},
+                                                             {1},
+                                                             {2},
+                                                             {3},
+                                                             {0, 1},
+                                                             {0, 2},
+                                                             {0, 3},
+                                                             {1, 2},
+                                                             {1, 3},
+                                                             {2, 3},
+                                                             {0, 1, 2},
+                                                             {0, 1, 3},
+                                                             {0, 2, 3},
+                                                             {1, 2, 3}}));
   ASSERT_EQ(fence_simplices(out), (Simplices{{0, 1}, {0, 3}, {1, 2}, {2, 3}}));
   const double h = std::sqrt((R - d) * (R - d) - 0.25);  // sqrt(2)
   const std::vector<P> want = {{0.5, -h}, {-h, 0.5}, {1 + h, 0.5}, {0.5, 1 + h}};
@@ -219,8 +232,8 @@ TEST_F(ComplexCliTest, SquareWithoutDiagonalsHasNodesOnBothSidesPositiveFirst) {
   // a*sqrt(2) > R: a 4-cycle without triangles; every edge is a fence with both sides outer.
   const double R = 1.2, d = 0.1;
   const std::vector<P> pts = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-  const json out = run_json({"complex", "--points", write_points("sq.csv", pts), "--radius",
-                             "1.2", "--delta", "0.1"});
+  const json out = run_json(
+      {"complex", "--points", write_points("sq.csv", pts), "--radius", "1.2", "--delta", "0.1"});
   EXPECT_EQ(out.at("simplices").get<Simplices>(),
             (Simplices{{0}, {1}, {2}, {3}, {0, 1}, {0, 3}, {1, 2}, {2, 3}}));
   ASSERT_EQ(fence_simplices(out), (Simplices{{0, 1}, {0, 3}, {1, 2}, {2, 3}}));
@@ -243,9 +256,21 @@ TEST_F(ComplexCliTest, RegularTetrahedron) {
   const std::vector<P> pts = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
   const json out = run_json({"complex", "--points", write_points("tet.csv", pts), "--radius", "4"});
   EXPECT_EQ(out.at("dim").get<int>(), 3);
-  EXPECT_EQ(out.at("simplices").get<Simplices>(),
-            (Simplices{{0}, {1}, {2}, {3}, {0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3},
-                       {0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}, {0, 1, 2, 3}}));
+  EXPECT_EQ(out.at("simplices").get<Simplices>(), (Simplices{{0},
+                                                             {1},
+                                                             {2},
+                                                             {3},
+                                                             {0, 1},
+                                                             {0, 2},
+                                                             {0, 3},
+                                                             {1, 2},
+                                                             {1, 3},
+                                                             {2, 3},
+                                                             {0, 1, 2},
+                                                             {0, 1, 3},
+                                                             {0, 2, 3},
+                                                             {1, 2, 3},
+                                                             {0, 1, 2, 3}}));
   const Simplices faces = {{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
   ASSERT_EQ(fence_simplices(out), faces);
   const double side = 2 * std::sqrt(2.0);
@@ -280,8 +305,8 @@ TEST_F(ComplexCliTest, TooWideFaceHasNoVirtualNode) {
 }
 
 TEST_F(ComplexCliTest, SinglePoint) {
-  const json out = run_json({"complex", "--points", write("one.csv", "x,y\n3,4\n"), "--radius",
-                             "1.5", "--goal", "0,0"});
+  const json out = run_json(
+      {"complex", "--points", write("one.csv", "x,y\n3,4\n"), "--radius", "1.5", "--goal", "0,0"});
   EXPECT_EQ(out.at("simplices").get<Simplices>(), (Simplices{{0}}));
   EXPECT_TRUE(out.at("fences").empty());
   EXPECT_TRUE(out.at("frontier").is_null());
@@ -340,8 +365,8 @@ TEST_F(ComplexCliTest, FrontierTieGoesToTheSmallerSimplex) {
 TEST_F(ComplexCliTest, FrontierTieBetweenSidesGoesToTheNegativeSide) {
   // CandidateKey orders side ascending: Negative (-1) before Positive (+1).
   const std::vector<P> pts = {{-1, 0}, {1, 0}};
-  const json out = run_json({"complex", "--points", write_points("e.csv", pts), "--radius", "3",
-                             "--goal", "7,0"});
+  const json out = run_json(
+      {"complex", "--points", write_points("e.csv", pts), "--radius", "3", "--goal", "7,0"});
   const auto& nodes = out["fences"][0]["virtual_nodes"];
   ASSERT_EQ(nodes.size(), 2u);
   const P pos = to_p(nodes[0]), neg = to_p(nodes[1]);
@@ -370,8 +395,8 @@ TEST_F(ComplexCliTest, FrontierMinimisesDistanceOnRandomSets) {
         std::snprintf(buf, sizeof buf, "%.17g", goal[k]);
         goal_text += (k ? "," : "") + std::string(buf);
       }
-      const json out = run_json({"complex", "--points", write_points("r.csv", pts), "--radius",
-                                 "6", "--goal", goal_text});
+      const json out = run_json({"complex", "--points", write_points("r.csv", pts), "--radius", "6",
+                                 "--goal", goal_text});
       double best = INFINITY;
       std::vector<int> best_simplex;
       for (const auto& f : out["fences"]) {
@@ -427,8 +452,7 @@ TEST_F(ComplexCliTest, SimplicesMatchBruteForceCliques) {
         for (int j = i + 1; j < n; ++j)
           for (int k = j + 1; k < n; ++k)
             for (int l = k + 1; l < n; ++l)
-              if (near(i, j) && near(i, k) && near(j, k) && near(i, l) && near(j, l) &&
-                  near(k, l))
+              if (near(i, j) && near(i, k) && near(j, k) && near(i, l) && near(j, l) && near(k, l))
                 want.push_back({i, j, k, l});
     }
     EXPECT_GT(want.size(), static_cast<std::size_t>(3 * n)) << "too sparse to be meaningful";
@@ -443,8 +467,8 @@ TEST_F(ComplexCliTest, OutputIsIdenticalAtAnyThreadCount) {
   for (auto& p : pts) {
     for (auto& x : p) x = u(rng);
   }
-  const std::vector<std::string> args = {"complex", "--points", write_points("r.csv", pts),
-                                         "--radius", "6", "--goal", "-5,100"};
+  const std::vector<std::string> args = {
+      "complex", "--points", write_points("r.csv", pts), "--radius", "6", "--goal", "-5,100"};
   const RunResult one = run(args, {"OMP_NUM_THREADS=1"});
   const RunResult two = run(args, {"OMP_NUM_THREADS=2"});
   const RunResult four = run(args, {"OMP_NUM_THREADS=4"});
@@ -504,9 +528,9 @@ TEST_F(ComplexCliTest, BadRadius) {
 TEST_F(ComplexCliTest, BadDelta) {
   const std::string file = write("p.csv", "x,y\n0,0\n");
   for (const char* d : {"0", "-0.1", "5", "6", "abc", "nan", "inf"}) {
-    expect_input_error({"complex", "--points", file, "--radius", "10", std::string("--delta=") + d},
-                       std::string("--delta: expected a number in (0, R/2) = (0, 5.0), got '") + d +
-                           "'");
+    expect_input_error(
+        {"complex", "--points", file, "--radius", "10", std::string("--delta=") + d},
+        std::string("--delta: expected a number in (0, R/2) = (0, 5.0), got '") + d + "'");
   }
   // The default 0.5 is out of range for R <= 1.
   expect_input_error({"complex", "--points", file, "--radius", "1"},
@@ -518,11 +542,12 @@ TEST_F(ComplexCliTest, BadDelta) {
 TEST_F(ComplexCliTest, BadGoal) {
   const std::string f2 = write("p2.csv", "x,y\n0,0\n");
   const std::string f3 = write("p3.csv", "x,y,z\n0,0,0\n");
-  expect_input_error({"complex", "--points", f2, "--radius", "10", "--goal", "1,2,3"},
-                     "--goal: expected 2 comma-separated numbers X,Y (" + f2 + " is 2D), got '1,2,3'");
-  expect_input_error({"complex", "--points", f3, "--radius", "10", "--goal", "1,2"},
-                     "--goal: expected 3 comma-separated numbers X,Y,Z (" + f3 +
-                         " is 3D), got '1,2'");
+  expect_input_error(
+      {"complex", "--points", f2, "--radius", "10", "--goal", "1,2,3"},
+      "--goal: expected 2 comma-separated numbers X,Y (" + f2 + " is 2D), got '1,2,3'");
+  expect_input_error(
+      {"complex", "--points", f3, "--radius", "10", "--goal", "1,2"},
+      "--goal: expected 3 comma-separated numbers X,Y,Z (" + f3 + " is 3D), got '1,2'");
   expect_input_error({"complex", "--points", f2, "--radius", "10", "--goal", "1"},
                      "--goal: expected 2 comma-separated numbers");
   expect_input_error({"complex", "--points", f2, "--radius", "10", "--goal=1,abc"},

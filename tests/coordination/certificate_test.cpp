@@ -62,9 +62,8 @@ CertificateResult config(const WorldOf<D>& w, std::vector<Vec<D>> pos, const Tea
 }
 
 template <int D>
-CertificateResult stepc(const WorldOf<D>& w, std::vector<Vec<D>> before,
-                        std::vector<Move<D>> moves, std::vector<Vec<D>> after, int step = 1,
-                        const TeamFlags& t = {}) {
+CertificateResult stepc(const WorldOf<D>& w, std::vector<Vec<D>> before, std::vector<Move<D>> moves,
+                        std::vector<Vec<D>> after, int step = 1, const TeamFlags& t = {}) {
   return certify_step<D>(w, kDef, step, before, moves, after, t);
 }
 
@@ -180,8 +179,8 @@ TEST(Certificate2, CheckOrderIsFixed) {
   // Robot 0 in the obstacle, robot 1 out of bounds: OutOfBounds first.
   expect_violation(config<2>(w, {{6, 0}, {99.5, 0}}), VK::OutOfBounds, {1});
   // Smallest colliding pair by (i, j): (1, 4) before (2, 3).
-  expect_violation(config<2>(w, {{-20, 0}, {-10, 0}, {-15, 9}, {-15, 10}, {-10, 1}}),
-                   VK::Collision, {1, 4});
+  expect_violation(config<2>(w, {{-20, 0}, {-10, 0}, {-15, 9}, {-15, 10}, {-10, 1}}), VK::Collision,
+                   {1, 4});
 }
 
 TEST(Certificate2, LatticeAtExactly2rIsCleanAndOneShiftIsCaught) {
@@ -242,12 +241,12 @@ TEST(Certificate2, MovesMustLeadFromBeforeToAfter) {
   const World2 w = world2();
   const std::vector<Vec2> before{{0, 0}, {4, 0}};
   expect_violation(stepc<2>(w, before, {}, {{0, 0}, {4, 1}}), VK::MoveMismatch, {1});
-  expect_violation(stepc<2>(w, before, {{1, {4, 1}, {4, 2}}}, {{0, 0}, {4, 2}}),
-                   VK::MoveMismatch, {1});
-  expect_violation(stepc<2>(w, before, {{2, {4, 0}, {4, 2}}}, {{0, 0}, {4, 2}}),
-                   VK::MoveMismatch, {});
-  expect_violation(stepc<2>(w, before, {{1, {4, 0}, {4, 2}}}, {{0, 0}, {4, 3}}),
-                   VK::MoveMismatch, {1});
+  expect_violation(stepc<2>(w, before, {{1, {4, 1}, {4, 2}}}, {{0, 0}, {4, 2}}), VK::MoveMismatch,
+                   {1});
+  expect_violation(stepc<2>(w, before, {{2, {4, 0}, {4, 2}}}, {{0, 0}, {4, 2}}), VK::MoveMismatch,
+                   {});
+  expect_violation(stepc<2>(w, before, {{1, {4, 0}, {4, 2}}}, {{0, 0}, {4, 3}}), VK::MoveMismatch,
+                   {1});
   // A robot may move twice; the second move starts where the first ended.
   expect_clean(stepc<2>(w, before, {{1, {4, 0}, {4, 2}}, {1, {4, 2}, {5, 2}}}, {{0, 0}, {5, 2}}));
 }
@@ -390,8 +389,8 @@ TEST(Certificate, RandomSweptMovesMatchBruteForce) {
     if (!cert.configuration(0, after).ok()) continue;
     int hit = -1;
     for (int j = 0; j < n && hit < 0; ++j)
-      if (j != k && compare_point_segment_distance<2>(lattice[j], lattice[k], to, 2.0) ==
-                        Sign::Negative)
+      if (j != k &&
+          compare_point_segment_distance<2>(lattice[j], lattice[k], to, 2.0) == Sign::Negative)
         hit = j;
     const std::vector<Move<2>> moves{{k, lattice[k], to}};
     const auto res = cert.step(1, lattice, moves, after);

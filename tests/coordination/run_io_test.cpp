@@ -58,8 +58,8 @@ std::string error_of(F&& f) {
   return "";
 }
 
-const std::vector<double> kAwkward = {0.1, -0.0, 1.0 / 3.0, 5e-324, -1e12, 123456789.123456789,
-                                      std::nextafter(1.0, 2.0)};
+const std::vector<double> kAwkward = {
+    0.1, -0.0, 1.0 / 3.0, 5e-324, -1e12, 123456789.123456789, std::nextafter(1.0, 2.0)};
 
 TEST_F(RunIo, TrajectoryRoundTrip2D) {
   std::vector<Vec2> p0, p1;
@@ -211,8 +211,7 @@ TEST_F(RunIo, MalformedTrajectoryMessages) {
       {h + "1,0,1,2,active\n", ":2: expected step 0, got step 1"},
       {h + "0,1,1,2,active\n", ":2: expected robot 0, got robot 1"},
       {h + "0,0,1,2,active\n0,0,1,2,active\n", ":3: expected robot 1, got robot 0"},
-      {h + "0,0,1,2,active\n0,1,1,2,active\n2,0,1,2,active\n",
-       ":4: expected step 1, got step 2"},
+      {h + "0,0,1,2,active\n0,1,1,2,active\n2,0,1,2,active\n", ":4: expected step 1, got step 2"},
       {h + "0,0,1,2,active\n0,1,1,2,active\n1,0,1,2,active\n",
        ":4: step 1 ends after 1 robots, expected 2"},
       {h + "0,0,1,2,active\n1,0,1,2,active\n1,1,1,2,active\n",
@@ -254,7 +253,8 @@ TEST_F(RunIo, MalformedPathsMessages) {
       {h + "1,0,0,1,2,3,4\n1,2,0,1,2,3,4\n", ":3: expected order 1, got order 2"},
       {h + "2,0,0,1,2,3,4\n1,0,0,1,2,3,4\n",
        ":3: expected step > 2 (steps ascend, each step's rows together), got step 1"},
-      {h + "1,0,0,1,2,3\n", ":2: expected 7 fields (step,order,robot,from_x,from_y,to_x,to_y), got 6"},
+      {h + "1,0,0,1,2,3\n",
+       ":2: expected 7 fields (step,order,robot,from_x,from_y,to_x,to_y), got 6"},
       {h + "1,0,0,1,2,3,inf\n", ":2:13: expected a finite number for to_y, got 'inf'"},
   };
   for (const auto& c : cases) {

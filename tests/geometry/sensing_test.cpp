@@ -105,6 +105,23 @@ TEST(LineOfSight, MiddleRobotBlocksOuterPair) {
   }
 }
 
+TEST(LineOfSight, RobotsFarOutsideTheWorldScale) {
+  // Float spacing near 1e6 is 1/16: the segment's float image moves down by 0.015 and the
+  // blocking robot's up by 0.0175, so in float the exactly touching body looks 0.03 away.
+  const World2 w = World2::create(Aabb2{{0, 0}, {10, 10}}, {}, "small");
+  const double y0 = 1e6 + 0.14, yk = 1e6 + 0.67;
+  const double r = yk - y0;  // exact (Sterbenz)
+  SensingScene2 scene(w, r);
+  std::vector<Vec2> c{{1e6, y0}, {1e6 + 4, y0}, {1e6 + 2, yk}};
+  ASSERT_EQ(compare_point_segment_distance<2>(c[2], c[0], c[1], r), Sign::Zero);
+  scene.update_robots(c);
+  EXPECT_FALSE(scene.line_of_sight(0, 1));  // touching at exactly r
+  EXPECT_FALSE(scene.line_of_sight(1, 0));
+  c[2][1] = up(yk);
+  scene.update_robots(c);
+  EXPECT_TRUE(scene.line_of_sight(0, 1));
+}
+
 TEST(LineOfSight, PointRobotsAndChangingCounts) {
   const World2 w = empty_world();
   SensingScene2 scene(w, 0.0);

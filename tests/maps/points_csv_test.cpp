@@ -1,6 +1,7 @@
 #include "maps/points_csv.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -9,7 +10,6 @@
 #include <limits>
 #include <random>
 #include <string>
-#include <unistd.h>
 
 #include "maps/input_error.hpp"
 
@@ -55,9 +55,9 @@ TEST(ParseNumberTest, AcceptsDecimalLiterals) {
   const struct {
     const char* text;
     double value;
-  } cases[] = {{"0", 0.0},      {"-0", -0.0},        {"1.5", 1.5},  {"+2", 2.0},
-               {" \t3.25 ", 3.25}, {"1e3", 1000.0},  {"-2.5E-1", -0.25}, {".5", 0.5},
-               {"5.", 5.0},     {"0.1", 0.1},        {"1e-300", 1e-300}, {"1e-310", 1e-310}};
+  } cases[] = {{"0", 0.0},         {"-0", -0.0},    {"1.5", 1.5},       {"+2", 2.0},
+               {" \t3.25 ", 3.25}, {"1e3", 1000.0}, {"-2.5E-1", -0.25}, {".5", 0.5},
+               {"5.", 5.0},        {"0.1", 0.1},    {"1e-300", 1e-300}, {"1e-310", 1e-310}};
   for (const auto& c : cases) {
     const ParsedNumber n = parse_number(c.text);
     ASSERT_EQ(n.status, NumberStatus::Ok) << c.text;
@@ -145,8 +145,7 @@ TEST(PointsCsvTest, HeaderWithoutRows) {
 TEST(PointsCsvTest, WrongFieldCount) {
   expect_error("x,y\n1,2\n1\n", 3, 0, "f.csv:3: expected 2 comma-separated fields (x,y), got 1");
   expect_error("x,y\n1,2,3\n", 2, 0, "f.csv:2: expected 2 comma-separated fields (x,y), got 3");
-  expect_error("x,y,z\n1,2\n", 2, 0,
-               "f.csv:2: expected 3 comma-separated fields (x,y,z), got 2");
+  expect_error("x,y,z\n1,2\n", 2, 0, "f.csv:2: expected 3 comma-separated fields (x,y,z), got 2");
   expect_error("x,y,z\n1,2,3,\n", 2, 0,
                "f.csv:2: expected 3 comma-separated fields (x,y,z), got 4");
 }

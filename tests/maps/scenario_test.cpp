@@ -241,6 +241,46 @@ TEST(ScenarioErrors, OneLineWithLocation) {
   EXPECT_STREQ(e.what(), "s.yaml:4:9: radius: expected a finite number, got 'abc'");
 }
 
+// Seeded byte mutations of valid scenarios: each either parses (and then round-trips) or fails
+// with an InputError; nothing else escapes.
+TEST(ScenarioErrors, MutatedInputsOnlyEverThrowInputError) {
+  const std::vector<std::string> seeds = {
+      kMinimal + "events: [{fail: {step: 1, robots: [0]}}, {goal: {step: 2, position: [1, 2]}}]\n",
+      "dim: 3\nmap: {file: w.off, bounds: {min: [0, 0, 0], max: [1, 1, 1]}}\nradius: 1\n"
+      "robots: {count: 2, radius: 0.1, start: [0.5, 0.5, 0.5]}\ngoal: {position: [1, 1, 1]}\n",
+  };
+  const std::string alphabet = "{}[]:,-&*!|>'\"#\n 0123456789.eE+abc";
+  std::uint64_t state = 12345;
+  auto next = [&state]() {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return state >> 33;
+  };
+  int parsed = 0, rejected = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::string text = seeds[i % seeds.size()];
+    const int edits = 1 + static_cast<int>(next() % 3);
+    for (int k = 0; k < edits; ++k) {
+      const std::size_t pos = next() % text.size();
+      const char c = alphabet[next() % alphabet.size()];
+      switch (next() % 3) {
+        case 0: text[pos] = c; break;
+        case 1: text.insert(pos, 1, c); break;
+        default: text.erase(pos, 1); break;
+      }
+    }
+    try {
+      const Scenario s = parse_scenario(text, "/tmp/m/s.yaml");
+      EXPECT_EQ(parse_scenario(resolved_yaml(s), "/tmp/m/s.yaml"), s) << text;
+      ++parsed;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file, "/tmp/m/s.yaml");
+      ++rejected;
+    }
+  }
+  EXPECT_GT(parsed, 100);
+  EXPECT_GT(rejected, 100);
+}
+
 // ---- paths ----
 
 TEST(Scenario, RelativePathsResolveAgainstTheScenarioFolder) {

@@ -145,8 +145,7 @@ void expect_thread_independent(const std::vector<Vec<D>>& pts, int k, const Vec<
 
 TEST(Degenerate, ThreadCountIndependent) {
   expect_thread_independent<2>(testing::mixed_points<2>(31, 3000, 30.0, 1.0), 0, Vec2(15, 80));
-  expect_thread_independent<3>(testing::mixed_points<3>(32, 1500, 8.0, 1.0), 1,
-                               Vec3(4, 4, 40));
+  expect_thread_independent<3>(testing::mixed_points<3>(32, 1500, 8.0, 1.0), 1, Vec3(4, 4, 40));
 }
 
 }  // namespace

@@ -75,11 +75,9 @@ TEST(Fences, SingleTriangleEdgesHaveOneOuterSide) {
 TEST(Fences, ApexesOnOppositeSidesIsNotAFence) {
   // Edge {0,1} has apexes 2 (above) and 3 (below); 2 and 3 are 1.2 > R apart.
   const std::vector<Vec2> pts{{0, 0}, {1, 0}, {0.5, 0.6}, {0.5, -0.6}};
-  expect_fences(pts, 1.0,
-                {{{0, 2}, true, false},
-                 {{0, 3}, false, true},
-                 {{1, 2}, false, true},
-                 {{1, 3}, true, false}});
+  expect_fences(
+      pts, 1.0,
+      {{{0, 2}, true, false}, {{0, 3}, false, true}, {{1, 2}, false, true}, {{1, 3}, true, false}});
 }
 
 TEST(Fences, CollinearApexCountsOnNeitherSide) {

@@ -101,8 +101,7 @@ TEST(NeighborGrid, HugeCoordinateRange) {
 
 TEST(NeighborGrid, OverflowingExtent) {
   // hi - lo overflows to infinity: cell coordinates are clamped, results stay correct.
-  std::vector<Vec2> pts{{-1e308, 0}, {-1e308, 0}, {1e308, 1e308}, {1e308, 1e308}, {0, 0},
-                        {0.5, 0}};
+  std::vector<Vec2> pts{{-1e308, 0}, {-1e308, 0}, {1e308, 1e308}, {1e308, 1e308}, {0, 0}, {0.5, 0}};
   const NeighborGrid<2> grid(pts, 1.0);
   check_grid<2>(pts, 1.0, grid);
 }

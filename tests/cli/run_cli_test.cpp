@@ -1,0 +1,208 @@
+// End-to-end missions through `ripsnav run` (and `ripsnav check` on their run folders): the
+// acceptance cases of the centralized planner.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+
+namespace ripsnav::test {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+const std::string kMissions = std::string(RIPSNAV_SOURCE_DIR) + "/tests/data/missions/";
+const std::string kPresets = std::string(RIPSNAV_SOURCE_DIR) + "/maps/presets/";
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int col(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+
+Csv read_csv(const fs::path& p) {
+  Csv c;
+  std::istringstream in(slurp(p));
+  std::string line;
+  auto split = [](const std::string& s) {
+    std::vector<std::string> out;
+    std::string cur;
+    for (char ch : s) {
+      if (ch == ',') {
+        out.push_back(cur);
+        cur.clear();
+      } else {
+        cur += ch;
+      }
+    }
+    out.push_back(cur);
+    return out;
+  };
+  if (std::getline(in, line)) c.header = split(line);
+  while (std::getline(in, line))
+    if (!line.empty()) c.rows.push_back(split(line));
+  return c;
+}
+
+class RunCli : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = scratch_dir("run_cli"); }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  // Runs a mission into dir_/name and returns its summary.
+  json mission(const std::string& name, std::vector<std::string> args,
+               const std::vector<std::string>& env = {}) {
+    const fs::path out = dir_ / name;
+    args.insert(args.begin(), "run");
+    args.insert(args.end(), {"--out", out.string(), "--quiet"});
+    const CliResult r = run_cli(dir_, args, env);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out, out.string() + "\n");  // the last (only) stdout line is the run folder
+    return json::parse(slurp(out / "summary.json"));
+  }
+  void expect_check_clean(const std::string& name) {
+    const CliResult r = run_cli(dir_, {"check", (dir_ / name).string()});
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  }
+  fs::path dir_;
+};
+
+TEST_F(RunCli, TrajectoryIsByteIdenticalAtAnyThreadCount) {
+  std::string first;
+  for (const char* threads : {"1", "2", "3", "7"}) {
+    const std::string name = std::string("t") + threads;
+    mission(name, {kPresets + "thesis-dense.yaml", "--max-steps", "40"},
+            {std::string("OMP_NUM_THREADS=") + threads});
+    const std::string traj = slurp(dir_ / name / "trajectory.csv");
+    ASSERT_FALSE(traj.empty());
+    if (first.empty()) first = traj;
+    EXPECT_EQ(traj, first) << "OMP_NUM_THREADS=" << threads;
+    EXPECT_EQ(slurp(dir_ / name / "paths.csv"), slurp(dir_ / "t1" / "paths.csv"));
+  }
+}
+
+// The CI slice of the thesis grid: 35 robots x 3 maps x 3 robot seeds, default heuristic.
+class ThesisMaps : public RunCli, public ::testing::WithParamInterface<std::tuple<std::string, int>> {};
+
+TEST_P(ThesisMaps, Reached35RobotsWithoutViolations) {
+  const auto& [map, seed] = GetParam();
+  const std::string name = map + "-" + std::to_string(seed);
+  const json s = mission(name, {kPresets + map + ".yaml", "--seed", std::to_string(seed)});
+  EXPECT_EQ(s["status"], "reached") << name << " after " << s["steps"] << " steps";
+  EXPECT_EQ(s["violations"], 0);
+  EXPECT_LE(s["final_mean_distance"].get<double>(), s["goal_radius"].get<double>());
+  EXPECT_GE(s["min_separation"].get<double>(), 2.0);
+  EXPECT_GE(s["min_clearance"].get<double>(), 1.0);
+  expect_check_clean(name);
+}
+
+INSTANTIATE_TEST_SUITE_P(Grid, ThesisMaps,
+                         ::testing::Combine(::testing::Values("thesis-free", "thesis-sparse",
+                                                              "thesis-dense"),
+                                            ::testing::Values(1, 2, 3)),
+                         [](const auto& info) {
+                           std::string n = std::get<0>(info.param) + "_s" +
+                                           std::to_string(std::get<1>(info.param));
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
+
+// Inside a corridor 5 wide and 30 long no fence node fits: the team passes in single file on
+// degenerate-0 frontiers and re-forms the lattice (fence frontiers) beyond it.
+TEST_F(RunCli, CorridorPassedInSingleFileThenReformed) {
+  const json s = mission("corridor", {kMissions + "corridor.yaml"});
+  EXPECT_EQ(s["status"], "reached");
+  EXPECT_EQ(s["violations"], 0);
+  const Csv st = read_csv(dir_ / "corridor" / "steps.csv");
+  const int kind = st.col("frontier_kind"), fx = st.col("frontier_x"), fy = st.col("frontier_y");
+  int inside = 0, fence_after = 0;
+  bool passed = false;
+  for (const auto& row : st.rows) {
+    const double x = std::stod(row[fx]), y = std::stod(row[fy]);
+    if (x > 47.5 && x < 52.5 && y > 60 && y < 90) {
+      ++inside;
+      EXPECT_EQ(row[kind], "degenerate-0") << "step " << row[0];
+    }
+    if (y > 90) passed = true;
+    if (passed && row[kind] == "fence") ++fence_after;
+  }
+  EXPECT_GE(inside, 3);
+  EXPECT_GE(fence_after, 10);
+  expect_check_clean("corridor");
+}
+
+TEST_F(RunCli, ConcaveTrapStallsWithEuclideanAndIsEscapedWithGeodesic) {
+  const json e = mission("euclid", {kMissions + "trap.yaml", "--heuristic", "euclidean"});
+  EXPECT_EQ(e["status"], "stalled");
+  EXPECT_EQ(e["violations"], 0);
+  const json g = mission("geo", {kMissions + "trap.yaml", "--heuristic", "geodesic"});
+  EXPECT_EQ(g["status"], "reached");
+  EXPECT_EQ(g["violations"], 0);
+}
+
+// Tetrahedral fences in open space, 1- or 0-degenerate frontiers in the slab's opening.
+TEST_F(RunCli, ThreeDimensionalWindow) {
+  const json s = mission("w3", {kMissions + "window3d.yaml"});
+  EXPECT_EQ(s["status"], "reached");
+  EXPECT_EQ(s["violations"], 0);
+  const Csv st = read_csv(dir_ / "w3" / "steps.csv");
+  const int kind = st.col("frontier_kind"), fz = st.col("frontier_z"), fence = st.col("fence");
+  int in_opening = 0, tetra_fences = 0;
+  for (const auto& row : st.rows) {
+    const double z = std::stod(row[fz]);
+    if (z > 28 && z < 32) {
+      EXPECT_NE(row[kind], "fence") << "step " << row[0];
+      in_opening += row[kind] != "fence";
+    }
+    if (row[kind] == "fence" && std::count(row[fence].begin(), row[fence].end(), ';') == 2)
+      ++tetra_fences;
+  }
+  EXPECT_GE(in_opening, 1);
+  EXPECT_GE(tetra_fences, 20);
+  expect_check_clean("w3");
+}
+
+TEST_F(RunCli, RealMovingAiMap) {
+  const json s = mission("den520d", {kPresets + "den520d.yaml"});
+  EXPECT_EQ(s["status"], "reached");
+  EXPECT_EQ(s["violations"], 0);
+}
+
+TEST_F(RunCli, RunFolderContents) {
+  const json s = mission("folder", {kMissions + "trap.yaml", "--max-steps", "5"});
+  EXPECT_EQ(s["status"], "max_steps");
+  EXPECT_EQ(s["steps"], 5);
+  for (const char* f : {"scenario.resolved.yaml", "world.json", "trajectory.csv", "steps.csv",
+                        "paths.csv", "events.jsonl", "summary.json"})
+    EXPECT_TRUE(fs::exists(dir_ / "folder" / f)) << f;
+  const Csv traj = read_csv(dir_ / "folder" / "trajectory.csv");
+  EXPECT_EQ(traj.header, (std::vector<std::string>{"step", "robot", "x", "y", "state"}));
+  EXPECT_EQ(traj.rows.size(), 6u * 20u);  // steps 0..5, 20 robots
+  const Csv st = read_csv(dir_ / "folder" / "steps.csv");
+  EXPECT_EQ(st.rows.size(), 5u);
+  for (const char* key : {"schema", "status", "steps", "robots", "dim", "seed", "map_seed", "radius",
+                          "robot_radius", "delta", "goal", "goal_radius", "final_mean_distance",
+                          "final_max_distance", "makespan_s", "compute_ms_total",
+                          "compute_ms_per_step", "certify_ms_total", "violations"})
+    EXPECT_TRUE(s.contains(key)) << key;
+}
+
+TEST_F(RunCli, BadScenarioIsOneLineAndExitTwo) {
+  const CliResult r = run_cli(dir_, {"run", (dir_ / "missing.yaml").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("missing.yaml"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace ripsnav::test
