@@ -40,9 +40,10 @@ std::string pt(const Vec<D>& p) {
 template <int D>
 int explain_dim(const ExplainOptions& o, const Scenario& s, const WorldOf<D>& world) {
   const auto traj = read_trajectory<D>(o.dir + "/trajectory.csv");
-  if (o.step < 1 || o.step >= static_cast<int>(traj.size()))
+  // The step after the last recorded one is the one that ended the mission (e.g. a fixed point).
+  if (o.step < 1 || o.step > static_cast<int>(traj.size()))
     throw InputError("--step", 0, 0,
-                     "expected a step in 1.." + std::to_string(static_cast<int>(traj.size()) - 1) +
+                     "expected a step in 1.." + std::to_string(static_cast<int>(traj.size())) +
                          " (steps recorded in " + o.dir + "/trajectory.csv)");
   const std::vector<Vec<D>>& pos = traj[static_cast<std::size_t>(o.step - 1)].positions;
   WorldEnvironment<D> env(world, s.robots.radius, s.radius);

@@ -5,6 +5,7 @@
 // Renders the frames of a run folder to PNG (frame_%06d.png, numbered in order of the selected
 // steps) and optionally a video with ffmpeg. Prints where the frames (and the video) are.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -54,7 +55,7 @@ std::vector<std::string> split_commas(const std::string& s) {
 
 int parse_int_in(const std::string& opt, const std::string& text, int lo, int hi) {
   const ParsedNumber n = parse_number(text);
-  if (!n.ok() || n.value != double(static_cast<long long>(n.value)) || n.value < lo || n.value > hi) {
+  if (!n.ok() || n.value < lo || n.value > hi || n.value != std::floor(n.value)) {
     throw InputError(opt, "expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) +
                               ", got " + q(text));
   }
@@ -80,8 +81,10 @@ void parse_size(const std::string& text, render::RenderDef& r) {
   const auto x = text.find('x');
   if (x != std::string::npos) {
     const ParsedNumber w = parse_number(text.substr(0, x)), h = parse_number(text.substr(x + 1));
-    if (w.ok() && h.ok() && w.value == double(int(w.value)) && h.value == double(int(h.value)) &&
-        w.value >= 16 && h.value >= 16 && w.value <= 8192 && h.value <= 8192) {
+    auto ok = [](const ParsedNumber& n) {
+      return n.ok() && n.value >= 16 && n.value <= 8192 && n.value == std::floor(n.value);
+    };
+    if (ok(w) && ok(h)) {
       r.width = int(w.value);
       r.height = int(h.value);
       return;

@@ -21,6 +21,10 @@ struct PlannerDef {
   TailRule tail = TailRule::Deepest;
   int max_candidates = 48;  // frontier candidates tried per kind and step (speed cap)
   int max_leaves = 256;     // leaves tried per candidate (speed cap)
+  // Degenerate candidates from both half-spaces: the samples ahead along g and those ahead along
+  // -g (sample index + 100). g is only a local descent direction; in a pocket the way out can
+  // start sideways or backwards, and the progress test still forbids moves that do not help.
+  bool degenerate_both_ways = true;
 };
 
 }  // namespace ripsnav

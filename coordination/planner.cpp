@@ -118,7 +118,16 @@ void Planner<D>::degenerate_candidates(std::span<const Vec<D>> pos, int k,
     for (const int i : ids) c += pos[static_cast<std::size_t>(i)];
     return h->descent(c / static_cast<double>(ids.size()));
   };
-  const auto found = ripsnav::degenerate_candidates<D>(cx_, pos, k, pdef_.R, pdef_.delta, key, dir);
+  auto found = ripsnav::degenerate_candidates<D>(cx_, pos, k, pdef_.R, pdef_.delta, key, dir);
+  if (pdef_.degenerate_both_ways) {
+    const DescentDirectionFn<D> back = [&dir](std::span<const int> ids) { return Vec<D>(-dir(ids)); };
+    auto behind = ripsnav::degenerate_candidates<D>(cx_, pos, k, pdef_.R, pdef_.delta, key, back);
+    for (auto& dc : behind) dc.key.sample += 100;
+    const std::size_t mid = found.size();
+    found.insert(found.end(), behind.begin(), behind.end());
+    std::inplace_merge(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(mid), found.end(),
+                       [](const auto& a, const auto& b) { return a.key < b.key; });
+  }
   out.clear();
   out.reserve(found.size());
   const FrontierKind kind = k == 0 ? FrontierKind::Degenerate0 : FrontierKind::Degenerate1;

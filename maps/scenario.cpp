@@ -1,5 +1,6 @@
 #include "maps/scenario.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -491,6 +492,44 @@ void parse_events(const Parser& p, const YAML::Node& n, Scenario& s) {
   }
 }
 
+// Records where each document starts; ignores everything else.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  YAML::Mark start;
+  void OnDocumentStart(const YAML::Mark& m) override { start = m; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// Exactly one document. yaml-cpp 0.7 does not consume a ',' outside any collection (",a" or
+// "{a: 1},"): every further document starts at that same token, so YAML::LoadAll never ends.
+// The document loop here is bounded and reports such a token.
+void check_single_document(std::string_view text, const std::string& name) {
+  std::istringstream in{std::string(text)};
+  YAML::Parser parser(in);
+  std::vector<YAML::Mark> starts;
+  for (int k = 0; k < 3; ++k) {
+    DocumentStarts d;
+    if (!parser.HandleNextDocument(d)) break;
+    if (!starts.empty() && d.start.pos == starts.back().pos)
+      throw InputError(name, d.start.line + 1, d.start.column + 1,
+                       "invalid YAML: unexpected ',' outside a flow collection");
+    starts.push_back(d.start);
+  }
+  if (starts.size() > 1)
+    throw InputError(name, starts[1].line + 1, starts[1].column + 1,
+                     "expected one YAML document, got more");
+}
+
 Scenario parse(std::string_view text, const std::string& name) {
   fs::path base = fs::path(name).parent_path();
   std::error_code ec;
@@ -501,17 +540,18 @@ Scenario parse(std::string_view text, const std::string& name) {
   if (text.size() > kMaxScenarioBytes)
     throw InputError(name, "scenario is larger than the limit of " +
                                std::to_string(kMaxScenarioBytes) + " bytes");
-  std::vector<YAML::Node> docs;
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(std::string(text));
+    check_single_document(text, name);
+    root = YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
     if (e.mark.line < 0) throw InputError(name, "invalid YAML: " + e.msg);
     throw InputError(name, e.mark.line + 1, e.mark.column + 1, "invalid YAML: " + e.msg);
   }
-  if (docs.empty() || docs[0].IsNull())
-    throw InputError(name, 1, 1, "expected a mapping of scenario keys (dim, map, robots, ...), got an empty file");
-  if (docs.size() > 1) p.fail(docs[1], "expected one YAML document, got " + std::to_string(docs.size()));
-  const YAML::Node& root = docs[0];
+  if (root.IsNull())
+    throw InputError(name, 1, 1,
+                     "expected a mapping of scenario keys (dim, map, robots, ...), got an empty "
+                     "file");
 
   const Fields top = p.fields(root, "",
                               {"dim", "map", "radius", "delta", "robots", "goal", "heuristic",

@@ -760,16 +760,29 @@ void GlRenderer::Impl::draw_overlay(const Scene& s) {
 
 // Reads the framebuffer, box-filters k x k blocks and flips to top-down RGB.
 Image GlRenderer::Impl::resolve() {
-  readback.resize(std::size_t(iw) * std::size_t(ih) * 4);
+  const int k = def.supersample, w = def.width, h = def.height;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  Image img(w, h);
+  if (k == 1) {
+    // RGB straight from GL, rows flipped.
+    readback.resize(std::size_t(iw) * std::size_t(ih) * 3);
+    glReadPixels(0, 0, iw, ih, GL_RGB, GL_UNSIGNED_BYTE, readback.data());
+    const GLenum err = glGetError();
+    if (err != GL_NO_ERROR) throw std::runtime_error("GL error " + std::to_string(err));
+    const std::size_t stride = std::size_t(w) * 3;
+    for (int y = 0; y < h; ++y) {
+      std::memcpy(img.rgb.data() + std::size_t(y) * stride,
+                  readback.data() + std::size_t(h - 1 - y) * stride, stride);
+    }
+    return img;
+  }
+  readback.resize(std::size_t(iw) * std::size_t(ih) * 4);
   glReadPixels(0, 0, iw, ih, GL_RGBA, GL_UNSIGNED_BYTE, readback.data());
   const GLenum err = glGetError();
   if (err != GL_NO_ERROR) throw std::runtime_error("GL error " + std::to_string(err));
 
-  const int k = def.supersample, w = def.width, h = def.height;
-  Image img(w, h);
   const unsigned kk = unsigned(k * k);
   for (int y = 0; y < h; ++y) {
     std::uint8_t* out = img.rgb.data() + std::size_t(y) * std::size_t(w) * 3;

@@ -81,7 +81,11 @@ SequenceResult render_sequence(const SequenceDef& d) {
   SceneDef sdef = d.scene;
   sdef.grid = sdef.grid || (three_d && d.auto_grid);
 
-  const fs::path out = d.out_dir.empty() ? fs::path(d.run_dir) / "frames" : fs::path(d.out_dir);
+  fs::path shown = d.out_dir.empty() ? fs::path(d.run_dir) / "frames" : fs::path(d.out_dir);
+  if (!shown.has_filename() && shown.has_parent_path()) shown = shown.parent_path();  // "dir/"
+  // The temporary folder is a sibling of the output: resolve "." and ".." first.
+  fs::path out = fs::absolute(shown).lexically_normal();
+  if (!out.has_filename()) out = out.parent_path();
   const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
   const fs::path tmp =
       parent / ("." + out.filename().string() + ".partial-" + std::to_string(::getpid()));
@@ -94,7 +98,7 @@ SequenceResult render_sequence(const SequenceDef& d) {
   }
 
   SequenceResult res;
-  res.out_dir = out.string();
+  res.out_dir = shown.string();
   res.width = rdef.width;
   res.height = rdef.height;
   res.frames = int(run.frames.size());

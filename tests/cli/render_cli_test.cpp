@@ -1,6 +1,7 @@
 // ripsnav render, end to end through the built executable.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -26,11 +27,16 @@ class RenderCli : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("ripsnav_render_cli_" + std::string(info->name()));
+    dir_ = fs::temp_directory_path() /
+           ("ripsnav_render_cli_" + std::to_string(::getpid()) + "_" + std::string(info->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     run_ = dir_ / "run";
     fs::copy(fs::path(RIPSNAV_TEST_DATA) / "render_fixture_2d", run_, fs::copy_options::recursive);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    if (!HasFailure()) fs::remove_all(dir_, ec);
   }
 
   // Runs `ripsnav render ARGS` with an optional environment prefix (e.g. "PATH=/x").

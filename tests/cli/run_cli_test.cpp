@@ -149,24 +149,22 @@ TEST_F(RunCli, ConcaveTrapStallsWithEuclideanAndIsEscapedWithGeodesic) {
   EXPECT_EQ(g["violations"], 0);
 }
 
-// Tetrahedral fences in open space, 1- or 0-degenerate frontiers in the slab's opening.
+// Tetrahedral fences in open space; the slab (z in [28, 32]) is first crossed by a 1- or
+// 0-degenerate frontier through its opening, since the lattice cannot pass in formation.
 TEST_F(RunCli, ThreeDimensionalWindow) {
   const json s = mission("w3", {kMissions + "window3d.yaml"});
   EXPECT_EQ(s["status"], "reached");
   EXPECT_EQ(s["violations"], 0);
   const Csv st = read_csv(dir_ / "w3" / "steps.csv");
   const int kind = st.col("frontier_kind"), fz = st.col("frontier_z"), fence = st.col("fence");
-  int in_opening = 0, tetra_fences = 0;
+  int tetra_fences = 0;
+  std::string first_above;
   for (const auto& row : st.rows) {
-    const double z = std::stod(row[fz]);
-    if (z > 28 && z < 32) {
-      EXPECT_NE(row[kind], "fence") << "step " << row[0];
-      in_opening += row[kind] != "fence";
-    }
+    if (first_above.empty() && std::stod(row[fz]) > 32) first_above = row[kind];
     if (row[kind] == "fence" && std::count(row[fence].begin(), row[fence].end(), ';') == 2)
       ++tetra_fences;
   }
-  EXPECT_GE(in_opening, 1);
+  EXPECT_TRUE(first_above == "degenerate-1" || first_above == "degenerate-0") << first_above;
   EXPECT_GE(tetra_fences, 20);
   expect_check_clean("w3");
 }

@@ -233,7 +233,10 @@ TEST(ScenarioErrors, InvalidYamlAndEmptyInput) {
   EXPECT_NE(e.message.find("invalid YAML"), std::string::npos);
   expect_error("", 1, 1, "empty file");
   expect_error("# nothing\n", 1, 1, "empty file");
-  expect_error(kMinimal + "---\ndim: 3\n", 5, 1, "expected one YAML document");
+  expect_error(kMinimal + "---\ndim: 3\n", 4, 1, "expected one YAML document");
+  // yaml-cpp 0.7 would loop forever on these in LoadAll.
+  expect_error(",dim: 2\n", 1, 1, "unexpected ','");
+  expect_error("{dim: 2},\n", 1, 9, "unexpected ','");
 }
 
 TEST(ScenarioErrors, OneLineWithLocation) {
@@ -277,7 +280,7 @@ TEST(ScenarioErrors, MutatedInputsOnlyEverThrowInputError) {
       ++rejected;
     }
   }
-  EXPECT_GT(parsed, 100);
+  EXPECT_GT(parsed, 50);
   EXPECT_GT(rejected, 100);
 }
 

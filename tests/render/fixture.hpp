@@ -1,10 +1,13 @@
 // Shared helpers of the render tests: scratch copies of the fixture run folders.
 #pragma once
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
+#include <vector>
 
 namespace ripsnav::render::testing {
 
@@ -14,13 +17,29 @@ inline fs::path fixture_dir(const std::string& name) {
   return fs::path(RIPSNAV_TEST_DATA) / name;
 }
 
-// A fresh copy of tests/data/<name> in a per-test temporary folder.
+// Removes the scratch folders at exit (kept when a test failed, for inspection).
+struct ScratchDirs {
+  std::vector<fs::path> dirs;
+  ~ScratchDirs() {
+    if (::testing::UnitTest::GetInstance()->failed_test_count() > 0) return;
+    std::error_code ec;
+    for (const auto& d : dirs) fs::remove_all(d, ec);
+  }
+};
+inline ScratchDirs& scratch_dirs() {
+  static ScratchDirs d;
+  return d;
+}
+
+// A fresh copy of tests/data/<name> in a per-test (and per-process) temporary folder.
 inline fs::path scratch_copy(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   const fs::path dir = fs::temp_directory_path() /
-                       ("ripsnav_render_" + std::string(info->test_suite_name()) + "_" + info->name());
+                       ("ripsnav_render_" + std::to_string(::getpid()) + "_" +
+                        std::string(info->test_suite_name()) + "_" + info->name());
   fs::remove_all(dir);
   fs::create_directories(dir);
+  scratch_dirs().dirs.push_back(dir);
   fs::copy(fixture_dir(name), dir / "run", fs::copy_options::recursive);
   return dir / "run";
 }

@@ -89,6 +89,17 @@ TEST(Sequence, ReplacesOldFramesAndKeepsOtherFiles) {
   EXPECT_EQ(listing(run / "frames"), (std::vector<std::string>{"frame_000000.png", "notes.txt"}));
 }
 
+TEST(Sequence, OutputFolderWithTrailingSlash) {
+  const auto run = scratch_copy("render_fixture_2d");
+  SequenceDef d = small(run);
+  d.steps.to = 0;
+  d.out_dir = (run / "out").string() + "/";
+  const SequenceResult r = render_sequence(d);
+  EXPECT_EQ(r.out_dir, (run / "out").string());
+  EXPECT_EQ(listing(run / "out"), (std::vector<std::string>{"frame_000000.png"}));
+  for (const auto& name : listing(run)) EXPECT_EQ(name.find(".partial"), std::string::npos) << name;
+}
+
 TEST(Sequence, BrokenRunFolderWritesNothing) {
   const auto run = scratch_copy("render_fixture_2d");
   testing::replace_in(run / "paths.csv", "1,1,3,10,7", "1,1,3,ten,7");
