@@ -21,8 +21,11 @@ if(CCACHE_PROGRAM)
 endif()
 
 # Bit-identical results across x86-64 machines: no FMA contraction, no -march=native.
-# -Wno-restrict: GCC 12 reports false positives inside std::string concatenation.
-add_compile_options(-ffp-contract=off -Wall -Wextra -Wno-unused-parameter -Wno-restrict)
+add_compile_options(-ffp-contract=off -Wall -Wextra -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports false positives inside std::string concatenation.
+  add_compile_options(-Wno-restrict)
+endif()
 if(RIPSNAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)

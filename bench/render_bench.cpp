@@ -32,7 +32,8 @@ constexpr int kSize = 1024;
 // A jittered grid of robots (spacing 0.55 R: about 10 neighbours each) drifting towards +x, in a
 // world with a row of box obstacles; one plan per step.
 fs::path make_run(int dim) {
-  const fs::path dir = fs::temp_directory_path() / ("ripsnav_render_bench_" + std::to_string(dim) + "d");
+  const fs::path dir =
+      fs::temp_directory_path() / ("ripsnav_render_bench_" + std::to_string(dim) + "d");
   if (fs::exists(dir / "summary.json")) return dir;
   fs::create_directories(dir);
   const double R = 10, s = 0.55 * R;
@@ -92,14 +93,15 @@ fs::path make_run(int dim) {
   for (int st = 0; st <= kSteps; ++st) {
     if (st > 0) {
       // Push the last robots of a row (up to 20) one spacing to the right.
-      const int row = st % side, n = std::min(20, side);
+      const int row = st % std::min(side, kRobots / side), n = std::min(20, side);
       std::string path;
       std::array<double, 3> head = pos[std::size_t(row * side + side - 1)];
       head[0] += s;
       steps << st << ",fence," << pt(head) << "," << row * side + side - n << "," << n << "," << n
-            << ",1,1,1,1,1,1,1,"
-            << row * side + side - 2 << ";" << row * side + side - 1 << "," << row * side + side - 1 << ",";
-      for (int k = 0; k < n; ++k) path += (k ? ";" : "") + std::to_string(row * side + side - n + k);
+            << ",1,1,1,1,1,1,1," << row * side + side - 2 << ";" << row * side + side - 1 << ","
+            << row * side + side - 1 << ",";
+      for (int k = 0; k < n; ++k)
+        path += (k ? ";" : "") + std::to_string(row * side + side - n + k);
       steps << path << "\n";
       for (int k = n - 1, order = 0; k >= 0; --k, ++order) {
         auto& p = pos[std::size_t(row * side + side - n + k)];
@@ -109,7 +111,8 @@ fs::path make_run(int dim) {
               << pt(p) << "\n";
       }
     }
-    for (int i = 0; i < kRobots; ++i) traj << st << "," << i << "," << pt(pos[std::size_t(i)]) << ",active\n";
+    for (int i = 0; i < kRobots; ++i)
+      traj << st << "," << i << "," << pt(pos[std::size_t(i)]) << ",active\n";
   }
   // Last: its presence marks a complete folder.
   std::ofstream(dir / "summary.json")
@@ -161,7 +164,8 @@ Frame& frame(int dim) {
   static std::unique_ptr<Frame> f[2];
   auto& slot = f[dim - 2];
   if (!slot) {
-    slot = std::make_unique<Frame>(Frame{read_run(make_run(dim).string(), {0, 0, 1}), {}, nullptr, {}});
+    slot = std::make_unique<Frame>(
+        Frame{read_run(make_run(dim).string(), {0, 0, 1}), {}, nullptr, {}});
     SceneDef sd;
     sd.grid = dim == 3;
     slot->scene = build_scene(slot->run, 0, sd);

@@ -35,6 +35,9 @@ Command register_run(CLI::App& parent);
 
 // ripsnav explain: what the planner saw at one step of a run.
 Command register_explain(CLI::App& parent);
+
+// ripsnav validate: prints the fully resolved scenario or its first error.
+Command register_validate(CLI::App& parent);
 // ripsnav check DIR: re-verify a run folder with the safety certificate (exit 0/1/2).
 Command register_check(CLI::App& parent);
 // ripsnav render: PNG frames (and optionally a video) of a run folder.

@@ -19,6 +19,7 @@ constexpr ripsnav::cli::RegisterFn kCommands[] = {
     ripsnav::cli::register_complex,
     ripsnav::cli::register_run,
     ripsnav::cli::register_explain,
+    ripsnav::cli::register_validate,
     ripsnav::cli::register_check,
     ripsnav::cli::register_render,
 };

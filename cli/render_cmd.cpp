@@ -21,7 +21,8 @@
 namespace ripsnav::cli {
 namespace {
 
-constexpr const char* kShowItems = "edges, sensing, simplices, tetrahedra, fences, path, goal, text, grid";
+constexpr const char* kShowItems =
+    "edges, sensing, simplices, tetrahedra, fences, path, goal, text, grid";
 
 struct RenderOptions {
   std::string run_dir;
@@ -56,14 +57,14 @@ std::vector<std::string> split_commas(const std::string& s) {
 int parse_int_in(const std::string& opt, const std::string& text, int lo, int hi) {
   const ParsedNumber n = parse_number(text);
   if (!n.ok() || n.value < lo || n.value > hi || n.value != std::floor(n.value)) {
-    throw InputError(opt, "expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) +
-                              ", got " + q(text));
+    throw InputError(opt, "expected an integer in " + std::to_string(lo) + ".." +
+                              std::to_string(hi) + ", got " + q(text));
   }
   return int(n.value);
 }
 
-std::vector<double> parse_numbers(const std::string& opt, const std::string& text, std::size_t min_n,
-                                  std::size_t max_n, const char* form) {
+std::vector<double> parse_numbers(const std::string& opt, const std::string& text,
+                                  std::size_t min_n, std::size_t max_n, const char* form) {
   const auto parts = split_commas(text);
   std::vector<double> v;
   for (const auto& p : parts) {
@@ -90,15 +91,16 @@ void parse_size(const std::string& text, render::RenderDef& r) {
       return;
     }
   }
-  throw InputError("--size", "expected WIDTHxHEIGHT with integers in 16..8192, e.g. 1280x720, got " + q(text));
+  throw InputError(
+      "--size", "expected WIDTHxHEIGHT with integers in 16..8192, e.g. 1280x720, got " + q(text));
 }
 
 void parse_show(const std::string& text, render::SceneDef& s) {
   s = render::SceneDef{};
   bool* flags[] = {&s.edges, &s.sensing, &s.simplices, &s.tetrahedra, &s.fences,
-                   &s.path, &s.goal, &s.text, &s.grid};
+                   &s.path,  &s.goal,    &s.text,      &s.grid};
   const char* names[] = {"edges", "sensing", "simplices", "tetrahedra", "fences",
-                         "path", "goal", "text", "grid"};
+                         "path",  "goal",    "text",      "grid"};
   for (bool* f : flags) *f = false;
   if (text == "none") return;
   for (const auto& item : split_commas(text)) {
@@ -134,9 +136,11 @@ render::SequenceDef to_def(const RenderOptions& o) {
     throw InputError("--view", "expected 2d or 3d, got " + q(o.view));
   }
   if (!o.camera.empty()) {
-    const auto v = parse_numbers("--camera", o.camera, 2, 3, "AZIMUTH,ELEVATION[,DISTANCE] in degrees and world units");
+    const auto v = parse_numbers("--camera", o.camera, 2, 3,
+                                 "AZIMUTH,ELEVATION[,DISTANCE] in degrees and world units");
     if (v[1] < -89.9 || v[1] > 89.9 || (v.size() == 3 && !(v[2] > 0))) {
-      throw InputError("--camera", "expected an elevation in -89.9..89.9 and a distance > 0, got " + q(o.camera));
+      throw InputError("--camera", "expected an elevation in -89.9..89.9 and a distance > 0, got " +
+                                       q(o.camera));
     }
     d.camera.orbit.azimuth_deg = v[0];
     d.camera.orbit.elevation_deg = v[1];
@@ -183,7 +187,8 @@ int run_render(const RenderOptions& o) {
   }
   char line[512];
   std::snprintf(line, sizeof line,
-                "frames: %s/frame_%06d.png .. frame_%06d.png (%d frames, steps %d..%d every %d, %dx%d, %.2f s)\n",
+                "frames: %s/frame_%06d.png .. frame_%06d.png (%d frames, steps %d..%d every %d, "
+                "%dx%d, %.2f s)\n",
                 r.out_dir.c_str(), 0, r.frames - 1, r.frames, r.first_step, r.last_step,
                 def.steps.every, r.width, r.height, r.seconds);
   std::string out = line;
@@ -212,7 +217,8 @@ int run_render(const RenderOptions& o) {
 
 Command register_render(CLI::App& parent) {
   auto o = std::make_shared<RenderOptions>();
-  CLI::App* app = parent.add_subcommand("render", "Render a run folder's frames to PNG (and a video)");
+  CLI::App* app =
+      parent.add_subcommand("render", "Render a run folder's frames to PNG (and a video)");
   app->add_option("RUN_DIR", o->run_dir, "run folder (world.json, trajectory.csv, steps.csv, ...)")
       ->required();
   app->add_option("--out", o->out, "frame folder (default RUN_DIR/frames)");
@@ -221,9 +227,11 @@ Command register_render(CLI::App& parent) {
   app->add_option("--from", o->from, "first step (default 0)");
   app->add_option("--to", o->to, "last step (default: the last)");
   app->add_option("--view", o->view, "2d (top-down) or 3d (orbit camera); default: the run's dim");
-  app->add_option("--camera", o->camera, "3D camera AZIMUTH,ELEVATION[,DISTANCE] (degrees, world units)");
+  app->add_option("--camera", o->camera,
+                  "3D camera AZIMUTH,ELEVATION[,DISTANCE] (degrees, world units)");
   app->add_option("--orbit", o->orbit, "3D: azimuth degrees added per frame (default 0)");
-  app->add_option("--fit", o->fit, "fit the view to the world or to the team with a margin of R (default world)");
+  app->add_option("--fit", o->fit,
+                  "fit the view to the world or to the team with a margin of R (default world)");
   app->add_option("--viewport", o->viewport, "2D: world rectangle XMIN,YMIN,XMAX,YMAX to show");
   app->add_option("--show", o->show,
                   std::string("layers to draw, comma-separated: ") + kShowItems +

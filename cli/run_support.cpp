@@ -75,8 +75,10 @@ void write_resolved_scenario(const std::string& path, const Scenario& s) {
 void render_run(const std::string& dir, const std::string& video) {
   std::vector<std::string> args{"/proc/self/exe", "render", dir};
   if (!video.empty()) {
+    // A relative video path lands inside the run folder, next to the frames.
+    const std::filesystem::path v(video);
     args.push_back("--video");
-    args.push_back(video);
+    args.push_back(v.is_absolute() ? video : (std::filesystem::path(dir) / v).string());
   }
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());

@@ -21,7 +21,8 @@ std::string scenario_name(const Scenario& s);
 std::string default_run_dir(const Scenario& s, std::uint64_t seed);
 // scenario.resolved.yaml: every default filled in, headed by the ripsnav version.
 void write_resolved_scenario(const std::string& path, const Scenario& s);
-// Runs `ripsnav render DIR [--video FILE]` as a child of this executable; InputError on failure.
+// Runs `ripsnav render DIR [--video FILE]` as a child of this executable (a relative FILE goes
+// inside DIR); InputError on failure.
 void render_run(const std::string& dir, const std::string& video);
 
 }  // namespace ripsnav::cli

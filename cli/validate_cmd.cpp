@@ -11,9 +11,6 @@
 
 namespace ripsnav::cli {
 
-// Declared in cli/commands.hpp and listed in main.cpp's command table.
-Command register_validate(CLI::App& parent);
-
 namespace {
 
 struct ValidateOptions {

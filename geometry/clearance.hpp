@@ -22,9 +22,6 @@
 
 namespace ripsnav {
 
-template <int D>
-using WorldOf = std::conditional_t<D == 2, World2, World3>;
-
 // The smaller sign (Negative < Zero < Positive): sign(min(x, y) - c) = min_sign of the two.
 constexpr Sign min_sign(Sign a, Sign b) { return to_int(a) <= to_int(b) ? a : b; }
 

@@ -16,6 +16,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "geometry/types.hpp"
@@ -197,6 +198,10 @@ class World3 {
   std::vector<Aabb3> triangle_boxes_;
   UniformGrid<3> triangle_grid_;
 };
+
+// The world type of a dimension: World2 or World3.
+template <int D>
+using WorldOf = std::conditional_t<D == 2, World2, World3>;
 
 // Whether p lies on the closed triangle t (exact).
 bool on_triangle(const Triangle3& t, const Vec3& p);

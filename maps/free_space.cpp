@@ -10,10 +10,14 @@ namespace ripsnav {
 
 const char* to_string(Reach r) {
   switch (r) {
-    case Reach::Connected: return "connected";
-    case Reach::Disconnected: return "disconnected";
-    case Reach::StartBlocked: return "start blocked";
-    case Reach::GoalBlocked: return "goal blocked";
+    case Reach::Connected:
+      return "connected";
+    case Reach::Disconnected:
+      return "disconnected";
+    case Reach::StartBlocked:
+      return "start blocked";
+    case Reach::GoalBlocked:
+      return "goal blocked";
   }
   return "?";
 }
@@ -127,8 +131,7 @@ void mark_boxes(const Aabb<D>& gb, double h, const std::array<int, D>& n, const 
   } else {
     for (int z = lo[2]; z <= hi[2]; ++z)
       for (int y = lo[1]; y <= hi[1]; ++y)
-        for (int x = lo[0]; x <= hi[0]; ++x)
-          mask[(std::size_t(z) * n[1] + y) * n[0] + x] = 1;
+        for (int x = lo[0]; x <= hi[0]; ++x) mask[(std::size_t(z) * n[1] + y) * n[0] + x] = 1;
   }
 }
 
@@ -172,63 +175,68 @@ void ClearanceGrid<D>::finish(std::vector<std::uint8_t>& strict,
 }
 
 template <int D>
-ClearanceGrid<D> ClearanceGrid<D>::from_world(const World2& world, const FreeSpaceDef& def)
-  requires(D == 2)
-{
-  ClearanceGrid g;
-  g.init(world.bounds(), def);
-  const double h = g.h_;
-  const Aabb2& gb = g.bounds_;
-  std::vector<std::uint8_t> strict(g.size_, 0);
-  // Strict: scanline parity at cell-centre rows, half-open in y so every crossing counts once.
-  std::vector<double> xs;
-  const auto& boxes = world.obstacle_boxes();
-  for (std::size_t o = 0; o < world.obstacles().size(); ++o) {
-    const Polygon& poly = world.obstacles()[o];
-    int ylo, yhi;
-    if (!centre_range(boxes[o].min.y(), boxes[o].max.y(), gb.min.y(), h, g.n_[1], ylo, yhi))
-      continue;
-    for (int row = ylo; row <= yhi; ++row) {
-      const double y = gb.min.y() + (row + 0.5) * h;
-      xs.clear();
-      auto add_ring = [&](const std::vector<Vec2>& ring) {
-        for (std::size_t i = 0; i < ring.size(); ++i) {
-          const Vec2& a = ring[i];
-          const Vec2& b = ring[(i + 1) % ring.size()];
-          if ((a.y() <= y && y < b.y()) || (b.y() <= y && y < a.y()))
-            xs.push_back(a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
+ClearanceGrid<D> ClearanceGrid<D>::from_world(const World2& world,
+                                              const FreeSpaceDef& def) requires(D == 2) {
+  // Clang 14 instantiates constrained members in explicit instantiations: guard the body.
+  if constexpr (D == 2) {
+    ClearanceGrid g;
+    g.init(world.bounds(), def);
+    const double h = g.h_;
+    const Aabb2& gb = g.bounds_;
+    std::vector<std::uint8_t> strict(g.size_, 0);
+    // Strict: scanline parity at cell-centre rows, half-open in y so every crossing counts once.
+    std::vector<double> xs;
+    const auto& boxes = world.obstacle_boxes();
+    for (std::size_t o = 0; o < world.obstacles().size(); ++o) {
+      const Polygon& poly = world.obstacles()[o];
+      int ylo, yhi;
+      if (!centre_range(boxes[o].min.y(), boxes[o].max.y(), gb.min.y(), h, g.n_[1], ylo, yhi))
+        continue;
+      for (int row = ylo; row <= yhi; ++row) {
+        const double y = gb.min.y() + (row + 0.5) * h;
+        xs.clear();
+        auto add_ring = [&](const std::vector<Vec2>& ring) {
+          for (std::size_t i = 0; i < ring.size(); ++i) {
+            const Vec2& a = ring[i];
+            const Vec2& b = ring[(i + 1) % ring.size()];
+            if ((a.y() <= y && y < b.y()) || (b.y() <= y && y < a.y()))
+              xs.push_back(a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
+          }
+        };
+        add_ring(poly.outer);
+        for (const auto& hole : poly.holes) add_ring(hole);
+        std::sort(xs.begin(), xs.end());
+        for (std::size_t i = 0; i + 1 < xs.size(); i += 2) {
+          int xlo, xhi;
+          if (!centre_range(xs[i], xs[i + 1], gb.min.x(), h, g.n_[0], xlo, xhi)) continue;
+          for (int x = xlo; x <= xhi; ++x) strict[std::size_t(row) * g.n_[0] + x] = 1;
         }
-      };
-      add_ring(poly.outer);
-      for (const auto& hole : poly.holes) add_ring(hole);
-      std::sort(xs.begin(), xs.end());
-      for (std::size_t i = 0; i + 1 < xs.size(); i += 2) {
-        int xlo, xhi;
-        if (!centre_range(xs[i], xs[i + 1], gb.min.x(), h, g.n_[0], xlo, xhi)) continue;
-        for (int x = xlo; x <= xhi; ++x) strict[std::size_t(row) * g.n_[0] + x] = 1;
       }
     }
+    // Conservative: strict plus every cell whose centre is within half a diagonal of an edge
+    // (a cell holding an obstacle point but not its centre is crossed by the boundary).
+    std::vector<std::uint8_t> conservative = strict;
+    const double e = h * std::sqrt(2.0) / 2.0;
+    for (const Segment2& s : world.segments()) {
+      int xlo, xhi, ylo, yhi;
+      if (!centre_range(std::min(s.a.x(), s.b.x()) - e, std::max(s.a.x(), s.b.x()) + e, gb.min.x(), h,
+                        g.n_[0], xlo, xhi) ||
+          !centre_range(std::min(s.a.y(), s.b.y()) - e, std::max(s.a.y(), s.b.y()) + e, gb.min.y(), h,
+                        g.n_[1], ylo, yhi))
+        continue;
+      for (int y = ylo; y <= yhi; ++y)
+        for (int x = xlo; x <= xhi; ++x) {
+          const Vec2 c(gb.min.x() + (x + 0.5) * h, gb.min.y() + (y + 0.5) * h);
+          if (point_segment_distance2(c, s.a, s.b) <= e * e * (1.0 + 1e-9))
+            conservative[std::size_t(y) * g.n_[0] + x] = 1;
+        }
+    }
+    g.finish(strict, conservative);
+    return g;
+  } else {
+    RIPSNAV_ASSERT(false, "ClearanceGrid::from_world(World2) needs D == 2");
+    return {};
   }
-  // Conservative: strict plus every cell whose centre is within half a diagonal of an edge
-  // (a cell holding an obstacle point but not its centre is crossed by the boundary).
-  std::vector<std::uint8_t> conservative = strict;
-  const double e = h * std::sqrt(2.0) / 2.0;
-  for (const Segment2& s : world.segments()) {
-    int xlo, xhi, ylo, yhi;
-    if (!centre_range(std::min(s.a.x(), s.b.x()) - e, std::max(s.a.x(), s.b.x()) + e, gb.min.x(),
-                      h, g.n_[0], xlo, xhi) ||
-        !centre_range(std::min(s.a.y(), s.b.y()) - e, std::max(s.a.y(), s.b.y()) + e, gb.min.y(),
-                      h, g.n_[1], ylo, yhi))
-      continue;
-    for (int y = ylo; y <= yhi; ++y)
-      for (int x = xlo; x <= xhi; ++x) {
-        const Vec2 c(gb.min.x() + (x + 0.5) * h, gb.min.y() + (y + 0.5) * h);
-        if (point_segment_distance2(c, s.a, s.b) <= e * e * (1.0 + 1e-9))
-          conservative[std::size_t(y) * g.n_[0] + x] = 1;
-      }
-  }
-  g.finish(strict, conservative);
-  return g;
 }
 
 template <int D>

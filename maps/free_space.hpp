@@ -29,7 +29,7 @@
 namespace ripsnav {
 
 struct FreeSpaceDef {
-  double cell = 0.25;                         // requested cell side h (> 0)
+  double cell = 0.25;                            // requested cell side h (> 0)
   std::size_t max_cells = std::size_t{1} << 25;  // h grows until the grid fits
 };
 
@@ -46,8 +46,8 @@ template <int D>
 class ClearanceGrid {
  public:
   // Any world of polygons with holes (overlapping obstacles allowed).
-  static ClearanceGrid from_world(const World2& world, const FreeSpaceDef& def = {})
-    requires(D == 2);
+  static ClearanceGrid from_world(const World2& world,
+                                  const FreeSpaceDef& def = {}) requires(D == 2);
   // Union of closed axis-aligned boxes (the generators' obstacles); boxes may leave the bounds.
   static ClearanceGrid from_boxes(const Aabb<D>& bounds, std::span<const Aabb<D>> boxes,
                                   const FreeSpaceDef& def = {});

@@ -14,9 +14,9 @@ namespace ripsnav {
 namespace {
 
 constexpr BuiltinInfo kBuiltins[] = {
-    {"thesis-free", 2, 0.0, false, true},   {"thesis-sparse", 2, 0.10, false, true},
-    {"thesis-dense", 2, 0.30, true, true},  {"3d-free", 3, 0.0, false, true},
-    {"3d-sparse", 3, 0.10, false, true},    {"3d-window", 3, 0.04, true, false},
+    {"thesis-free", 2, 0.0, false, true},  {"thesis-sparse", 2, 0.10, false, true},
+    {"thesis-dense", 2, 0.30, true, true}, {"3d-free", 3, 0.0, false, true},
+    {"3d-sparse", 3, 0.10, false, true},   {"3d-window", 3, 0.04, true, false},
     {"3d-dense", 3, 0.30, true, true},
 };
 
@@ -308,13 +308,13 @@ struct Slab {
 
 void slab_mesh(std::vector<Tri>& out, const Slab& s) {
   const std::array<std::array<int, 2>, 4> O = {{{s.outer_lo[0], s.outer_lo[1]},
-                                                 {s.outer_hi[0], s.outer_lo[1]},
-                                                 {s.outer_hi[0], s.outer_hi[1]},
-                                                 {s.outer_lo[0], s.outer_hi[1]}}};
+                                                {s.outer_hi[0], s.outer_lo[1]},
+                                                {s.outer_hi[0], s.outer_hi[1]},
+                                                {s.outer_lo[0], s.outer_hi[1]}}};
   const std::array<std::array<int, 2>, 4> I = {{{s.hole_lo[0], s.hole_lo[1]},
-                                                 {s.hole_hi[0], s.hole_lo[1]},
-                                                 {s.hole_hi[0], s.hole_hi[1]},
-                                                 {s.hole_lo[0], s.hole_hi[1]}}};
+                                                {s.hole_hi[0], s.hole_lo[1]},
+                                                {s.hole_hi[0], s.hole_hi[1]},
+                                                {s.hole_lo[0], s.hole_hi[1]}}};
   for (int k = 0; k < 4; ++k) {
     const int n = (k + 1) % 4;
     auto o = [&](int i, int z) { return v3(O[i][0], O[i][1], z); };
@@ -349,7 +349,7 @@ Slab window_slab(Rng& rng, const Layout<3>& L, double s) {
 }
 
 struct Attempt3 {
-  std::vector<IBox<3>> boxes;   // union of the obstacles (slab as 4 boxes)
+  std::vector<IBox<3>> boxes;  // union of the obstacles (slab as 4 boxes)
   std::vector<Tri> triangles;
   std::int64_t filled = 0;
   std::int64_t total = 0;
@@ -370,15 +370,16 @@ Attempt3 attempt3(const BuiltinInfo& info, const Layout<3>& L, double s, Rng& rn
       occ.add(b);
       a.boxes.push_back(b);
       for (int c = 0; c < 8; ++c)
-        vertices.insert({c & 1 ? b.hi[0] : b.lo[0], c & 2 ? b.hi[1] : b.lo[1],
-                         c & 4 ? b.hi[2] : b.lo[2]});
+        vertices.insert(
+            {c & 1 ? b.hi[0] : b.lo[0], c & 2 ? b.hi[1] : b.lo[1], c & 4 ? b.hi[2] : b.lo[2]});
     }
     spec.keepouts.push_back(
         {{w.hole_lo[0] - kWindowKeepout, w.hole_lo[1] - kWindowKeepout, w.z0 - 10},
          {w.hole_hi[0] + kWindowKeepout, w.hole_hi[1] + kWindowKeepout, w.z1 + 10}});
   }
   const std::size_t first_random = a.boxes.size();
-  if (info.controlled_fraction && info.target_fraction > 0.0) fill_random<3>(rng, L, spec, occ, a.boxes, &vertices);
+  if (info.controlled_fraction && info.target_fraction > 0.0)
+    fill_random<3>(rng, L, spec, occ, a.boxes, &vertices);
   for (std::size_t i = first_random; i < a.boxes.size(); ++i) box_mesh(a.triangles, a.boxes[i]);
   a.filled = occ.filled();
   a.total = occ.total();
@@ -430,9 +431,9 @@ const BuiltinInfo& lookup(const GeneratorDef& def, int dim) {
 }
 
 [[noreturn]] void fail_checks(const GeneratorDef& def) {
-  throw GeneratorError(GeneratorIssue::ChecksFailed,
-                       "no map passed the checks in " + std::to_string(kMaxGeneratorAttempts) +
-                           " attempts for " + source_name(def));
+  throw GeneratorError(GeneratorIssue::ChecksFailed, "no map passed the checks in " +
+                                                         std::to_string(kMaxGeneratorAttempts) +
+                                                         " attempts for " + source_name(def));
 }
 
 }  // namespace
@@ -481,9 +482,8 @@ Generated<2> generate2(const GeneratorDef& def) {
     World2 world = World2::create(bounds, std::move(polys), source_name(def), fraction);
     const auto grid = ClearanceGrid2::from_world(world, check_grid(2));
     if (!passes<2>(info, grid, L, fraction)) continue;
-    return Generated<2>{std::move(world), L.start,    L.goal,          kCommRadius,
-                        kRobotRadius,     L.start_clear, L.goal_clear, fraction,
-                        std::move(boxes), k + 1};
+    return Generated<2>{std::move(world), L.start,      L.goal,   kCommRadius,      kRobotRadius,
+                        L.start_clear,    L.goal_clear, fraction, std::move(boxes), k + 1};
   }
   fail_checks(def);
 }
@@ -504,9 +504,8 @@ Generated<3> generate3(const GeneratorDef& def) {
     const auto grid = ClearanceGrid3::from_boxes(bounds, boxes, check_grid(3));
     if (!passes<3>(info, grid, L, fraction)) continue;
     World3 world = World3::create(bounds, std::move(a.triangles), source_name(def));
-    return Generated<3>{std::move(world), L.start,    L.goal,          kCommRadius,
-                        kRobotRadius,     L.start_clear, L.goal_clear, fraction,
-                        std::move(boxes), k + 1};
+    return Generated<3>{std::move(world), L.start,      L.goal,   kCommRadius,      kRobotRadius,
+                        L.start_clear,    L.goal_clear, fraction, std::move(boxes), k + 1};
   }
   fail_checks(def);
 }

@@ -77,8 +77,8 @@ BuiltinFrame builtin_frame(const BuiltinInfo& info, double scale);
 
 enum class GeneratorIssue : std::uint8_t {
   UnknownName,
-  BadScale,     // not finite or outside [kMinGeneratorScale, kMaxGeneratorScale2/3]
-  ChecksFailed, // no attempt passed the checks
+  BadScale,      // not finite or outside [kMinGeneratorScale, kMaxGeneratorScale2/3]
+  ChecksFailed,  // no attempt passed the checks
 };
 
 struct GeneratorError : std::runtime_error {
@@ -86,9 +86,6 @@ struct GeneratorError : std::runtime_error {
       : std::runtime_error(what), issue(issue_) {}
   GeneratorIssue issue;
 };
-
-template <int D>
-using WorldOf = std::conditional_t<D == 2, World2, World3>;
 
 template <int D>
 struct Generated {
@@ -99,11 +96,11 @@ struct Generated {
   double r = 1.0;
   double start_clear_radius = 0.0;  // no obstacle meets this ball around start
   double goal_clear_radius = 0.0;
-  double occupied_fraction = 0.0;   // exact union measure / bounds measure
+  double occupied_fraction = 0.0;  // exact union measure / bounds measure
   // The obstacles as boxes (their union is the world's obstacle set; 3D slabs with openings are
   // listed as the boxes they decompose into).
   std::vector<Aabb<D>> boxes;
-  int attempts = 1;                 // attempts used (1 = the first passed)
+  int attempts = 1;  // attempts used (1 = the first passed)
 };
 
 using GeneratedMap = std::variant<Generated<2>, Generated<3>>;

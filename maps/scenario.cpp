@@ -26,11 +26,16 @@ namespace ripsnav {
 
 const char* to_string(MapSource v) {
   switch (v) {
-    case MapSource::Builtin: return "builtin";
-    case MapSource::MovingAi: return "movingai";
-    case MapSource::Ros: return "ros";
-    case MapSource::Mesh: return "mesh";
-    case MapSource::WorldJson: return "world";
+    case MapSource::Builtin:
+      return "builtin";
+    case MapSource::MovingAi:
+      return "movingai";
+    case MapSource::Ros:
+      return "ros";
+    case MapSource::Mesh:
+      return "mesh";
+    case MapSource::WorldJson:
+      return "world";
   }
   return "?";
 }
@@ -53,12 +58,16 @@ std::string fmt(double v) {
 
 std::string node_kind(const YAML::Node& n) {
   switch (n.Type()) {
-    case YAML::NodeType::Null: return "nothing";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
+    case YAML::NodeType::Null:
+      return "nothing";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a mapping";
     case YAML::NodeType::Scalar:
       return (n.Tag() == "!" ? "the quoted string " : "") + maptext::quote(n.Scalar());
-    default: return "nothing";
+    default:
+      return "nothing";
   }
 }
 
@@ -132,11 +141,13 @@ class Parser {
   double number(const YAML::Node& n, const std::string& name, Ok ok,
                 const std::string& range) const {
     const double v = number(n, name);
-    if (!ok(v)) fail(n, name + ": expected a number " + range + ", got " + maptext::quote(n.Scalar()));
+    if (!ok(v))
+      fail(n, name + ": expected a number " + range + ", got " + maptext::quote(n.Scalar()));
     return v;
   }
   double positive(const YAML::Node& n, const std::string& name) const {
-    return number(n, name, [](double v) { return v > 0.0; }, "> 0");
+    return number(
+        n, name, [](double v) { return v > 0.0; }, "> 0");
   }
 
   std::int64_t integer(const YAML::Node& n, const std::string& name, std::int64_t lo,
@@ -144,8 +155,8 @@ class Parser {
     std::optional<std::int64_t> v;
     if (n.IsScalar() && n.Tag() != "!") v = maptext::parse_int(n.Scalar());
     if (!v || *v < lo || *v > hi)
-      fail(n, name + ": expected an integer in [" + std::to_string(lo) + ", " +
-                  std::to_string(hi) + "], got " + node_kind(n));
+      fail(n, name + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                  "], got " + node_kind(n));
     return *v;
   }
 
@@ -210,8 +221,8 @@ class Parser {
 // Upper bound of robots.density: half the densest packing of radius-r bodies.
 double max_density(int dim, double R, double r) {
   const double q = R / r;
-  if (dim == 2) return 0.5 * 0.9068996821171089 * q * q;   // pi / (2 sqrt 3)
-  return 0.5 * 0.7404804896930610 * q * q * q;             // pi / (3 sqrt 2)
+  if (dim == 2) return 0.5 * 0.9068996821171089 * q * q;  // pi / (2 sqrt 3)
+  return 0.5 * 0.7404804896930610 * q * q * q;            // pi / (3 sqrt 2)
 }
 
 MapSource source_from_extension(const std::string& file) {
@@ -226,9 +237,9 @@ MapSource source_from_extension(const std::string& file) {
 
 void parse_map(const Parser& p, const YAML::Node& n, int dim, const YAML::Node& dim_node,
                MapSpec& m) {
-  const Fields f = p.fields(n, "map",
-                            {"builtin", "file", "format", "seed", "scale", "resolution", "origin",
-                             "bounds", "unknown"});
+  const Fields f = p.fields(
+      n, "map",
+      {"builtin", "file", "format", "seed", "scale", "resolution", "origin", "bounds", "unknown"});
   if (f.has("builtin") == f.has("file"))
     p.fail(n, std::string("map: expected exactly one of 'builtin' or 'file', got ") +
                   (f.has("file") ? "both" : "neither"));
@@ -278,26 +289,28 @@ void parse_map(const Parser& p, const YAML::Node& n, int dim, const YAML::Node& 
   } else {
     m.source = source_from_extension(m.file);
     if (m.source == MapSource::Builtin)
-      p.fail(file, "map.file: cannot tell the format of " + maptext::quote(file.Scalar()) +
-                       " from its extension (.map, .yaml, .off, .obj, .stl, .json); set map.format");
+      p.fail(file,
+             "map.file: cannot tell the format of " + maptext::quote(file.Scalar()) +
+                 " from its extension (.map, .yaml, .off, .obj, .stl, .json); set map.format");
   }
   const int file_dim = m.source == MapSource::Mesh ? 3 : m.source == MapSource::WorldJson ? 0 : 2;
   if (file_dim != 0 && file_dim != dim)
-    p.fail(dim_node, "dim: expected " + std::to_string(file_dim) + " for a " +
-                         to_string(m.source) + " map, got " + std::to_string(dim));
+    p.fail(dim_node, "dim: expected " + std::to_string(file_dim) + " for a " + to_string(m.source) +
+                         " map, got " + std::to_string(dim));
   switch (m.source) {
     case MapSource::MovingAi:
       only({"file", "format", "resolution", "origin"}, "a movingai map");
-      if (const auto* e = f.find("resolution")) m.resolution = p.positive(e->second, "map.resolution");
+      if (const auto* e = f.find("resolution"))
+        m.resolution = p.positive(e->second, "map.resolution");
       if (const auto* e = f.find("origin")) m.origin = p.point(e->second, "map.origin", 2);
       break;
     case MapSource::Ros:
       only({"file", "format", "scale", "unknown"}, "a ros map");
       if (const auto* e = f.find("scale")) m.scale = p.positive(e->second, "map.scale");
       if (const auto* e = f.find("unknown"))
-        m.unknown = p.choice<UnknownCells>(e->second, "map.unknown",
-                                           {{"occupied", UnknownCells::Occupied},
-                                            {"free", UnknownCells::Free}});
+        m.unknown = p.choice<UnknownCells>(
+            e->second, "map.unknown",
+            {{"occupied", UnknownCells::Occupied}, {"free", UnknownCells::Free}});
       break;
     case MapSource::Mesh:
       only({"file", "format", "bounds"}, "a mesh map");
@@ -307,9 +320,9 @@ void parse_map(const Parser& p, const YAML::Node& n, int dim, const YAML::Node& 
         m.bounds_max = p.point(p.require(b, "max"), "map.bounds.max", 3);
         for (int k = 0; k < 3; ++k)
           if (!(m.bounds_min[k] < m.bounds_max[k]))
-            p.fail(b.find("max")->second,
-                   "map.bounds: expected min < max on every axis, got " + fmt(m.bounds_min[k]) +
-                       " >= " + fmt(m.bounds_max[k]) + " on axis " + "xyz"[k]);
+            p.fail(b.find("max")->second, "map.bounds: expected min < max on every axis, got " +
+                                              fmt(m.bounds_min[k]) + " >= " + fmt(m.bounds_max[k]) +
+                                              " on axis " + "xyz"[k]);
       }
       break;
     case MapSource::WorldJson:
@@ -323,8 +336,8 @@ void parse_map(const Parser& p, const YAML::Node& n, int dim, const YAML::Node& 
 void parse_robots(const Parser& p, const YAML::Node& n, Scenario& s,
                   const std::optional<BuiltinFrame>& frame) {
   RobotsSpec& r = s.robots;
-  const Fields f =
-      p.fields(n, "robots", {"count", "positions", "radius", "start", "seed", "density", "max_speed"});
+  const Fields f = p.fields(
+      n, "robots", {"count", "positions", "radius", "start", "seed", "density", "max_speed"});
   if (f.has("count") == f.has("positions"))
     p.fail(n, std::string("robots: expected exactly one of 'count' or 'positions', got ") +
                   (f.has("count") ? "both" : "neither"));
@@ -354,10 +367,10 @@ void parse_robots(const Parser& p, const YAML::Node& n, Scenario& s,
   if (const auto* e = f.find("seed")) r.seed = p.seed(e->second, "robots.seed");
   const double hi = max_density(s.dim, s.radius, r.radius);
   if (const auto* e = f.find("density")) {
-    r.density = p.number(e->second, "robots.density",
-                         [&](double v) { return v > 0.0 && v <= hi; },
-                         "in (0, " + fmt(hi) + "] (half the densest packing of radius-" +
-                             fmt(r.radius) + " robots within R = " + fmt(s.radius) + ")");
+    r.density = p.number(
+        e->second, "robots.density", [&](double v) { return v > 0.0 && v <= hi; },
+        "in (0, " + fmt(hi) + "] (half the densest packing of radius-" + fmt(r.radius) +
+            " robots within R = " + fmt(s.radius) + ")");
   } else if (r.density > hi) {
     p.fail(n, "robots.density: the default " + fmt(r.density) + " exceeds " + fmt(hi) +
                   " (half the densest packing for this R and robot radius); set robots.density");
@@ -368,8 +381,8 @@ void parse_delta(const Parser& p, const Fields& top, Scenario& s) {
   const double r = s.robots.radius;
   const std::string range = "in [r, R/2) = [" + fmt(r) + ", " + fmt(s.radius / 2) + ")";
   if (const auto* e = top.find("delta")) {
-    s.delta = p.number(e->second, "delta",
-                       [&](double v) { return v >= r && v < s.radius / 2; }, range);
+    s.delta = p.number(
+        e->second, "delta", [&](double v) { return v >= r && v < s.radius / 2; }, range);
     return;
   }
   s.delta = std::max(r, 0.15 * s.radius);
@@ -415,8 +428,8 @@ void parse_planner(const Parser& p, const YAML::Node& n, PlannerSpec& pl) {
     pl.tail = p.choice<TailRule>(e->second, "planner.tail",
                                  {{"deepest", TailRule::Deepest}, {"naive", TailRule::Naive}});
   if (const auto* e = f.find("eta"))
-    pl.eta = p.number(e->second, "planner.eta", [](double v) { return v > 0.0 && v < 1.0; },
-                      "in (0, 1)");
+    pl.eta = p.number(
+        e->second, "planner.eta", [](double v) { return v > 0.0 && v < 1.0; }, "in (0, 1)");
   if (const auto* e = f.find("max_candidates"))
     pl.max_candidates = p.integer(e->second, "planner.max_candidates", 1, 100000);
 }
@@ -453,12 +466,12 @@ void parse_events(const Parser& p, const YAML::Node& n, Scenario& s) {
       } else {
         const YAML::Node& ids = b.find("robots")->second;
         if (!ids.IsSequence() || ids.size() == 0)
-          p.fail(ids, path + ".robots: expected a non-empty list of robot ids, got " +
-                          node_kind(ids));
+          p.fail(ids,
+                 path + ".robots: expected a non-empty list of robot ids, got " + node_kind(ids));
         std::set<std::int64_t> seen;
         for (std::size_t k = 0; k < ids.size(); ++k) {
-          const std::int64_t id = p.integer(ids[k], path + ".robots[" + std::to_string(k) + "]",
-                                            0, 2 * kMaxScenarioRobots);
+          const std::int64_t id = p.integer(ids[k], path + ".robots[" + std::to_string(k) + "]", 0,
+                                            2 * kMaxScenarioRobots);
           if (!seen.insert(id).second)
             p.fail(ids[k], path + ".robots: robot " + std::to_string(id) + " is listed twice");
           e.robots.push_back(id);
@@ -475,8 +488,8 @@ void parse_events(const Parser& p, const YAML::Node& n, Scenario& s) {
       } else {
         const YAML::Node& pts = b.find("positions")->second;
         if (!pts.IsSequence() || pts.size() == 0)
-          p.fail(pts, path + ".positions: expected a non-empty list of points, got " +
-                          node_kind(pts));
+          p.fail(pts,
+                 path + ".positions: expected a non-empty list of points, got " + node_kind(pts));
         for (std::size_t k = 0; k < pts.size(); ++k)
           e.positions.push_back(
               p.point(pts[k], path + ".positions[" + std::to_string(k) + "]", s.dim));
@@ -563,8 +576,8 @@ Scenario parse(std::string_view text, const std::string& name) {
   if (s.map.source == MapSource::Builtin)
     frame = builtin_frame(*find_builtin(s.map.builtin), s.map.scale);
   if (const auto* e = top.find("radius")) {
-    s.radius = p.number(e->second, "radius", [](double v) { return v > 0.0 && v <= 1e9; },
-                        "in (0, 1e9]");
+    s.radius = p.number(
+        e->second, "radius", [](double v) { return v > 0.0 && v <= 1e9; }, "in (0, 1e9]");
   } else if (frame) {
     s.radius = frame->R;
   } else {
@@ -574,13 +587,13 @@ Scenario parse(std::string_view text, const std::string& name) {
   parse_delta(p, top, s);
   parse_goal(p, top, s, frame);
   if (const auto* e = top.find("heuristic"))
-    s.heuristic = p.choice<Heuristic>(e->second, "heuristic",
-                                      {{"geodesic", Heuristic::Geodesic},
-                                       {"euclidean", Heuristic::Euclidean}});
+    s.heuristic = p.choice<Heuristic>(
+        e->second, "heuristic",
+        {{"geodesic", Heuristic::Geodesic}, {"euclidean", Heuristic::Euclidean}});
   if (const auto* e = top.find("mode"))
-    s.mode = p.choice<PlannerMode>(e->second, "mode",
-                                   {{"centralized", PlannerMode::Centralized},
-                                    {"decentralized", PlannerMode::Decentralized}});
+    s.mode = p.choice<PlannerMode>(
+        e->second, "mode",
+        {{"centralized", PlannerMode::Centralized}, {"decentralized", PlannerMode::Decentralized}});
   if (const auto* e = top.find("max_steps"))
     s.max_steps = p.integer(e->second, "max_steps", 1, kMaxScenarioSteps);
   if (const auto* e = top.find("planner")) parse_planner(p, e->second, s.planner);
@@ -687,8 +700,8 @@ std::string resolved_yaml(const Scenario& s) {
   const RobotsSpec& r = s.robots;
   o << "robots:\n";
   if (r.positions.empty()) {
-    o << "  count: " << r.count << "\n  radius: " << fmt(r.radius) << "\n  start: "
-      << list(r.start) << "\n  seed: " << r.seed << "\n  density: " << fmt(r.density) << "\n";
+    o << "  count: " << r.count << "\n  radius: " << fmt(r.radius) << "\n  start: " << list(r.start)
+      << "\n  seed: " << r.seed << "\n  density: " << fmt(r.density) << "\n";
   } else {
     o << "  positions: " << quoted(r.positions) << "\n  radius: " << fmt(r.radius) << "\n";
   }
@@ -791,9 +804,9 @@ std::vector<std::vector<double>> load_robot_positions(const Scenario& s) {
   if (s.robots.positions.empty()) return {};
   const PointSet pts = read_points_csv(s.robots.positions);
   if (pts.dim != s.dim)
-    throw InputError(s.robots.positions, 1, "expected " + std::to_string(s.dim) +
-                                             "D positions (dim of " + s.file + "), got " +
-                                             std::to_string(pts.dim) + "D");
+    throw InputError(s.robots.positions, 1,
+                     "expected " + std::to_string(s.dim) + "D positions (dim of " + s.file +
+                         "), got " + std::to_string(pts.dim) + "D");
   std::vector<std::vector<double>> out;
   for (const auto& p : pts.p2) out.push_back({p.x(), p.y()});
   for (const auto& p : pts.p3) out.push_back({p.x(), p.y(), p.z()});
@@ -835,22 +848,25 @@ bool free_at(const ScenarioWorld& w, const std::vector<double>& p) {
 void check_against_world(const Scenario& s, const ScenarioWorld& w) {
   const int d = std::holds_alternative<World2>(w.world) ? 2 : 3;
   if (d != s.dim)
-    throw scenario_error(s, "map", "map: holds a " + std::to_string(d) + "D world but dim is " +
-                                       std::to_string(s.dim));
+    throw scenario_error(
+        s, "map",
+        "map: holds a " + std::to_string(d) + "D world but dim is " + std::to_string(s.dim));
   const std::string where = " is not in the free space of the map";
   if (s.robots.positions.empty()) {
     if (!free_at(w, s.robots.start))
-      throw scenario_error(s, "robots.start", "robots.start: " + point_text(s.robots.start) + where);
+      throw scenario_error(s, "robots.start",
+                           "robots.start: " + point_text(s.robots.start) + where);
   } else {
     const auto pts = load_robot_positions(s);
     for (std::size_t i = 0; i < pts.size(); ++i)
       if (!free_at(w, pts[i]))
-        throw scenario_error(s, "robots.positions",
-                             "robots.positions: robot " + std::to_string(i) + " at " +
-                                 point_text(pts[i]) + where);
+        throw scenario_error(
+            s, "robots.positions",
+            "robots.positions: robot " + std::to_string(i) + " at " + point_text(pts[i]) + where);
   }
   if (!free_at(w, s.goal.position))
-    throw scenario_error(s, "goal.position", "goal.position: " + point_text(s.goal.position) + where);
+    throw scenario_error(s, "goal.position",
+                         "goal.position: " + point_text(s.goal.position) + where);
   for (std::size_t i = 0; i < s.events.size(); ++i) {
     const std::string key = "events[" + std::to_string(i) + "]";
     if (const auto* g = std::get_if<GoalEvent>(&s.events[i])) {
@@ -859,8 +875,9 @@ void check_against_world(const Scenario& s, const ScenarioWorld& w) {
     } else if (const auto* in = std::get_if<InsertEvent>(&s.events[i])) {
       for (std::size_t k = 0; k < in->positions.size(); ++k)
         if (!free_at(w, in->positions[k]))
-          throw scenario_error(s, key, key + ".insert.positions[" + std::to_string(k) + "]: " +
-                                           point_text(in->positions[k]) + where);
+          throw scenario_error(s, key,
+                               key + ".insert.positions[" + std::to_string(k) +
+                                   "]: " + point_text(in->positions[k]) + where);
     }
   }
 }

@@ -37,8 +37,10 @@
 //     - insert: {step: 20, positions: [[x, y]]}  or {step, count}: placed by the simulator
 //     - goal: {step: 30, position: [x, y]}
 //
-// Errors (unknown or duplicate keys, wrong types, out-of-range values, missing keys) are
-// InputError "FILE:LINE:COL: message" pointing at the offending node (yaml-cpp marks + 1).
+// Errors (unknown or duplicate keys, wrong types, out-of-range values, missing keys, invalid
+// YAML, more than one document) are InputError "FILE:LINE:COL: message" pointing at the
+// offending node (yaml-cpp marks + 1); a missing key points at its parent mapping. Numbers must
+// be plain (unquoted) scalars; integers must be integer literals.
 // Paths are stored resolved: absolute and lexically normal, so resolved_yaml() reparses to an
 // equal Scenario from anywhere.
 #pragma once
@@ -67,23 +69,23 @@ inline constexpr std::size_t kMaxScenarioBytes = std::size_t{1} << 24;  // 16 Mi
 
 struct MapSpec {
   MapSource source = MapSource::Builtin;
-  std::string builtin;                 // Builtin: generator name
-  std::uint64_t seed = 1;              // Builtin
-  double scale = 1.0;                  // Builtin: world scale; Ros: coordinate factor
-  std::string file;                    // files: resolved path
-  double resolution = 1.0;             // MovingAi
+  std::string builtin;                   // Builtin: generator name
+  std::uint64_t seed = 1;                // Builtin
+  double scale = 1.0;                    // Builtin: world scale; Ros: coordinate factor
+  std::string file;                      // files: resolved path
+  double resolution = 1.0;               // MovingAi
   std::vector<double> origin{0.0, 0.0};  // MovingAi
-  std::vector<double> bounds_min;      // Mesh: empty = mesh box + margin
+  std::vector<double> bounds_min;        // Mesh: empty = mesh box + margin
   std::vector<double> bounds_max;
   UnknownCells unknown = UnknownCells::Occupied;  // Ros
   bool operator==(const MapSpec&) const = default;
 };
 
 struct RobotsSpec {
-  std::int64_t count = 0;              // > 0 exactly when positions is empty
-  std::string positions;               // resolved CSV path
-  double radius = 1.0;                 // r
-  std::vector<double> start;           // dim coordinates (count only; empty with positions)
+  std::int64_t count = 0;     // > 0 exactly when positions is empty
+  std::string positions;      // resolved CSV path
+  double radius = 1.0;        // r
+  std::vector<double> start;  // dim coordinates (count only; empty with positions)
   std::uint64_t seed = 1;
   double density = 8.0;
   double max_speed = 1.0;
@@ -91,8 +93,8 @@ struct RobotsSpec {
 };
 
 struct GoalSpec {
-  std::vector<double> position;        // dim coordinates
-  std::optional<double> radius;        // nullopt = auto
+  std::vector<double> position;  // dim coordinates
+  std::optional<double> radius;  // nullopt = auto
   bool operator==(const GoalSpec&) const = default;
 };
 
@@ -105,7 +107,7 @@ struct PlannerSpec {
 
 struct FailEvent {
   std::int64_t step = 0;
-  std::vector<std::int64_t> robots;    // ids (unique, >= 0); empty when count > 0
+  std::vector<std::int64_t> robots;  // ids (unique, >= 0); empty when count > 0
   std::int64_t count = 0;
   bool operator==(const FailEvent&) const = default;
 };
@@ -130,10 +132,10 @@ struct KeyMarks {
 };
 
 struct Scenario {
-  std::string file;                    // the name errors use (path or label as given)
+  std::string file;  // the name errors use (path or label as given)
   int dim = 2;
   MapSpec map;
-  double radius = 10.0;                // R
+  double radius = 10.0;  // R
   double delta = 1.5;
   RobotsSpec robots;
   GoalSpec goal;
@@ -142,8 +144,7 @@ struct Scenario {
   std::int64_t max_steps = 5000;
   PlannerSpec planner;
   std::vector<ScenarioEvent> events;
-  KeyMarks marks;                      // keys: map, robots.start, robots.positions, goal.position,
-                                       // robots.radius, events[i]
+  KeyMarks marks;  // every key written ("robots.start"), and "events[i]"
   bool operator==(const Scenario&) const = default;
 };
 
@@ -167,8 +168,8 @@ double goal_radius(const Scenario& s, std::int64_t n);
 // that file; a dimension mismatch (world.json) names the scenario's `dim`.
 struct ScenarioWorld {
   std::variant<World2, World3> world;
-  std::vector<std::string> warnings;   // from the loaders
-  int generator_attempts = 0;          // built-in maps: attempts used
+  std::vector<std::string> warnings;  // from the loaders
+  int generator_attempts = 0;         // built-in maps: attempts used
 };
 ScenarioWorld load_world(const Scenario& s);
 
@@ -180,7 +181,8 @@ std::vector<std::vector<double>> load_robot_positions(const Scenario& s);
 // "SCENARIO:LINE:COL: ..." at the offending key.
 void check_against_world(const Scenario& s, const ScenarioWorld& w);
 
-// InputError at the mark recorded for `key` (file only when none was recorded).
+// InputError at the mark of `key`, else of its closest written parent ("robots.start" ->
+// "robots"), else naming the file only.
 InputError scenario_error(const Scenario& s, std::string_view key, const std::string& message);
 
 const char* to_string(MapSource v);

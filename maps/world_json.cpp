@@ -372,6 +372,9 @@ AnyWorld parse_world_json(std::string_view text, const std::string& file) {
     const std::size_t cut = msg.find(": ", msg.find("parse error"));
     if (cut != std::string::npos) msg = msg.substr(cut + 2);
     throw InputError(file, line, col, "invalid JSON: " + msg);
+  } catch (const json::exception& e) {
+    // e.g. out_of_range 406: a number literal too large for a double (found by fuzz_world_json).
+    throw InputError(file, 0, 0, std::string("invalid JSON: ") + e.what());
   }
   const Reader r(text, file);
   if (!root.is_object()) r.fail({}, "expected a world.json object");

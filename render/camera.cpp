@@ -110,7 +110,8 @@ Camera orbit_camera(const Scene& s, const Orbit& o, int width, int height, Fit f
     Eigen::Matrix4d v = look_at(target + dir, target, Eigen::Vector3d(0, 0, 1));
     dist = 1e-6;
     for (int k = 0; k < 8; ++k) {
-      const Eigen::Vector3d c((k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1], (k & 4) ? hi[2] : lo[2]);
+      const Eigen::Vector3d c((k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1],
+                              (k & 4) ? hi[2] : lo[2]);
       const Eigen::Vector3d rel = c - target;
       const double xv = rel.dot(v.block<1, 3>(0, 0).transpose());
       const double yv = rel.dot(v.block<1, 3>(1, 0).transpose());

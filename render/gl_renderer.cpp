@@ -2,10 +2,10 @@
 
 // GL_GLEXT_PROTOTYPES (set by render/CMakeLists.txt): libOSMesa exports the GL 3.x/4.x entry
 // points used here directly; nothing links libGL.
-#include <Eigen/Geometry>
-#include <GL/osmesa.h>
 #include <GL/glcorearb.h>
+#include <GL/osmesa.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -14,8 +14,21 @@
 #include <string>
 #include <vector>
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
+
 namespace ripsnav::render {
 namespace {
+
+// libOSMesa keeps per-context buffers it never frees (Mesa 22); under LeakSanitizer its
+// allocations are not tracked, so the sanitizer pass reports only ripsnav's own leaks.
+struct MesaAllocations {
+#if defined(__SANITIZE_ADDRESS__)
+  MesaAllocations() { __lsan_disable(); }
+  ~MesaAllocations() { __lsan_enable(); }
+#endif
+};
 
 // ---------------------------------------------------------------------------------------------
 // Shaders (GLSL 3.30 core; the context is 4.5 core).
@@ -362,8 +375,7 @@ struct Batch {
   template <class T>
   void upload(const std::vector<T>& data) {
     glBindBuffer(GL_ARRAY_BUFFER, vbo);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(T)), data.data(),
-                 GL_STREAM_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(T)), data.data(), GL_STREAM_DRAW);
   }
   void destroy() {
     if (vbo) glDeleteBuffers(1, &vbo);
@@ -433,9 +445,19 @@ void GlRenderer::Impl::init() {
   }
   iw = def.width * def.supersample;
   ih = def.height * def.supersample;
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0,
-                         OSMESA_STENCIL_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION, 4, OSMESA_CONTEXT_MINOR_VERSION, 5, 0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         0,
+                         OSMESA_STENCIL_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         4,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         5,
+                         0};
   ctx = OSMesaCreateContextAttribs(attribs, nullptr);
   if (!ctx) {
     throw std::runtime_error(
@@ -461,8 +483,7 @@ void GlRenderer::Impl::init() {
   glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, iw, ih);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
-                            depth_rb);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth_rb);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
     throw std::runtime_error("GL: incomplete framebuffer");
   }
@@ -694,8 +715,7 @@ void GlRenderer::Impl::draw_disks(const Eigen::Matrix4d& vp, double px_per_unit)
   set_mat(p_disk, "u_vp", vp);
   glUniform2f(glGetUniformLocation(p_disk, "u_viewport"), float(iw), float(ih));
   glUniform1f(glGetUniformLocation(p_disk, "u_scale"), float(def.supersample));
-  glUniform1f(glGetUniformLocation(p_disk, "u_px_per_unit"),
-              float(px_per_unit * def.supersample));
+  glUniform1f(glGetUniformLocation(p_disk, "u_px_per_unit"), float(px_per_unit * def.supersample));
   glUniform1f(glGetUniformLocation(p_disk, "u_min_px"), def.min_ball_px);
   glBindVertexArray(disk.vao);
   disk.upload(disk_v);
@@ -805,6 +825,7 @@ Image GlRenderer::Impl::resolve() {
 }
 
 GlRenderer::GlRenderer(const RenderDef& def) : impl_(std::make_unique<Impl>()) {
+  [[maybe_unused]] const MesaAllocations untracked{};
   impl_->def = def;
   try {
     impl_->init();
@@ -814,15 +835,22 @@ GlRenderer::GlRenderer(const RenderDef& def) : impl_(std::make_unique<Impl>()) {
   }
 }
 
-GlRenderer::~GlRenderer() { impl_->destroy(); }
+GlRenderer::~GlRenderer() {
+  [[maybe_unused]] const MesaAllocations untracked{};
+  impl_->destroy();
+}
 
 void GlRenderer::make_current() {
+  [[maybe_unused]] const MesaAllocations untracked{};
   if (!OSMesaMakeCurrent(impl_->ctx, impl_->dummy.data(), GL_UNSIGNED_BYTE, 16, 16)) {
     throw std::runtime_error("OSMesa: cannot make the context current");
   }
 }
 
-void GlRenderer::release_current() { OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0); }
+void GlRenderer::release_current() {
+  [[maybe_unused]] const MesaAllocations untracked{};
+  OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+}
 
 const RenderDef& GlRenderer::def() const { return impl_->def; }
 

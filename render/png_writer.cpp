@@ -33,11 +33,16 @@ void flush_nothing(png_structp) {}
 
 int filter_flags(PngFilter f) {
   switch (f) {
-    case PngFilter::None: return PNG_FILTER_NONE;
-    case PngFilter::Sub: return PNG_FILTER_SUB;
-    case PngFilter::Up: return PNG_FILTER_UP;
-    case PngFilter::Paeth: return PNG_FILTER_PAETH;
-    case PngFilter::Adaptive: return PNG_ALL_FILTERS;
+    case PngFilter::None:
+      return PNG_FILTER_NONE;
+    case PngFilter::Sub:
+      return PNG_FILTER_SUB;
+    case PngFilter::Up:
+      return PNG_FILTER_UP;
+    case PngFilter::Paeth:
+      return PNG_FILTER_PAETH;
+    case PngFilter::Adaptive:
+      return PNG_ALL_FILTERS;
   }
   return PNG_FILTER_UP;
 }
@@ -83,7 +88,8 @@ std::vector<std::uint8_t> encode_png(const Image& img, const PngDef& def) {
   if (!g.info) throw std::runtime_error("libpng: cannot create info struct");
   if (setjmp(png_jmpbuf(g.png))) throw std::runtime_error(std::string("libpng: ") + err.msg);
   png_set_write_fn(g.png, &out, append_bytes, flush_nothing);
-  png_set_compression_level(g.png, def.zlib_level < 0 ? 0 : (def.zlib_level > 9 ? 9 : def.zlib_level));
+  png_set_compression_level(g.png,
+                            def.zlib_level < 0 ? 0 : (def.zlib_level > 9 ? 9 : def.zlib_level));
   png_set_filter(g.png, PNG_FILTER_TYPE_BASE, filter_flags(def.filter));
   png_set_IHDR(g.png, g.info, png_uint_32(img.width), png_uint_32(img.height), 8,
                PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE,

@@ -15,7 +15,7 @@ namespace ripsnav::render {
 enum class PngFilter : std::uint8_t { None, Sub, Up, Paeth, Adaptive };
 
 struct PngDef {
-  int zlib_level = 2;  // 0..9
+  int zlib_level = 2;                  // 0..9
   PngFilter filter = PngFilter::None;  // fastest and, on rendered frames, smallest
 };
 

@@ -35,7 +35,8 @@ std::string quote(std::string_view s) {
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -93,7 +94,8 @@ class Columns {
  public:
   Columns(CsvFile& f, const std::vector<std::string>& required, const std::string& expected) {
     std::string header;
-    if (!f.next(header)) throw InputError(f.label(), 1, "empty file, expected the header " + expected);
+    if (!f.next(header))
+      throw InputError(f.label(), 1, "empty file, expected the header " + expected);
     const auto names = split(header, ',');
     for (std::size_t i = 0; i < names.size(); ++i) index_[std::string(names[i])] = int(i);
     for (const auto& r : required) {
@@ -140,8 +142,8 @@ std::vector<int> id_list(const CsvFile& f, const std::vector<std::string_view>& 
   for (const std::string_view part : split(s, ';')) {
     const auto v = parse_int(part);
     if (!v || *v < 0 || *v >= n) {
-      f.fail(std::string("expected robot ids in 0..") + std::to_string(n - 1) + " joined by ';' for " +
-             name + ", got " + quote(part));
+      f.fail(std::string("expected robot ids in 0..") + std::to_string(n - 1) +
+             " joined by ';' for " + name + ", got " + quote(part));
     }
     out.push_back(int(*v));
   }
@@ -157,7 +159,8 @@ std::string join(const std::string& dir, const char* name) {
 const nlohmann::json& need(const nlohmann::json& j, const std::string& label, const char* key,
                            const char* what) {
   const auto it = j.find(key);
-  if (it == j.end()) throw InputError(label, std::string("expected key '") + key + "' (" + what + ")");
+  if (it == j.end())
+    throw InputError(label, std::string("expected key '") + key + "' (" + what + ")");
   return *it;
 }
 
@@ -170,7 +173,8 @@ double need_number(const nlohmann::json& j, const std::string& label, const char
 
 RunSummary read_summary(const std::string& path, const std::string& label, int world_dim) {
   if (!fs::exists(path)) {
-    throw InputError(label, "missing file (it is written when the mission ends; did the run finish?)");
+    throw InputError(label,
+                     "missing file (it is written when the mission ends; did the run finish?)");
   }
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
@@ -192,8 +196,8 @@ RunSummary read_summary(const std::string& path, const std::string& label, int w
   }
   s.dim = dim.get<int>();
   if (s.dim != world_dim) {
-    throw InputError(label, "expected dim " + std::to_string(world_dim) + " (as in world.json), got " +
-                                std::to_string(s.dim));
+    throw InputError(label, "expected dim " + std::to_string(world_dim) +
+                                " (as in world.json), got " + std::to_string(s.dim));
   }
   s.R = need_number(j, label, "radius", "a number > 0");
   if (!(s.R > 0)) throw InputError(label, "expected 'radius' to be a number > 0");
@@ -206,12 +210,14 @@ RunSummary read_summary(const std::string& path, const std::string& label, int w
   const nlohmann::json& goal = need(j, label, "goal", "an array of dim numbers");
   if (!goal.is_array() || int(goal.size()) != s.dim ||
       !std::all_of(goal.begin(), goal.end(), [](const auto& v) { return v.is_number(); })) {
-    throw InputError(label, "expected 'goal' to be an array of " + std::to_string(s.dim) + " numbers");
+    throw InputError(label,
+                     "expected 'goal' to be an array of " + std::to_string(s.dim) + " numbers");
   }
   for (int i = 0; i < s.dim; ++i) s.goal[i] = goal[std::size_t(i)].get<double>();
   if (j.contains("goal_radius")) {
     s.goal_radius = need_number(j, label, "goal_radius", "a number >= 0");
-    if (!(s.goal_radius >= 0)) throw InputError(label, "expected 'goal_radius' to be a number >= 0");
+    if (!(s.goal_radius >= 0))
+      throw InputError(label, "expected 'goal_radius' to be a number >= 0");
   }
   if (j.contains("steps") && j["steps"].is_number_integer()) s.steps = j["steps"].get<int>();
   if (j.contains("status") && j["status"].is_string()) s.status = j["status"].get<std::string>();
@@ -233,23 +239,25 @@ void read_trajectory(RunData& run, const StepSelection& sel) {
   std::vector<std::string> req = {"step", "robot", "x", "y", "state"};
   if (three) req.push_back("z");
   const Columns cols(f, req, expected);
-  if (!three && cols.has("z")) f.fail("expected the header " + expected + " (world.json is 2D, got a z column)");
+  if (!three && cols.has("z"))
+    f.fail("expected the header " + expected + " (world.json is 2D, got a z column)");
   const int c_step = cols["step"], c_robot = cols["robot"], c_x = cols["x"], c_y = cols["y"],
             c_state = cols["state"], c_z = three ? cols["z"] : -1;
 
   std::string line;
   RobotFrame cur;
   cur.step = -1;
-  int n = -1;       // robots per step, known after step 0
-  int expect = 0;   // next robot id in the current step
+  int n = -1;      // robots per step, known after step 0
+  int expect = 0;  // next robot id in the current step
   int step_line = 0;
   auto finish_step = [&](bool complete) {
     if (cur.step < 0) return;
     if (n < 0) n = expect;
     if (expect != n) {
       if (!complete) return;  // an interrupted run may end inside a step: drop it
-      throw InputError(label, step_line, "expected " + std::to_string(n) + " robots in step " +
-                                              std::to_string(cur.step) + ", got " + std::to_string(expect));
+      throw InputError(label, step_line,
+                       "expected " + std::to_string(n) + " robots in step " +
+                           std::to_string(cur.step) + ", got " + std::to_string(expect));
     }
     run.last_step = cur.step;
     if (selected(cur.step, sel)) run.frames.push_back(cur);
@@ -260,8 +268,8 @@ void read_trajectory(RunData& run, const StepSelection& sel) {
     const long long robot = integer(f, row, c_robot, "robot");
     if (step != cur.step) {
       if (step != cur.step + 1) {
-        f.fail("expected step " + std::to_string(cur.step + 1) + " (steps run 0,1,2,... without gaps), got " +
-               std::to_string(step));
+        f.fail("expected step " + std::to_string(cur.step + 1) +
+               " (steps run 0,1,2,... without gaps), got " + std::to_string(step));
       }
       finish_step(true);
       if (sel.to && step > *sel.to) {
@@ -276,12 +284,15 @@ void read_trajectory(RunData& run, const StepSelection& sel) {
     }
     if (robot != expect || (n >= 0 && robot >= n)) {
       f.fail("expected robot " + std::to_string(expect) + " (every step lists robots 0.." +
-             (n >= 0 ? std::to_string(n - 1) : std::string("N-1")) + " in order), got " + std::to_string(robot));
+             (n >= 0 ? std::to_string(n - 1) : std::string("N-1")) + " in order), got " +
+             std::to_string(robot));
     }
     ++expect;
-    Vec3 p(number(f, row, c_x, "x"), number(f, row, c_y, "y"), three ? number(f, row, c_z, "z") : 0.0);
+    Vec3 p(number(f, row, c_x, "x"), number(f, row, c_y, "y"),
+           three ? number(f, row, c_z, "z") : 0.0);
     const std::string_view st = field(f, row, c_state, "state");
-    if (st != "active" && st != "failed") f.fail("expected state 'active' or 'failed', got " + quote(st));
+    if (st != "active" && st != "failed")
+      f.fail("expected state 'active' or 'failed', got " + quote(st));
     cur.pos.push_back(p);
     cur.failed.push_back(st == "failed");
   }
@@ -296,19 +307,22 @@ void read_steps(RunData& run, const std::vector<int>& wanted) {
   const std::string label = join(run.dir, "steps.csv");
   CsvFile f(label, label);
   const bool three = run.dim == 3;
-  std::vector<std::string> req = {"step", "frontier_kind", "frontier_x", "frontier_y", "tail",
-                                  "fence", "viewers", "path"};
+  std::vector<std::string> req = {"step", "frontier_kind", "frontier_x", "frontier_y",
+                                  "tail", "fence",         "viewers",    "path"};
   if (three) req.push_back("frontier_z");
-  const Columns cols(f, req,
-                     three ? "step,frontier_kind,frontier_x,frontier_y,frontier_z,tail,...,fence,viewers,path"
-                           : "step,frontier_kind,frontier_x,frontier_y,tail,...,fence,viewers,path");
+  const Columns cols(
+      f, req,
+      three ? "step,frontier_kind,frontier_x,frontier_y,frontier_z,tail,...,fence,viewers,path"
+            : "step,frontier_kind,frontier_x,frontier_y,tail,...,fence,viewers,path");
   std::string line;
   long long prev = 0;
   const int n = run.num_robots;
   while (f.next(line)) {
     const auto row = split(line, ',');
     const long long step = integer(f, row, cols["step"], "step");
-    if (step <= prev) f.fail("expected steps ascending from 1, got " + std::to_string(step) + " after " + std::to_string(prev));
+    if (step <= prev)
+      f.fail("expected steps ascending from 1, got " + std::to_string(step) + " after " +
+             std::to_string(prev));
     prev = step;
     if (!std::binary_search(wanted.begin(), wanted.end(), int(step))) {
       if (!wanted.empty() && step > wanted.back()) break;
@@ -333,7 +347,8 @@ void read_steps(RunData& run, const std::vector<int>& wanted) {
     }
     if (finite) p.frontier = fr;
     const long long tail = integer(f, row, cols["tail"], "tail");
-    if (tail < -1 || tail >= n) f.fail("expected tail in -1.." + std::to_string(n - 1) + ", got " + std::to_string(tail));
+    if (tail < -1 || tail >= n)
+      f.fail("expected tail in -1.." + std::to_string(n - 1) + ", got " + std::to_string(tail));
     p.tail = int(tail);
     p.fence = id_list(f, row, cols["fence"], "fence", n);
     p.viewers = id_list(f, row, cols["viewers"], "viewers", n);
@@ -362,11 +377,12 @@ void read_paths(RunData& run, const std::vector<int>& wanted) {
     const auto row = split(line, ',');
     const long long step = integer(f, row, cols["step"], "step");
     const long long order = integer(f, row, cols["order"], "order");
-    if (step < prev_step || step < 1) f.fail("expected steps ascending from 1, got " + std::to_string(step));
+    if (step < prev_step || step < 1)
+      f.fail("expected steps ascending from 1, got " + std::to_string(step));
     if (step != prev_step) prev_order = -1;
     if (order != prev_order + 1) {
-      f.fail("expected order " + std::to_string(prev_order + 1) + " (0,1,2,... within a step), got " +
-             std::to_string(order));
+      f.fail("expected order " + std::to_string(prev_order + 1) +
+             " (0,1,2,... within a step), got " + std::to_string(order));
     }
     prev_step = step;
     prev_order = order;
@@ -378,11 +394,13 @@ void read_paths(RunData& run, const std::vector<int>& wanted) {
     m.order = int(order);
     const long long robot = integer(f, row, cols["robot"], "robot");
     if (robot < 0 || robot >= run.num_robots) {
-      f.fail("expected robot in 0.." + std::to_string(run.num_robots - 1) + ", got " + std::to_string(robot));
+      f.fail("expected robot in 0.." + std::to_string(run.num_robots - 1) + ", got " +
+             std::to_string(robot));
     }
     m.robot = int(robot);
-    m.from = Vec3(number(f, row, cols["from_x"], "from_x"), number(f, row, cols["from_y"], "from_y"),
-                  three ? number(f, row, cols["from_z"], "from_z") : 0.0);
+    m.from =
+        Vec3(number(f, row, cols["from_x"], "from_x"), number(f, row, cols["from_y"], "from_y"),
+             three ? number(f, row, cols["from_z"], "from_z") : 0.0);
     m.to = Vec3(number(f, row, cols["to_x"], "to_x"), number(f, row, cols["to_y"], "to_y"),
                 three ? number(f, row, cols["to_z"], "to_z") : 0.0);
     run.moves[int(step)].push_back(m);
@@ -392,8 +410,10 @@ void read_paths(RunData& run, const std::vector<int>& wanted) {
 }  // namespace
 
 RunData read_run(const std::string& dir, const StepSelection& sel) {
-  if (sel.every < 1) throw InputError("--every", "expected an integer >= 1, got " + std::to_string(sel.every));
-  if (sel.from < 0) throw InputError("--from", "expected a step >= 0, got " + std::to_string(sel.from));
+  if (sel.every < 1)
+    throw InputError("--every", "expected an integer >= 1, got " + std::to_string(sel.every));
+  if (sel.from < 0)
+    throw InputError("--from", "expected a step >= 0, got " + std::to_string(sel.from));
   if (sel.to && *sel.to < sel.from) {
     throw InputError("--to", "expected a step >= --from (" + std::to_string(sel.from) + "), got " +
                                  std::to_string(*sel.to));
@@ -402,7 +422,8 @@ RunData read_run(const std::string& dir, const StepSelection& sel) {
   RunData run;
   run.dir = dir;
   const std::string world_path = join(dir, "world.json");
-  if (!fs::exists(world_path)) throw InputError(world_path, "missing file (every run folder has it)");
+  if (!fs::exists(world_path))
+    throw InputError(world_path, "missing file (every run folder has it)");
   run.world = read_world_json(world_path);
   run.dim = std::holds_alternative<World2>(*run.world) ? 2 : 3;
   run.summary = read_summary(join(dir, "summary.json"), join(dir, "summary.json"), run.dim);

@@ -46,8 +46,8 @@ struct RobotFrame {
 struct PlanRow {
   int step = 0;
   std::string frontier_kind;
-  std::optional<Vec3> frontier;  // absent when the row has no finite frontier
-  int tail = -1;                 // -1: none
+  std::optional<Vec3> frontier;           // absent when the row has no finite frontier
+  int tail = -1;                          // -1: none
   std::vector<int> fence, viewers, path;  // path runs tail -> head
 };
 
@@ -63,9 +63,9 @@ struct RunData {
   int num_robots = 0;
   int last_step = 0;  // the last complete step read (reading stops after --to)
   RunSummary summary;
-  std::optional<AnyWorld> world;  // always set by read_run
-  std::vector<RobotFrame> frames;            // the selected steps, ascending
-  std::map<int, PlanRow> plans;              // keyed by row step (frame step + 1)
+  std::optional<AnyWorld> world;              // always set by read_run
+  std::vector<RobotFrame> frames;             // the selected steps, ascending
+  std::map<int, PlanRow> plans;               // keyed by row step (frame step + 1)
   std::map<int, std::vector<MoveRow>> moves;  // keyed by step, in execution order
 };
 

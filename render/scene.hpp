@@ -33,11 +33,11 @@ struct Palette {
   Color obstacle_edge{40, 44, 52, 255};
   Color goal_fill{46, 160, 67, 56};
   Color goal_edge{30, 120, 50, 255};
-  Color comm_edge{150, 160, 175, 110};     // communication only (line of sight blocked)
-  Color sensing_edge{90, 100, 120, 200};   // communication and line of sight
-  Color simplex{70, 130, 220, 40};         // 2-simplices (2D), tetrahedra faces (3D)
-  Color fence{240, 140, 20, 255};          // fence simplices
-  Color fence_face{240, 140, 20, 48};      // 3D fence triangles
+  Color comm_edge{150, 160, 175, 110};      // communication only (line of sight blocked)
+  Color sensing_edge{90, 100, 120, 200};    // communication and line of sight
+  Color simplex{70, 130, 220, 40};          // 2-simplices (2D), tetrahedra faces (3D)
+  Color fence{240, 140, 20, 255};           // fence simplices
+  Color fence_face{240, 140, 20, 48};       // 3D fence triangles
   Color frontier_fence{220, 30, 120, 255};  // the fence the frontier node was built on
   Color frontier{220, 30, 120, 255};
   Color frontier_outline{255, 255, 255, 255};
@@ -60,7 +60,7 @@ struct Ball {
   P3 c{};
   float radius = 0;  // world units (the renderer enforces a minimum size in pixels)
   Color fill;
-  Color outline;     // 2D only
+  Color outline;         // 2D only
   bool crossed = false;  // drawn with an X (failed robots)
 };
 

@@ -39,7 +39,8 @@ bool segments_meet(const Vec2& p, const Vec2& q, const Vec2& a, const Vec2& b) {
          (o3 == Sign::Zero && on(a, b, p)) || (o4 == Sign::Zero && on(a, b, q));
 }
 
-bool sight_clear(const World2& w, const Vec2& p, const Vec2& q, std::vector<std::uint32_t>& scratch) {
+bool sight_clear(const World2& w, const Vec2& p, const Vec2& q,
+                 std::vector<std::uint32_t>& scratch) {
   Aabb2 box;
   box.min = p.cwiseMin(q);
   box.max = p.cwiseMax(q);
@@ -86,7 +87,8 @@ bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Triangle3& t) {
   return !(has_pos && has_neg);
 }
 
-bool sight_clear(const World3& w, const Vec3& p, const Vec3& q, std::vector<std::uint32_t>& scratch) {
+bool sight_clear(const World3& w, const Vec3& p, const Vec3& q,
+                 std::vector<std::uint32_t>& scratch) {
   Aabb3 box;
   box.min = p.cwiseMin(q);
   box.max = p.cwiseMax(q);
@@ -137,7 +139,8 @@ void add_grid(Scene& s, const Color& c) {
   const double step = nice_step(ext / 12);
   for (int axis = 0; axis < 2; ++axis) {
     const int other = 1 - axis;
-    for (double v = std::ceil(s.bounds_min[axis] / step) * step; v <= s.bounds_max[axis]; v += step) {
+    for (double v = std::ceil(s.bounds_min[axis] / step) * step; v <= s.bounds_max[axis];
+         v += step) {
       P3 a{}, b{};
       a[axis] = b[axis] = float(v);
       a[other] = s.bounds_min[other];
@@ -194,7 +197,9 @@ void add_team(Scene& s, const RunData& run, const RobotFrame& fr, const SceneDef
   const bool need_cx = def.edges || def.simplices || def.fences || def.tetrahedra;
   if (need_cx && !pts.empty()) {
     const RipsComplex<D> cx = RipsComplex<D>::build(std::span<const Vec<D>>(pts), R);
-    auto world_p = [&](int local) { return to_p3(fr.pos[std::size_t(active[std::size_t(local)])]); };
+    auto world_p = [&](int local) {
+      return to_p3(fr.pos[std::size_t(active[std::size_t(local)])]);
+    };
 
     if constexpr (D == 2) {
       if (def.simplices) {
@@ -207,9 +212,9 @@ void add_team(Scene& s, const RunData& run, const RobotFrame& fr, const SceneDef
         for (const auto& t : cx.tetrahedra()) {
           const int faces[4][3] = {{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
           for (const auto& f : faces) {
-            s.triangles.push_back(
-                {{world_p(t[std::size_t(f[0])]), world_p(t[std::size_t(f[1])]), world_p(t[std::size_t(f[2])])},
-                 pal.simplex});
+            s.triangles.push_back({{world_p(t[std::size_t(f[0])]), world_p(t[std::size_t(f[1])]),
+                                    world_p(t[std::size_t(f[2])])},
+                                   pal.simplex});
           }
         }
       }
@@ -239,7 +244,8 @@ void add_team(Scene& s, const RunData& run, const RobotFrame& fr, const SceneDef
             const Vec<D> mid = 0.5 * (p + q);
             grid.for_each_candidate(mid, [&](int k) {
               if (clear && k != a && k != b &&
-                  compare_point_segment_distance<D>(all[std::size_t(k)], p, q, r) != Sign::Positive) {
+                  compare_point_segment_distance<D>(all[std::size_t(k)], p, q, r) !=
+                      Sign::Positive) {
                 clear = false;
               }
             });
@@ -257,11 +263,13 @@ void add_team(Scene& s, const RunData& run, const RobotFrame& fr, const SceneDef
       const auto fences = find_fences<D>(cx, std::span<const Vec<D>>(pts), R, run.summary.delta);
       for (const Fence<D>& f : fences) {
         if constexpr (D == 2) {
-          s.lines.push_back({world_p(f.simplex[0]), world_p(f.simplex[1]), pal.fence, def.fence_px});
+          s.lines.push_back(
+              {world_p(f.simplex[0]), world_p(f.simplex[1]), pal.fence, def.fence_px});
         } else {
           // Faces only: outlining every boundary triangle would hide the team.
           s.triangles.push_back(
-              {{world_p(f.simplex[0]), world_p(f.simplex[1]), world_p(f.simplex[2])}, pal.fence_face});
+              {{world_p(f.simplex[0]), world_p(f.simplex[1]), world_p(f.simplex[2])},
+               pal.fence_face});
         }
       }
     }
@@ -297,11 +305,16 @@ void add_frontier_fence(Scene& s, const RobotFrame& fr, const PlanRow& plan, con
 
 const char* to_string(RobotRole r) {
   switch (r) {
-    case RobotRole::Idle: return "idle";
-    case RobotRole::OnPath: return "on path";
-    case RobotRole::Head: return "head";
-    case RobotRole::Tail: return "tail";
-    case RobotRole::Failed: return "failed";
+    case RobotRole::Idle:
+      return "idle";
+    case RobotRole::OnPath:
+      return "on path";
+    case RobotRole::Head:
+      return "head";
+    case RobotRole::Tail:
+      return "tail";
+    case RobotRole::Failed:
+      return "failed";
   }
   return "?";
 }
@@ -374,8 +387,8 @@ Scene build_scene(const RunData& run, std::size_t frame, const SceneDef& def) {
       }
     }
     if (plan->frontier) {
-      s.markers.push_back({to_p3(*plan->frontier), MarkerShape::Diamond, 8.0f, pal.frontier,
-                           pal.frontier_outline});
+      s.markers.push_back(
+          {to_p3(*plan->frontier), MarkerShape::Diamond, 8.0f, pal.frontier, pal.frontier_outline});
     }
   }
 

@@ -20,15 +20,15 @@
 namespace ripsnav::render {
 
 struct SceneDef {
-  bool edges = true;       // communication edges (drawn lighter where line of sight is blocked)
-  bool sensing = true;     // distinguish sensing edges from communication-only edges
-  bool simplices = true;   // 2-simplices (2D) as translucent triangles
+  bool edges = true;        // communication edges (drawn lighter where line of sight is blocked)
+  bool sensing = true;      // distinguish sensing edges from communication-only edges
+  bool simplices = true;    // 2-simplices (2D) as translucent triangles
   bool tetrahedra = false;  // 3D: faces of the tetrahedra (many; off by default)
   bool fences = true;
-  bool path = true;        // roles, frontier node, move arrows
+  bool path = true;  // roles, frontier node, move arrows
   bool goal = true;
   bool text = true;
-  bool grid = false;       // ground grid under 3D views
+  bool grid = false;  // ground grid under 3D views
   Palette palette;
   float edge_px = 1.0f;
   float sensing_px = 1.4f;

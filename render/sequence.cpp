@@ -33,7 +33,8 @@ void publish(const fs::path& tmp, const fs::path& out) {
     fs::rename(tmp, out);
     return;
   }
-  if (!fs::is_directory(out)) throw std::runtime_error(out.string() + ": exists and is not a directory");
+  if (!fs::is_directory(out))
+    throw std::runtime_error(out.string() + ": exists and is not a directory");
   std::vector<fs::path> old;
   for (const auto& e : fs::directory_iterator(out)) {
     if (e.is_regular_file() && is_frame_file(e.path())) old.push_back(e.path());
@@ -75,7 +76,8 @@ Camera frame_camera(const Scene& s, const CameraDef& def, bool three_d, int inde
 SequenceResult render_sequence(const SequenceDef& d) {
   const auto t0 = std::chrono::steady_clock::now();
   const RunData run = read_run(d.run_dir, d.steps);
-  const bool three_d = d.camera.view == View::ThreeD || (d.camera.view == View::Auto && run.dim == 3);
+  const bool three_d =
+      d.camera.view == View::ThreeD || (d.camera.view == View::Auto && run.dim == 3);
   RenderDef rdef = d.render;
   if (rdef.supersample == 0) rdef.supersample = three_d ? 2 : 1;
   SceneDef sdef = d.scene;
@@ -93,8 +95,8 @@ SequenceResult render_sequence(const SequenceDef& d) {
   fs::create_directories(parent, ec);
   fs::remove_all(tmp, ec);
   if (!fs::create_directory(tmp, ec)) {
-    throw std::runtime_error(tmp.string() + ": cannot create the temporary frame folder: " +
-                             ec.message());
+    throw std::runtime_error(tmp.string() +
+                             ": cannot create the temporary frame folder: " + ec.message());
   }
 
   SequenceResult res;
@@ -120,10 +122,11 @@ SequenceResult render_sequence(const SequenceDef& d) {
         renderer.make_current();
         for (std::size_t i = 0; i < run.frames.size() && !err.any(); ++i) {
           const Scene scene = build_scene(run, i, sdef);
-          const Camera cam = frame_camera(scene, d.camera, three_d, int(i), rdef.width, rdef.height);
+          const Camera cam =
+              frame_camera(scene, d.camera, three_d, int(i), rdef.width, rdef.height);
           pending.push_back(std::make_shared<const Image>(renderer.render(scene, cam)));
           if (pending.size() < batch && i + 1 < run.frames.size()) continue;
-          // Bound memory: the previous batch is encoded before this one is handed out.
+            // Bound memory: the previous batch is encoded before this one is handed out.
 #pragma omp taskwait
           for (std::size_t j = 0; j < pending.size(); ++j) {
             std::shared_ptr<const Image> img = pending[j];

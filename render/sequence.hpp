@@ -23,21 +23,21 @@ enum class View : std::uint8_t { Auto, TwoD, ThreeD };  // Auto: the run's dimen
 struct CameraDef {
   View view = View::Auto;
   Fit fit = Fit::World;
-  std::optional<Rect2> viewport;      // 2D views: overrides fit
-  Orbit orbit;                        // 3D views
-  double orbit_deg_per_frame = 0;     // added to the azimuth per frame
+  std::optional<Rect2> viewport;   // 2D views: overrides fit
+  Orbit orbit;                     // 3D views
+  double orbit_deg_per_frame = 0;  // added to the azimuth per frame
 };
 
 struct SequenceDef {
   std::string run_dir;
   std::string out_dir;  // "" -> RUN_DIR/frames
   StepSelection steps;
-  RenderDef render;     // supersample 0 -> 1 for 2D views, 2 for 3D views
+  RenderDef render;  // supersample 0 -> 1 for 2D views, 2 for 3D views
   SceneDef scene;
   bool auto_grid = true;  // also draw the ground grid in 3D views
   CameraDef camera;
   PngDef png;
-  int batch = 8;        // frames drawn before their encoding is handed out
+  int batch = 8;  // frames drawn before their encoding is handed out
 };
 
 struct SequenceResult {

@@ -18,7 +18,8 @@ namespace ripsnav::render {
 namespace {
 
 std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
   return s;
 }
 
@@ -50,8 +51,8 @@ std::optional<VideoFormat> video_format(const std::string& file) {
 std::vector<std::string> ffmpeg_args(const VideoDef& def) {
   const std::string input = (std::filesystem::path(def.frames_dir) / "frame_%06d.png").string();
   const std::string fps = std::to_string(def.fps);
-  std::vector<std::string> a = {"ffmpeg", "-nostdin", "-y", "-loglevel", "error",
-                                "-framerate", fps, "-i", input};
+  std::vector<std::string> a = {"ffmpeg",     "-nostdin", "-y", "-loglevel", "error",
+                                "-framerate", fps,        "-i", input};
   if (video_format(def.file) == VideoFormat::Gif) {
     a.insert(a.end(), {"-vf", "split[s0][s1];[s0]palettegen[p];[s1][p]paletteuse"});
   } else {
@@ -73,7 +74,8 @@ std::optional<std::string> find_on_path(const std::string& name) {
     if (dir.empty()) dir = ".";
     const std::string full = dir + "/" + name;
     struct stat st {};
-    if (::stat(full.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(full.c_str(), X_OK) == 0) {
+    if (::stat(full.c_str(), &st) == 0 && S_ISREG(st.st_mode) &&
+        ::access(full.c_str(), X_OK) == 0) {
       return full;
     }
     if (colon == std::string::npos) return std::nullopt;
@@ -88,8 +90,10 @@ VideoResult make_video(const VideoDef& def) {
   const auto exe = find_on_path("ffmpeg");
   if (!exe) {
     r.status = VideoStatus::FfmpegMissing;
-    r.message = "ffmpeg not found on PATH: install the Debian package ffmpeg (apt-get install "
-                "ffmpeg) and run: " + r.command;
+    r.message =
+        "ffmpeg not found on PATH: install the Debian package ffmpeg (apt-get install "
+        "ffmpeg) and run: " +
+        r.command;
     return r;
   }
   std::vector<char*> argv;

@@ -109,7 +109,8 @@ TEST_F(RenderCli, MissingFileExits2WithoutFrames) {
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_EQ(count_lines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find((run_ / "steps.csv").string() + ": missing file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find((run_ / "steps.csv").string() + ": missing file"), std::string::npos)
+      << r.err;
   EXPECT_FALSE(fs::exists(run_ / "frames"));
 }
 
@@ -134,13 +135,13 @@ TEST_F(RenderCli, NotARunFolder) {
 
 TEST_F(RenderCli, BadOptionsExit2) {
   const std::pair<const char*, const char*> cases[] = {
-      {"--size 10", "--size"},          {"--size 0x100", "--size"},
-      {"--every 0", "--every"},         {"--from -1", "--from"},
-      {"--from 2 --to 1", "--to"},      {"--view 4d", "--view"},
-      {"--show edges,foo", "--show"},   {"--camera 1", "--camera"},
-      {"--fit all", "--fit"},           {"--viewport 1,1,0,2", "--viewport"},
-      {"--zlevel 10", "--zlevel"},      {"--aa 9", "--aa"},
-      {"--video out.avi", "--video"},   {"--fps 0", "--fps"},
+      {"--size 10", "--size"},        {"--size 0x100", "--size"},
+      {"--every 0", "--every"},       {"--from -1", "--from"},
+      {"--from 2 --to 1", "--to"},    {"--view 4d", "--view"},
+      {"--show edges,foo", "--show"}, {"--camera 1", "--camera"},
+      {"--fit all", "--fit"},         {"--viewport 1,1,0,2", "--viewport"},
+      {"--zlevel 10", "--zlevel"},    {"--aa 9", "--aa"},
+      {"--video out.avi", "--video"}, {"--fps 0", "--fps"},
       {"--from 7", "--from"},
   };
   for (const auto& [args, opt] : cases) {

@@ -94,12 +94,26 @@ TEST_F(ValidateCliTest, PrintsTheResolvedScenario) {
   const RunResult r = run({"validate", path});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
-  for (const char* key :
-       {"dim: 2\n", "  builtin: thesis-sparse\n", "  seed: 4\n", "  scale: 1\n", "radius: 10\n",
-        "delta: 1.5\n", "  count: 20\n", "  radius: 1\n", "  start: [0, 0]\n", "  density: 8\n",
-        "  max_speed: 1\n", "  position: [150, 250]\n", "  radius: auto\n",
-        "heuristic: geodesic\n", "mode: centralized\n", "max_steps: 5000\n", "  tail: deepest\n",
-        "  eta: 1e-06\n", "  max_candidates: 64\n", "events: []\n"})
+  for (const char* key : {"dim: 2\n",
+                          "  builtin: thesis-sparse\n",
+                          "  seed: 4\n",
+                          "  scale: 1\n",
+                          "radius: 10\n",
+                          "delta: 1.5\n",
+                          "  count: 20\n",
+                          "  radius: 1\n",
+                          "  start: [0, 0]\n",
+                          "  density: 8\n",
+                          "  max_speed: 1\n",
+                          "  position: [150, 250]\n",
+                          "  radius: auto\n",
+                          "heuristic: geodesic\n",
+                          "mode: centralized\n",
+                          "max_steps: 5000\n",
+                          "  tail: deepest\n",
+                          "  eta: 1e-06\n",
+                          "  max_candidates: 64\n",
+                          "events: []\n"})
     EXPECT_NE(r.out.find(key), std::string::npos) << key << "\n" << r.out;
   // The output is itself a valid scenario that resolves to the same text.
   const std::string again = write("again.yaml", r.out);

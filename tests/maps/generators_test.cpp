@@ -89,9 +89,9 @@ TEST(FreeSpace, ClosedWallDisconnectsEvenATinyBody) {
 TEST(FreeSpace, StartAndGoalClearanceAndBounds) {
   const auto g = ClearanceGrid2::from_world(gap_world(true), fine(2));
   EXPECT_EQ(g.surely_connected(Vec2(50, 50), Vec2(50, 90), 1.0), Reach::Connected);  // in the gap
-  EXPECT_EQ(g.surely_connected(Vec2(20, 50), Vec2(50, 90), 1.0), Reach::StartBlocked);  // in wall
+  EXPECT_EQ(g.surely_connected(Vec2(20, 50), Vec2(50, 90), 1.0), Reach::StartBlocked);   // in wall
   EXPECT_EQ(g.surely_connected(Vec2(50, 10), Vec2(50, 99.5), 1.0), Reach::GoalBlocked);  // bounds
-  EXPECT_EQ(g.surely_connected(Vec2(-5, 10), Vec2(50, 90), 1.0), Reach::StartBlocked);  // outside
+  EXPECT_EQ(g.surely_connected(Vec2(-5, 10), Vec2(50, 90), 1.0), Reach::StartBlocked);   // outside
   EXPECT_TRUE(g.surely_clear(Vec2(50, 20), 10.0));
   EXPECT_FALSE(g.surely_clear(Vec2(20, 45), 3.5));  // 3 from the wall
 }
@@ -144,8 +144,8 @@ TEST(UnionMeasure, HandBuiltAreasAndVolumes) {
 TEST(Generators, CatalogueAndFrames) {
   std::set<std::string> names;
   for (const auto& b : builtin_maps()) names.insert(std::string(b.name));
-  EXPECT_EQ(names, (std::set<std::string>{"thesis-free", "thesis-sparse", "thesis-dense",
-                                          "3d-free", "3d-sparse", "3d-window", "3d-dense"}));
+  EXPECT_EQ(names, (std::set<std::string>{"thesis-free", "thesis-sparse", "thesis-dense", "3d-free",
+                                          "3d-sparse", "3d-window", "3d-dense"}));
   const BuiltinFrame f = builtin_frame(*find_builtin("thesis-dense"), 2.0);
   EXPECT_EQ(f.start, (std::vector<double>{0, 0}));
   EXPECT_EQ(f.goal, (std::vector<double>{300, 500}));
@@ -297,7 +297,8 @@ TEST(Generators, ScaleFourBiggerWorldSameDensity) {
   EXPECT_EQ(grid.possibly_connected(g4.start, g4.goal, 4.0), Reach::Disconnected);
   // Four corridors in the wall at s = 4.
   int pieces = 0;
-  for (const Aabb2& b : g4.boxes) pieces += b.max.y() - b.min.y() == 6 && b.max.x() - b.min.x() > 20;
+  for (const Aabb2& b : g4.boxes)
+    pieces += b.max.y() - b.min.y() == 6 && b.max.x() - b.min.x() > 20;
   EXPECT_EQ(pieces, 5);
 }
 

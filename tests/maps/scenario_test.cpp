@@ -131,8 +131,8 @@ TEST(ScenarioErrors, UnknownKeys) {
   expect_error("dim: 2\nmapp: {builtin: thesis-dense}\n", 2, 1, "unknown key 'mapp'");
   expect_error(kMinimal + "goal: {position: [1, 2], colour: red}\n", 4, 26,
                "unknown key 'goal.colour'");
-  expect_error("dim: 2\nmap: {builtin: thesis-dense, resolution: 2}\nrobots: {count: 3}\n", 2,
-               30, "map.resolution: not an option of a built-in map");
+  expect_error("dim: 2\nmap: {builtin: thesis-dense, resolution: 2}\nrobots: {count: 3}\n", 2, 30,
+               "map.resolution: not an option of a built-in map");
   expect_error(kMinimal + "dim: 3\n", 4, 1, "duplicate key 'dim'");
   expect_error(kMinimal + "events: [{fail: {step: 1, count: 1}, goal: {step: 2}}]\n", 4, 10,
                "expected exactly one of fail, insert, goal");
@@ -163,8 +163,8 @@ TEST(ScenarioErrors, OutOfRange) {
   expect_error("dim: 2\nmap: {builtin: thesis-dense, scale: 20}\nrobots: {count: 3}\n", 2, 37,
                "map.scale: expected a number in [0.5, 10]");
   expect_error(kMinimal + "radius: -1\n", 4, 9, "radius: expected a number in (0, 1e9]");
-  expect_error(kMinimal + "max_steps: 10\nevents: [{goal: {step: 11, position: [1, 2]}}]\n", 5,
-               24, "events[0].goal.step: expected an integer in [0, 10]");
+  expect_error(kMinimal + "max_steps: 10\nevents: [{goal: {step: 11, position: [1, 2]}}]\n", 5, 24,
+               "events[0].goal.step: expected an integer in [0, 10]");
   expect_error(kMinimal + "events: [{fail: {step: 1, robots: [2, 2]}}]\n", 4, 39,
                "robot 2 is listed twice");
   expect_error("dim: 2\nmap: {builtin: thesis-dense}\nrobots: {count: 3, density: 100}\n", 3, 29,
@@ -179,8 +179,7 @@ TEST(ScenarioErrors, DeltaBelowRobotRadiusOrAboveHalfR) {
   expect_error(kMinimal + "delta: 5\n", 4, 8, "delta: expected a number in [r, R/2) = [1, 5)");
   // Default delta impossible: r >= R/2.
   expect_error("dim: 2\nmap: {builtin: thesis-dense}\nradius: 2\nrobots: {count: 3, density: 1}\n",
-               4, 9,
-               "delta: the default max(r, 0.15 R) = 1 is not in [r, R/2) = [1, 1)");
+               4, 9, "delta: the default max(r, 0.15 R) = 1 is not in [r, R/2) = [1, 1)");
 }
 
 TEST(ScenarioErrors, MissingRequiredKeys) {
@@ -194,8 +193,8 @@ TEST(ScenarioErrors, MissingRequiredKeys) {
       "dim: 2\nmap: {file: a.map}\nradius: 10\nrobots: {count: 3, radius: 1, start: [0, 0]}\n";
   expect_error("dim: 2\nmap: {file: a.map}\nrobots: {count: 3, radius: 1, start: [0, 0]}\n", 1, 1,
                "missing required key 'radius' (file maps have no default radius)");
-  expect_error("dim: 2\nmap: {file: a.map}\nradius: 10\nrobots: {count: 3, start: [0, 0]}\n", 4,
-               9, "robots: missing required key 'radius'");
+  expect_error("dim: 2\nmap: {file: a.map}\nradius: 10\nrobots: {count: 3, start: [0, 0]}\n", 4, 9,
+               "robots: missing required key 'radius'");
   expect_error("dim: 2\nmap: {file: a.map}\nradius: 10\nrobots: {count: 3, radius: 1}\n", 4, 9,
                "robots: missing required key 'start'");
   expect_error(file_map, 1, 1, "missing required key 'goal'");
@@ -266,9 +265,15 @@ TEST(ScenarioErrors, MutatedInputsOnlyEverThrowInputError) {
       const std::size_t pos = next() % text.size();
       const char c = alphabet[next() % alphabet.size()];
       switch (next() % 3) {
-        case 0: text[pos] = c; break;
-        case 1: text.insert(pos, 1, c); break;
-        default: text.erase(pos, 1); break;
+        case 0:
+          text[pos] = c;
+          break;
+        case 1:
+          text.insert(pos, 1, c);
+          break;
+        default:
+          text.erase(pos, 1);
+          break;
       }
     }
     try {
@@ -429,14 +434,13 @@ TEST(ScenarioWorld, PositionsFile) {
     std::ofstream(dir / "team.csv") << "x,y\n1,2\n3,4\n";
     std::ofstream(dir / "team3.csv") << "x,y,z\n1,2,3\n";
   }
-  const std::string text =
-      "dim: 2\nmap: {builtin: thesis-free}\nrobots: {positions: team.csv}\n";
+  const std::string text = "dim: 2\nmap: {builtin: thesis-free}\nrobots: {positions: team.csv}\n";
   const Scenario s = parse_scenario(text, (dir / "s.yaml").string());
   EXPECT_EQ(load_robot_positions(s), (std::vector<std::vector<double>>{{1, 2}, {3, 4}}));
   EXPECT_NO_THROW(check_against_world(s, load_world(s)));
-  const Scenario t = parse_scenario(
-      "dim: 2\nmap: {builtin: thesis-free}\nrobots: {positions: team3.csv}\n",
-      (dir / "s.yaml").string());
+  const Scenario t =
+      parse_scenario("dim: 2\nmap: {builtin: thesis-free}\nrobots: {positions: team3.csv}\n",
+                     (dir / "s.yaml").string());
   EXPECT_THROW(load_robot_positions(t), InputError);
   fs::remove_all(dir);
 }

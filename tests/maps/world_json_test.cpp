@@ -241,3 +241,10 @@ TEST(WorldJson, Errors) {
 
 }  // namespace
 }  // namespace ripsnav
+
+// Found by fuzz_world_json: nlohmann throws out_of_range (not parse_error) for a number literal
+// that overflows a double; it must still be one InputError.
+TEST(WorldJsonFuzzRegression, OverflowingNumberIsAnInputError) {
+  const std::string text = R"({"schema":1,"dim":2,"bounds":{"min":[0,0],"max":[1e99999,1]},"obstacles":[],"source":""})";
+  EXPECT_THROW(ripsnav::parse_world_json(text, "w.json"), ripsnav::InputError);
+}

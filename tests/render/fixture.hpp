@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -13,9 +14,7 @@ namespace ripsnav::render::testing {
 
 namespace fs = std::filesystem;
 
-inline fs::path fixture_dir(const std::string& name) {
-  return fs::path(RIPSNAV_TEST_DATA) / name;
-}
+inline fs::path fixture_dir(const std::string& name) { return fs::path(RIPSNAV_TEST_DATA) / name; }
 
 // Removes the scratch folders at exit (kept when a test failed, for inspection).
 struct ScratchDirs {
@@ -34,9 +33,9 @@ inline ScratchDirs& scratch_dirs() {
 // A fresh copy of tests/data/<name> in a per-test (and per-process) temporary folder.
 inline fs::path scratch_copy(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::temp_directory_path() /
-                       ("ripsnav_render_" + std::to_string(::getpid()) + "_" +
-                        std::string(info->test_suite_name()) + "_" + info->name());
+  std::string id = std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name();
+  std::replace(id.begin(), id.end(), '/', '_');  // parameterised names contain '/'
+  const fs::path dir = fs::temp_directory_path() / ("ripsnav_render_" + id);
   fs::remove_all(dir);
   fs::create_directories(dir);
   scratch_dirs().dirs.push_back(dir);

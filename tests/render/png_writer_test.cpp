@@ -4,7 +4,6 @@
 
 #include <algorithm>
 
-
 namespace ripsnav::render {
 namespace {
 
@@ -24,8 +23,8 @@ Image pattern(int w, int h) {
 TEST(PngWriter, RoundTripsAtEveryLevelAndFilter) {
   const Image img = pattern(37, 23);  // odd sizes, rows not 4-byte aligned
   for (int level : {0, 1, 2, 6, 9}) {
-    for (PngFilter f : {PngFilter::None, PngFilter::Sub, PngFilter::Up, PngFilter::Paeth,
-                        PngFilter::Adaptive}) {
+    for (PngFilter f :
+         {PngFilter::None, PngFilter::Sub, PngFilter::Up, PngFilter::Paeth, PngFilter::Adaptive}) {
       const Image back = decode_png(encode_png(img, {level, f}));
       EXPECT_EQ(back.width, 37);
       EXPECT_EQ(back.height, 23);

@@ -145,7 +145,8 @@ INSTANTIATE_TEST_SUITE_P(
         Corruption{"trajectory.csv", "1,3,14,5,active", "1,3,14,5,asleep", 11, "state"},
         Corruption{"trajectory.csv", "1,3,14,5,active", "1,4,14,5,active", 11, "expected robot 3"},
         Corruption{"trajectory.csv", "2,0,6,7.5,active", "3,0,6,7.5,active", 14, "expected step 2"},
-        Corruption{"trajectory.csv", "step,robot,x,y,state", "step,robot,x,y", 1, "no column 'state'"},
+        Corruption{"trajectory.csv", "step,robot,x,y,state", "step,robot,x,y", 1,
+                   "no column 'state'"},
         Corruption{"trajectory.csv", "1,5,17,7,active\n", "", 8, "expected 6 robots"},
         Corruption{"steps.csv", "4;5,5,1;3;5", "4;5,5,1;3;9", 2, "robot ids in 0..5"},
         Corruption{"steps.csv", "1,fence,17,7,1", "1,fence,17,x,1", 2, "frontier_y"},
@@ -188,9 +189,7 @@ TEST(RunReader, DropsAnIncompleteLastStep) {
   EXPECT_EQ(d.frames.size(), 2u);
 }
 
-TEST(RunReader, NotADirectory) {
-  EXPECT_THROW(read_run("/nonexistent/run"), InputError);
-}
+TEST(RunReader, NotADirectory) { EXPECT_THROW(read_run("/nonexistent/run"), InputError); }
 
 }  // namespace
 }  // namespace ripsnav::render

@@ -12,7 +12,8 @@ namespace {
 using testing::fixture_dir;
 
 int count_color(const std::vector<Line>& lines, const Color& c) {
-  return int(std::count_if(lines.begin(), lines.end(), [&](const Line& l) { return l.color == c; }));
+  return int(
+      std::count_if(lines.begin(), lines.end(), [&](const Line& l) { return l.color == c; }));
 }
 
 // A one-frame run in a 20 x 20 world with the given robots and obstacles.
@@ -46,11 +47,11 @@ TEST(SceneBuilder, RolesFollowThePlanOfTheNextStep) {
   // Frame 0 shows row 1: path 1;3;5.
   const auto r0 = robot_roles(run, 0);
   EXPECT_EQ(r0, (std::vector<RobotRole>{RobotRole::Idle, RobotRole::Tail, RobotRole::Idle,
-                                         RobotRole::OnPath, RobotRole::Idle, RobotRole::Head}));
+                                        RobotRole::OnPath, RobotRole::Idle, RobotRole::Head}));
   // Frame 2 has no next row; robot 1 failed.
   const auto r2 = robot_roles(run, 2);
   EXPECT_EQ(r2, (std::vector<RobotRole>{RobotRole::Idle, RobotRole::Failed, RobotRole::Idle,
-                                         RobotRole::Idle, RobotRole::Idle, RobotRole::Idle}));
+                                        RobotRole::Idle, RobotRole::Idle, RobotRole::Idle}));
 }
 
 TEST(SceneBuilder, FixtureFrameContents) {

@@ -1,0 +1,14 @@
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "maps/input_error.hpp"
+#include "maps/points_csv.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  try {
+    ripsnav::parse_points_csv(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.csv");
+  } catch (const ripsnav::InputError&) {
+  }
+  return 0;
+}
