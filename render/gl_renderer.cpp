@@ -433,7 +433,7 @@ struct GlRenderer::Impl {
   void draw_overlay(const Scene& s);
   void fill_disks_2d(const Scene& s);
   void fill_markers(const Scene& s);
-  Image resolve();
+  void resolve(Image& img);
 };
 
 void GlRenderer::Impl::init() {
@@ -779,12 +779,14 @@ void GlRenderer::Impl::draw_overlay(const Scene& s) {
 }
 
 // Reads the framebuffer, box-filters k x k blocks and flips to top-down RGB.
-Image GlRenderer::Impl::resolve() {
+void GlRenderer::Impl::resolve(Image& img) {
   const int k = def.supersample, w = def.width, h = def.height;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  Image img(w, h);
+  img.width = w;
+  img.height = h;
+  img.rgb.resize(std::size_t(w) * std::size_t(h) * 3);
   if (k == 1) {
     // RGB straight from GL, rows flipped.
     readback.resize(std::size_t(iw) * std::size_t(ih) * 3);
@@ -796,7 +798,7 @@ Image GlRenderer::Impl::resolve() {
       std::memcpy(img.rgb.data() + std::size_t(y) * stride,
                   readback.data() + std::size_t(h - 1 - y) * stride, stride);
     }
-    return img;
+    return;
   }
   readback.resize(std::size_t(iw) * std::size_t(ih) * 4);
   glReadPixels(0, 0, iw, ih, GL_RGBA, GL_UNSIGNED_BYTE, readback.data());
@@ -821,7 +823,6 @@ Image GlRenderer::Impl::resolve() {
       for (int c = 0; c < 3; ++c) out[x * 3 + c] = std::uint8_t((sum[c] + kk / 2) / kk);
     }
   }
-  return img;
 }
 
 GlRenderer::GlRenderer(const RenderDef& def) : impl_(std::make_unique<Impl>()) {
@@ -855,6 +856,12 @@ void GlRenderer::release_current() {
 const RenderDef& GlRenderer::def() const { return impl_->def; }
 
 Image GlRenderer::render(const Scene& s, const Camera& cam) {
+  Image img;
+  render(s, cam, img);
+  return img;
+}
+
+void GlRenderer::render(const Scene& s, const Camera& cam, Image& out) {
   Impl& m = *impl_;
   if (cam.width != m.def.width || cam.height != m.def.height) {
     throw std::invalid_argument("camera size differs from the renderer's size");
@@ -925,7 +932,7 @@ Image GlRenderer::render(const Scene& s, const Camera& cam) {
   }
   glDisable(GL_DEPTH_TEST);
   m.draw_overlay(s);
-  return m.resolve();
+  m.resolve(out);
 }
 
 }  // namespace ripsnav::render

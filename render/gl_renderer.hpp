@@ -40,6 +40,8 @@ class GlRenderer {
   void release_current();
   // The camera's size must equal the renderer's.
   Image render(const Scene& scene, const Camera& cam);
+  // Same, into `out`, reusing its storage (no page faults for a recycled frame buffer).
+  void render(const Scene& scene, const Camera& cam, Image& out);
   const RenderDef& def() const;
 
  private:

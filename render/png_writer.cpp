@@ -74,12 +74,18 @@ struct ReadGuard {
 }  // namespace
 
 std::vector<std::uint8_t> encode_png(const Image& img, const PngDef& def) {
+  std::vector<std::uint8_t> out;
+  encode_png(img, def, out);
+  return out;
+}
+
+void encode_png(const Image& img, const PngDef& def, std::vector<std::uint8_t>& out) {
   if (img.width <= 0 || img.height <= 0 ||
       img.rgb.size() != std::size_t(img.width) * std::size_t(img.height) * 3) {
     throw std::invalid_argument("encode_png: image size does not match its pixel buffer");
   }
-  std::vector<std::uint8_t> out;
-  out.reserve(img.rgb.size() / 8);
+  out.clear();
+  out.reserve(img.rgb.size() / 4);
   PngError err;
   WriteGuard g;
   g.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, on_png_error, on_png_warning);
@@ -100,7 +106,6 @@ std::vector<std::uint8_t> encode_png(const Image& img, const PngDef& def) {
     png_write_row(g.png, const_cast<png_bytep>(img.rgb.data() + std::size_t(y) * stride));
   }
   png_write_end(g.png, nullptr);
-  return out;
 }
 
 void write_file(const std::string& path, const std::vector<std::uint8_t>& bytes) {

@@ -20,6 +20,8 @@ struct PngDef {
 };
 
 std::vector<std::uint8_t> encode_png(const Image& img, const PngDef& def = {});
+// Same, into `out` (cleared first; its capacity is reused).
+void encode_png(const Image& img, const PngDef& def, std::vector<std::uint8_t>& out);
 
 // Writes the bytes to `path`; throws std::runtime_error naming the path on failure.
 void write_file(const std::string& path, const std::vector<std::uint8_t>& bytes);

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <climits>
 #include <cstdio>
@@ -46,18 +47,18 @@ void publish(const fs::path& tmp, const fs::path& out) {
 
 // First error of a parallel section, by frame index so that the report is deterministic.
 struct FirstError {
-  int frame = INT_MAX;
+  std::atomic<int> frame{INT_MAX};
   std::string message;
   void record(int f, const std::string& msg) {
 #pragma omp critical(ripsnav_render_error)
     {
-      if (f < frame) {
-        frame = f;
+      if (f < frame.load()) {
+        frame.store(f);
         message = msg;
       }
     }
   }
-  bool any() const { return frame != INT_MAX; }
+  bool any() const { return frame.load() != INT_MAX; }
 };
 
 }  // namespace
@@ -112,40 +113,46 @@ SequenceResult render_sequence(const SequenceDef& d) {
     const std::size_t batch = std::size_t(std::max(d.batch, 1));
     const PngDef png = d.png;
     renderer.release_current();
+    // Two halves of frame buffers: one is drawn into while the other is being encoded. Reusing
+    // them avoids page-faulting fresh megabytes for every frame.
+    std::vector<Image> slots(2 * batch);
 #pragma omp parallel
 #pragma omp single
     {
       // The implicit task of `single` is tied to this thread for its whole duration.
-      std::vector<std::shared_ptr<const Image>> pending;
-      std::size_t base = 0;
+      std::size_t base = 0, count = 0;  // first frame and size of the batch being drawn
       try {
         renderer.make_current();
         for (std::size_t i = 0; i < run.frames.size() && !err.any(); ++i) {
           const Scene scene = build_scene(run, i, sdef);
           const Camera cam =
               frame_camera(scene, d.camera, three_d, int(i), rdef.width, rdef.height);
-          pending.push_back(std::make_shared<const Image>(renderer.render(scene, cam)));
-          if (pending.size() < batch && i + 1 < run.frames.size()) continue;
-            // Bound memory: the previous batch is encoded before this one is handed out.
+          renderer.render(scene, cam, slots[i % slots.size()]);
+          ++count;
+          if (count < batch && i + 1 < run.frames.size()) continue;
+            // Bound memory: the previous batch (the other half) is encoded before this one is
+            // handed out.
 #pragma omp taskwait
-          for (std::size_t j = 0; j < pending.size(); ++j) {
-            std::shared_ptr<const Image> img = pending[j];
+          for (std::size_t j = 0; j < count; ++j) {
+            const Image* img = &slots[(base + j) % slots.size()];
             const int index = int(base + j);
             const std::string path = (tmp / frame_name(index)).string();
 #pragma omp task firstprivate(img, index, path) shared(err, png)
             {
               try {
-                write_file(path, encode_png(*img, png));
+                thread_local std::vector<std::uint8_t> bytes;
+                encode_png(*img, png, bytes);
+                write_file(path, bytes);
               } catch (const std::exception& e) {
                 err.record(index, e.what());
               }
             }
           }
-          base += pending.size();
-          pending.clear();
+          base += count;
+          count = 0;
         }
       } catch (const std::exception& e) {
-        err.record(int(base + pending.size()), e.what());
+        err.record(int(base + count), e.what());
       }
 #pragma omp taskwait
       renderer.release_current();

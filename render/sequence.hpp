@@ -37,7 +37,7 @@ struct SequenceDef {
   bool auto_grid = true;  // also draw the ground grid in 3D views
   CameraDef camera;
   PngDef png;
-  int batch = 8;  // frames drawn before their encoding is handed out
+  int batch = 4;  // frames drawn before their encoding is handed out
 };
 
 struct SequenceResult {
