@@ -39,39 +39,156 @@ template <int D>
 Planner<D>::Planner(const PlannerDef& pdef, const RobotDef& rdef, Environment<D>& env)
     : pdef_(pdef), rdef_(rdef), env_(env) {}
 
+// Incremental edge facts. Only the robots on last step's path moved, so most edges keep their
+// line of sight, swept clearance and 2r body clearance. An edge's facts are reused when neither
+// endpoint moved and no moved robot (old or new centre) lies within kNearChanged * r of it: line
+// of sight depends only on bodies within r of the segment (exact rule in geometry/sensing.hpp),
+// the push rule only on bodies within 2r, swept clearance only on the endpoints. The nearness
+// test is plain double arithmetic with a whole r of slack, so it can only recompute too much.
+// Decisions are therefore identical to recomputing everything (tested).
+namespace {
+constexpr double kNearChanged = 3.0;
+constexpr std::uint8_t kLos = 1, kClear = 2, kPush = 4;
+
+template <int D>
+double segment_distance2(const Vec<D>& p, const Vec<D>& a, const Vec<D>& b) {
+  const Vec<D> e = b - a;
+  const double ee = e.squaredNorm();
+  double t = ee > 0 ? (p - a).dot(e) / ee : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  return (p - (a + t * e)).squaredNorm();
+}
+}  // namespace
+
+template <int D>
+void Planner<D>::detect_moves(std::span<const Vec<D>> pos) {
+  const std::size_t n = pos.size();
+  have_prev_ = prev_pos_.size() == n && cx_.num_vertices() == static_cast<int>(n);
+  moved_now_.assign(n, have_prev_ ? 0 : 1);
+  changed_pts_.clear();
+  num_moved_ = have_prev_ ? 0 : n;
+  if (!have_prev_) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (pos[i] == prev_pos_[i]) continue;
+    moved_now_[i] = 1;
+    ++num_moved_;
+    changed_pts_.push_back(prev_pos_[i]);
+    changed_pts_.push_back(pos[i]);
+  }
+}
+
+// dirty_: moved robots and their neighbours before and after the move (prev_edges_ / the new
+// complex). Everything about an edge or ridge with no dirty vertex is unchanged.
+template <int D>
+void Planner<D>::mark_dirty() {
+  dirty_ = moved_now_;
+  if (!have_prev_) return;
+  const auto spread = [&](const std::vector<std::array<int, 2>>& edges) {
+    for (const auto& e : edges) {
+      if (moved_now_[static_cast<std::size_t>(e[0])]) dirty_[static_cast<std::size_t>(e[1])] = 1;
+      if (moved_now_[static_cast<std::size_t>(e[1])]) dirty_[static_cast<std::size_t>(e[0])] = 1;
+    }
+  };
+  spread(prev_edges_);
+  spread(cx_.edges());
+}
+
+template <int D>
+void Planner<D>::classify_edges(std::span<const Vec<D>> pos) {
+  const auto& edges = cx_.edges();
+  const std::size_t m = edges.size();
+  const double near = kNearChanged * rdef_.radius;
+  // A changed point within near of a segment of length <= R is within R of an endpoint when
+  // near <= R * sqrt(3) / 2 (with slack here), so it is that endpoint's neighbour: edges with no
+  // dirty endpoint need no geometric test.
+  const bool dirty_filter = near < 0.8 * pdef_.R;
+  changed_.build(changed_pts_, std::max(near, pdef_.R));
+  // prev_index_[e]: the same edge last step (both endpoints fixed), else -1.
+  prev_index_.assign(m, -1);
+  std::size_t q = 0;
+  for (std::size_t e = 0; e < m && have_prev_; ++e) {
+    const auto& ed = edges[e];
+    if (moved_now_[static_cast<std::size_t>(ed[0])] || moved_now_[static_cast<std::size_t>(ed[1])]) continue;
+    while (q < prev_edges_.size() && prev_edges_[q] < ed) ++q;
+    if (q < prev_edges_.size() && prev_edges_[q] == ed) prev_index_[e] = static_cast<std::int64_t>(q);
+  }
+  // reuse_[e]: 2 = every fact, 1 = swept clearance only, 0 = nothing.
+  reuse_.assign(m, 0);
+  const double near2 = near * near;
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (std::int64_t e = 0; e < static_cast<std::int64_t>(m); ++e) {
+    const std::size_t k = static_cast<std::size_t>(e);
+    if (prev_index_[k] < 0) continue;
+    const int i = edges[k][0], j = edges[k][1];
+    if (dirty_filter && !dirty_[static_cast<std::size_t>(i)] && !dirty_[static_cast<std::size_t>(j)]) {
+      reuse_[k] = 2;
+      continue;
+    }
+    const Vec<D>& a = pos[i];
+    const Vec<D>& b = pos[j];
+    const Vec<D> pad = Vec<D>::Constant(near);
+    bool close = false;
+    changed_.for_each_in_box(a.cwiseMin(b) - pad, a.cwiseMax(b) + pad, [&](int c) {
+      if (!close && segment_distance2<D>(changed_pts_[static_cast<std::size_t>(c)], a, b) <= near2) close = true;
+    });
+    reuse_[k] = close ? 1 : 2;
+  }
+}
+
 template <int D>
 void Planner<D>::sense(std::span<const Vec<D>> pos) {
   const int n = static_cast<int>(pos.size());
-  cx_ = RipsComplex<D>::build(pos, pdef_.R);
+  detect_moves(pos);
+  // Incremental while few moved (a push moves one path); rebuilding is cheaper past that.
+  if (have_prev_ && num_moved_ * 8 < pos.size()) cx_.update(pos, moved_now_);
+  else cx_.rebuild(pos, pdef_.R);
+  mark_dirty();
   const auto& edges = cx_.edges();
-  env_.sensing(pos, edges, los_);
-  sens_edges_.clear();
-  for (std::size_t e = 0; e < edges.size(); ++e)
-    if (los_[e]) sens_edges_.push_back(edges[e]);
-  // Motion-clear: a body can travel the sensing edge (decided per edge, in parallel, in place).
-  std::vector<std::uint8_t> clear(sens_edges_.size());
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::int64_t e = 0; e < static_cast<std::int64_t>(sens_edges_.size()); ++e) {
-    const auto& ed = sens_edges_[static_cast<std::size_t>(e)];
-    clear[static_cast<std::size_t>(e)] = env_.swept_clear(pos[ed[0]], pos[ed[1]]);
+  const std::size_t m = edges.size();
+  bodies_.build(pos, pdef_.R);
+  classify_edges(pos);
+  flags_.assign(m, 0);
+  todo_.clear();
+  todo_edges_.clear();
+  for (std::size_t e = 0; e < m; ++e) {
+    if (reuse_[e] == 2) {
+      flags_[e] = prev_flags_[static_cast<std::size_t>(prev_index_[e])];
+    } else {
+      todo_.push_back(static_cast<std::int64_t>(e));
+      todo_edges_.push_back(edges[e]);
+    }
   }
+  env_.sensing(pos, todo_edges_, los_);
+  const double r2 = 2 * rdef_.radius;
+  // Motion-clear (obstacles) and push-clear (2r from other bodies), per recomputed edge.
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::int64_t t = 0; t < static_cast<std::int64_t>(todo_.size()); ++t) {
+    const std::size_t k = static_cast<std::size_t>(todo_[static_cast<std::size_t>(t)]);
+    if (!los_[static_cast<std::size_t>(t)]) continue;
+    const auto& ed = edges[k];
+    const bool clear = reuse_[k] == 1
+                           ? (prev_flags_[static_cast<std::size_t>(prev_index_[k])] & kClear) != 0
+                           : env_.swept_clear(pos[ed[0]], pos[ed[1]]);
+    std::uint8_t f = kLos;
+    if (clear) {
+      f |= kClear;
+      if (!bodies_.segment_near_body(pos[ed[0]], pos[ed[1]], r2, true, ed[0], ed[1])) f |= kPush;
+    }
+    flags_[k] = f;
+  }
+  sens_edges_.clear();
   motion_edges_.clear();
-  for (std::size_t e = 0; e < sens_edges_.size(); ++e)
-    if (clear[e]) motion_edges_.push_back(sens_edges_[e]);
+  push_edges_.clear();
+  for (std::size_t e = 0; e < m; ++e) {
+    if (flags_[e] & kLos) sens_edges_.push_back(edges[e]);
+    if (flags_[e] & kClear) motion_edges_.push_back(edges[e]);
+    if (flags_[e] & kPush) push_edges_.push_back(edges[e]);
+  }
+  prev_pos_.assign(pos.begin(), pos.end());
+  prev_edges_.assign(edges.begin(), edges.end());
+  prev_flags_.swap(flags_);
   sensing_ = CsrGraph::from_edges(n, sens_edges_);
   motion_ = CsrGraph::from_edges(n, motion_edges_);
-  bodies_.build(pos, pdef_.R);
-  clear.assign(motion_edges_.size(), 0);
-  const double r2 = 2 * rdef_.radius;
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::int64_t e = 0; e < static_cast<std::int64_t>(motion_edges_.size()); ++e) {
-    const auto& ed = motion_edges_[static_cast<std::size_t>(e)];
-    clear[static_cast<std::size_t>(e)] =
-        !bodies_.segment_near_body(pos[ed[0]], pos[ed[1]], r2, true, ed[0], ed[1]);
-  }
-  push_edges_.clear();
-  for (std::size_t e = 0; e < motion_edges_.size(); ++e)
-    if (clear[e]) push_edges_.push_back(motion_edges_[e]);
   push_ = CsrGraph::from_edges(n, push_edges_);
   articulation_points(sensing_, is_cut_);
   hk_.resize(static_cast<std::size_t>(n));
@@ -87,10 +204,14 @@ void Planner<D>::sense(std::span<const Vec<D>> pos) {
 template <int D>
 void Planner<D>::fence_candidates(std::span<const Vec<D>> pos, std::vector<Candidate>& out,
                                   int& nf) {
-  const auto fences = find_fences<D>(cx_, pos, pdef_.R, pdef_.delta);
-  nf = static_cast<int>(fences.size());
+  std::vector<Fence<D>> fences =
+      have_prev_ ? find_fences<D>(cx_, pos, pdef_.R, pdef_.delta, dirty_, prev_fences_)
+                 : find_fences<D>(cx_, pos, pdef_.R, pdef_.delta);
+  prev_fences_.swap(fences);
+  const auto& fences_now = prev_fences_;
+  nf = static_cast<int>(fences_now.size());
   out.clear();
-  for (const auto& f : fences) {
+  for (const auto& f : fences_now) {
     for (const Side side : {Side::Positive, Side::Negative}) {
       const bool outer = side == Side::Positive ? f.outer_positive : f.outer_negative;
       const VirtualNode<D>& vn = side == Side::Positive ? f.node_positive : f.node_negative;

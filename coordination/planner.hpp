@@ -14,6 +14,7 @@
 #include "coordination/environment.hpp"
 #include "coordination/heuristic.hpp"
 #include "coordination/move.hpp"
+#include "topology/fences.hpp"
 #include "topology/graph.hpp"
 #include "topology/order.hpp"
 #include "topology/rips.hpp"
@@ -85,6 +86,9 @@ class Planner {
     Vec<D> p;
   };
   void sense(std::span<const Vec<D>> pos);
+  void detect_moves(std::span<const Vec<D>> pos);
+  void mark_dirty();
+  void classify_edges(std::span<const Vec<D>> pos);
   void fence_candidates(std::span<const Vec<D>> pos, std::vector<Candidate>& out, int& nf);
   void degenerate_candidates(std::span<const Vec<D>> pos, int k, std::vector<Candidate>& out);
   Reject feasible(std::span<const Vec<D>> pos, const Candidate& c, std::vector<int>& viewers) const;
@@ -118,6 +122,16 @@ class Planner {
   HopTree tree_;
   std::vector<int> leaves_;
   std::vector<std::uint8_t> moved_;
+  // Last step's edges and their facts (bit 0 sight, 1 swept-clear, 2 push-clear), reused for
+  // edges that nothing moved near (sense()).
+  std::vector<Vec<D>> prev_pos_, changed_pts_;
+  std::vector<std::array<int, 2>> prev_edges_, todo_edges_;
+  std::vector<std::uint8_t> prev_flags_, flags_, reuse_, moved_now_, dirty_;
+  std::vector<Fence<D>> prev_fences_;  // this step's fences once fence_candidates ran
+  bool have_prev_ = false;
+  std::size_t num_moved_ = 0;
+  std::vector<std::int64_t> prev_index_, todo_;
+  PointGrid<D> changed_;
 };
 
 }  // namespace ripsnav

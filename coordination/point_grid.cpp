@@ -31,7 +31,8 @@ void PointGrid<D>::build(std::span<const Vec<D>> pos, double cell) {
   cell_ = cell;
   pos_ = pos;
   const std::size_t n = pos.size();
-  std::vector<std::pair<std::uint64_t, int>> kv(n);
+  std::vector<std::pair<std::uint64_t, int>>& kv = kv_;  // reused: no allocation per step
+  kv.resize(n);
   for (std::size_t i = 0; i < n; ++i) kv[i] = {key_of(cell_of(pos[i])), static_cast<int>(i)};
   std::sort(kv.begin(), kv.end());
   keys_.resize(n);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "geometry/types.hpp"
@@ -36,6 +37,7 @@ class PointGrid {
   std::span<const Vec<D>> pos_;
   std::vector<std::uint64_t> keys_;  // sorted cell keys, one per body
   std::vector<int> ids_;             // body ids in key order (ascending within a cell)
+  std::vector<std::pair<std::uint64_t, int>> kv_;
 };
 
 template <int D>

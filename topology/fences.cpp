@@ -66,18 +66,34 @@ class ApexFinder {
 
 template <int D>
 std::vector<Fence<D>> find_fences(const RipsComplex<D>& cx, std::span<const Vec<D>> pts, double R,
-                                  double delta) {
+                                  double delta, std::span<const std::uint8_t> dirty,
+                                  std::span<const Fence<D>> previous) {
   RIPSNAV_ASSERT(static_cast<int>(pts.size()) == cx.num_vertices(),
                  "fence points must be the complex's vertices");
+  RIPSNAV_ASSERT(dirty.empty() || dirty.size() == pts.size(), "dirty flags per vertex");
   const auto ridges = cx.ridges();
+  const auto clean = [&](const std::array<int, D>& r) {
+    if (dirty.empty()) return false;
+    for (int m = 0; m < D; ++m)
+      if (dirty[static_cast<std::size_t>(r[m])]) return false;
+    return true;
+  };
+  const auto by_simplex = [](const Fence<D>& f, const std::array<int, D>& r) { return f.simplex < r; };
   std::vector<Fence<D>> fences;
   detail::collect_chunks(
       static_cast<int>(ridges.size()),
       [&](int lo, int hi, std::vector<Fence<D>>& out) {
         static thread_local std::vector<int> mark, mark2;
         ApexFinder<D> finder(cx, mark, mark2);
+        auto prev = lo < hi ? std::lower_bound(previous.begin(), previous.end(), ridges[lo], by_simplex)
+                            : previous.end();
         for (int r = lo; r < hi; ++r) {
           const std::array<int, D>& ridge = ridges[r];
+          if (clean(ridge)) {
+            prev = std::lower_bound(prev, previous.end(), ridge, by_simplex);
+            if (prev != previous.end() && prev->simplex == ridge) out.push_back(*prev);
+            continue;
+          }
           std::array<Vec<D>, D> v;
           for (int m = 0; m < D; ++m) v[m] = pts[ridge[m]];
           const std::span<const Vec<D>> fence(v);
@@ -102,6 +118,18 @@ std::vector<Fence<D>> find_fences(const RipsComplex<D>& cx, std::span<const Vec<
   return fences;
 }
 
+template <int D>
+std::vector<Fence<D>> find_fences(const RipsComplex<D>& cx, std::span<const Vec<D>> pts, double R,
+                                  double delta) {
+  return find_fences<D>(cx, pts, R, delta, {}, {});
+}
+
+template std::vector<Fence<2>> find_fences<2>(const RipsComplex<2>&, std::span<const Vec<2>>,
+                                              double, double, std::span<const std::uint8_t>,
+                                              std::span<const Fence<2>>);
+template std::vector<Fence<3>> find_fences<3>(const RipsComplex<3>&, std::span<const Vec<3>>,
+                                              double, double, std::span<const std::uint8_t>,
+                                              std::span<const Fence<3>>);
 template std::vector<Fence<2>> find_fences<2>(const RipsComplex<2>&, std::span<const Vec<2>>,
                                               double, double);
 template std::vector<Fence<3>> find_fences<3>(const RipsComplex<3>&, std::span<const Vec<3>>,

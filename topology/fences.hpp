@@ -6,6 +6,7 @@
 //    no apex; with no counted apex both sides are outer.
 #pragma once
 #include <array>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -28,5 +29,14 @@ struct Fence {
 template <int D>
 std::vector<Fence<D>> find_fences(const RipsComplex<D>& cx, std::span<const Vec<D>> pts, double R,
                                   double delta);
+
+// The same, reusing `previous` (this function's result on the points before some moved): a ridge
+// none of whose vertices is flagged `dirty` keeps its previous verdict. Sound when dirty covers
+// every moved vertex and every vertex adjacent to one before or after the move: then the ridge,
+// its coface apexes and their positions are all unchanged. Empty dirty = compute everything.
+template <int D>
+std::vector<Fence<D>> find_fences(const RipsComplex<D>& cx, std::span<const Vec<D>> pts, double R,
+                                  double delta, std::span<const std::uint8_t> dirty,
+                                  std::span<const Fence<D>> previous);
 
 }  // namespace ripsnav

@@ -68,7 +68,8 @@ void collect_edges(std::span<const Vec<D>> pts, double R, std::vector<std::array
 void build_adjacency(const std::vector<std::array<int, 2>>& edges, const std::vector<int>& up_count,
                      std::vector<int>& start, std::vector<int>& adj, std::vector<int>& up_begin) {
   const int n = static_cast<int>(up_count.size());
-  std::vector<int> low_fill(n, 0);
+  static thread_local std::vector<int> low_fill;
+  low_fill.assign(n, 0);
   for (const auto& e : edges) ++low_fill[e[1]];
   start.assign(n + 1, 0);
   for (int i = 0; i < n; ++i) start[i + 1] = start[i] + low_fill[i] + up_count[i];
@@ -138,14 +139,115 @@ void collect_cofaces(const std::vector<int>& start, const std::vector<int>& adj_
 
 template <int D>
 RipsComplex<D> RipsComplex<D>::build(std::span<const Vec<D>> pts, double R) {
-  RIPSNAV_ASSERT(std::isfinite(R) && R >= 0.0, "Rips radius must be finite and >= 0");
   RipsComplex cx;
-  cx.R_ = R;
-  std::vector<int> up_count, up_begin;
-  collect_edges<D>(pts, R, cx.edges_, up_count);
-  build_adjacency(cx.edges_, up_count, cx.adj_start_, cx.adj_, up_begin);
-  collect_cofaces<D>(cx.adj_start_, cx.adj_, up_begin, cx.triangles_, cx.tetrahedra_);
+  cx.rebuild(pts, R);
   return cx;
+}
+
+template <int D>
+void RipsComplex<D>::rebuild(std::span<const Vec<D>> pts, double R) {
+  RIPSNAV_ASSERT(std::isfinite(R) && R >= 0.0, "Rips radius must be finite and >= 0");
+  R_ = R;
+  static thread_local std::vector<int> up_count, up_begin;
+  collect_edges<D>(pts, R, edges_, up_count);
+  build_adjacency(edges_, up_count, adj_start_, adj_, up_begin);
+  collect_cofaces<D>(adj_start_, adj_, up_begin, triangles_, tetrahedra_);
+}
+
+namespace {
+
+// out = the elements of `kept` that pass keep(), merged with the sorted `added` (disjoint).
+template <class T, class Keep>
+void merge_kept(const std::vector<T>& kept, Keep&& keep, const std::vector<T>& added,
+                std::vector<T>& out) {
+  out.clear();
+  out.reserve(kept.size() + added.size());
+  auto a = added.begin();
+  for (const T& t : kept) {
+    if (!keep(t)) continue;
+    for (; a != added.end() && *a < t; ++a) out.push_back(*a);
+    out.push_back(t);
+  }
+  out.insert(out.end(), a, added.end());
+}
+
+}  // namespace
+
+template <int D>
+void RipsComplex<D>::update(std::span<const Vec<D>> pts, std::span<const std::uint8_t> moved) {
+  const int n = static_cast<int>(pts.size());
+  RIPSNAV_ASSERT(n == num_vertices() && moved.size() == pts.size(),
+                 "update needs the same vertices as the complex");
+  const auto still = [&](int v) { return moved[static_cast<std::size_t>(v)] == 0; };
+  // Edges with a moved endpoint, each once (from its smaller moved endpoint when both moved).
+  static thread_local NeighborGrid<D> grid;
+  static thread_local std::vector<std::array<int, 2>> new_edges, edges;
+  static thread_local std::vector<std::array<int, 3>> new_tris, tris;
+  static thread_local std::vector<std::array<int, 4>> new_tets, tets;
+  static thread_local std::vector<int> up_count, up_begin, mark, common, common2;
+  grid.assign(pts, R_);
+  new_edges.clear();
+  for (int i = 0; i < n; ++i) {
+    if (still(i)) continue;
+    grid.for_each_candidate_point(pts[i], [&](int j, const Vec<D>& pj) {
+      if (j == i || (!still(j) && j < i) || !within<D>(pts[i], pj, R_)) return;
+      new_edges.push_back({std::min(i, j), std::max(i, j)});
+    });
+  }
+  std::sort(new_edges.begin(), new_edges.end());
+  merge_kept(edges_, [&](const std::array<int, 2>& e) { return still(e[0]) && still(e[1]); },
+             new_edges, edges);
+  edges_.swap(edges);
+  up_count.assign(static_cast<std::size_t>(n), 0);
+  for (const auto& e : edges_) ++up_count[static_cast<std::size_t>(e[0])];
+  build_adjacency(edges_, up_count, adj_start_, adj_, up_begin);
+  // Cofaces with a moved vertex, each emitted by its smallest moved vertex m: m's neighbours,
+  // marked, and their common upper neighbours close triangles (and tetrahedra).
+  mark.assign(static_cast<std::size_t>(n), -1);
+  new_tris.clear();
+  new_tets.clear();
+  const auto first_moved = [&](auto s) {
+    for (int v : s)
+      if (!still(v)) return v;
+    return -1;
+  };
+  for (int m = 0; m < n; ++m) {
+    if (still(m)) continue;
+    const auto nm = neighbors(m);
+    for (int v : nm) mark[static_cast<std::size_t>(v)] = m;
+    common.resize(nm.size());
+    common2.resize(nm.size());
+    for (int j : nm) {
+      int nc = 0;
+      for (int k : neighbors(j))
+        if (k > j && mark[static_cast<std::size_t>(k)] == m) common[static_cast<std::size_t>(nc++)] = k;
+      for (int a = 0; a < nc; ++a) {
+        const int k = common[static_cast<std::size_t>(a)];
+        std::array<int, 3> t{m, j, k};
+        std::sort(t.begin(), t.end());
+        if (first_moved(t) == m) new_tris.push_back(t);
+        if constexpr (D == 3) {
+          const auto nk = neighbors(k);
+          const int nc2 = intersect_into(common.data() + a + 1, common.data() + nc, nk.data(),
+                                         nk.data() + nk.size(), common2.data());
+          for (int b = 0; b < nc2; ++b) {
+            std::array<int, 4> q{m, j, k, common2[static_cast<std::size_t>(b)]};
+            std::sort(q.begin(), q.end());
+            if (first_moved(q) == m) new_tets.push_back(q);
+          }
+        }
+      }
+    }
+  }
+  const auto all_still = [&](const auto& s) { return first_moved(s) < 0; };
+  std::sort(new_tris.begin(), new_tris.end());
+  merge_kept(triangles_, all_still, new_tris, tris);
+  triangles_.swap(tris);
+  if constexpr (D == 3) {
+    std::sort(new_tets.begin(), new_tets.end());
+    merge_kept(tetrahedra_, all_still, new_tets, tets);
+    tetrahedra_.swap(tets);
+  }
 }
 
 template <int D>

@@ -2,6 +2,7 @@
 // vertices are pairwise within R (inclusive, decided exactly).
 #pragma once
 #include <array>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -17,6 +18,13 @@ class RipsComplex {
   // per-thread chunk buffers) is kept thread-local between calls, so repeated builds touch no
   // fresh memory for it.
   static RipsComplex build(std::span<const Vec<D>> pts, double R);
+  // The same, into this object's storage (no allocation once it has grown to size).
+  void rebuild(std::span<const Vec<D>> pts, double R);
+  // The complex of `pts` when only the vertices flagged in `moved` differ from the points this
+  // complex was built on (same count, same R): simplices among unmoved vertices are kept, those
+  // with a moved vertex recomputed. Equal to rebuild(pts, radius()); O(E + T) plus the moved
+  // vertices' neighbourhoods, sequential.
+  void update(std::span<const Vec<D>> pts, std::span<const std::uint8_t> moved);
 
   int num_vertices() const { return static_cast<int>(adj_start_.size()) - 1; }
   double radius() const { return R_; }

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include "coordination/placement.hpp"
+#include "coordination/world_env.hpp"
 #include "geometry/predicates.hpp"
+#include "maps/generators.hpp"
 #include "geometry/rng.hpp"
 #include "test_env.hpp"
 #include "topology/graph.hpp"
@@ -172,6 +175,64 @@ TEST(Planner, FixedPointWhenNoLeafProgresses) {
   Planner<2> planner(def2(), RobotDef{}, env);
   planner.set_heuristic(h.get());
   EXPECT_EQ(planner.plan(pos).status, PlanStatus::FixedPoint);
+}
+
+
+// The planner reuses last step's edge facts, fences and complex (incremental sense). A planner
+// kept across a mission must decide exactly what a fresh planner decides on the same positions.
+template <int D>
+void expect_incremental_equals_fresh(const char* map, std::uint64_t seed, int robots, int steps) {
+  const Generated<D> g = [&] {
+    if constexpr (D == 2) return generate2(GeneratorDef{map, seed, 1.0});
+    else return generate3(GeneratorDef{map, seed, 1.0});
+  }();
+  WorldEnvironment<D> env(g.world, g.r, g.R);
+  const RobotDef robot{g.r, 1.0};
+  PlacementDef pd;
+  pd.count = robots;
+  pd.seed = seed;
+  std::vector<Vec<D>> pos = place_robots<D>(pd, g.start, g.R, robot, env);
+  PlannerDef def;
+  def.R = g.R;
+  def.delta = std::max(g.r, 0.15 * g.R);
+  const auto h = make_geodesic<D>(env, g.goal, {}, g.r);
+  Planner<D> kept(def, robot, env);
+  kept.set_heuristic(h.get());
+  int moved_steps = 0;
+  for (int s = 0; s < steps; ++s) {
+    SCOPED_TRACE(s);
+    Planner<D> fresh(def, robot, env);
+    fresh.set_heuristic(h.get());
+    const StepPlan<D> a = kept.plan(pos, true);
+    const StepPlan<D> b = fresh.plan(pos, true);
+    ASSERT_EQ(kept.sensing_edges(), fresh.sensing_edges());
+    ASSERT_EQ(kept.complex().edges(), fresh.complex().edges());
+    ASSERT_EQ(kept.complex().triangles(), fresh.complex().triangles());
+    ASSERT_EQ(a.status, b.status);
+    ASSERT_EQ(a.num_fences, b.num_fences);
+    ASSERT_EQ(a.records.size(), b.records.size());
+    for (std::size_t k = 0; k < a.records.size(); ++k) {
+      ASSERT_EQ(a.records[k].key, b.records[k].key);
+      ASSERT_EQ(a.records[k].reason, b.records[k].reason);
+    }
+    ASSERT_EQ(a.tail, b.tail);
+    ASSERT_EQ(a.path, b.path);
+    ASSERT_EQ(a.moves.size(), b.moves.size());
+    for (std::size_t k = 0; k < a.moves.size(); ++k) ASSERT_EQ(a.moves[k].to, b.moves[k].to);
+    if (a.status != PlanStatus::Moved) break;
+    ++moved_steps;
+    pos = apply(pos, a);
+  }
+  EXPECT_GT(moved_steps, steps / 2);
+}
+
+TEST(Planner, IncrementalSenseEqualsFresh2D) {
+  expect_incremental_equals_fresh<2>("thesis-dense", 2, 35, 120);
+  expect_incremental_equals_fresh<2>("thesis-sparse", 3, 60, 60);
+}
+
+TEST(Planner, IncrementalSenseEqualsFresh3D) {
+  expect_incremental_equals_fresh<3>("3d-window", 1, 30, 60);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "geometry/rng.hpp"
 #include "point_sets.hpp"
 
 namespace ripsnav {
@@ -155,6 +156,58 @@ void expect_thread_independent(const std::vector<Vec<D>>& pts, double R) {
 TEST(Rips, ThreadCountIndependent) {
   expect_thread_independent<2>(testing::mixed_points<2>(11, 5000, 40.0, 1.0), 1.0);
   expect_thread_independent<3>(testing::mixed_points<3>(12, 5000, 9.0, 1.0), 1.0);
+}
+
+
+// update() after moving a random subset (including moves onto other points, onto exact-R
+// distances, and sets where every vertex moved) equals a fresh build, several steps in a row.
+template <int D>
+void expect_update_equals_build(std::uint64_t seed, int n, double extent) {
+  std::vector<Vec<D>> pts = testing::mixed_points<D>(seed, n, extent, 1.0);
+  RipsComplex<D> cx = RipsComplex<D>::build(pts, 1.0);
+  Rng rng(seed * 7 + 1);
+  for (int step = 0; step < 12; ++step) {
+    SCOPED_TRACE(step);
+    std::vector<std::uint8_t> moved(pts.size(), 0);
+    const double frac = step == 11 ? 1.0 : (step % 3 == 0 ? 0.02 : 0.2);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (rng.uniform(0, 1) >= frac) continue;
+      moved[i] = 1;
+      const int kind = static_cast<int>(rng.uniform(0, 3));
+      if (kind == 0) {
+        pts[i] = pts[static_cast<std::size_t>(rng.uniform(0, pts.size() - 1))];  // coincident
+      } else if (kind == 1) {
+        Vec<D> e = Vec<D>::Zero();
+        e[0] = 1.0;  // exactly R from another point
+        pts[i] = pts[static_cast<std::size_t>(rng.uniform(0, pts.size() - 1))] + e;
+      } else {
+        for (int d = 0; d < D; ++d) pts[i][d] += rng.uniform(-0.7, 0.7);
+      }
+    }
+    cx.update(pts, moved);
+    const auto ref = RipsComplex<D>::build(pts, 1.0);
+    ASSERT_EQ(cx.edges(), ref.edges());
+    ASSERT_EQ(cx.triangles(), ref.triangles());
+    ASSERT_EQ(cx.tetrahedra(), ref.tetrahedra());
+    for (int i = 0; i < cx.num_vertices(); ++i) ASSERT_EQ(nbrs(cx, i), nbrs(ref, i));
+  }
+}
+
+TEST(Rips, UpdateEqualsBuild2D) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) expect_update_equals_build<2>(seed, 400, 8.0);
+}
+
+TEST(Rips, UpdateEqualsBuild3D) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) expect_update_equals_build<3>(seed, 300, 3.0);
+}
+
+TEST(Rips, UpdateWithNothingMovedKeepsTheComplex) {
+  const auto pts = testing::mixed_points<2>(5, 200, 5.0, 1.0);
+  auto cx = RipsComplex<2>::build(pts, 1.0);
+  const auto ref = cx;
+  cx.update(pts, std::vector<std::uint8_t>(pts.size(), 0));
+  EXPECT_EQ(cx.edges(), ref.edges());
+  EXPECT_EQ(cx.triangles(), ref.triangles());
 }
 
 }  // namespace

@@ -1,0 +1,134 @@
+// Per-step cost of the centralized planner on scaled built-in maps (thesis-sparse in 2D,
+// 3d-sparse in 3D), with and without the per-step certificate. Each iteration is one mission
+// step: plan on the current positions, then execute the push, so the team keeps advancing from
+// its start cluster as in a real run. The map scale grows with N so that the start region holds
+// the team at the default placement density; the heuristic is euclidean (the geodesic field is
+// computed once per mission and is not a per-step cost).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "coordination/certificate.hpp"
+#include "coordination/heuristic.hpp"
+#include "coordination/placement.hpp"
+#include "coordination/planner.hpp"
+#include "coordination/world_env.hpp"
+#include "maps/generators.hpp"
+
+namespace ripsnav {
+namespace {
+
+template <int D>
+struct Mission {
+  explicit Mission(Generated<D> g) : map(std::move(g)) {}
+  Generated<D> map;
+  std::unique_ptr<WorldEnvironment<D>> env;
+  std::unique_ptr<GoalHeuristic<D>> h;
+  std::unique_ptr<Planner<D>> planner;
+  std::unique_ptr<Certifier<D>> cert;
+  std::vector<Vec<D>> pos, before;
+  int steps = 0;
+};
+
+// Scale at which the start region's clear ball roughly holds n robots at density 8 neighbours.
+double scale_for(int dim, int n) {
+  return dim == 2 ? std::clamp(std::sqrt(n / 35.0), 1.0, 10.0) : std::clamp(std::cbrt(n / 50.0), 1.0, 2.0);
+}
+
+template <int D>
+Mission<D>& mission(int n) {
+  static std::map<int, std::unique_ptr<Mission<D>>> cache;
+  auto& slot = cache[n];
+  if (slot) return *slot;
+  const GeneratorDef g{D == 2 ? "thesis-sparse" : "3d-sparse", 1, scale_for(D, n)};
+  if constexpr (D == 2) slot = std::make_unique<Mission<D>>(generate2(g));
+  else slot = std::make_unique<Mission<D>>(generate3(g));
+  Mission<D>& m = *slot;
+  const RobotDef robot{m.map.r, 1.0};
+  m.env = std::make_unique<WorldEnvironment<D>>(m.map.world, m.map.r, m.map.R);
+  PlacementDef pd;
+  pd.count = n;
+  m.pos = place_robots<D>(pd, m.map.start, m.map.R, robot, *m.env);
+  PlannerDef pdef;
+  pdef.R = m.map.R;
+  pdef.delta = std::max(m.map.r, 0.15 * m.map.R);
+  m.h = make_euclidean<D>(m.map.goal);
+  m.planner = std::make_unique<Planner<D>>(pdef, robot, *m.env);
+  m.planner->set_heuristic(m.h.get());
+  m.cert = std::make_unique<Certifier<D>>(m.map.world, CertDef{m.map.R, m.map.r});
+  return m;
+}
+
+// Steps differ (the team deforms), so the median and p90 say more than the mean.
+void quantiles(benchmark::State& state, std::vector<double> ms) {
+  if (ms.empty()) return;
+  std::sort(ms.begin(), ms.end());
+  state.counters["median_ms"] = ms[ms.size() / 2];
+  state.counters["p90_ms"] = ms[std::min(ms.size() - 1, ms.size() * 9 / 10)];
+}
+
+template <int D>
+void step_bench(benchmark::State& state, bool certify) {
+  const int n = static_cast<int>(state.range(0));
+  Mission<D>& m = mission<D>(n);
+  long moved = 0, fixed = 0, bad = 0;
+  std::vector<double> ms;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const StepPlan<D> plan = m.planner->plan(m.pos);
+    m.before = m.pos;
+    for (const Move<D>& mv : plan.moves) m.pos[static_cast<std::size_t>(mv.robot)] = mv.to;
+    moved += static_cast<long>(plan.moves.size());
+    fixed += plan.status == PlanStatus::FixedPoint;
+    if (certify) bad += !m.cert->step(m.steps, m.before, plan.moves, m.pos).ok();
+    ++m.steps;
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                     .count());
+    benchmark::DoNotOptimize(plan.tail);
+  }
+  quantiles(state, ms);
+  state.counters["robots"] = static_cast<double>(m.pos.size());
+  state.counters["moved/step"] = benchmark::Counter(static_cast<double>(moved),
+                                                    benchmark::Counter::kAvgIterations);
+  state.counters["fixed_points"] = static_cast<double>(fixed);
+  if (certify) state.counters["violations"] = static_cast<double>(bad);
+}
+
+// Certification alone, on the configuration the mission has reached (no push: moves empty).
+template <int D>
+void certify_bench(benchmark::State& state) {
+  Mission<D>& m = mission<D>(static_cast<int>(state.range(0)));
+  long bad = 0;
+  for (auto _ : state) bad += !m.cert->step(m.steps, m.pos, {}, m.pos).ok();
+  state.counters["robots"] = static_cast<double>(m.pos.size());
+  state.counters["violations"] = static_cast<double>(bad);
+}
+
+void BM_PlannerStep2D(benchmark::State& s) { step_bench<2>(s, false); }
+void BM_PlannerStepCertified2D(benchmark::State& s) { step_bench<2>(s, true); }
+void BM_PlannerStep3D(benchmark::State& s) { step_bench<3>(s, false); }
+void BM_PlannerStepCertified3D(benchmark::State& s) { step_bench<3>(s, true); }
+void BM_Certify2D(benchmark::State& s) { certify_bench<2>(s); }
+void BM_Certify3D(benchmark::State& s) { certify_bench<3>(s); }
+
+// Fixed iteration counts: a step changes the configuration, so every run of the binary measures
+// the same sequence of steps (steps 1..K of the mission).
+BENCHMARK(BM_PlannerStep2D)->Arg(100)->Arg(1000)->Arg(10000)->Iterations(60)
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlannerStepCertified2D)->Arg(100)->Arg(1000)->Arg(10000)->Iterations(30)
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Certify2D)->Arg(100)->Arg(1000)->Arg(10000)->Iterations(20)
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlannerStep3D)->Arg(1000)->Iterations(60)->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_PlannerStepCertified3D)->Arg(1000)->Iterations(30)->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_Certify3D)->Arg(1000)->Iterations(20)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace ripsnav
