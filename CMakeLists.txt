@@ -45,6 +45,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(octomap REQUIRED)  # imported target `octomap` (links octomath)
 find_package(PkgConfig REQUIRED)
 
 execute_process(COMMAND git describe --always --dirty --tags

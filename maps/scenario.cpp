@@ -18,6 +18,7 @@
 #include "maps/map_text.hpp"
 #include "maps/mesh.hpp"
 #include "maps/movingai.hpp"
+#include "maps/octomap.hpp"
 #include "maps/points_csv.hpp"
 #include "maps/ros_map.hpp"
 #include "maps/world_json.hpp"
@@ -36,6 +37,8 @@ const char* to_string(MapSource v) {
       return "mesh";
     case MapSource::WorldJson:
       return "world";
+    case MapSource::OctoMap:
+      return "octomap";
   }
   return "?";
 }
@@ -232,6 +235,7 @@ MapSource source_from_extension(const std::string& file) {
   if (iequals_suffix(file, ".off") || iequals_suffix(file, ".obj") || iequals_suffix(file, ".stl"))
     return MapSource::Mesh;
   if (iequals_suffix(file, ".json")) return MapSource::WorldJson;
+  if (iequals_suffix(file, ".bt")) return MapSource::OctoMap;
   return MapSource::Builtin;  // "unknown"
 }
 
@@ -285,18 +289,40 @@ void parse_map(const Parser& p, const YAML::Node& n, int dim, const YAML::Node& 
                                    {{"movingai", MapSource::MovingAi},
                                     {"ros", MapSource::Ros},
                                     {"mesh", MapSource::Mesh},
-                                    {"world", MapSource::WorldJson}});
+                                    {"world", MapSource::WorldJson},
+                                    {"octomap", MapSource::OctoMap}});
   } else {
     m.source = source_from_extension(m.file);
     if (m.source == MapSource::Builtin)
       p.fail(file,
              "map.file: cannot tell the format of " + maptext::quote(file.Scalar()) +
-                 " from its extension (.map, .yaml, .off, .obj, .stl, .json); set map.format");
+                 " from its extension (.map, .yaml, .off, .obj, .stl, .json, .bt); set map.format");
   }
-  const int file_dim = m.source == MapSource::Mesh ? 3 : m.source == MapSource::WorldJson ? 0 : 2;
+  const int file_dim = m.source == MapSource::Mesh || m.source == MapSource::OctoMap ? 3
+                       : m.source == MapSource::WorldJson                            ? 0
+                                                                                     : 2;
+  auto unknown = [&] {
+    if (const auto* e = f.find("unknown"))
+      m.unknown = p.choice<UnknownCells>(
+          e->second, "map.unknown",
+          {{"occupied", UnknownCells::Occupied}, {"free", UnknownCells::Free}});
+  };
+  auto bounds = [&] {
+    if (const auto* e = f.find("bounds")) {
+      const Fields b = p.fields(e->second, "map.bounds", {"min", "max"});
+      m.bounds_min = p.point(p.require(b, "min"), "map.bounds.min", 3);
+      m.bounds_max = p.point(p.require(b, "max"), "map.bounds.max", 3);
+      for (int k = 0; k < 3; ++k)
+        if (!(m.bounds_min[k] < m.bounds_max[k]))
+          p.fail(b.find("max")->second, "map.bounds: expected min < max on every axis, got " +
+                                            fmt(m.bounds_min[k]) + " >= " + fmt(m.bounds_max[k]) +
+                                            " on axis " + "xyz"[k]);
+    }
+  };
   if (file_dim != 0 && file_dim != dim)
-    p.fail(dim_node, "dim: expected " + std::to_string(file_dim) + " for a " + to_string(m.source) +
-                         " map, got " + std::to_string(dim));
+    p.fail(dim_node, "dim: expected " + std::to_string(file_dim) +
+                         (m.source == MapSource::OctoMap ? " for an " : " for a ") +
+                         to_string(m.source) + " map, got " + std::to_string(dim));
   switch (m.source) {
     case MapSource::MovingAi:
       only({"file", "format", "resolution", "origin"}, "a movingai map");
@@ -307,23 +333,16 @@ void parse_map(const Parser& p, const YAML::Node& n, int dim, const YAML::Node& 
     case MapSource::Ros:
       only({"file", "format", "scale", "unknown"}, "a ros map");
       if (const auto* e = f.find("scale")) m.scale = p.positive(e->second, "map.scale");
-      if (const auto* e = f.find("unknown"))
-        m.unknown = p.choice<UnknownCells>(
-            e->second, "map.unknown",
-            {{"occupied", UnknownCells::Occupied}, {"free", UnknownCells::Free}});
+      unknown();
       break;
     case MapSource::Mesh:
       only({"file", "format", "bounds"}, "a mesh map");
-      if (const auto* e = f.find("bounds")) {
-        const Fields b = p.fields(e->second, "map.bounds", {"min", "max"});
-        m.bounds_min = p.point(p.require(b, "min"), "map.bounds.min", 3);
-        m.bounds_max = p.point(p.require(b, "max"), "map.bounds.max", 3);
-        for (int k = 0; k < 3; ++k)
-          if (!(m.bounds_min[k] < m.bounds_max[k]))
-            p.fail(b.find("max")->second, "map.bounds: expected min < max on every axis, got " +
-                                              fmt(m.bounds_min[k]) + " >= " + fmt(m.bounds_max[k]) +
-                                              " on axis " + "xyz"[k]);
-      }
+      bounds();
+      break;
+    case MapSource::OctoMap:
+      only({"file", "format", "bounds", "unknown"}, "an octomap map");
+      bounds();
+      unknown();
       break;
     case MapSource::WorldJson:
       only({"file", "format"}, "a world map");
@@ -644,8 +663,10 @@ std::string emit_map(const MapSpec& m) {
       o << "  scale: " << fmt(m.scale) << "\n  unknown: " << to_string(m.unknown) << "\n";
       break;
     case MapSource::Mesh:
+    case MapSource::OctoMap:
       if (!m.bounds_min.empty())
         o << "  bounds: {min: " << list(m.bounds_min) << ", max: " << list(m.bounds_max) << "}\n";
+      if (m.source == MapSource::OctoMap) o << "  unknown: " << to_string(m.unknown) << "\n";
       break;
     default:
       break;
@@ -785,6 +806,15 @@ ScenarioWorld load_world(const Scenario& s) {
         o.bounds = Aabb3{Vec3(m.bounds_min[0], m.bounds_min[1], m.bounds_min[2]),
                          Vec3(m.bounds_max[0], m.bounds_max[1], m.bounds_max[2])};
       MeshWorld w = load_mesh(m.file, o);
+      return {std::move(w.world), std::move(w.warnings), 0};
+    }
+    case MapSource::OctoMap: {
+      OctoMapOptions o;
+      if (!m.bounds_min.empty())
+        o.bounds = Aabb3{Vec3(m.bounds_min[0], m.bounds_min[1], m.bounds_min[2]),
+                         Vec3(m.bounds_max[0], m.bounds_max[1], m.bounds_max[2])};
+      o.unknown_is_free = m.unknown == UnknownCells::Free;
+      OctoMapWorld w = load_octomap(m.file, o);
       return {std::move(w.world), std::move(w.warnings), 0};
     }
     case MapSource::WorldJson: {

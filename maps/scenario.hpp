@@ -9,6 +9,8 @@
 //       movingai (.map):  resolution (1), origin ([0, 0]: the map's lower-left corner)
 //       ros (.yaml/.yml): scale (1: multiplies every coordinate), unknown (occupied | free)
 //       mesh (.off/.obj/.stl): bounds {min: [x,y,z], max: [x,y,z]} (default: mesh box + 25%)
+//       octomap (.bt):    bounds {min, max} (default: the box of the octree's known voxels),
+//                         unknown (occupied | free); dim 3 (maps/octomap.hpp)
 //       world (.json):    world.json written by ripsnav (maps/world_json.hpp); no options
 //   radius: 10                          B  R, communication = sensing radius, > 0
 //   delta: 1.5                          max(r, 0.15 R); r <= delta < R/2
@@ -57,7 +59,7 @@
 
 namespace ripsnav {
 
-enum class MapSource : std::uint8_t { Builtin, MovingAi, Ros, Mesh, WorldJson };
+enum class MapSource : std::uint8_t { Builtin, MovingAi, Ros, Mesh, WorldJson, OctoMap };
 enum class UnknownCells : std::uint8_t { Occupied, Free };
 enum class Heuristic : std::uint8_t { Geodesic, Euclidean };
 enum class PlannerMode : std::uint8_t { Centralized, Decentralized };
@@ -75,9 +77,9 @@ struct MapSpec {
   std::string file;                      // files: resolved path
   double resolution = 1.0;               // MovingAi
   std::vector<double> origin{0.0, 0.0};  // MovingAi
-  std::vector<double> bounds_min;        // Mesh: empty = mesh box + margin
+  std::vector<double> bounds_min;        // Mesh, OctoMap: empty = the loader's default
   std::vector<double> bounds_max;
-  UnknownCells unknown = UnknownCells::Occupied;  // Ros
+  UnknownCells unknown = UnknownCells::Occupied;  // Ros, OctoMap
   bool operator==(const MapSpec&) const = default;
 };
 
@@ -164,8 +166,8 @@ double auto_goal_radius(int dim, std::int64_t n, double R, double delta);
 double goal_radius(const Scenario& s, std::int64_t n);
 
 // The world of the scenario's map: a built-in generator, or the file through maps/movingai.hpp,
-// maps/ros_map.hpp, maps/mesh.hpp, maps/world_json.hpp. Errors in a map file are InputError on
-// that file; a dimension mismatch (world.json) names the scenario's `dim`.
+// maps/ros_map.hpp, maps/mesh.hpp, maps/world_json.hpp, maps/octomap.hpp. Errors in a map file
+// are InputError on that file; a dimension mismatch (world.json) names the scenario's `dim`.
 struct ScenarioWorld {
   std::variant<World2, World3> world;
   std::vector<std::string> warnings;  // from the loaders

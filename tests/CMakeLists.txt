@@ -17,7 +17,8 @@ endfunction()
 
 ripsnav_module_tests(geometry ripsnav::geometry CGAL::CGAL)
 ripsnav_module_tests(topology ripsnav::topology)
-ripsnav_module_tests(maps ripsnav::maps)
+# The OctoMap tests write their own trees with OctoMap.
+ripsnav_module_tests(maps ripsnav::maps octomap)
 if(TARGET ripsnav_coordination)
   ripsnav_module_tests(coordination ripsnav::coordination)
 endif()
