@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <string>
 #include <memory>
 #include <vector>
 
@@ -78,12 +79,14 @@ void step_bench(benchmark::State& state, bool certify) {
   Mission<D>& m = mission<D>(n);
   long moved = 0, fixed = 0, bad = 0;
   std::vector<double> ms;
+  std::array<double, kPlanPhases> phase{};
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     const StepPlan<D> plan = m.planner->plan(m.pos);
     m.before = m.pos;
     for (const Move<D>& mv : plan.moves) m.pos[static_cast<std::size_t>(mv.robot)] = mv.to;
     moved += static_cast<long>(plan.moves.size());
+    for (std::size_t p = 0; p < kPlanPhases; ++p) phase[p] += plan.phase_ms[p];
     fixed += plan.status == PlanStatus::FixedPoint;
     if (certify) bad += !m.cert->step(m.steps, m.before, plan.moves, m.pos).ok();
     ++m.steps;
@@ -92,6 +95,10 @@ void step_bench(benchmark::State& state, bool certify) {
     benchmark::DoNotOptimize(plan.tail);
   }
   quantiles(state, ms);
+  static constexpr const char* kNames[] = {"complex", "edges", "graphs", "fences", "search"};
+  for (std::size_t p = 0; p < kPlanPhases; ++p)
+    state.counters[std::string(kNames[p]) + "_ms"] =
+        phase[p] / static_cast<double>(std::max<std::size_t>(1, ms.size()));
   state.counters["robots"] = static_cast<double>(m.pos.size());
   state.counters["moved/step"] = benchmark::Counter(static_cast<double>(moved),
                                                     benchmark::Counter::kAvgIterations);

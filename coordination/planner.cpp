@@ -1,6 +1,7 @@
 #include "coordination/planner.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <numeric>
 
 #include "geometry/assert.hpp"
@@ -33,6 +34,15 @@ const char* to_string(Reject r) {
     case Reject::CapReached: return "cap_reached";
   }
   return "?";
+}
+
+template <int D>
+void Planner<D>::lap(PlanPhase p) {
+  const auto now = std::chrono::steady_clock::now();
+  if (lap_plan_ != nullptr)
+    lap_plan_->phase_ms[static_cast<std::size_t>(p)] +=
+        std::chrono::duration<double, std::milli>(now - lap_t_).count();
+  lap_t_ = now;
 }
 
 template <int D>
@@ -143,6 +153,7 @@ void Planner<D>::sense(std::span<const Vec<D>> pos) {
   if (have_prev_ && num_moved_ * 8 < pos.size()) cx_.update(pos, moved_now_);
   else cx_.rebuild(pos, pdef_.R);
   mark_dirty();
+  lap(PlanPhase::Complex);
   const auto& edges = cx_.edges();
   const std::size_t m = edges.size();
   bodies_.build(pos, pdef_.R);
@@ -187,6 +198,7 @@ void Planner<D>::sense(std::span<const Vec<D>> pos) {
   prev_pos_.assign(pos.begin(), pos.end());
   prev_edges_.assign(edges.begin(), edges.end());
   prev_flags_.swap(flags_);
+  lap(PlanPhase::Edges);
   sensing_ = CsrGraph::from_edges(n, sens_edges_);
   motion_ = CsrGraph::from_edges(n, motion_edges_);
   push_ = CsrGraph::from_edges(n, push_edges_);
@@ -194,10 +206,6 @@ void Planner<D>::sense(std::span<const Vec<D>> pos) {
   hk_.resize(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) hk_[static_cast<std::size_t>(i)] = h_->value(pos[i]);
-  mid_.resize(sens_edges_.size());
-  for (std::size_t e = 0; e < sens_edges_.size(); ++e)
-    mid_[e] = 0.5 * (pos[sens_edges_[e][0]] + pos[sens_edges_[e][1]]);
-  mids_.build(mid_, pdef_.R);
   moved_.assign(static_cast<std::size_t>(n), 0);
 }
 
@@ -262,13 +270,15 @@ Reject Planner<D>::feasible(std::span<const Vec<D>> pos, const Candidate& c,
   if (!env_.body_fits(c.p)) return Reject::Obstacle;
   if (bodies_.any_closer_than(c.p, 2 * r)) return Reject::BodyOverlap;
   // Theorem 1 needs the tree's edges to survive: no sensing segment may touch the new body.
+  // A segment of length <= R within r of p has an endpoint within R/2 + r of p: scan the sensing
+  // edges of the robots in that box (each edge may be seen from both ends; the answer is an "any").
   bool cuts = false;
   const Vec<D> m = Vec<D>::Constant(0.5 * pdef_.R + r);
-  mids_.for_each_in_box(c.p - m, c.p + m, [&](int e) {
-    if (cuts) return;
-    const auto& ed = sens_edges_[static_cast<std::size_t>(e)];
-    if (compare_point_segment_distance<D>(c.p, pos[ed[0]], pos[ed[1]], r) != Sign::Positive)
-      cuts = true;
+  bodies_.for_each_in_box(c.p - m, c.p + m, [&](int v) {
+    for (const int w : sensing_.neighbors(v)) {
+      if (cuts) return;
+      if (compare_point_segment_distance<D>(c.p, pos[v], pos[w], r) != Sign::Positive) cuts = true;
+    }
   });
   if (cuts) return Reject::CutsSensingEdge;
   viewers.clear();
@@ -397,17 +407,26 @@ template <int D>
 StepPlan<D> Planner<D>::plan(std::span<const Vec<D>> pos, bool record) {
   RIPSNAV_ASSERT(h_ != nullptr, "planner needs a heuristic");
   StepPlan<D> plan;
+  lap_plan_ = &plan;
+  lap_t_ = std::chrono::steady_clock::now();
   sense(pos);
   plan.comm_components = connected_components(CsrGraph::from_edges(static_cast<int>(pos.size()), cx_.edges()), labels_);
   plan.sensing_components = connected_components(sensing_, labels_);
+  lap(PlanPhase::Graphs);
   std::vector<Candidate> cands;
   fence_candidates(pos, cands, plan.num_fences);
-  if (try_kind(pos, cands, record, plan)) return plan;
+  lap(PlanPhase::Fences);
+  const auto done = [&] {
+    lap(PlanPhase::Search);
+    lap_plan_ = nullptr;
+  };
+  if (try_kind(pos, cands, record, plan)) return done(), plan;
   for (int k = D - 2; k >= 0; --k) {
     degenerate_candidates(pos, k, cands);
-    if (try_kind(pos, cands, record, plan)) return plan;
+    if (try_kind(pos, cands, record, plan)) return done(), plan;
   }
   plan.status = PlanStatus::FixedPoint;
+  done();
   return plan;
 }
 

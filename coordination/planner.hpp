@@ -4,6 +4,7 @@
 //  leaf as tail -> sequential push checked for bodies of radius r.
 #pragma once
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -40,6 +41,13 @@ const char* to_string(Reject r);
 
 enum class PlanStatus : std::uint8_t { Moved, FixedPoint };
 
+// Where a step's planning time goes (StepPlan::phase_ms), for benchmarks and profiling:
+// Complex = moves detected, Rips complex updated; Edges = sight, swept and push clearance of the
+// edges; Graphs = CSR graphs, cut vertices, heuristic values, indices; Fences = fences and their
+// candidates; Search = candidates tried (feasibility, trees, tails, pushes, degenerate kinds).
+enum class PlanPhase : std::uint8_t { Complex, Edges, Graphs, Fences, Search };
+inline constexpr std::size_t kPlanPhases = 5;
+
 template <int D>
 struct CandidateRecord {
   CandidateKey key;
@@ -64,6 +72,7 @@ struct StepPlan {
   int sensing_components = 0;
   int num_fences = 0;
   int candidates_examined = 0;
+  std::array<double, kPlanPhases> phase_ms{};  // wall-clock per PlanPhase
   std::vector<CandidateRecord<D>> records;  // filled only when recording
 };
 
@@ -86,6 +95,7 @@ class Planner {
     Vec<D> p;
   };
   void sense(std::span<const Vec<D>> pos);
+  void lap(PlanPhase p);  // adds the time since the last lap to the current plan's phase p
   void detect_moves(std::span<const Vec<D>> pos);
   void mark_dirty();
   void classify_edges(std::span<const Vec<D>> pos);
@@ -117,8 +127,6 @@ class Planner {
   std::vector<int> labels_;
   std::vector<double> hk_;
   PointGrid<D> bodies_;
-  std::vector<Vec<D>> mid_;  // sensing-edge midpoints
-  PointGrid<D> mids_;
   HopTree tree_;
   std::vector<int> leaves_;
   std::vector<std::uint8_t> moved_;
@@ -129,6 +137,8 @@ class Planner {
   std::vector<std::uint8_t> prev_flags_, flags_, reuse_, moved_now_, dirty_;
   std::vector<Fence<D>> prev_fences_;  // this step's fences once fence_candidates ran
   bool have_prev_ = false;
+  StepPlan<D>* lap_plan_ = nullptr;
+  std::chrono::steady_clock::time_point lap_t_;
   std::size_t num_moved_ = 0;
   std::vector<std::int64_t> prev_index_, todo_;
   PointGrid<D> changed_;

@@ -195,7 +195,7 @@ Sign ahead_of_edge(const Vec3& a, const Vec3& b, const Vec3& g, const Vec3& p) {
 // rational t = (p-a).e / e.e: t <= 0 -> nearest point a, t >= 1 -> b, otherwise the squared
 // distance is w.w - (w.e)^2 / e.e and, as e.e > 0, its comparison with c^2 is polynomial.
 template <int D>
-Sign compare_point_segment_distance(const Vec<D>& p, const Vec<D>& a, const Vec<D>& b, double c) {
+[[gnu::noinline]] Sign compare_point_segment_distance_exact(const Vec<D>& p, const Vec<D>& a, const Vec<D>& b, double c) {
   RIPSNAV_ASSERT(std::isfinite(c), "non-finite distance bound");
   const double r = std::fabs(c);  // only c^2 matters
   if (a == b) return compare_distance<D>(p, a, r);
@@ -216,6 +216,42 @@ Sign compare_point_segment_distance(const Vec<D>& p, const Vec<D>& a, const Vec<
     const NT we = dot(w, e);
     return (dot(w, w) - NT(r) * NT(r)) * dot(e, e) - we * we;
   });
+}
+
+// Static filter for the three signs above, in double. Each polynomial is evaluated with at most
+// 7 dependent roundings (differences, products, D <= 3 terms, the final combination), so its
+// error is below 7u times the same polynomial in absolute values (first order; the second-order
+// terms are far below the 2x slack of 16u / 32u, and the bound's own rounding below 3u). Sums of
+// absolute values under 2^-900 (where underflow could matter) and any inf/NaN take the exact
+// path, as does every sign the filter cannot certify.
+template <int D>
+Sign compare_point_segment_distance(const Vec<D>& p, const Vec<D>& a, const Vec<D>& b, double c) {
+  RIPSNAV_ASSERT(std::isfinite(c), "non-finite distance bound");
+  const double r = std::fabs(c);
+  if (a == b) return compare_distance<D>(p, a, r);
+  double we = 0, we_abs = 0, wbe = 0, wbe_abs = 0, ww = 0, ee = 0;
+  for (int i = 0; i < D; ++i) {
+    const double e = b[i] - a[i], w = p[i] - a[i], wb = p[i] - b[i];
+    we += w * e;
+    we_abs += std::fabs(w * e);
+    wbe += wb * e;
+    wbe_abs += std::fabs(wb * e);
+    ww += w * w;
+    ee += e * e;
+  }
+  constexpr double kTiny = 0x1p-900, kLin = 16 * kU, kQuad = 32 * kU;
+  if (!(we_abs >= kTiny && wbe_abs >= kTiny && we_abs <= DBL_MAX && wbe_abs <= DBL_MAX))
+    return compare_point_segment_distance_exact<D>(p, a, b, c);
+  if (we < -kLin * we_abs) return compare_distance<D>(p, a, r);  // projection before a
+  if (!(we > kLin * we_abs)) return compare_point_segment_distance_exact<D>(p, a, b, c);
+  if (wbe > kLin * wbe_abs) return compare_distance<D>(p, b, r);  // projection past b
+  if (!(wbe < -kLin * wbe_abs)) return compare_point_segment_distance_exact<D>(p, a, b, c);
+  const double r2 = r * r;
+  const double v = (ww - r2) * ee - we * we;
+  const double bound = kQuad * ((ww + r2) * ee + we_abs * we_abs);
+  if (bound >= kTiny && bound <= DBL_MAX && std::fabs(v) > bound)
+    return v > 0 ? Sign::Positive : Sign::Negative;
+  return compare_point_segment_distance_exact<D>(p, a, b, c);
 }
 
 template Side side_of_fence<2>(std::span<const Vec2>, const Vec2&);

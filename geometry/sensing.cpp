@@ -141,6 +141,9 @@ struct SensingScene<D>::Impl {
   std::vector<Vec<D>> centres;
   BodyIndex<D> bodies;
   std::vector<std::uint8_t> flags;
+  std::vector<Vec<D>> changed;           // update(): old and new centres of the movers
+  std::vector<std::uint8_t> refresh;     // update(): endpoints whose flags are recomputed
+  std::vector<std::uint32_t> near;
   std::vector<std::uint32_t> prev_segment;  // 2D: the segment ending where segment s starts
   // 3D padding primitives -> the triangles they stand for.
   std::vector<Vec3> vertices3;
@@ -357,15 +360,37 @@ struct SensingScene<D>::Impl {
 
   // ---- robots ----
 
+  // Endpoint flags depend on the obstacles and on the bodies within r + 6m, so after a step that
+  // moved few robots only the movers and the robots near a mover's old or new centre are
+  // re-flagged (BodyIndex::candidates is a superset, so nothing that changed is missed).
   void update(std::span<const Vec<D>> positions) {
+    for (const Vec<D>& p : positions) RIPSNAV_ASSERT(p.allFinite(), "non-finite robot position");
+    const std::size_t n = positions.size();
+    const bool incremental = n == centres.size() && flags.size() == n;
+    changed.clear();
+    if (incremental) {
+      for (std::size_t k = 0; k < n; ++k) {
+        if (positions[k] == centres[k]) continue;
+        changed.push_back(centres[k]);
+        changed.push_back(positions[k]);
+      }
+    }
     centres.assign(positions.begin(), positions.end());
-    for (const Vec<D>& p : centres) RIPSNAV_ASSERT(p.allFinite(), "non-finite robot position");
     bodies = BodyIndex<D>(centres);
     update_robot_scene();
-    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(centres.size());
-    flags.assign(centres.size(), 0);
+    refresh.assign(n, incremental && changed.size() * 4 < n ? 0 : 1);
+    if (!refresh.empty() && refresh[0] == 0) {
+      for (const Vec<D>& q : changed) {
+        bodies.candidates(q, q, r + 6 * m, near);
+        for (const std::uint32_t k : near) refresh[k] = 1;
+      }
+    } else {
+      flags.assign(n, 0);
+    }
+    const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel for schedule(dynamic, 256)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
+    for (std::ptrdiff_t i = 0; i < count; ++i) {
+      if (!refresh[static_cast<std::size_t>(i)]) continue;
       const int self_id[1] = {static_cast<int>(i)};
       flags[i] = endpoint_flags(centres[i], self_id);
     }
@@ -514,6 +539,10 @@ double SensingScene<D>::margin() const {
 template <int D>
 const WorldOf<D>& SensingScene<D>::world() const {
   return *impl_->world;
+}
+template <int D>
+std::span<const std::uint8_t> SensingScene<D>::endpoint_flags() const {
+  return impl_->flags;
 }
 template <int D>
 const BodyIndex<D>& SensingScene<D>::bodies() const {

@@ -60,6 +60,9 @@ class SensingScene {
   double margin() const;
   const WorldOf<D>& world() const;
   const BodyIndex<D>& bodies() const;
+  // Per robot, the exact fallbacks its segments need (bit 0: centre within ~4m of an obstacle,
+  // bit 1: within r + 6m of another body). Diagnostics; kept up to date incrementally.
+  std::span<const std::uint8_t> endpoint_flags() const;
 
   // Robots i and j (i != j) see each other. Symmetric by construction: decided on (min, max).
   bool line_of_sight(int i, int j) const;

@@ -555,6 +555,26 @@ TEST(PointSegmentDistance, NearBoundaryAgreesWithOracle) {
   EXPECT_GT(zeros, 0);
 }
 
+// The double filter decides most calls; at every coordinate scale (tiny ones reach the underflow
+// guard, huge ones the overflow guard) and with the nearest point at a, at b or inside, it must
+// agree with the rational oracle.
+TEST(PointSegmentDistance, FilterAgreesWithOracleAtEveryScale) {
+  Gen gen(23);
+  for (const double scale : {1e-300, 1e-160, 1e-3, 1.0, 1e3, 1e150, 1e300}) {
+    for (int n = 0; n < 2000; ++n) {
+      const Vec2 a = scale * gen.vec<2>(-1, 1), b = scale * gen.vec<2>(-1, 1);
+      const Vec2 p = scale * gen.vec<2>(-2, 2);
+      const double c = scale * gen.uni(0, 1.5);
+      ASSERT_EQ(compare_point_segment_distance<2>(p, a, b, c), oracle_segment<2>(p, a, b, c))
+          << scale << " " << n;
+      const Vec3 a3 = scale * gen.vec<3>(-1, 1), b3 = scale * gen.vec<3>(-1, 1);
+      const Vec3 p3 = scale * gen.vec<3>(-2, 2);
+      ASSERT_EQ(compare_point_segment_distance<3>(p3, a3, b3, c), oracle_segment<3>(p3, a3, b3, c))
+          << scale << " " << n;
+    }
+  }
+}
+
 // ---- mixed random property test ----
 
 TEST(Predicates, RandomMixAgreesWithOracle) {

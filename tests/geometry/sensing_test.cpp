@@ -315,6 +315,41 @@ TEST(SensingGraph, RandomDegenerateWorldsMatchBruteForce) {
   }
 }
 
+// update_robots re-flags only the movers and the robots near them; a scene carried through many
+// small moves (robots stepping next to, onto and away from others on the half-integer grid) must
+// answer like the brute-force reference at every step.
+TEST(SensingGraph, IncrementalUpdatesMatchBruteForce) {
+  long near_body = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    RandomCase2 rc = random_case2(seed + 40, 25, 120);
+    Rng rng(seed);
+    SensingScene2 scene(rc.world, 0.5);
+    scene.update_robots(rc.robots);
+    for (int step = 0; step < 25; ++step) {
+      const int movers = 1 + static_cast<int>(rng.below(3));
+      for (int k = 0; k < movers; ++k) {
+        const std::size_t i = rng.below(rc.robots.size());
+        const std::size_t j = rng.below(rc.robots.size());
+        // Half a grid step beside another robot, or a random grid point.
+        rc.robots[i] = step % 2 ? rc.robots[j] + Vec2(0.5, 0.0)
+                                : Vec2(double(rng.below(45)) * 0.5, double(rng.below(45)) * 0.5);
+      }
+      scene.update_robots(rc.robots);
+      const std::vector<Edge> comm = pairs_within<2>(rc.robots, 4.0);
+      std::vector<Edge> want;
+      for (const Edge& e : comm)
+        if (reference_los(rc.world, rc.robots, e[0], e[1], 0.5)) want.push_back(e);
+      ASSERT_EQ(scene.sensing_edges(comm), want) << "seed " << seed << " step " << step;
+      SensingScene2 fresh(rc.world, 0.5);
+      fresh.update_robots(rc.robots);
+      const auto a = scene.endpoint_flags(), b = fresh.endpoint_flags();
+      ASSERT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end())) << "step " << step;
+      near_body += std::count_if(b.begin(), b.end(), [](std::uint8_t f) { return f & 2; });
+    }
+  }
+  EXPECT_GT(near_body, 0);  // the moves did create and remove close pairs
+}
+
 TEST(SensingGraph, MotionClearMatchesSweptClear) {
   const RandomCase2 rc = random_case2(9, 25, 150);
   const std::vector<Edge> comm = pairs_within<2>(rc.robots, 4.0);
