@@ -229,14 +229,7 @@ double max_density(int dim, double R, double r) {
 }
 
 MapSource source_from_extension(const std::string& file) {
-  using maptext::iequals_suffix;
-  if (iequals_suffix(file, ".map")) return MapSource::MovingAi;
-  if (iequals_suffix(file, ".yaml") || iequals_suffix(file, ".yml")) return MapSource::Ros;
-  if (iequals_suffix(file, ".off") || iequals_suffix(file, ".obj") || iequals_suffix(file, ".stl"))
-    return MapSource::Mesh;
-  if (iequals_suffix(file, ".json")) return MapSource::WorldJson;
-  if (iequals_suffix(file, ".bt")) return MapSource::OctoMap;
-  return MapSource::Builtin;  // "unknown"
+  return map_source_of_file(file).value_or(MapSource::Builtin);  // Builtin: "unknown"
 }
 
 void parse_map(const Parser& p, const YAML::Node& n, int dim, const YAML::Node& dim_node,
@@ -704,6 +697,17 @@ std::string emit_event(const ScenarioEvent& ev) {
 }
 
 }  // namespace
+
+std::optional<MapSource> map_source_of_file(std::string_view file) {
+  using maptext::iequals_suffix;
+  if (iequals_suffix(file, ".map")) return MapSource::MovingAi;
+  if (iequals_suffix(file, ".yaml") || iequals_suffix(file, ".yml")) return MapSource::Ros;
+  if (iequals_suffix(file, ".off") || iequals_suffix(file, ".obj") || iequals_suffix(file, ".stl"))
+    return MapSource::Mesh;
+  if (iequals_suffix(file, ".json")) return MapSource::WorldJson;
+  if (iequals_suffix(file, ".bt")) return MapSource::OctoMap;
+  return std::nullopt;
+}
 
 Scenario parse_scenario(std::string_view text, const std::string& name) {
   return parse(text, name);

@@ -175,6 +175,10 @@ struct ScenarioWorld {
 };
 ScenarioWorld load_world(const Scenario& s);
 
+// The format of a map file by its extension (case-insensitive): .map movingai, .yaml/.yml ros,
+// .off/.obj/.stl mesh, .json world, .bt octomap; nullopt for anything else.
+std::optional<MapSource> map_source_of_file(std::string_view file);
+
 // The robots of a `positions` scenario, checked against `dim`. Throws InputError.
 std::vector<std::vector<double>> load_robot_positions(const Scenario& s);
 

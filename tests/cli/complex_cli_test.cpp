@@ -1,9 +1,7 @@
 // End-to-end tests of `ripsnav complex`: runs the built binary and checks its JSON against closed
-// forms (equilateral triangle, square, regular tetrahedron) and its error contract.
-#include <fcntl.h>
+// forms (equilateral triangle, square, regular tetrahedron), the edges seen in a map (--map) and
+// its error contract.
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
@@ -17,7 +15,7 @@
 #include <string>
 #include <vector>
 
-extern char** environ;
+#include "cli_runner.hpp"
 
 namespace {
 
@@ -29,13 +27,6 @@ struct RunResult {
   std::string out;
   std::string err;
 };
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 class ComplexCliTest : public ::testing::Test {
  protected:
@@ -69,36 +60,8 @@ class ComplexCliTest : public ::testing::Test {
 
   // Runs the binary with `args`; `env` entries ("K=V") are added to the environment.
   RunResult run(const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
-    const std::string out_path = (dir_ / "stdout.txt").string();
-    const std::string err_path = (dir_ / "stderr.txt").string();
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    posix_spawn_file_actions_addopen(&fa, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    std::vector<std::string> all = {RIPSNAV_BINARY};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    std::vector<std::string> env_store(env);
-    std::vector<char*> envp;
-    for (char** e = environ; *e != nullptr; ++e) envp.push_back(*e);
-    for (auto& e : env_store) envp.push_back(e.data());
-    envp.push_back(nullptr);
-    pid_t pid = 0;
-    const int rc = posix_spawn(&pid, RIPSNAV_BINARY, &fa, nullptr, argv.data(), envp.data());
-    posix_spawn_file_actions_destroy(&fa);
-    RunResult r;
-    if (rc != 0) {
-      ADD_FAILURE() << "posix_spawn failed: " << rc;
-      return r;
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out_path);
-    r.err = slurp(err_path);
-    return r;
+    const ripsnav::test::CliResult r = ripsnav::test::run_cli(dir_, args, env);
+    return {r.exit_code, r.out, r.err};
   }
 
   // Runs and parses stdout, asserting success.
@@ -568,6 +531,165 @@ TEST_F(ComplexCliTest, CommandLineErrors) {
   expect_input_error({"complex", "--points", file, "--radius", "10", "extra"}, "ripsnav: ");
   expect_input_error({"complex", "--points", file, "--radius"}, "ripsnav: --radius");
   expect_input_error({"complex", "--points", file, "--radius="}, "ripsnav: --radius");
+}
+
+// ---------------------------------------------------------------- --map: communication and sensing
+
+using Edges = std::vector<std::array<int, 2>>;
+
+// A 10 x 10 MovingAI map (cells of 1, lower-left corner at the origin); with `wall` the column
+// x in [5, 6] is blocked for y in [2, 8].
+std::string wall_map(bool wall) {
+  std::string text = "type octile\nheight 10\nwidth 10\nmap\n";
+  for (int row = 0; row < 10; ++row)
+    text += wall && row >= 2 && row <= 7 ? ".....@....\n" : "..........\n";
+  return text;
+}
+
+const std::string kCube = std::string(RIPSNAV_TEST_DATA) + "/mesh3d/Cube.off";
+
+TEST_F(ComplexCliTest, WallBlocksSightButNotCommunication) {
+  const std::string pts = write_points("p.csv", {{2.5, 5}, {8.5, 5}});
+  const json walled = run_json({"complex", "--points", pts, "--radius", "10", "--map",
+                                write("wall.map", wall_map(true)), "--body-radius", "0.5"});
+  EXPECT_EQ(walled.at("body_radius").get<double>(), 0.5);
+  EXPECT_EQ(walled.at("communication_edges").get<Edges>(), (Edges{{0, 1}}));
+  EXPECT_EQ(walled.at("sensing_edges").get<Edges>(), Edges{});
+  const json open = run_json({"complex", "--points", pts, "--radius", "10", "--map",
+                              write("open.map", wall_map(false)), "--body-radius", "0.5"});
+  EXPECT_EQ(open.at("sensing_edges").get<Edges>(), (Edges{{0, 1}}));
+  // Out of range: no communication edge, so no sensing edge either.
+  const json far = run_json({"complex", "--points", pts, "--radius", "5.5", "--delta", "1", "--map",
+                             write("open2.map", wall_map(false)), "--body-radius", "0.5"});
+  EXPECT_EQ(far.at("communication_edges").get<Edges>(), Edges{});
+  EXPECT_EQ(far.at("sensing_edges").get<Edges>(), Edges{});
+}
+
+TEST_F(ComplexCliTest, ThirdRobotsBodyOccludesAPair) {
+  const std::string map = write("open.map", wall_map(false));
+  // Robot 1 sits 0.4 off the segment from robot 0 to robot 2.
+  const std::string pts = write_points("p.csv", {{1, 1}, {5, 1.4}, {9, 1}});
+  const json big = run_json(
+      {"complex", "--points", pts, "--radius", "10", "--map", map, "--body-radius", "0.5"});
+  EXPECT_EQ(big.at("communication_edges").get<Edges>(), (Edges{{0, 1}, {0, 2}, {1, 2}}));
+  EXPECT_EQ(big.at("sensing_edges").get<Edges>(), (Edges{{0, 1}, {1, 2}}));
+  // A body of radius 0.4 exactly touches the segment (closed bodies block); 0.3 clears it.
+  const json touch = run_json(
+      {"complex", "--points", pts, "--radius", "10", "--map", map, "--body-radius", "0.4"});
+  EXPECT_EQ(touch.at("sensing_edges").get<Edges>(), (Edges{{0, 1}, {1, 2}}));
+  const json small = run_json(
+      {"complex", "--points", pts, "--radius", "10", "--map", map, "--body-radius", "0.3"});
+  EXPECT_EQ(small.at("sensing_edges").get<Edges>(), (Edges{{0, 1}, {0, 2}, {1, 2}}));
+}
+
+TEST_F(ComplexCliTest, WallAndBodiesTogether) {
+  // 0, 1 on either side of the wall; 2, 3, 4 in a row below it (3 between 2 and 4).
+  const std::string pts = write_points("p.csv", {{2.5, 5}, {8.5, 5}, {1, 1}, {5, 1}, {9, 1}});
+  const json out = run_json({"complex", "--points", pts, "--radius", "10", "--map",
+                             write("wall.map", wall_map(true)), "--body-radius", "0.5"});
+  EXPECT_EQ(
+      out.at("communication_edges").get<Edges>(),
+      (Edges{{0, 1}, {0, 2}, {0, 3}, {0, 4}, {1, 2}, {1, 3}, {1, 4}, {2, 3}, {2, 4}, {3, 4}}));
+  EXPECT_EQ(out.at("sensing_edges").get<Edges>(), (Edges{{0, 2}, {0, 3}, {1, 4}, {2, 3}, {3, 4}}));
+}
+
+TEST_F(ComplexCliTest, MapKeepsTheRestOfTheOutput) {
+  const std::vector<P> pts = {{0, 0}, {6, 0}, {3, 5}};
+  const std::string file = write_points("p.csv", pts);
+  const std::vector<std::string> base = {"complex", "--points", file,  "--radius",
+                                         "10",      "--goal",   "3,40"};
+  json plain = run_json(base);
+  std::vector<std::string> with_map = base;
+  for (const char* a : {"--map", "thesis-free", "--body-radius", "1"}) with_map.push_back(a);
+  json mapped = run_json(with_map);
+  EXPECT_EQ(mapped.at("communication_edges").get<Edges>(), (Edges{{0, 1}, {0, 2}, {1, 2}}));
+  EXPECT_EQ(mapped.at("sensing_edges").get<Edges>(), (Edges{{0, 1}, {0, 2}, {1, 2}}));
+  for (const char* k : {"body_radius", "communication_edges", "sensing_edges"}) {
+    EXPECT_FALSE(plain.contains(k)) << k;
+    mapped.erase(k);
+  }
+  EXPECT_EQ(mapped, plain);
+}
+
+TEST_F(ComplexCliTest, BuiltinMapWithSeed) {
+  // Near the start of thesis-dense (clear within 20 of the origin), and its 3D counterpart.
+  const std::string pts = write_points("p.csv", {{0, 0}, {8, 0}, {4, 6}, {-5, -5}, {15, 3}});
+  const json a = run_json({"complex", "--points", pts, "--radius", "10", "--map", "thesis-dense",
+                           "--map-seed", "3", "--body-radius", "1"});
+  const Edges comm = a.at("communication_edges").get<Edges>();
+  const Edges seen = a.at("sensing_edges").get<Edges>();
+  EXPECT_EQ(comm, (Edges{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 4}}));
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  for (const auto& e : seen) {
+    EXPECT_LT(e[0], e[1]);
+    EXPECT_NE(std::find(comm.begin(), comm.end(), e), comm.end());
+  }
+  EXPECT_EQ(seen, comm);  // nothing in the way near the start
+  const json b = run_json({"complex", "--points", write_points("q.csv", {{0, 0, 0}, {5, 5, 5}}),
+                           "--radius", "10", "--map", "3d-window", "--body-radius", "1"});
+  EXPECT_EQ(b.at("sensing_edges").get<Edges>(), (Edges{{0, 1}}));
+}
+
+TEST_F(ComplexCliTest, MeshMapIn3D) {
+  // The unit cube at the origin (bounds: its box plus 25%); 0-1 through the cube, 2-3 above it.
+  const std::string pts =
+      write_points("p.csv", {{-0.7, 0, 0}, {0.7, 0, 0}, {-0.7, 0.7, 0}, {0.7, 0.7, 0}});
+  const json out = run_json({"complex", "--points", pts, "--radius", "2", "--delta", "0.2", "--map",
+                             kCube, "--body-radius", "0.05"});
+  EXPECT_EQ(out.at("dim").get<int>(), 3);
+  EXPECT_EQ(out.at("communication_edges").get<Edges>(),
+            (Edges{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}));
+  EXPECT_EQ(out.at("sensing_edges").get<Edges>(), (Edges{{0, 2}, {1, 3}, {2, 3}}));
+}
+
+TEST_F(ComplexCliTest, OctoMapFile) {
+  // geb079.bt: two robots 0.3 m apart in the observed corridor; unknown space is obstacle.
+  const std::string pts = write_points("p.csv", {{-5, 0, 1}, {-5, 0.3, 1}});
+  const RunResult r =
+      run({"complex", "--points", pts, "--radius", "1", "--delta", "0.15", "--map",
+           std::string(RIPSNAV_TEST_DATA) + "/octomap/geb079.bt", "--body-radius", "0.1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json out = json::parse(r.out);
+  EXPECT_EQ(out.at("sensing_edges").get<Edges>(), (Edges{{0, 1}}));
+  // The loader's warning (most of the box unknown) goes to stderr.
+  EXPECT_NE(r.err.find("warning: "), std::string::npos) << r.err;
+}
+
+TEST_F(ComplexCliTest, MapErrors) {
+  const std::string pts = write_points("p.csv", {{2.5, 5}, {8.5, 5}});
+  const std::string map = write("wall.map", wall_map(true));
+  const std::vector<std::string> base = {"complex", "--points", pts, "--radius", "10"};
+  auto with = [&](std::initializer_list<std::string> extra) {
+    std::vector<std::string> a = base;
+    a.insert(a.end(), extra);
+    return a;
+  };
+  for (const std::string bad : {"0", "-1", "abc", "nan", "inf", ""})
+    expect_input_error(with({"--map", map, "--body-radius", bad}),
+                       "--body-radius: expected a finite number > 0, got '" + bad + "'");
+  expect_input_error(with({"--body-radius", "1"}), "--body-radius: applies only with --map");
+  expect_input_error(with({"--map-seed", "2"}), "--map-seed: applies only with --map");
+  expect_input_error(with({"--map", map}),
+                     "--map: needs --body-radius r (the robots' body radius, > 0)");
+  expect_input_error(with({"--map", map, "--map-seed", "2", "--body-radius", "1"}),
+                     "--map-seed: only built-in maps have a seed; '" + map + "' is a map file");
+  expect_input_error(with({"--map", "thesis-denser", "--body-radius", "1"}),
+                     "--map: expected a built-in map (thesis-free, ");
+  expect_input_error(with({"--map", (dir_ / "none.map").string(), "--body-radius", "1"}),
+                     (dir_ / "none.map").string() + ": cannot open file");
+  expect_input_error(with({"--map", "3d-window", "--body-radius", "1"}),
+                     "--map: built-in '3d-window' is a 3D map, but " + pts + " holds 2D points");
+  expect_input_error(with({"--map", kCube, "--body-radius", "1"}),
+                     "--map: '" + kCube + "' (mesh) is a 3D map, but " + pts + " holds 2D points");
+  // A robot inside the wall, or outside the map's bounds.
+  const std::string inside = write_points("in.csv", {{2.5, 5}, {5.5, 5}});
+  expect_input_error(
+      {"complex", "--points", inside, "--radius", "10", "--map", map, "--body-radius", "0.5"},
+      inside + ": robot 1 at (5.5, 5) is not in the free space of --map '" + map + "'");
+  const std::string outside = write_points("out.csv", {{2.5, 5}, {-1, 5}});
+  expect_input_error(
+      {"complex", "--points", outside, "--radius", "10", "--map", map, "--body-radius", "0.5"},
+      outside + ": robot 1 at (-1, 5) is not in the free space");
 }
 
 }  // namespace
