@@ -33,7 +33,7 @@ class Geodesic final : public GoalHeuristic<D> {
   Geodesic(const Environment<D>& env, const Vec<D>& goal, const GeodesicDef& def, double r)
       : goal_(goal), min_(env.bounds_min()) {
     const Vec<D> ext = env.bounds_max() - min_;
-    h_ = def.spacing > 0 ? def.spacing : r / 2;
+    h_ = def.spacing > 0 ? def.spacing : r / 4;
     // Grow the spacing until the grid fits the node cap.
     while (true) {
       std::size_t n = 1;

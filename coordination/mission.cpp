@@ -62,6 +62,14 @@ double min_clearance(std::span<const Vec<D>> pos, const Environment<D>& env) {
   return best;
 }
 
+// Every robot inside the closed goal ball (plain double: a reporting rule, not a safety one).
+template <int D>
+bool all_within(const std::vector<Vec<D>>& pos, const Vec<D>& goal, double radius) {
+  for (const auto& p : pos)
+    if ((p - goal).squaredNorm() > radius * radius) return false;
+  return !pos.empty();
+}
+
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -137,6 +145,11 @@ MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const 
       sink.violation(step, cr, before, pos);
       sink.event(R"({"event":"violation","step":)" + std::to_string(step) + R"(,"kind":")" + cr.kind + "\"}");
       sum.status = MissionStatus::Violation;
+      break;
+    }
+    if (def.stop_when_gathered && all_within<D>(pos, def.goal, def.goal_radius)) {
+      sum.status = MissionStatus::Reached;
+      sink.event(R"({"event":"gathered","step":)" + std::to_string(step) + "}");
       break;
     }
     double team = 0;

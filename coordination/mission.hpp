@@ -2,6 +2,7 @@
 // (the run folder in production, memory in tests).
 //
 // Final status rules (documented for users in README):
+//  * every robot lies inside the goal ball (stop_when_gathered, the default)  -> reached
 //  * the planner reached a fixed point (no candidate of any kind yields a tail) and
 //      - the mean robot-goal distance is <= goal_radius            -> reached
 //      - otherwise, some robot lies within goal_radius              -> rendezvous
@@ -44,6 +45,9 @@ struct MissionDef {
   double goal_radius = 30.0;  // resolved (auto is resolved by goal_radius_auto)
   int max_steps = 5000;
   bool certify = true;
+  // End `reached` as soon as the whole team is inside the goal ball (the thesis's "steps to the
+  // goal"); false runs on until the planner's fixed point (the team packs around the goal).
+  bool stop_when_gathered = true;
   int stall_window = 0;       // 0 = auto: max(200, 4 N)
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <numeric>
 
 #include "geometry/assert.hpp"
@@ -58,6 +59,9 @@ Planner<D>::Planner(const PlannerDef& pdef, const RobotDef& rdef, Environment<D>
 // Decisions are therefore identical to recomputing everything (tested).
 namespace {
 constexpr double kNearChanged = 3.0;
+// Below these sizes a parallel region costs more than it saves (and oversubscribed machines,
+// e.g. parallel benchmark jobs, pay for every thread wake-up).
+constexpr std::size_t kParallelEdges = 8192, kParallelChecks = 256;
 constexpr std::uint8_t kLos = 1, kClear = 2, kPush = 4;
 
 template <int D>
@@ -125,7 +129,7 @@ void Planner<D>::classify_edges(std::span<const Vec<D>> pos) {
   // reuse_[e]: 2 = every fact, 1 = swept clearance only, 0 = nothing.
   reuse_.assign(m, 0);
   const double near2 = near * near;
-#pragma omp parallel for schedule(dynamic, 1024)
+#pragma omp parallel for schedule(dynamic, 1024) if (m > kParallelEdges)
   for (std::int64_t e = 0; e < static_cast<std::int64_t>(m); ++e) {
     const std::size_t k = static_cast<std::size_t>(e);
     if (prev_index_[k] < 0) continue;
@@ -172,7 +176,7 @@ void Planner<D>::sense(std::span<const Vec<D>> pos) {
   env_.sensing(pos, todo_edges_, los_);
   const double r2 = 2 * rdef_.radius;
   // Motion-clear (obstacles) and push-clear (2r from other bodies), per recomputed edge.
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 64) if (todo_.size() > kParallelChecks)
   for (std::int64_t t = 0; t < static_cast<std::int64_t>(todo_.size()); ++t) {
     const std::size_t k = static_cast<std::size_t>(todo_[static_cast<std::size_t>(t)]);
     if (!los_[static_cast<std::size_t>(t)]) continue;
@@ -204,8 +208,19 @@ void Planner<D>::sense(std::span<const Vec<D>> pos) {
   push_ = CsrGraph::from_edges(n, push_edges_);
   articulation_points(sensing_, is_cut_);
   hk_.resize(static_cast<std::size_t>(n));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (static_cast<std::size_t>(n) > kParallelEdges)
   for (int i = 0; i < n; ++i) hk_[static_cast<std::size_t>(i)] = h_->value(pos[i]);
+  // Per motion-graph component, the largest heuristic value a tail could have (any robot for the
+  // naive rule, non-cut robots otherwise): a candidate whose viewers' components cannot beat it
+  // makes no progress, decided without a tree and without counting against the candidate cap.
+  const int nc = connected_components(motion_, motion_label_);
+  comp_best_.assign(static_cast<std::size_t>(nc), -std::numeric_limits<double>::infinity());
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (pdef_.tail == TailRule::Deepest && is_cut_[k]) continue;
+    double& b = comp_best_[static_cast<std::size_t>(motion_label_[k])];
+    b = std::max(b, hk_[k]);
+  }
   moved_.assign(static_cast<std::size_t>(n), 0);
 }
 
@@ -380,6 +395,15 @@ Reject Planner<D>::tail_in(const CsrGraph& g, std::span<const Vec<D>> pos, const
 }
 
 template <int D>
+bool Planner<D>::may_progress(const Candidate& c, const std::vector<int>& viewers) const {
+  for (const int v : viewers)
+    if (comp_best_[static_cast<std::size_t>(motion_label_[static_cast<std::size_t>(v)])] >
+        c.key.key + pdef_.eta)
+      return true;
+  return false;
+}
+
+template <int D>
 bool Planner<D>::try_kind(std::span<const Vec<D>> pos, std::vector<Candidate>& cands, bool record,
                           StepPlan<D>& plan) {
   std::vector<int> viewers;
@@ -391,6 +415,7 @@ bool Planner<D>::try_kind(std::span<const Vec<D>> pos, std::vector<Candidate>& c
     } else {
       ++plan.candidates_examined;
       why = feasible(pos, c, viewers);
+      if (why == Reject::None && !may_progress(c, viewers)) why = Reject::NoProgress;
       if (why == Reject::None) {
         ++searched;
         why = find_tail(pos, c, viewers, plan);

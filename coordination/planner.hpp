@@ -108,6 +108,7 @@ class Planner {
                  const std::vector<int>& viewers, StepPlan<D>& plan);
   bool push_clear(std::span<const Vec<D>> pos, const std::vector<int>& path, const Vec<D>& f,
                   std::vector<Move<D>>& moves);
+  bool may_progress(const Candidate& c, const std::vector<int>& viewers) const;
   bool try_kind(std::span<const Vec<D>> pos, std::vector<Candidate>& cands, bool record,
                 StepPlan<D>& plan);
 
@@ -124,7 +125,8 @@ class Planner {
   // trees from it rarely need a push rejected (tried first, then motion_).
   CsrGraph sensing_, motion_, push_;
   std::vector<std::uint8_t> is_cut_;
-  std::vector<int> labels_;
+  std::vector<int> labels_, motion_label_;
+  std::vector<double> comp_best_;  // per motion component: best possible tail heuristic
   std::vector<double> hk_;
   PointGrid<D> bodies_;
   HopTree tree_;

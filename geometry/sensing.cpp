@@ -388,7 +388,7 @@ struct SensingScene<D>::Impl {
       flags.assign(n, 0);
     }
     const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (count > 2048)
     for (std::ptrdiff_t i = 0; i < count; ++i) {
       if (!refresh[static_cast<std::size_t>(i)]) continue;
       const int self_id[1] = {static_cast<int>(i)};
@@ -571,7 +571,7 @@ void decide_edges(std::span<const Edge> edges, int n, const Keep& keep,
   for (const Edge& e : edges)
     RIPSNAV_ASSERT(e[0] >= 0 && e[1] >= 0 && e[0] < n && e[1] < n && e[0] != e[1], "bad edge");
   slot.assign(edges.size(), 0);
-#pragma omp parallel for schedule(dynamic, 128)
+#pragma omp parallel for schedule(dynamic, 64) if (count > 256)
   for (std::ptrdiff_t k = 0; k < count; ++k) slot[k] = keep(edges[k]) ? 1 : 0;
 }
 
