@@ -1,6 +1,7 @@
 file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(ripsnav ${srcs})
-target_compile_definitions(ripsnav PRIVATE RIPSNAV_VERSION="${RIPSNAV_GIT_DESCRIBE}")
+target_compile_definitions(ripsnav PRIVATE RIPSNAV_VERSION="${RIPSNAV_GIT_DESCRIBE}"
+  RIPSNAV_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")  # bench runs scripts/fig6_2.py
 target_link_libraries(ripsnav PRIVATE ripsnav::topology ripsnav::maps CLI11::CLI11 nlohmann_json::nlohmann_json)
 foreach(m coordination render)
   if(TARGET ripsnav_${m})

@@ -42,6 +42,8 @@ Command register_validate(CLI::App& parent);
 Command register_check(CLI::App& parent);
 // ripsnav render: PNG frames (and optionally a video) of a run folder.
 Command register_render(CLI::App& parent);
+// ripsnav bench: the thesis's experiment grids (fig6.2) and large-team timings (scale).
+Command register_bench(CLI::App& parent);
 
 // Writes a finished result to stdout (and flushes). Commands use it for their single output.
 void write_stdout(std::string_view text);

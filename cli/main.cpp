@@ -22,6 +22,7 @@ constexpr ripsnav::cli::RegisterFn kCommands[] = {
     ripsnav::cli::register_validate,
     ripsnav::cli::register_check,
     ripsnav::cli::register_render,
+    ripsnav::cli::register_bench,
 };
 // clang-format on
 

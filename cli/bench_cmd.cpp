@@ -1,0 +1,540 @@
+// ripsnav bench: the thesis's experiments as grids of missions.
+//
+//   bench fig6.2  every map x robot count x trial (trial t = robots.seed t, map seed 1), each
+//                 mission a child `ripsnav run` with OMP_NUM_THREADS=1, --jobs at a time;
+//                 results.csv (completion order), summary.csv, slopes.csv, fig6_2.png.
+//   bench scale   one mission per robot count on a scaled sparse map, uncertified, for per-step
+//                 planning time and peak memory: scale.csv.
+//
+// Missions run as child processes rather than in-process so that one mission's crash or memory
+// growth cannot spoil the others and peak RSS is measured per mission (wait4's ru_maxrss).
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cli/bench_support.hpp"
+#include "cli/commands.hpp"
+#include "maps/generators.hpp"
+#include "maps/input_error.hpp"
+#include "maps/scenario.hpp"
+
+namespace ripsnav::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace bench;
+
+constexpr const char* kResultsHeader =
+    "map,robots,trial,seed,mode,status,steps,compute_ms_total,compute_ms_per_step,"
+    "messages_per_robot_per_step,final_mean_distance,makespan_s,min_separation,min_clearance,"
+    "violations";
+constexpr const char* kSummaryHeader =
+    "map,robots,trials,reached,violations,steps_mean,steps_std,compute_ms_per_step_mean,"
+    "compute_ms_per_step_std,messages_per_robot_per_step_mean,messages_per_robot_per_step_std";
+constexpr const char* kScaleHeader =
+    "robots,dim,mode,steps,step_ms_median,step_ms_p90,peak_rss_mb,messages_per_robot_per_step";
+constexpr int kExitInterrupted = 130;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_bench_sigint(int) { g_stop.store(true); }
+
+struct Fig62Options {
+  std::int64_t trials = 10;
+  std::string robots = "20,35,50,100";
+  std::string maps = "thesis-free,thesis-sparse,thesis-dense";
+  std::string mode = "centralized";
+  std::string heuristic = "geodesic";
+  std::int64_t jobs = 2;
+  std::string out = "bench-out/fig6.2";
+  bool resume = false;
+  std::int64_t max_steps = 5000;
+};
+
+struct ScaleOptions {
+  std::string robots = "1000,10000";
+  int dim = 2;
+  std::int64_t steps = 200;
+  std::string mode = "centralized";
+  std::string out = "bench-out/scale";
+};
+
+void check_mode(const std::string& mode) {
+  if (mode == "decentralized")
+    throw InputError("--mode", "decentralized is not implemented yet; use centralized");
+  if (mode != "centralized")
+    throw InputError("--mode", "expected centralized or decentralized, got '" + mode + "'");
+}
+
+void check_range(const char* option, std::int64_t v, std::int64_t lo, std::int64_t hi) {
+  if (v < lo || v > hi)
+    throw InputError(option, "expected an integer in " + std::to_string(lo) + ".." +
+                                 std::to_string(hi) + ", got " + std::to_string(v));
+}
+
+// Writes the scenario and parses it back, so that a bad value is reported before any mission
+// starts (the child would report it too, but only in its log).
+void write_scenario(const std::string& path, const std::string& text) {
+  (void)parse_scenario(text, path);
+  std::ofstream f(path);
+  f << text;
+  if (!f) throw InputError(path, "cannot write file");
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + v[i];
+  return s;
+}
+
+// Min of a steps.csv column (for summaries without min_separation/min_clearance).
+std::string column_min(const std::string& steps_csv, const std::string& name) {
+  const auto csv = read_csv(steps_csv);
+  if (!csv || csv->col(name) < 0) return "";
+  std::optional<double> best;
+  for (const auto& row : csv->rows)
+    if (const auto v = to_double(row[static_cast<std::size_t>(csv->col(name))]))
+      best = best ? std::min(*best, *v) : *v;
+  return fmt(best);
+}
+
+// One-line progress on a TTY stderr only.
+class Progress {
+ public:
+  explicit Progress(bool show) : show_(show) {}
+  void line(const std::string& s) {
+    if (!show_) return;
+    std::string padded = s;
+    if (padded.size() < width_) padded.append(width_ - padded.size(), ' ');
+    width_ = s.size();
+    std::fprintf(stderr, "\r%s", padded.c_str());
+    std::fflush(stderr);
+  }
+  void done() {
+    if (show_ && width_ > 0) std::fprintf(stderr, "\n");
+    width_ = 0;
+  }
+
+ private:
+  bool show_;
+  std::size_t width_ = 0;
+};
+
+// SIGINT stops launching missions; the running ones end `interrupted` (they get the signal too)
+// and are not recorded, so --resume runs them again.
+class SigintGuard {
+ public:
+  SigintGuard() {
+    g_stop.store(false);
+    prev_ = std::signal(SIGINT, on_bench_sigint);
+  }
+  ~SigintGuard() { std::signal(SIGINT, prev_); }
+
+ private:
+  void (*prev_)(int) = nullptr;
+};
+
+// --------------------------------------------------------------------------------- fig6.2
+
+struct Mission {
+  std::string map;
+  std::int64_t robots = 0;
+  std::int64_t trial = 0;
+  std::string key() const {
+    return map + "-" + std::to_string(robots) + "-" + std::to_string(trial);
+  }
+};
+
+std::string fig_scenario(const Mission& m, int dim, const std::string& heuristic,
+                         std::int64_t max_steps) {
+  return "dim: " + std::to_string(dim) + "\nmap: {builtin: " + m.map + ", seed: 1}\n" +
+         "robots: {count: " + std::to_string(m.robots) + ", seed: " + std::to_string(m.trial) +
+         "}\nheuristic: " + heuristic +
+         "\nmode: centralized\nmax_steps: " + std::to_string(max_steps) + "\n";
+}
+
+// The results.csv row of a finished mission, or "" when its run folder has no summary.
+std::string result_row(const Mission& m, const std::string& run_dir) {
+  const auto s = read_summary_fields(run_dir + "/summary.json");
+  if (s.find("status") == s.end()) return "";
+  auto get = [&](const std::string& k) {
+    const auto it = s.find(k);
+    return it == s.end() ? std::string() : it->second;
+  };
+  std::string min_sep = get("min_separation"), min_clear = get("min_clearance");
+  if (s.find("min_separation") == s.end())
+    min_sep = column_min(run_dir + "/steps.csv", "min_separation");
+  if (s.find("min_clearance") == s.end())
+    min_clear = column_min(run_dir + "/steps.csv", "min_clearance");
+  // Centralized missions exchange no messages: that column stays empty.
+  return join({m.map, std::to_string(m.robots), std::to_string(m.trial), std::to_string(m.trial),
+               "centralized", get("status"), get("steps"), get("compute_ms_total"),
+               get("compute_ms_per_step"), "", get("final_mean_distance"), get("makespan_s"),
+               min_sep, min_clear, get("violations")});
+}
+
+struct Cell {
+  std::vector<double> steps_reached, ms_per_step, messages;
+  int trials = 0, reached = 0;
+  std::int64_t violations = 0;
+};
+
+// Runs scripts/fig6_2.py with Debian's python3; a missing interpreter or matplotlib is a note,
+// not an error (the CSVs are the result).
+void draw_figure(const std::string& summary_csv, const std::string& png) {
+  const char* py_env = std::getenv("RIPSNAV_PYTHON");  // tests point it at a missing file
+  const std::string python = py_env ? py_env : "/usr/bin/python3";
+  const std::string script = std::string(RIPSNAV_SCRIPTS_DIR) + "/fig6_2.py";
+  if (access(python.c_str(), X_OK) != 0) {
+    std::fprintf(stderr, "bench: note: %s not found; %s not drawn (install python3-matplotlib)\n",
+                 python.c_str(), png.c_str());
+    return;
+  }
+  const pid_t pid = spawn_program({python, script, summary_csv, png});
+  const int rc = pid < 0 ? -1 : wait_child(pid).exit_code;
+  // Exit code 3 is the script's own "no matplotlib" note, already printed.
+  if (rc != 0 && rc != 3)
+    std::fprintf(stderr, "bench: note: %s failed (exit %d); %s not drawn\n", script.c_str(), rc,
+                 png.c_str());
+}
+
+int run_fig62(const Fig62Options& opt) {
+  check_mode(opt.mode);
+  check_range("--trials", opt.trials, 1, 100000);
+  check_range("--jobs", opt.jobs, 1, 256);
+  check_range("--max-steps", opt.max_steps, 1, kMaxScenarioSteps);
+  const auto counts = parse_int_list("--robots", opt.robots, 1, kMaxScenarioRobots);
+  const auto maps = parse_name_list("--maps", opt.maps);
+  std::map<std::string, int> dim_of;
+  for (const auto& m : maps) {
+    const auto info = find_builtin(m);
+    if (!info) {
+      std::vector<std::string> names;
+      for (const auto& b : builtin_maps()) names.emplace_back(b.name);
+      std::string list;
+      for (const auto& name : names) list += (list.empty() ? "" : ", ") + name;
+      throw InputError("--maps", "expected built-in maps (" + list + "), got '" + m + "'");
+    }
+    dim_of[m] = info->dim;
+  }
+
+  const fs::path dir(opt.out);
+  const std::string results_path = (dir / "results.csv").string();
+  fs::create_directories(dir / "runs");
+  std::set<std::string> done;
+  if (opt.resume) {
+    if (const auto old = read_csv(results_path)) {
+      if (join(old->header) != kResultsHeader)
+        throw InputError(results_path, 1, "expected the header " + std::string(kResultsHeader));
+      for (const auto& row : old->rows) done.insert(row[0] + "-" + row[1] + "-" + row[2]);
+    }
+  }
+  std::vector<Mission> grid, todo;
+  for (const auto& m : maps)
+    for (const auto n : counts)
+      for (std::int64_t t = 1; t <= opt.trials; ++t) grid.push_back({m, n, t});
+  for (const auto& m : grid) {
+    if (done.count(m.key())) continue;
+    write_scenario((dir / "runs" / (m.key() + ".yaml")).string(),
+                   fig_scenario(m, dim_of[m.map], opt.heuristic, opt.max_steps));
+    todo.push_back(m);
+  }
+
+  // Fresh results unless resuming; rows are appended as missions end.
+  const bool fresh = !opt.resume || !fs::exists(results_path);
+  std::FILE* results = std::fopen(results_path.c_str(), fresh ? "w" : "a");
+  if (!results) throw InputError(results_path, "cannot open file for writing");
+  if (fresh) std::fprintf(results, "%s\n", kResultsHeader);
+  std::fflush(results);
+
+  Progress progress(isatty(STDERR_FILENO) != 0);
+  SigintGuard guard;
+  std::map<pid_t, Mission> running;
+  std::size_t next = 0, finished = 0;
+  std::vector<std::string> failures;
+  auto show = [&](const std::string& last) {
+    progress.line("bench fig6.2: " + std::to_string(finished) + "/" + std::to_string(todo.size()) +
+                  " missions done, " + std::to_string(running.size()) + " running" +
+                  (last.empty() ? "" : ", last " + last));
+  };
+  std::string last;
+  while (running.size() > 0 || (next < todo.size() && !g_stop.load())) {
+    while (next < todo.size() && !g_stop.load() &&
+           static_cast<std::int64_t>(running.size()) < opt.jobs) {
+      const Mission& m = todo[next++];
+      const std::string base = (dir / "runs" / m.key()).string();
+      fs::remove_all(base);  // a stale summary.json must not pass for this run's
+      const pid_t pid =
+          spawn_self({"run", base + ".yaml", "--out", base, "--quiet", "--progress", "never"},
+                     base + ".log", {"OMP_NUM_THREADS=1"});
+      running.emplace(pid, m);
+    }
+    show(last);
+    const ChildExit ex = wait_child(-1);
+    const auto it = running.find(ex.pid);
+    if (it == running.end()) continue;
+    const Mission m = it->second;
+    running.erase(it);
+    ++finished;
+    const std::string base = (dir / "runs" / m.key()).string();
+    // Exit 0 or 1 (violation) with a summary is a mission that ran; anything else failed.
+    const std::string row = (ex.exit_code == 0 || ex.exit_code == 1) ? result_row(m, base) : "";
+    const bool interrupted = row.find(",interrupted,") != std::string::npos;
+    if (row.empty()) {
+      failures.push_back("bench: " + m.key() + " failed (exit " + std::to_string(ex.exit_code) +
+                         "): " + last_line(base + ".log") + " (log: " + base + ".log)");
+    } else if (!interrupted) {
+      std::fprintf(results, "%s\n", row.c_str());
+      std::fflush(results);
+    }
+    last = m.key();
+    show(last);
+  }
+  std::fclose(results);
+  progress.done();
+  for (const auto& f : failures) std::fprintf(stderr, "%s\n", f.c_str());
+  if (g_stop.load()) {
+    std::fprintf(stderr, "bench: interrupted; rerun with --resume to finish the grid\n");
+    return kExitInterrupted;
+  }
+
+  // Summary over this grid only (results.csv may hold rows of a larger earlier grid).
+  const auto all = read_csv(results_path);
+  if (!all) throw InputError(results_path, "cannot read file");
+  std::map<std::string, Cell> cells;
+  std::set<std::string> in_grid;
+  for (const auto& m : grid) in_grid.insert(m.key());
+  std::set<std::string> seen;
+  bool any_violation = false;
+  for (const auto& row : all->rows) {
+    const std::string key = row[0] + "-" + row[1] + "-" + row[2];
+    if (!in_grid.count(key) || !seen.insert(key).second) continue;
+    Cell& c = cells[row[0] + "-" + row[1]];
+    ++c.trials;
+    const auto v = to_double(row[14]);
+    c.violations += v ? static_cast<std::int64_t>(*v) : 0;
+    any_violation = any_violation || row[5] == "violation" || (v && *v > 0);
+    // Steps count toward "steps to goal" only for missions that reached it.
+    if (row[5] == "reached") {
+      ++c.reached;
+      if (const auto s = to_double(row[6])) c.steps_reached.push_back(*s);
+    }
+    if (const auto ms = to_double(row[8])) c.ms_per_step.push_back(*ms);
+    if (const auto msg = to_double(row[9])) c.messages.push_back(*msg);
+  }
+  auto mean_of = [](const std::vector<double>& v) {
+    return v.empty() ? std::nullopt : std::optional<double>(mean(v));
+  };
+  std::string summary = std::string(kSummaryHeader) + "\n";
+  std::map<std::string, std::vector<double>> xs, steps_y, ms_y;
+  for (const auto& m : maps) {
+    for (const auto n : counts) {
+      Cell& c = cells[m + "-" + std::to_string(n)];
+      // results.csv is in completion order; sorted values make the sums, and so summary.csv,
+      // independent of it.
+      for (auto* v : {&c.steps_reached, &c.ms_per_step, &c.messages})
+        std::sort(v->begin(), v->end());
+      const auto steps_mean = mean_of(c.steps_reached), ms_mean = mean_of(c.ms_per_step);
+      summary +=
+          join({m, std::to_string(n), std::to_string(c.trials), std::to_string(c.reached),
+                std::to_string(c.violations), fmt(steps_mean), fmt(sample_std(c.steps_reached)),
+                fmt(ms_mean), fmt(sample_std(c.ms_per_step)), fmt(mean_of(c.messages)),
+                fmt(sample_std(c.messages))}) +
+          "\n";
+      if (steps_mean && ms_mean) {
+        xs[m].push_back(static_cast<double>(n));
+        steps_y[m].push_back(*steps_mean);
+        ms_y[m].push_back(*ms_mean);
+      }
+    }
+  }
+  const std::string summary_path = (dir / "summary.csv").string();
+  {
+    std::ofstream f(summary_path);
+    f << summary;
+    if (!f) throw InputError(summary_path, "cannot write file");
+  }
+
+  std::string slopes = "map,quantity,slope\n";
+  std::string table = "log-log slope against N (least squares)\n";
+  char line[200];
+  std::snprintf(line, sizeof line, "%-16s %10s %22s\n", "map", "steps", "compute_ms_per_step");
+  table += line;
+  for (const auto& m : maps) {
+    const auto s_steps = loglog_slope(xs[m], steps_y[m]);
+    const auto s_ms = loglog_slope(xs[m], ms_y[m]);
+    slopes += m + ",steps," + fmt(s_steps) + "\n" + m + ",compute_ms_per_step," + fmt(s_ms) + "\n";
+    auto cell = [](std::optional<double> v) {
+      char b[32];
+      if (!v) return std::string("-");
+      std::snprintf(b, sizeof b, "%.3f", *v);
+      return std::string(b);
+    };
+    std::snprintf(line, sizeof line, "%-16s %10s %22s\n", m.c_str(), cell(s_steps).c_str(),
+                  cell(s_ms).c_str());
+    table += line;
+  }
+  {
+    std::ofstream f(dir / "slopes.csv");
+    f << slopes;
+    if (!f) throw InputError((dir / "slopes.csv").string(), "cannot write file");
+  }
+  draw_figure(summary_path, (dir / "fig6_2.png").string());
+  write_stdout(table + dir.string() + "\n");
+  if (!failures.empty()) return 1;
+  return any_violation ? 1 : 0;
+}
+
+// ---------------------------------------------------------------------------------- scale
+
+int run_scale(const ScaleOptions& opt) {
+  check_mode(opt.mode);
+  if (opt.dim != 2 && opt.dim != 3)
+    throw InputError("--dim", "expected 2 or 3, got " + std::to_string(opt.dim));
+  check_range("--steps", opt.steps, 1, kMaxScenarioSteps);
+  const auto counts = parse_int_list("--robots", opt.robots, 1, kMaxScenarioRobots);
+  const fs::path dir(opt.out);
+  fs::create_directories(dir / "runs");
+
+  // The map grows with the team so that the start region and the density stay thesis-like.
+  auto scale_of = [&](std::int64_t n) {
+    const double k = static_cast<double>(n);
+    return opt.dim == 2 ? std::clamp(std::sqrt(k / 35.0), 1.0, kMaxGeneratorScale2)
+                        : std::clamp(std::cbrt(k / 50.0), 1.0, kMaxGeneratorScale3);
+  };
+  const std::string map = opt.dim == 2 ? "thesis-sparse" : "3d-sparse";
+  std::vector<std::string> names;
+  for (const auto n : counts) {
+    const std::string name = std::to_string(opt.dim) + "d-" + std::to_string(n);
+    char scale[40];
+    std::snprintf(scale, sizeof scale, "%.17g", scale_of(n));
+    write_scenario((dir / "runs" / (name + ".yaml")).string(),
+                   "dim: " + std::to_string(opt.dim) + "\nmap: {builtin: " + map +
+                       ", seed: 1, scale: " + scale + "}\nrobots: {count: " + std::to_string(n) +
+                       ", seed: 1}\nheuristic: euclidean\nmode: centralized\nmax_steps: " +
+                       std::to_string(opt.steps) + "\n");
+    names.push_back(name);
+  }
+
+  const std::string csv_path = (dir / "scale.csv").string();
+  std::FILE* out = std::fopen(csv_path.c_str(), "w");
+  if (!out) throw InputError(csv_path, "cannot open file for writing");
+  std::fprintf(out, "%s\n", kScaleHeader);
+  std::fflush(out);
+  Progress progress(isatty(STDERR_FILENO) != 0);
+  SigintGuard guard;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<double> xs, medians;
+  std::vector<std::string> failures;
+  for (std::size_t i = 0; i < counts.size() && !g_stop.load(); ++i) {
+    const std::string base = (dir / "runs" / names[i]).string();
+    progress.line("bench scale: N = " + std::to_string(counts[i]) + " (" + std::to_string(i + 1) +
+                  "/" + std::to_string(counts.size()) + ")");
+    fs::remove_all(base);
+    // One mission at a time: its timings and peak memory are its own.
+    const pid_t pid = spawn_self(
+        {"run", base + ".yaml", "--out", base, "--quiet", "--progress", "never", "--no-certify"},
+        base + ".log", {});
+    const ChildExit ex = wait_child(pid);
+    const auto s = read_summary_fields(base + "/summary.json");
+    const auto steps = read_csv(base + "/steps.csv");
+    std::vector<double> ms;
+    if (steps && steps->col("compute_ms") >= 0)
+      for (const auto& row : steps->rows)
+        if (const auto v = to_double(row[static_cast<std::size_t>(steps->col("compute_ms"))]))
+          ms.push_back(*v);
+    if (ex.exit_code != 0 || s.find("status") == s.end() || ms.empty()) {
+      failures.push_back("bench: " + names[i] + " failed (exit " + std::to_string(ex.exit_code) +
+                         "): " + last_line(base + ".log") + " (log: " + base + ".log)");
+      continue;
+    }
+    if (s.at("status") == "interrupted") break;
+    const double median = quantile(ms, 0.5);
+    const std::vector<std::string> row{std::to_string(counts[i]),
+                                       std::to_string(opt.dim),
+                                       "centralized",
+                                       s.count("steps") ? s.at("steps") : "",
+                                       fmt(median),
+                                       fmt(quantile(ms, 0.9)),
+                                       fmt(static_cast<double>(ex.max_rss_kib) / 1024.0),
+                                       ""};
+    std::fprintf(out, "%s\n", join(row).c_str());
+    std::fflush(out);
+    rows.push_back(row);
+    xs.push_back(static_cast<double>(counts[i]));
+    medians.push_back(median);
+  }
+  std::fclose(out);
+  progress.done();
+  for (const auto& f : failures) std::fprintf(stderr, "%s\n", f.c_str());
+  if (g_stop.load()) {
+    std::fprintf(stderr, "bench: interrupted\n");
+    return kExitInterrupted;
+  }
+
+  std::string table;
+  char line[200];
+  const char* fmt_row = "%8s %4s %12s %6s %15s %12s %12s %28s\n";
+  std::snprintf(line, sizeof line, fmt_row, "robots", "dim", "mode", "steps", "step_ms_median",
+                "step_ms_p90", "peak_rss_mb", "messages_per_robot_per_step");
+  table += line;
+  for (const auto& r : rows) {
+    std::snprintf(line, sizeof line, fmt_row, r[0].c_str(), r[1].c_str(), r[2].c_str(),
+                  r[3].c_str(), r[4].c_str(), r[5].c_str(), r[6].c_str(),
+                  r[7].empty() ? "-" : r[7].c_str());
+    table += line;
+  }
+  if (const auto slope = loglog_slope(xs, medians)) {
+    std::snprintf(line, sizeof line, "log-log slope of step_ms_median against N: %.3f\n", *slope);
+    table += line;
+  }
+  write_stdout(table + dir.string() + "\n");
+  return failures.empty() ? 0 : 1;
+}
+
+}  // namespace
+
+Command register_bench(CLI::App& parent) {
+  auto fig = std::make_shared<Fig62Options>();
+  auto sc = std::make_shared<ScaleOptions>();
+  CLI::App* app = parent.add_subcommand("bench", "Run the thesis's experiment grids");
+  app->require_subcommand(1);
+
+  CLI::App* f = app->add_subcommand(
+      "fig6.2", "Thesis Fig. 6.2: maps x robot counts x trials; results, summary, slopes, figure");
+  f->add_option("--trials", fig->trials, "Trials per map and count (robot seeds 1..T)")
+      ->capture_default_str();
+  f->add_option("--robots", fig->robots, "Robot counts, comma-separated")->capture_default_str();
+  f->add_option("--maps", fig->maps, "Built-in maps, comma-separated")->capture_default_str();
+  f->add_option("--mode", fig->mode, "centralized | decentralized")->capture_default_str();
+  f->add_option("--heuristic", fig->heuristic, "geodesic | euclidean")
+      ->check(CLI::IsMember({"geodesic", "euclidean"}))
+      ->capture_default_str();
+  f->add_option("--jobs", fig->jobs, "Missions at a time")->capture_default_str();
+  f->add_option("--out", fig->out, "Output folder")->capture_default_str();
+  f->add_flag("--resume", fig->resume, "Skip missions that already have a row in results.csv");
+  f->add_option("--max-steps", fig->max_steps, "Step limit per mission")->capture_default_str();
+
+  CLI::App* s = app->add_subcommand(
+      "scale", "Per-step planning time and peak memory of large teams on a scaled sparse map");
+  s->add_option("--robots", sc->robots, "Robot counts, comma-separated")->capture_default_str();
+  s->add_option("--dim", sc->dim, "2 (thesis-sparse) or 3 (3d-sparse)")->capture_default_str();
+  s->add_option("--steps", sc->steps, "Steps per mission")->capture_default_str();
+  s->add_option("--mode", sc->mode, "centralized")->capture_default_str();
+  s->add_option("--out", sc->out, "Output folder")->capture_default_str();
+
+  return {app, [fig, sc, f]() { return f->parsed() ? run_fig62(*fig) : run_scale(*sc); }};
+}
+
+}  // namespace ripsnav::cli
