@@ -65,7 +65,8 @@ int explain_dim(const ExplainOptions& o, const Scenario& s, const WorldOf<D>& wo
   out << "step " << o.step << ": planned on the positions after step " << o.step - 1 << ", "
       << pos.size() << " robots, heuristic " << to_string(s.heuristic) << "\n";
   out << "communication components " << plan.comm_components << ", sensing components "
-      << plan.sensing_components << ", fences " << plan.num_fences << ", candidates examined "
+      << plan.sensing_components << ", motion-clear components " << plan.motion_components
+      << ", fences " << plan.num_fences << ", candidates examined "
       << plan.candidates_examined << "\n";
   std::map<std::string, int> by_reason;
   for (const auto& rec : plan.records) ++by_reason[std::string(to_string(rec.kind)) + " " + to_string(rec.reason)];

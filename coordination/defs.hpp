@@ -25,6 +25,9 @@ struct PlannerDef {
   // -g (sample index + 100). g is only a local descent direction; in a pocket the way out can
   // start sideways or backwards, and the progress test still forbids moves that do not help.
   bool degenerate_both_ways = true;
+  // Also at half that distance: in a winding passage the point R - delta ahead is often inside an
+  // obstacle while a shorter step still fits (on thesis-dense, teams stalled in such passages).
+  bool degenerate_short_ring = true;
 };
 
 }  // namespace ripsnav

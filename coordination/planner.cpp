@@ -262,15 +262,24 @@ void Planner<D>::degenerate_candidates(std::span<const Vec<D>> pos, int k,
     for (const int i : ids) c += pos[static_cast<std::size_t>(i)];
     return h->descent(c / static_cast<double>(ids.size()));
   };
-  auto found = ripsnav::degenerate_candidates<D>(cx_, pos, k, pdef_.R, pdef_.delta, key, dir);
-  if (pdef_.degenerate_both_ways) {
-    const DescentDirectionFn<D> back = [&dir](std::span<const int> ids) { return Vec<D>(-dir(ids)); };
-    auto behind = ripsnav::degenerate_candidates<D>(cx_, pos, k, pdef_.R, pdef_.delta, key, back);
-    for (auto& dc : behind) dc.key.sample += 100;
+  // Rings: R - delta (the thesis's distance) and, with degenerate_short_ring, half of it; each ring
+  // ahead along g and (degenerate_both_ways) along -g. Sample ids: +100 behind, +200 short ring.
+  std::vector<DegenerateFrontierCandidate<D>> found;
+  const auto add = [&](double delta, const DescentDirectionFn<D>& d, int offset) {
+    auto more = ripsnav::degenerate_candidates<D>(cx_, pos, k, pdef_.R, delta, key, d);
+    for (auto& dc : more) dc.key.sample += offset;
     const std::size_t mid = found.size();
-    found.insert(found.end(), behind.begin(), behind.end());
+    found.insert(found.end(), more.begin(), more.end());
     std::inplace_merge(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(mid), found.end(),
                        [](const auto& a, const auto& b) { return a.key < b.key; });
+  };
+  const DescentDirectionFn<D> back = [&dir](std::span<const int> ids) { return Vec<D>(-dir(ids)); };
+  const double half = 0.5 * (pdef_.R + pdef_.delta);  // distance (R - delta) / 2 from the simplex
+  add(pdef_.delta, dir, 0);
+  if (pdef_.degenerate_both_ways) add(pdef_.delta, back, 100);
+  if (pdef_.degenerate_short_ring) {
+    add(half, dir, 200);
+    if (pdef_.degenerate_both_ways) add(half, back, 300);
   }
   out.clear();
   out.reserve(found.size());
@@ -437,6 +446,7 @@ StepPlan<D> Planner<D>::plan(std::span<const Vec<D>> pos, bool record) {
   sense(pos);
   plan.comm_components = connected_components(CsrGraph::from_edges(static_cast<int>(pos.size()), cx_.edges()), labels_);
   plan.sensing_components = connected_components(sensing_, labels_);
+  plan.motion_components = static_cast<int>(comp_best_.size());
   lap(PlanPhase::Graphs);
   std::vector<Candidate> cands;
   fence_candidates(pos, cands, plan.num_fences);

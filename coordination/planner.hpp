@@ -70,6 +70,7 @@ struct StepPlan {
   // Pre-step facts, for steps.csv and explain.
   int comm_components = 0;
   int sensing_components = 0;
+  int motion_components = 0;  // of the motion-clear sensing graph (trees live in one)
   int num_fences = 0;
   int candidates_examined = 0;
   std::array<double, kPlanPhases> phase_ms{};  // wall-clock per PlanPhase
