@@ -203,13 +203,17 @@ void Planner<D>::sense(std::span<const Vec<D>> pos) {
   prev_edges_.assign(edges.begin(), edges.end());
   prev_flags_.swap(flags_);
   lap(PlanPhase::Edges);
-  sensing_ = CsrGraph::from_edges(n, sens_edges_);
-  motion_ = CsrGraph::from_edges(n, motion_edges_);
-  push_ = CsrGraph::from_edges(n, push_edges_);
+  sensing_.assign(n, sens_edges_);
+  motion_.assign(n, motion_edges_);
+  push_.assign(n, push_edges_);
   articulation_points(sensing_, is_cut_);
+  // Heuristic values change only for robots that moved (or when the heuristic changed).
+  const bool keep_h = have_prev_ && hk_.size() == static_cast<std::size_t>(n) && hk_of_ == h_;
   hk_.resize(static_cast<std::size_t>(n));
+  hk_of_ = h_;
 #pragma omp parallel for schedule(static) if (static_cast<std::size_t>(n) > kParallelEdges)
-  for (int i = 0; i < n; ++i) hk_[static_cast<std::size_t>(i)] = h_->value(pos[i]);
+  for (int i = 0; i < n; ++i)
+    if (!keep_h || moved_now_[static_cast<std::size_t>(i)]) hk_[static_cast<std::size_t>(i)] = h_->value(pos[i]);
   // Per motion-graph component, the largest heuristic value a tail could have (any robot for the
   // naive rule, non-cut robots otherwise): a candidate whose viewers' components cannot beat it
   // makes no progress, decided without a tree and without counting against the candidate cap.
@@ -444,7 +448,7 @@ StepPlan<D> Planner<D>::plan(std::span<const Vec<D>> pos, bool record) {
   lap_plan_ = &plan;
   lap_t_ = std::chrono::steady_clock::now();
   sense(pos);
-  plan.comm_components = connected_components(CsrGraph::from_edges(static_cast<int>(pos.size()), cx_.edges()), labels_);
+  plan.comm_components = count_components(static_cast<int>(pos.size()), cx_.edges(), labels_);
   plan.sensing_components = connected_components(sensing_, labels_);
   plan.motion_components = static_cast<int>(comp_best_.size());
   lap(PlanPhase::Graphs);

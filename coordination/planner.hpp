@@ -81,7 +81,10 @@ template <int D>
 class Planner {
  public:
   Planner(const PlannerDef& pdef, const RobotDef& rdef, Environment<D>& env);
-  void set_heuristic(const GoalHeuristic<D>* h) { h_ = h; }
+  void set_heuristic(const GoalHeuristic<D>* h) {
+    h_ = h;
+    hk_of_ = nullptr;  // recompute every robot's value next step
+  }
 
   // Plans one step on `pos`. With record, every examined candidate is kept with its reason.
   StepPlan<D> plan(std::span<const Vec<D>> pos, bool record = false);
@@ -129,6 +132,7 @@ class Planner {
   std::vector<int> labels_, motion_label_;
   std::vector<double> comp_best_;  // per motion component: best possible tail heuristic
   std::vector<double> hk_;
+  const GoalHeuristic<D>* hk_of_ = nullptr;  // the heuristic hk_ was computed with
   PointGrid<D> bodies_;
   HopTree tree_;
   std::vector<int> leaves_;

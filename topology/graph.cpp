@@ -8,29 +8,56 @@
 namespace ripsnav {
 
 CsrGraph CsrGraph::from_edges(int n, std::span<const std::array<int, 2>> edges) {
-  RIPSNAV_ASSERT(n >= 0, "vertex count must be >= 0");
   CsrGraph g;
-  g.start.assign(static_cast<std::size_t>(n) + 1, 0);
+  g.assign(n, edges);
+  return g;
+}
+
+void CsrGraph::assign(int n, std::span<const std::array<int, 2>> edges) {
+  RIPSNAV_ASSERT(n >= 0, "vertex count must be >= 0");
+  start.assign(static_cast<std::size_t>(n) + 1, 0);
   for (const auto& e : edges) {
     RIPSNAV_ASSERT(e[0] >= 0 && e[0] < n && e[1] >= 0 && e[1] < n, "edge vertex out of range");
     RIPSNAV_ASSERT(e[0] != e[1], "self-loop in edge list");
-    ++g.start[e[0] + 1];
-    ++g.start[e[1] + 1];
+    ++start[e[0] + 1];
+    ++start[e[1] + 1];
   }
-  for (int v = 0; v < n; ++v) g.start[v + 1] += g.start[v];
-  g.adj.resize(g.start[n]);
-  std::vector<int> fill(g.start.begin(), g.start.end() - 1);
+  for (int v = 0; v < n; ++v) start[v + 1] += start[v];
+  adj.resize(start[n]);
+  static thread_local std::vector<int> fill;
+  fill.assign(start.begin(), start.end() - 1);
   for (const auto& e : edges) {
-    g.adj[fill[e[0]]++] = e[1];
-    g.adj[fill[e[1]]++] = e[0];
+    adj[fill[e[0]]++] = e[1];
+    adj[fill[e[1]]++] = e[0];
   }
+  // Lexicographically sorted input (the Rips edge lists) already gives ascending lists.
   for (int v = 0; v < n; ++v) {
-    const auto first = g.adj.begin() + g.start[v];
-    const auto last = g.adj.begin() + g.start[v + 1];
-    std::sort(first, last);
+    const auto first = adj.begin() + start[v];
+    const auto last = adj.begin() + start[v + 1];
+    if (!std::is_sorted(first, last)) std::sort(first, last);
     RIPSNAV_ASSERT(std::adjacent_find(first, last) == last, "duplicate edge in edge list");
   }
-  return g;
+}
+
+int count_components(int n, std::span<const std::array<int, 2>> edges, std::vector<int>& scratch) {
+  std::vector<int>& up = scratch;
+  up.resize(static_cast<std::size_t>(n));
+  for (int v = 0; v < n; ++v) up[static_cast<std::size_t>(v)] = v;
+  const auto find = [&](int v) {
+    while (up[static_cast<std::size_t>(v)] != v) {
+      up[static_cast<std::size_t>(v)] = up[static_cast<std::size_t>(up[static_cast<std::size_t>(v)])];
+      v = up[static_cast<std::size_t>(v)];
+    }
+    return v;
+  };
+  int count = n;
+  for (const auto& e : edges) {
+    const int a = find(e[0]), b = find(e[1]);
+    if (a == b) continue;
+    up[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+    --count;
+  }
+  return count;
 }
 
 int connected_components(const CsrGraph& g, std::vector<int>& label) {

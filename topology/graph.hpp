@@ -18,7 +18,13 @@ struct CsrGraph {
   }
   // Builds from an edge list (each edge once, any order); neighbour lists come out ascending.
   static CsrGraph from_edges(int n, std::span<const std::array<int, 2>> edges);
+  // The same into this graph's storage (no allocation once grown).
+  void assign(int n, std::span<const std::array<int, 2>> edges);
 };
+
+// Number of connected components of the graph on n vertices with these edges (union-find;
+// scratch is reused storage).
+int count_components(int n, std::span<const std::array<int, 2>> edges, std::vector<int>& scratch);
 
 // Component label per vertex (labels 0.. in order of the smallest vertex id); returns the count.
 int connected_components(const CsrGraph& g, std::vector<int>& label);

@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+
+#include "geometry/rng.hpp"
+
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -44,6 +48,37 @@ TEST(Graph, ComponentsLabelledBySmallestVertex) {
   std::vector<int> label;
   EXPECT_EQ(connected_components(g, label), 3);
   EXPECT_EQ(label, (std::vector<int>{0, 1, 1, 2, 0, 1}));
+}
+
+TEST(Graph, CountComponentsMatchesLabels) {
+  const Edges edges{{5, 2}, {4, 0}, {1, 5}};
+  std::vector<int> scratch;
+  EXPECT_EQ(count_components(6, edges, scratch), 3);
+  EXPECT_EQ(count_components(6, {}, scratch), 6);
+  EXPECT_EQ(count_components(0, {}, scratch), 0);
+  Rng rng(3);
+  for (int trial = 0; trial < 50; ++trial) {
+    Edges random;
+    for (int k = 0; k < 40; ++k) {
+      const int a = static_cast<int>(rng.below(60)), b = static_cast<int>(rng.below(60));
+      if (a == b) continue;
+      const std::array<int, 2> e{std::min(a, b), std::max(a, b)};
+      if (std::find(random.begin(), random.end(), e) == random.end()) random.push_back(e);
+    }
+    std::vector<int> label;
+    ASSERT_EQ(count_components(60, random, scratch),
+              connected_components(CsrGraph::from_edges(60, random), label));
+  }
+}
+
+TEST(Graph, AssignReusesAndMatchesFromEdges) {
+  CsrGraph g = CsrGraph::from_edges(6, Edges{{0, 1}, {1, 2}, {2, 5}});
+  const Edges second{{3, 4}, {0, 4}, {0, 3}};
+  g.assign(5, second);
+  const CsrGraph want = CsrGraph::from_edges(5, second);
+  EXPECT_EQ(g.start, want.start);
+  EXPECT_EQ(g.adj, want.adj);
+  EXPECT_EQ(std::vector<int>(g.neighbors(0).begin(), g.neighbors(0).end()), (std::vector<int>{3, 4}));
 }
 
 // Root links {0, 1}; 2 is adjacent to both, 3 adjacent to 2 and 4, 4 adjacent to 1.
