@@ -14,6 +14,10 @@
 #include "geometry/predicates.hpp"
 #include "geometry/rng.hpp"
 #include "geometry/sensing.hpp"
+#include "coordination/placement.hpp"
+#include "coordination/world_env.hpp"
+#include "maps/generators.hpp"
+#include "topology/rips.hpp"
 
 namespace ripsnav {
 namespace {
@@ -139,6 +143,48 @@ void BM_MotionClearEdges(benchmark::State& state) {
   state.counters["edges"] = double(f.sensing.size());
 }
 BENCHMARK(BM_MotionClearEdges)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+
+// The same comparison on the built-in map the issue names: thesis-dense at scale 10, 10,000 robots
+// placed by the scenario rule around the start (R = 10, r = 1).
+struct DenseFixture {
+  Generated<2> map = generate2(GeneratorDef{"thesis-dense", 1, 10.0});
+  std::vector<Vec2> robots;
+  std::vector<Edge> comm;
+  SensingScene2 scene{map.world, map.r};
+  DenseFixture() {
+    WorldEnvironment<2> env(map.world, map.r, map.R);
+    PlacementDef pd;
+    pd.count = kRobots;
+    robots = place_robots<2>(pd, map.start, map.R, RobotDef{map.r, 1.0}, env);
+    comm = RipsComplex<2>::build(robots, map.R).edges();
+    scene.update_robots(robots);
+    std::printf("thesis-dense x10: %zu robots, %zu obstacles, %zu comm edges, %zu occluded by baseline\n",
+                robots.size(), map.world.obstacles().size(), comm.size(),
+                scene.baseline_occluded_count(comm));
+  }
+};
+
+DenseFixture& dense_fixture() {
+  static DenseFixture f;
+  return f;
+}
+
+void BM_SensingGraphThesisDense(benchmark::State& state) {
+  DenseFixture& f = dense_fixture();
+  set_threads(state);
+  for (auto _ : state) benchmark::DoNotOptimize(f.scene.sensing_edges(f.comm));
+  state.counters["rays"] = double(f.comm.size());
+}
+BENCHMARK(BM_SensingGraphThesisDense)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RawOccludedThesisDense(benchmark::State& state) {
+  DenseFixture& f = dense_fixture();
+  set_threads(state);
+  for (auto _ : state) benchmark::DoNotOptimize(f.scene.baseline_occluded_count(f.comm));
+  state.counters["rays"] = double(f.comm.size());
+}
+BENCHMARK(BM_RawOccludedThesisDense)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace ripsnav
