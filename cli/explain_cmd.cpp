@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/json_out.hpp"
 #include "coordination/planner.hpp"
 #include "coordination/run_folder.hpp"
 #include "coordination/run_io.hpp"
@@ -68,6 +69,12 @@ int explain_dim(const ExplainOptions& o, const Scenario& s, const WorldOf<D>& wo
       << plan.sensing_components << ", motion-clear components " << plan.motion_components
       << ", fences " << plan.num_fences << ", candidates examined "
       << plan.candidates_examined << "\n";
+  if (plan.motion_components > 1) {
+    out << "motion-clear components (size, best possible tail heuristic):";
+    for (std::size_t c = 0; c < plan.component_size.size(); ++c)
+      out << "  [" << plan.component_size[c] << ", " << format_double(plan.component_best[c]) << "]";
+    out << "\n";
+  }
   std::map<std::string, int> by_reason;
   for (const auto& rec : plan.records) ++by_reason[std::string(to_string(rec.kind)) + " " + to_string(rec.reason)];
   out << "candidates by kind and outcome:";

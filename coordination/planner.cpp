@@ -451,6 +451,11 @@ StepPlan<D> Planner<D>::plan(std::span<const Vec<D>> pos, bool record) {
   plan.comm_components = count_components(static_cast<int>(pos.size()), cx_.edges(), labels_);
   plan.sensing_components = connected_components(sensing_, labels_);
   plan.motion_components = static_cast<int>(comp_best_.size());
+  if (record) {
+    plan.component_best = comp_best_;
+    plan.component_size.assign(comp_best_.size(), 0);
+    for (const int l : motion_label_) ++plan.component_size[static_cast<std::size_t>(l)];
+  }
   lap(PlanPhase::Graphs);
   std::vector<Candidate> cands;
   fence_candidates(pos, cands, plan.num_fences);

@@ -71,6 +71,10 @@ struct StepPlan {
   int comm_components = 0;
   int sensing_components = 0;
   int motion_components = 0;  // of the motion-clear sensing graph (trees live in one)
+  // Recorded plans only: per motion component, its size and the largest heuristic value of a
+  // possible tail (non-cut robot); a candidate can progress only below that value.
+  std::vector<int> component_size;
+  std::vector<double> component_best;
   int num_fences = 0;
   int candidates_examined = 0;
   std::array<double, kPlanPhases> phase_ms{};  // wall-clock per PlanPhase
