@@ -1,0 +1,384 @@
+#include "coordination/sim_network.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <utility>
+
+#include "geometry/assert.hpp"
+#include "geometry/predicates.hpp"
+#include "maps/input_error.hpp"
+#include "maps/map_text.hpp"
+
+namespace ripsnav {
+namespace {
+
+// Below this team size a linear scan finds broadcast neighbours faster than the grid.
+constexpr std::size_t kGridMinRobots = 64;
+
+// Min-heap order: the earliest time first, ties by scheduling order.
+template <class E>
+bool later(const E& a, const E& b) {
+  return a.time > b.time || (a.time == b.time && a.seq > b.seq);
+}
+
+// nullptr when l is a valid distribution, else what is wrong (for messages and asserts).
+const char* latency_problem(const Latency& l) {
+  switch (l.kind) {
+    case LatencyKind::Const:
+      return std::isfinite(l.a) && l.a >= 0 ? nullptr : "expected MS >= 0 in 'const:MS'";
+    case LatencyKind::Uniform:
+      return std::isfinite(l.a) && std::isfinite(l.b) && 0 <= l.a && l.a <= l.b
+                 ? nullptr
+                 : "expected 0 <= LO <= HI in 'uniform:LO:HI'";
+    case LatencyKind::Exp:
+      return std::isfinite(l.a) && l.a > 0 ? nullptr : "expected MEAN > 0 in 'exp:MEAN'";
+  }
+  return "unknown latency kind";
+}
+
+std::string shortest(double v) {
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, end);
+}
+
+}  // namespace
+
+Latency parse_latency(std::string_view text, const std::string& source) {
+  auto fail = [&](const std::string& why, std::string_view got) {
+    throw InputError(source, why + ", got " + maptext::quote(got));
+  };
+  std::vector<std::string_view> parts;
+  for (std::size_t start = 0;;) {
+    const std::size_t colon = text.find(':', start);
+    parts.push_back(text.substr(start, colon == std::string_view::npos ? colon : colon - start));
+    if (colon == std::string_view::npos) break;
+    start = colon + 1;
+  }
+  struct Form {
+    std::string_view name;
+    LatencyKind kind;
+    std::size_t values;
+    const char* syntax;
+    const char* names[2];
+  };
+  static constexpr Form kForms[] = {
+      {"const", LatencyKind::Const, 1, "'const:MS'", {"MS", ""}},
+      {"uniform", LatencyKind::Uniform, 2, "'uniform:LO:HI'", {"LO", "HI"}},
+      {"exp", LatencyKind::Exp, 1, "'exp:MEAN'", {"MEAN", ""}}};
+  const Form* form = nullptr;
+  for (const Form& f : kForms)
+    if (parts[0] == f.name) form = &f;
+  if (!form)
+    fail("expected a latency 'const:MS', 'uniform:LO:HI' or 'exp:MEAN' (milliseconds)", text);
+  if (parts.size() != form->values + 1)
+    fail(std::string("expected ") + form->syntax + " with " +
+             (form->values == 1 ? "one value" : "two values"),
+         text);
+  Latency l;
+  l.kind = form->kind;
+  double* slot[2] = {&l.a, &l.b};
+  l.b = 0.0;
+  for (std::size_t i = 0; i < form->values; ++i) {
+    const auto v = maptext::parse_double(parts[i + 1]);
+    if (!v)
+      fail(std::string("expected a number for ") + form->names[i] + " in " + form->syntax,
+           parts[i + 1]);
+    *slot[i] = *v;
+  }
+  if (const char* why = latency_problem(l)) fail(why, text);
+  return l;
+}
+
+std::string to_string(const Latency& l) {
+  switch (l.kind) {
+    case LatencyKind::Const:
+      return "const:" + shortest(l.a);
+    case LatencyKind::Uniform:
+      return "uniform:" + shortest(l.a) + ":" + shortest(l.b);
+    case LatencyKind::Exp:
+      return "exp:" + shortest(l.a);
+  }
+  return "?";
+}
+
+TrafficCounts& TrafficCounts::operator+=(const TrafficCounts& o) {
+  sent += o.sent;
+  links += o.links;
+  unreachable += o.unreachable;
+  lost += o.lost;
+  duplicated += o.duplicated;
+  bytes_sent += o.bytes_sent;
+  delivered += o.delivered;
+  dropped += o.dropped;
+  bytes_delivered += o.bytes_delivered;
+  return *this;
+}
+
+TrafficCounts NetworkCounters::at(int robot, int stage) const {
+  if (stage < 0 || static_cast<std::size_t>(stage) >= by_stage.size()) return {};
+  return by_stage[static_cast<std::size_t>(stage)][static_cast<std::size_t>(robot)];
+}
+
+TrafficCounts NetworkCounters::robot(int robot) const {
+  TrafficCounts c;
+  for (const auto& s : by_stage) c += s[static_cast<std::size_t>(robot)];
+  return c;
+}
+
+TrafficCounts NetworkCounters::stage(int stage) const {
+  TrafficCounts c;
+  if (stage < 0 || static_cast<std::size_t>(stage) >= by_stage.size()) return c;
+  for (const TrafficCounts& r : by_stage[static_cast<std::size_t>(stage)]) c += r;
+  return c;
+}
+
+TrafficCounts NetworkCounters::epoch(std::uint64_t e) const {
+  const auto it =
+      std::lower_bound(by_epoch.begin(), by_epoch.end(), e,
+                       [](const EpochCounts& c, std::uint64_t v) { return c.epoch < v; });
+  return it != by_epoch.end() && it->epoch == e ? it->counts : TrafficCounts{};
+}
+
+SimNetwork::SimNetwork(int robots, const SimNetworkDef& def) : def_(def), rng_(def.seed) {
+  RIPSNAV_ASSERT(robots >= 0, "negative robot count");
+  RIPSNAV_ASSERT(def.loss >= 0 && def.loss <= 1, "loss probability outside [0, 1]");
+  RIPSNAV_ASSERT(def.dup >= 0 && def.dup <= 1, "dup probability outside [0, 1]");
+  RIPSNAV_ASSERT(std::isfinite(def.R) && def.R >= 0, "R must be finite and >= 0");
+  RIPSNAV_ASSERT(latency_problem(def.latency) == nullptr, "invalid latency distribution");
+  const auto n = static_cast<std::size_t>(robots);
+  pos_.assign(n, Vec3::Zero());
+  silent_.assign(n, 0);
+  handlers_.resize(n);
+  reset_counters();
+}
+
+void SimNetwork::check_robot(int robot) const {
+  RIPSNAV_ASSERT(robot >= 0 && static_cast<std::size_t>(robot) < pos_.size(),
+                 "robot id out of range");
+}
+
+void SimNetwork::set_positions(std::span<const Vec2> pos) {
+  RIPSNAV_ASSERT(pos.size() == pos_.size(), "one position per robot");
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    RIPSNAV_ASSERT(pos[i].allFinite(), "non-finite position");
+    pos_[i] = Vec3(pos[i][0], pos[i][1], 0.0);
+  }
+  has_positions_ = true;
+  grid_dirty_ = true;
+}
+
+void SimNetwork::set_positions(std::span<const Vec3> pos) {
+  RIPSNAV_ASSERT(pos.size() == pos_.size(), "one position per robot");
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    RIPSNAV_ASSERT(pos[i].allFinite(), "non-finite position");
+    pos_[i] = pos[i];
+  }
+  has_positions_ = true;
+  grid_dirty_ = true;
+}
+
+void SimNetwork::set_silent(int robot, bool silent) {
+  check_robot(robot);
+  silent_[static_cast<std::size_t>(robot)] = silent ? 1 : 0;
+}
+
+void SimNetwork::on_receive(int robot, Handler handler) {
+  check_robot(robot);
+  // Replacing a handler while it runs would destroy the running function.
+  RIPSNAV_ASSERT(!delivering_, "on_receive called from a handler");
+  handlers_[static_cast<std::size_t>(robot)] = std::move(handler);
+}
+
+void SimNetwork::reset_counters() {
+  counters_ = NetworkCounters{};
+  counters_.robots = robots();
+  counters_.last_idle_ms = now_;
+  epoch_hint_ = 0;
+}
+
+TrafficCounts& SimNetwork::cell(int robot, std::uint8_t stage) {
+  auto& bs = counters_.by_stage;
+  if (stage >= bs.size())
+    bs.resize(std::size_t{stage} + 1, std::vector<TrafficCounts>(pos_.size()));
+  return bs[stage][static_cast<std::size_t>(robot)];
+}
+
+TrafficCounts& SimNetwork::epoch_cell(std::uint64_t epoch) {
+  auto& be = counters_.by_epoch;
+  // Nearly all traffic belongs to the current epoch: one comparison instead of a search.
+  if (epoch_hint_ < be.size() && be[epoch_hint_].epoch == epoch) return be[epoch_hint_].counts;
+  auto it = std::lower_bound(be.begin(), be.end(), epoch,
+                             [](const EpochCounts& c, std::uint64_t v) { return c.epoch < v; });
+  if (it == be.end() || it->epoch != epoch) it = be.insert(it, EpochCounts{epoch, {}});
+  epoch_hint_ = static_cast<std::size_t>(it - be.begin());
+  return it->counts;
+}
+
+void SimNetwork::count(int robot, const Message& msg, Field f, std::uint64_t n) {
+  cell(robot, msg.stage).*f += n;
+  epoch_cell(msg.epoch).*f += n;
+  counters_.total.*f += n;
+}
+
+void SimNetwork::sent_one(int from, const Message& msg) {
+  count(from, msg, &TrafficCounts::sent);
+  count(from, msg, &TrafficCounts::bytes_sent, Message::kWireBytes);
+  if (counters_.first_send_ms < 0) counters_.first_send_ms = now_;
+}
+
+std::uint32_t SimNetwork::acquire(const Message& msg) {
+  if (free_.empty()) {
+    pool_.push_back(msg);
+    refs_.push_back(0);
+    return static_cast<std::uint32_t>(pool_.size() - 1);
+  }
+  const std::uint32_t slot = free_.back();
+  free_.pop_back();
+  pool_[slot] = msg;
+  refs_[slot] = 0;
+  return slot;
+}
+
+void SimNetwork::release(std::uint32_t slot) {
+  if (refs_[slot] == 0) free_.push_back(slot);
+}
+
+double SimNetwork::draw_latency(double u) const {
+  switch (def_.latency.kind) {
+    case LatencyKind::Const:
+      return def_.latency.a;
+    case LatencyKind::Uniform:
+      return def_.latency.a + (def_.latency.b - def_.latency.a) * u;
+    case LatencyKind::Exp:
+      return -def_.latency.a * std::log1p(-u);  // u < 1: finite
+  }
+  return 0.0;
+}
+
+int SimNetwork::schedule_link(std::uint32_t slot, int from, int to, const Message& msg) {
+  // Always four draws per link (see the header): loss and dup do not shift the latencies.
+  const double u_loss = rng_.uniform();
+  const double u_dup = rng_.uniform();
+  const double u_first = rng_.uniform();
+  const double u_second = rng_.uniform();
+  count(from, msg, &TrafficCounts::links);
+  if (u_loss < def_.loss) {
+    count(from, msg, &TrafficCounts::lost);
+    return 0;
+  }
+  const int copies = u_dup < def_.dup ? 2 : 1;
+  if (copies == 2) count(from, msg, &TrafficCounts::duplicated);
+  for (int c = 0; c < copies; ++c) {
+    heap_.push_back(Event{now_ + draw_latency(c == 0 ? u_first : u_second), seq_++, slot, to});
+    std::push_heap(heap_.begin(), heap_.end(), later<Event>);
+    ++refs_[slot];
+  }
+  return copies;
+}
+
+void SimNetwork::send(int from, int to, const Message& msg) {
+  check_robot(from);
+  check_robot(to);
+  RIPSNAV_ASSERT(from != to, "send to self");
+  RIPSNAV_ASSERT(has_positions_, "set_positions before the first send");
+  if (silent(from)) return;
+  Message m = msg;
+  m.sender = from;
+  m.receiver = to;
+  sent_one(from, m);
+  const auto f = static_cast<std::size_t>(from), t = static_cast<std::size_t>(to);
+  if (silent(to) || !within<3>(pos_[f], pos_[t], def_.R)) {
+    count(from, m, &TrafficCounts::unreachable);
+  } else {
+    const std::uint32_t slot = acquire(m);
+    schedule_link(slot, from, to, m);
+    release(slot);
+  }
+  if (heap_.empty()) counters_.last_idle_ms = now_;
+}
+
+void SimNetwork::neighbours(int robot) {
+  nbr_.clear();
+  const Vec3& p = pos_[static_cast<std::size_t>(robot)];
+  auto consider = [&](int k) {
+    if (k != robot && !silent_[static_cast<std::size_t>(k)] &&
+        within<3>(p, pos_[static_cast<std::size_t>(k)], def_.R))
+      nbr_.push_back(k);
+  };
+  if (pos_.size() < kGridMinRobots || def_.R <= 0) {
+    for (int k = 0; k < robots(); ++k) consider(k);
+    return;
+  }
+  if (grid_dirty_) {
+    grid_.build(pos_, def_.R);
+    grid_dirty_ = false;
+  }
+  const Vec3 r = Vec3::Constant(def_.R);
+  grid_.for_each_in_box(p - r, p + r, consider);
+  // Ascending ids: the random draws follow robot ids, not the grid's cell order.
+  std::sort(nbr_.begin(), nbr_.end());
+}
+
+void SimNetwork::broadcast(int from, const Message& msg) {
+  check_robot(from);
+  RIPSNAV_ASSERT(has_positions_, "set_positions before the first broadcast");
+  if (silent(from)) return;
+  Message m = msg;
+  m.sender = from;
+  m.receiver = kBroadcast;
+  sent_one(from, m);
+  neighbours(from);
+  if (!nbr_.empty()) {
+    const std::uint32_t slot = acquire(m);  // one stored message for all receivers
+    for (int to : nbr_) schedule_link(slot, from, to, m);
+    release(slot);
+  }
+  if (heap_.empty()) counters_.last_idle_ms = now_;
+}
+
+void SimNetwork::deliver_next() {
+  std::pop_heap(heap_.begin(), heap_.end(), later<Event>);
+  const Event e = heap_.back();
+  heap_.pop_back();
+  now_ = e.time;
+  // A copy: handlers may send, which can grow the pool and move its messages.
+  const Message m = pool_[e.slot];
+  --refs_[e.slot];
+  release(e.slot);
+  if (heap_.empty()) counters_.last_idle_ms = now_;
+  const auto to = static_cast<std::size_t>(e.to);
+  if (silent_[to]) {
+    count(e.to, m, &TrafficCounts::dropped);
+    return;
+  }
+  count(e.to, m, &TrafficCounts::delivered);
+  count(e.to, m, &TrafficCounts::bytes_delivered, Message::kWireBytes);
+  if (handlers_[to]) {
+    struct Guard {  // also reset when a handler throws
+      bool& flag;
+      ~Guard() { flag = false; }
+    } guard{delivering_};
+    delivering_ = true;
+    handlers_[to](m);
+  }
+}
+
+RunStatus SimNetwork::run_until_idle(std::uint64_t max_events) {
+  RIPSNAV_ASSERT(!delivering_, "run_until_idle called from a handler");
+  for (std::uint64_t n = 0; !heap_.empty(); ++n) {
+    if (n == max_events) return RunStatus::EventLimit;
+    deliver_next();
+  }
+  return RunStatus::Idle;
+}
+
+void SimNetwork::step_until(double t) {
+  RIPSNAV_ASSERT(!delivering_, "step_until called from a handler");
+  RIPSNAV_ASSERT(std::isfinite(t) && t >= now_, "step_until into the past");
+  while (!heap_.empty() && heap_.front().time <= t) deliver_next();
+  now_ = t;
+}
+
+}  // namespace ripsnav
