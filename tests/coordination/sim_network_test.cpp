@@ -575,41 +575,5 @@ TEST(SimNetwork, SameSeedGivesTheSameTraceBitForBit) {
 }
 
 // Manual measurement: --gtest_also_run_disabled_tests --gtest_filter='*Throughput*'.
-TEST(SimNetwork, DISABLED_Throughput) {
-  const int n = 1000;
-  SimNetwork net(n, def_with("uniform:0.1:1.0", 0.05, 0.01, 10, 1));
-  const std::vector<Vec2> pos = random_team(n, 5.0 * std::sqrt(static_cast<double>(n)), 1);
-  net.set_positions(pos);
-  std::uint64_t sum = 0;
-  for (int r = 0; r < n; ++r) net.on_receive(r, [&](const Message& m) { sum += m.ids[0]; });
-  auto timed = [&](const char* what, auto&& round) {
-    net.reset_counters();
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int k = 0; k < 200; ++k) {
-      round(k);
-      net.run_until_idle();
-    }
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const auto d = net.counters().total.delivered;
-    std::printf("%s: %llu deliveries in %.3f s = %.3g deliveries/s\n", what,
-                static_cast<unsigned long long>(d), s, static_cast<double>(d) / s);
-  };
-  timed("broadcast", [&](int k) {
-    for (int r = 0; r < n; ++r) net.broadcast(r, tagged(k));
-  });
-  std::vector<int> peer(static_cast<std::size_t>(n), -1);  // some neighbour of each robot
-  for (int r = 0; r < n; ++r)
-    for (int k = 0; k < n && peer[static_cast<std::size_t>(r)] < 0; ++k)
-      if (k != r &&
-          within<2>(pos[static_cast<std::size_t>(r)], pos[static_cast<std::size_t>(k)], 10))
-        peer[static_cast<std::size_t>(r)] = k;
-  timed("unicast", [&](int k) {
-    for (int r = 0; r < n; ++r)
-      for (int j = 0; j < 8 && peer[static_cast<std::size_t>(r)] >= 0; ++j)
-        net.send(r, peer[static_cast<std::size_t>(r)], tagged(k));
-  });
-  EXPECT_GT(sum, 0u);
-}
-
 }  // namespace
 }  // namespace ripsnav
