@@ -8,22 +8,14 @@
 #include <set>
 
 #include "maps/input_error.hpp"
+#include "test_util.hpp"
 
 namespace ripsnav {
 namespace {
 
-const std::string kDir = std::string(RIPSNAV_TEST_DATA) + "/mesh3d/";
+using test::expect_error;
 
-template <class F>
-InputError expect_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("", 0, 0, "");
-}
+const std::string kDir = std::string(RIPSNAV_TEST_DATA) + "/mesh3d/";
 
 bool contains(const std::vector<std::string>& v, const std::string& a, const std::string& b) {
   for (const auto& s : v)

@@ -6,22 +6,14 @@
 
 #include "maps/input_error.hpp"
 #include "maps/rect_merge.hpp"
+#include "test_util.hpp"
 
 namespace ripsnav {
 namespace {
 
-const std::string kDir = std::string(RIPSNAV_TEST_DATA) + "/movingai/";
+using test::expect_error;
 
-template <class F>
-InputError expect_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("", 0, 0, "");
-}
+const std::string kDir = std::string(RIPSNAV_TEST_DATA) + "/movingai/";
 
 // The obstacles must be rectangles on cell corners; rasterize them back into map-row order.
 std::vector<std::uint8_t> rasterize_world(const MovingAiMap& m, const Vec2& origin, double res) {

@@ -10,30 +10,16 @@
 
 #include "maps/input_error.hpp"
 #include "maps/scenario.hpp"
+#include "test_util.hpp"
 
 namespace ripsnav {
 namespace {
 
+using test::expect_error;
+using test::slurp;
+
 namespace fs = std::filesystem;
 const std::string kGeb079 = std::string(RIPSNAV_TEST_DATA) + "/octomap/geb079.bt";
-
-template <class F>
-InputError expect_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("", 0, 0, "");
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 class TempDir {
  public:

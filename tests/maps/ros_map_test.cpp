@@ -7,30 +7,16 @@
 #include <sstream>
 
 #include "maps/input_error.hpp"
+#include "test_util.hpp"
 
 namespace ripsnav {
 namespace {
 
+using test::expect_error;
+using test::slurp;
+
 namespace fs = std::filesystem;
 const std::string kDir = std::string(RIPSNAV_TEST_DATA) + "/ros/";
-
-template <class F>
-InputError expect_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("", 0, 0, "");
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // g_valid_image_content from nav2's test_constants.cpp: 100 values, row-major, lower-left first.
 std::vector<int> nav2_expected() {

@@ -10,22 +10,14 @@
 #include "maps/input_error.hpp"
 #include "maps/mesh.hpp"
 #include "maps/movingai.hpp"
+#include "test_util.hpp"
 
 namespace ripsnav {
 namespace {
 
-const std::string kData = RIPSNAV_TEST_DATA;
+using test::expect_error;
 
-template <class F>
-InputError expect_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("", 0, 0, "");
-}
+const std::string kData = RIPSNAV_TEST_DATA;
 
 template <int D>
 bool same_bits(const Vec<D>& a, const Vec<D>& b) {
