@@ -5,6 +5,8 @@
 //                 results.csv (completion order), summary.csv, slopes.csv, fig6_2.png.
 //   bench scale   one mission per robot count on a scaled sparse map, uncertified, for per-step
 //                 planning time and peak memory: scale.csv.
+//   bench fig6.1  (cli/bench_fig61.cpp) eight snapshots of the thesis-dense mission, one montage.
+//   bench stress  (cli/bench_stress.cpp) seeded random certified missions: stress.csv.
 //
 // Missions run as child processes rather than in-process so that one mission's crash or memory
 // growth cannot spoil the others and peak RSS is measured per mission (wait4's ru_maxrss).
@@ -12,9 +14,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/bench_cmds.hpp"
 #include "cli/bench_support.hpp"
 #include "cli/commands.hpp"
 #include "maps/generators.hpp"
@@ -45,10 +46,6 @@ constexpr const char* kSummaryHeader =
     "compute_ms_per_step_std,messages_per_robot_per_step_mean,messages_per_robot_per_step_std";
 constexpr const char* kScaleHeader =
     "robots,dim,mode,steps,step_ms_median,step_ms_p90,peak_rss_mb,messages_per_robot_per_step";
-constexpr int kExitInterrupted = 130;
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_bench_sigint(int) { g_stop.store(true); }
 
 struct Fig62Options {
   std::int64_t trials = 10;
@@ -76,74 +73,6 @@ void check_mode(const std::string& mode) {
   if (mode != "centralized")
     throw InputError("--mode", "expected centralized or decentralized, got '" + mode + "'");
 }
-
-void check_range(const char* option, std::int64_t v, std::int64_t lo, std::int64_t hi) {
-  if (v < lo || v > hi)
-    throw InputError(option, "expected an integer in " + std::to_string(lo) + ".." +
-                                 std::to_string(hi) + ", got " + std::to_string(v));
-}
-
-// Writes the scenario and parses it back, so that a bad value is reported before any mission
-// starts (the child would report it too, but only in its log).
-void write_scenario(const std::string& path, const std::string& text) {
-  (void)parse_scenario(text, path);
-  std::ofstream f(path);
-  f << text;
-  if (!f) throw InputError(path, "cannot write file");
-}
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + v[i];
-  return s;
-}
-
-// Min of a steps.csv column (for summaries without min_separation/min_clearance).
-std::string column_min(const std::string& steps_csv, const std::string& name) {
-  const auto csv = read_csv(steps_csv);
-  if (!csv || csv->col(name) < 0) return "";
-  std::optional<double> best;
-  for (const auto& row : csv->rows)
-    if (const auto v = to_double(row[static_cast<std::size_t>(csv->col(name))]))
-      best = best ? std::min(*best, *v) : *v;
-  return fmt(best);
-}
-
-// One-line progress on a TTY stderr only.
-class Progress {
- public:
-  explicit Progress(bool show) : show_(show) {}
-  void line(const std::string& s) {
-    if (!show_) return;
-    std::string padded = s;
-    if (padded.size() < width_) padded.append(width_ - padded.size(), ' ');
-    width_ = s.size();
-    std::fprintf(stderr, "\r%s", padded.c_str());
-    std::fflush(stderr);
-  }
-  void done() {
-    if (show_ && width_ > 0) std::fprintf(stderr, "\n");
-    width_ = 0;
-  }
-
- private:
-  bool show_;
-  std::size_t width_ = 0;
-};
-
-// SIGINT stops launching missions; the running ones end `interrupted` (they get the signal too)
-// and are not recorded, so --resume runs them again.
-class SigintGuard {
- public:
-  SigintGuard() {
-    g_stop.store(false);
-    prev_ = std::signal(SIGINT, on_bench_sigint);
-  }
-  ~SigintGuard() { std::signal(SIGINT, prev_); }
-
- private:
-  void (*prev_)(int) = nullptr;
-};
 
 // --------------------------------------------------------------------------------- fig6.2
 
@@ -269,8 +198,8 @@ int run_fig62(const Fig62Options& opt) {
                   (last.empty() ? "" : ", last " + last));
   };
   std::string last;
-  while (running.size() > 0 || (next < todo.size() && !g_stop.load())) {
-    while (next < todo.size() && !g_stop.load() &&
+  while (running.size() > 0 || (next < todo.size() && !stop_requested())) {
+    while (next < todo.size() && !stop_requested() &&
            static_cast<std::int64_t>(running.size()) < opt.jobs) {
       const Mission& m = todo[next++];
       const std::string base = (dir / "runs" / m.key()).string();
@@ -304,7 +233,7 @@ int run_fig62(const Fig62Options& opt) {
   std::fclose(results);
   progress.done();
   for (const auto& f : failures) std::fprintf(stderr, "%s\n", f.c_str());
-  if (g_stop.load()) {
+  if (stop_requested()) {
     std::fprintf(stderr, "bench: interrupted; rerun with --resume to finish the grid\n");
     return kExitInterrupted;
   }
@@ -437,7 +366,7 @@ int run_scale(const ScaleOptions& opt) {
   std::vector<std::vector<std::string>> rows;
   std::vector<double> xs, medians;
   std::vector<std::string> failures;
-  for (std::size_t i = 0; i < counts.size() && !g_stop.load(); ++i) {
+  for (std::size_t i = 0; i < counts.size() && !stop_requested(); ++i) {
     const std::string base = (dir / "runs" / names[i]).string();
     progress.line("bench scale: N = " + std::to_string(counts[i]) + " (" + std::to_string(i + 1) +
                   "/" + std::to_string(counts.size()) + ")");
@@ -478,7 +407,7 @@ int run_scale(const ScaleOptions& opt) {
   std::fclose(out);
   progress.done();
   for (const auto& f : failures) std::fprintf(stderr, "%s\n", f.c_str());
-  if (g_stop.load()) {
+  if (stop_requested()) {
     std::fprintf(stderr, "bench: interrupted\n");
     return kExitInterrupted;
   }
@@ -510,6 +439,7 @@ Command register_bench(CLI::App& parent) {
   auto sc = std::make_shared<ScaleOptions>();
   CLI::App* app = parent.add_subcommand("bench", "Run the thesis's experiment grids");
   app->require_subcommand(1);
+  const auto fig61 = add_fig61(*app);  // listed first, as in the thesis
 
   CLI::App* f = app->add_subcommand(
       "fig6.2", "Thesis Fig. 6.2: maps x robot counts x trials; results, summary, slopes, figure");
@@ -534,7 +464,16 @@ Command register_bench(CLI::App& parent) {
   s->add_option("--mode", sc->mode, "centralized")->capture_default_str();
   s->add_option("--out", sc->out, "Output folder")->capture_default_str();
 
-  return {app, [fig, sc, f]() { return f->parsed() ? run_fig62(*fig) : run_scale(*sc); }};
+  const auto stress = add_stress(*app);
+  CLI::App* f61 = app->get_subcommand("fig6.1");
+  CLI::App* st = app->get_subcommand("stress");
+  return {app, [fig, sc, f, s, f61, st, fig61, stress]() {
+            if (f->parsed()) return run_fig62(*fig);
+            if (s->parsed()) return run_scale(*sc);
+            if (f61->parsed()) return fig61();
+            if (st->parsed()) return stress();
+            return 2;  // require_subcommand(1) makes this unreachable
+          }};
 }
 
 }  // namespace ripsnav::cli

@@ -7,9 +7,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -18,6 +20,7 @@
 #include <stdexcept>
 
 #include "maps/input_error.hpp"
+#include "maps/scenario.hpp"
 
 extern char** environ;
 
@@ -247,5 +250,62 @@ std::string last_line(const std::string& path) {
     if (!line.empty()) last = line;
   return last;
 }
+
+void check_range(const char* option, std::int64_t v, std::int64_t lo, std::int64_t hi) {
+  if (v < lo || v > hi)
+    throw InputError(option, "expected an integer in " + std::to_string(lo) + ".." +
+                                 std::to_string(hi) + ", got " + std::to_string(v));
+}
+
+void write_scenario(const std::string& path, const std::string& text) {
+  (void)parse_scenario(text, path);
+  std::ofstream f(path);
+  f << text;
+  if (!f) throw InputError(path, "cannot write file");
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + v[i];
+  return s;
+}
+
+std::string column_min(const std::string& steps_csv, const std::string& name) {
+  const auto csv = read_csv(steps_csv);
+  if (!csv || csv->col(name) < 0) return "";
+  std::optional<double> best;
+  for (const auto& row : csv->rows)
+    if (const auto v = to_double(row[static_cast<std::size_t>(csv->col(name))]))
+      best = best ? std::min(*best, *v) : *v;
+  return fmt(best);
+}
+
+void Progress::line(const std::string& s) {
+  if (!show_) return;
+  std::string padded = s;
+  if (padded.size() < width_) padded.append(width_ - padded.size(), ' ');
+  width_ = s.size();
+  std::fprintf(stderr, "\r%s", padded.c_str());
+  std::fflush(stderr);
+}
+
+void Progress::done() {
+  if (show_ && width_ > 0) std::fprintf(stderr, "\n");
+  width_ = 0;
+}
+
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void on_bench_sigint(int) { g_stop.store(true); }
+}  // namespace
+
+SigintGuard::SigintGuard() {
+  g_stop.store(false);
+  prev_ = std::signal(SIGINT, on_bench_sigint);
+}
+
+SigintGuard::~SigintGuard() { std::signal(SIGINT, prev_); }
+
+bool stop_requested() { return g_stop.load(); }
 
 }  // namespace ripsnav::cli::bench

@@ -67,4 +67,44 @@ ChildExit wait_child(pid_t pid);
 // The last non-empty line of a text file ("" when missing or empty).
 std::string last_line(const std::string& path);
 
+inline constexpr int kExitInterrupted = 130;
+
+// InputError naming `option` unless lo <= v <= hi.
+void check_range(const char* option, std::int64_t v, std::int64_t lo, std::int64_t hi);
+// Writes the scenario and parses it back, so that a bad value is reported before any mission
+// starts (the child would report it too, but only in its log).
+void write_scenario(const std::string& path, const std::string& text);
+// Joins with commas.
+std::string join(const std::vector<std::string>& v);
+// Min of a steps.csv column as fmt() text, "" when absent (for summaries without
+// min_separation/min_clearance).
+std::string column_min(const std::string& steps_csv, const std::string& name);
+
+// One-line progress on a TTY stderr only.
+class Progress {
+ public:
+  explicit Progress(bool show) : show_(show) {}
+  void line(const std::string& s);
+  void done();
+
+ private:
+  bool show_;
+  std::size_t width_ = 0;
+};
+
+// While alive, SIGINT only sets a flag: benches stop launching missions; the running ones end
+// `interrupted` (they get the signal too).
+class SigintGuard {
+ public:
+  SigintGuard();
+  ~SigintGuard();
+  SigintGuard(const SigintGuard&) = delete;
+  SigintGuard& operator=(const SigintGuard&) = delete;
+
+ private:
+  void (*prev_)(int) = nullptr;
+};
+// True once SIGINT arrived under the current SigintGuard.
+bool stop_requested();
+
 }  // namespace ripsnav::cli::bench

@@ -42,7 +42,8 @@ Command register_validate(CLI::App& parent);
 Command register_check(CLI::App& parent);
 // ripsnav render: PNG frames (and optionally a video) of a run folder.
 Command register_render(CLI::App& parent);
-// ripsnav bench: the thesis's experiment grids (fig6.2) and large-team timings (scale).
+// ripsnav bench: the thesis's experiments (fig6.1 snapshots, fig6.2 grids), large-team timings
+// (scale) and seeded random certified missions (stress).
 Command register_bench(CLI::App& parent);
 
 // Writes a finished result to stdout (and flushes). Commands use it for their single output.

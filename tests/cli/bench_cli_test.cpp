@@ -1,10 +1,17 @@
 // `ripsnav bench`: a tiny fig6.2 grid (results, summary, slopes, resume), bad options, the
-// missing-plotter path, and one small `bench scale` mission. Grids use the euclidean heuristic and
-// a few robots on thesis-free to keep the whole file well under a minute.
+// missing-plotter path, one small `bench scale` mission, `bench fig6.1` (the thesis mission itself:
+// it takes a few seconds) with its evenly spaced fallback, and a four-mission `bench stress`.
+// Grids use the euclidean heuristic and a few robots on thesis-free to keep the whole file well
+// under a minute.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <set>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cli_runner.hpp"
 
@@ -199,6 +206,152 @@ TEST_F(BenchCli, ScaleWritesOneRowOfPositiveNumbers) {
   EXPECT_GE(p90, median);
   EXPECT_GT(rss, 0.0);
   EXPECT_EQ(row[7], "");
+}
+
+// Width and height from a PNG's IHDR chunk; {0, 0} unless the file starts with the PNG magic.
+std::pair<int, int> png_size(const fs::path& p) {
+  const std::string b = slurp(p);
+  if (b.size() < 24 || b.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0) return {0, 0};
+  auto be32 = [&](std::size_t at) {
+    int v = 0;
+    for (std::size_t i = 0; i < 4; ++i) v = v * 256 + static_cast<unsigned char>(b[at + i]);
+    return v;
+  };
+  return {be32(16), be32(20)};
+}
+
+TEST_F(BenchCli, Fig61PicksEightAscendingStepsAndWritesTheMontage) {
+  const fs::path out = dir_ / "fig61";
+  const CliResult r = run_cli(dir_, {"bench", "fig6.1", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.out.ends_with(out.string() + "\n")) << r.out;
+  const Csv steps = read_csv(out / "fig6_1_steps.csv");
+  EXPECT_EQ(steps.header, "panel,phase,step");
+  ASSERT_EQ(steps.rows.size(), 8u);
+  const int last = std::stoi(read_csv(out / "run" / "steps.csv").rows.back()[0]);
+  std::vector<std::string> phases;
+  int prev = -1;
+  for (std::size_t i = 0; i < 8; ++i) {
+    const auto& row = steps.rows[i];
+    ASSERT_EQ(row.size(), 3u);
+    EXPECT_EQ(row[0], std::to_string(i + 1));
+    const int step = std::stoi(row[2]);
+    EXPECT_GT(step, prev) << "panel " << row[0];
+    prev = step;
+    phases.push_back(row[1]);
+    EXPECT_NE(r.out.find(row[1]), std::string::npos) << r.out;  // printed with its phase
+    EXPECT_TRUE(fs::exists(out / "panels" / ("panel_" + row[0] + "_step_" + row[2] + ".png")));
+  }
+  EXPECT_EQ(std::stoi(steps.rows[0][2]), 0);
+  EXPECT_EQ(std::stoi(steps.rows[7][2]), last);  // the final step
+  // The thesis-dense mission goes through narrow passages on degenerate frontiers.
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(phases, (std::vector<std::string>{"band forms", "band forms", "deforms",
+                                              "gathers at corridor", "passes corridor", "re-forms",
+                                              "deforms", "gathers at goal"}));
+  // The gathering panel is the frame before the first corridor_entered row.
+  const std::string events = slurp(out / "run" / "events.jsonl");
+  const std::string entered = "\"corridor_entered\",\"step\":";
+  const auto at = events.find(entered);
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_EQ(std::stoi(events.substr(at + entered.size())) - 1, std::stoi(steps.rows[3][2]));
+  const auto [w, h] = png_size(out / "fig6_1.png");
+  EXPECT_EQ(w, 4 * 480 + 5 * 8);  // 2 x 4 panels of the default 480x640, 8 px apart
+  EXPECT_EQ(h, 2 * (30 + 640) + 3 * 8);
+}
+
+TEST_F(BenchCli, Fig61WithoutCorridorEventsSpacesTheStepsEvenly) {
+  const fs::path yaml = dir_ / "free.yaml";
+  std::ofstream(yaml) << "dim: 2\nmap: {builtin: thesis-free, seed: 1}\n"
+                         "robots: {count: 8, seed: 1}\nheuristic: euclidean\nmax_steps: 400\n";
+  const fs::path out = dir_ / "fig61free";
+  const CliResult r = run_cli(dir_, {"bench", "fig6.1", "--scenario", yaml.string(), "--size",
+                                     "160x200", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(slurp(out / "run" / "events.jsonl").find("corridor_entered"), std::string::npos);
+  EXPECT_NE(r.err.find("evenly spaced"), std::string::npos) << r.err;
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  const Csv steps = read_csv(out / "fig6_1_steps.csv");
+  ASSERT_EQ(steps.rows.size(), 8u);
+  const int last = std::stoi(steps.rows[7][2]);
+  for (std::size_t i = 0; i < 8; ++i) {
+    const double even = static_cast<double>(i) * last / 7.0;
+    EXPECT_LE(std::abs(std::stoi(steps.rows[i][2]) - even), 0.5) << i;
+  }
+  const auto [w, h] = png_size(out / "fig6_1.png");
+  EXPECT_EQ(w, 4 * 160 + 5 * 8);
+  EXPECT_EQ(h, 2 * (30 + 200) + 3 * 8);
+}
+
+TEST_F(BenchCli, StressFourMissionsAreCleanAndRepeatable) {
+  const fs::path out = dir_ / "stress";
+  const CliResult r = run_cli(dir_, {"bench", "stress", "--missions", "4", "--jobs", "2",
+                                     "--max-robots", "40", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_TRUE(r.out.ends_with(out.string() + "\n")) << r.out;
+  EXPECT_NE(r.out.find("violations: 0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("near miss min_separation: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("near miss min_clearance: "), std::string::npos) << r.out;
+  const Csv csv = read_csv(out / "stress.csv");
+  EXPECT_EQ(csv.header,
+            "mission,dim,map,map_seed,robots,seed,heuristic,status,steps,violations,"
+            "min_separation,min_clearance");
+  ASSERT_EQ(csv.rows.size(), 4u);
+  const std::set<std::string> statuses{"reached", "rendezvous", "stalled", "max_steps"};
+  const std::set<std::string> maps2{"thesis-free", "thesis-sparse", "thesis-dense"};
+  const std::set<std::string> maps3{"3d-free", "3d-sparse", "3d-window", "3d-dense"};
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto& row = csv.rows[i];
+    ASSERT_EQ(row.size(), 12u);
+    EXPECT_EQ(row[0], std::to_string(i + 1));  // mission order
+    EXPECT_TRUE(row[1] == "2" ? maps2.count(row[2]) : maps3.count(row[2])) << row[1] << row[2];
+    EXPECT_GE(std::stoi(row[4]), 10);
+    EXPECT_LE(std::stoi(row[4]), 40);
+    EXPECT_TRUE(row[6] == "geodesic" || row[6] == "euclidean") << row[6];
+    EXPECT_TRUE(statuses.count(row[7])) << row[7];
+    EXPECT_GT(std::stoi(row[8]), 0);
+    EXPECT_LE(std::stoi(row[8]), 600);
+    EXPECT_EQ(row[9], "0");
+    EXPECT_GE(std::stod(row[10]), 2.0);  // r = 1 on every built-in map
+    EXPECT_GE(std::stod(row[11]), 1.0);
+  }
+  // Clean missions leave no run folder behind.
+  EXPECT_TRUE(fs::is_empty(out / "runs"));
+
+  // The same seed draws the same missions; --keep keeps their folders.
+  const fs::path again = dir_ / "stress2";
+  const CliResult k = run_cli(dir_, {"bench", "stress", "--missions", "2", "--max-robots", "40",
+                                     "--keep", "--out", again.string()});
+  ASSERT_EQ(k.exit_code, 0) << k.err;
+  const Csv csv2 = read_csv(again / "stress.csv");
+  ASSERT_EQ(csv2.rows.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_EQ(csv2.rows[i], csv.rows[i]);
+  EXPECT_EQ(folders(again / "runs"), (std::set<std::string>{"mission-1", "mission-2"}));
+}
+
+TEST_F(BenchCli, Fig61AndStressBadOptionsExitTwoWithOneLine) {
+  const std::vector<std::vector<std::string>> cases{
+      {"stress", "--missions", "0"},   {"stress", "--dims", "4"},
+      {"stress", "--dims", "2,2"},     {"stress", "--jobs", "0"},
+      {"stress", "--max-robots", "5"}, {"stress", "--max-robots", "201"},
+      {"stress", "--max-steps", "0"},  {"stress", "--seed", "x"},
+      {"fig6.1", "--size", "10x10"},   {"fig6.1", "--size", "wide"},
+      {"fig6.1", "--seed", "-1"},      {"fig6.1", "--scenario", "/no/such.yaml"},
+  };
+  for (const auto& c : cases) {
+    const fs::path out = dir_ / "bad";
+    fs::remove_all(out);
+    std::vector<std::string> args{"bench", c[0], "--out", out.string(), c[1], c[2]};
+    const CliResult r = run_cli(dir_, args);
+    EXPECT_EQ(r.exit_code, 2) << c[0] << " " << c[1] << " " << c[2] << ": " << r.err;
+    EXPECT_EQ(line_count(r.err), 1) << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_FALSE(fs::exists(out)) << c[1];
+  }
+  // --help says what the stress does not exercise yet.
+  const CliResult help = run_cli(dir_, {"bench", "stress", "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("Message loss"), std::string::npos) << help.out;
 }
 
 }  // namespace
