@@ -2,9 +2,11 @@
 // what the planner saw: fences, every examined candidate with its key and why it was rejected,
 // the chosen tail and the path. Re-planning is deterministic, so it reproduces the recorded step.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <sstream>
+#include <variant>
 
 #include "cli/commands.hpp"
 #include "cli/json_out.hpp"
@@ -46,6 +48,14 @@ int explain_dim(const ExplainOptions& o, const Scenario& s, const WorldOf<D>& wo
     throw InputError("--step", 0, 0,
                      "expected a step in 1.." + std::to_string(static_cast<int>(traj.size())) +
                          " (steps recorded in " + o.dir + "/trajectory.csv)");
+  // Re-planning replays no scenario events (failed bodies, inserted robots, a moved goal) yet.
+  std::int64_t first_event = s.max_steps + 1;
+  for (const auto& ev : s.events)
+    first_event = std::min(first_event, std::visit([](const auto& e) { return e.step; }, ev));
+  if (first_event <= o.step)
+    throw InputError("--step", 0, 0,
+                     "expected a step before the first scenario event (step " +
+                         std::to_string(first_event) + "): explain does not replay events yet");
   const std::vector<Vec<D>>& pos = traj[static_cast<std::size_t>(o.step - 1)].positions;
   WorldEnvironment<D> env(world, s.robots.radius, s.radius);
   PlannerDef pd;

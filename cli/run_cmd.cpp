@@ -41,26 +41,32 @@ struct RunOptions {
   std::string video;
 };
 
-// Progress on stderr (TTY only unless forced), forwarding everything to the run folder.
+// Progress on stderr (TTY only unless forced) and warnings (unless --quiet), forwarding
+// everything to the run folder.
 template <int D>
 class ProgressSink final : public MissionSink<D> {
  public:
-  ProgressSink(MissionSink<D>& inner, bool show, Vec<D> goal, double goal_r)
-      : inner_(inner), show_(show), goal_(goal), goal_r_(goal_r), t0_(std::chrono::steady_clock::now()) {}
-  void begin(std::span<const Vec<D>> p) override { inner_.begin(p); }
-  void step(const StepPlan<D>& plan, const StepStats& st, std::span<const Vec<D>> pos) override {
-    inner_.step(plan, st, pos);
+  ProgressSink(MissionSink<D>& inner, bool show, bool quiet)
+      : inner_(inner), show_(show), quiet_(quiet), t0_(std::chrono::steady_clock::now()) {}
+  void begin(std::span<const Vec<D>> p, std::span<const RobotState> state) override {
+    inner_.begin(p, state);
+  }
+  void step(const StepPlan<D>& plan, const StepStats& st, std::span<const Vec<D>> pos,
+            std::span<const RobotState> state) override {
+    inner_.step(plan, st, pos, state);
     if (!show_) return;
     const auto now = std::chrono::steady_clock::now();
     if (now - last_ < std::chrono::milliseconds(250)) return;
     last_ = now;
-    int near = 0;
-    for (const auto& p : pos) near += (p - goal_).norm() <= goal_r_;
     const double secs = std::chrono::duration<double>(now - t0_).count();
-    std::fprintf(stderr, "\rstep %d  %s  %d/%zu near goal  %.1f steps/s   ", st.step,
-                 to_string(plan.kind), near, pos.size(), secs > 0 ? st.step / secs : 0.0);
+    std::fprintf(stderr, "\rstep %d  %s  %d/%d near goal  %.1f steps/s   ", st.step,
+                 to_string(plan.kind), st.near_goal, st.active, secs > 0 ? st.step / secs : 0.0);
   }
   void event(const std::string& e) override { inner_.event(e); }
+  void warning(const std::string& w) override {
+    if (!quiet_) std::fprintf(stderr, "%swarning: %s\n", show_ ? "\n" : "", w.c_str());
+    inner_.warning(w);
+  }
   void violation(int s, const CertifyResult<D>& v, std::span<const Vec<D>> b,
                  std::span<const Vec<D>> a) override {
     inner_.violation(s, v, b, a);
@@ -72,9 +78,7 @@ class ProgressSink final : public MissionSink<D> {
 
  private:
   MissionSink<D>& inner_;
-  bool show_;
-  Vec<D> goal_;
-  double goal_r_;
+  bool show_, quiet_;
   std::chrono::steady_clock::time_point t0_, last_{};
 };
 
@@ -83,6 +87,49 @@ Vec<D> to_vec(const std::vector<double>& v) {
   Vec<D> p;
   for (int d = 0; d < D; ++d) p[d] = v[static_cast<std::size_t>(d)];
   return p;
+}
+
+// The scenario's events in the mission's terms. A fail id that can never name a robot (beyond
+// the initial team plus every insertion before that step) is an input error; one that names a
+// robot which may not exist (a refused insertion) is left to the mission, which ignores it with a
+// warning.
+template <int D>
+std::vector<MissionEvent<D>> mission_events(const Scenario& s, std::int64_t initial) {
+  std::vector<MissionEvent<D>> out;
+  for (std::size_t i = 0; i < s.events.size(); ++i) {
+    MissionEvent<D> m;
+    if (const auto* f = std::get_if<FailEvent>(&s.events[i])) {
+      m.kind = MissionEventKind::Fail;
+      m.step = static_cast<int>(f->step);
+      m.count = static_cast<int>(f->count);
+      std::int64_t possible = initial;
+      for (const auto& other : s.events)
+        if (const auto* in = std::get_if<InsertEvent>(&other); in && in->step <= f->step)
+          possible +=
+              in->positions.empty() ? in->count : static_cast<std::int64_t>(in->positions.size());
+      for (const std::int64_t id : f->robots) {
+        if (id >= possible)
+          throw scenario_error(s, "events[" + std::to_string(i) + "]",
+                               "events[" + std::to_string(i) + "].fail.robots: robot " +
+                                   std::to_string(id) + " does not exist at step " +
+                                   std::to_string(f->step) + " (at most " +
+                                   std::to_string(possible) + " robots, ids from 0)");
+        m.robots.push_back(static_cast<int>(id));
+      }
+    } else if (const auto* in = std::get_if<InsertEvent>(&s.events[i])) {
+      m.kind = MissionEventKind::Insert;
+      m.step = static_cast<int>(in->step);
+      m.count = static_cast<int>(in->count);
+      for (const auto& p : in->positions) m.positions.push_back(to_vec<D>(p));
+    } else {
+      const auto& g = std::get<GoalEvent>(s.events[i]);
+      m.kind = MissionEventKind::Goal;
+      m.step = static_cast<int>(g.step);
+      m.goal = to_vec<D>(g.position);
+    }
+    out.push_back(std::move(m));
+  }
+  return out;
 }
 
 template <int D>
@@ -113,13 +160,22 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
   def.planner.max_candidates = static_cast<int>(s.planner.max_candidates);
   def.robot = robot;
   def.goal = to_vec<D>(s.goal.position);
-  def.goal_radius = goal_radius(s, static_cast<std::int64_t>(pos.size()));
+  def.events = mission_events<D>(s, static_cast<std::int64_t>(pos.size()));
+  def.event_seed = s.robots.seed;
+  // An auto goal region holds the team at its largest: the initial robots and every insertion.
+  std::int64_t team_max = static_cast<std::int64_t>(pos.size());
+  for (const auto& e : def.events)
+    if (e.kind == MissionEventKind::Insert)
+      team_max += e.positions.empty() ? e.count : static_cast<std::int64_t>(e.positions.size());
+  def.goal_radius = goal_radius(s, team_max);
   def.max_steps = static_cast<int>(s.max_steps);
   def.certify = !opt.no_certify;
 
-  std::unique_ptr<GoalHeuristic<D>> h =
-      s.heuristic == Heuristic::Geodesic ? make_geodesic<D>(env, def.goal, {}, r)
-                                         : make_euclidean<D>(def.goal);
+  const HeuristicFn<D> heuristic_for = [&env, &s, r](const Vec<D>& goal) {
+    return s.heuristic == Heuristic::Geodesic ? make_geodesic<D>(env, goal, {}, r)
+                                              : make_euclidean<D>(goal);
+  };
+  std::unique_ptr<GoalHeuristic<D>> h = heuristic_for(def.goal);
   const std::string dir = opt.out.empty() ? default_run_dir(s, opt.seed.value_or(s.robots.seed)) : opt.out;
   std::filesystem::create_directories(dir);
   write_resolved_scenario(dir + "/scenario.resolved.yaml", s);
@@ -141,14 +197,14 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
   RunFolderSink<D> folder(dir, meta);
   const bool tty = isatty(STDERR_FILENO);
   const bool show = !opt.quiet && (opt.progress == "always" || (opt.progress == "auto" && tty));
-  ProgressSink<D> sink(folder, show, def.goal, def.goal_radius);
+  ProgressSink<D> sink(folder, show, opt.quiet);
 
   Certifier<D> cert(world, CertDef{R, r});
   const CertifyFn<D> certify = [&cert](int step, std::span<const Vec<D>> before,
                                        std::span<const Move<D>> moves,
-                                       std::span<const Vec<D>> after) {
+                                       std::span<const Vec<D>> after, const TeamFlags& team) {
     CertifyResult<D> out;
-    const CertificateResult res = cert.step(step, before, moves, after);
+    const CertificateResult res = cert.step(step, before, moves, after, team);
     if (!res.ok()) {
       out.ok = false;
       out.kind = to_string(res.violation.kind);
@@ -165,7 +221,8 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
 
   g_interrupt.store(false);
   auto prev = std::signal(SIGINT, on_sigint);
-  const MissionSummary sum = run_mission<D>(def, env, *h, std::move(pos), certify, sink, &g_interrupt);
+  const MissionSummary sum =
+      run_mission<D>(def, env, *h, std::move(pos), certify, sink, &g_interrupt, heuristic_for);
   std::signal(SIGINT, prev);
   if (!opt.quiet)
     std::fprintf(stderr, "%s after %d steps, %d robots, mean distance to goal %.2f (goal radius %.2f)\n",
@@ -198,9 +255,8 @@ Command register_run(CLI::App& parent) {
             Scenario s = opt->scenario.empty() ? default_scenario() : load_scenario(opt->scenario);
             apply_overrides(s, opt->robots, opt->seed, opt->map_seed, opt->max_steps, opt->heuristic);
             if (s.mode != PlannerMode::Centralized)
-              throw scenario_error(s, "mode", "only mode: centralized is available in this version");
-            if (!s.events.empty())
-              throw scenario_error(s, "events", "scenario events are not available in this version");
+              throw scenario_error(s, "mode",
+                                   "only mode: centralized is available in this version");
             const ScenarioWorld sw = load_world(s);
             check_against_world(s, sw);
             return s.dim == 2 ? run_dim<2>(s, sw, *opt) : run_dim<3>(s, sw, *opt);

@@ -70,18 +70,18 @@ RunFolderSink<D>::~RunFolderSink() {
 }
 
 template <int D>
-void RunFolderSink<D>::begin(std::span<const Vec<D>> pos) {
-  state_.assign(pos.size(), RobotState::Active);
-  traj_->write_step(0, pos, state_);
+void RunFolderSink<D>::begin(std::span<const Vec<D>> pos, std::span<const RobotState> state) {
+  traj_->write_step(0, pos, state);
 }
 
 template <int D>
 void RunFolderSink<D>::step(const StepPlan<D>& plan, const StepStats& st,
-                            std::span<const Vec<D>> pos) {
-  traj_->write_step(st.step, pos, state_);
+                            std::span<const Vec<D>> pos, std::span<const RobotState> state) {
+  traj_->write_step(st.step, pos, state);
   paths_->write_step(st.step, plan.moves);
-  std::string row = std::to_string(st.step) + "," + to_string(plan.kind);
-  for (int d = 0; d < D; ++d) row += "," + fmt_double(plan.frontier[d]);
+  const bool planned = plan.status == PlanStatus::Moved;
+  std::string row = std::to_string(st.step) + "," + (planned ? to_string(plan.kind) : "none");
+  for (int d = 0; d < D; ++d) row += "," + (planned ? fmt_double(plan.frontier[d]) : "");
   row += "," + std::to_string(plan.tail) + "," + std::to_string(plan.path.size()) + "," +
          std::to_string(plan.moves.size()) + "," + fmt_double(st.duration_s) + "," +
          fmt_double(st.compute_ms) + "," + fmt_double(st.certify_ms) + "," +
@@ -123,8 +123,9 @@ void RunFolderSink<D>::violation(int step, const CertifyResult<D>& v,
 
 template <int D>
 void RunFolderSink<D>::finish(const MissionSummary& s) {
+  const std::vector<double>& g = s.goal.empty() ? meta_.goal : s.goal;
   std::string goal = "[";
-  for (std::size_t i = 0; i < meta_.goal.size(); ++i) goal += (i ? "," : "") + fmt_double(meta_.goal[i]);
+  for (std::size_t i = 0; i < g.size(); ++i) goal += (i ? "," : "") + fmt_double(g[i]);
   goal += "]";
   const double per_step = s.steps > 0 ? s.compute_ms_total / s.steps : 0.0;
   std::string j = "{\n";

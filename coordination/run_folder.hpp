@@ -7,7 +7,12 @@
 //   duration_s,compute_ms,certify_ms,comm_components,sensing_components,min_separation,
 //   min_clearance,fence,viewers,path
 //   Row k is planned on the positions after step k-1; fence, viewers and path are robot ids
-//   joined by ';' (path runs tail -> head), which the renderer uses to colour roles.
+//   joined by ';' (path runs tail -> head), which the renderer uses to colour roles. A step in
+//   which events changed the team and nothing moved (the mission then ended) has frontier_kind
+//   `none`, empty frontier coordinates and tail -1.
+// events.jsonl: one JSON object per line, "event" first: start, fail, insert, insert_refused,
+//   goal, partitioned, no_active_robots, corridor_entered / corridor_left, gathered, fixed_point,
+//   oscillation, violation, termination.
 #pragma once
 #include <cstdio>
 #include <memory>
@@ -24,7 +29,7 @@ struct RunMeta {
   std::uint64_t seed = 0;
   std::uint64_t map_seed = 0;
   double R = 0, r = 0, delta = 0, goal_radius = 0;
-  std::vector<double> goal;
+  std::vector<double> goal;  // at the start (summary.json has the final one)
   std::string heuristic;
   std::string mode = "centralized";
 };
@@ -34,8 +39,9 @@ class RunFolderSink final : public MissionSink<D> {
  public:
   RunFolderSink(const std::string& dir, RunMeta meta);
   ~RunFolderSink() override;
-  void begin(std::span<const Vec<D>> pos) override;
-  void step(const StepPlan<D>& plan, const StepStats& st, std::span<const Vec<D>> pos) override;
+  void begin(std::span<const Vec<D>> pos, std::span<const RobotState> state) override;
+  void step(const StepPlan<D>& plan, const StepStats& st, std::span<const Vec<D>> pos,
+            std::span<const RobotState> state) override;
   void event(const std::string& json_object) override;
   void violation(int step, const CertifyResult<D>& v, std::span<const Vec<D>> before,
                  std::span<const Vec<D>> after) override;
@@ -48,7 +54,6 @@ class RunFolderSink final : public MissionSink<D> {
   std::unique_ptr<PathsWriter<D>> paths_;
   std::FILE* steps_ = nullptr;
   std::FILE* events_ = nullptr;
-  std::vector<RobotState> state_;
 };
 
 // Formats a double so that it reads back bit-identical (%.17g).

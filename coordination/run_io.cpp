@@ -232,13 +232,8 @@ bool TrajectoryReader<D>::next(TrajectoryStep<D>& out) {
   out.state.clear();
   int last_line = pending_.line;
   while (has_pending_ && pending_.step == next_step_) {
+    // Robots that join (insert events) take the next ids, so a step may list more robots.
     const int expected = static_cast<int>(out.positions.size());
-    if (num_robots_ >= 0 && expected == num_robots_) {
-      throw InputError(path, pending_.line,
-                       "expected step " + std::to_string(next_step_ + 1) + " (every step has " +
-                           std::to_string(num_robots_) + " robots), got another row of step " +
-                           std::to_string(next_step_));
-    }
     if (pending_.robot != expected) {
       throw InputError(path, pending_.line,
                        "expected robot " + std::to_string(expected) + ", got robot " +
@@ -249,14 +244,13 @@ bool TrajectoryReader<D>::next(TrajectoryStep<D>& out) {
     last_line = pending_.line;
     read_row();
   }
-  if (num_robots_ < 0) {
-    num_robots_ = static_cast<int>(out.positions.size());
-  } else if (static_cast<int>(out.positions.size()) != num_robots_) {
+  if (num_robots_ >= 0 && static_cast<int>(out.positions.size()) < num_robots_) {
     throw InputError(path, last_line,
                      "step " + std::to_string(next_step_) + " ends after " +
-                         std::to_string(out.positions.size()) + " robots, expected " +
-                         std::to_string(num_robots_));
+                         std::to_string(out.positions.size()) + " robots, expected at least " +
+                         std::to_string(num_robots_) + " (robots never leave a trajectory)");
   }
+  num_robots_ = static_cast<int>(out.positions.size());
   ++next_step_;
   return true;
 }
@@ -287,9 +281,9 @@ void TrajectoryWriter<D>::write_step(int step, std::span<const Vec<D>> positions
   RIPSNAV_ASSERT(step == next_step_, "trajectory steps are written as 0,1,2,...");
   RIPSNAV_ASSERT(positions.size() == state.size() && !positions.empty(),
                  "one state per robot, at least one robot");
-  if (num_robots_ < 0) num_robots_ = static_cast<int>(positions.size());
-  RIPSNAV_ASSERT(static_cast<int>(positions.size()) == num_robots_,
-                 "every step has the same robots");
+  RIPSNAV_ASSERT(static_cast<int>(positions.size()) >= num_robots_,
+                 "robots never leave a trajectory (inserted ones are appended)");
+  num_robots_ = static_cast<int>(positions.size());
   std::string text;
   const std::string prefix = std::to_string(step) + ",";
   for (std::size_t i = 0; i < positions.size(); ++i) {

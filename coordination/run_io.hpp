@@ -3,8 +3,10 @@
 // interrupted mission is readable up to its last complete step.
 //
 // trajectory.csv   step,robot,x,y[,z],state
-//   Every step lists robots 0..N-1 in ascending order; steps are 0,1,2,... without gaps; N is the
-//   same in every step. state is `active` or `failed`. Step 0 is the initial configuration.
+//   Every step lists robots 0..N-1 in ascending order; steps are 0,1,2,... without gaps; N never
+//   decreases (robots inserted at step s are listed from step s on, with the next ids; failed
+//   robots stay, with state `failed`). state is `active` or `failed`. Step 0 is the initial
+//   configuration.
 // paths.csv        step,order,robot,from_x,from_y[,from_z],to_x,to_y[,to_z]
 //   The moves of step s (s >= 1) lead from trajectory step s-1 to trajectory step s and are
 //   executed in ascending `order` (0,1,2,... without gaps). Steps appear in ascending order; a
@@ -68,7 +70,7 @@ class TrajectoryReader {
   explicit TrajectoryReader(const std::string& path);
   // Reads the next complete step; false at end of file. InputError on malformed rows.
   bool next(TrajectoryStep<D>& out);
-  int num_robots() const { return num_robots_; }  // known after the first step, else -1
+  int num_robots() const { return num_robots_; }  // of the last step read, else -1
 
  private:
   bool read_row();  // fills pending_; false at end of file

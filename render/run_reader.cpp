@@ -247,18 +247,19 @@ void read_trajectory(RunData& run, const StepSelection& sel) {
   std::string line;
   RobotFrame cur;
   cur.step = -1;
-  int n = -1;      // robots per step, known after step 0
+  int n = -1;      // robots of the previous step (inserted robots append ids: never fewer)
   int expect = 0;  // next robot id in the current step
   int step_line = 0;
   auto finish_step = [&](bool complete) {
     if (cur.step < 0) return;
     if (n < 0) n = expect;
-    if (expect != n) {
+    if (expect < n) {
       if (!complete) return;  // an interrupted run may end inside a step: drop it
       throw InputError(label, step_line,
                        "expected " + std::to_string(n) + " robots in step " +
                            std::to_string(cur.step) + ", got " + std::to_string(expect));
     }
+    n = expect;
     run.last_step = cur.step;
     if (selected(cur.step, sel)) run.frames.push_back(cur);
   };
@@ -282,7 +283,7 @@ void read_trajectory(RunData& run, const StepSelection& sel) {
       expect = 0;
       step_line = f.line();
     }
-    if (robot != expect || (n >= 0 && robot >= n)) {
+    if (robot != expect) {
       f.fail("expected robot " + std::to_string(expect) + " (every step lists robots 0.." +
              (n >= 0 ? std::to_string(n - 1) : std::string("N-1")) + " in order), got " +
              std::to_string(robot));

@@ -286,6 +286,9 @@ void add_team(Scene& s, const RunData& run, const RobotFrame& fr, const SceneDef
 void add_frontier_fence(Scene& s, const RobotFrame& fr, const PlanRow& plan, const SceneDef& def) {
   const Palette& pal = def.palette;
   const auto& ids = plan.fence;
+  // A plan may name robots inserted at its step, which the frame before it does not show.
+  for (const int id : ids)
+    if (std::size_t(id) >= fr.pos.size()) return;
   if (ids.size() == 2) {
     s.lines.push_back({to_p3(fr.pos[std::size_t(ids[0])]), to_p3(fr.pos[std::size_t(ids[1])]),
                        pal.frontier_fence, def.fence_px + 1.0f});
@@ -325,9 +328,12 @@ std::vector<RobotRole> robot_roles(const RunData& run, std::size_t frame) {
   const auto it = run.plans.find(fr.step + 1);
   if (it != run.plans.end() && !it->second.path.empty()) {
     const auto& path = it->second.path;
-    for (const int id : path) roles[std::size_t(id)] = RobotRole::OnPath;
-    roles[std::size_t(path.back())] = RobotRole::Head;
-    roles[std::size_t(path.front())] = RobotRole::Tail;
+    const auto set = [&](int id, RobotRole r) {
+      if (std::size_t(id) < roles.size()) roles[std::size_t(id)] = r;  // not yet inserted
+    };
+    for (const int id : path) set(id, RobotRole::OnPath);
+    set(path.back(), RobotRole::Head);
+    set(path.front(), RobotRole::Tail);
   }
   for (std::size_t i = 0; i < fr.pos.size(); ++i) {
     if (fr.failed[i]) roles[i] = RobotRole::Failed;

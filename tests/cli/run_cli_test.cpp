@@ -2,6 +2,8 @@
 // acceptance cases of the centralized planner.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -192,6 +194,131 @@ TEST_F(RunCli, RunFolderContents) {
                           "final_max_distance", "makespan_s", "compute_ms_total",
                           "compute_ms_per_step", "certify_ms_total", "violations"})
     EXPECT_TRUE(s.contains(key)) << key;
+}
+
+// --- Scenario events ---------------------------------------------------------------------------
+
+void write_file(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+// Five robots in a line, 8 apart (R = 10): every inner robot is a bridge.
+const char* kLine = "x,y\n0,0\n8,0\n16,0\n24,0\n32,0\n";
+
+std::string line_scenario(const std::string& events) {
+  return "dim: 2\nmap: {builtin: thesis-free, seed: 1}\nradius: 10\ndelta: 1.5\n"
+         "robots: {positions: line.csv, radius: 1.0}\ngoal: {position: [16, 60], radius: auto}\n"
+         "heuristic: euclidean\nmax_steps: 2000\nevents:\n" +
+         events;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+bool has_line_starting(const std::string& text, const std::string& prefix) {
+  for (const auto& l : lines_of(text))
+    if (l.rfind(prefix, 0) == 0) return true;
+  return false;
+}
+
+// Fail, insert and goal events in one mission: certified at every step, accepted by check,
+// failed robots listed at every step, inserted ones from their step on, byte-identical output.
+TEST_F(RunCli, EventsAreCertifiedCheckedAndDeterministic) {
+  write_file(dir_ / "ev.yaml",
+             "dim: 2\nmap: {builtin: thesis-free, seed: 1}\nradius: 10\ndelta: 1.5\n"
+             "robots: {count: 15, radius: 1.0, start: [0, 0], seed: 2}\n"
+             "goal: {position: [0, 70], radius: auto}\nheuristic: geodesic\nmax_steps: 2000\n"
+             "events:\n  - fail: {step: 4, count: 2}\n  - insert: {step: 8, count: 3}\n"
+             "  - goal: {step: 20, position: [40, 60]}\n");
+  const json s = mission("ev1", {(dir_ / "ev.yaml").string()}, {"OMP_NUM_THREADS=1"});
+  mission("ev3", {(dir_ / "ev.yaml").string()}, {"OMP_NUM_THREADS=3"});
+  EXPECT_EQ(slurp(dir_ / "ev1" / "trajectory.csv"), slurp(dir_ / "ev3" / "trajectory.csv"));
+  EXPECT_EQ(s["status"], "reached");
+  EXPECT_EQ(s["violations"], 0);
+  EXPECT_EQ(s["robots"], 18);
+  EXPECT_EQ(s["goal"], json::parse("[40, 60]"));
+  expect_check_clean("ev1");
+  const std::string events = slurp(dir_ / "ev1" / "events.jsonl");
+  EXPECT_TRUE(has_line_starting(events, R"({"event":"fail","step":4,"robots":[)")) << events;
+  EXPECT_TRUE(has_line_starting(events, R"({"event":"insert","step":8,"robots":[15,16,17],)"))
+      << events;
+  EXPECT_TRUE(has_line_starting(events, R"({"event":"goal","step":20,"position":[40,60]})"));
+  const Csv traj = read_csv(dir_ / "ev1" / "trajectory.csv");
+  std::map<int, int> robots, failed;
+  for (const auto& row : traj.rows) {
+    const int step = std::stoi(row[0]);
+    ++robots[step];
+    failed[step] += row[4] == "failed";
+  }
+  const int last = s["steps"].get<int>();
+  ASSERT_GT(last, 20);
+  for (int k = 0; k <= last; ++k) {
+    EXPECT_EQ(robots[k], k < 8 ? 15 : 18) << "step " << k;
+    EXPECT_EQ(failed[k], k < 4 ? 0 : 2) << "step " << k;
+  }
+}
+
+TEST_F(RunCli, FailureOfABridgeRobotEndsPartitioned) {
+  write_file(dir_ / "line.csv", kLine);
+  // At the start of step 1, before the line re-forms.
+  write_file(dir_ / "part.yaml", line_scenario("  - fail: {step: 1, robots: [2]}\n"));
+  const json s = mission("part", {(dir_ / "part.yaml").string()});
+  EXPECT_EQ(s["status"], "partitioned");
+  EXPECT_EQ(s["violations"], 0);
+  EXPECT_EQ(s["steps"], 1);
+  const auto events = lines_of(slurp(dir_ / "part" / "events.jsonl"));
+  EXPECT_NE(
+      std::find(events.begin(), events.end(), R"({"event":"partitioned","step":1,"components":2})"),
+      events.end());
+  const Csv traj = read_csv(dir_ / "part" / "trajectory.csv");
+  ASSERT_EQ(traj.rows.size(), 2u * 5u);  // step 1 is recorded: the failure shows
+  EXPECT_EQ(traj.rows.back()[0], "1");
+  EXPECT_EQ(traj.rows[5 + 2][4], "failed");
+  const Csv st = read_csv(dir_ / "part" / "steps.csv");
+  EXPECT_EQ(st.rows.back()[st.col("frontier_kind")], "none");
+  // check declares the components as groups (the summary says partitioned) and accepts it.
+  expect_check_clean("part");
+}
+
+TEST_F(RunCli, BadInsertPositionsAreRefusedWithWarnings) {
+  write_file(dir_ / "line.csv", kLine);
+  write_file(
+      dir_ / "ins.yaml",
+      line_scenario("  - insert: {step: 2, positions: [[8, 0.5], [100, 100], [16, 8.5]]}\n"));
+  const fs::path out = dir_ / "ins";
+  const CliResult r = run_cli(
+      dir_, {"run", (dir_ / "ins.yaml").string(), "--out", out.string(), "--progress", "never"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: step 2: insert at (8, 0.5) refused: body_overlap\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("warning: step 2: insert at (100, 100) refused: out_of_range\n"),
+            std::string::npos);
+  const std::string events = slurp(out / "events.jsonl");
+  EXPECT_TRUE(has_line_starting(
+      events, R"({"event":"insert_refused","step":2,"position":[8,0.5],"reason":"body_overlap"})"));
+  EXPECT_TRUE(has_line_starting(events, R"({"event":"insert","step":2,"robots":[5],)")) << events;
+  const json s = json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(s["robots"], 6);
+  EXPECT_EQ(s["violations"], 0);
+  expect_check_clean("ins");
+  // Frame 1 shows the plan of step 2, which may name robot 5 (not in frame 1 yet).
+  const CliResult rr = run_cli(dir_, {"render", out.string(), "--from", "1", "--to", "2", "--size",
+                                      "160x120", "--out", (dir_ / "frames").string()});
+  EXPECT_EQ(rr.exit_code, 0) << rr.err;
+}
+
+TEST_F(RunCli, FailOfARobotThatCannotExistIsAnInputError) {
+  write_file(dir_ / "line.csv", kLine);
+  write_file(dir_ / "bad.yaml", line_scenario("  - fail: {step: 1, robots: [5]}\n"));
+  const CliResult r =
+      run_cli(dir_, {"run", (dir_ / "bad.yaml").string(), "--out", (dir_ / "bad").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("events[0].fail.robots: robot 5 does not exist at step 1"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST_F(RunCli, BadScenarioIsOneLineAndExitTwo) {

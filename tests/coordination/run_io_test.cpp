@@ -213,9 +213,7 @@ TEST_F(RunIo, MalformedTrajectoryMessages) {
       {h + "0,0,1,2,active\n0,0,1,2,active\n", ":3: expected robot 1, got robot 0"},
       {h + "0,0,1,2,active\n0,1,1,2,active\n2,0,1,2,active\n", ":4: expected step 1, got step 2"},
       {h + "0,0,1,2,active\n0,1,1,2,active\n1,0,1,2,active\n",
-       ":4: step 1 ends after 1 robots, expected 2"},
-      {h + "0,0,1,2,active\n1,0,1,2,active\n1,1,1,2,active\n",
-       ":4: expected step 2 (every step has 1 robots), got another row of step 1"},
+       ":4: step 1 ends after 1 robots, expected at least 2 (robots never leave a trajectory)"},
   };
   for (const auto& c : cases) {
     const auto p = write("bad.csv", c.text);
@@ -223,6 +221,26 @@ TEST_F(RunIo, MalformedTrajectoryMessages) {
   }
   EXPECT_EQ(error_of([&] { read_trajectory<2>(path("missing.csv")); }),
             path("missing.csv") + ": cannot open file");
+}
+
+// Inserted robots are appended from their step on; failed ones stay with state failed.
+TEST_F(RunIo, TrajectoryGrowsWhenRobotsJoin) {
+  {
+    TrajectoryWriter<2> w(path("t.csv"));
+    const std::vector<Vec2> p0{Vec2(0, 0), Vec2(1, 0)}, p1{Vec2(0, 0), Vec2(1, 0), Vec2(2, 0)};
+    w.write_step(0, p0, std::vector<RobotState>(2, RobotState::Active));
+    w.write_step(
+        1, p1, std::vector<RobotState>{RobotState::Failed, RobotState::Active, RobotState::Active});
+  }
+  TrajectoryReader<2> r(path("t.csv"));
+  TrajectoryStep<2> s;
+  ASSERT_TRUE(r.next(s));
+  EXPECT_EQ(r.num_robots(), 2);
+  ASSERT_TRUE(r.next(s));
+  EXPECT_EQ(r.num_robots(), 3);
+  EXPECT_EQ(s.positions[2], Vec2(2, 0));
+  EXPECT_EQ(s.state[0], RobotState::Failed);
+  EXPECT_FALSE(r.next(s));
 }
 
 TEST_F(RunIo, StreamingReaderStopsAtTheBadStep) {
