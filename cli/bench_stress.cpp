@@ -282,8 +282,8 @@ int run_stress(const StressOptions& opt) {
   text += "status:";
   for (const auto& [status, n] : by_status) text += " " + status + " " + std::to_string(n) + ",";
   if (text.back() == ',') text.pop_back();
-  text += "\nviolations: " + std::to_string(total_violations) + " (" + std::to_string(n_violating) +
-          " missions)\n";
+  text += "\nviolations: " + std::to_string(total_violations) +
+          " (missions with one: " + std::to_string(n_violating) + ")\n";
   auto near = [&](const char* what, const NearMiss& n) {
     if (!n.value) return std::string("near miss ") + what + ": -\n";
     const StressMission& m = missions[static_cast<std::size_t>(n.mission - 1)];
