@@ -15,8 +15,9 @@
 // and violation_positions.csv and gets repro.yaml, a one-step scenario from the positions before
 // the violating step. DIR/stress.csv has one row per mission in mission order.
 //
-// Message loss and robot failures are not exercised: they belong to the decentralized runtime and
-// the scenario events feature, which do not exist yet.
+// Message loss is not exercised (it belongs to the decentralized runtime, which does not exist
+// yet), and the missions have no scenario events (failures, insertions): this is the fault-free
+// centralized planner.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -317,8 +318,8 @@ std::function<int()> add_stress(CLI::App& bench) {
   s->add_option("--max-steps", o->max_steps, "Step limit per mission")->capture_default_str();
   s->add_flag("--keep", o->keep, "Keep every run folder (default: only violating or failed ones)");
   s->footer(
-      "Message loss and robot failure events are not exercised: they belong to the decentralized "
-      "runtime and the scenario events feature, which do not exist yet.");
+      "Message loss is not exercised: it belongs to the decentralized runtime, which does not "
+      "exist yet. The missions have no scenario events (robot failures, insertions).");
   return [o] { return run_stress(*o); };
 }
 
