@@ -391,6 +391,8 @@ Reject Planner<D>::tail_in(const CsrGraph& g, std::span<const Vec<D>> pos, const
     if (++tried > pdef_.max_leaves) break;
     path.clear();
     for (int u = leaf; u >= 0; u = tree_.parent[static_cast<std::size_t>(u)]) path.push_back(u);
+    // A one-robot path empties the head's position: the node must keep a link to the team.
+    if (path.size() == 1 && !anchored(pos, c.p, leaf, viewers)) continue;
     if (!push_clear(pos, path, c.p, plan.moves)) continue;
     plan.status = PlanStatus::Moved;
     plan.kind = c.kind;
@@ -414,6 +416,27 @@ bool Planner<D>::may_progress(const Candidate& c, const std::vector<int>& viewer
         c.key.key + pdef_.eta)
       return true;
   return false;
+}
+
+// After `leaving` (the head, alone on its path) moves to p, p still needs a communication and
+// sensing link to the team: another viewer (feasible() checked its sight line), or a robot
+// within R whose sight line to p meets no obstacle and no body other than its two ends. Without
+// this a robot whose only motion-clear tree is itself (its sensing links graze obstacles) could
+// walk out of range: a stress mission did exactly that (thesis-sparse, map seed 7, 200 robots).
+template <int D>
+bool Planner<D>::anchored(std::span<const Vec<D>> pos, const Vec<D>& p, int leaving,
+                          const std::vector<int>& viewers) const {
+  for (const int v : viewers)
+    if (v != leaving) return true;
+  bool found = false;
+  const Vec<D> m = Vec<D>::Constant(pdef_.R);
+  bodies_.for_each_in_box(p - m, p + m, [&](int w) {
+    if (found || w == leaving || !within<D>(p, pos[w], pdef_.R)) return;
+    if (!env_.sight_clear(p, pos[w])) return;
+    if (bodies_.segment_near_body(p, pos[w], rdef_.radius, false, w, leaving)) return;
+    found = true;
+  });
+  return found;
 }
 
 template <int D>

@@ -116,6 +116,8 @@ class Planner {
                  const std::vector<int>& viewers, StepPlan<D>& plan);
   bool push_clear(std::span<const Vec<D>> pos, const std::vector<int>& path, const Vec<D>& f,
                   std::vector<Move<D>>& moves);
+  bool anchored(std::span<const Vec<D>> pos, const Vec<D>& p, int leaving,
+                const std::vector<int>& viewers) const;
   bool may_progress(const Candidate& c, const std::vector<int>& viewers) const;
   bool try_kind(std::span<const Vec<D>> pos, std::vector<Candidate>& cands, bool record,
                 StepPlan<D>& plan);

@@ -118,6 +118,16 @@ INSTANTIATE_TEST_SUITE_P(Grid, ThesisMaps,
                            return n;
                          });
 
+// Regression from the stress benchmark: a robot whose only motion-clear tree was itself took a
+// one-robot path (tail = head) away from the team. A one-robot path now needs the node anchored.
+TEST_F(RunCli, StressRegressionOneRobotPathStaysConnected) {
+  const json s = mission("stress", {kMissions + "stress_sparse_s7_200.yaml"});
+  EXPECT_EQ(s["violations"], 0);
+  EXPECT_NE(s["status"], "violation");
+  EXPECT_GT(s["steps"].get<int>(), 487);  // past the step that used to disconnect the team
+  expect_check_clean("stress");
+}
+
 // Inside a corridor 5 wide and 30 long no fence node fits: the team passes in single file on
 // degenerate-0 frontiers and re-forms the lattice (fence frontiers) beyond it.
 TEST_F(RunCli, CorridorPassedInSingleFileThenReformed) {
