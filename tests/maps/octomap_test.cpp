@@ -249,7 +249,10 @@ TEST(OctoMapGeb079, LoadsIntoFewBoxesThatHoldEveryOccupiedLeaf) {
       const Vec3 c = at(it.getCoordinate());
       if (g.tree.isNodeOccupied(*it)) {
         ++occupied;
-        ASSERT_EQ(w.world.locate(c), PointLocation::Inside) << c.transpose();
+        // A coarse leaf's centre is a corner of finer voxels, so it may sit on a face of the merged
+        // boxes (which face depends on float rounding of OctoMap's coordinates): inside the closed
+        // obstacle set either way.
+        ASSERT_NE(w.world.locate(c), PointLocation::Outside) << c.transpose();
       } else if (++free_checked % 7 == 0) {
         ASSERT_TRUE(w.world.in_free_space(c)) << c.transpose();
       }
