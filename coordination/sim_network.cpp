@@ -365,11 +365,51 @@ void SimNetwork::deliver_next() {
   }
 }
 
+void SimNetwork::call_at(double t_ms, std::function<void()> fn) {
+  RIPSNAV_ASSERT(!std::isnan(t_ms), "timer at NaN");
+  std::uint32_t slot;
+  if (!timer_free_.empty()) {
+    slot = timer_free_.back();
+    timer_free_.pop_back();
+    timer_fns_[slot] = std::move(fn);
+  } else {
+    slot = static_cast<std::uint32_t>(timer_fns_.size());
+    timer_fns_.push_back(std::move(fn));
+  }
+  timers_.push_back(Timer{std::max(t_ms, now_), seq_++, slot});
+  std::push_heap(timers_.begin(), timers_.end(), later<Timer>);
+}
+
+bool SimNetwork::timer_first() const {
+  if (timers_.empty()) return false;
+  if (heap_.empty()) return true;
+  const Timer& t = timers_.front();
+  const Event& e = heap_.front();
+  return t.time < e.time || (t.time == e.time && t.seq < e.seq);
+}
+
+void SimNetwork::fire_next_timer() {
+  std::pop_heap(timers_.begin(), timers_.end(), later<Timer>);
+  const Timer t = timers_.back();
+  timers_.pop_back();
+  now_ = t.time;
+  std::function<void()> fn = std::move(timer_fns_[t.slot]);
+  timer_fns_[t.slot] = nullptr;
+  timer_free_.push_back(t.slot);
+  struct Guard {
+    bool& flag;
+    ~Guard() { flag = false; }
+  } guard{delivering_};
+  delivering_ = true;
+  fn();
+}
+
 RunStatus SimNetwork::run_until_idle(std::uint64_t max_events) {
   RIPSNAV_ASSERT(!delivering_, "run_until_idle called from a handler");
-  for (std::uint64_t n = 0; !heap_.empty(); ++n) {
+  for (std::uint64_t n = 0; !idle(); ++n) {
     if (n == max_events) return RunStatus::EventLimit;
-    deliver_next();
+    if (timer_first()) fire_next_timer();
+    else deliver_next();
   }
   return RunStatus::Idle;
 }
@@ -377,7 +417,11 @@ RunStatus SimNetwork::run_until_idle(std::uint64_t max_events) {
 void SimNetwork::step_until(double t) {
   RIPSNAV_ASSERT(!delivering_, "step_until called from a handler");
   RIPSNAV_ASSERT(std::isfinite(t) && t >= now_, "step_until into the past");
-  while (!heap_.empty() && heap_.front().time <= t) deliver_next();
+  while (true) {
+    if (timer_first() && timers_.front().time <= t) fire_next_timer();
+    else if (!heap_.empty() && heap_.front().time <= t) deliver_next();
+    else break;
+  }
   now_ = t;
 }
 

@@ -114,7 +114,7 @@ struct NetworkCounters {
 
 enum class RunStatus : std::uint8_t { Idle, EventLimit };
 
-class SimNetwork final : public Transport {
+class SimNetwork final : public Transport, public TimerService {
  public:
   static constexpr std::uint64_t kNoLimit = std::numeric_limits<std::uint64_t>::max();
 
@@ -126,6 +126,9 @@ class SimNetwork final : public Transport {
   void broadcast(int from, const Message& msg) override;
   void on_receive(int robot, Handler handler) override;
   double now() const override { return now_; }
+  // A timer at max(t, now()); it shares the (time, sequence) order with deliveries and keeps the
+  // event loop busy (not idle) until it fires. Timers draw no random numbers.
+  void call_at(double t_ms, std::function<void()> fn) override;
 
   // One position per robot; required before the first send. 2D positions are stored with z = 0
   // (the exact range decision is the same).
@@ -140,8 +143,10 @@ class SimNetwork final : public Transport {
   RunStatus run_until_idle(std::uint64_t max_events = kNoLimit);
   // Delivers every copy due at time <= t, then sets the clock to t (t >= now()).
   void step_until(double t);
-  bool idle() const { return heap_.empty(); }
+  // Idle: no message in flight and no pending timer.
+  bool idle() const { return heap_.empty() && timers_.empty(); }
   std::size_t in_flight() const { return heap_.size(); }
+  std::size_t pending_timers() const { return timers_.size(); }
 
   const NetworkCounters& counters() const { return counters_; }
   void reset_counters();
@@ -163,6 +168,8 @@ class SimNetwork final : public Transport {
   int schedule_link(std::uint32_t slot, int from, int to, const Message& msg);
   double draw_latency(double u) const;
   void deliver_next();
+  void fire_next_timer();
+  bool timer_first() const;  // the next event is a timer
   TrafficCounts& cell(int robot, std::uint8_t stage);
   TrafficCounts& epoch_cell(std::uint64_t epoch);
   void count(int robot, const Message& msg, Field f, std::uint64_t n = 1);
@@ -183,6 +190,14 @@ class SimNetwork final : public Transport {
   bool grid_dirty_ = true;
   std::vector<int> nbr_;  // scratch
 
+  struct Timer {
+    double time;
+    std::uint64_t seq;
+    std::uint32_t slot;  // in timer_fns_
+  };
+  std::vector<Timer> timers_;  // min-heap on (time, seq); seq shared with heap_
+  std::vector<std::function<void()>> timer_fns_;
+  std::vector<std::uint32_t> timer_free_;
   std::vector<Event> heap_;          // min-heap on (time, seq)
   std::vector<Message> pool_;        // messages in flight; one slot per transmission
   std::vector<std::uint32_t> refs_;  // copies in flight per slot

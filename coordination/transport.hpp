@@ -92,4 +92,14 @@ class Transport {
   virtual double now() const = 0;
 };
 
+// Timers of the runtime (retransmissions, stage deadlines), in the transport's clock. A timer
+// fires once, at or after t_ms, on the same thread as deliveries and never concurrently with
+// them. SimNetwork fires timers inside its event loop in (time, sequence) order shared with the
+// deliveries, so a run stays bit-reproducible; a DDS transport fires them from its poll loop.
+class TimerService {
+ public:
+  virtual ~TimerService() = default;
+  virtual void call_at(double t_ms, std::function<void()> fn) = 0;
+};
+
 }  // namespace ripsnav

@@ -498,6 +498,37 @@ TEST(SimNetwork, StepUntilDeliversOnlyWhatIsDue) {
   EXPECT_EQ(net.now(), 10.0);
 }
 
+// Timers share the (time, sequence) order with deliveries: a timer and a delivery due at the
+// same time fire in the order they were scheduled; a timer in the past fires at now(); timers
+// may schedule timers and send; run_until_idle waits for pending timers.
+TEST(SimNetwork, TimersInterleaveWithDeliveriesInScheduleOrder) {
+  SimNetwork net(2, def_with("const:1"));
+  const std::vector<Vec2> pos = {{0, 0}, {1, 0}};
+  net.set_positions(pos);
+  std::vector<std::pair<double, std::string>> trace;
+  net.on_receive(1, [&](const Message& m) { trace.emplace_back(net.now(), "msg" + std::to_string(m.ids[0])); });
+  net.send(0, 1, tagged(0));  // due at 1.0, seq before the timer below
+  net.call_at(1.0, [&] { trace.emplace_back(net.now(), "t1"); });
+  net.call_at(0.5, [&] {
+    trace.emplace_back(net.now(), "t0");
+    net.send(0, 1, tagged(1));                                   // due at 1.5
+    net.call_at(0.25, [&] { trace.emplace_back(net.now(), "past"); });  // fires at 0.5
+  });
+  EXPECT_FALSE(net.idle());
+  EXPECT_EQ(net.pending_timers(), 2u);
+  EXPECT_EQ(net.run_until_idle(), RunStatus::Idle);
+  const std::vector<std::pair<double, std::string>> want = {
+      {0.5, "t0"}, {0.5, "past"}, {1.0, "msg0"}, {1.0, "t1"}, {1.5, "msg1"}};
+  EXPECT_EQ(trace, want);
+  EXPECT_TRUE(net.idle());
+  net.call_at(3.0, [&] { trace.emplace_back(net.now(), "late"); });
+  net.step_until(2.0);
+  EXPECT_EQ(trace.size(), want.size());
+  net.step_until(3.0);
+  ASSERT_EQ(trace.size(), want.size() + 1);
+  EXPECT_EQ(trace.back().first, 3.0);
+}
+
 TEST(SimNetwork, ParsesLatencyTexts) {
   EXPECT_EQ(parse_latency("const:0.5"), (Latency{LatencyKind::Const, 0.5, 0.0}));
   EXPECT_EQ(parse_latency("const:0"), (Latency{LatencyKind::Const, 0.0, 0.0}));
