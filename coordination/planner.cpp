@@ -420,7 +420,9 @@ bool Planner<D>::may_progress(const Candidate& c, const std::vector<int>& viewer
 
 // After `leaving` (the head, alone on its path) moves to p, p still needs a communication and
 // sensing link to the team: another viewer (feasible() checked its sight line), or a robot
-// within R whose sight line to p meets no obstacle and no body other than its two ends. Without
+// within R - r whose sight line to p meets no obstacle and no body other than its two ends.
+// R - r, not R: every body within r of that sight line is then within R of the anchor, so the
+// anchor decides it alone from the robots it hears (the decentralized runtime does exactly that). Without
 // this a robot whose only motion-clear tree is itself (its sensing links graze obstacles) could
 // walk out of range: a stress mission did exactly that (thesis-sparse, map seed 7, 200 robots).
 template <int D>
@@ -429,9 +431,10 @@ bool Planner<D>::anchored(std::span<const Vec<D>> pos, const Vec<D>& p, int leav
   for (const int v : viewers)
     if (v != leaving) return true;
   bool found = false;
+  const double reach = pdef_.R - rdef_.radius;
   const Vec<D> m = Vec<D>::Constant(pdef_.R);
   bodies_.for_each_in_box(p - m, p + m, [&](int w) {
-    if (found || w == leaving || !within<D>(p, pos[w], pdef_.R)) return;
+    if (found || w == leaving || !within<D>(p, pos[w], reach)) return;
     if (!env_.sight_clear(p, pos[w])) return;
     if (bodies_.segment_near_body(p, pos[w], rdef_.radius, false, w, leaving)) return;
     found = true;

@@ -39,7 +39,17 @@ enum class Reject : std::uint8_t {
 };
 const char* to_string(Reject r);
 
-enum class PlanStatus : std::uint8_t { Moved, FixedPoint };
+// Cancelled: the decentralized runtime could not finish the step (a message lost beyond its
+// retries, an inconsistent discovery); nobody moved and the next step tries again.
+enum class PlanStatus : std::uint8_t { Moved, FixedPoint, Cancelled };
+
+// Messages of one decentralized step (StepPlan::net), per stage (coordination/agent.hpp).
+struct StepTraffic {
+  std::uint64_t messages = 0;                // transmissions (a broadcast counts once)
+  std::array<std::uint64_t, 7> by_stage{};   // index = Stage (0 unused)
+  double converge_sim_ms = 0;                // simulated time from the first send to idle
+  int robots = 0;
+};
 
 // Where a step's planning time goes (StepPlan::phase_ms), for benchmarks and profiling:
 // Complex = moves detected, Rips complex updated; Edges = sight, swept and push clearance of the
@@ -79,19 +89,30 @@ struct StepPlan {
   int candidates_examined = 0;
   std::array<double, kPlanPhases> phase_ms{};  // wall-clock per PlanPhase
   std::vector<CandidateRecord<D>> records;  // filled only when recording
+  bool decentralized = false;               // net below is meaningful
+  StepTraffic net;
+};
+
+// What the mission runner plans with: the centralized Planner or the decentralized runtime.
+template <int D>
+class StepPlanner {
+ public:
+  virtual ~StepPlanner() = default;
+  virtual void set_heuristic(const GoalHeuristic<D>* h) = 0;
+  virtual StepPlan<D> plan(std::span<const Vec<D>> pos, bool record = false) = 0;
 };
 
 template <int D>
-class Planner {
+class Planner final : public StepPlanner<D> {
  public:
   Planner(const PlannerDef& pdef, const RobotDef& rdef, Environment<D>& env);
-  void set_heuristic(const GoalHeuristic<D>* h) {
+  void set_heuristic(const GoalHeuristic<D>* h) override {
     h_ = h;
     hk_of_ = nullptr;  // recompute every robot's value next step
   }
 
   // Plans one step on `pos`. With record, every examined candidate is kept with its reason.
-  StepPlan<D> plan(std::span<const Vec<D>> pos, bool record = false);
+  StepPlan<D> plan(std::span<const Vec<D>> pos, bool record = false) override;
 
   const RipsComplex<D>& complex() const { return cx_; }
   const std::vector<std::array<int, 2>>& sensing_edges() const { return sens_edges_; }

@@ -1,0 +1,1382 @@
+#include "coordination/agent.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <limits>
+#include <bit>
+#include <optional>
+
+#include "geometry/assert.hpp"
+#include "geometry/predicates.hpp"
+#include "geometry/virtual_node.hpp"
+
+namespace ripsnav {
+
+const char* to_string(Stage s) {
+  switch (s) {
+    case Stage::Discover: return "discover";
+    case Stage::Tree: return "tree";
+    case Stage::Frontier: return "frontier";
+    case Stage::Tail: return "tail";
+    case Stage::Path: return "path";
+    case Stage::Degenerate: return "degenerate";
+  }
+  return "?";
+}
+
+namespace {
+
+// Message type in ids[5]; ids[6], ids[7] belong to the link layer.
+enum Mt : std::int32_t {
+  kHello = 1,
+  kFlags,
+  kVisited,
+  kToken,
+  kBounce,
+  kReturn,
+  kDown,
+  kUp,
+  kDepth,
+  kDsAck,
+  kParent,
+  kPathOk,
+  kPrepare,
+  kCommit,
+  kReady,
+};
+// Rounds on the aggregation tree.
+enum Rk : int { kQuery = 1, kCheck, kBfs, kTreeRound, kCap, kDecide };
+constexpr int kMotion = 0, kPush = 1;  // the two hop-tree graphs
+constexpr std::uint8_t kLos = 1, kClear = 2, kPushOk = 4;
+constexpr int kInf = INT_MAX;
+// CHECK witness bits.
+constexpr int kObstacle = 1, kOverlap = 2, kCuts = 4;
+constexpr int kViewerShift = 3, kHeadShift = 6, kAnchorShift = 9;
+
+// Packs round kind, part, candidate kind/side/sample and "has" into ids[3].
+std::int32_t pack(int rk, int part, const CandidateKey& k, bool has) {
+  return rk | (part << 4) | (int(k.kind) << 6) | ((int(k.side) + 1) << 8) | (int(has) << 10) |
+         (k.sample << 11);
+}
+int rk_of(std::int32_t v) { return v & 15; }
+int part_of(std::int32_t v) { return (v >> 4) & 3; }
+bool has_of(std::int32_t v) { return ((v >> 10) & 1) != 0; }
+void unpack_key(std::int32_t v, CandidateKey& k) {
+  k.kind = static_cast<std::int8_t>((v >> 6) & 3);
+  k.side = static_cast<std::int8_t>(((v >> 8) & 3) - 1);
+  k.sample = v >> 11;
+}
+
+// Leaf order of the tail search: deeper first, then farther from the goal, then lower id.
+struct LeafKey {
+  int depth = 0;
+  double h = 0;
+  int id = -1;
+  bool before(const LeafKey& o) const {
+    if (depth != o.depth) return depth > o.depth;
+    if (h != o.h) return h > o.h;
+    return id < o.id;
+  }
+};
+
+}  // namespace
+
+template <int D>
+struct Agent<D>::Impl {
+  struct Nbr {
+    int id;
+    Vec<D> p;
+    double h;
+    std::uint8_t half = 0;    // my half of the edge facts
+    std::uint8_t theirs = 0;  // theirs, from FLAGS
+    std::uint8_t flags = 0;   // AND of both
+    std::uint64_t chunks_got = 0;  // bit per FLAGS chunk received
+    int chunks_total = -1;
+    bool lists_me = false;
+  };
+  struct Cand {
+    CandidateKey key;
+    Vec<D> p;
+  };
+  // The candidate of the current CHECK / tail rounds, as every robot received it.
+  struct Current {
+    CandidateKey key;
+    Vec<D> p = Vec<D>::Zero();
+    int nv = 0;
+    std::array<Vec<D>, 3> verts{};
+    int serial = -1;  // round number of its CHECK
+  };
+  struct Bfs {
+    int depth = kInf;
+    std::vector<int> nd;  // per graph neighbour: least depth heard
+    int deficit = 0;
+    int ds_parent = -2;  // -2 idle, -1 the virtual root (a viewer), else a neighbour id
+    bool capable = false;
+    bool root_done = false;
+  };
+  struct Tree {  // the hop tree of one graph, once its depths are final
+    bool active = false;
+    int parent = -1;
+    int expect = 0;  // neighbours one level deeper, whose PARENT we wait for
+    int heard = 0;
+    int children = 0;
+    std::vector<int> child_ids;
+    bool leaf_known = false;
+    std::optional<bool> path_ok;
+    bool pathok_sent = false;
+    std::vector<std::pair<int, bool>> early_pathok;  // PATHOK before our parent was known
+  };
+
+  int id, n;
+  AgentDef def;
+  const LocalSensor<D>& sensor;
+  const GoalHeuristic<D>* h;
+  AgentNet& net;
+  Actuator<D>& act;
+
+  std::uint64_t epoch = 0;
+  int root = 0;
+  bool poisoned = false;
+  Vec<D> pos;
+  double hv = 0;
+
+  // Stage 1
+  std::vector<Nbr> nbrs;  // sorted by id
+  bool flags_ready = false;
+  std::vector<int> comm_ids, sens, graph_nbrs[2];  // ids ascending; graph 0 motion, 1 push
+  std::vector<Message> deferred;                   // tree-stage messages before flags_ready
+  int owned_fences = 0;
+
+  // Stage 2: DFS
+  int disc = -1, low = 0, dfs_parent = -1, counter = 0;
+  std::vector<int> sens_disc;  // per sens index, -1 unknown
+  std::vector<std::uint8_t> sens_child;
+  std::vector<int> dfs_children;
+  std::size_t next_try = 0;
+  int trying = -1, trying_disc = -1;
+  bool is_cut = false;
+  double agg[4] = {0, 0, 0, 0};  // subtree: robots, motion edges, push edges, fences
+
+  // Rounds
+  int round = -1, round_kind = 0;
+  std::vector<Message> down_parts;
+  int down_expected = 0;
+  int ups_pending = 0;
+  std::vector<std::vector<Message>> up_parts;  // per child index
+  bool own_ready = false, up_sent = false;
+  // accumulators
+  std::optional<Cand> q_best;
+  std::array<Vec<D>, 3> q_verts{};
+  int q_nv = 0;
+  int check_bits = 0;
+  bool bfs_capable = false;
+  std::optional<LeafKey> t_best;
+  int t_count = 0;
+  int cap_count = 0;
+  int round_graph = 0;
+  LeafKey cap_key;
+
+  // Candidates owned (lowest vertex of the simplex), per kind index, sorted; built lazily.
+  std::vector<Cand> owned[3];
+  bool owned_built[3] = {false, false, false};
+
+  Current cur;
+  int viewers = 0, head_block = 0, anchors = 0;
+  Bfs bfs[2];
+  Tree tree[2];
+
+  // Stage 5
+  int path_graph = 0, path_child = -1;
+
+  // Root controller
+  int ki = 0, searched = 0, examined = 0;
+  bool has_last = false;
+  CandidateKey last;
+  std::vector<int> graphs_left;
+  std::uint64_t push_edges = 0, motion_edges = 0;
+
+  Impl(int id_, int n_, const AgentDef& d, const LocalSensor<D>& s, const GoalHeuristic<D>& h_,
+       AgentNet& net_, Actuator<D>& a)
+      : id(id_), n(n_), def(d), sensor(s), h(&h_), net(net_), act(a) {}
+
+  Message msg(Stage st, Mt t) const {
+    Message m;
+    m.epoch = epoch;
+    m.stage = static_cast<std::uint8_t>(st);
+    m.ids[5] = t;
+    return m;
+  }
+  Stage cand_stage() const { return ki == 0 ? Stage::Frontier : Stage::Degenerate; }
+  const Nbr* nbr(int j) const {
+    auto it = std::lower_bound(nbrs.begin(), nbrs.end(), j, [](const Nbr& a, int b) { return a.id < b; });
+    return it != nbrs.end() && it->id == j ? &*it : nullptr;
+  }
+  Nbr* nbr(int j) { return const_cast<Nbr*>(std::as_const(*this).nbr(j)); }
+  static int index_of(const std::vector<int>& v, int j) {
+    auto it = std::lower_bound(v.begin(), v.end(), j);
+    return it != v.end() && *it == j ? static_cast<int>(it - v.begin()) : -1;
+  }
+  // Some known body other than skip_a, skip_b within c of segment [a,b] (strict: < c).
+  bool known_body_near(const Vec<D>& a, const Vec<D>& b, double c, bool strict, int skip_a,
+                       int skip_b) const {
+    const auto near = [&](const Vec<D>& q) {
+      const Sign s = compare_point_segment_distance<D>(q, a, b, c);
+      return strict ? s == Sign::Negative : s != Sign::Positive;
+    };
+    if (id != skip_a && id != skip_b && near(pos)) return true;
+    for (const Nbr& w : nbrs)
+      if (w.id != skip_a && w.id != skip_b && near(w.p)) return true;
+    return false;
+  }
+
+  // ---------------------------------------------------------------- stage 1: discovery
+  void begin(std::uint64_t e, int roster_min) {
+    epoch = e;
+    root = roster_min;
+    poisoned = false;
+    pos = sensor.self();
+    hv = h->value(pos);
+    nbrs.clear();
+    flags_ready = false;
+    comm_ids.clear();
+    sens.clear();
+    graph_nbrs[0].clear();
+    graph_nbrs[1].clear();
+    deferred.clear();
+    owned_fences = 0;
+    disc = -1;
+    low = 0;
+    dfs_parent = -1;
+    counter = 0;
+    sens_disc.clear();
+    sens_child.clear();
+    dfs_children.clear();
+    next_try = 0;
+    trying = -1;
+    is_cut = false;
+    std::fill(std::begin(agg), std::end(agg), 0.0);
+    round = -1;
+    for (int k = 0; k < 3; ++k) {
+      owned[k].clear();
+      owned_built[k] = false;
+    }
+    cur = Current{};
+    for (Bfs& b : bfs) b = Bfs{};
+    for (Tree& t : tree) t = Tree{};
+    for (auto& pp : pending_parent) pp.clear();
+    down_parts.clear();
+    round_kind = 0;
+    round_started = false;
+    up_sent = false;
+    own_ready = false;
+    ki = searched = examined = 0;
+    has_last = false;
+    path_child = -1;
+    Message m = msg(Stage::Discover, kHello);
+    for (int d = 0; d < D; ++d) m.values[static_cast<std::size_t>(d)] = pos[d];
+    m.values[3] = hv;
+    const double L = def.latency_bound_ms;
+    const double t0 = net.now();
+    net.broadcast(m);
+    for (int k = 1; k < def.hello_repeats; ++k)
+      net.call_at(t0 + k * L, [this, e, m] {
+        if (epoch == e) net.broadcast(m);
+      });
+    net.call_at(t0 + def.hello_repeats * L, [this, e] {
+      if (epoch == e) send_flags();
+    });
+  }
+
+  void on_hello(const Message& m) {
+    if (nbr(m.sender) != nullptr) return;  // a repeat
+    if (flags_sent_) {                   // too late: our FLAGS did not cover this robot
+      poison();
+      return;
+    }
+    Nbr w;
+    w.id = m.sender;
+    for (int d = 0; d < D; ++d) w.p[d] = m.values[static_cast<std::size_t>(d)];
+    w.h = m.values[3];
+    auto it = std::lower_bound(nbrs.begin(), nbrs.end(), w.id, [](const Nbr& a, int b) { return a.id < b; });
+    nbrs.insert(it, w);
+  }
+  bool flags_sent_ = false;
+
+  // My half of each edge's facts: sight (no obstacle, no known body within r), swept clearance,
+  // and 2r clearance from every known body. Bodies that matter lie within R of an endpoint.
+  void send_flags() {
+    flags_sent_ = true;
+    const double r = def.robot.radius;
+    std::vector<int> ids;
+    std::vector<std::uint8_t> fl;
+    for (Nbr& w : nbrs) {
+      std::uint8_t f = 0;
+      if (sensor.sight_clear(pos, w.p) && !known_body_near(pos, w.p, r, false, id, w.id)) {
+        f |= kLos;
+        if (sensor.swept_clear(pos, w.p)) {
+          f |= kClear;
+          if (!known_body_near(pos, w.p, 2 * r, true, id, w.id)) f |= kPushOk;
+        }
+      }
+      w.half = f;
+      ids.push_back(w.id);
+      fl.push_back(f);
+    }
+    const int total = std::max<int>(1, static_cast<int>((ids.size() + 7) / 8));
+    for (int c = 0; c < total; ++c) {
+      Message m = msg(Stage::Discover, kFlags);
+      m.ids[1] = c;
+      m.ids[2] = total;
+      std::int32_t bits = 0;
+      int cnt = 0;
+      for (std::size_t k = static_cast<std::size_t>(c) * 8; k < ids.size() && cnt < 8; ++k, ++cnt) {
+        m.values[static_cast<std::size_t>(cnt)] = ids[k];
+        bits |= fl[k] << (3 * cnt);
+      }
+      m.ids[0] = bits;
+      m.ids[3] = cnt;
+      net.broadcast_to(m, ids_of_nbrs());
+    }
+    check_flags_ready();
+  }
+  std::vector<int> ids_of_nbrs() const {
+    std::vector<int> v;
+    v.reserve(nbrs.size());
+    for (const Nbr& w : nbrs) v.push_back(w.id);
+    return v;
+  }
+
+  void on_flags(const Message& m) {
+    Nbr* w = nbr(m.sender);
+    if (w == nullptr) {  // it heard us, we did not hear it
+      poison();
+      return;
+    }
+    w->chunks_total = m.ids[2];
+    w->chunks_got |= std::uint64_t{1} << (m.ids[1] & 63);
+    for (int k = 0; k < m.ids[3]; ++k) {
+      if (static_cast<int>(m.values[static_cast<std::size_t>(k)]) != id) continue;
+      w->lists_me = true;
+      w->theirs = static_cast<std::uint8_t>((m.ids[0] >> (3 * k)) & 7);
+    }
+    check_flags_ready();
+  }
+
+  void check_flags_ready() {
+    if (flags_ready || poisoned || !flags_sent_) return;
+    for (const Nbr& w : nbrs)
+      if (w.chunks_total < 0 || std::popcount(w.chunks_got) < w.chunks_total) return;
+    for (const Nbr& w : nbrs)
+      if (!w.lists_me) {
+        poison();
+        return;
+      }
+    flags_ready = true;
+    for (Nbr& w : nbrs) {
+      w.flags = w.half & w.theirs;
+      comm_ids.push_back(w.id);
+      if (w.flags & kLos) sens.push_back(w.id);
+      if (w.flags & kClear) graph_nbrs[kMotion].push_back(w.id);
+      if (w.flags & kPushOk) graph_nbrs[kPush].push_back(w.id);
+      if (w.id > id) {
+        if (w.flags & kClear) agg[1] += 1;
+        if (w.flags & kPushOk) agg[2] += 1;
+      }
+    }
+    agg[0] = 1;
+    sens_disc.assign(sens.size(), -1);
+    sens_child.assign(sens.size(), 0);
+    build_owned(0);
+    agg[3] = owned_fences;
+    std::vector<Message> later;
+    later.swap(deferred);
+    if (id == root) dfs_start();
+    for (const Message& m : later) receive(m);
+  }
+
+  void poison() {
+    poisoned = true;  // never reports up: the root cannot finish, nobody moves this epoch
+  }
+
+  // ---------------------------------------------------------------- candidates
+  void build_owned(int k) {
+    if (owned_built[k]) return;
+    owned_built[k] = true;
+    if (k == 0) build_fences();
+    else build_degenerate(D - 1 - k);
+    std::sort(owned[k].begin(), owned[k].end(), [](const Cand& a, const Cand& b) { return a.key < b.key; });
+  }
+
+  // Fences whose lowest vertex is me: ridges (me, ...) of my neighbours, apexes = their common
+  // neighbours, all of which I know. Same predicates and vertex order as find_fences.
+  void build_fences() {
+    const double R = def.planner.R, delta = def.planner.delta;
+    std::vector<const Nbr*> up;
+    for (const Nbr& w : nbrs)
+      if (w.id > id) up.push_back(&w);
+    const auto add_ridge = [&](const std::array<const Nbr*, D - 1>& others) {
+      std::array<Vec<D>, D> v;
+      std::array<int, D> sim;
+      v[0] = pos;
+      sim[0] = id;
+      for (int m = 0; m < D - 1; ++m) {
+        v[static_cast<std::size_t>(m + 1)] = others[static_cast<std::size_t>(m)]->p;
+        sim[static_cast<std::size_t>(m + 1)] = others[static_cast<std::size_t>(m)]->id;
+      }
+      const std::span<const Vec<D>> fence(v);
+      if (!affinely_independent<D>(fence)) return;
+      bool ps = false, ng = false;
+      for (const Nbr& a : nbrs) {
+        bool common = true, in_ridge = false;
+        for (const Nbr* o : others) {
+          if (o->id == a.id) in_ridge = true;
+          else if (!within<D>(a.p, o->p, R)) common = false;
+        }
+        if (in_ridge || !common) continue;
+        const Side s = side_of_fence<D>(fence, a.p);
+        ps |= s == Side::Positive;
+        ng |= s == Side::Negative;
+        if (ps && ng) return;
+      }
+      ++owned_fences;
+      for (const Side side : {Side::Positive, Side::Negative}) {
+        if ((side == Side::Positive && ps) || (side == Side::Negative && ng)) continue;
+        const VirtualNode<D> vn = virtual_node<D>(fence, side, R, delta);
+        if (!vn.ok()) continue;
+        if (!sensor.body_fits(vn.p)) continue;  // owner's own check: never feasible
+        Cand c;
+        c.p = vn.p;
+        c.key.key = h->value(vn.p);
+        c.key.kind = 0;
+        for (int d = 0; d < D; ++d) c.key.simplex[static_cast<std::size_t>(d)] = sim[static_cast<std::size_t>(d)];
+        c.key.side = static_cast<std::int8_t>(to_int(side));
+        owned[0].push_back(c);
+      }
+    };
+    if constexpr (D == 2) {
+      for (const Nbr* a : up) add_ridge({a});
+    } else {
+      for (std::size_t i = 0; i < up.size(); ++i)
+        for (std::size_t j = i + 1; j < up.size(); ++j)
+          if (within<D>(up[i]->p, up[j]->p, R)) add_ridge({up[i], up[j]});
+    }
+  }
+
+  // Degenerate-k candidates of my simplices (me; in 3D also my edges to higher ids), with the
+  // planner's four rings (R - delta and half of it, along g and -g; sample offsets 0/100/200/300).
+  void build_degenerate(int k) {
+    const int kidx = 1 + (D - 2 - k);
+    const double R = def.planner.R, delta = def.planner.delta;
+    const double half = 0.5 * (R + delta);
+    const auto emit = [&](std::span<const int> simplex, std::span<const Vec<D>> pts) {
+      Vec<D> c = Vec<D>::Zero();
+      for (const Vec<D>& q : pts) c += q;
+      const Vec<D> g = h->descent(c / static_cast<double>(pts.size()));
+      for (int ring = 0; ring < 4; ++ring) {
+        const bool back = ring % 2 == 1;
+        if (back && !def.planner.degenerate_both_ways) continue;
+        if (ring >= 2 && !def.planner.degenerate_short_ring) continue;
+        const double dl = ring >= 2 ? half : delta;
+        const Vec<D> gd = back ? Vec<D>(-g) : g;
+        std::vector<DegenerateCandidate<D>> found;
+        if (pts.size() == 1) {
+          found = degenerate_vertex_candidates<D>(pts[0], gd, Vec<D>(pts[0] + gd), R, dl);
+        } else if constexpr (D == 3) {
+          found = degenerate_edge_candidates(pts[0], pts[1], gd, Vec3(0.5 * (pts[0] + pts[1]) + gd), R, dl);
+        }
+        for (const auto& dc : found) {
+          if (!sensor.body_fits(dc.p)) continue;
+          Cand cd;
+          cd.p = dc.p;
+          cd.key.key = h->value(dc.p);
+          cd.key.kind = static_cast<std::int8_t>(kidx);
+          for (std::size_t m = 0; m < simplex.size(); ++m) cd.key.simplex[m] = simplex[m];
+          cd.key.side = 0;
+          cd.key.sample = dc.sample + 100 * ring;
+          owned[kidx].push_back(cd);
+        }
+      }
+    };
+    if (k == 0) {
+      const std::array<int, 1> s{id};
+      const std::array<Vec<D>, 1> p{pos};
+      emit(s, p);
+    } else {
+      for (const Nbr& w : nbrs) {
+        if (w.id < id) continue;
+        const std::array<int, 2> s{id, w.id};
+        const std::array<Vec<D>, 2> p{pos, w.p};
+        emit(s, p);
+      }
+    }
+  }
+
+  // ---------------------------------------------------------------- stage 2: DFS token
+  void dfs_start() {
+    disc = 0;
+    low = 0;
+    counter = 1;
+    dfs_visited_broadcast();
+    dfs_advance();
+  }
+  void dfs_visited_broadcast() {
+    Message m = msg(Stage::Tree, kVisited);
+    m.ids[0] = disc;
+    if (!sens.empty()) net.broadcast_to(m, sens);
+  }
+  void dfs_advance() {
+    while (next_try < sens.size() && (sens_disc[next_try] >= 0 || sens_child[next_try])) ++next_try;
+    if (next_try < sens.size()) {
+      trying = sens[next_try];
+      trying_disc = counter;
+      Message m = msg(Stage::Tree, kToken);
+      m.ids[0] = counter;
+      m.ids[1] = disc;
+      net.send(trying, m);
+      return;
+    }
+    // Finished: back edges lower low; the parent learns low with the token.
+    for (std::size_t k = 0; k < sens.size(); ++k)
+      if (sens[k] != dfs_parent && !sens_child[k] && sens_disc[k] >= 0) low = std::min(low, sens_disc[k]);
+    if (id == root) {
+      is_cut = dfs_children.size() >= 2;
+      motion_edges = static_cast<std::uint64_t>(agg[1]);
+      push_edges = static_cast<std::uint64_t>(agg[2]);
+      up_parts.assign(dfs_children.size(), {});
+      ki = 0;
+      next_query();
+      return;
+    }
+    Message m = msg(Stage::Tree, kReturn);
+    m.ids[0] = counter;
+    m.ids[1] = low;
+    for (int k = 0; k < 4; ++k) m.values[static_cast<std::size_t>(k)] = agg[k];
+    net.send(dfs_parent, m);
+    up_parts.assign(dfs_children.size(), {});
+  }
+  void on_token(const Message& m) {
+    if (disc >= 0) {
+      Message b = msg(Stage::Tree, kBounce);
+      b.ids[0] = disc;
+      net.send(m.sender, b);
+      return;
+    }
+    const int k = index_of(sens, m.sender);
+    if (k < 0) {  // not a sensing neighbour of ours: the views disagree
+      poison();
+      return;
+    }
+    disc = m.ids[0];
+    low = disc;
+    counter = disc + 1;
+    dfs_parent = m.sender;
+    sens_disc[static_cast<std::size_t>(k)] = m.ids[1];
+    dfs_visited_broadcast();
+    dfs_advance();
+  }
+  void on_visited(const Message& m) {
+    const int k = index_of(sens, m.sender);
+    if (k >= 0 && !sens_child[static_cast<std::size_t>(k)]) sens_disc[static_cast<std::size_t>(k)] = m.ids[0];
+  }
+  void on_bounce(const Message& m) {
+    if (m.sender != trying) return;
+    const int k = index_of(sens, m.sender);
+    sens_disc[static_cast<std::size_t>(k)] = m.ids[0];
+    trying = -1;
+    dfs_advance();
+  }
+  void on_return(const Message& m) {
+    if (m.sender != trying) return;
+    const int k = index_of(sens, m.sender);
+    sens_child[static_cast<std::size_t>(k)] = 1;
+    sens_disc[static_cast<std::size_t>(k)] = trying_disc;
+    dfs_children.push_back(m.sender);
+    counter = m.ids[0];
+    const int lc = m.ids[1];
+    low = std::min(low, lc);
+    if (id != root && lc >= disc) is_cut = true;
+    for (int q = 0; q < 4; ++q) agg[q] += m.values[static_cast<std::size_t>(q)];
+    trying = -1;
+    dfs_advance();
+  }
+
+  // ---------------------------------------------------------------- rounds
+  // Candidate payload: doubles (key, p, vertices) over ceil(len / 8) parts; ints = simplex.
+  static std::vector<double> cand_doubles(const CandidateKey& k, const Vec<D>& p, int nv,
+                                          const std::array<Vec<D>, 3>& verts) {
+    std::vector<double> v;
+    v.push_back(k.key);
+    for (int d = 0; d < D; ++d) v.push_back(p[d]);
+    for (int q = 0; q < nv; ++q)
+      for (int d = 0; d < D; ++d) v.push_back(verts[static_cast<std::size_t>(q)][d]);
+    return v;
+  }
+  static int simplex_size(const CandidateKey& k) {
+    int c = 0;
+    for (const int s : k.simplex) c += s >= 0;
+    return c;
+  }
+  static int parts_for(const CandidateKey& k, bool has) {
+    if (!has) return 1;
+    const int len = 1 + D + D * simplex_size(k);
+    return (len + 7) / 8;
+  }
+  std::vector<Message> cand_messages(Stage st, Mt t, int rk, bool has, const CandidateKey& k,
+                                     const Vec<D>& p, int nv, const std::array<Vec<D>, 3>& verts) const {
+    std::vector<Message> out;
+    const std::vector<double> v = has ? cand_doubles(k, p, nv, verts) : std::vector<double>{};
+    const int parts = parts_for(k, has);
+    for (int q = 0; q < parts; ++q) {
+      Message m = msg(st, t);
+      m.ids[4] = round;
+      m.ids[3] = pack(rk, q, k, has);
+      for (int s = 0; s < 3; ++s) m.ids[static_cast<std::size_t>(s)] = k.simplex[static_cast<std::size_t>(s)];
+      for (std::size_t i = 0; i < 8 && q * 8 + i < v.size(); ++i) m.values[i] = v[q * 8 + i];
+      out.push_back(m);
+    }
+    return out;
+  }
+  static void parse_cand(std::span<const Message> parts, CandidateKey& k, Vec<D>& p, int& nv,
+                         std::array<Vec<D>, 3>& verts) {
+    const Message& m0 = parts[0];
+    for (int s = 0; s < 3; ++s) k.simplex[static_cast<std::size_t>(s)] = m0.ids[static_cast<std::size_t>(s)];
+    unpack_key(m0.ids[3], k);
+    std::vector<double> v(parts.size() * 8);
+    for (const Message& m : parts)
+      for (std::size_t i = 0; i < 8; ++i) v[static_cast<std::size_t>(part_of(m.ids[3])) * 8 + i] = m.values[i];
+    k.key = v[0];
+    for (int d = 0; d < D; ++d) p[d] = v[static_cast<std::size_t>(1 + d)];
+    nv = simplex_size(k);
+    for (int q = 0; q < nv; ++q)
+      for (int d = 0; d < D; ++d) verts[static_cast<std::size_t>(q)][d] = v[static_cast<std::size_t>(1 + D + q * D + d)];
+  }
+
+  Stage round_stage(int rk) const {
+    if (rk == kQuery || rk == kCheck) return cand_stage();
+    if (rk == kDecide) return Stage::Path;
+    return Stage::Tail;
+  }
+
+  // Root: start a round by "receiving" its own DOWN.
+  void root_round(int rk, std::vector<Message> parts) {
+    for (Message& m : parts) {
+      m.ids[4] = round + 1;
+      m.ids[3] = (m.ids[3] & ~15) | rk;
+      m.stage = static_cast<std::uint8_t>(round_stage(rk));
+      m.sender = id;
+      on_down(m);
+    }
+  }
+  Message down_msg(int rk) const {
+    Message m = msg(round_stage(rk), kDown);
+    m.ids[3] = rk;
+    return m;
+  }
+
+  void on_down(const Message& m) {
+    const int rnd = m.ids[4];
+    if (rnd < round) return;  // an old round
+    if (rnd > round) {
+      round = rnd;
+      round_kind = rk_of(m.ids[3]);
+      down_parts.clear();
+      down_expected = round_kind == kCheck ? parts_for_msg(m) : 1;
+      round_started = false;
+    }
+    if (round_started) return;
+    for (const Message& q : down_parts)
+      if (part_of(q.ids[3]) == part_of(m.ids[3])) return;
+    down_parts.push_back(m);
+    for (const int c : dfs_children) net.send(c, m);
+    if (static_cast<int>(down_parts.size()) < down_expected) return;
+    std::sort(down_parts.begin(), down_parts.end(),
+              [](const Message& a, const Message& b) { return part_of(a.ids[3]) < part_of(b.ids[3]); });
+    round_started = true;
+    start_round();
+  }
+  bool round_started = false;
+  static int parts_for_msg(const Message& m) {
+    CandidateKey k;
+    for (int s = 0; s < 3; ++s) k.simplex[static_cast<std::size_t>(s)] = m.ids[static_cast<std::size_t>(s)];
+    return parts_for(k, has_of(m.ids[3]));
+  }
+
+  void start_round() {
+    ups_pending = static_cast<int>(dfs_children.size());
+    for (auto& p : up_parts) p.clear();
+    own_ready = false;
+    up_sent = false;
+    const Message& m = down_parts[0];
+    switch (round_kind) {
+      case kQuery: {
+        q_best.reset();
+        const int k = m.ids[0];
+        ki = k;
+        build_owned(k);
+        const bool hl = m.ids[1] != 0;
+        CandidateKey lk;
+        lk.key = m.values[0];
+        lk.kind = static_cast<std::int8_t>(m.values[1]);
+        lk.side = static_cast<std::int8_t>(m.values[2]);
+        lk.sample = static_cast<int>(m.values[3]);
+        lk.simplex = {static_cast<int>(m.values[4]), static_cast<int>(m.values[5]), static_cast<int>(m.values[6])};
+        for (const Cand& c : owned[k])
+          if (!hl || lk < c.key) {
+            q_best = c;
+            break;
+          }
+        q_nv = 0;
+        if (q_best) {
+          q_nv = simplex_size(q_best->key);
+          for (int v = 0; v < q_nv; ++v) q_verts[static_cast<std::size_t>(v)] = vertex_pos(q_best->key.simplex[static_cast<std::size_t>(v)]);
+        }
+        own_ready = true;
+        break;
+      }
+      case kCheck:
+        cur = Current{};
+        parse_cand(down_parts, cur.key, cur.p, cur.nv, cur.verts);
+        cur.serial = round;
+        for (Bfs& b : bfs) b = Bfs{};
+        for (Tree& t : tree) t = Tree{};
+        for (auto& pp : pending_parent) pp.clear();
+        for (int g = 0; g < 2; ++g) bfs[g].nd.assign(graph_nbrs[g].size(), kInf);
+        check_bits = witness();
+        own_ready = true;
+        break;
+      case kBfs: {
+        const int g = m.ids[0];
+        round_graph = g;
+        viewers = m.ids[1];
+        head_block = m.ids[2] & 7;
+        anchors = (m.ids[2] >> 4) & 7;
+        bfs_capable = false;
+        const int slot = my_slot();
+        if (slot >= 0 && (viewers >> slot & 1)) bfs_start_root(g);
+        else own_ready = true;
+        break;
+      }
+      case kTreeRound:
+        round_graph = m.ids[0];
+        t_best.reset();
+        t_count = 0;
+        tree_start(round_graph);
+        break;
+      case kCap:
+        round_graph = m.ids[0];
+        cap_key = LeafKey{m.ids[1], m.values[0], m.ids[2]};
+        cap_count = 0;
+        {
+          const Tree& t = tree[round_graph];
+          const Bfs& b = bfs[round_graph];
+          if (t.active && t.leaf_known && t.children == 0 && progress_noncut() &&
+              LeafKey{b.depth, hv, id}.before(cap_key))
+            cap_count = 1;
+        }
+        own_ready = true;
+        break;
+      case kDecide:
+        own_ready = true;
+        if (m.ids[0] == 1 && m.ids[1] == id) start_path(m.ids[2]);
+        break;
+    }
+    maybe_up();
+  }
+
+  Vec<D> vertex_pos(int v) const {
+    if (v == id) return pos;
+    const Nbr* w = nbr(v);
+    RIPSNAV_ASSERT(w != nullptr, "simplex vertex is a neighbour of its owner");
+    return w->p;
+  }
+  int my_slot() const {
+    for (int s = 0; s < cur.nv; ++s)
+      if (cur.key.simplex[static_cast<std::size_t>(s)] == id) return s;
+    return -1;
+  }
+  bool progress_noncut() const { return !is_cut && hv > cur.key.key + def.planner.eta; }
+
+  // What this robot witnesses about the candidate: its own body, its own sensing edges, its own
+  // sight to the node when it is a vertex, and whether it anchors the node.
+  int witness() const {
+    const double r = def.robot.radius, R = def.planner.R;
+    const Vec<D>& p = cur.p;
+    int bits = 0;
+    const int slot = my_slot();
+    if (slot == 0 && !sensor.body_fits(p)) bits |= kObstacle;
+    if (compare_distance<D>(pos, p, 2 * r) == Sign::Negative) bits |= kOverlap;
+    for (const int w : sens) {
+      if (w < id) continue;
+      if (compare_point_segment_distance<D>(p, pos, nbr(w)->p, r) != Sign::Positive) bits |= kCuts;
+    }
+    if (slot >= 0 && sensor.swept_clear(pos, p) && !known_body_near(pos, p, r, false, id, -1))
+      bits |= 1 << (kViewerShift + slot);
+    for (int s = 0; s < cur.nv; ++s) {
+      const int v = cur.key.simplex[static_cast<std::size_t>(s)];
+      if (v == id) continue;
+      if (compare_point_segment_distance<D>(pos, cur.verts[static_cast<std::size_t>(s)], p, 2 * r) == Sign::Negative)
+        bits |= 1 << (kHeadShift + s);
+      if (within<D>(p, pos, R - r) && sensor.sight_clear(p, pos) && !known_body_near(p, pos, r, false, id, v))
+        bits |= 1 << (kAnchorShift + s);
+    }
+    return bits;
+  }
+
+  void on_up(const Message& m) {
+    if (m.ids[4] != round || up_sent) return;
+    auto it = std::find(dfs_children.begin(), dfs_children.end(), m.sender);
+    if (it == dfs_children.end()) return;
+    auto& parts = up_parts[static_cast<std::size_t>(it - dfs_children.begin())];
+    for (const Message& q : parts)
+      if (part_of(q.ids[3]) == part_of(m.ids[3])) return;
+    parts.push_back(m);
+    const int need = round_kind == kQuery ? parts_for_msg(m) : 1;
+    if (static_cast<int>(parts.size()) < need) return;
+    std::sort(parts.begin(), parts.end(), [](const Message& a, const Message& b) { return part_of(a.ids[3]) < part_of(b.ids[3]); });
+    combine(parts);
+    --ups_pending;
+    maybe_up();
+  }
+
+  void combine(std::span<const Message> parts) {
+    const Message& m = parts[0];
+    switch (round_kind) {
+      case kQuery:
+        if (has_of(m.ids[3])) {
+          Cand c;
+          int nv = 0;
+          std::array<Vec<D>, 3> verts{};
+          parse_cand(parts, c.key, c.p, nv, verts);
+          if (!q_best || c.key < q_best->key) {
+            q_best = c;
+            q_nv = nv;
+            q_verts = verts;
+          }
+        }
+        break;
+      case kCheck: check_bits |= m.ids[0]; break;
+      case kBfs: bfs_capable = bfs_capable || m.ids[0] != 0; break;
+      case kTreeRound:
+        t_count += m.ids[2];
+        if (m.ids[0] > 0) {
+          const LeafKey k{m.ids[0], m.values[0], m.ids[1]};
+          if (!t_best || k.before(*t_best)) t_best = k;
+        }
+        break;
+      case kCap: cap_count += m.ids[0]; break;
+      default: break;
+    }
+  }
+
+  void maybe_up() {
+    if (up_sent || poisoned || !own_ready || ups_pending > 0) return;
+    up_sent = true;
+    if (id == root) {
+      round_done();
+      return;
+    }
+    std::vector<Message> out;
+    if (round_kind == kQuery) {
+      const CandidateKey k = q_best ? q_best->key : CandidateKey{};
+      out = cand_messages(round_stage(kQuery), kUp, kQuery, q_best.has_value(), k,
+                          q_best ? q_best->p : Vec<D>::Zero(), q_nv, q_verts);
+    } else {
+      Message m = msg(round_stage(round_kind), kUp);
+      m.ids[4] = round;
+      m.ids[3] = round_kind;
+      switch (round_kind) {
+        case kCheck: m.ids[0] = check_bits; break;
+        case kBfs: m.ids[0] = bfs_capable ? 1 : 0; break;
+        case kTreeRound:
+          m.ids[2] = t_count;
+          if (t_best) {
+            m.ids[0] = t_best->depth;
+            m.ids[1] = t_best->id;
+            m.values[0] = t_best->h;
+          }
+          break;
+        case kCap: m.ids[0] = cap_count; break;
+        default: break;
+      }
+      out.push_back(m);
+    }
+    for (const Message& m : out) net.send(dfs_parent, m);
+  }
+
+  // ---------------------------------------------------------------- root controller
+  void next_query() {
+    if (ki >= D) {
+      decide_fixed();
+      return;
+    }
+    if (searched >= def.planner.max_candidates) {
+      next_kind();
+      return;
+    }
+    Message m = down_msg(kQuery);
+    m.ids[0] = ki;
+    m.ids[1] = has_last ? 1 : 0;
+    m.values[0] = last.key;
+    m.values[1] = last.kind;
+    m.values[2] = last.side;
+    m.values[3] = last.sample;
+    for (int s = 0; s < 3; ++s) m.values[static_cast<std::size_t>(4 + s)] = last.simplex[static_cast<std::size_t>(s)];
+    root_round(kQuery, {m});
+  }
+  void next_kind() {
+    ++ki;
+    has_last = false;
+    searched = 0;
+    next_query();
+  }
+  void reject_current() {
+    has_last = true;
+    last = cur.key;
+    next_query();
+  }
+  void round_done() {
+    switch (round_kind) {
+      case kQuery: {
+        if (!q_best) {
+          next_kind();
+          return;
+        }
+        ++examined;
+        std::vector<Message> parts = cand_messages(cand_stage(), kDown, kCheck, true, q_best->key,
+                                                   q_best->p, q_nv, q_verts);
+        root_round(kCheck, parts);
+        return;
+      }
+      case kCheck: {
+        const int vmask = (check_bits >> kViewerShift) & 7;
+        if ((check_bits & (kObstacle | kOverlap | kCuts)) != 0 || vmask == 0) {
+          reject_current();
+          return;
+        }
+        viewers = vmask;
+        head_block = (check_bits >> kHeadShift) & 7;
+        anchors = (check_bits >> kAnchorShift) & 7;
+        bfs_round(kMotion);
+        return;
+      }
+      case kBfs:
+        if (round_graph == kMotion) {
+          if (!bfs_capable) {  // no tail can progress in the viewers' motion components
+            reject_current();
+            return;
+          }
+          ++searched;
+          if (push_edges == motion_edges) {
+            graphs_left = {kMotion};
+            tree_round(kMotion);
+          } else {
+            graphs_left = {kPush, kMotion};
+            bfs_round(kPush);
+          }
+        } else {
+          tree_round(kPush);
+        }
+        return;
+      case kTreeRound: {
+        if (t_best && t_count > def.planner.max_leaves) {
+          Message m = down_msg(kCap);
+          m.ids[0] = round_graph;
+          m.ids[1] = t_best->depth;
+          m.ids[2] = t_best->id;
+          m.values[0] = t_best->h;
+          root_round(kCap, {m});
+          return;
+        }
+        tree_result(t_best.has_value());
+        return;
+      }
+      case kCap:
+        tree_result(cap_count < def.planner.max_leaves);
+        return;
+      case kDecide: return;
+    }
+  }
+  void bfs_round(int g) {
+    Message m = down_msg(kBfs);
+    m.ids[0] = g;
+    m.ids[1] = viewers;
+    m.ids[2] = head_block | (anchors << 4);
+    root_round(kBfs, {m});
+  }
+  void tree_round(int g) {
+    Message m = down_msg(kTreeRound);
+    m.ids[0] = g;
+    root_round(kTreeRound, {m});
+  }
+  void tree_result(bool found) {
+    const int g = round_graph;
+    if (found) {
+      decide_tail(t_best->id, g);
+      return;
+    }
+    graphs_left.erase(graphs_left.begin());
+    if (!graphs_left.empty()) {
+      tree_round(graphs_left.front());
+      return;
+    }
+    reject_current();
+  }
+  void decide_tail(int tail, int g) {
+    act.decided(epoch, tail, cur.key, cur.p, examined);
+    Message m = down_msg(kDecide);
+    m.ids[0] = 1;
+    m.ids[1] = tail;
+    m.ids[2] = g;
+    root_round(kDecide, {m});
+  }
+  void decide_fixed() {
+    act.decided(epoch, -1, CandidateKey{}, Vec<D>::Zero(), examined);
+    Message m = down_msg(kDecide);
+    m.ids[0] = 0;
+    root_round(kDecide, {m});
+  }
+
+  // ---------------------------------------------------------------- stage 4: hop trees
+  void bfs_send(int g) {
+    Bfs& b = bfs[g];
+    Message m = msg(Stage::Tail, kDepth);
+    m.ids[0] = b.depth;
+    m.ids[3] = g;
+    m.ids[4] = cur.serial;
+    b.deficit += static_cast<int>(graph_nbrs[g].size());
+    if (!graph_nbrs[g].empty()) net.broadcast_to(m, graph_nbrs[g]);
+  }
+  bool capable_here(int g) const { return g == kMotion && bfs[g].depth != kInf && progress_noncut(); }
+  void bfs_start_root(int g) {
+    Bfs& b = bfs[g];
+    const bool was_idle = b.ds_parent == -2;
+    if (1 < b.depth) {
+      b.depth = 1;
+      bfs_send(g);
+    }
+    if (was_idle) b.ds_parent = -1;
+    else b.root_done = true;  // already engaged by a neighbour: nothing of ours to wait for
+    bfs_try_finish(g);
+    if (b.root_done) own_ready = true;
+  }
+  void bfs_try_finish(int g) {
+    Bfs& b = bfs[g];
+    if (b.ds_parent == -2 || b.deficit > 0) return;
+    b.capable = b.capable || capable_here(g);
+    const int parent = b.ds_parent;
+    b.ds_parent = -2;
+    if (parent == -1) {
+      b.root_done = true;
+      if (round_kind == kBfs && round_graph == g && !own_ready) {
+        bfs_capable = bfs_capable || b.capable;
+        own_ready = true;
+        maybe_up();
+      }
+      return;
+    }
+    Message a = msg(Stage::Tail, kDsAck);
+    a.ids[0] = b.capable ? 1 : 0;
+    a.ids[3] = g;
+    a.ids[4] = cur.serial;
+    net.send(parent, a);
+  }
+  void on_depth(const Message& m) {
+    if (m.ids[4] != cur.serial) return;
+    const int g = m.ids[3];
+    const int k = index_of(graph_nbrs[g], m.sender);
+    if (k < 0) return;  // not an edge of this graph
+    Bfs& b = bfs[g];
+    int& nd = b.nd[static_cast<std::size_t>(k)];
+    nd = std::min(nd, m.ids[0]);
+    const bool idle = b.ds_parent == -2;
+    if (m.ids[0] + 1 < b.depth) {
+      b.depth = m.ids[0] + 1;
+      bfs_send(g);
+    }
+    if (idle) {
+      b.ds_parent = m.sender;
+    } else {
+      Message a = msg(Stage::Tail, kDsAck);
+      a.ids[3] = g;
+      a.ids[4] = cur.serial;
+      net.send(m.sender, a);
+    }
+    bfs_try_finish(g);
+  }
+  void on_dsack(const Message& m) {
+    if (m.ids[4] != cur.serial) return;
+    const int g = m.ids[3];
+    Bfs& b = bfs[g];
+    --b.deficit;
+    b.capable = b.capable || m.ids[0] != 0;
+    bfs_try_finish(g);
+  }
+
+  // Parents once depths are final: the centralized tie-break (heuristic value, id) among the
+  // neighbours one level up, not the first message to arrive (thesis Alg. 3's bug).
+  void tree_start(int g) {
+    Tree& t = tree[g];
+    const Bfs& b = bfs[g];
+    if (b.depth == kInf) {
+      own_ready = true;
+      return;
+    }
+    t.active = true;
+    const auto& gn = graph_nbrs[g];
+    for (std::size_t k = 0; k < gn.size(); ++k) {
+      const int d = b.nd[k];
+      if (d == b.depth + 1) ++t.expect;
+      if (b.depth >= 2 && d == b.depth - 1) {
+        const Nbr* w = nbr(gn[k]);
+        if (t.parent < 0) t.parent = w->id;
+        else {
+          const Nbr* p = nbr(t.parent);
+          if (w->h < p->h || (w->h == p->h && w->id < p->id)) t.parent = w->id;
+        }
+      }
+    }
+    if (b.depth >= 2) {
+      Message m = msg(Stage::Tail, kParent);
+      m.ids[0] = t.parent;
+      m.ids[1] = b.depth;
+      m.ids[3] = g;
+      m.ids[4] = cur.serial;
+      net.broadcast_to(m, gn);
+    } else {
+      const int slot = my_slot();
+      t.path_ok = !(head_block >> slot & 1);
+    }
+    for (const auto& [from, ok] : t.early_pathok) on_pathok_from(g, from, ok);
+    t.early_pathok.clear();
+    // PARENT messages that arrived before this round started were counted in pending_parent_.
+    for (const auto& pm : pending_parent[g]) apply_parent(g, pm.first, pm.second);
+    pending_parent[g].clear();
+    tree_progress(g);
+  }
+  std::vector<std::pair<int, int>> pending_parent[2];  // (sender, its parent) before tree_start
+
+  void on_parent(const Message& m) {
+    if (m.ids[4] != cur.serial) return;
+    const int g = m.ids[3];
+    if (index_of(graph_nbrs[g], m.sender) < 0) return;
+    if (!tree[g].active) {
+      pending_parent[g].push_back({m.sender, m.ids[0]});
+      return;
+    }
+    apply_parent(g, m.sender, m.ids[0]);
+    tree_progress(g);
+  }
+  void apply_parent(int g, int sender, int parent) {
+    Tree& t = tree[g];
+    const int k = index_of(graph_nbrs[g], sender);
+    if (bfs[g].nd[static_cast<std::size_t>(k)] != bfs[g].depth + 1) return;
+    ++t.heard;
+    if (parent == id) {
+      ++t.children;
+      t.child_ids.push_back(sender);
+    }
+  }
+  void on_pathok(const Message& m) {
+    if (m.ids[4] != cur.serial) return;
+    const int g = m.ids[3];
+    Tree& t = tree[g];
+    if (!t.active) {
+      t.early_pathok.push_back({m.sender, m.ids[0] != 0});
+      return;
+    }
+    on_pathok_from(g, m.sender, m.ids[0] != 0);
+    tree_progress(g);
+  }
+  void on_pathok_from(int g, int from, bool ok) {
+    Tree& t = tree[g];
+    if (from != t.parent || t.path_ok) return;
+    const Nbr* p = nbr(t.parent);
+    const double r2 = 2 * def.robot.radius;
+    const bool edge = (p->flags & kPushOk) != 0 &&
+                      compare_point_segment_distance<D>(cur.p, pos, p->p, r2) != Sign::Negative;
+    t.path_ok = ok && edge;
+  }
+  // The path's clearance is the AND of every move's: a move from me to my parent's position
+  // must keep 2r from every body but mine and my parent's at their start positions (those that
+  // moved before me stand where the next one started) and from the frontier body.
+  void tree_progress(int g) {
+    Tree& t = tree[g];
+    if (!t.active) return;
+    if (!t.leaf_known && t.heard >= t.expect) {
+      t.leaf_known = true;
+      std::sort(t.child_ids.begin(), t.child_ids.end());
+    }
+    if (t.leaf_known && t.children > 0 && t.path_ok && !t.pathok_sent) {
+      t.pathok_sent = true;
+      Message m = msg(Stage::Tail, kPathOk);
+      m.ids[0] = *t.path_ok ? 1 : 0;
+      m.ids[3] = g;
+      m.ids[4] = cur.serial;
+      net.broadcast_to(m, t.child_ids);
+    }
+    if (round_kind != kTreeRound || round_graph != g || own_ready || !t.leaf_known) return;
+    if (t.children == 0 && progress_noncut()) {
+      if (!t.path_ok) return;  // wait for the path's clearance
+      ++t_count;
+      const int slot = my_slot();
+      const bool alone = bfs[g].depth == 1;
+      const bool anchored = !alone || (viewers & ~(1 << slot)) != 0 || (anchors >> slot & 1);
+      if (*t.path_ok && anchored) {
+        const LeafKey k{bfs[g].depth, hv, id};
+        if (!t_best || k.before(*t_best)) t_best = k;
+      }
+    }
+    own_ready = true;
+    maybe_up();
+  }
+
+  // ---------------------------------------------------------------- stage 5: path and commit
+  Move<D> my_move(int g) const {
+    Move<D> mv;
+    mv.robot = id;
+    mv.from = pos;
+    mv.to = bfs[g].depth == 1 ? cur.p : nbr(tree[g].parent)->p;
+    return mv;
+  }
+  void start_path(int g) {
+    path_graph = g;
+    path_child = -1;
+    if (bfs[g].depth == 1) {  // tail = head
+      commit(g);
+      act.start_push(id, epoch);
+      return;
+    }
+    Message m = msg(Stage::Path, kPrepare);
+    m.ids[0] = g;
+    net.send(tree[g].parent, m);
+  }
+  void commit(int g) {
+    act.commit_move(id, epoch, my_move(g));
+  }
+  void on_prepare(const Message& m) {
+    const int g = m.ids[0];
+    path_graph = g;
+    path_child = m.sender;
+    if (bfs[g].depth == 1) {  // the head: confirm down the path
+      commit(g);
+      Message c = msg(Stage::Path, kCommit);
+      c.ids[0] = g;
+      net.send(path_child, c);
+      return;
+    }
+    Message f = msg(Stage::Path, kPrepare);
+    f.ids[0] = g;
+    net.send(tree[g].parent, f);
+  }
+  void on_commit(const Message& m) {
+    const int g = m.ids[0];
+    path_graph = g;
+    commit(g);
+    if (path_child >= 0) {
+      Message c = msg(Stage::Path, kCommit);
+      c.ids[0] = g;
+      net.send(path_child, c);
+    } else {
+      Message rd = msg(Stage::Path, kReady);
+      rd.ids[0] = g;
+      net.send(tree[g].parent, rd);
+    }
+  }
+  void on_ready(const Message& m) {
+    const int g = m.ids[0];
+    if (bfs[g].depth == 1) {
+      act.start_push(id, epoch);
+      return;
+    }
+    Message rd = msg(Stage::Path, kReady);
+    rd.ids[0] = g;
+    net.send(tree[g].parent, rd);
+  }
+
+  // ---------------------------------------------------------------- dispatch
+  void receive(const Message& m) {
+    if (m.epoch != epoch || poisoned) return;
+    const int t = m.ids[5];
+    if (t == kHello) {
+      on_hello(m);
+      return;
+    }
+    if (t == kFlags) {
+      on_flags(m);
+      return;
+    }
+    if (!flags_ready) {
+      deferred.push_back(m);
+      return;
+    }
+    switch (t) {
+      case kVisited: on_visited(m); break;
+      case kToken: on_token(m); break;
+      case kBounce: on_bounce(m); break;
+      case kReturn: on_return(m); break;
+      case kDown:
+        if (m.sender != dfs_parent) return;
+        on_down(m);
+        break;
+      case kUp: on_up(m); break;
+      case kDepth: on_depth(m); break;
+      case kDsAck: on_dsack(m); break;
+      case kParent: on_parent(m); break;
+      case kPathOk: on_pathok(m); break;
+      case kPrepare: on_prepare(m); break;
+      case kCommit: on_commit(m); break;
+      case kReady: on_ready(m); break;
+      default: break;
+    }
+  }
+};
+
+template <int D>
+Agent<D>::Agent(int id, int team_size, const AgentDef& def, const LocalSensor<D>& sensor,
+                const GoalHeuristic<D>& h, AgentNet& net, Actuator<D>& act)
+    : impl_(std::make_unique<Impl>(id, team_size, def, sensor, h, net, act)) {}
+template <int D>
+Agent<D>::~Agent() = default;
+template <int D>
+void Agent<D>::begin_epoch(std::uint64_t e, int roster_min) {
+  impl_->flags_sent_ = false;
+  impl_->begin(e, roster_min);
+}
+template <int D>
+void Agent<D>::receive(const Message& m) {
+  impl_->receive(m);
+}
+template <int D>
+void Agent<D>::set_heuristic(const GoalHeuristic<D>* h) {
+  impl_->h = h;
+}
+template <int D>
+int Agent<D>::id() const {
+  return impl_->id;
+}
+template <int D>
+bool Agent<D>::poisoned() const {
+  return impl_->poisoned;
+}
+template <int D>
+std::span<const int> Agent<D>::communication_neighbours() const {
+  return impl_->comm_ids;
+}
+template <int D>
+std::span<const int> Agent<D>::sensing_neighbours() const {
+  return impl_->sens;
+}
+template <int D>
+std::span<const int> Agent<D>::motion_neighbours() const {
+  return impl_->graph_nbrs[kMotion];
+}
+template <int D>
+int Agent<D>::owned_fences() const {
+  return impl_->owned_fences;
+}
+
+template class Agent<2>;
+template class Agent<3>;
+
+}  // namespace ripsnav

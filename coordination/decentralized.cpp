@@ -1,0 +1,262 @@
+#include "coordination/decentralized.hpp"
+
+#include <algorithm>
+#include <map>
+
+#include "geometry/assert.hpp"
+#include "geometry/predicates.hpp"
+#include "topology/graph.hpp"
+
+namespace ripsnav {
+
+template <int D>
+void WorldSensor<D>::check(const Vec<D>& p) const {
+  ++queries_;
+  if (!within<D>(p, self_, R_)) ++out_of_range_;
+}
+template <int D>
+bool WorldSensor<D>::body_fits(const Vec<D>& p) const {
+  check(p);
+  return env_.body_fits(p);
+}
+template <int D>
+bool WorldSensor<D>::swept_clear(const Vec<D>& a, const Vec<D>& b) const {
+  check(a);
+  check(b);
+  return env_.swept_clear(a, b);
+}
+template <int D>
+bool WorldSensor<D>::sight_clear(const Vec<D>& a, const Vec<D>& b) const {
+  check(a);
+  check(b);
+  return env_.sight_clear(a, b);
+}
+
+namespace {
+
+// Latency bound for the discovery window: the largest latency const/uniform can draw; for exp
+// the 1 - 1e-9 quantile (a later HELLO makes its receiver refuse the step: cancelled, safe).
+double latency_bound(const Latency& l) {
+  switch (l.kind) {
+    case LatencyKind::Const: return l.a;
+    case LatencyKind::Uniform: return l.b;
+    case LatencyKind::Exp: return l.a * 20.7;
+  }
+  return l.b;
+}
+
+class Port final : public AgentNet {
+ public:
+  Port(SimNetwork& net, int id) : net_(net), id_(id) {}
+  void send(int to, const Message& m) override { net_.send(id_, to, m); }
+  void broadcast(const Message& m) override { net_.broadcast(id_, m); }
+  void broadcast_to(const Message& m, std::span<const int>) override { net_.broadcast(id_, m); }
+  double now() const override { return net_.now(); }
+  void call_at(double t, std::function<void()> fn) override { net_.call_at(t, std::move(fn)); }
+
+ private:
+  SimNetwork& net_;
+  int id_;
+};
+
+}  // namespace
+
+template <int D>
+struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
+  PlannerDef pdef;
+  RobotDef rdef;
+  Environment<D>& env;
+  DecentralizedDef def;
+  const GoalHeuristic<D>* h = nullptr;
+
+  std::unique_ptr<SimNetwork> net;
+  std::vector<std::unique_ptr<WorldSensor<D>>> sensors;
+  std::vector<std::unique_ptr<Port>> ports;
+  std::vector<std::unique_ptr<Agent<D>>> agents;
+  std::uint64_t epoch = 0;
+  std::uint64_t retired_queries = 0, retired_out = 0;
+
+  // This epoch's outcome, as the agents reported it.
+  bool decided_ = false;
+  int tail_ = -1, examined_ = 0, head_ = -1;
+  CandidateKey key_;
+  Vec<D> f_ = Vec<D>::Zero();
+  std::map<int, Move<D>> committed_;
+
+  Impl(const PlannerDef& p, const RobotDef& r, Environment<D>& e, const DecentralizedDef& d)
+      : pdef(p), rdef(r), env(e), def(d) {
+    def.net.R = pdef.R;
+  }
+
+  void commit_move(int robot, std::uint64_t e, const Move<D>& mv) override {
+    if (e == epoch) committed_[robot] = mv;
+  }
+  void start_push(int head, std::uint64_t e) override {
+    if (e == epoch) head_ = head;
+  }
+  void decided(std::uint64_t e, int tail, const CandidateKey& key, const Vec<D>& f,
+               int examined) override {
+    if (e != epoch) return;
+    decided_ = true;
+    tail_ = tail;
+    key_ = key;
+    f_ = f;
+    examined_ = examined;
+  }
+
+  void build(int n) {
+    for (const auto& s : sensors) {
+      retired_queries += s->queries();
+      retired_out += s->out_of_range();
+    }
+    agents.clear();
+    ports.clear();
+    sensors.clear();
+    net = std::make_unique<SimNetwork>(n, def.net);
+    AgentDef ad;
+    ad.planner = pdef;
+    ad.robot = rdef;
+    ad.latency_bound_ms = latency_bound(def.net.latency);
+    for (int i = 0; i < n; ++i) {
+      sensors.push_back(std::make_unique<WorldSensor<D>>(env, pdef.R));
+      ports.push_back(std::make_unique<Port>(*net, i));
+      agents.push_back(std::make_unique<Agent<D>>(i, n, ad, *sensors.back(), *h, *ports.back(), *this));
+      Agent<D>* a = agents.back().get();
+      net->on_receive(i, [a](const Message& m) { a->receive(m); });
+    }
+  }
+
+  static FrontierKind kind_of(std::int8_t k) {
+    if (k == 0) return FrontierKind::Fence;
+    return (D == 3 && k == 1) ? FrontierKind::Degenerate1 : FrontierKind::Degenerate0;
+  }
+
+  StepPlan<D> plan(std::span<const Vec<D>> pos) {
+    RIPSNAV_ASSERT(h != nullptr, "decentralized planner needs a heuristic");
+    const int n = static_cast<int>(pos.size());
+    if (!net || net->robots() != n) build(n);
+    net->set_positions(pos);
+    for (int i = 0; i < n; ++i) sensors[static_cast<std::size_t>(i)]->place(pos[static_cast<std::size_t>(i)]);
+    ++epoch;
+    decided_ = false;
+    tail_ = head_ = -1;
+    committed_.clear();
+    net->reset_counters();
+    for (auto& a : agents) a->begin_epoch(epoch, 0);
+    net->run_until_idle();
+
+    StepPlan<D> plan;
+    plan.decentralized = true;
+    fill_traffic(plan.net, n);
+    fill_components(plan, n);
+    plan.candidates_examined = examined_;
+    if (!decided_) {
+      plan.status = PlanStatus::Cancelled;
+      return plan;
+    }
+    if (tail_ < 0) {
+      plan.status = PlanStatus::FixedPoint;
+      return plan;
+    }
+    if (head_ < 0) {
+      plan.status = PlanStatus::Cancelled;
+      return plan;
+    }
+    // The push in execution order: the head, then whoever moves into the position it left.
+    std::vector<Move<D>> moves;
+    int at = head_;
+    while (true) {
+      auto it = committed_.find(at);
+      RIPSNAV_ASSERT(it != committed_.end(), "the push chain reaches an uncommitted robot");
+      moves.push_back(it->second);
+      if (at == tail_) break;
+      int next = -1;
+      for (const auto& [r, mv] : committed_)
+        if (mv.to == it->second.from) next = r;
+      RIPSNAV_ASSERT(next >= 0, "the push chain is broken");
+      at = next;
+    }
+    RIPSNAV_ASSERT(moves.size() == committed_.size(), "committed robots off the path");
+    plan.status = PlanStatus::Moved;
+    plan.kind = kind_of(key_.kind);
+    plan.key = key_;
+    plan.frontier = f_;
+    for (const int v : key_.simplex)
+      if (v >= 0) plan.simplex.push_back(v);
+    plan.tail = tail_;
+    for (auto it = moves.rbegin(); it != moves.rend(); ++it) plan.path.push_back(it->robot);
+    plan.moves = std::move(moves);
+    return plan;
+  }
+
+  void fill_traffic(StepTraffic& t, int n) const {
+    const NetworkCounters& c = net->counters();
+    t.robots = n;
+    t.messages = c.total.sent;
+    for (std::size_t s = 0; s < c.by_stage.size() && s < t.by_stage.size(); ++s) {
+      std::uint64_t sum = 0;
+      for (const TrafficCounts& x : c.by_stage[s]) sum += x.sent;
+      t.by_stage[s] = sum;
+    }
+    t.converge_sim_ms = c.first_send_ms < 0 ? 0.0 : c.last_idle_ms - c.first_send_ms;
+  }
+
+  // Reporting only: component counts from what the agents found (sensing, motion-clear).
+  void fill_components(StepPlan<D>& plan, int n) const {
+    std::vector<std::array<int, 2>> comm, sens, motion;
+    int fences = 0;
+    for (const auto& a : agents) {
+      for (const int j : a->communication_neighbours())
+        if (j > a->id()) comm.push_back({a->id(), j});
+      for (const int j : a->sensing_neighbours())
+        if (j > a->id()) sens.push_back({a->id(), j});
+      for (const int j : a->motion_neighbours())
+        if (j > a->id()) motion.push_back({a->id(), j});
+      fences += a->owned_fences();
+    }
+    std::vector<int> scratch;
+    plan.sensing_components = count_components(n, sens, scratch);
+    plan.motion_components = count_components(n, motion, scratch);
+    plan.comm_components = count_components(n, comm, scratch);
+    plan.num_fences = fences;
+  }
+};
+
+template <int D>
+DecentralizedPlanner<D>::DecentralizedPlanner(const PlannerDef& pdef, const RobotDef& rdef,
+                                              Environment<D>& env, const DecentralizedDef& def)
+    : impl_(std::make_unique<Impl>(pdef, rdef, env, def)) {}
+template <int D>
+DecentralizedPlanner<D>::~DecentralizedPlanner() = default;
+template <int D>
+void DecentralizedPlanner<D>::set_heuristic(const GoalHeuristic<D>* h) {
+  impl_->h = h;
+  for (auto& a : impl_->agents) a->set_heuristic(h);
+}
+template <int D>
+StepPlan<D> DecentralizedPlanner<D>::plan(std::span<const Vec<D>> pos, bool) {
+  return impl_->plan(pos);
+}
+template <int D>
+std::uint64_t DecentralizedPlanner<D>::sensor_queries() const {
+  std::uint64_t q = impl_->retired_queries;
+  for (const auto& s : impl_->sensors) q += s->queries();
+  return q;
+}
+template <int D>
+std::uint64_t DecentralizedPlanner<D>::sensor_out_of_range() const {
+  std::uint64_t q = impl_->retired_out;
+  for (const auto& s : impl_->sensors) q += s->out_of_range();
+  return q;
+}
+template <int D>
+const SimNetwork& DecentralizedPlanner<D>::network() const {
+  return *impl_->net;
+}
+
+template class WorldSensor<2>;
+template class WorldSensor<3>;
+template class DecentralizedPlanner<2>;
+template class DecentralizedPlanner<3>;
+
+}  // namespace ripsnav
