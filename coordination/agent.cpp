@@ -6,6 +6,7 @@
 #include <limits>
 #include <bit>
 #include <optional>
+#include <string>
 
 #include "geometry/assert.hpp"
 #include "geometry/predicates.hpp"
@@ -283,7 +284,9 @@ struct Agent<D>::Impl {
       net.call_at(t0 + k * L, [this, e, m] {
         if (epoch == e) net.broadcast(m);
       });
-    net.call_at(t0 + def.hello_repeats * L, [this, e] {
+    // Strictly after the last copy can arrive (equal times would order by scheduling).
+    const double window = def.hello_repeats * L + std::max(1e-3, 1e-3 * L);
+    net.call_at(t0 + window, [this, e] {
       if (epoch == e) send_flags();
     });
   }
@@ -660,8 +663,9 @@ struct Agent<D>::Impl {
 
   // Root: start a round by "receiving" its own DOWN.
   void root_round(int rk, std::vector<Message> parts) {
+    const int next = round + 1;
     for (Message& m : parts) {
-      m.ids[4] = round + 1;
+      m.ids[4] = next;
       m.ids[3] = (m.ids[3] & ~15) | rk;
       m.stage = static_cast<std::uint8_t>(round_stage(rk));
       m.sender = id;
@@ -1354,6 +1358,15 @@ void Agent<D>::set_heuristic(const GoalHeuristic<D>* h) {
 template <int D>
 int Agent<D>::id() const {
   return impl_->id;
+}
+template <int D>
+std::string Agent<D>::debug_state() const {
+  const Impl& m = *impl_;
+  return "id " + std::to_string(m.id) + " flags_ready " + std::to_string(m.flags_ready) +
+         " disc " + std::to_string(m.disc) + " round " + std::to_string(m.round) + " kind " +
+         std::to_string(m.round_kind) + " own_ready " + std::to_string(m.own_ready) +
+         " ups_pending " + std::to_string(m.ups_pending) + " up_sent " + std::to_string(m.up_sent) +
+         " poisoned " + std::to_string(m.poisoned) + " nbrs " + std::to_string(m.nbrs.size());
 }
 template <int D>
 bool Agent<D>::poisoned() const {

@@ -34,6 +34,7 @@
 #include <functional>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "coordination/defs.hpp"
@@ -123,6 +124,7 @@ class Agent {
   void set_heuristic(const GoalHeuristic<D>* h);
   int id() const;
   bool poisoned() const;  // refused this epoch (inconsistent discovery)
+  std::string debug_state() const;
 
   // Reporting for the harness (not used by decisions): this epoch's LOS neighbours and motion
   // neighbours, owned fences.

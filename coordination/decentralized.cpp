@@ -1,6 +1,8 @@
 #include "coordination/decentralized.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 
 #include "geometry/assert.hpp"
@@ -151,6 +153,8 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
     fill_components(plan, n);
     plan.candidates_examined = examined_;
     if (!decided_) {
+      if (std::getenv("RIPSNAV_DEBUG_DEC"))
+        for (const auto& a : agents) std::fprintf(stderr, "%s\n", a->debug_state().c_str());
       plan.status = PlanStatus::Cancelled;
       return plan;
     }

@@ -91,5 +91,16 @@ TEST(Decentralized, EqualsCentralizedOnThesisDense) {
   EXPECT_GT(expect_equal_decisions<2>(c), 20);
 }
 
+TEST(Decentralized, EqualsCentralizedAcrossMapsLatenciesAndDimensions) {
+  const Case cases[] = {
+      {"thesis-sparse", 2, 50, 3, 60, "const:0"},
+      {"thesis-free", 1, 35, 2, 40, "exp:0.5"},
+      {"thesis-dense", 3, 100, 4, 40, "uniform:0.1:1.0"},
+  };
+  for (const Case& c : cases) EXPECT_GT(expect_equal_decisions<2>(c), c.steps / 2);
+  const Case c3{"3d-window", 1, 30, 1, 40, "uniform:0.1:1.0"};
+  EXPECT_GT(expect_equal_decisions<3>(c3), 20);
+}
+
 }  // namespace
 }  // namespace ripsnav
