@@ -14,6 +14,7 @@
 #include "cli/commands.hpp"
 #include "cli/run_support.hpp"
 #include "coordination/certificate.hpp"
+#include "coordination/decentralized.hpp"
 #include "coordination/mission.hpp"
 #include "coordination/placement.hpp"
 #include "coordination/run_folder.hpp"
@@ -39,6 +40,9 @@ struct RunOptions {
   bool quiet = false;
   bool render = false;
   std::string video;
+  std::string mode;  // overrides the scenario's mode
+  std::string latency = "uniform:0.1:1.0";
+  double loss = 0.0, dup = 0.0;
 };
 
 // Progress on stderr (TTY only unless forced) and warnings (unless --quiet), forwarding
@@ -170,6 +174,17 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
   def.goal_radius = goal_radius(s, team_max);
   def.max_steps = static_cast<int>(s.max_steps);
   def.certify = !opt.no_certify;
+  DecentralizedDef dd;
+  const bool decentralized = s.mode == PlannerMode::Decentralized;
+  if (decentralized) {
+    dd.net.latency = parse_latency(opt.latency, "--latency");
+    dd.net.loss = opt.loss;
+    dd.net.dup = opt.dup;
+    dd.net.seed = s.robots.seed;
+    def.make_planner = [&def, dd](Environment<D>& e) -> std::unique_ptr<StepPlanner<D>> {
+      return std::make_unique<DecentralizedPlanner<D>>(def.planner, def.robot, e, dd);
+    };
+  }
 
   const HeuristicFn<D> heuristic_for = [&env, &s, r](const Vec<D>& goal) {
     return s.heuristic == Heuristic::Geodesic ? make_geodesic<D>(env, goal, {}, r)
@@ -194,6 +209,10 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
   meta.goal_radius = def.goal_radius;
   meta.goal = s.goal.position;
   meta.heuristic = to_string(s.heuristic);
+  meta.mode = to_string(s.mode);
+  if (decentralized)
+    meta.network = "latency " + to_string(dd.net.latency) + " loss " + fmt_double(dd.net.loss) +
+                   " dup " + fmt_double(dd.net.dup);
   RunFolderSink<D> folder(dir, meta);
   const bool tty = isatty(STDERR_FILENO);
   const bool show = !opt.quiet && (opt.progress == "always" || (opt.progress == "auto" && tty));
@@ -251,12 +270,25 @@ Command register_run(CLI::App& parent) {
   app->add_flag("--quiet", opt->quiet, "Print only the run folder");
   app->add_flag("--render", opt->render, "Render the run's frames after the mission");
   app->add_option("--video", opt->video, "With --render: also encode FILE.mp4 or FILE.gif");
+  app->add_option("--mode", opt->mode, "centralized | decentralized (overrides the scenario's mode)")
+      ->check(CLI::IsMember({"centralized", "decentralized"}));
+  app->add_option("--latency", opt->latency,
+                  "Decentralized: message latency in simulated ms, const:MS | uniform:LO:HI | exp:MEAN")
+      ->capture_default_str();
+  app->add_option("--loss", opt->loss, "Decentralized: probability that a message copy is lost")
+      ->check(CLI::Range(0.0, 1.0));
+  app->add_option("--dup", opt->dup, "Decentralized: probability that a message copy arrives twice")
+      ->check(CLI::Range(0.0, 1.0));
   return {app, [opt]() {
             Scenario s = opt->scenario.empty() ? default_scenario() : load_scenario(opt->scenario);
             apply_overrides(s, opt->robots, opt->seed, opt->map_seed, opt->max_steps, opt->heuristic);
-            if (s.mode != PlannerMode::Centralized)
-              throw scenario_error(s, "mode",
-                                   "only mode: centralized is available in this version");
+            if (!opt->mode.empty())
+              s.mode = opt->mode == "decentralized" ? PlannerMode::Decentralized : PlannerMode::Centralized;
+            if (s.mode == PlannerMode::Decentralized && s.planner.tail == TailRule::Naive)
+              throw scenario_error(s, "planner.tail",
+                                   "tail: naive (the Fig. 4.4 counterexample) exists only in mode: centralized");
+            if (s.mode == PlannerMode::Decentralized && (opt->loss > 0 || opt->dup > 0))
+              throw InputError("--loss/--dup", "lossy links need the reliable link layer, not built yet");
             const ScenarioWorld sw = load_world(s);
             check_against_world(s, sw);
             return s.dim == 2 ? run_dim<2>(s, sw, *opt) : run_dim<3>(s, sw, *opt);

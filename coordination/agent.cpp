@@ -1027,7 +1027,10 @@ struct Agent<D>::Impl {
     reject_current();
   }
   void decide_tail(int tail, int g) {
-    act.decided(epoch, tail, cur.key, cur.p, examined);
+    std::vector<int> vs;
+    for (int s = 0; s < cur.nv; ++s)
+      if (viewers >> s & 1) vs.push_back(cur.key.simplex[static_cast<std::size_t>(s)]);
+    act.decided(epoch, tail, cur.key, cur.p, vs, examined);
     Message m = down_msg(kDecide);
     m.ids[0] = 1;
     m.ids[1] = tail;
@@ -1035,7 +1038,7 @@ struct Agent<D>::Impl {
     root_round(kDecide, {m});
   }
   void decide_fixed() {
-    act.decided(epoch, -1, CandidateKey{}, Vec<D>::Zero(), examined);
+    act.decided(epoch, -1, CandidateKey{}, Vec<D>::Zero(), {}, examined);
     Message m = down_msg(kDecide);
     m.ids[0] = 0;
     root_round(kDecide, {m});

@@ -84,6 +84,7 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
   CandidateKey key_;
   Vec<D> f_ = Vec<D>::Zero();
   std::map<int, Move<D>> committed_;
+  std::vector<int> viewers_;
 
   Impl(const PlannerDef& p, const RobotDef& r, Environment<D>& e, const DecentralizedDef& d)
       : pdef(p), rdef(r), env(e), def(d) {
@@ -97,8 +98,9 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
     if (e == epoch) head_ = head;
   }
   void decided(std::uint64_t e, int tail, const CandidateKey& key, const Vec<D>& f,
-               int examined) override {
+               std::span<const int> viewers, int examined) override {
     if (e != epoch) return;
+    viewers_.assign(viewers.begin(), viewers.end());
     decided_ = true;
     tail_ = tail;
     key_ = key;
@@ -188,6 +190,7 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
     for (const int v : key_.simplex)
       if (v >= 0) plan.simplex.push_back(v);
     plan.tail = tail_;
+    plan.viewers = viewers_;
     for (auto it = moves.rbegin(); it != moves.rend(); ++it) plan.path.push_back(it->robot);
     plan.moves = std::move(moves);
     return plan;

@@ -337,7 +337,9 @@ MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const 
   Vec<D> goal = def.goal;
   std::unique_ptr<GoalHeuristic<D>> owned_h;  // the heuristic of a moved goal
   const GoalHeuristic<D>* hc = &h;
-  std::unique_ptr<Planner<D>> planner;
+  std::unique_ptr<StepPlanner<D>> planner;
+  double msg_per_robot_sum = 0;
+  int msg_steps = 0;
   EventRunner<D> events(def, env, team, sink);
 
   sink.event(R"({"event":"start","robots":)" + std::to_string(team.pos.size()) + "}");
@@ -452,7 +454,8 @@ MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const 
       best_step = step;
     }
     if (!planner) {
-      planner = std::make_unique<Planner<D>>(def.planner, def.robot, tenv);
+      if (def.make_planner) planner = def.make_planner(tenv);
+      else planner = std::make_unique<Planner<D>>(def.planner, def.robot, tenv);
       planner->set_heuristic(hc);
     }
     const auto t0 = std::chrono::steady_clock::now();
@@ -461,6 +464,16 @@ MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const 
     st.step = step;
     st.compute_ms = ms_since(t0);
     sum.compute_ms_total += st.compute_ms;
+    if (plan.decentralized) {
+      sum.messages_total += plan.net.messages;
+      msg_per_robot_sum += static_cast<double>(plan.net.messages) / std::max(1, plan.net.robots);
+      ++msg_steps;
+      sum.messages_per_robot_per_step = msg_per_robot_sum / msg_steps;
+    }
+    if (plan.status == PlanStatus::Cancelled) {
+      ++sum.cancelled_steps;
+      sink.event(R"({"event":"cancelled","step":)" + std::to_string(step) + "}");
+    }
     if (plan.status == PlanStatus::FixedPoint) {
       const double mean = mean_distance<D>(team.apos, goal);
       bool any_in = false;
@@ -473,7 +486,7 @@ MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const 
       break;
     }
     const bool deg = plan.kind != FrontierKind::Fence;
-    if (deg != corridor) {
+    if (plan.status == PlanStatus::Moved && deg != corridor) {
       corridor = deg;
       sink.event(std::string(R"({"event":")") + (deg ? "corridor_entered" : "corridor_left") +
                  R"(","step":)" + std::to_string(step) + R"(,"kind":")" + to_string(plan.kind) + "\"}");

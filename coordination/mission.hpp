@@ -81,6 +81,9 @@ struct MissionDef {
   // event does not change the picks of the others.
   std::uint64_t event_seed = 1;
   int insert_attempts = 64;  // per robot of an insert `count`: candidate points tried
+  // The planner of every step: empty = the centralized Planner; the decentralized runtime
+  // (coordination/decentralized.hpp) plugs in here. Called again whenever the team changes.
+  std::function<std::unique_ptr<StepPlanner<D>>(Environment<D>& env)> make_planner;
 };
 
 // Radius of a disc (ball in 3D) holding n robots at lattice spacing s = R - delta, times slack:
@@ -111,6 +114,10 @@ struct MissionSummary {
   int violations = 0;
   double min_separation = 0.0;  // over the whole mission
   double min_clearance = 0.0;
+  // Decentralized runs: transmissions over the mission, and their mean per robot and step.
+  std::uint64_t messages_total = 0;
+  double messages_per_robot_per_step = 0.0;
+  int cancelled_steps = 0;  // steps the runtime could not finish (nobody moved)
 };
 
 // A certificate check of one step: returns a description of the first violation, if any.

@@ -59,8 +59,12 @@ RunFolderSink<D>::RunFolderSink(const std::string& dir, RunMeta meta)
   events_ = open_or_throw(dir_ + "/events.jsonl");
   std::fprintf(steps_, "step,frontier_kind,frontier_x,frontier_y%s,tail,path_length,moved,"
                        "duration_s,compute_ms,certify_ms,comm_components,sensing_components,"
-                       "min_separation,min_clearance,fence,viewers,path\n",
-               D == 3 ? ",frontier_z" : "");
+                       "min_separation,min_clearance,fence,viewers,path%s\n",
+               D == 3 ? ",frontier_z" : "",
+               decentralized() ? ",messages,messages_per_robot,messages_discover,messages_tree,"
+                                 "messages_frontier,messages_tail,messages_path,"
+                                 "messages_degenerate,converge_sim_ms"
+                               : "");
 }
 
 template <int D>
@@ -87,7 +91,15 @@ void RunFolderSink<D>::step(const StepPlan<D>& plan, const StepStats& st,
          fmt_double(st.compute_ms) + "," + fmt_double(st.certify_ms) + "," +
          std::to_string(plan.comm_components) + "," + std::to_string(plan.sensing_components) +
          "," + fmt_double(st.min_separation) + "," + fmt_double(st.min_clearance) + "," +
-         join_ids(plan.simplex) + "," + join_ids(plan.viewers) + "," + join_ids(plan.path) + "\n";
+         join_ids(plan.simplex) + "," + join_ids(plan.viewers) + "," + join_ids(plan.path);
+  if (decentralized()) {
+    const StepTraffic& t = plan.net;
+    row += "," + std::to_string(t.messages) + "," +
+           fmt_double(static_cast<double>(t.messages) / std::max(1, t.robots));
+    for (std::size_t s = 1; s < t.by_stage.size(); ++s) row += "," + std::to_string(t.by_stage[s]);
+    row += "," + fmt_double(t.converge_sim_ms);
+  }
+  row += "\n";
   std::fputs(row.c_str(), steps_);
   std::fflush(steps_);
 }
@@ -156,6 +168,12 @@ void RunFolderSink<D>::finish(const MissionSummary& s) {
   kv("certify_ms_total", fmt_double(s.certify_ms_total));
   kv("min_separation", fmt_double(s.min_separation));
   kv("min_clearance", fmt_double(s.min_clearance));
+  kv("messages_per_robot_per_step", fmt_double(s.messages_per_robot_per_step));
+  if (decentralized()) {
+    kv("messages_total", std::to_string(s.messages_total));
+    kv("cancelled_steps", std::to_string(s.cancelled_steps));
+    kv("network", "\"" + meta_.network + "\"");
+  }
   kv("violations", std::to_string(s.violations), true);
   j += "}\n";
   write_atomic(dir_ + "/summary.json", j);

@@ -32,6 +32,7 @@ struct RunMeta {
   std::vector<double> goal;  // at the start (summary.json has the final one)
   std::string heuristic;
   std::string mode = "centralized";
+  std::string network;  // decentralized: e.g. "latency uniform:0.1:1 loss 0 dup 0"
 };
 
 template <int D>
@@ -54,6 +55,7 @@ class RunFolderSink final : public MissionSink<D> {
   std::unique_ptr<PathsWriter<D>> paths_;
   std::FILE* steps_ = nullptr;
   std::FILE* events_ = nullptr;
+  bool decentralized() const { return meta_.mode != "centralized"; }
 };
 
 // Formats a double so that it reads back bit-identical (%.17g).

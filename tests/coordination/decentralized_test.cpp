@@ -69,6 +69,7 @@ int expect_equal_decisions(const Case& c) {
     EXPECT_EQ(a.key, b.key);
     EXPECT_EQ(a.frontier, b.frontier);
     EXPECT_EQ(a.tail, b.tail);
+    EXPECT_EQ(a.viewers, b.viewers);
     EXPECT_EQ(a.path, b.path);
     EXPECT_EQ(a.moves.size(), b.moves.size());
     if (a.path != b.path || a.moves.size() != b.moves.size()) return moved;
