@@ -1369,7 +1369,13 @@ std::string Agent<D>::debug_state() const {
          " disc " + std::to_string(m.disc) + " round " + std::to_string(m.round) + " kind " +
          std::to_string(m.round_kind) + " own_ready " + std::to_string(m.own_ready) +
          " ups_pending " + std::to_string(m.ups_pending) + " up_sent " + std::to_string(m.up_sent) +
-         " poisoned " + std::to_string(m.poisoned) + " nbrs " + std::to_string(m.nbrs.size());
+         " poisoned " + std::to_string(m.poisoned) + " nbrs " + std::to_string(m.nbrs.size()) +
+         " cut " + std::to_string(m.is_cut) + " depth m/p " + std::to_string(m.bfs[0].depth) + "/" +
+         std::to_string(m.bfs[1].depth) + " tree m children " + std::to_string(m.tree[0].children) +
+         " leaf_known " + std::to_string(m.tree[0].leaf_known) + " pathok " +
+         std::to_string(m.tree[0].path_ok.value_or(-1)) + " parent " + std::to_string(m.tree[0].parent) +
+         " | p children " + std::to_string(m.tree[1].children) + " pathok " +
+         std::to_string(m.tree[1].path_ok.value_or(-1)) + " parent " + std::to_string(m.tree[1].parent);
 }
 template <int D>
 bool Agent<D>::poisoned() const {

@@ -257,6 +257,10 @@ std::uint64_t DecentralizedPlanner<D>::sensor_out_of_range() const {
   return q;
 }
 template <int D>
+std::string DecentralizedPlanner<D>::agent_debug(int robot) const {
+  return impl_->agents[static_cast<std::size_t>(robot)]->debug_state();
+}
+template <int D>
 const SimNetwork& DecentralizedPlanner<D>::network() const {
   return *impl_->net;
 }

@@ -56,6 +56,7 @@ class DecentralizedPlanner final : public StepPlanner<D> {
   std::uint64_t sensor_queries() const;
   std::uint64_t sensor_out_of_range() const;
   const SimNetwork& network() const;
+  std::string agent_debug(int robot) const;
 
  private:
   struct Impl;

@@ -181,9 +181,11 @@ void Planner<D>::sense(std::span<const Vec<D>> pos) {
     const std::size_t k = static_cast<std::size_t>(todo_[static_cast<std::size_t>(t)]);
     if (!los_[static_cast<std::size_t>(t)]) continue;
     const auto& ed = edges[k];
-    const bool clear = reuse_[k] == 1
-                           ? (prev_flags_[static_cast<std::size_t>(prev_index_[k])] & kClear) != 0
-                           : env_.swept_clear(pos[ed[0]], pos[ed[1]]);
+    // Swept clearance was computed last step only if the edge had sight then (flags hold
+    // kClear only under kLos): an edge that regains sight needs it computed.
+    const std::uint8_t prev = reuse_[k] == 1 ? prev_flags_[static_cast<std::size_t>(prev_index_[k])] : 0;
+    const bool clear = (prev & kLos) != 0 ? (prev & kClear) != 0
+                                          : env_.swept_clear(pos[ed[0]], pos[ed[1]]);
     std::uint8_t f = kLos;
     if (clear) {
       f |= kClear;
@@ -422,8 +424,8 @@ bool Planner<D>::may_progress(const Candidate& c, const std::vector<int>& viewer
 // sensing link to the team: another viewer (feasible() checked its sight line), or a robot
 // within R - r whose sight line to p meets no obstacle and no body other than its two ends.
 // R - r, not R: every body within r of that sight line is then within R of the anchor, so the
-// anchor decides it alone from the robots it hears (the decentralized runtime does exactly that). Without
-// this a robot whose only motion-clear tree is itself (its sensing links graze obstacles) could
+// anchor decides it alone from the robots it hears (the decentralized runtime does exactly that).
+// Without this a robot whose only motion-clear tree is itself (its sensing links graze obstacles) could
 // walk out of range: a stress mission did exactly that (thesis-sparse, map seed 7, 200 robots).
 template <int D>
 bool Planner<D>::anchored(std::span<const Vec<D>> pos, const Vec<D>& p, int leaving,

@@ -116,6 +116,8 @@ class Planner final : public StepPlanner<D> {
 
   const RipsComplex<D>& complex() const { return cx_; }
   const std::vector<std::array<int, 2>>& sensing_edges() const { return sens_edges_; }
+  const std::vector<std::array<int, 2>>& motion_edges() const { return motion_edges_; }
+  const std::vector<std::array<int, 2>>& push_edges() const { return push_edges_; }
 
  private:
   struct Candidate {

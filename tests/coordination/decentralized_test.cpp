@@ -5,8 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <memory>
+#include <string>
+
 #include "coordination/placement.hpp"
 #include "coordination/world_env.hpp"
+#include "coordination/point_grid.hpp"
+#include "geometry/predicates.hpp"
+#include "geometry/rng.hpp"
 #include "maps/generators.hpp"
 
 namespace ripsnav {
@@ -101,6 +108,84 @@ TEST(Decentralized, EqualsCentralizedAcrossMapsLatenciesAndDimensions) {
   for (const Case& c : cases) EXPECT_GT(expect_equal_decisions<2>(c), c.steps / 2);
   const Case c3{"3d-window", 1, 30, 1, 40, "uniform:0.1:1.0"};
   EXPECT_GT(expect_equal_decisions<3>(c3), 20);
+}
+
+// A world, its environment and its geodesic heuristic, built once per (map, seed).
+template <int D>
+struct Site {
+  explicit Site(Generated<D> gen) : g(std::move(gen)) {}
+  Generated<D> g;
+  std::unique_ptr<WorldEnvironment<D>> env;
+  std::unique_ptr<GoalHeuristic<D>> h;
+};
+template <int D>
+Site<D>& site(const std::string& map, std::uint64_t seed) {
+  static std::map<std::pair<std::string, std::uint64_t>, std::unique_ptr<Site<D>>> cache;
+  auto& slot = cache[{map, seed}];
+  if (!slot) {
+    if constexpr (D == 2) slot = std::make_unique<Site<D>>(generate2(GeneratorDef{map, seed, 1.0}));
+    else slot = std::make_unique<Site<D>>(generate3(GeneratorDef{map, seed, 1.0}));
+    slot->env = std::make_unique<WorldEnvironment<D>>(slot->g.world, slot->g.r, slot->g.R);
+    slot->h = make_geodesic<D>(*slot->env, slot->g.goal, {}, slot->g.r);
+  }
+  return *slot;
+}
+
+// Differential test: seeded random configurations (map, map seed, team size, placement seed,
+// latency distribution), each compared step by step for `steps` steps from its placement.
+template <int D>
+void random_configurations(int count, std::uint64_t seed, int steps, int& compared) {
+  static const char* maps2[] = {"thesis-free", "thesis-sparse", "thesis-dense"};
+  static const char* lat[] = {"const:0", "const:1", "uniform:0.1:1.0", "uniform:0:5", "exp:0.5"};
+  Rng rng(seed);
+  for (int k = 0; k < count; ++k) {
+    const std::string map = D == 2 ? maps2[rng.below(3)] : "3d-window";
+    const std::uint64_t map_seed = 1 + rng.below(3);
+    const int robots = 8 + static_cast<int>(rng.below(D == 2 ? 53 : 33));
+    const std::uint64_t place = 1 + rng.below(1000);
+    const char* latency = lat[rng.below(5)];
+    Site<D>& st = site<D>(map, map_seed);
+    const RobotDef robot{st.g.r, 1.0};
+    PlacementDef pd;
+    pd.count = robots;
+    pd.seed = place;
+    std::vector<Vec<D>> pos = place_robots<D>(pd, st.g.start, st.g.R, robot, *st.env);
+    PlannerDef def;
+    def.R = st.g.R;
+    def.delta = std::max(st.g.r, 0.15 * st.g.R);
+    Planner<D> central(def, robot, *st.env);
+    central.set_heuristic(st.h.get());
+    DecentralizedDef dd;
+    dd.net.latency = parse_latency(latency);
+    dd.net.seed = place;
+    DecentralizedPlanner<D> dec(def, robot, *st.env, dd);
+    dec.set_heuristic(st.h.get());
+    for (int s = 0; s < steps; ++s) {
+      SCOPED_TRACE(testing::Message() << map << " map seed " << map_seed << " N " << robots
+                                      << " placement " << place << " " << latency << " step " << s);
+      const StepPlan<D> a = central.plan(pos);
+      const StepPlan<D> b = dec.plan(pos);
+      ++compared;
+      ASSERT_EQ(a.status, b.status);
+      if (a.status != PlanStatus::Moved) break;
+      ASSERT_EQ(a.key, b.key);
+      ASSERT_EQ(a.frontier, b.frontier);
+      ASSERT_EQ(a.tail, b.tail);
+      ASSERT_EQ(a.viewers, b.viewers);
+      ASSERT_EQ(a.path, b.path);
+      ASSERT_EQ(a.moves.size(), b.moves.size());
+      for (std::size_t m = 0; m < a.moves.size(); ++m) ASSERT_EQ(a.moves[m].to, b.moves[m].to);
+      pos = apply(pos, a);
+    }
+    EXPECT_EQ(dec.sensor_out_of_range(), 0u);
+  }
+}
+
+TEST(Decentralized, DifferentialTwoHundredRandomConfigurations) {
+  int compared = 0;
+  random_configurations<2>(160, 11, 12, compared);
+  random_configurations<3>(40, 12, 12, compared);
+  EXPECT_GT(compared, 200 * 6);  // most configurations move for many steps
 }
 
 }  // namespace

@@ -181,7 +181,8 @@ TEST(Planner, FixedPointWhenNoLeafProgresses) {
 // The planner reuses last step's edge facts, fences and complex (incremental sense). A planner
 // kept across a mission must decide exactly what a fresh planner decides on the same positions.
 template <int D>
-void expect_incremental_equals_fresh(const char* map, std::uint64_t seed, int robots, int steps) {
+void expect_incremental_equals_fresh(const char* map, std::uint64_t seed, int robots, int steps,
+                                     std::uint64_t placement = 0) {
   const Generated<D> g = [&] {
     if constexpr (D == 2) return generate2(GeneratorDef{map, seed, 1.0});
     else return generate3(GeneratorDef{map, seed, 1.0});
@@ -190,7 +191,7 @@ void expect_incremental_equals_fresh(const char* map, std::uint64_t seed, int ro
   const RobotDef robot{g.r, 1.0};
   PlacementDef pd;
   pd.count = robots;
-  pd.seed = seed;
+  pd.seed = placement != 0 ? placement : seed;
   std::vector<Vec<D>> pos = place_robots<D>(pd, g.start, g.R, robot, env);
   PlannerDef def;
   def.R = g.R;
@@ -206,6 +207,8 @@ void expect_incremental_equals_fresh(const char* map, std::uint64_t seed, int ro
     const StepPlan<D> a = kept.plan(pos, true);
     const StepPlan<D> b = fresh.plan(pos, true);
     ASSERT_EQ(kept.sensing_edges(), fresh.sensing_edges());
+    ASSERT_EQ(kept.motion_edges(), fresh.motion_edges());
+    ASSERT_EQ(kept.push_edges(), fresh.push_edges());
     ASSERT_EQ(kept.complex().edges(), fresh.complex().edges());
     ASSERT_EQ(kept.complex().triangles(), fresh.complex().triangles());
     ASSERT_EQ(a.status, b.status);
@@ -229,6 +232,9 @@ void expect_incremental_equals_fresh(const char* map, std::uint64_t seed, int ro
 TEST(Planner, IncrementalSenseEqualsFresh2D) {
   expect_incremental_equals_fresh<2>("thesis-dense", 2, 35, 120);
   expect_incremental_equals_fresh<2>("thesis-sparse", 3, 60, 60);
+  // Found by the decentralized differential test: an edge that regains sight (a body moved off
+  // it) once reused a swept clearance that had never been computed.
+  expect_incremental_equals_fresh<2>("thesis-sparse", 3, 60, 20, 283);
 }
 
 TEST(Planner, IncrementalSenseEqualsFresh3D) {
