@@ -287,8 +287,7 @@ Command register_run(CLI::App& parent) {
             if (s.mode == PlannerMode::Decentralized && s.planner.tail == TailRule::Naive)
               throw scenario_error(s, "planner.tail",
                                    "tail: naive (the Fig. 4.4 counterexample) exists only in mode: centralized");
-            if (s.mode == PlannerMode::Decentralized && (opt->loss > 0 || opt->dup > 0))
-              throw InputError("--loss/--dup", "lossy links need the reliable link layer, not built yet");
+
             const ScenarioWorld sw = load_world(s);
             check_against_world(s, sw);
             return s.dim == 2 ? run_dim<2>(s, sw, *opt) : run_dim<3>(s, sw, *opt);

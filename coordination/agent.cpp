@@ -543,6 +543,12 @@ struct Agent<D>::Impl {
     for (std::size_t k = 0; k < sens.size(); ++k)
       if (sens[k] != dfs_parent && !sens_child[k] && sens_disc[k] >= 0) low = std::min(low, sens_disc[k]);
     if (id == root) {
+      // The token must have visited the whole roster: a robot that heard nobody (or a team
+      // whose discovery lost a link) would otherwise plan for a part of the team.
+      if (static_cast<int>(agg[0]) != n) {
+        poison();
+        return;
+      }
       is_cut = dfs_children.size() >= 2;
       motion_edges = static_cast<std::uint64_t>(agg[1]);
       push_edges = static_cast<std::uint64_t>(agg[2]);

@@ -1,12 +1,14 @@
 #include "coordination/decentralized.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 
 #include "geometry/assert.hpp"
 #include "geometry/predicates.hpp"
+#include "coordination/reliable_link.hpp"
 #include "topology/graph.hpp"
 
 namespace ripsnav {
@@ -47,16 +49,31 @@ double latency_bound(const Latency& l) {
   return l.b;
 }
 
+// Re-send period of the link layer: a round trip at the latency bound, plus slack (exp: six
+// means, not the far quantile, so that a slow copy is simply re-sent).
+double retry_ms(const Latency& l) {
+  const double one = l.kind == LatencyKind::Exp ? 3.0 * l.a : latency_bound(l);
+  return 2.0 * one + 0.05;
+}
+
+// HELLO copies so that a link misses all of them with probability <= 1e-9.
+int hello_repeats(double loss) {
+  if (loss <= 0) return 1;
+  if (loss >= 1) return 1;
+  return std::max(1, static_cast<int>(std::ceil(std::log(1e-9) / std::log(loss))));
+}
+
 class Port final : public AgentNet {
  public:
-  Port(SimNetwork& net, int id) : net_(net), id_(id) {}
-  void send(int to, const Message& m) override { net_.send(id_, to, m); }
-  void broadcast(const Message& m) override { net_.broadcast(id_, m); }
-  void broadcast_to(const Message& m, std::span<const int>) override { net_.broadcast(id_, m); }
+  Port(ReliableLink& link, SimNetwork& net, int id) : link_(link), net_(net), id_(id) {}
+  void send(int to, const Message& m) override { link_.send(id_, to, m); }
+  void broadcast(const Message& m) override { link_.broadcast(id_, m); }
+  void broadcast_to(const Message& m, std::span<const int> to) override { link_.broadcast_to(id_, m, to); }
   double now() const override { return net_.now(); }
   void call_at(double t, std::function<void()> fn) override { net_.call_at(t, std::move(fn)); }
 
  private:
+  ReliableLink& link_;
   SimNetwork& net_;
   int id_;
 };
@@ -72,6 +89,7 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
   const GoalHeuristic<D>* h = nullptr;
 
   std::unique_ptr<SimNetwork> net;
+  std::unique_ptr<ReliableLink> link;
   std::vector<std::unique_ptr<WorldSensor<D>>> sensors;
   std::vector<std::unique_ptr<Port>> ports;
   std::vector<std::unique_ptr<Agent<D>>> agents;
@@ -116,17 +134,24 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
     agents.clear();
     ports.clear();
     sensors.clear();
+    link.reset();
     net = std::make_unique<SimNetwork>(n, def.net);
+    ReliableDef rd;
+    rd.enabled = def.net.loss > 0 || def.net.dup > 0;  // lossless runs count protocol messages only
+    rd.timeout_ms = retry_ms(def.net.latency);
+    rd.max_attempts = def.max_attempts;
+    link = std::make_unique<ReliableLink>(*net, *net, rd);
     AgentDef ad;
     ad.planner = pdef;
     ad.robot = rdef;
     ad.latency_bound_ms = latency_bound(def.net.latency);
+    ad.hello_repeats = hello_repeats(def.net.loss);
     for (int i = 0; i < n; ++i) {
       sensors.push_back(std::make_unique<WorldSensor<D>>(env, pdef.R));
-      ports.push_back(std::make_unique<Port>(*net, i));
+      ports.push_back(std::make_unique<Port>(*link, *net, i));
       agents.push_back(std::make_unique<Agent<D>>(i, n, ad, *sensors.back(), *h, *ports.back(), *this));
       Agent<D>* a = agents.back().get();
-      net->on_receive(i, [a](const Message& m) { a->receive(m); });
+      link->on_receive(i, [a](const Message& m) { a->receive(m); });
     }
   }
 
@@ -146,6 +171,7 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
     tail_ = head_ = -1;
     committed_.clear();
     net->reset_counters();
+    link->cancel_before(epoch);
     for (auto& a : agents) a->begin_epoch(epoch, 0);
     net->run_until_idle();
 

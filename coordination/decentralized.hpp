@@ -18,6 +18,9 @@ namespace ripsnav {
 
 struct DecentralizedDef {
   SimNetworkDef net;  // latency, loss, dup, seed (R is set from the planner)
+  // Link layer (on whenever loss or dup > 0): sends per message before giving up. A message
+  // given up stalls its stage; the step ends without a push (PlanStatus::Cancelled).
+  int max_attempts = 40;
 };
 
 // A LocalSensor over the world that also checks every query's range (the test's recording

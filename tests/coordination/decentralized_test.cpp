@@ -188,5 +188,79 @@ TEST(Decentralized, DifferentialTwoHundredRandomConfigurations) {
   EXPECT_GT(compared, 200 * 6);  // most configurations move for many steps
 }
 
+// Loss and duplication only delay or cancel a step: every step the runtime finishes decides what
+// the centralized planner decides, and a cancelled step moves nobody. With the default retries
+// the lossy run finishes every step; with two attempts per message many steps are cancelled.
+void expect_lossy_steps_safe(double loss, double dup, int attempts, int& moved, int& cancelled) {
+  Site<2>& st = site<2>("thesis-dense", 1);
+  const RobotDef robot{st.g.r, 1.0};
+  PlacementDef pd;
+  pd.count = 30;
+  pd.seed = 5;
+  std::vector<Vec<2>> pos = place_robots<2>(pd, st.g.start, st.g.R, robot, *st.env);
+  PlannerDef def;
+  def.R = st.g.R;
+  def.delta = std::max(st.g.r, 0.15 * st.g.R);
+  Planner<2> central(def, robot, *st.env);
+  central.set_heuristic(st.h.get());
+  DecentralizedDef dd;
+  dd.net.loss = loss;
+  dd.net.dup = dup;
+  dd.net.seed = 9;
+  dd.max_attempts = attempts;
+  DecentralizedPlanner<2> dec(def, robot, *st.env, dd);
+  dec.set_heuristic(st.h.get());
+  moved = cancelled = 0;
+  for (int s = 0; s < 30; ++s) {
+    SCOPED_TRACE(testing::Message() << "loss " << loss << " dup " << dup << " step " << s);
+    const StepPlan<2> a = central.plan(pos);
+    const StepPlan<2> b = dec.plan(pos);
+    ASSERT_EQ(a.status, PlanStatus::Moved);
+    if (b.status == PlanStatus::Cancelled) {
+      EXPECT_TRUE(b.moves.empty());
+      ++cancelled;
+      continue;  // the same positions are planned again
+    }
+    ASSERT_EQ(b.status, PlanStatus::Moved);
+    ASSERT_EQ(a.path, b.path);
+    ASSERT_EQ(a.moves.size(), b.moves.size());
+    for (std::size_t m = 0; m < a.moves.size(); ++m) ASSERT_EQ(a.moves[m].to, b.moves[m].to);
+    ++moved;
+    pos = apply(pos, a);
+  }
+}
+
+TEST(Decentralized, LossAndDuplicationOnlyDelayOrCancel) {
+  int moved = 0, cancelled = 0;
+  expect_lossy_steps_safe(0.2, 0.1, 40, moved, cancelled);
+  EXPECT_EQ(cancelled, 0);
+  EXPECT_EQ(moved, 30);
+  expect_lossy_steps_safe(0.5, 0.2, 2, moved, cancelled);
+  EXPECT_GT(cancelled, 5);
+  EXPECT_GT(moved + cancelled, 0);
+}
+
+TEST(Decentralized, TotalLossCancelsEveryStep) {
+  Site<2>& st = site<2>("thesis-free", 1);
+  const RobotDef robot{st.g.r, 1.0};
+  PlacementDef pd;
+  pd.count = 12;
+  pd.seed = 2;
+  const std::vector<Vec<2>> pos = place_robots<2>(pd, st.g.start, st.g.R, robot, *st.env);
+  PlannerDef def;
+  def.R = st.g.R;
+  def.delta = std::max(st.g.r, 0.15 * st.g.R);
+  DecentralizedDef dd;
+  dd.net.loss = 1.0;
+  dd.max_attempts = 3;
+  DecentralizedPlanner<2> dec(def, robot, *st.env, dd);
+  dec.set_heuristic(st.h.get());
+  for (int s = 0; s < 3; ++s) {
+    const StepPlan<2> b = dec.plan(pos);
+    EXPECT_EQ(b.status, PlanStatus::Cancelled);
+    EXPECT_TRUE(b.moves.empty());
+  }
+}
+
 }  // namespace
 }  // namespace ripsnav
