@@ -339,5 +339,64 @@ TEST_F(RunCli, BadScenarioIsOneLineAndExitTwo) {
   EXPECT_NE(r.err.find("missing.yaml"), std::string::npos) << r.err;
 }
 
+// Issue 5 §3: whole missions give a byte-identical trajectory.csv in both modes, on a reliable
+// network and on a lossy, duplicating one (the link layer retransmits), at any thread count.
+TEST_F(RunCli, DecentralizedModeGivesTheCentralizedTrajectory) {
+  const std::string sc = kPresets + "thesis-dense.yaml";
+  const json c = mission("cen", {sc, "--robots", "20", "--max-steps", "60"});
+  const json d = mission("dec", {sc, "--robots", "20", "--max-steps", "60", "--mode", "decentralized"},
+                         {"OMP_NUM_THREADS=1"});
+  const json l = mission("lossy", {sc, "--robots", "20", "--max-steps", "60", "--mode", "decentralized",
+                                   "--latency", "exp:0.5", "--loss", "0.1", "--dup", "0.05"},
+                         {"OMP_NUM_THREADS=3"});
+  const std::string traj = slurp(dir_ / "cen" / "trajectory.csv");
+  EXPECT_EQ(slurp(dir_ / "dec" / "trajectory.csv"), traj);
+  EXPECT_EQ(slurp(dir_ / "lossy" / "trajectory.csv"), traj);
+  EXPECT_EQ(slurp(dir_ / "dec" / "paths.csv"), slurp(dir_ / "cen" / "paths.csv"));
+  EXPECT_EQ(c["mode"], "centralized");
+  EXPECT_EQ(d["mode"], "decentralized");
+  EXPECT_EQ(c["messages_per_robot_per_step"], 0);
+  EXPECT_GT(d["messages_per_robot_per_step"].get<double>(), 5.0);
+  // Retransmissions, acks and repeated HELLOs cost messages; decisions do not change.
+  EXPECT_GT(l["messages_per_robot_per_step"].get<double>(), d["messages_per_robot_per_step"].get<double>());
+  EXPECT_EQ(l["cancelled_steps"], 0);
+  EXPECT_EQ(d["status"], c["status"]);
+  EXPECT_EQ(d["steps"], c["steps"]);
+  const Csv st = read_csv(dir_ / "dec" / "steps.csv");
+  ASSERT_FALSE(st.rows.empty());
+  for (const char* col : {"messages", "messages_tree", "messages_tail", "converge_sim_ms"})
+    EXPECT_GT(std::stod(st.rows[0][static_cast<std::size_t>(st.col(col))]), 0.0) << col;
+  expect_check_clean("dec");
+  expect_check_clean("lossy");
+}
+
+// Scenario events in the decentralized mode: failed robots go silent (their bodies stay), new
+// robots join the network, the goal moves; the same trajectory as the centralized mission.
+TEST_F(RunCli, DecentralizedEventsMatchCentralized) {
+  write_file(dir_ / "ev.yaml",
+             "dim: 2\nmap: {builtin: thesis-free, seed: 1}\nradius: 10\ndelta: 1.5\n"
+             "robots: {count: 15, radius: 1.0, start: [0, 0], seed: 2}\n"
+             "goal: {position: [0, 70], radius: auto}\nheuristic: geodesic\nmax_steps: 2000\n"
+             "events:\n  - fail: {step: 4, count: 2}\n  - insert: {step: 8, count: 3}\n"
+             "  - goal: {step: 20, position: [40, 60]}\n");
+  const json c = mission("evc", {(dir_ / "ev.yaml").string()});
+  const json d = mission("evd", {(dir_ / "ev.yaml").string(), "--mode", "decentralized", "--loss", "0.05"});
+  EXPECT_EQ(d["status"], "reached");
+  EXPECT_EQ(d["robots"], 18);
+  EXPECT_EQ(slurp(dir_ / "evd" / "trajectory.csv"), slurp(dir_ / "evc" / "trajectory.csv"));
+  expect_check_clean("evd");
+}
+
+TEST_F(RunCli, BadNetworkFlagsAreOneLineAndExitTwo) {
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--latency", "gauss:1"}, {"--loss", "1.5"}, {"--latency", "uniform:2:1"}}) {
+    std::vector<std::string> args{"run", "--mode", "decentralized", "--max-steps", "1"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliResult r = run_cli(dir_, args);
+    EXPECT_EQ(r.exit_code, 2) << extra[0] << " " << extra[1];
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace ripsnav::test
