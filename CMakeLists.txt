@@ -47,6 +47,16 @@ find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(octomap REQUIRED)  # imported target `octomap` (links octomath)
 find_package(PkgConfig REQUIRED)
+# Cyclone DDS transport (coordination/dds, the only code that sees DDS headers). On by default
+# when Cyclone DDS (cyclonedds-dev + cyclonedds-tools for idlc) is installed; OFF builds the rest.
+find_package(CycloneDDS QUIET)
+option(RIPSNAV_WITH_DDS "Build the Cyclone DDS transport (ripsnav::dds)" ${CycloneDDS_FOUND})
+if(RIPSNAV_WITH_DDS)
+  if(NOT CycloneDDS_FOUND)
+    message(FATAL_ERROR "RIPSNAV_WITH_DDS=ON needs Cyclone DDS: run scripts/setup.sh (cyclonedds-dev cyclonedds-tools)")
+  endif()
+  enable_language(C)  # idlc generates C sources for the sample types
+endif()
 
 execute_process(COMMAND git describe --always --dirty --tags
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE RIPSNAV_GIT_DESCRIBE

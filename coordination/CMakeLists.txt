@@ -1,2 +1,5 @@
 ripsnav_module(coordination)
 target_link_libraries(ripsnav_coordination PUBLIC ripsnav::topology ripsnav::maps OpenMP::OpenMP_CXX)
+if(RIPSNAV_WITH_DDS)
+  add_subdirectory(dds)
+endif()

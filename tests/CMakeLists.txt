@@ -3,6 +3,8 @@ include(GoogleTest)
 # One test executable per module: tests/<module>/*_test.cpp -> <module>_tests.
 function(ripsnav_module_tests module)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  # DDS tests are their own executable (below), built only with RIPSNAV_WITH_DDS.
+  list(FILTER srcs EXCLUDE REGEX "/dds_[^/]*_test\\.cpp$")
   if(NOT srcs)
     return()
   endif()
@@ -21,6 +23,19 @@ ripsnav_module_tests(topology ripsnav::topology)
 ripsnav_module_tests(maps ripsnav::maps octomap)
 if(TARGET ripsnav_coordination)
   ripsnav_module_tests(coordination ripsnav::coordination)
+endif()
+# Cyclone DDS transport: tests plus the peer process they spawn. Every test has its own DDS
+# domain and a TIMEOUT, so a missing peer fails the test instead of hanging ctest.
+if(TARGET ripsnav_dds)
+  add_executable(dds_transport_peer coordination/dds_transport_peer.cpp)
+  target_link_libraries(dds_transport_peer PRIVATE ripsnav::dds)
+  add_executable(dds_transport_tests coordination/dds_transport_test.cpp)
+  target_link_libraries(dds_transport_tests PRIVATE ripsnav::dds GTest::gtest_main)
+  target_compile_definitions(dds_transport_tests PRIVATE
+    RIPSNAV_DDS_PEER="$<TARGET_FILE:dds_transport_peer>")
+  add_dependencies(dds_transport_tests dds_transport_peer)
+  gtest_discover_tests(dds_transport_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS unit TIMEOUT 30)
 endif()
 if(TARGET ripsnav_render)
   ripsnav_module_tests(render ripsnav::render)

@@ -1,0 +1,451 @@
+#include "coordination/dds/dds_transport.hpp"
+
+#include <dds/dds.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <utility>
+
+#include "geometry/assert.hpp"
+#include "geometry/predicates.hpp"
+#include "maps/input_error.hpp"
+#include "ripsnav_msgs.h"
+
+namespace ripsnav {
+namespace {
+
+constexpr const char* kMsgTopic = "rt/ripsnav/msg";
+constexpr const char* kStateTopic = "rt/ripsnav/robot_state";
+// How long dds_write may block when the writer's history is full of unacknowledged samples
+// (keep-all flow control) before send reports an error instead of hanging forever.
+constexpr dds_duration_t kMaxBlocking = DDS_SECS(10);
+constexpr std::size_t kTakeBatch = 64;
+
+// ---- RAII over the C API -------------------------------------------------------------------
+
+// Negative return codes become DdsError("what: <dds_strretcode>").
+dds_return_t check(dds_return_t rc, const char* what) {
+  if (rc < 0) throw DdsError(std::string(what) + ": " + dds_strretcode(rc));
+  return rc;
+}
+
+// Owns one entity; dds_delete also deletes its children (a participant's topics, readers, ...).
+class Entity {
+ public:
+  Entity() = default;
+  Entity(dds_entity_t h, const char* what) : h_(check(h, what)) {}
+  ~Entity() { reset(); }
+  Entity(Entity&& o) noexcept : h_(std::exchange(o.h_, 0)) {}
+  Entity& operator=(Entity&& o) noexcept {
+    if (this != &o) {
+      reset();
+      h_ = std::exchange(o.h_, 0);
+    }
+    return *this;
+  }
+  dds_entity_t get() const { return h_; }
+  void reset() {
+    if (h_ > 0) dds_delete(h_);
+    h_ = 0;
+  }
+
+ private:
+  dds_entity_t h_ = 0;
+};
+
+class Qos {
+ public:
+  Qos() : q_(dds_create_qos()) { RIPSNAV_ASSERT(q_ != nullptr, "dds_create_qos failed"); }
+  ~Qos() { dds_delete_qos(q_); }
+  Qos(const Qos&) = delete;
+  Qos& operator=(const Qos&) = delete;
+  dds_qos_t* get() const { return q_; }
+
+ private:
+  dds_qos_t* q_;
+};
+
+// ---- One domain per process and domain id --------------------------------------------------
+
+// Cyclone creates a domain once per process (a second dds_create_domain fails), so the
+// transports of one process share it; the last one deletes it.
+struct Domain {
+  Entity handle;
+  std::string config;
+};
+
+std::mutex g_domains_mu;
+std::map<int, std::weak_ptr<Domain>> g_domains;
+
+std::string read_config_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot read the Cyclone DDS configuration file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw InputError(path, "cannot read the Cyclone DDS configuration file");
+  std::string text = ss.str();
+  if (text.find('<') == std::string::npos)
+    throw InputError(path, "not a Cyclone DDS XML configuration (no '<CycloneDDS>' element)");
+  return text;
+}
+
+// An inherited CYCLONEDDS_URI would silently route traffic over whatever it names; we never
+// want that. dds_create_domain with an explicit config does not read it, but implicit domain
+// creation elsewhere in the process would, so it is removed (with one warning line).
+void drop_inherited_uri() {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (uri == nullptr) return;
+  std::fprintf(stderr,
+               "ripsnav: warning: ignoring CYCLONEDDS_URI (use DdsDef::config_file for another "
+               "Cyclone DDS configuration)\n");
+  ::unsetenv("CYCLONEDDS_URI");
+}
+
+// `source` names the config in errors: the file, or empty for the built-in one.
+std::shared_ptr<Domain> acquire_domain(int domain_id, const std::string& config,
+                                       const std::string& source) {
+  std::lock_guard lock(g_domains_mu);
+  drop_inherited_uri();
+  if (auto d = g_domains[domain_id].lock()) {
+    // Same process, same domain: one config only (Cyclone cannot reconfigure a live domain).
+    if (d->config != config)
+ throw InputError(source.empty() ? "built-in DDS config" : source, "DDS domain " + std::to_string(domain_id) +
+                                   " already exists in this process with another configuration");
+    return d;
+  }
+  // Must come before any participant: a participant of a domain that does not exist yet makes
+  // Cyclone create it implicitly with its default config, on every interface.
+  const dds_entity_t h = dds_create_domain(domain_id, config.c_str());
+  if (h < 0) {
+    if (source.empty())
+      throw DdsError("dds_create_domain(" + std::to_string(domain_id) +
+                     ") with the built-in loopback config: " + dds_strretcode(h));
+    throw InputError(source, std::string("Cyclone DDS rejected this configuration (") +
+                                 dds_strretcode(h) + "; its log line above names the element)");
+  }
+  auto d = std::make_shared<Domain>();
+  d->handle = Entity(h, "dds_create_domain");
+  d->config = config;
+  g_domains[domain_id] = d;
+  return d;
+}
+
+}  // namespace
+
+std::string dds_loopback_config(int max_participants) {
+  // Unicast on 127.0.0.1 only. AllowMulticast=false also turns off multicast discovery, so
+  // participants find each other through the peer list: SPDP goes to the unicast ports of
+  // participant indices 0 .. MaxAutoParticipantIndex on 127.0.0.1. DontRoute sets SO_DONTROUTE:
+  // even a misrouted packet cannot go through a gateway.
+  std::string xml =
+      "<CycloneDDS><Domain>"
+      "<General>"
+      "<Interfaces><NetworkInterface address=\"127.0.0.1\" multicast=\"false\"/></Interfaces>"
+      "<AllowMulticast>false</AllowMulticast>"
+      "<DontRoute>true</DontRoute>"
+      "</General>"
+      "<Discovery>"
+      "<ParticipantIndex>auto</ParticipantIndex>"
+      "<MaxAutoParticipantIndex>" +
+      std::to_string(max_participants) +
+      "</MaxAutoParticipantIndex>"
+      "<Peers><Peer Address=\"127.0.0.1\"/></Peers>"
+      "</Discovery>"
+      "</Domain></CycloneDDS>";
+  return xml;
+}
+
+struct DdsTransport::Impl {
+  DdsDef def;
+  std::string config;
+  std::shared_ptr<Domain> domain;
+  // Declared after `domain`, so deleted before it. Deleting the participant deletes the
+  // publisher, subscriber, topics, readers, writers, read conditions and the waitset.
+  Entity participant;
+  dds_entity_t msg_writer = 0, msg_reader = 0, state_writer = 0, state_reader = 0;
+  dds_entity_t waitset = 0;
+  std::vector<char> local;  // [robot] hosted here
+  std::vector<Handler> handlers;
+  std::vector<std::optional<Vec3>> pos;
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  DdsCounters counters;
+
+  void check_robot(int robot) const {
+    RIPSNAV_ASSERT(robot >= 0 && robot < def.robots, "robot id outside the team");
+  }
+  void check_local(int robot) const {
+    check_robot(robot);
+    RIPSNAV_ASSERT(local[static_cast<std::size_t>(robot)] != 0,
+                   "robot is not hosted by this DdsTransport");
+  }
+  void write(int from, std::int32_t to, const Message& m);
+  std::size_t take_states();
+  std::size_t take_messages(std::size_t max_samples, std::size_t& delivered);
+  void deliver(const ripsnav_dds_Msg& s, std::size_t& delivered);
+  void deliver_to(int robot, const ripsnav_dds_Msg& s, std::size_t& delivered);
+};
+
+DdsTransport::DdsTransport(const DdsDef& def) : impl_(std::make_unique<Impl>()) {
+  Impl& I = *impl_;
+  RIPSNAV_ASSERT(def.domain_id >= 0 && def.domain_id <= 230, "DDS domain id outside 0 .. 230");
+  RIPSNAV_ASSERT(def.robots >= 1, "a team has at least one robot");
+  // Ports of index i are 7400 + 250 * domain + 10 + 2i (+1): past 119 they reach the next domain.
+  RIPSNAV_ASSERT(def.max_participants >= 1 && def.max_participants <= 100,
+                 "max_participants outside 1 .. 100");
+  RIPSNAV_ASSERT(def.R >= 0, "R must be >= 0 (infinity: no range filter)");
+  RIPSNAV_ASSERT(!def.partition.empty(), "empty DDS partition name");
+  I.def = def;
+  I.local.assign(static_cast<std::size_t>(def.robots), 0);
+  for (int r : def.local_robots) {
+    I.check_robot(r);
+    RIPSNAV_ASSERT(I.local[static_cast<std::size_t>(r)] == 0, "local robot listed twice");
+    I.local[static_cast<std::size_t>(r)] = 1;
+  }
+  I.handlers.resize(static_cast<std::size_t>(def.robots));
+  I.pos.resize(static_cast<std::size_t>(def.robots));
+
+  std::string source;
+  if (def.config_file.empty()) {
+    I.config = dds_loopback_config(def.max_participants);
+  } else {
+    I.config = read_config_file(def.config_file);
+    source = def.config_file;
+  }
+  I.domain = acquire_domain(def.domain_id, I.config, source);
+  I.participant = Entity(dds_create_participant(def.domain_id, nullptr, nullptr),
+                         "dds_create_participant");
+  const dds_entity_t p = I.participant.get();
+
+  Qos part;
+  dds_qset_partition1(part.get(), def.partition.c_str());
+  const dds_entity_t pub = check(dds_create_publisher(p, part.get(), nullptr), "dds_create_publisher");
+  const dds_entity_t sub = check(dds_create_subscriber(p, part.get(), nullptr), "dds_create_subscriber");
+
+  // Protocol topic: reliable + keep-all. Keep-last N would let a fast writer overwrite samples
+  // that a slow reader has not taken yet (the reader's history keeps only N per instance, and
+  // a keyless topic is one instance), and let the writer replace unacknowledged samples: a burst
+  // of more than N messages (a broadcast round of a large team) would lose some silently. With
+  // keep-all the writer blocks instead (flow control, up to kMaxBlocking) and nothing is lost.
+  // Volatile: no history for late joiners, as the contract asks.
+  Qos mq;
+  dds_qset_reliability(mq.get(), DDS_RELIABILITY_RELIABLE, kMaxBlocking);
+  dds_qset_history(mq.get(), DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_durability(mq.get(), DDS_DURABILITY_VOLATILE);
+  const dds_entity_t mt =
+      check(dds_create_topic(p, &ripsnav_dds_Msg_desc, kMsgTopic, mq.get(), nullptr), "dds_create_topic(msg)");
+  I.msg_writer = check(dds_create_writer(pub, mt, mq.get(), nullptr), "dds_create_writer(msg)");
+  I.msg_reader = check(dds_create_reader(sub, mt, mq.get(), nullptr), "dds_create_reader(msg)");
+
+  // Robot states: only the latest pose per robot matters (keep-last 1 per key); transient-local
+  // so that a process that joins later still gets every robot's last pose.
+  Qos sq;
+  dds_qset_reliability(sq.get(), DDS_RELIABILITY_RELIABLE, kMaxBlocking);
+  dds_qset_history(sq.get(), DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_durability(sq.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+  const dds_entity_t st = check(dds_create_topic(p, &ripsnav_dds_RobotState_desc, kStateTopic, sq.get(), nullptr),
+                                "dds_create_topic(robot_state)");
+  I.state_writer = check(dds_create_writer(pub, st, sq.get(), nullptr), "dds_create_writer(robot_state)");
+  I.state_reader = check(dds_create_reader(sub, st, sq.get(), nullptr), "dds_create_reader(robot_state)");
+
+  I.waitset = check(dds_create_waitset(p), "dds_create_waitset");
+  const dds_entity_t mc = check(dds_create_readcondition(I.msg_reader, DDS_ANY_STATE), "dds_create_readcondition");
+  const dds_entity_t sc = check(dds_create_readcondition(I.state_reader, DDS_ANY_STATE), "dds_create_readcondition");
+  check(dds_waitset_attach(I.waitset, mc, 0), "dds_waitset_attach");
+  check(dds_waitset_attach(I.waitset, sc, 1), "dds_waitset_attach");
+}
+
+DdsTransport::~DdsTransport() = default;
+
+int DdsTransport::robots() const { return impl_->def.robots; }
+
+void DdsTransport::Impl::write(int from, std::int32_t to, const Message& m) {
+  check_local(from);
+  ripsnav_dds_Msg s{};
+  // The transport stamps sender and receiver (transport.hpp): the caller's fields are ignored.
+  s.sender = from;
+  s.receiver = to;
+  s.epoch = m.epoch;
+  s.stage = m.stage;
+  std::copy(m.values.begin(), m.values.end(), s.values);
+  std::copy(m.ids.begin(), m.ids.end(), s.ids);
+  check(dds_write(msg_writer, &s), "dds_write(msg)");
+  ++counters.sent;
+}
+
+void DdsTransport::send(int from, int to, const Message& msg) {
+  impl_->check_robot(to);
+  RIPSNAV_ASSERT(to != from, "send to oneself");
+  impl_->write(from, to, msg);
+}
+
+void DdsTransport::broadcast(int from, const Message& msg) { impl_->write(from, kBroadcast, msg); }
+
+void DdsTransport::on_receive(int robot, Handler handler) {
+  impl_->check_robot(robot);
+  impl_->handlers[static_cast<std::size_t>(robot)] = std::move(handler);
+}
+
+double DdsTransport::now() const {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - impl_->t0).count();
+}
+
+void DdsTransport::publish_state(int robot, const Vec3& p, std::uint64_t epoch) {
+  impl_->check_local(robot);
+  const ripsnav_dds_RobotState s{robot, epoch, p[0], p[1], p[2]};
+  check(dds_write(impl_->state_writer, &s), "dds_write(robot_state)");
+  impl_->pos[static_cast<std::size_t>(robot)] = p;
+}
+
+std::optional<Vec3> DdsTransport::state(int robot) const {
+  impl_->check_robot(robot);
+  return impl_->pos[static_cast<std::size_t>(robot)];
+}
+
+std::size_t DdsTransport::Impl::take_states() {
+  std::array<ripsnav_dds_RobotState, kTakeBatch> buf{};
+  std::array<void*, kTakeBatch> ptr{};
+  std::array<dds_sample_info_t, kTakeBatch> info{};
+  for (std::size_t i = 0; i < kTakeBatch; ++i) ptr[i] = &buf[i];
+  std::size_t total = 0;
+  for (;;) {
+    const dds_return_t n = check(dds_take(state_reader, ptr.data(), info.data(), kTakeBatch, kTakeBatch),
+                                 "dds_take(robot_state)");
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!info[static_cast<std::size_t>(i)].valid_data) continue;  // disposal / liveliness
+      const auto& s = buf[static_cast<std::size_t>(i)];
+      ++counters.states;
+      if (s.id < 0 || s.id >= def.robots) {
+        ++counters.malformed;
+        continue;
+      }
+      // Our own robots' poses are set by publish_state; their samples coming back may be older.
+      if (local[static_cast<std::size_t>(s.id)] != 0) continue;
+      pos[static_cast<std::size_t>(s.id)] = Vec3(s.x, s.y, s.z);
+    }
+    total += static_cast<std::size_t>(n);
+    if (static_cast<std::size_t>(n) < kTakeBatch) return total;
+  }
+}
+
+void DdsTransport::Impl::deliver_to(int robot, const ripsnav_dds_Msg& s, std::size_t& delivered) {
+  if (std::isfinite(def.R)) {
+    const auto& ps = pos[static_cast<std::size_t>(s.sender)];
+    const auto& pr = pos[static_cast<std::size_t>(robot)];
+    if (!ps || !pr) {
+      ++counters.unknown_position;
+      return;
+    }
+    if (!within<3>(*ps, *pr, def.R)) {
+      ++counters.out_of_range;
+      return;
+    }
+  }
+  ++counters.delivered;
+  ++delivered;
+  Message m;
+  m.sender = s.sender;
+  m.receiver = s.receiver;
+  m.epoch = s.epoch;
+  m.stage = s.stage;
+  std::copy(std::begin(s.values), std::end(s.values), m.values.begin());
+  std::copy(std::begin(s.ids), std::end(s.ids), m.ids.begin());
+  // Handlers must not call on_receive (transport.hpp), so the reference stays valid.
+  const Handler& h = handlers[static_cast<std::size_t>(robot)];
+  if (h) h(m);
+}
+
+void DdsTransport::Impl::deliver(const ripsnav_dds_Msg& s, std::size_t& delivered) {
+  const bool bcast = s.receiver == kBroadcast;
+  if (s.sender < 0 || s.sender >= def.robots || (!bcast && (s.receiver < 0 || s.receiver >= def.robots))) {
+    ++counters.malformed;
+    return;
+  }
+  if (!bcast) {
+    if (local[static_cast<std::size_t>(s.receiver)] != 0) deliver_to(s.receiver, s, delivered);
+    return;
+  }
+  for (int r : def.local_robots)
+    if (r != s.sender) deliver_to(r, s, delivered);
+}
+
+std::size_t DdsTransport::Impl::take_messages(std::size_t max_samples, std::size_t& delivered) {
+  std::array<ripsnav_dds_Msg, kTakeBatch> buf{};
+  std::array<void*, kTakeBatch> ptr{};
+  std::array<dds_sample_info_t, kTakeBatch> info{};
+  for (std::size_t i = 0; i < kTakeBatch; ++i) ptr[i] = &buf[i];
+  std::size_t total = 0;
+  while (total < max_samples) {
+    const std::size_t want = std::min(kTakeBatch, max_samples - total);
+    const dds_return_t n = check(dds_take(msg_reader, ptr.data(), info.data(), want, static_cast<uint32_t>(want)),
+                                 "dds_take(msg)");
+    // Handlers may send; their samples to local robots land in the reader, not in `buf`.
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!info[static_cast<std::size_t>(i)].valid_data) continue;
+      ++counters.taken;
+      deliver(buf[static_cast<std::size_t>(i)], delivered);
+    }
+    total += static_cast<std::size_t>(n);
+    if (static_cast<std::size_t>(n) < want) break;
+  }
+  return total;
+}
+
+std::size_t DdsTransport::poll(double timeout_ms, std::size_t max_samples) {
+  Impl& I = *impl_;
+  if (timeout_ms > 0) {
+    const auto ns = static_cast<dds_duration_t>(std::min(timeout_ms, 1e9) * 1e6);
+    check(dds_waitset_wait(I.waitset, nullptr, 0, ns), "dds_waitset_wait");
+  }
+  // States first: a pose published before a message should decide that message's range.
+  I.take_states();
+  std::size_t delivered = 0;
+  I.take_messages(max_samples, delivered);
+  return delivered;
+}
+
+WaitStatus DdsTransport::wait_for_transports(int transports, double timeout_ms) {
+  Impl& I = *impl_;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double, std::milli>(timeout_ms);
+  for (;;) {
+    dds_publication_matched_status_t pm{}, ps{};
+    dds_subscription_matched_status_t sm{}, ss{};
+    check(dds_get_publication_matched_status(I.msg_writer, &pm), "dds_get_publication_matched_status");
+    check(dds_get_publication_matched_status(I.state_writer, &ps), "dds_get_publication_matched_status");
+    check(dds_get_subscription_matched_status(I.msg_reader, &sm), "dds_get_subscription_matched_status");
+    check(dds_get_subscription_matched_status(I.state_reader, &ss), "dds_get_subscription_matched_status");
+    const auto need = static_cast<std::uint32_t>(std::max(transports, 0));
+    if (pm.current_count >= need && ps.current_count >= need && sm.current_count >= need &&
+        ss.current_count >= need)
+      return WaitStatus::Ready;
+    if (std::chrono::steady_clock::now() >= deadline) return WaitStatus::Timeout;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+WaitStatus DdsTransport::flush(double timeout_ms) {
+  Impl& I = *impl_;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double, std::milli>(timeout_ms);
+  for (dds_entity_t w : {I.msg_writer, I.state_writer}) {
+    const double left = std::chrono::duration<double, std::nano>(deadline - std::chrono::steady_clock::now()).count();
+    const dds_return_t rc = dds_wait_for_acks(w, static_cast<dds_duration_t>(std::max(left, 0.0)));
+    if (rc == DDS_RETCODE_TIMEOUT) return WaitStatus::Timeout;
+    check(rc, "dds_wait_for_acks");
+  }
+  return WaitStatus::Ready;
+}
+
+const DdsCounters& DdsTransport::counters() const { return impl_->counters; }
+const DdsDef& DdsTransport::def() const { return impl_->def; }
+const std::string& DdsTransport::domain_config() const { return impl_->config; }
+
+}  // namespace ripsnav
