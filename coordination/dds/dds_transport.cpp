@@ -79,13 +79,21 @@ class Qos {
 
 // Cyclone creates a domain once per process (a second dds_create_domain fails), so the
 // transports of one process share it; the last one deletes it.
+struct Domain;
+// Recursive: the last reference may be dropped inside acquire_domain, which holds the lock.
+std::recursive_mutex g_domains_mu;
+std::map<int, std::weak_ptr<Domain>> g_domains;
+
 struct Domain {
   Entity handle;
   std::string config;
+  // Deleted under the lock, so that a transport created meanwhile in another thread does not
+  // see the registry entry expired while Cyclone still has the domain (and fail to recreate it).
+  ~Domain() {
+    std::lock_guard lock(g_domains_mu);
+    handle.reset();
+  }
 };
-
-std::mutex g_domains_mu;
-std::map<int, std::weak_ptr<Domain>> g_domains;
 
 std::string read_config_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -101,7 +109,8 @@ std::string read_config_file(const std::string& path) {
 
 // An inherited CYCLONEDDS_URI would silently route traffic over whatever it names; we never
 // want that. dds_create_domain with an explicit config does not read it, but implicit domain
-// creation elsewhere in the process would, so it is removed (with one warning line).
+// creation elsewhere in the process would, so it is removed (with one warning line). Called
+// with the registry lock held, normally before Cyclone has started any thread that reads it.
 void drop_inherited_uri() {
   const char* uri = std::getenv("CYCLONEDDS_URI");
   if (uri == nullptr) return;
@@ -395,7 +404,7 @@ std::size_t DdsTransport::Impl::take_messages(std::size_t max_samples, std::size
       deliver(buf[static_cast<std::size_t>(i)], delivered);
     }
     total += static_cast<std::size_t>(n);
-    if (static_cast<std::size_t>(n) < want) break;
+    if (n == 0) break;  // not n < want: the handlers of this batch may have sent to local robots
   }
   return total;
 }
