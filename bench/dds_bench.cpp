@@ -32,9 +32,9 @@ namespace {
 enum Stage : std::uint8_t { kPing = 1, kPong, kData, kDataEnd, kDataReport, kQuit };
 
 double mono_ns() {
-  return static_cast<double>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-          .count());
+  return static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 std::chrono::steady_clock::now().time_since_epoch())
+                                 .count());
 }
 
 DdsDef bench_def(int domain, const std::string& partition, int robot) {
@@ -96,7 +96,8 @@ int run_bench(int domain, int pings, int messages) {
   const std::string partition = "ripsnav-bench-" + std::to_string(::getpid());
   DdsTransport t(bench_def(domain, partition, 0));
   std::string self = "/proc/self/exe", dom = std::to_string(domain), echo = "--echo";
-  std::vector<char*> argv = {self.data(), echo.data(), dom.data(), const_cast<char*>(partition.c_str()), nullptr};
+  std::vector<char*> argv = {self.data(), echo.data(), dom.data(),
+                             const_cast<char*>(partition.c_str()), nullptr};
   pid_t pid = -1;
   if (posix_spawn(&pid, self.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
     std::fprintf(stderr, "dds_bench: cannot start the echo process\n");
@@ -108,7 +109,8 @@ int run_bench(int domain, int pings, int messages) {
     ::waitpid(pid, nullptr, 0);
     return 1;
   };
-  if (t.wait_for_transports(2, 10000) != WaitStatus::Ready) return fail("the echo process never appeared");
+  if (t.wait_for_transports(2, 10000) != WaitStatus::Ready)
+    return fail("the echo process never appeared");
 
   std::vector<Message> inbox;
   t.on_receive(0, [&](const Message& m) { inbox.push_back(m); });
@@ -168,14 +170,21 @@ int run_bench(int domain, int pings, int messages) {
   int status = 0;
   ::waitpid(pid, &status, 0);
 
-  std::printf("dds_bench: 2 processes on 127.0.0.1, %zu-byte messages, reliable keep-all, poll-based\n",
-              Message::kWireBytes);
+  std::printf(
+      "dds_bench: 2 processes on 127.0.0.1, %zu-byte messages, reliable keep-all, poll-based\n",
+      Message::kWireBytes);
   std::printf("latency (us, %d ping-pongs after %d warm-up):\n", pings, warm);
-  std::printf("  one-way A->B  median %8.1f  p99 %8.1f\n", percentile(one_way, 0.5), percentile(one_way, 0.99));
-  std::printf("  one-way B->A  median %8.1f  p99 %8.1f\n", percentile(back, 0.5), percentile(back, 0.99));
-  std::printf("  round trip    median %8.1f  p99 %8.1f\n", percentile(rtt, 0.5), percentile(rtt, 0.99));
-  std::printf("throughput: %d messages in %.3f s = %.0f msgs/s (%.1f MB/s of wire bytes), received %.0f/%d\n",
-              messages, secs, received / secs, received * Message::kWireBytes / secs / 1e6, received, messages);
+  std::printf("  one-way A->B  median %8.1f  p99 %8.1f\n", percentile(one_way, 0.5),
+              percentile(one_way, 0.99));
+  std::printf("  one-way B->A  median %8.1f  p99 %8.1f\n", percentile(back, 0.5),
+              percentile(back, 0.99));
+  std::printf("  round trip    median %8.1f  p99 %8.1f\n", percentile(rtt, 0.5),
+              percentile(rtt, 0.99));
+  std::printf(
+      "throughput: %d messages in %.3f s = %.0f msgs/s (%.1f MB/s of wire bytes), received "
+      "%.0f/%d\n",
+      messages, secs, received / secs, received * Message::kWireBytes / secs / 1e6, received,
+      messages);
   return received == messages && WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : 1;
 }
 
@@ -195,13 +204,17 @@ int arg_int(const char* s, const char* name) {
 int main(int argc, char** argv) {
   using namespace ripsnav;
   try {
-    if (argc == 4 && std::strcmp(argv[1], "--echo") == 0) return run_echo(arg_int(argv[2], "domain"), argv[3]);
+    if (argc == 4 && std::strcmp(argv[1], "--echo") == 0)
+      return run_echo(arg_int(argv[2], "domain"), argv[3]);
     int pings = 5000, messages = 100000, domain = 229;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
-      if (i + 1 < argc && a == "--pings") pings = std::max(1, arg_int(argv[++i], "--pings"));
-      else if (i + 1 < argc && a == "--messages") messages = std::max(1, arg_int(argv[++i], "--messages"));
-      else if (i + 1 < argc && a == "--domain") domain = arg_int(argv[++i], "--domain");
+      if (i + 1 < argc && a == "--pings")
+        pings = std::max(1, arg_int(argv[++i], "--pings"));
+      else if (i + 1 < argc && a == "--messages")
+        messages = std::max(1, arg_int(argv[++i], "--messages"));
+      else if (i + 1 < argc && a == "--domain")
+        domain = arg_int(argv[++i], "--domain");
       else {
         std::fprintf(stderr, "usage: dds_bench [--pings N] [--messages N] [--domain 0..230]\n");
         return 2;

@@ -128,8 +128,9 @@ std::shared_ptr<Domain> acquire_domain(int domain_id, const std::string& config,
   if (auto d = g_domains[domain_id].lock()) {
     // Same process, same domain: one config only (Cyclone cannot reconfigure a live domain).
     if (d->config != config)
- throw InputError(source.empty() ? "built-in DDS config" : source, "DDS domain " + std::to_string(domain_id) +
-                                   " already exists in this process with another configuration");
+      throw InputError(source.empty() ? "built-in DDS config" : source,
+                       "DDS domain " + std::to_string(domain_id) +
+                           " already exists in this process with another configuration");
     return d;
   }
   // Must come before any participant: a participant of a domain that does not exist yet makes
@@ -231,14 +232,16 @@ DdsTransport::DdsTransport(const DdsDef& def) : impl_(std::make_unique<Impl>()) 
     source = def.config_file;
   }
   I.domain = acquire_domain(def.domain_id, I.config, source);
-  I.participant = Entity(dds_create_participant(def.domain_id, nullptr, nullptr),
-                         "dds_create_participant");
+  I.participant =
+      Entity(dds_create_participant(def.domain_id, nullptr, nullptr), "dds_create_participant");
   const dds_entity_t p = I.participant.get();
 
   Qos part;
   dds_qset_partition1(part.get(), def.partition.c_str());
-  const dds_entity_t pub = check(dds_create_publisher(p, part.get(), nullptr), "dds_create_publisher");
-  const dds_entity_t sub = check(dds_create_subscriber(p, part.get(), nullptr), "dds_create_subscriber");
+  const dds_entity_t pub =
+      check(dds_create_publisher(p, part.get(), nullptr), "dds_create_publisher");
+  const dds_entity_t sub =
+      check(dds_create_subscriber(p, part.get(), nullptr), "dds_create_subscriber");
 
   // Protocol topic: reliable + keep-all. Keep-last N would let a fast writer overwrite samples
   // that a slow reader has not taken yet (the reader's history keeps only N per instance, and
@@ -251,7 +254,8 @@ DdsTransport::DdsTransport(const DdsDef& def) : impl_(std::make_unique<Impl>()) 
   dds_qset_history(mq.get(), DDS_HISTORY_KEEP_ALL, 0);
   dds_qset_durability(mq.get(), DDS_DURABILITY_VOLATILE);
   const dds_entity_t mt =
-      check(dds_create_topic(p, &ripsnav_dds_Msg_desc, kMsgTopic, mq.get(), nullptr), "dds_create_topic(msg)");
+      check(dds_create_topic(p, &ripsnav_dds_Msg_desc, kMsgTopic, mq.get(), nullptr),
+            "dds_create_topic(msg)");
   I.msg_writer = check(dds_create_writer(pub, mt, mq.get(), nullptr), "dds_create_writer(msg)");
   I.msg_reader = check(dds_create_reader(sub, mt, mq.get(), nullptr), "dds_create_reader(msg)");
 
@@ -261,14 +265,19 @@ DdsTransport::DdsTransport(const DdsDef& def) : impl_(std::make_unique<Impl>()) 
   dds_qset_reliability(sq.get(), DDS_RELIABILITY_RELIABLE, kMaxBlocking);
   dds_qset_history(sq.get(), DDS_HISTORY_KEEP_LAST, 1);
   dds_qset_durability(sq.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
-  const dds_entity_t st = check(dds_create_topic(p, &ripsnav_dds_RobotState_desc, kStateTopic, sq.get(), nullptr),
-                                "dds_create_topic(robot_state)");
-  I.state_writer = check(dds_create_writer(pub, st, sq.get(), nullptr), "dds_create_writer(robot_state)");
-  I.state_reader = check(dds_create_reader(sub, st, sq.get(), nullptr), "dds_create_reader(robot_state)");
+  const dds_entity_t st =
+      check(dds_create_topic(p, &ripsnav_dds_RobotState_desc, kStateTopic, sq.get(), nullptr),
+            "dds_create_topic(robot_state)");
+  I.state_writer =
+      check(dds_create_writer(pub, st, sq.get(), nullptr), "dds_create_writer(robot_state)");
+  I.state_reader =
+      check(dds_create_reader(sub, st, sq.get(), nullptr), "dds_create_reader(robot_state)");
 
   I.waitset = check(dds_create_waitset(p), "dds_create_waitset");
-  const dds_entity_t mc = check(dds_create_readcondition(I.msg_reader, DDS_ANY_STATE), "dds_create_readcondition");
-  const dds_entity_t sc = check(dds_create_readcondition(I.state_reader, DDS_ANY_STATE), "dds_create_readcondition");
+  const dds_entity_t mc =
+      check(dds_create_readcondition(I.msg_reader, DDS_ANY_STATE), "dds_create_readcondition");
+  const dds_entity_t sc =
+      check(dds_create_readcondition(I.state_reader, DDS_ANY_STATE), "dds_create_readcondition");
   check(dds_waitset_attach(I.waitset, mc, 0), "dds_waitset_attach");
   check(dds_waitset_attach(I.waitset, sc, 1), "dds_waitset_attach");
 }
@@ -305,7 +314,8 @@ void DdsTransport::on_receive(int robot, Handler handler) {
 }
 
 double DdsTransport::now() const {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - impl_->t0).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - impl_->t0)
+      .count();
 }
 
 void DdsTransport::publish_state(int robot, const Vec3& p, std::uint64_t epoch) {
@@ -327,8 +337,9 @@ std::size_t DdsTransport::Impl::take_states() {
   for (std::size_t i = 0; i < kTakeBatch; ++i) ptr[i] = &buf[i];
   std::size_t total = 0;
   for (;;) {
-    const dds_return_t n = check(dds_take(state_reader, ptr.data(), info.data(), kTakeBatch, kTakeBatch),
-                                 "dds_take(robot_state)");
+    const dds_return_t n =
+        check(dds_take(state_reader, ptr.data(), info.data(), kTakeBatch, kTakeBatch),
+              "dds_take(robot_state)");
     for (dds_return_t i = 0; i < n; ++i) {
       if (!info[static_cast<std::size_t>(i)].valid_data) continue;  // disposal / liveliness
       const auto& s = buf[static_cast<std::size_t>(i)];
@@ -375,7 +386,8 @@ void DdsTransport::Impl::deliver_to(int robot, const ripsnav_dds_Msg& s, std::si
 
 void DdsTransport::Impl::deliver(const ripsnav_dds_Msg& s, std::size_t& delivered) {
   const bool bcast = s.receiver == kBroadcast;
-  if (s.sender < 0 || s.sender >= def.robots || (!bcast && (s.receiver < 0 || s.receiver >= def.robots))) {
+  if (s.sender < 0 || s.sender >= def.robots ||
+      (!bcast && (s.receiver < 0 || s.receiver >= def.robots))) {
     ++counters.malformed;
     return;
   }
@@ -395,8 +407,9 @@ std::size_t DdsTransport::Impl::take_messages(std::size_t max_samples, std::size
   std::size_t total = 0;
   while (total < max_samples) {
     const std::size_t want = std::min(kTakeBatch, max_samples - total);
-    const dds_return_t n = check(dds_take(msg_reader, ptr.data(), info.data(), want, static_cast<uint32_t>(want)),
-                                 "dds_take(msg)");
+    const dds_return_t n =
+        check(dds_take(msg_reader, ptr.data(), info.data(), want, static_cast<uint32_t>(want)),
+              "dds_take(msg)");
     // Handlers may send; their samples to local robots land in the reader, not in `buf`.
     for (dds_return_t i = 0; i < n; ++i) {
       if (!info[static_cast<std::size_t>(i)].valid_data) continue;
@@ -424,14 +437,19 @@ std::size_t DdsTransport::poll(double timeout_ms, std::size_t max_samples) {
 
 WaitStatus DdsTransport::wait_for_transports(int transports, double timeout_ms) {
   Impl& I = *impl_;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double, std::milli>(timeout_ms);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double, std::milli>(timeout_ms);
   for (;;) {
     dds_publication_matched_status_t pm{}, ps{};
     dds_subscription_matched_status_t sm{}, ss{};
-    check(dds_get_publication_matched_status(I.msg_writer, &pm), "dds_get_publication_matched_status");
-    check(dds_get_publication_matched_status(I.state_writer, &ps), "dds_get_publication_matched_status");
-    check(dds_get_subscription_matched_status(I.msg_reader, &sm), "dds_get_subscription_matched_status");
-    check(dds_get_subscription_matched_status(I.state_reader, &ss), "dds_get_subscription_matched_status");
+    check(dds_get_publication_matched_status(I.msg_writer, &pm),
+          "dds_get_publication_matched_status");
+    check(dds_get_publication_matched_status(I.state_writer, &ps),
+          "dds_get_publication_matched_status");
+    check(dds_get_subscription_matched_status(I.msg_reader, &sm),
+          "dds_get_subscription_matched_status");
+    check(dds_get_subscription_matched_status(I.state_reader, &ss),
+          "dds_get_subscription_matched_status");
     const auto need = static_cast<std::uint32_t>(std::max(transports, 0));
     if (pm.current_count >= need && ps.current_count >= need && sm.current_count >= need &&
         ss.current_count >= need)
@@ -443,9 +461,12 @@ WaitStatus DdsTransport::wait_for_transports(int transports, double timeout_ms) 
 
 WaitStatus DdsTransport::flush(double timeout_ms) {
   Impl& I = *impl_;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double, std::milli>(timeout_ms);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double, std::milli>(timeout_ms);
   for (dds_entity_t w : {I.msg_writer, I.state_writer}) {
-    const double left = std::chrono::duration<double, std::nano>(deadline - std::chrono::steady_clock::now()).count();
+    const double left =
+        std::chrono::duration<double, std::nano>(deadline - std::chrono::steady_clock::now())
+            .count();
     const dds_return_t rc = dds_wait_for_acks(w, static_cast<dds_duration_t>(std::max(left, 0.0)));
     if (rc == DDS_RETCODE_TIMEOUT) return WaitStatus::Timeout;
     check(rc, "dds_wait_for_acks");

@@ -79,7 +79,8 @@ bool pump(std::vector<DdsTransport*> ts, const std::function<bool()>& done, doub
 }
 
 std::filesystem::path scratch(const std::string& name) {
-  auto dir = std::filesystem::path(::testing::TempDir()) / ("dds_" + name + "_" + std::to_string(::getpid()));
+  auto dir = std::filesystem::path(::testing::TempDir()) /
+             ("dds_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
 }
@@ -101,8 +102,11 @@ TEST(DdsTransport, WireFieldsSurviveDdsBitForBit) {
     WireBytes raw{};
     for (auto& x : raw) x = static_cast<std::byte>(rng.below(256));
     Message m = decode(raw);
-    if (k == 0) m.values = {-0.0, std::numeric_limits<double>::denorm_min(), -INFINITY,
-                            std::bit_cast<double>(0x7ff0000000000001ULL), 1e308, -1e-308, 0.1, 1};
+    if (k == 0)
+      m.values = {-0.0,      std::numeric_limits<double>::denorm_min(),
+                  -INFINITY, std::bit_cast<double>(0x7ff0000000000001ULL),
+                  1e308,     -1e-308,
+                  0.1,       1};
     m.sender = 12345;  // the transport stamps sender and receiver
     m.receiver = -77;
     a.send(0, 1, m);
@@ -236,7 +240,8 @@ class Peer {
 
 TEST(DdsTransport, TwoProcessesUnicastBroadcastRangeAndNoLoss) {
   const bool netns = enter_loopback_netns();
-  std::printf("[ network ] %s\n", netns ? "private network namespace, loopback only" : "host loopback");
+  std::printf("[ network ] %s\n",
+              netns ? "private network namespace, loopback only" : "host loopback");
   DdsDef def = make_def(2, {0, 1}, kRobots);
   def.R = kR;
   DdsTransport a(def);
@@ -270,7 +275,8 @@ TEST(DdsTransport, TwoProcessesUnicastBroadcastRangeAndNoLoss) {
   const auto deadline = Clock::now() + std::chrono::seconds(10);
   while (inbox.empty() && Clock::now() < deadline) {
     a.send(0, 2, ping);
-    pump({&a}, [&] { return !inbox.empty(); }, 0.1);
+    pump(
+        {&a}, [&] { return !inbox.empty(); }, 0.1);
   }
   ASSERT_FALSE(inbox.empty()) << "no echo from the peer process: " << peer.err();
   Message want = ping;
@@ -354,8 +360,10 @@ TEST(DdsTransport, TwoProcessesUnicastBroadcastRangeAndNoLoss) {
   // B: robot 3 heard only the broadcast after its move; five copies out of range (0->3 and
   // 1->2 unicasts, 0's first broadcast at 3, 1's broadcast at 2 and 3).
   unsigned long long r2 = 0, r3 = 0, oor = 0, unknown = 0;
-  ASSERT_EQ(std::sscanf(peer.out().c_str(), "peer r2=%llu r3=%llu out_of_range=%llu unknown_position=%llu",
-                        &r2, &r3, &oor, &unknown), 4)
+  ASSERT_EQ(std::sscanf(peer.out().c_str(),
+                        "peer r2=%llu r3=%llu out_of_range=%llu unknown_position=%llu", &r2, &r3,
+                        &oor, &unknown),
+            4)
       << peer.out();
   EXPECT_EQ(r3, 1u);
   EXPECT_EQ(oor, 5u);
@@ -366,7 +374,8 @@ TEST(DdsTransport, TwoProcessesUnicastBroadcastRangeAndNoLoss) {
 
 // ---- (c) bad configurations, missing peers ----------------------------------------------------
 
-void expect_input_error_naming(const DdsDef& def, const std::string& file, const std::string& what) {
+void expect_input_error_naming(const DdsDef& def, const std::string& file,
+                               const std::string& what) {
   try {
     DdsTransport t(def);
     ADD_FAILURE() << "no error for " << file;
@@ -388,7 +397,8 @@ TEST(DdsTransport, BadConfigFileNamesTheFile) {
   expect_input_error_naming(def, def.config_file, "not a Cyclone DDS XML configuration");
 
   def.config_file = (dir / "bogus.xml").string();
-  std::ofstream(def.config_file) << "<CycloneDDS><Domain><NoSuchElement>1</NoSuchElement></Domain></CycloneDDS>\n";
+  std::ofstream(def.config_file)
+      << "<CycloneDDS><Domain><NoSuchElement>1</NoSuchElement></Domain></CycloneDDS>\n";
   expect_input_error_naming(def, def.config_file, "rejected");
 
   // A valid file is used as given (here: the built-in text), and a second transport of the same
