@@ -262,5 +262,45 @@ TEST(Decentralized, TotalLossCancelsEveryStep) {
   }
 }
 
+// Thesis Alg. 3 takes the first DEPTH message to arrive as the parent, so the tree (and the path)
+// would depend on latencies. Ours chooses parents once depths are final, by (heuristic, id): the
+// same steps under five network seeds with widely spread latencies (uniform 0-5 ms), where the
+// delivery order, and so the simulated convergence time, differs from seed to seed.
+TEST(Decentralized, ParentTieBreakIgnoresArrivalOrder) {
+  Site<2>& st = site<2>("thesis-dense", 2);
+  const RobotDef robot{st.g.r, 1.0};
+  PlacementDef pd;
+  pd.count = 40;
+  pd.seed = 3;
+  const std::vector<Vec<2>> start = place_robots<2>(pd, st.g.start, st.g.R, robot, *st.env);
+  PlannerDef def;
+  def.R = st.g.R;
+  def.delta = std::max(st.g.r, 0.15 * st.g.R);
+  std::vector<std::vector<int>> paths_of_first;
+  std::vector<double> converge;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    DecentralizedDef dd;
+    dd.net.latency = parse_latency("uniform:0:5");
+    dd.net.seed = seed;
+    DecentralizedPlanner<2> dec(def, robot, *st.env, dd);
+    dec.set_heuristic(st.h.get());
+    std::vector<Vec<2>> pos = start;
+    std::vector<std::vector<int>> paths;
+    double sim = 0;
+    for (int s = 0; s < 15; ++s) {
+      const StepPlan<2> b = dec.plan(pos);
+      ASSERT_EQ(b.status, PlanStatus::Moved);
+      paths.push_back(b.path);
+      sim += b.net.converge_sim_ms;
+      pos = apply(pos, b);
+    }
+    if (paths_of_first.empty()) paths_of_first = paths;
+    EXPECT_EQ(paths, paths_of_first) << "network seed " << seed;
+    converge.push_back(sim);
+  }
+  std::sort(converge.begin(), converge.end());
+  EXPECT_LT(converge.front(), converge.back());  // the seeds really deliver differently
+}
+
 }  // namespace
 }  // namespace ripsnav
