@@ -306,6 +306,20 @@ struct Agent<D>::Impl {
   }
   bool flags_sent_ = false;
 
+  // Obstacle answers of last epoch's edges: obstacles do not move, so an edge whose two ends are
+  // where they were keeps its sight and swept clearance (a real robot would not re-scan either).
+  struct EdgeMemo {
+    int id;
+    Vec<D> self, other;
+    bool sight, swept;
+  };
+  std::vector<EdgeMemo> memo, memo_next;
+  const EdgeMemo* recall(int j, const Vec<D>& other) const {
+    auto it = std::lower_bound(memo.begin(), memo.end(), j, [](const EdgeMemo& a, int b) { return a.id < b; });
+    if (it == memo.end() || it->id != j || it->self != pos || it->other != other) return nullptr;
+    return &*it;
+  }
+
   // My half of each edge's facts: sight (no obstacle, no known body within r), swept clearance,
   // and 2r clearance from every known body. Bodies that matter lie within R of an endpoint.
   void send_flags() {
@@ -313,11 +327,16 @@ struct Agent<D>::Impl {
     const double r = def.robot.radius;
     std::vector<int> ids;
     std::vector<std::uint8_t> fl;
+    memo_next.clear();
     for (Nbr& w : nbrs) {
       std::uint8_t f = 0;
-      if (sensor.sight_clear(pos, w.p) && !known_body_near(pos, w.p, r, false, id, w.id)) {
+      const EdgeMemo* m = recall(w.id, w.p);
+      const bool sight = m ? m->sight : sensor.sight_clear(pos, w.p);
+      const bool swept = m ? m->swept : sight && sensor.swept_clear(pos, w.p);
+      if (sight) memo_next.push_back({w.id, pos, w.p, sight, swept});
+      if (sight && !known_body_near(pos, w.p, r, false, id, w.id)) {
         f |= kLos;
-        if (sensor.swept_clear(pos, w.p)) {
+        if (swept) {
           f |= kClear;
           if (!known_body_near(pos, w.p, 2 * r, true, id, w.id)) f |= kPushOk;
         }
@@ -326,6 +345,7 @@ struct Agent<D>::Impl {
       ids.push_back(w.id);
       fl.push_back(f);
     }
+    memo.swap(memo_next);
     const int total = std::max<int>(1, static_cast<int>((ids.size() + 7) / 8));
     for (int c = 0; c < total; ++c) {
       Message m = msg(Stage::Discover, kFlags);
