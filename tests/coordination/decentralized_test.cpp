@@ -181,11 +181,19 @@ void random_configurations(int count, std::uint64_t seed, int steps, int& compar
   }
 }
 
+// The full 200 in the normal build; under the sanitizers (CI stage 2, ~10x slower) a seeded
+// quarter of them, the same code paths.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kConfigDivisor = 4;
+#else
+constexpr int kConfigDivisor = 1;
+#endif
+
 TEST(Decentralized, DifferentialTwoHundredRandomConfigurations) {
   int compared = 0;
-  random_configurations<2>(160, 11, 12, compared);
-  random_configurations<3>(40, 12, 12, compared);
-  EXPECT_GT(compared, 200 * 6);  // most configurations move for many steps
+  random_configurations<2>(160 / kConfigDivisor, 11, 12, compared);
+  random_configurations<3>(40 / kConfigDivisor, 12, 12, compared);
+  EXPECT_GT(compared, 200 / kConfigDivisor * 6);  // most configurations move for many steps
 }
 
 // Loss and duplication only delay or cancel a step: every step the runtime finishes decides what
