@@ -105,7 +105,8 @@ int explain_dim(const ExplainOptions& o, const Scenario& s, const WorldOf<D>& wo
   } else {
     out << "result: " << to_string(plan.kind) << " frontier " << pt<D>(plan.frontier) << " of simplex";
     for (const int v : plan.simplex) out << " " << v;
-    out << ", tail " << plan.tail << ", path (tail -> head):";
+    out << ", tail " << plan.tail << (plan.bridge ? " (bridge: joins motion-clear components, no progress test)" : "")
+        << ", path (tail -> head):";
     for (const int v : plan.path) out << " " << v;
     out << "\nmoves in execution order:\n";
     for (const auto& mv : plan.moves) out << "  robot " << mv.robot << " " << pt<D>(mv.from) << " -> " << pt<D>(mv.to) << "\n";

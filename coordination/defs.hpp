@@ -28,6 +28,10 @@ struct PlannerDef {
   // Also at half that distance: in a winding passage the point R - delta ahead is often inside an
   // obstacle while a shorter step still fits (on thesis-dense, teams stalled in such passages).
   bool degenerate_short_ring = true;
+  // At a fixed point of a team whose motion-clear graph has several components (they are linked
+  // only by sensing edges a body cannot travel), a candidate whose viewers lie in two or more of
+  // them may be used without the progress test: its push joins the components (README, "Bridge").
+  bool bridge_components = true;
 };
 
 }  // namespace ripsnav

@@ -478,6 +478,8 @@ MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const 
       sink.event(std::string(R"({"event":")") + (deg ? "corridor_entered" : "corridor_left") +
                  R"(","step":)" + std::to_string(step) + R"(,"kind":")" + to_string(plan.kind) + "\"}");
     }
+    if (plan.bridge)
+      sink.event(R"({"event":"bridge","step":)" + std::to_string(step) + "}");
     before = team.pos;
     for (const Move<D>& mv : plan.moves) {
       team.apos[static_cast<std::size_t>(mv.robot)] = mv.to;

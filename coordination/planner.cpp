@@ -348,6 +348,9 @@ bool Planner<D>::push_clear(std::span<const Vec<D>> pos, const std::vector<int>&
 template <int D>
 Reject Planner<D>::find_tail(std::span<const Vec<D>> pos, const Candidate& c,
                              const std::vector<int>& viewers, StepPlan<D>& plan) {
+  // A bridge needs a tree of the motion-clear graph: a leaf of a spanning tree is no cut vertex
+  // of it, so removing the tail cannot split what the node joins.
+  if (bridging_) return tail_in(motion_, pos, c, viewers, plan);
   const Reject first = tail_in(push_, pos, c, viewers, plan);
   if (first == Reject::None || push_edges_.size() == motion_edges_.size()) return first;
   const Reject second = tail_in(motion_, pos, c, viewers, plan);
@@ -370,6 +373,17 @@ Reject Planner<D>::tail_in(const CsrGraph& g, std::span<const Vec<D>> pos, const
       return a < b;
     });
     if (leaves_.size() > 1) leaves_.erase(leaves_.begin() + 1, leaves_.end());
+  } else if (bridging_) {
+    // No progress is possible; the push's cost h(node) - h(tail) is smallest for the leaf
+    // farthest from the goal.
+    for (int i = 0; i < n; ++i)
+      if (tree_.is_leaf[static_cast<std::size_t>(i)]) leaves_.push_back(i);
+    std::sort(leaves_.begin(), leaves_.end(), [&](int a, int b) {
+      if (hk_[a] != hk_[b]) return hk_[a] > hk_[b];
+      const int da = tree_.depth[static_cast<std::size_t>(a)], db = tree_.depth[static_cast<std::size_t>(b)];
+      if (da != db) return da > db;
+      return a < b;
+    });
   } else {
     for (int i = 0; i < n; ++i)
       if (tree_.is_leaf[static_cast<std::size_t>(i)]) leaves_.push_back(i);
@@ -385,7 +399,7 @@ Reject Planner<D>::tail_in(const CsrGraph& g, std::span<const Vec<D>> pos, const
   int tried = 0;
   std::vector<int> path;
   for (const int leaf : leaves_) {
-    if (!(hk_[static_cast<std::size_t>(leaf)] > hf + pdef_.eta)) continue;
+    if (!bridging_ && !(hk_[static_cast<std::size_t>(leaf)] > hf + pdef_.eta)) continue;
     if (pdef_.tail == TailRule::Deepest && is_cut_[static_cast<std::size_t>(leaf)]) continue;
     any_progress = true;
     if (++tried > pdef_.max_leaves) break;
@@ -403,10 +417,19 @@ Reject Planner<D>::tail_in(const CsrGraph& g, std::span<const Vec<D>> pos, const
       if (v >= 0) plan.simplex.push_back(v);
     plan.viewers = viewers;
     plan.tail = leaf;
+    plan.bridge = bridging_;
     plan.path = path;
     return Reject::None;
   }
   return any_progress ? Reject::PushBlocked : Reject::NoProgress;
+}
+
+template <int D>
+bool Planner<D>::spans_components(const std::vector<int>& viewers) const {
+  for (const int v : viewers)
+    if (motion_label_[static_cast<std::size_t>(v)] != motion_label_[static_cast<std::size_t>(viewers.front())])
+      return true;
+  return false;
 }
 
 template <int D>
@@ -451,7 +474,12 @@ bool Planner<D>::try_kind(std::span<const Vec<D>> pos, std::vector<Candidate>& c
     } else {
       ++plan.candidates_examined;
       why = feasible(pos, c, viewers);
-      if (why == Reject::None && !may_progress(c, viewers)) why = Reject::NoProgress;
+      // The bridge pass looks only at candidates whose viewers lie in several motion components.
+      if (bridging_ && (why != Reject::None || !spans_components(viewers))) {
+        --plan.candidates_examined;
+        continue;
+      }
+      if (why == Reject::None && !bridging_ && !may_progress(c, viewers)) why = Reject::NoProgress;
       if (why == Reject::None) {
         ++searched;
         why = find_tail(pos, c, viewers, plan);
@@ -487,10 +515,29 @@ StepPlan<D> Planner<D>::plan(std::span<const Vec<D>> pos, bool record) {
     lap(PlanPhase::Search);
     lap_plan_ = nullptr;
   };
+  const bool may_bridge =
+      pdef_.bridge_components && pdef_.tail == TailRule::Deepest && comp_best_.size() > 1;
+  std::vector<Candidate> fence_cands;
+  if (may_bridge) fence_cands = cands;
   if (try_kind(pos, cands, record, plan)) return done(), plan;
   for (int k = D - 2; k >= 0; --k) {
     degenerate_candidates(pos, k, cands);
     if (try_kind(pos, cands, record, plan)) return done(), plan;
+  }
+  // Bridge (README, "Bridge"): no candidate makes progress, but the motion-clear graph has several
+  // components, so some robots can never be reached by a push. A candidate whose viewers lie in
+  // two or more of them joins them: its node keeps swept-clear, body-free lines to those viewers.
+  // The tail is a leaf of a motion-clear tree (not a cut vertex of the sensing graph, as always)
+  // and needs no progress; afterwards those components are one and pushes can reach their robots.
+  if (may_bridge) {
+    bridging_ = true;
+    bool found = try_kind(pos, fence_cands, record, plan);
+    for (int k = D - 2; k >= 0 && !found; --k) {
+      degenerate_candidates(pos, k, cands);
+      found = try_kind(pos, cands, record, plan);
+    }
+    bridging_ = false;
+    if (found) return done(), plan;
   }
   plan.status = PlanStatus::FixedPoint;
   done();

@@ -1,7 +1,9 @@
 // One centralized planning step (thesis Ch. 4 with the project's fixes):
 //  sense -> frontier candidates (fence, then degenerate k = d-2 .. 0) -> for each candidate in the
 //  total order: feasibility, BFS hop tree of the extended motion-clear graph, first qualifying
-//  leaf as tail -> sequential push checked for bodies of radius r.
+//  leaf as tail -> sequential push checked for bodies of radius r. When nothing progresses and the
+//  motion-clear graph has several components, a bridge pass (README, "Bridge") tries candidates
+//  whose viewers lie in two or more of them, without the progress test.
 #pragma once
 #include <array>
 #include <chrono>
@@ -65,6 +67,9 @@ struct StepPlan {
   std::vector<int> simplex;   // fence / degenerate simplex of the frontier node
   std::vector<int> viewers;   // its robots that link to the node
   int tail = -1;
+  // A bridge step: no candidate made progress, and this one's viewers lie in several motion
+  // components; its tail was chosen without the progress test (README, "Bridge").
+  bool bridge = false;
   std::vector<int> path;          // tail, ..., head
   std::vector<Move<D>> moves;     // execution order: head first, tail last
   // Pre-step facts, for steps.csv and explain.
@@ -121,6 +126,7 @@ class Planner {
   bool may_progress(const Candidate& c, const std::vector<int>& viewers) const;
   bool try_kind(std::span<const Vec<D>> pos, std::vector<Candidate>& cands, bool record,
                 StepPlan<D>& plan);
+  bool spans_components(const std::vector<int>& viewers) const;
 
   PlannerDef pdef_;
   RobotDef rdef_;
@@ -143,6 +149,7 @@ class Planner {
   HopTree tree_;
   std::vector<int> leaves_;
   std::vector<std::uint8_t> moved_;
+  bool bridging_ = false;  // the bridge pass of plan(): no progress test, motion-clear trees only
   // Last step's edges and their facts (bit 0 sight, 1 swept-clear, 2 push-clear), reused for
   // edges that nothing moved near (sense()).
   std::vector<Vec<D>> prev_pos_, changed_pts_;

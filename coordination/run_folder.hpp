@@ -11,8 +11,8 @@
 //   which events changed the team and nothing moved (the mission then ended) has frontier_kind
 //   `none`, empty frontier coordinates and tail -1.
 // events.jsonl: one JSON object per line, "event" first: start, fail, insert, insert_refused,
-//   goal, partitioned, no_active_robots, corridor_entered / corridor_left, gathered, fixed_point,
-//   oscillation, violation, termination.
+//   goal, partitioned, no_active_robots, corridor_entered / corridor_left, bridge, gathered,
+//   fixed_point, oscillation, violation, termination.
 #pragma once
 #include <cstdio>
 #include <memory>

@@ -178,6 +178,43 @@ TEST(Planner, FixedPointWhenNoLeafProgresses) {
 }
 
 
+// Two chains leave a junction J1 = (-4, 0), J2 = (4, 0) straight towards a far goal; a box lies
+// 0.5 below the segment J1-J2, so it is a sensing edge (sight clear) but not motion-clear. Each
+// chain's only non-cut robot is its top end, the root of every tree that could lift it: no
+// candidate progresses. The fence node of {J1, J2} is seen by both along swept-clear lines: the
+// bridge pass pushes one chain one hop back into it, and the motion-clear graph becomes one.
+TEST(Planner, BridgeJoinsMotionComponentsAtAFixedPoint) {
+  const World2 world = World2::create(Aabb2{{-50, -50}, {50, 1050}},
+                                      {Polygon{{{-2, -5}, {2, -5}, {2, -0.5}, {-2, -0.5}}, {}}}, "test");
+  WorldEnvironment<2> env(world, 1.0, 10.0);
+  const std::vector<Vec2> pos{{-4, 0}, {-10, 6}, {-10, 14.5}, {-10, 23},   // J1, a1, a2, X
+                              {4, 0},  {10, 6},  {10, 14.5},  {10, 23}};   // J2, b1, b2, E
+  auto h = make_euclidean<2>(Vec2(0, 1000));
+  PlannerDef off = def2();
+  off.bridge_components = false;
+  Planner<2> without(off, RobotDef{}, env);
+  without.set_heuristic(h.get());
+  const auto stuck = without.plan(pos, true);
+  EXPECT_EQ(stuck.status, PlanStatus::FixedPoint);
+  EXPECT_EQ(stuck.motion_components, 2);
+
+  Planner<2> planner(def2(), RobotDef{}, env);
+  planner.set_heuristic(h.get());
+  const auto plan = planner.plan(pos);
+  ASSERT_EQ(plan.status, PlanStatus::Moved);
+  EXPECT_TRUE(plan.bridge);
+  EXPECT_EQ(plan.kind, FrontierKind::Fence);
+  EXPECT_EQ(plan.simplex, (std::vector<int>{0, 4}));
+  EXPECT_EQ(plan.tail, 3);  // X and E tie on heuristic and depth; the smaller id
+  EXPECT_EQ(plan.path, (std::vector<int>{3, 2, 1, 0}));
+  EXPECT_TRUE(push_is_body_safe<2>(pos, plan, 1.0));
+  const auto next = apply<2>(pos, plan);
+  EXPECT_EQ(comm_components<2>(next, 10), 1);
+  Planner<2> fresh(def2(), RobotDef{}, env);
+  fresh.set_heuristic(h.get());
+  EXPECT_EQ(fresh.plan(next).motion_components, 1);
+}
+
 // The planner reuses last step's edge facts, fences and complex (incremental sense). A planner
 // kept across a mission must decide exactly what a fresh planner decides on the same positions.
 template <int D>
