@@ -47,8 +47,9 @@ enum Mt : std::int32_t {
   kReady,
 };
 // Rounds on the aggregation tree.
-enum Rk : int { kQuery = 1, kCheck, kBfs, kTreeRound, kCap, kDecide };
+enum Rk : int { kQuery = 1, kCheck, kBfs, kTreeRound, kCap, kDecide, kLabel, kCount };
 constexpr int kMotion = 0, kPush = 1;  // the two hop-tree graphs
+constexpr int kLabels = 2;             // the motion-component flood (its value is a label)
 constexpr std::uint8_t kLos = 1, kClear = 2, kPushOk = 4;
 constexpr int kInf = INT_MAX;
 // CHECK witness bits.
@@ -70,11 +71,18 @@ void unpack_key(std::int32_t v, CandidateKey& k) {
 }
 
 // Leaf order of the tail search: deeper first, then farther from the goal, then lower id.
+// The bridge pass (planner.cpp) orders by the heuristic first: farther from the goal, deeper, id.
 struct LeafKey {
   int depth = 0;
   double h = 0;
   int id = -1;
+  bool bridge = false;
   bool before(const LeafKey& o) const {
+    if (bridge) {
+      if (h != o.h) return h > o.h;
+      if (depth != o.depth) return depth > o.depth;
+      return id < o.id;
+    }
     if (depth != o.depth) return depth > o.depth;
     if (h != o.h) return h > o.h;
     return id < o.id;
@@ -184,7 +192,11 @@ struct Agent<D>::Impl {
 
   Current cur;
   int viewers = 0, head_block = 0, anchors = 0;
-  Bfs bfs[2];
+  Bfs bfs[3];  // motion, push, motion-component labels
+  int mlabel = -1;  // my motion component: the least id in it (bridge pass only)
+  bool bridging = false;  // every robot: the current rounds belong to the bridge pass
+  int slot_labels[3] = {-1, -1, -1};
+  int count_acc = 0;
   Tree tree[2];
 
   // Stage 5
@@ -266,6 +278,8 @@ struct Agent<D>::Impl {
     for (Bfs& b : bfs) b = Bfs{};
     for (Tree& t : tree) t = Tree{};
     for (auto& pp : pending_parent) pp.clear();
+    bridging = false;
+    mlabel = -1;
     down_parts.clear();
     round_kind = 0;
     round_started = false;
@@ -772,7 +786,9 @@ struct Agent<D>::Impl {
         for (Tree& t : tree) t = Tree{};
         for (auto& pp : pending_parent) pp.clear();
         for (int g = 0; g < 2; ++g) bfs[g].nd.assign(graph_nbrs[g].size(), kInf);
+        for (int& l : slot_labels) l = -1;
         check_bits = witness();
+        if (bridging && my_slot() >= 0) slot_labels[my_slot()] = mlabel;
         own_ready = true;
         break;
       case kBfs: {
@@ -789,19 +805,21 @@ struct Agent<D>::Impl {
       }
       case kTreeRound:
         round_graph = m.ids[0];
+        bridging = m.ids[1] != 0;
         t_best.reset();
         t_count = 0;
         tree_start(round_graph);
         break;
       case kCap:
         round_graph = m.ids[0];
-        cap_key = LeafKey{m.ids[1], m.values[0], m.ids[2]};
+        bridging = m.values[1] != 0;
+        cap_key = LeafKey{m.ids[1], m.values[0], m.ids[2], bridging};
         cap_count = 0;
         {
           const Tree& t = tree[round_graph];
           const Bfs& b = bfs[round_graph];
-          if (t.active && t.leaf_known && t.children == 0 && progress_noncut() &&
-              LeafKey{b.depth, hv, id}.before(cap_key))
+          if (t.active && t.leaf_known && t.children == 0 && tail_candidate() &&
+              LeafKey{b.depth, hv, id, bridging}.before(cap_key))
             cap_count = 1;
         }
         own_ready = true;
@@ -809,6 +827,15 @@ struct Agent<D>::Impl {
       case kDecide:
         own_ready = true;
         if (m.ids[0] == 1 && m.ids[1] == id) start_path(m.ids[2]);
+        break;
+      case kLabel:
+        bridging = true;
+        label_start();
+        break;
+      case kCount:
+        mlabel = bfs[kLabels].depth;  // the flood has ended: final
+        count_acc = mlabel == id ? 1 : 0;
+        own_ready = true;
         break;
     }
     maybe_up();
@@ -826,6 +853,9 @@ struct Agent<D>::Impl {
     return -1;
   }
   bool progress_noncut() const { return !is_cut && hv > cur.key.key + def.planner.eta; }
+  // A leaf the tail search examines: progressing and not a cut vertex; in the bridge pass any
+  // leaf that is not a cut vertex.
+  bool tail_candidate() const { return bridging ? !is_cut : progress_noncut(); }
 
   // What this robot witnesses about the candidate: its own body, its own sensing edges, its own
   // sight to the node when it is a vertex, and whether it anchors the node.
@@ -885,12 +915,16 @@ struct Agent<D>::Impl {
           }
         }
         break;
-      case kCheck: check_bits |= m.ids[0]; break;
+      case kCheck:
+        check_bits |= m.ids[0];
+        for (int q = 0; q < 3; ++q) slot_labels[q] = std::max(slot_labels[q], m.ids[static_cast<std::size_t>(1 + q)]);
+        break;
+      case kCount: count_acc += m.ids[0]; break;
       case kBfs: bfs_capable = bfs_capable || m.ids[0] != 0; break;
       case kTreeRound:
         t_count += m.ids[2];
         if (m.ids[0] > 0) {
-          const LeafKey k{m.ids[0], m.values[0], m.ids[1]};
+          const LeafKey k{m.ids[0], m.values[0], m.ids[1], bridging};
           if (!t_best || k.before(*t_best)) t_best = k;
         }
         break;
@@ -916,7 +950,11 @@ struct Agent<D>::Impl {
       m.ids[4] = round;
       m.ids[3] = round_kind;
       switch (round_kind) {
-        case kCheck: m.ids[0] = check_bits; break;
+        case kCheck:
+          m.ids[0] = check_bits;
+          for (int q = 0; q < 3; ++q) m.ids[static_cast<std::size_t>(1 + q)] = slot_labels[q];
+          break;
+        case kCount: m.ids[0] = count_acc; break;
         case kBfs: m.ids[0] = bfs_capable ? 1 : 0; break;
         case kTreeRound:
           m.ids[2] = t_count;
@@ -937,6 +975,12 @@ struct Agent<D>::Impl {
   // ---------------------------------------------------------------- root controller
   void next_query() {
     if (ki >= D) {
+      // Would-be fixed point: the bridge pass (planner.cpp) when the motion-clear graph has
+      // several components; first label them (least id), then count them.
+      if (!bridging && def.planner.bridge_components && def.planner.tail == TailRule::Deepest) {
+        root_round(kLabel, {down_msg(kLabel)});
+        return;
+      }
       decide_fixed();
       return;
     }
@@ -967,6 +1011,19 @@ struct Agent<D>::Impl {
   }
   void round_done() {
     switch (round_kind) {
+      case kLabel:
+        root_round(kCount, {down_msg(kCount)});
+        return;
+      case kCount:
+        if (count_acc <= 1) {
+          decide_fixed();
+          return;
+        }
+        ki = 0;  // the bridge pass: every kind again, its own candidate cap
+        has_last = false;
+        searched = 0;
+        next_query();
+        return;
       case kQuery: {
         if (!q_best) {
           next_kind();
@@ -987,10 +1044,31 @@ struct Agent<D>::Impl {
         viewers = vmask;
         head_block = (check_bits >> kHeadShift) & 7;
         anchors = (check_bits >> kAnchorShift) & 7;
+        if (bridging) {
+          // Only candidates whose viewers lie in two or more motion components, and only those
+          // count against the cap.
+          int first = -1;
+          bool spans = false;
+          for (int q = 0; q < 3; ++q) {
+            if (!(viewers >> q & 1)) continue;
+            if (first < 0) first = slot_labels[q];
+            else spans = spans || slot_labels[q] != first;
+          }
+          if (!spans) {
+            reject_current();
+            return;
+          }
+          ++searched;
+        }
         bfs_round(kMotion);
         return;
       }
       case kBfs:
+        if (round_graph == kMotion && bridging) {  // motion-clear trees only, no progress test
+          graphs_left = {kMotion};
+          tree_round(kMotion);
+          return;
+        }
         if (round_graph == kMotion) {
           if (!bfs_capable) {  // no tail can progress in the viewers' motion components
             reject_current();
@@ -1015,6 +1093,7 @@ struct Agent<D>::Impl {
           m.ids[1] = t_best->depth;
           m.ids[2] = t_best->id;
           m.values[0] = t_best->h;
+          m.values[1] = bridging ? 1 : 0;
           root_round(kCap, {m});
           return;
         }
@@ -1037,6 +1116,7 @@ struct Agent<D>::Impl {
   void tree_round(int g) {
     Message m = down_msg(kTreeRound);
     m.ids[0] = g;
+    m.ids[1] = bridging ? 1 : 0;
     root_round(kTreeRound, {m});
   }
   void tree_result(bool found) {
@@ -1056,7 +1136,7 @@ struct Agent<D>::Impl {
     std::vector<int> vs;
     for (int s = 0; s < cur.nv; ++s)
       if (viewers >> s & 1) vs.push_back(cur.key.simplex[static_cast<std::size_t>(s)]);
-    act.decided(epoch, tail, cur.key, cur.p, vs, examined);
+    act.decided(epoch, tail, cur.key, cur.p, vs, examined, bridging);
     Message m = down_msg(kDecide);
     m.ids[0] = 1;
     m.ids[1] = tail;
@@ -1064,7 +1144,7 @@ struct Agent<D>::Impl {
     root_round(kDecide, {m});
   }
   void decide_fixed() {
-    act.decided(epoch, -1, CandidateKey{}, Vec<D>::Zero(), {}, examined);
+    act.decided(epoch, -1, CandidateKey{}, Vec<D>::Zero(), {}, examined, false);
     Message m = down_msg(kDecide);
     m.ids[0] = 0;
     root_round(kDecide, {m});
@@ -1077,8 +1157,24 @@ struct Agent<D>::Impl {
     m.ids[0] = b.depth;
     m.ids[3] = g;
     m.ids[4] = cur.serial;
-    b.deficit += static_cast<int>(graph_nbrs[g].size());
-    if (!graph_nbrs[g].empty()) net.broadcast_to(m, graph_nbrs[g]);
+    const auto& gn = flood_nbrs(g);
+    b.deficit += static_cast<int>(gn.size());
+    if (!gn.empty()) net.broadcast_to(m, gn);
+  }
+  const std::vector<int>& flood_nbrs(int g) const { return graph_nbrs[g == kLabels ? kMotion : g]; }
+  // Every robot starts the label flood as its own root with its id.
+  // (A neighbour's flood may have engaged us already: then our start is part of its computation.)
+  void label_start() {
+    Bfs& b = bfs[kLabels];
+    const bool was_idle = b.ds_parent == -2;
+    if (id < b.depth) {
+      b.depth = id;
+      bfs_send(kLabels);
+    }
+    if (was_idle) b.ds_parent = -1;
+    else b.root_done = true;
+    bfs_try_finish(kLabels);
+    if (b.root_done) own_ready = true;
   }
   bool capable_here(int g) const { return g == kMotion && bfs[g].depth != kInf && progress_noncut(); }
   void bfs_start_root(int g) {
@@ -1101,6 +1197,11 @@ struct Agent<D>::Impl {
     b.ds_parent = -2;
     if (parent == -1) {
       b.root_done = true;
+      if (g == kLabels && round_kind == kLabel && !own_ready) {
+        own_ready = true;
+        maybe_up();
+        return;
+      }
       if (round_kind == kBfs && round_graph == g && !own_ready) {
         bfs_capable = bfs_capable || b.capable;
         own_ready = true;
@@ -1117,14 +1218,18 @@ struct Agent<D>::Impl {
   void on_depth(const Message& m) {
     if (m.ids[4] != cur.serial) return;
     const int g = m.ids[3];
-    const int k = index_of(graph_nbrs[g], m.sender);
+    const int k = index_of(flood_nbrs(g), m.sender);
     if (k < 0) return;  // not an edge of this graph
     Bfs& b = bfs[g];
-    int& nd = b.nd[static_cast<std::size_t>(k)];
-    nd = std::min(nd, m.ids[0]);
+    // Hop depths grow by one per edge; labels travel unchanged (least id wins).
+    const int offer = g == kLabels ? m.ids[0] : m.ids[0] + 1;
+    if (g != kLabels) {
+      int& nd = b.nd[static_cast<std::size_t>(k)];
+      nd = std::min(nd, m.ids[0]);
+    }
     const bool idle = b.ds_parent == -2;
-    if (m.ids[0] + 1 < b.depth) {
-      b.depth = m.ids[0] + 1;
+    if (offer < b.depth) {
+      b.depth = offer;
       bfs_send(g);
     }
     if (idle) {
@@ -1249,14 +1354,14 @@ struct Agent<D>::Impl {
       net.broadcast_to(m, t.child_ids);
     }
     if (round_kind != kTreeRound || round_graph != g || own_ready || !t.leaf_known) return;
-    if (t.children == 0 && progress_noncut()) {
+    if (t.children == 0 && tail_candidate()) {
       if (!t.path_ok) return;  // wait for the path's clearance
       ++t_count;
       const int slot = my_slot();
       const bool alone = bfs[g].depth == 1;
       const bool anchored = !alone || (viewers & ~(1 << slot)) != 0 || (anchors >> slot & 1);
       if (*t.path_ok && anchored) {
-        const LeafKey k{bfs[g].depth, hv, id};
+        const LeafKey k{bfs[g].depth, hv, id, bridging};
         if (!t_best || k.before(*t_best)) t_best = k;
       }
     }

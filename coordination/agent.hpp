@@ -84,7 +84,7 @@ class Actuator {
   virtual void start_push(int head, std::uint64_t epoch) = 0;
   // The root's outcome of epoch e: the frontier and tail, or a fixed point (tail = -1).
   virtual void decided(std::uint64_t epoch, int tail, const CandidateKey& key, const Vec<D>& f,
-                       std::span<const int> viewers, int candidates_examined) = 0;
+                       std::span<const int> viewers, int candidates_examined, bool bridge) = 0;
 };
 
 struct AgentDef {

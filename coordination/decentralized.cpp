@@ -103,6 +103,7 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
   Vec<D> f_ = Vec<D>::Zero();
   std::map<int, Move<D>> committed_;
   std::vector<int> viewers_;
+  bool bridge_ = false;
 
   Impl(const PlannerDef& p, const RobotDef& r, Environment<D>& e, const DecentralizedDef& d)
       : pdef(p), rdef(r), env(e), def(d) {
@@ -116,8 +117,9 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
     if (e == epoch) head_ = head;
   }
   void decided(std::uint64_t e, int tail, const CandidateKey& key, const Vec<D>& f,
-               std::span<const int> viewers, int examined) override {
+               std::span<const int> viewers, int examined, bool bridge) override {
     if (e != epoch) return;
+    bridge_ = bridge;
     viewers_.assign(viewers.begin(), viewers.end());
     decided_ = true;
     tail_ = tail;
@@ -217,6 +219,7 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
       if (v >= 0) plan.simplex.push_back(v);
     plan.tail = tail_;
     plan.viewers = viewers_;
+    plan.bridge = bridge_;
     for (auto it = moves.rbegin(); it != moves.rend(); ++it) plan.path.push_back(it->robot);
     plan.moves = std::move(moves);
     return plan;

@@ -310,5 +310,37 @@ TEST(Decentralized, ParentTieBreakIgnoresArrivalOrder) {
   EXPECT_LT(converge.front(), converge.back());  // the seeds really deliver differently
 }
 
+// The bridge pass (planner.cpp) in the decentralized form: motion components labelled by a
+// least-id flood, counted by a convergecast, then the candidates again with the bridge's rules.
+// The planner test's map: two motion-clear chains joined only by a sight line over a block.
+TEST(Decentralized, BridgePassEqualsCentralized) {
+  const World2 world = World2::create(Aabb2{{-50, -50}, {50, 1050}},
+                                      {Polygon{{{-2, -5}, {2, -5}, {2, -0.5}, {-2, -0.5}}, {}}}, "test");
+  WorldEnvironment<2> env(world, 1.0, 10.0);
+  std::vector<Vec2> pos{{-4, 0}, {-10, 6}, {-10, 14.5}, {-10, 23}, {4, 0}, {10, 6}, {10, 14.5}, {10, 23}};
+  auto h = make_euclidean<2>(Vec2(0, 1000));
+  PlannerDef def;
+  def.R = 10;
+  def.delta = 1.5;
+  Planner<2> central(def, RobotDef{}, env);
+  central.set_heuristic(h.get());
+  for (const char* latency : {"const:0", "uniform:0:5"}) {
+    DecentralizedDef dd;
+    dd.net.latency = parse_latency(latency);
+    DecentralizedPlanner<2> dec(def, RobotDef{}, env, dd);
+    dec.set_heuristic(h.get());
+    const StepPlan<2> a = central.plan(pos);
+    const StepPlan<2> b = dec.plan(pos);
+    ASSERT_EQ(a.status, PlanStatus::Moved);
+    ASSERT_TRUE(a.bridge);
+    EXPECT_EQ(b.status, PlanStatus::Moved) << latency;
+    EXPECT_TRUE(b.bridge) << latency;
+    EXPECT_EQ(b.key, a.key);
+    EXPECT_EQ(b.tail, a.tail);
+    EXPECT_EQ(b.path, a.path);
+    EXPECT_GT(b.net.by_stage[static_cast<std::size_t>(Stage::Tail)], 0u);
+  }
+}
+
 }  // namespace
 }  // namespace ripsnav
