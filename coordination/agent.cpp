@@ -445,6 +445,24 @@ struct Agent<D>::Impl {
     std::sort(owned[k].begin(), owned[k].end(), [](const Cand& a, const Cand& b) { return a.key < b.key; });
   }
 
+  // What the owner can rule out alone, so that such a candidate never costs a round: the body
+  // does not fit, a body it hears is within 2r, one of its own sensing edges passes within r, or
+  // (a one-vertex simplex: the owner is the only possible viewer) it cannot see the node. Each is
+  // one of the CHECK round's rejections, decided on a subset of the same facts, so the round
+  // would reject it too; the centralized planner skips infeasible candidates without counting.
+  bool surely_infeasible(const Vec<D>& p, bool sole_viewer) const {
+    const double r = def.robot.radius;
+    if (!sensor.body_fits(p)) return true;
+    if (compare_distance<D>(pos, p, 2 * r) == Sign::Negative) return true;
+    for (const Nbr& w : nbrs)
+      if (compare_distance<D>(w.p, p, 2 * r) == Sign::Negative) return true;
+    for (const int w : sens)
+      if (compare_point_segment_distance<D>(p, pos, nbr(w)->p, r) != Sign::Positive) return true;
+    if (sole_viewer && (!sensor.swept_clear(pos, p) || known_body_near(pos, p, r, false, id, -1)))
+      return true;
+    return false;
+  }
+
   // Fences whose lowest vertex is me: ridges (me, ...) of my neighbours, apexes = their common
   // neighbours, all of which I know. Same predicates and vertex order as find_fences.
   void build_fences() {
@@ -481,7 +499,7 @@ struct Agent<D>::Impl {
         if ((side == Side::Positive && ps) || (side == Side::Negative && ng)) continue;
         const VirtualNode<D> vn = virtual_node<D>(fence, side, R, delta);
         if (!vn.ok()) continue;
-        if (!sensor.body_fits(vn.p)) continue;  // owner's own check: never feasible
+        if (surely_infeasible(vn.p, false)) continue;
         Cand c;
         c.p = vn.p;
         c.key.key = h->value(vn.p);
@@ -523,7 +541,7 @@ struct Agent<D>::Impl {
           found = degenerate_edge_candidates(pts[0], pts[1], gd, Vec3(0.5 * (pts[0] + pts[1]) + gd), R, dl);
         }
         for (const auto& dc : found) {
-          if (!sensor.body_fits(dc.p)) continue;
+          if (surely_infeasible(dc.p, simplex.size() == 1)) continue;
           Cand cd;
           cd.p = dc.p;
           cd.key.key = h->value(dc.p);
