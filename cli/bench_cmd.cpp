@@ -3,8 +3,11 @@
 //   bench fig6.2  every map x robot count x trial (trial t = robots.seed t, map seed 1), each
 //                 mission a child `ripsnav run` with OMP_NUM_THREADS=1, --jobs at a time;
 //                 results.csv (completion order), summary.csv, slopes.csv, fig6_2.png.
-//   bench scale   one mission per robot count on a scaled sparse map, uncertified, for per-step
-//                 planning time and peak memory: scale.csv.
+//                 --mode decentralized (with --latency/--loss/--dup for every mission) fills the
+//                 messages per robot per step; rows are keyed by mode for --resume.
+//   bench scale   one mission per robot count (and per mode of --mode) on a scaled sparse map,
+//                 uncertified, for per-step planning time, peak memory and, decentralized, the
+//                 median messages per robot per step: scale.csv.
 //   bench fig6.1  (cli/bench_fig61.cpp) eight snapshots of the thesis-dense mission, one montage.
 //   bench stress  (cli/bench_stress.cpp) seeded random certified missions: stress.csv.
 //
@@ -27,6 +30,7 @@
 #include "cli/bench_cmds.hpp"
 #include "cli/bench_support.hpp"
 #include "cli/commands.hpp"
+#include "coordination/sim_network.hpp"
 #include "maps/generators.hpp"
 #include "maps/input_error.hpp"
 #include "maps/scenario.hpp"
@@ -47,6 +51,13 @@ constexpr const char* kSummaryHeader =
 constexpr const char* kScaleHeader =
     "robots,dim,mode,steps,step_ms_median,step_ms_p90,peak_rss_mb,messages_per_robot_per_step";
 
+// The decentralized network of every mission (`ripsnav run --latency/--loss/--dup`); unset flags
+// keep run's defaults.
+struct NetOptions {
+  std::optional<std::string> latency;
+  std::optional<double> loss, dup;
+};
+
 struct Fig62Options {
   std::int64_t trials = 10;
   std::string robots = "20,35,50,100";
@@ -57,6 +68,7 @@ struct Fig62Options {
   std::string out = "bench-out/fig6.2";
   bool resume = false;
   std::int64_t max_steps = 5000;
+  NetOptions net;
 };
 
 struct ScaleOptions {
@@ -68,10 +80,41 @@ struct ScaleOptions {
 };
 
 void check_mode(const std::string& mode) {
-  if (mode == "decentralized")
-    throw InputError("--mode", "decentralized is not implemented yet; use centralized");
-  if (mode != "centralized")
+  if (mode != "centralized" && mode != "decentralized")
     throw InputError("--mode", "expected centralized or decentralized, got '" + mode + "'");
+}
+
+// "centralized", "decentralized" or both, comma-separated, in the order given.
+std::vector<std::string> parse_modes(const std::string& text) {
+  if (text.empty()) throw InputError("--mode", "expected centralized and/or decentralized, got ''");
+  const auto modes = parse_name_list("--mode", text);
+  for (const auto& m : modes)
+    if (m != "centralized" && m != "decentralized")
+      throw InputError("--mode", "expected centralized and/or decentralized, got '" + m + "'");
+  return modes;
+}
+
+void check_probability(const char* option, const std::optional<double>& p) {
+  if (p && !(*p >= 0.0 && *p <= 1.0))
+    throw InputError(option, "expected a probability in 0..1, got " + fmt(*p));
+}
+
+// The `ripsnav run` flags of the network options; checked here so that a bad value is one error
+// before any mission starts. They mean nothing to centralized missions: an error there.
+std::vector<std::string> net_flags(const NetOptions& net, bool decentralized) {
+  const char* given = net.latency ? "--latency" : net.loss ? "--loss" : net.dup ? "--dup" : nullptr;
+  if (!decentralized && given)
+    throw InputError(given, "only with --mode decentralized (centralized missions send no messages)");
+  std::vector<std::string> out;
+  if (net.latency) {
+    (void)parse_latency(*net.latency, "--latency");
+    out.insert(out.end(), {"--latency", *net.latency});
+  }
+  check_probability("--loss", net.loss);
+  check_probability("--dup", net.dup);
+  if (net.loss) out.insert(out.end(), {"--loss", fmt(*net.loss)});
+  if (net.dup) out.insert(out.end(), {"--dup", fmt(*net.dup)});
+  return out;
 }
 
 // --------------------------------------------------------------------------------- fig6.2
@@ -80,17 +123,24 @@ struct Mission {
   std::string map;
   std::int64_t robots = 0;
   std::int64_t trial = 0;
+  std::string mode;
+  // The mode is part of the key so that --resume never counts one mode's row for the other.
   std::string key() const {
-    return map + "-" + std::to_string(robots) + "-" + std::to_string(trial);
+    return map + "-" + std::to_string(robots) + "-" + std::to_string(trial) + "-" + mode;
   }
 };
+
+// The key of a results.csv row (map, robots, trial, mode columns).
+std::string row_key(const std::vector<std::string>& row) {
+  return row[0] + "-" + row[1] + "-" + row[2] + "-" + row[4];
+}
 
 std::string fig_scenario(const Mission& m, int dim, const std::string& heuristic,
                          std::int64_t max_steps) {
   return "dim: " + std::to_string(dim) + "\nmap: {builtin: " + m.map + ", seed: 1}\n" +
          "robots: {count: " + std::to_string(m.robots) + ", seed: " + std::to_string(m.trial) +
-         "}\nheuristic: " + heuristic +
-         "\nmode: centralized\nmax_steps: " + std::to_string(max_steps) + "\n";
+         "}\nheuristic: " + heuristic + "\nmode: " + m.mode +
+         "\nmax_steps: " + std::to_string(max_steps) + "\n";
 }
 
 // The results.csv row of a finished mission, or "" when its run folder has no summary.
@@ -107,10 +157,12 @@ std::string result_row(const Mission& m, const std::string& run_dir) {
   if (s.find("min_clearance") == s.end())
     min_clear = column_min(run_dir + "/steps.csv", "min_clearance");
   // Centralized missions exchange no messages: that column stays empty.
+  const std::string messages =
+      m.mode == "decentralized" ? fmt(to_double(get("messages_per_robot_per_step"))) : "";
   return join({m.map, std::to_string(m.robots), std::to_string(m.trial), std::to_string(m.trial),
-               "centralized", get("status"), get("steps"), get("compute_ms_total"),
-               get("compute_ms_per_step"), "", get("final_mean_distance"), get("makespan_s"),
-               min_sep, min_clear, get("violations")});
+               m.mode, get("status"), get("steps"), get("compute_ms_total"),
+               get("compute_ms_per_step"), messages, get("final_mean_distance"),
+               get("makespan_s"), min_sep, min_clear, get("violations")});
 }
 
 struct Cell {
@@ -140,6 +192,7 @@ void draw_figure(const std::string& summary_csv, const std::string& png) {
 
 int run_fig62(const Fig62Options& opt) {
   check_mode(opt.mode);
+  const auto flags = net_flags(opt.net, opt.mode == "decentralized");
   check_range("--trials", opt.trials, 1, 100000);
   check_range("--jobs", opt.jobs, 1, 256);
   check_range("--max-steps", opt.max_steps, 1, kMaxScenarioSteps);
@@ -166,13 +219,13 @@ int run_fig62(const Fig62Options& opt) {
     if (const auto old = read_csv(results_path)) {
       if (join(old->header) != kResultsHeader)
         throw InputError(results_path, 1, "expected the header " + std::string(kResultsHeader));
-      for (const auto& row : old->rows) done.insert(row[0] + "-" + row[1] + "-" + row[2]);
+      for (const auto& row : old->rows) done.insert(row_key(row));
     }
   }
   std::vector<Mission> grid, todo;
   for (const auto& m : maps)
     for (const auto n : counts)
-      for (std::int64_t t = 1; t <= opt.trials; ++t) grid.push_back({m, n, t});
+      for (std::int64_t t = 1; t <= opt.trials; ++t) grid.push_back({m, n, t, opt.mode});
   for (const auto& m : grid) {
     if (done.count(m.key())) continue;
     write_scenario((dir / "runs" / (m.key() + ".yaml")).string(),
@@ -204,9 +257,10 @@ int run_fig62(const Fig62Options& opt) {
       const Mission& m = todo[next++];
       const std::string base = (dir / "runs" / m.key()).string();
       fs::remove_all(base);  // a stale summary.json must not pass for this run's
-      const pid_t pid =
-          spawn_self({"run", base + ".yaml", "--out", base, "--quiet", "--progress", "never"},
-                     base + ".log", {"OMP_NUM_THREADS=1"});
+      std::vector<std::string> args{"run",   base + ".yaml", "--out",      base,
+                                    "--quiet", "--progress",   "never"};
+      args.insert(args.end(), flags.begin(), flags.end());
+      const pid_t pid = spawn_self(args, base + ".log", {"OMP_NUM_THREADS=1"});
       running.emplace(pid, m);
     }
     show(last);
@@ -247,7 +301,7 @@ int run_fig62(const Fig62Options& opt) {
   std::set<std::string> seen;
   bool any_violation = false;
   for (const auto& row : all->rows) {
-    const std::string key = row[0] + "-" + row[1] + "-" + row[2];
+    const std::string key = row_key(row);
     if (!in_grid.count(key) || !seen.insert(key).second) continue;
     Cell& c = cells[row[0] + "-" + row[1]];
     ++c.trials;
@@ -266,7 +320,7 @@ int run_fig62(const Fig62Options& opt) {
     return v.empty() ? std::nullopt : std::optional<double>(mean(v));
   };
   std::string summary = std::string(kSummaryHeader) + "\n";
-  std::map<std::string, std::vector<double>> xs, steps_y, ms_y;
+  std::map<std::string, std::vector<double>> xs, steps_y, ms_y, msg_x, msg_y;
   for (const auto& m : maps) {
     for (const auto n : counts) {
       Cell& c = cells[m + "-" + std::to_string(n)];
@@ -275,6 +329,10 @@ int run_fig62(const Fig62Options& opt) {
       for (auto* v : {&c.steps_reached, &c.ms_per_step, &c.messages})
         std::sort(v->begin(), v->end());
       const auto steps_mean = mean_of(c.steps_reached), ms_mean = mean_of(c.ms_per_step);
+      if (const auto msg_mean = mean_of(c.messages)) {
+        msg_x[m].push_back(static_cast<double>(n));
+        msg_y[m].push_back(*msg_mean);
+      }
       summary +=
           join({m, std::to_string(n), std::to_string(c.trials), std::to_string(c.reached),
                 std::to_string(c.violations), fmt(steps_mean), fmt(sample_std(c.steps_reached)),
@@ -298,21 +356,31 @@ int run_fig62(const Fig62Options& opt) {
   std::string slopes = "map,quantity,slope\n";
   std::string table = "log-log slope against N (least squares)\n";
   char line[200];
-  std::snprintf(line, sizeof line, "%-16s %10s %22s\n", "map", "steps", "compute_ms_per_step");
+  // Decentralized grids add the slope of the messages per robot per step.
+  const bool dec = opt.mode == "decentralized";
+  std::snprintf(line, sizeof line, "%-16s %10s %22s%s\n", "map", "steps", "compute_ms_per_step",
+                dec ? "  messages_per_robot_per_step" : "");
   table += line;
   for (const auto& m : maps) {
     const auto s_steps = loglog_slope(xs[m], steps_y[m]);
     const auto s_ms = loglog_slope(xs[m], ms_y[m]);
+    const auto s_msg = loglog_slope(msg_x[m], msg_y[m]);
     slopes += m + ",steps," + fmt(s_steps) + "\n" + m + ",compute_ms_per_step," + fmt(s_ms) + "\n";
+    if (dec) slopes += m + ",messages_per_robot_per_step," + fmt(s_msg) + "\n";
     auto cell = [](std::optional<double> v) {
       char b[32];
       if (!v) return std::string("-");
       std::snprintf(b, sizeof b, "%.3f", *v);
       return std::string(b);
     };
-    std::snprintf(line, sizeof line, "%-16s %10s %22s\n", m.c_str(), cell(s_steps).c_str(),
+    std::snprintf(line, sizeof line, "%-16s %10s %22s", m.c_str(), cell(s_steps).c_str(),
                   cell(s_ms).c_str());
     table += line;
+    if (dec) {
+      std::snprintf(line, sizeof line, " %28s", cell(s_msg).c_str());
+      table += line;
+    }
+    table += "\n";
   }
   {
     std::ofstream f(dir / "slopes.csv");
@@ -327,8 +395,85 @@ int run_fig62(const Fig62Options& opt) {
 
 // ---------------------------------------------------------------------------------- scale
 
+// Values of one numeric steps.csv column (empty when the column is missing).
+std::vector<double> column_values(const std::optional<Csv>& csv, const std::string& name) {
+  std::vector<double> out;
+  if (!csv || csv->col(name) < 0) return out;
+  const auto c = static_cast<std::size_t>(csv->col(name));
+  for (const auto& row : csv->rows)
+    if (const auto v = to_double(row[c])) out.push_back(v.value());
+  return out;
+}
+
+struct ScaleRun {
+  std::int64_t robots = 0;
+  std::string mode, name;
+};
+
+// The scale.csv row of a finished mission, or {} when it failed (failure then says why).
+std::vector<std::string> scale_row(const ScaleRun& run, int dim, const std::string& base,
+                                   const ChildExit& ex, std::string& failure) {
+  const auto s = read_summary_fields(base + "/summary.json");
+  const auto steps = read_csv(base + "/steps.csv");
+  const auto ms = column_values(steps, "compute_ms");
+  // Decentralized steps.csv has messages_per_robot per step; the median is robust to the few
+  // steps that re-discover the team after a change.
+  const auto msg = column_values(steps, "messages_per_robot");
+  const bool dec = run.mode == "decentralized";
+  if (ex.exit_code != 0 || s.find("status") == s.end() || ms.empty() || (dec && msg.empty())) {
+    failure = "bench: " + run.name + " failed (exit " + std::to_string(ex.exit_code) +
+              "): " + last_line(base + ".log") + " (log: " + base + ".log)";
+    return {};
+  }
+  return {std::to_string(run.robots),
+          std::to_string(dim),
+          run.mode,
+          s.count("steps") ? s.at("steps") : "",
+          fmt(quantile(ms, 0.5)),
+          fmt(quantile(ms, 0.9)),
+          fmt(static_cast<double>(ex.max_rss_kib) / 1024.0),
+          dec ? fmt(quantile(msg, 0.5)) : ""};
+}
+
+// The printed table: the rows, the log-log slope of the median per mode, and with both modes
+// the decentralized/centralized ratio of the median per N.
+std::string scale_table(const std::vector<std::vector<std::string>>& rows) {
+  std::string table;
+  char line[200];
+  const char* fmt_row = "%8s %4s %14s %6s %15s %12s %12s %28s\n";
+  std::snprintf(line, sizeof line, fmt_row, "robots", "dim", "mode", "steps", "step_ms_median",
+                "step_ms_p90", "peak_rss_mb", "messages_per_robot_per_step");
+  table += line;
+  std::map<std::string, std::vector<double>> xs, medians;
+  std::map<std::string, std::map<std::string, double>> by_n;  // robots -> mode -> median
+  for (const auto& r : rows) {
+    std::snprintf(line, sizeof line, fmt_row, r[0].c_str(), r[1].c_str(), r[2].c_str(),
+                  r[3].c_str(), r[4].c_str(), r[5].c_str(), r[6].c_str(),
+                  r[7].empty() ? "-" : r[7].c_str());
+    table += line;
+    xs[r[2]].push_back(std::stod(r[0]));
+    medians[r[2]].push_back(std::stod(r[4]));
+    by_n[r[0]][r[2]] = std::stod(r[4]);
+  }
+  for (const auto& [mode, x] : xs) {
+    if (const auto slope = loglog_slope(x, medians[mode])) {
+      std::snprintf(line, sizeof line, "log-log slope of step_ms_median against N (%s): %.3f\n",
+                    mode.c_str(), *slope);
+      table += line;
+    }
+  }
+  for (const auto& r : rows) {
+    const auto& m = by_n[r[0]];
+    if (r[2] != "decentralized" || !m.count("centralized") || m.at("centralized") <= 0) continue;
+    std::snprintf(line, sizeof line, "N = %s: step_ms_median decentralized/centralized %.2f\n",
+                  r[0].c_str(), m.at("decentralized") / m.at("centralized"));
+    table += line;
+  }
+  return table;
+}
+
 int run_scale(const ScaleOptions& opt) {
-  check_mode(opt.mode);
+  const auto modes = parse_modes(opt.mode);
   if (opt.dim != 2 && opt.dim != 3)
     throw InputError("--dim", "expected 2 or 3, got " + std::to_string(opt.dim));
   check_range("--steps", opt.steps, 1, kMaxScenarioSteps);
@@ -343,17 +488,19 @@ int run_scale(const ScaleOptions& opt) {
                         : std::clamp(std::cbrt(k / 50.0), 1.0, kMaxGeneratorScale3);
   };
   const std::string map = opt.dim == 2 ? "thesis-sparse" : "3d-sparse";
-  std::vector<std::string> names;
+  std::vector<ScaleRun> runs;
   for (const auto n : counts) {
-    const std::string name = std::to_string(opt.dim) + "d-" + std::to_string(n);
-    char scale[40];
-    std::snprintf(scale, sizeof scale, "%.17g", scale_of(n));
-    write_scenario((dir / "runs" / (name + ".yaml")).string(),
-                   "dim: " + std::to_string(opt.dim) + "\nmap: {builtin: " + map +
-                       ", seed: 1, scale: " + scale + "}\nrobots: {count: " + std::to_string(n) +
-                       ", seed: 1}\nheuristic: euclidean\nmode: centralized\nmax_steps: " +
-                       std::to_string(opt.steps) + "\n");
-    names.push_back(name);
+    for (const auto& mode : modes) {
+      const std::string name = std::to_string(opt.dim) + "d-" + std::to_string(n) + "-" + mode;
+      char scale[40];
+      std::snprintf(scale, sizeof scale, "%.17g", scale_of(n));
+      write_scenario((dir / "runs" / (name + ".yaml")).string(),
+                     "dim: " + std::to_string(opt.dim) + "\nmap: {builtin: " + map +
+                         ", seed: 1, scale: " + scale + "}\nrobots: {count: " + std::to_string(n) +
+                         ", seed: 1}\nheuristic: euclidean\nmode: " + mode +
+                         "\nmax_steps: " + std::to_string(opt.steps) + "\n");
+      runs.push_back({n, mode, name});
+    }
   }
 
   const std::string csv_path = (dir / "scale.csv").string();
@@ -364,45 +511,27 @@ int run_scale(const ScaleOptions& opt) {
   Progress progress(isatty(STDERR_FILENO) != 0);
   SigintGuard guard;
   std::vector<std::vector<std::string>> rows;
-  std::vector<double> xs, medians;
   std::vector<std::string> failures;
-  for (std::size_t i = 0; i < counts.size() && !stop_requested(); ++i) {
-    const std::string base = (dir / "runs" / names[i]).string();
-    progress.line("bench scale: N = " + std::to_string(counts[i]) + " (" + std::to_string(i + 1) +
-                  "/" + std::to_string(counts.size()) + ")");
+  for (std::size_t i = 0; i < runs.size() && !stop_requested(); ++i) {
+    const std::string base = (dir / "runs" / runs[i].name).string();
+    progress.line("bench scale: N = " + std::to_string(runs[i].robots) + " " + runs[i].mode +
+                  " (" + std::to_string(i + 1) + "/" + std::to_string(runs.size()) + ")");
     fs::remove_all(base);
     // One mission at a time: its timings and peak memory are its own.
     const pid_t pid = spawn_self(
         {"run", base + ".yaml", "--out", base, "--quiet", "--progress", "never", "--no-certify"},
         base + ".log", {});
     const ChildExit ex = wait_child(pid);
-    const auto s = read_summary_fields(base + "/summary.json");
-    const auto steps = read_csv(base + "/steps.csv");
-    std::vector<double> ms;
-    if (steps && steps->col("compute_ms") >= 0)
-      for (const auto& row : steps->rows)
-        if (const auto v = to_double(row[static_cast<std::size_t>(steps->col("compute_ms"))]))
-          ms.push_back(*v);
-    if (ex.exit_code != 0 || s.find("status") == s.end() || ms.empty()) {
-      failures.push_back("bench: " + names[i] + " failed (exit " + std::to_string(ex.exit_code) +
-                         "): " + last_line(base + ".log") + " (log: " + base + ".log)");
+    std::string failure;
+    const auto row = scale_row(runs[i], opt.dim, base, ex, failure);
+    if (row.empty()) {
+      failures.push_back(failure);
       continue;
     }
-    if (s.at("status") == "interrupted") break;
-    const double median = quantile(ms, 0.5);
-    const std::vector<std::string> row{std::to_string(counts[i]),
-                                       std::to_string(opt.dim),
-                                       "centralized",
-                                       s.count("steps") ? s.at("steps") : "",
-                                       fmt(median),
-                                       fmt(quantile(ms, 0.9)),
-                                       fmt(static_cast<double>(ex.max_rss_kib) / 1024.0),
-                                       ""};
+    if (read_summary_fields(base + "/summary.json").at("status") == "interrupted") break;
     std::fprintf(out, "%s\n", join(row).c_str());
     std::fflush(out);
     rows.push_back(row);
-    xs.push_back(static_cast<double>(counts[i]));
-    medians.push_back(median);
   }
   std::fclose(out);
   progress.done();
@@ -411,24 +540,7 @@ int run_scale(const ScaleOptions& opt) {
     std::fprintf(stderr, "bench: interrupted\n");
     return kExitInterrupted;
   }
-
-  std::string table;
-  char line[200];
-  const char* fmt_row = "%8s %4s %12s %6s %15s %12s %12s %28s\n";
-  std::snprintf(line, sizeof line, fmt_row, "robots", "dim", "mode", "steps", "step_ms_median",
-                "step_ms_p90", "peak_rss_mb", "messages_per_robot_per_step");
-  table += line;
-  for (const auto& r : rows) {
-    std::snprintf(line, sizeof line, fmt_row, r[0].c_str(), r[1].c_str(), r[2].c_str(),
-                  r[3].c_str(), r[4].c_str(), r[5].c_str(), r[6].c_str(),
-                  r[7].empty() ? "-" : r[7].c_str());
-    table += line;
-  }
-  if (const auto slope = loglog_slope(xs, medians)) {
-    std::snprintf(line, sizeof line, "log-log slope of step_ms_median against N: %.3f\n", *slope);
-    table += line;
-  }
-  write_stdout(table + dir.string() + "\n");
+  write_stdout(scale_table(rows) + dir.string() + "\n");
   return failures.empty() ? 0 : 1;
 }
 
@@ -448,6 +560,13 @@ Command register_bench(CLI::App& parent) {
   f->add_option("--robots", fig->robots, "Robot counts, comma-separated")->capture_default_str();
   f->add_option("--maps", fig->maps, "Built-in maps, comma-separated")->capture_default_str();
   f->add_option("--mode", fig->mode, "centralized | decentralized")->capture_default_str();
+  f->add_option("--latency", fig->net.latency,
+                "Decentralized: message latency in simulated ms, const:MS | uniform:LO:HI | "
+                "exp:MEAN (run's default uniform:0.1:1.0)");
+  f->add_option("--loss", fig->net.loss,
+                "Decentralized: probability that a message copy is lost (run's default 0)");
+  f->add_option("--dup", fig->net.dup,
+                "Decentralized: probability that a message copy arrives twice (run's default 0)");
   f->add_option("--heuristic", fig->heuristic, "geodesic | euclidean")
       ->check(CLI::IsMember({"geodesic", "euclidean"}))
       ->capture_default_str();
@@ -461,7 +580,9 @@ Command register_bench(CLI::App& parent) {
   s->add_option("--robots", sc->robots, "Robot counts, comma-separated")->capture_default_str();
   s->add_option("--dim", sc->dim, "2 (thesis-sparse) or 3 (3d-sparse)")->capture_default_str();
   s->add_option("--steps", sc->steps, "Steps per mission")->capture_default_str();
-  s->add_option("--mode", sc->mode, "centralized")->capture_default_str();
+  s->add_option("--mode", sc->mode,
+                "centralized | decentralized | centralized,decentralized (one row each)")
+      ->capture_default_str();
   s->add_option("--out", sc->out, "Output folder")->capture_default_str();
 
   const auto stress = add_stress(*app);
