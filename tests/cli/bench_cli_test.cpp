@@ -1,6 +1,7 @@
-// `ripsnav bench`: a tiny fig6.2 grid (results, summary, slopes, resume), bad options, the
-// missing-plotter path, one small `bench scale` mission, `bench fig6.1` (the thesis mission itself:
-// it takes a few seconds) with its evenly spaced fallback, and a four-mission `bench stress`.
+// `ripsnav bench`: a tiny fig6.2 grid (results, summary, slopes, resume) in both modes, bad
+// options, the missing-plotter path, small `bench scale` missions in both modes, `bench fig6.1`
+// (the thesis mission itself: it takes a few seconds) with its evenly spaced fallback, and a
+// six-mission `bench stress` drawing both modes and a failure.
 // Grids use the euclidean heuristic and a few robots on thesis-free to keep the whole file well
 // under a minute.
 #include <gtest/gtest.h>
@@ -60,6 +61,13 @@ std::set<std::string> folders(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir))
     if (e.is_directory()) out.insert(e.path().filename().string());
   return out;
+}
+
+// The number after "WORD " in summary.json's network text ("latency L loss P dup P"), or -1.
+double network_value(const std::string& summary, const std::string& word) {
+  const auto net = summary.find("\"network\"");
+  const auto at = net == std::string::npos ? net : summary.find(" " + word + " ", net);
+  return at == std::string::npos ? -1.0 : std::stod(summary.substr(at + word.size() + 2));
 }
 
 int line_count(const std::string& s) {
@@ -138,18 +146,67 @@ TEST_F(BenchCli, Fig62TinyGridThenResumeRunsNothingNew) {
   // Resume with one more trial of N = 6 runs exactly that mission.
   const CliResult more = fig(out, "6", "3", {"--resume"});
   ASSERT_EQ(more.exit_code, 0) << more.err;
-  EXPECT_EQ(folders(out / "runs"), (std::set<std::string>{"thesis-free-6-3"}));
+  EXPECT_EQ(folders(out / "runs"), (std::set<std::string>{"thesis-free-6-3-centralized"}));
   EXPECT_EQ(read_csv(out / "results.csv").rows.size(), 5u);
   const Csv summary3 = read_csv(out / "summary.csv");
   ASSERT_EQ(summary3.rows.size(), 1u);
   EXPECT_EQ(summary3.rows[0][2], "3");
 }
 
+// A decentralized grid fills the messages columns; resuming the same folder in centralized mode
+// runs the centralized mission (rows are keyed by mode) and its summary has no messages.
+TEST_F(BenchCli, Fig62DecentralizedFillsMessagesAndResumeKeepsModesApart) {
+  const fs::path out = dir_ / "dec";
+  const CliResult r = fig(out, "2,3", "1", {"--mode", "decentralized", "--loss", "0.1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("messages_per_robot_per_step"), std::string::npos) << r.out;
+  const Csv results = read_csv(out / "results.csv");
+  ASSERT_EQ(results.rows.size(), 2u);
+  for (const auto& row : results.rows) {
+    ASSERT_EQ(row.size(), 15u);
+    EXPECT_EQ(row[4], "decentralized");
+    EXPECT_GT(std::stod(row[9]), 0.0) << row[9];  // numeric, and robots do talk
+    EXPECT_EQ(row[14], "0");
+    const fs::path run = out / "runs" / ("thesis-free-" + row[1] + "-1-decentralized");
+    EXPECT_NE(slurp(run.string() + ".yaml").find("mode: decentralized"), std::string::npos);
+    // --loss reached the mission.
+    const std::string sj = slurp(run / "summary.json");
+    EXPECT_EQ(network_value(sj, "loss"), 0.1) << sj;
+    EXPECT_EQ(network_value(sj, "dup"), 0.0) << sj;
+  }
+  const Csv summary = read_csv(out / "summary.csv");
+  ASSERT_EQ(summary.rows.size(), 2u);
+  for (const auto& row : summary.rows) {
+    EXPECT_GT(std::stod(row[9]), 0.0) << row[9];  // mean; one trial: no std
+    EXPECT_EQ(row[10], "");
+  }
+  const Csv slopes = read_csv(out / "slopes.csv");
+  ASSERT_EQ(slopes.rows.size(), 3u);
+  EXPECT_EQ(slopes.rows[2][1], "messages_per_robot_per_step");
+  EXPECT_NO_THROW((void)std::stod(slopes.rows[2][2])) << slopes.rows[2][2];
+
+  const CliResult c = fig(out, "2", "1", {"--resume"});
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_TRUE(folders(out / "runs").count("thesis-free-2-1-centralized"));
+  const Csv both = read_csv(out / "results.csv");
+  ASSERT_EQ(both.rows.size(), 3u);
+  EXPECT_EQ(both.rows[2][4], "centralized");
+  EXPECT_EQ(both.rows[2][9], "");
+  const Csv csum = read_csv(out / "summary.csv");
+  ASSERT_EQ(csum.rows.size(), 1u);
+  EXPECT_EQ(csum.rows[0][2], "1");  // the decentralized row of N = 2 is not counted
+  EXPECT_EQ(csum.rows[0][9], "");
+}
+
 TEST_F(BenchCli, BadInputsExitTwoWithOneLine) {
   const std::vector<std::vector<std::string>> cases{
       {"--robots", "0"},          {"--robots", "abc"},  {"--robots", "5,5"},
-      {"--trials", "0"},          {"--maps", "nosuch"}, {"--mode", "decentralized"},
+      {"--trials", "0"},          {"--maps", "nosuch"}, {"--mode", "dec"},
       {"--heuristic", "optimal"}, {"--jobs", "0"},
+      {"--mode", "centralized,decentralized"},  // one mode per grid
+      {"--mode", "both"},
+      {"--loss", "0.1"},  // network flags need --mode decentralized
+      {"--latency", "const:1"},
   };
   for (const auto& c : cases) {
     const fs::path out = dir_ / "bad";
@@ -160,13 +217,28 @@ TEST_F(BenchCli, BadInputsExitTwoWithOneLine) {
     EXPECT_EQ(line_count(r.err), 1) << r.err;
     EXPECT_EQ(r.out, "");
     EXPECT_FALSE(fs::exists(out)) << c[0];  // options are checked before anything is written
-    if (c[1] == "decentralized") {
-      EXPECT_EQ(r.err, "--mode: decentralized is not implemented yet; use centralized\n");
+    if (c[0] == "--loss") {
+      EXPECT_EQ(r.err,
+                "--loss: only with --mode decentralized (centralized missions send no messages)\n");
     }
   }
-  const CliResult scale = run_cli(dir_, {"bench", "scale", "--mode", "decentralized"});
-  EXPECT_EQ(scale.exit_code, 2);
-  EXPECT_EQ(scale.err, "--mode: decentralized is not implemented yet; use centralized\n");
+  const std::vector<std::vector<std::string>> dec_cases{
+      {"--loss", "1.5"}, {"--dup", "-0.1"}, {"--latency", "gauss:1"}};
+  for (const auto& c : dec_cases) {
+    const fs::path out = dir_ / "bad";
+    const CliResult r = run_cli(dir_, {"bench", "fig6.2", "--mode", "decentralized", "--out",
+                                       out.string(), c[0], c[1]});
+    EXPECT_EQ(r.exit_code, 2) << c[0] << " " << c[1] << ": " << r.err;
+    EXPECT_EQ(line_count(r.err), 1) << r.err;
+    EXPECT_TRUE(r.err.starts_with(c[0] + ":")) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c[0];
+  }
+  for (const std::string mode : {"dec", "centralized,", "centralized,centralized"}) {
+    const CliResult scale = run_cli(dir_, {"bench", "scale", "--mode", mode});
+    EXPECT_EQ(scale.exit_code, 2) << mode;
+    EXPECT_EQ(line_count(scale.err), 1) << scale.err;
+    EXPECT_TRUE(scale.err.starts_with("--mode: ")) << scale.err;
+  }
   const CliResult none = run_cli(dir_, {"bench"});
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_EQ(line_count(none.err), 1) << none.err;
@@ -206,6 +278,24 @@ TEST_F(BenchCli, ScaleWritesOneRowOfPositiveNumbers) {
   EXPECT_GE(p90, median);
   EXPECT_GT(rss, 0.0);
   EXPECT_EQ(row[7], "");
+}
+
+TEST_F(BenchCli, ScaleBothModesWritesOneRowEachWithMessagesForDecentralized) {
+  const fs::path out = dir_ / "scale2";
+  const CliResult r = run_cli(dir_, {"bench", "scale", "--robots", "30", "--steps", "5", "--mode",
+                                     "centralized,decentralized", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("N = 30: step_ms_median decentralized/centralized "), std::string::npos)
+      << r.out;
+  const Csv csv = read_csv(out / "scale.csv");
+  ASSERT_EQ(csv.rows.size(), 2u);
+  EXPECT_EQ(csv.rows[0][2], "centralized");
+  EXPECT_EQ(csv.rows[0][7], "");
+  EXPECT_EQ(csv.rows[1][2], "decentralized");
+  EXPECT_EQ(csv.rows[1][0], "30");
+  EXPECT_GT(std::stod(csv.rows[1][4]), 0.0);
+  EXPECT_GT(std::stod(csv.rows[1][7]), 0.0) << csv.rows[1][7];
+  EXPECT_TRUE(fs::exists(out / "runs" / "2d-30-decentralized" / "steps.csv"));
 }
 
 // Width and height from a PNG's IHDR chunk; {0, 0} unless the file starts with the PNG magic.
@@ -283,50 +373,96 @@ TEST_F(BenchCli, Fig61WithoutCorridorEventsSpacesTheStepsEvenly) {
   EXPECT_EQ(h, 2 * (30 + 200) + 3 * 8);
 }
 
-TEST_F(BenchCli, StressFourMissionsAreCleanAndRepeatable) {
+// Seed 1's first six missions: both modes, and mission 6 gets a fail event (asserted below, so a
+// change of the draws shows here).
+TEST_F(BenchCli, StressSixMissionsDrawBothModesAndAFailureAndAreRepeatable) {
   const fs::path out = dir_ / "stress";
-  const CliResult r = run_cli(dir_, {"bench", "stress", "--missions", "4", "--jobs", "2",
-                                     "--max-robots", "40", "--out", out.string()});
+  const CliResult r =
+      run_cli(dir_, {"bench", "stress", "--missions", "6", "--jobs", "2", "--max-robots", "40",
+                     "--max-steps", "200", "--out", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_TRUE(r.out.ends_with(out.string() + "\n")) << r.out;
   EXPECT_NE(r.out.find("violations: 0"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("near miss min_separation: "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("near miss min_clearance: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nmode centralized: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nmode decentralized: "), std::string::npos) << r.out;
   const Csv csv = read_csv(out / "stress.csv");
   EXPECT_EQ(csv.header,
-            "mission,dim,map,map_seed,robots,seed,heuristic,status,steps,violations,"
-            "min_separation,min_clearance");
-  ASSERT_EQ(csv.rows.size(), 4u);
-  const std::set<std::string> statuses{"reached", "rendezvous", "stalled", "max_steps"};
+            "mission,dim,map,map_seed,robots,seed,heuristic,mode,loss,dup,fail_step,fail_count,"
+            "status,steps,violations,min_separation,min_clearance,cancelled_steps");
+  ASSERT_EQ(csv.rows.size(), 6u);
+  // partitioned: a failure split the team, a valid outcome.
+  const std::set<std::string> statuses{"reached", "rendezvous", "stalled", "max_steps",
+                                       "partitioned"};
   const std::set<std::string> maps2{"thesis-free", "thesis-sparse", "thesis-dense"};
   const std::set<std::string> maps3{"3d-free", "3d-sparse", "3d-window", "3d-dense"};
-  for (std::size_t i = 0; i < 4; ++i) {
+  std::set<std::string> modes;
+  int with_failure = 0;
+  for (std::size_t i = 0; i < 6; ++i) {
     const auto& row = csv.rows[i];
-    ASSERT_EQ(row.size(), 12u);
+    ASSERT_EQ(row.size(), 18u);
     EXPECT_EQ(row[0], std::to_string(i + 1));  // mission order
     EXPECT_TRUE(row[1] == "2" ? maps2.count(row[2]) : maps3.count(row[2])) << row[1] << row[2];
     EXPECT_GE(std::stoi(row[4]), 10);
     EXPECT_LE(std::stoi(row[4]), 40);
     EXPECT_TRUE(row[6] == "geodesic" || row[6] == "euclidean") << row[6];
-    EXPECT_TRUE(statuses.count(row[7])) << row[7];
-    EXPECT_GT(std::stoi(row[8]), 0);
-    EXPECT_LE(std::stoi(row[8]), 600);
-    EXPECT_EQ(row[9], "0");
-    EXPECT_GE(std::stod(row[10]), 2.0);  // r = 1 on every built-in map
-    EXPECT_GE(std::stod(row[11]), 1.0);
+    modes.insert(row[7]);
+    const double loss = std::stod(row[8]), dup = std::stod(row[9]);
+    if (row[7] == "centralized") {
+      EXPECT_EQ(loss, 0.0);
+      EXPECT_EQ(dup, 0.0);
+      EXPECT_EQ(row[17], "");  // no cancelled_steps without a network
+    } else {
+      ASSERT_EQ(row[7], "decentralized");
+      EXPECT_TRUE(loss == 0.0 || loss == 0.05 || loss == 0.1 || loss == 0.2) << loss;
+      EXPECT_TRUE(dup == 0.0 || dup == 0.05) << dup;
+      EXPECT_GE(std::stoi(row[17]), 0);
+    }
+    const int fails = std::stoi(row[11]);
+    EXPECT_GE(fails, 0);
+    EXPECT_LE(fails, 3);
+    if (fails > 0) {
+      ++with_failure;
+      EXPECT_GE(std::stoi(row[10]), 1);
+      EXPECT_LE(std::stoi(row[10]), 60);  // the first 30% of 200 steps
+    } else {
+      EXPECT_EQ(row[10], "");
+    }
+    EXPECT_TRUE(statuses.count(row[12])) << row[12];
+    EXPECT_GT(std::stoi(row[13]), 0);
+    EXPECT_LE(std::stoi(row[13]), 200);
+    EXPECT_EQ(row[14], "0");
+    EXPECT_GE(std::stod(row[15]), 2.0);  // r = 1 on every built-in map
+    EXPECT_GE(std::stod(row[16]), 1.0);
   }
+  EXPECT_EQ(modes, (std::set<std::string>{"centralized", "decentralized"}));
+  EXPECT_GE(with_failure, 1);
   // Clean missions leave no run folder behind.
   EXPECT_TRUE(fs::is_empty(out / "runs"));
 
-  // The same seed draws the same missions; --keep keeps their folders.
+  // The same seed draws the same missions; --keep keeps their folders, whose scenarios say the
+  // mode and the failure, and whose summaries say the network of decentralized missions.
   const fs::path again = dir_ / "stress2";
-  const CliResult k = run_cli(dir_, {"bench", "stress", "--missions", "2", "--max-robots", "40",
-                                     "--keep", "--out", again.string()});
+  const CliResult k =
+      run_cli(dir_, {"bench", "stress", "--missions", "6", "--jobs", "2", "--max-robots", "40",
+                     "--max-steps", "200", "--keep", "--out", again.string()});
   ASSERT_EQ(k.exit_code, 0) << k.err;
   const Csv csv2 = read_csv(again / "stress.csv");
-  ASSERT_EQ(csv2.rows.size(), 2u);
-  for (std::size_t i = 0; i < 2; ++i) EXPECT_EQ(csv2.rows[i], csv.rows[i]);
-  EXPECT_EQ(folders(again / "runs"), (std::set<std::string>{"mission-1", "mission-2"}));
+  ASSERT_EQ(csv2.rows.size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(csv2.rows[i], csv.rows[i]);
+    const fs::path run = again / "runs" / ("mission-" + std::to_string(i + 1));
+    const std::string yaml = slurp(run.string() + ".yaml");
+    EXPECT_NE(yaml.find("mode: " + csv.rows[i][7]), std::string::npos) << yaml;
+    EXPECT_EQ(yaml.find("fail: {step: ") != std::string::npos, csv.rows[i][11] != "0") << yaml;
+    const std::string summary = slurp(run / "summary.json");
+    if (csv.rows[i][7] == "decentralized") {
+      EXPECT_EQ(network_value(summary, "loss"), std::stod(csv.rows[i][8])) << summary;
+      EXPECT_EQ(network_value(summary, "dup"), std::stod(csv.rows[i][9])) << summary;
+    }
+  }
+  EXPECT_EQ(folders(again / "runs").size(), 6u);
 }
 
 TEST_F(BenchCli, Fig61AndStressBadOptionsExitTwoWithOneLine) {
@@ -348,10 +484,10 @@ TEST_F(BenchCli, Fig61AndStressBadOptionsExitTwoWithOneLine) {
     EXPECT_EQ(r.out, "");
     EXPECT_FALSE(fs::exists(out)) << c[1];
   }
-  // --help says what the stress does not exercise yet.
+  // --help says what each mission draws.
   const CliResult help = run_cli(dir_, {"bench", "stress", "--help"});
   EXPECT_EQ(help.exit_code, 0);
-  EXPECT_NE(help.out.find("Message loss"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("message loss"), std::string::npos) << help.out;
 }
 
 }  // namespace
