@@ -4,7 +4,9 @@
     /usr/bin/python3 scripts/fig6_2.py SUMMARY_CSV OUT_PNG
 
 Three panels against the number of robots N, one line per map with sample-std error bars:
-messages per robot per step, computation time per step, steps to goal. Needs Debian's
+messages per robot per step (filled by `--mode decentralized`; a centralized summary has that
+column empty and the panel says "centralized: no messages"), computation time per step, steps to
+goal. Needs Debian's
 python3-matplotlib (Agg backend, no display). Exit 3 (after one stderr note) when matplotlib is
 missing, so that `ripsnav bench` can tell that apart from a failure.
 """
