@@ -104,7 +104,8 @@ void check_probability(const char* option, const std::optional<double>& p) {
 std::vector<std::string> net_flags(const NetOptions& net, bool decentralized) {
   const char* given = net.latency ? "--latency" : net.loss ? "--loss" : net.dup ? "--dup" : nullptr;
   if (!decentralized && given)
-    throw InputError(given, "only with --mode decentralized (centralized missions send no messages)");
+    throw InputError(given,
+                     "only with --mode decentralized (centralized missions send no messages)");
   std::vector<std::string> out;
   if (net.latency) {
     (void)parse_latency(*net.latency, "--latency");

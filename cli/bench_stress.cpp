@@ -9,8 +9,9 @@
 // decentralized), a message loss in {0, 0.05, 0.1, 0.2}, a duplication in {0, 0.05} and a
 // decentralized N in 10..min(--max-robots, 60) (3D 40: a decentralized step simulates every
 // message and costs far more) that replaces the first N (these three drawn always, used by
-// decentralized missions only, so that the stream does not depend on the mode), and whether the mission gets a failure (probability 1/3) with its step S in
-// 1..max(1, 0.3 max_steps) and its count K in 1..3: `fail: {step: S, count: K}`. Every mission
+// decentralized missions only, so that the stream does not depend on the mode), and whether the
+// mission gets a failure (probability 1/3) with its step S in 1..max(1, 0.3 max_steps) and its
+// count K in 1..3: `fail: {step: S, count: K}`. Every mission
 // has max_steps --max-steps (600: long enough for the thesis maps at these N, short enough that
 // one mission stays within seconds). A failure that splits the team ends the mission
 // `partitioned`: a legitimate outcome, not a failure of the bench.
@@ -164,7 +165,8 @@ std::string scenario_text(const StressMission& m, std::int64_t max_steps,
   if (!repro && m.fail_count > 0)
     events = "events:\n  - fail: {step: " + std::to_string(m.fail_step) +
              ", count: " + std::to_string(m.fail_count) + "}\n";
-  if (repro && !failed.empty()) events = "events:\n  - fail: {step: 0, robots: [" + join(failed) + "]}\n";
+  if (repro && !failed.empty())
+    events = "events:\n  - fail: {step: 0, robots: [" + join(failed) + "]}\n";
   return "dim: " + std::to_string(m.dim) + "\nmap: {builtin: " + m.map +
          ", seed: " + std::to_string(m.map_seed) + "}\nrobots: " + robots +
          "\nheuristic: " + m.heuristic + "\nmode: " + m.mode() +
@@ -345,7 +347,8 @@ std::string detail(const StressMission& m, const Outcome& o, const fs::path& run
 // "status: a 3, b 2" of a status count (statuses in name order).
 std::string counts_text(const std::map<std::string, int>& by_status) {
   std::string t;
-  for (const auto& [status, n] : by_status) t += (t.empty() ? "" : ", ") + status + " " + std::to_string(n);
+  for (const auto& [status, n] : by_status)
+    t += (t.empty() ? "" : ", ") + status + " " + std::to_string(n);
   return t;
 }
 
