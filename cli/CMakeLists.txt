@@ -8,3 +8,8 @@ foreach(m coordination render)
     target_link_libraries(ripsnav PRIVATE ripsnav::${m})
   endif()
 endforeach()
+# The DDS mode (run --mode dds, agent): only with Cyclone DDS; without it both say so.
+if(TARGET ripsnav_dds_world)
+  target_link_libraries(ripsnav PRIVATE ripsnav::dds_world ripsnav::dds_agent)
+  target_compile_definitions(ripsnav PRIVATE RIPSNAV_HAS_DDS=1)
+endif()

@@ -46,6 +46,9 @@ Command register_render(CLI::App& parent);
 // (scale) and seeded random certified missions (stress).
 Command register_bench(CLI::App& parent);
 
+// ripsnav agent: robots' agents of a DDS team as one process (cli/dds_mode.hpp).
+Command register_agent(CLI::App& parent);
+
 // Writes a finished result to stdout (and flushes). Commands use it for their single output.
 void write_stdout(std::string_view text);
 

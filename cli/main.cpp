@@ -23,6 +23,7 @@ constexpr ripsnav::cli::RegisterFn kCommands[] = {
     ripsnav::cli::register_check,
     ripsnav::cli::register_render,
     ripsnav::cli::register_bench,
+    ripsnav::cli::register_agent,
 };
 // clang-format on
 

@@ -12,6 +12,8 @@
 #include <unistd.h>
 
 #include "cli/commands.hpp"
+#include "cli/dds_mode.hpp"
+#include "maps/input_error.hpp"
 #include "cli/run_support.hpp"
 #include "coordination/certificate.hpp"
 #include "coordination/decentralized.hpp"
@@ -21,6 +23,10 @@
 #include "coordination/world_env.hpp"
 #include "maps/scenario.hpp"
 #include "maps/world_json.hpp"
+
+#ifdef RIPSNAV_HAS_DDS
+#include "coordination/dds/dds_planner.hpp"
+#endif
 
 namespace ripsnav::cli {
 namespace {
@@ -43,6 +49,7 @@ struct RunOptions {
   std::string mode;  // overrides the scenario's mode
   std::string latency = "uniform:0.1:1.0";
   double loss = 0.0, dup = 0.0;
+  DdsRunOptions dds;
 };
 
 // Progress on stderr (TTY only unless forced) and warnings (unless --quiet), forwarding
@@ -136,6 +143,50 @@ std::vector<MissionEvent<D>> mission_events(const Scenario& s, std::int64_t init
   return out;
 }
 
+// Spawns the agent processes and plugs the world side (DdsPlanner) into the mission.
+template <int D>
+void start_dds_team(MissionDef<D>& def, const RunOptions& opt, const std::string& dir, int team,
+                    AgentProcesses& agents) {
+  require_dds("--mode");
+#ifdef RIPSNAV_HAS_DDS
+  const int k = opt.dds.processes;
+  // One partition per run: teams on the same domain never hear each other.
+  const std::string partition = "ripsnav-" + std::to_string(getpid());
+  for (int p = 0; p < k; ++p) {
+    std::vector<std::string> a{"agent"};
+    if (!opt.scenario.empty()) a.insert(a.end(), {"--scenario", opt.scenario});
+    if (opt.robots) a.insert(a.end(), {"--robots", std::to_string(*opt.robots)});
+    if (opt.seed) a.insert(a.end(), {"--seed", std::to_string(*opt.seed)});
+    if (opt.map_seed) a.insert(a.end(), {"--map-seed", std::to_string(*opt.map_seed)});
+    if (!opt.heuristic.empty()) a.insert(a.end(), {"--heuristic", opt.heuristic});
+    if (!opt.dds.config.empty()) a.insert(a.end(), {"--dds-config", opt.dds.config});
+    std::string ids;
+    for (const int i : robots_of_process(team, k, p)) ids += (ids.empty() ? "" : ",") + std::to_string(i);
+    a.insert(a.end(), {"--id", ids, "--processes", std::to_string(k), "--process-index",
+                       std::to_string(p), "--dds-domain", std::to_string(opt.dds.domain),
+                       "--partition", partition, "--window-ms", fmt_double(opt.dds.window_ms),
+                       "--parent-pid", std::to_string(getpid())});
+    agents.start(a, dir + "/agent-" + std::to_string(p) + ".log");
+  }
+  DdsRunDef rd;
+  rd.domain_id = opt.dds.domain;
+  rd.partition = partition;
+  rd.config_file = opt.dds.config;
+  rd.processes = k;
+  rd.step_timeout_ms = opt.dds.step_timeout_s * 1000.0;
+  // A child's death or SIGINT cancels the waiting step; the mission then ends `interrupted`.
+  rd.abort = [&agents] {
+    if (agents.poll()) g_interrupt.store(true);
+    return g_interrupt.load();
+  };
+  def.make_planner = [&def, rd](Environment<D>& e) -> std::unique_ptr<StepPlanner<D>> {
+    return std::make_unique<DdsPlanner<D>>(def.planner, def.robot, e, rd);
+  };
+#else
+  (void)def, (void)opt, (void)dir, (void)team, (void)agents;
+#endif
+}
+
 template <int D>
 int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
   const auto& world = std::get<WorldOf<D>>(sw.world);
@@ -175,7 +226,15 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
   def.max_steps = static_cast<int>(s.max_steps);
   def.certify = !opt.no_certify;
   DecentralizedDef dd;
-  const bool decentralized = s.mode == PlannerMode::Decentralized;
+  const bool dds = opt.mode == "dds";
+  const bool decentralized = s.mode == PlannerMode::Decentralized && !dds;
+  if (dds && !def.events.empty())
+    throw scenario_error(s, "events", "events: mode dds does not support scenario events yet");
+  const int team = static_cast<int>(pos.size());
+  if (dds && (opt.dds.processes < 1 || opt.dds.processes > std::min(team, 49)))
+    throw InputError("--processes", "expected an integer in 1.." + std::to_string(std::min(team, 49)) +
+                                        " (at most one process per robot), got " +
+                                        std::to_string(opt.dds.processes));
   if (decentralized) {
     dd.net.latency = parse_latency(opt.latency, "--latency");
     dd.net.loss = opt.loss;
@@ -209,7 +268,10 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
   meta.goal_radius = def.goal_radius;
   meta.goal = s.goal.position;
   meta.heuristic = to_string(s.heuristic);
-  meta.mode = to_string(s.mode);
+  meta.mode = dds ? "dds" : to_string(s.mode);
+  if (dds)
+    meta.network = "dds domain " + std::to_string(opt.dds.domain) + " processes " +
+                   std::to_string(opt.dds.processes) + " window " + fmt_double(opt.dds.window_ms) + " ms";
   if (decentralized)
     meta.network = "latency " + to_string(dd.net.latency) + " loss " + fmt_double(dd.net.loss) +
                    " dup " + fmt_double(dd.net.dup);
@@ -240,14 +302,33 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
 
   g_interrupt.store(false);
   auto prev = std::signal(SIGINT, on_sigint);
-  const MissionSummary sum =
-      run_mission<D>(def, env, *h, std::move(pos), certify, sink, &g_interrupt, heuristic_for);
+  // DDS mode: this process is the world; the agents run in children, stopped and reaped on
+  // every path (AgentProcesses' destructor kills what is left).
+  AgentProcesses agents;
+  if (dds) start_dds_team<D>(def, opt, dir, team, agents);
+  MissionSummary sum;
+  try {
+    sum = run_mission<D>(def, env, *h, std::move(pos), certify, sink, &g_interrupt, heuristic_for);
+  } catch (...) {
+    std::signal(SIGINT, prev);
+    throw;
+  }
   std::signal(SIGINT, prev);
+  std::string child_error;
+  if (dds) {
+    const bool died = agents.poll();  // before our QUIT made them exit
+    if (died) child_error = agents.died();
+    agents.stop(5000);
+  }
   if (!opt.quiet)
     std::fprintf(stderr, "%s after %d steps, %d robots, mean distance to goal %.2f (goal radius %.2f)\n",
                  to_string(sum.status), sum.steps, sum.robots, sum.final_mean_distance, def.goal_radius);
   if (opt.render) render_run(dir, opt.video);
   write_stdout(dir + "\n");
+  if (!child_error.empty()) {
+    std::fprintf(stderr, "ripsnav: %s during the mission; its step was cancelled\n", child_error.c_str());
+    return 1;
+  }
   return sum.status == MissionStatus::Violation ? 1 : 0;
 }
 
@@ -270,8 +351,21 @@ Command register_run(CLI::App& parent) {
   app->add_flag("--quiet", opt->quiet, "Print only the run folder");
   app->add_flag("--render", opt->render, "Render the run's frames after the mission");
   app->add_option("--video", opt->video, "With --render: also encode FILE.mp4 or FILE.gif");
-  app->add_option("--mode", opt->mode, "centralized | decentralized (overrides the scenario's mode)")
-      ->check(CLI::IsMember({"centralized", "decentralized"}));
+  app->add_option("--mode", opt->mode,
+                  "centralized | decentralized | dds (overrides the scenario's mode; dds: agent "
+                  "processes over Cyclone DDS)")
+      ->check(CLI::IsMember({"centralized", "decentralized", "dds"}));
+  app->add_option("--processes", opt->dds.processes, "DDS: agent processes (robots round-robin)")
+      ->capture_default_str();
+  app->add_option("--dds-domain", opt->dds.domain, "DDS: domain id")->check(CLI::Range(0, 230))
+      ->capture_default_str();
+  app->add_option("--dds-config", opt->dds.config,
+                  "DDS: Cyclone XML config (default: built-in, loopback only)");
+  app->add_option("--window-ms", opt->dds.window_ms, "DDS: agents' discovery window in wall ms")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app->add_option("--step-timeout", opt->dds.step_timeout_s,
+                  "DDS: seconds without a decision before a step is cancelled")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   app->add_option("--latency", opt->latency,
                   "Decentralized: message latency in simulated ms, const:MS | uniform:LO:HI | exp:MEAN")
       ->capture_default_str();
@@ -282,8 +376,9 @@ Command register_run(CLI::App& parent) {
   return {app, [opt]() {
             Scenario s = opt->scenario.empty() ? default_scenario() : load_scenario(opt->scenario);
             apply_overrides(s, opt->robots, opt->seed, opt->map_seed, opt->max_steps, opt->heuristic);
+            if (opt->mode == "dds") require_dds("--mode");
             if (!opt->mode.empty())
-              s.mode = opt->mode == "decentralized" ? PlannerMode::Decentralized : PlannerMode::Centralized;
+              s.mode = opt->mode == "centralized" ? PlannerMode::Centralized : PlannerMode::Decentralized;
             if (s.mode == PlannerMode::Decentralized && s.planner.tail == TailRule::Naive)
               throw scenario_error(s, "planner.tail",
                                    "tail: naive (the Fig. 4.4 counterexample) exists only in mode: centralized");

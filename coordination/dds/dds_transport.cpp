@@ -187,6 +187,7 @@ struct DdsTransport::Impl {
   std::vector<char> local;  // [robot] hosted here
   std::vector<Handler> handlers;
   std::vector<std::optional<Vec3>> pos;
+  std::vector<std::uint64_t> pos_epoch;  // [robot] epoch of pos (meaningful when pos is set)
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
   DdsCounters counters;
 
@@ -223,6 +224,7 @@ DdsTransport::DdsTransport(const DdsDef& def) : impl_(std::make_unique<Impl>()) 
   }
   I.handlers.resize(static_cast<std::size_t>(def.robots));
   I.pos.resize(static_cast<std::size_t>(def.robots));
+  I.pos_epoch.assign(static_cast<std::size_t>(def.robots), 0);
 
   std::string source;
   if (def.config_file.empty()) {
@@ -323,6 +325,7 @@ void DdsTransport::publish_state(int robot, const Vec3& p, std::uint64_t epoch) 
   const ripsnav_dds_RobotState s{robot, epoch, p[0], p[1], p[2]};
   check(dds_write(impl_->state_writer, &s), "dds_write(robot_state)");
   impl_->pos[static_cast<std::size_t>(robot)] = p;
+  impl_->pos_epoch[static_cast<std::size_t>(robot)] = epoch;
 }
 
 std::optional<Vec3> DdsTransport::state(int robot) const {
@@ -351,6 +354,7 @@ std::size_t DdsTransport::Impl::take_states() {
       // Our own robots' poses are set by publish_state; their samples coming back may be older.
       if (local[static_cast<std::size_t>(s.id)] != 0) continue;
       pos[static_cast<std::size_t>(s.id)] = Vec3(s.x, s.y, s.z);
+      pos_epoch[static_cast<std::size_t>(s.id)] = s.epoch;
     }
     total += static_cast<std::size_t>(n);
     if (static_cast<std::size_t>(n) < kTakeBatch) return total;
@@ -472,6 +476,12 @@ WaitStatus DdsTransport::flush(double timeout_ms) {
     check(rc, "dds_wait_for_acks");
   }
   return WaitStatus::Ready;
+}
+
+std::optional<std::uint64_t> DdsTransport::state_epoch(int robot) const {
+  impl_->check_robot(robot);
+  if (!impl_->pos[static_cast<std::size_t>(robot)]) return std::nullopt;
+  return impl_->pos_epoch[static_cast<std::size_t>(robot)];
 }
 
 const DdsCounters& DdsTransport::counters() const { return impl_->counters; }

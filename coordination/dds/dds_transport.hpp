@@ -98,6 +98,8 @@ class DdsTransport final : public Transport {
   void publish_state(int robot, const Vec3& pos, std::uint64_t epoch = 0);
   // Latest pose known for `robot`, if any.
   std::optional<Vec3> state(int robot) const;
+  // The epoch that pose was published with (same availability as state()).
+  std::optional<std::uint64_t> state_epoch(int robot) const;
 
   // Waits up to timeout_ms for samples, then takes the robot states and up to max_samples
   // protocol samples available and dispatches them to the handlers (on this thread). Returns the

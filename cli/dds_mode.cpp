@@ -1,0 +1,218 @@
+// ripsnav agent: one process of a DDS team (see cli/dds_mode.hpp), and the child management of
+// `ripsnav run --mode dds`.
+#include "cli/dds_mode.hpp"
+
+#include <CLI/CLI.hpp>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <thread>
+
+#include "cli/bench_support.hpp"
+#include "cli/commands.hpp"
+#include "cli/run_support.hpp"
+#include "maps/input_error.hpp"
+
+#ifdef RIPSNAV_HAS_DDS
+#include "coordination/dds/dds_agent_host.hpp"
+#include "coordination/dds/dds_transport.hpp"
+#include "coordination/world_env.hpp"
+#endif
+
+namespace ripsnav::cli {
+
+void require_dds(const char* option) {
+  if (!kHaveDds)
+    throw InputError(option, "this ripsnav was built without Cyclone DDS (RIPSNAV_WITH_DDS=OFF)");
+}
+
+std::vector<int> robots_of_process(int n, int k, int p) {
+  std::vector<int> out;
+  for (int i = p; i < n; i += k) out.push_back(i);
+  return out;
+}
+
+// ---- children -------------------------------------------------------------------------------
+
+AgentProcesses::~AgentProcesses() { stop(0); }
+
+void AgentProcesses::start(const std::vector<std::string>& args, const std::string& log_path) {
+  Child c;
+  c.index = static_cast<int>(children_.size());
+  c.pid = bench::spawn_self(args, log_path, {});
+  children_.push_back(c);
+}
+
+void AgentProcesses::reaped(Child& c, int status) {
+  c.reaped = true;
+  if (!died_.empty()) return;
+  std::string how = WIFEXITED(status) ? "exited with status " + std::to_string(WEXITSTATUS(status))
+                    : WIFSIGNALED(status) ? std::string("was killed by signal ") +
+                                                std::to_string(WTERMSIG(status))
+                                          : std::string("stopped");
+  died_ = "agent process " + std::to_string(c.index) + " (pid " + std::to_string(c.pid) + ") " + how;
+}
+
+bool AgentProcesses::poll() {
+  for (Child& c : children_) {
+    if (c.reaped) continue;
+    int status = 0;
+    const pid_t got = waitpid(c.pid, &status, WNOHANG);
+    if (got == c.pid) reaped(c, status);
+  }
+  return !died_.empty();
+}
+
+int AgentProcesses::stop(double grace_ms) {
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double, std::milli>(grace_ms);
+  for (;;) {
+    poll();
+    bool running = false;
+    for (const Child& c : children_) running = running || !c.reaped;
+    if (!running) return 0;
+    if (std::chrono::steady_clock::now() >= deadline) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  int killed = 0;
+  for (Child& c : children_) {
+    if (c.reaped) continue;
+    ::kill(c.pid, SIGKILL);
+    int status = 0;
+    pid_t got = -1;
+    do {
+      got = waitpid(c.pid, &status, 0);
+    } while (got < 0 && errno == EINTR);
+    c.reaped = true;  // SIGKILL cannot be ignored: the wait returns (or ECHILD: already gone)
+    ++killed;
+  }
+  return killed;
+}
+
+// ---- ripsnav agent ---------------------------------------------------------------------------
+
+namespace {
+
+std::atomic<bool> g_agent_stop{false};
+extern "C" void on_agent_signal(int) { g_agent_stop.store(true); }
+
+struct AgentOptions {
+  std::string scenario;
+  std::string ids;
+  std::optional<std::int64_t> robots;
+  std::optional<std::uint64_t> seed, map_seed;
+  std::string heuristic;
+  int processes = 1, process_index = 0, domain = 0;
+  std::string partition = "ripsnav";
+  std::string config;
+  double window_ms = 100.0;
+  std::int64_t parent_pid = 0;
+};
+
+#ifdef RIPSNAV_HAS_DDS
+template <int D>
+Vec<D> to_vec(const std::vector<double>& v) {
+  Vec<D> p;
+  for (int d = 0; d < D; ++d) p[d] = v[static_cast<std::size_t>(d)];
+  return p;
+}
+
+template <int D>
+int agent_dim(const Scenario& s, const ScenarioWorld& sw, const AgentOptions& opt, int team,
+              const std::vector<int>& ids) {
+  const auto& world = std::get<WorldOf<D>>(sw.world);
+  const double R = s.radius, r = s.robots.radius;
+  // The map serves the goal heuristic only (what every robot is given); obstacles are sensed
+  // through the world process.
+  WorldEnvironment<D> env(world, r, R);
+  const Vec<D> goal = to_vec<D>(s.goal.position);
+  std::unique_ptr<GoalHeuristic<D>> h = s.heuristic == Heuristic::Geodesic
+                                            ? make_geodesic<D>(env, goal, {}, r)
+                                            : make_euclidean<D>(goal);
+  AgentHostDef def;
+  def.domain_id = opt.domain;
+  def.partition = opt.partition;
+  def.config_file = opt.config;
+  def.processes = opt.processes;
+  def.process_index = opt.process_index;
+  def.team = team;
+  def.robots = ids;
+  def.agent.planner.R = R;
+  def.agent.planner.delta = s.delta;
+  def.agent.planner.eta = s.planner.eta;
+  def.agent.planner.tail = s.planner.tail;
+  def.agent.planner.max_candidates = static_cast<int>(s.planner.max_candidates);
+  def.agent.robot = RobotDef{r, s.robots.max_speed};
+  def.agent.latency_bound_ms = opt.window_ms;
+  def.agent.hello_repeats = 1;  // the topic is reliable
+  const pid_t parent = static_cast<pid_t>(opt.parent_pid);
+  def.stop = [parent] { return g_agent_stop.load() || (parent > 0 && getppid() != parent); };
+  const HostExit e = run_agent_host<D>(def, *h);
+  return e == HostExit::Quit ? 0 : bench::kExitInterrupted;
+}
+#endif
+
+int run_agent(const AgentOptions& opt) {
+  require_dds("agent");
+#ifdef RIPSNAV_HAS_DDS
+  if (opt.parent_pid > 0) {
+    // Started by `ripsnav run`: die with it (no orphan even if it is SIGKILLed).
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != static_cast<pid_t>(opt.parent_pid)) return 1;  // it died before prctl
+  }
+  Scenario s = opt.scenario.empty() ? default_scenario() : load_scenario(opt.scenario);
+  apply_overrides(s, opt.robots, opt.seed, opt.map_seed, std::nullopt, opt.heuristic);
+  const int team = s.robots.count > 0 ? static_cast<int>(s.robots.count)
+                                      : static_cast<int>(load_robot_positions(s).size());
+  bench::check_range("--processes", opt.processes, 1, 49);
+  bench::check_range("--process-index", opt.process_index, 0, opt.processes - 1);
+  bench::check_range("--dds-domain", opt.domain, 0, 230);
+  if (!(opt.window_ms > 0)) throw InputError("--window-ms", "expected a positive number of ms");
+  std::vector<int> ids;
+  for (const std::int64_t i : bench::parse_int_list("--id", opt.ids, 0, team - 1))
+    ids.push_back(static_cast<int>(i));
+  std::sort(ids.begin(), ids.end());
+  const ScenarioWorld sw = load_world(s);
+  g_agent_stop.store(false);
+  std::signal(SIGINT, on_agent_signal);
+  std::signal(SIGTERM, on_agent_signal);
+  return s.dim == 2 ? agent_dim<2>(s, sw, opt, team, ids) : agent_dim<3>(s, sw, opt, team, ids);
+#else
+  return 2;
+#endif
+}
+
+}  // namespace
+
+Command register_agent(CLI::App& parent) {
+  auto opt = std::make_shared<AgentOptions>();
+  CLI::App* app = parent.add_subcommand(
+      "agent", "Run robots' agents of a DDS team as one process (started by run --mode dds)");
+  app->add_option("--scenario", opt->scenario, "Scenario YAML (default: built-in thesis-dense)");
+  app->add_option("--id", opt->ids, "Robot ids hosted by this process, e.g. 0 or 0,2,4")->required();
+  app->add_option("--robots", opt->robots, "Number of robots (overrides robots.count)");
+  app->add_option("--seed", opt->seed, "Robot placement seed (robots.seed)");
+  app->add_option("--map-seed", opt->map_seed, "Built-in map seed (map.seed)");
+  app->add_option("--heuristic", opt->heuristic, "geodesic | euclidean")
+      ->check(CLI::IsMember({"geodesic", "euclidean"}));
+  app->add_option("--processes", opt->processes, "Agent processes of the team")->capture_default_str();
+  app->add_option("--process-index", opt->process_index, "This process's index, 0 .. processes-1")
+      ->capture_default_str();
+  app->add_option("--dds-domain", opt->domain, "DDS domain id (0 .. 230)")->capture_default_str();
+  app->add_option("--partition", opt->partition, "DDS partition of the team")->capture_default_str();
+  app->add_option("--dds-config", opt->config, "Cyclone DDS XML config (default: built-in loopback-only)");
+  app->add_option("--window-ms", opt->window_ms, "Discovery window in wall ms")->capture_default_str();
+  app->add_option("--parent-pid", opt->parent_pid, "Exit when this parent process is gone");
+  return {app, [opt]() { return run_agent(*opt); }};
+}
+
+}  // namespace ripsnav::cli

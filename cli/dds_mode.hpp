@@ -1,0 +1,68 @@
+// The DDS mode of `ripsnav run` (--mode dds) and `ripsnav agent`: the run process is the world
+// (coordination/dds/dds_planner.hpp) and starts K agent processes (this executable, `agent`),
+// each hosting robots i with i % K == its index (round-robin: neighbours sit in different
+// processes, so most protocol traffic really crosses DDS).
+#pragma once
+#include <sys/types.h>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "maps/scenario.hpp"
+
+namespace ripsnav::cli {
+
+inline constexpr bool kHaveDds =
+#ifdef RIPSNAV_HAS_DDS
+    true;
+#else
+    false;
+#endif
+
+// InputError naming `option` when this build has no Cyclone DDS.
+void require_dds(const char* option);
+
+struct DdsRunOptions {
+  int processes = 2;
+  int domain = 0;
+  std::string config;          // --dds-config
+  double window_ms = 100.0;    // discovery window (wall ms) of the agents
+  double step_timeout_s = 20;  // a step without decision is cancelled
+};
+
+// The robots of process p of k for a team of n (round-robin).
+std::vector<int> robots_of_process(int n, int k, int p);
+
+// The agent children of one run. The destructor stops and reaps whatever is still running:
+// no orphan on any path (exceptions included).
+class AgentProcesses {
+ public:
+  AgentProcesses() = default;
+  ~AgentProcesses();
+  AgentProcesses(const AgentProcesses&) = delete;
+  AgentProcesses& operator=(const AgentProcesses&) = delete;
+
+  // Starts one child with these arguments (after `ripsnav`); its output goes to log_path.
+  void start(const std::vector<std::string>& args, const std::string& log_path);
+  // Reaps exited children without blocking; true when one of them has exited (any reason)
+  // since the start. The first such child's description in died().
+  bool poll();
+  const std::string& died() const { return died_; }
+  // Waits up to grace_ms for every child to exit by itself, then SIGKILLs and reaps the rest.
+  // Returns the number that had to be killed.
+  int stop(double grace_ms);
+
+ private:
+  struct Child {
+    pid_t pid = -1;
+    int index = 0;
+    bool reaped = false;
+  };
+  void reaped(Child& c, int status);
+  std::vector<Child> children_;
+  std::string died_;
+};
+
+}  // namespace ripsnav::cli

@@ -1,0 +1,394 @@
+#include "coordination/dds/dds_agent_host.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <queue>
+#include <stdexcept>
+
+#include "coordination/dds/dds_transport.hpp"
+#include "coordination/dds/dds_world_protocol.hpp"
+#include "geometry/assert.hpp"
+#include "geometry/predicates.hpp"
+
+namespace ripsnav {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+template <int D>
+Vec3 to3(const Vec<D>& p) {
+  Vec3 q = Vec3::Zero();
+  for (int d = 0; d < D; ++d) q[d] = p[d];
+  return q;
+}
+
+template <int D>
+class Host;
+
+// The robot's obstacle sensing: every query is a request to the world process, answered there.
+template <int D>
+class RemoteSensor final : public LocalSensor<D> {
+ public:
+  RemoteSensor(Host<D>& host, int id) : host_(host), id_(id) {}
+  Vec<D> self() const override { return self_; }
+  bool body_fits(const Vec<D>& p) const override;
+  bool swept_clear(const Vec<D>& a, const Vec<D>& b) const override;
+  bool sight_clear(const Vec<D>& a, const Vec<D>& b) const override;
+  Vec<D> self_ = Vec<D>::Zero();
+
+ private:
+  Host<D>& host_;
+  int id_;
+};
+
+template <int D>
+class Port final : public AgentNet, public Actuator<D> {
+ public:
+  Port(Host<D>& host, int id) : host_(host), id_(id) {}
+  void send(int to, const Message& m) override;
+  void broadcast(const Message& m) override;
+  // The DDS topic is reliable (no link layer): a plain broadcast, as ReliableLink when disabled.
+  void broadcast_to(const Message& m, std::span<const int>) override { broadcast(m); }
+  double now() const override;
+  void call_at(double t, std::function<void()> fn) override;
+  void commit_move(int robot, std::uint64_t epoch, const Move<D>& mv) override;
+  void start_push(int head, std::uint64_t epoch) override;
+  void decided(std::uint64_t epoch, int tail, const CandidateKey& key, const Vec<D>& f,
+               std::span<const int> viewers, int examined) override;
+  std::array<std::uint64_t, 7> sent{};  // this step's protocol messages, by stage
+
+ private:
+  void count(const Message& m) {
+    if (m.stage < sent.size()) ++sent[m.stage];
+  }
+  Host<D>& host_;
+  int id_;
+};
+
+template <int D>
+struct Robot {
+  int id = -1;
+  std::uint64_t epoch = 0;  // the step it runs (0: none yet)
+  std::uint64_t reported = 0;  // the last step it reported (a broadcast END arrives per robot)
+  std::unique_ptr<RemoteSensor<D>> sensor;
+  std::unique_ptr<Port<D>> port;
+  std::unique_ptr<Agent<D>> agent;
+};
+
+template <int D>
+class Host {
+ public:
+  Host(const AgentHostDef& def, const GoalHeuristic<D>& h) : def_(def) {
+    RIPSNAV_ASSERT(!def.robots.empty(), "an agent process hosts at least one robot");
+    RIPSNAV_ASSERT(def.process_index >= 0 && def.process_index < def.processes,
+                   "process index outside the team's processes");
+    world_id_ = def.team;
+    DdsDef team;
+    team.domain_id = def.domain_id;
+    team.local_robots = def.robots;
+    team.robots = def.team;
+    team.max_participants = ddsrun::participants_for(def.processes);
+    team.config_file = def.config_file;
+    team.partition = def.partition;
+    // Range is decided here (deliver()), from the poses of the message's step.
+    team_ = std::make_unique<DdsTransport>(team);
+    DdsDef w = team;
+    w.robots = def.team + 1;
+    w.partition = ddsrun::world_partition(def.partition);
+    world_ = std::make_unique<DdsTransport>(w);
+    local_.assign(static_cast<std::size_t>(def.team), -1);
+    for (std::size_t k = 0; k < def.robots.size(); ++k) {
+      const int id = def.robots[k];
+      local_[static_cast<std::size_t>(id)] = static_cast<int>(k);
+      Robot<D> r;
+      r.id = id;
+      r.sensor = std::make_unique<RemoteSensor<D>>(*this, id);
+      r.port = std::make_unique<Port<D>>(*this, id);
+      r.agent = std::make_unique<Agent<D>>(id, def.team, def.agent, *r.sensor, h, *r.port, *r.port);
+      robots_.push_back(std::move(r));
+    }
+    for (const int id : def.robots) {
+      team_->on_receive(id, [this, id](const Message& m) { on_team(id, m); });
+      world_->on_receive(id, [this](const Message& m) { world_inbox_.push_back(m); });
+    }
+  }
+
+  HostExit run() {
+    // Every agent process and the world: both topics matched both ways before anyone sends.
+    if (team_->wait_for_transports(def_.processes, def_.start_timeout_ms) != WaitStatus::Ready ||
+        world_->wait_for_transports(def_.processes + 1, def_.start_timeout_ms) != WaitStatus::Ready)
+      throw std::runtime_error("the other processes of the team did not appear within " +
+                               std::to_string(static_cast<int>(def_.start_timeout_ms / 1000)) + " s");
+    Message ready = world_msg(ddsrun::kReady, 0);
+    ready.ids[0] = def_.process_index;
+    world_->send(def_.robots.front(), world_id_, ready);
+    last_world_ = Clock::now();
+    for (;;) {
+      if (def_.stop && def_.stop()) return HostExit::Stopped;
+      // Take what has arrived before firing due timers: a HELLO that arrived before the end of
+      // a discovery window must be seen before that window's timer.
+      team_->poll(0);
+      world_->poll(0);
+      if (!world_inbox_.empty()) last_world_ = Clock::now();
+      if (handle_world()) return HostExit::Quit;
+      retry_waiting();
+      fire_timers(team_->now());
+      if (Clock::now() - last_world_ > std::chrono::duration<double, std::milli>(def_.world_timeout_ms))
+        throw std::runtime_error("no message from the world process for " +
+                                 std::to_string(static_cast<int>(def_.world_timeout_ms / 1000)) + " s");
+      double wait = 1.0;
+      if (!timers_.empty()) wait = std::clamp(timers_.top().t - team_->now(), 0.0, 1.0);
+      if (wait > 0) team_->poll(wait);
+    }
+  }
+
+  // ---- used by RemoteSensor and Port
+  bool query(int robot, ddsrun::QueryKind kind, const Vec<D>& a, const Vec<D>& b) {
+    Message q = world_msg(ddsrun::kQuery, robot_of(robot).epoch);
+    q.ids[0] = kind;
+    q.ids[1] = ++query_seq_;
+    for (int d = 0; d < D; ++d) {
+      q.values[static_cast<std::size_t>(d)] = a[d];
+      q.values[static_cast<std::size_t>(3 + d)] = b[d];
+    }
+    world_->send(robot, world_id_, q);
+    const auto deadline = Clock::now() + std::chrono::duration<double, std::milli>(def_.query_timeout_ms);
+    for (;;) {
+      // Other world messages (a START, END, QUIT) stay queued for the main loop, in order.
+      for (auto it = world_inbox_.begin(); it != world_inbox_.end(); ++it) {
+        if (it->ids[5] == ddsrun::kAnswer && it->ids[1] == query_seq_ && it->receiver == robot) {
+          const bool ok = it->ids[0] != 0;
+          world_inbox_.erase(it);
+          return ok;
+        }
+      }
+      if (def_.stop && def_.stop()) throw std::runtime_error("stopped while sensing");
+      if (Clock::now() >= deadline)
+        throw std::runtime_error("the world process did not answer a sensing query within " +
+                                 std::to_string(static_cast<int>(def_.query_timeout_ms / 1000)) + " s");
+      world_->poll(1.0);
+    }
+  }
+  void send_team(int from, int to, const Message& m) { team_->send(from, to, m); }
+  void broadcast_team(int from, const Message& m) { team_->broadcast(from, m); }
+  void to_world(int from, const Message& m) { world_->send(from, world_id_, m); }
+  double now() const { return team_->now(); }
+  void call_at(double t, std::function<void()> fn) { timers_.push(Timer{t, ++timer_seq_, std::move(fn)}); }
+  static Message world_msg(ddsrun::Kind k, std::uint64_t epoch) {
+    Message m;
+    m.stage = ddsrun::kWorldStage;
+    m.epoch = epoch;
+    m.ids[5] = k;
+    return m;
+  }
+
+ private:
+  struct Timer {
+    double t;
+    std::uint64_t seq;
+    std::function<void()> fn;
+    bool operator>(const Timer& o) const { return t != o.t ? t > o.t : seq > o.seq; }
+  };
+
+  Robot<D>& robot_of(int id) {
+    const int k = local_[static_cast<std::size_t>(id)];
+    RIPSNAV_ASSERT(k >= 0, "robot not hosted by this process");
+    return robots_[static_cast<std::size_t>(k)];
+  }
+
+  // Decides whether m (to local robot `to`) can be delivered now: true when handled (delivered
+  // or dropped), false when it must wait.
+  bool deliver(int to, const Message& m) {
+    Robot<D>& r = robot_of(to);
+    if (m.epoch < r.epoch) return true;  // an earlier step's: the Agent ignores it anyway
+    if (m.epoch > r.epoch) return false;  // r has not started that step yet
+    const auto se = team_->state_epoch(m.sender);
+    if (!se || *se < m.epoch) return false;  // the sender's pose of that step is on its way
+    if (*se > m.epoch) return true;          // the sender is already in a later step
+    if (!within<3>(*team_->state(m.sender), *team_->state(to), def_.agent.planner.R)) return true;
+    r.agent->receive(m);
+    return true;
+  }
+
+  void on_team(int to, const Message& m) {
+    if (!deliver(to, m)) waiting_.push_back({to, m});
+  }
+
+  void retry_waiting() {
+    if (waiting_.empty()) return;
+    std::vector<std::pair<int, Message>> again;
+    again.swap(waiting_);
+    // In arrival order; deliveries may add new waiting messages (they go behind).
+    std::vector<std::pair<int, Message>> keep;
+    for (auto& [to, m] : again)
+      if (!deliver(to, m)) keep.push_back({to, m});
+    keep.insert(keep.end(), waiting_.begin(), waiting_.end());
+    waiting_.swap(keep);
+  }
+
+  void fire_timers(double now) {
+    while (!timers_.empty() && timers_.top().t <= now) {
+      auto fn = timers_.top().fn;
+      timers_.pop();
+      fn();
+    }
+  }
+
+  // Returns true on QUIT.
+  bool handle_world() {
+    while (!world_inbox_.empty()) {
+      const Message m = world_inbox_.front();
+      world_inbox_.pop_front();
+      if (m.sender != world_id_) continue;
+      switch (m.ids[5]) {
+        case ddsrun::kStart: start(m); break;
+        case ddsrun::kEnd: report(m.epoch); break;
+        case ddsrun::kQuit: return true;
+        default: break;  // a late ANSWER
+      }
+    }
+    return false;
+  }
+
+  void start(const Message& m) {
+    Robot<D>& r = robot_of(m.receiver);
+    if (m.epoch <= r.epoch) return;
+    if (std::getenv("RIPSNAV_DEBUG_DEC") != nullptr && r.epoch > 0)
+      std::fprintf(stderr, "epoch %llu: %s\n", static_cast<unsigned long long>(r.epoch),
+                   r.agent->debug_state().c_str());
+    Vec<D> p;
+    for (int d = 0; d < D; ++d) p[d] = m.values[static_cast<std::size_t>(d)];
+    r.epoch = m.epoch;
+    r.sensor->self_ = p;
+    r.port->sent.fill(0);
+    // The pose first: peers deliver this robot's messages of the step only once they have it.
+    team_->publish_state(r.id, to3<D>(p), m.epoch);
+    r.agent->begin_epoch(m.epoch, m.ids[0]);
+    retry_waiting();
+  }
+
+  void report(std::uint64_t epoch) {
+    for (Robot<D>& r : robots_) {
+      if (r.epoch != epoch || r.reported == epoch) continue;
+      r.reported = epoch;
+      const std::span<const int> lists[3] = {r.agent->communication_neighbours(),
+                                             r.agent->sensing_neighbours(),
+                                             r.agent->motion_neighbours()};
+      for (int l = 0; l < 3; ++l) {
+        for (std::size_t at = 0; at < lists[l].size(); at += Message::kSlots) {
+          Message nm = world_msg(ddsrun::kNbrs, epoch);
+          const std::size_t cnt = std::min(Message::kSlots, lists[l].size() - at);
+          nm.ids[0] = l;
+          nm.ids[1] = static_cast<std::int32_t>(cnt);
+          for (std::size_t i = 0; i < cnt; ++i) nm.values[i] = lists[l][at + i];
+          world_->send(r.id, world_id_, nm);
+        }
+      }
+      Message rep = world_msg(ddsrun::kReport, epoch);
+      rep.ids[0] = r.agent->owned_fences();
+      for (std::size_t s = 0; s < 7; ++s) rep.values[s] = static_cast<double>(r.port->sent[s]);
+      world_->send(r.id, world_id_, rep);
+    }
+  }
+
+  AgentHostDef def_;
+  int world_id_ = -1;
+  std::unique_ptr<DdsTransport> team_, world_;
+  std::vector<int> local_;  // [robot] index into robots_, or -1
+  std::vector<Robot<D>> robots_;
+  std::deque<Message> world_inbox_;
+  std::vector<std::pair<int, Message>> waiting_;
+  std::priority_queue<Timer, std::vector<Timer>, std::greater<Timer>> timers_;
+  std::uint64_t timer_seq_ = 0;
+  std::int32_t query_seq_ = 0;
+  Clock::time_point last_world_;
+};
+
+template <int D>
+bool RemoteSensor<D>::body_fits(const Vec<D>& p) const {
+  return host_.query(id_, ddsrun::kBodyFits, p, p);
+}
+template <int D>
+bool RemoteSensor<D>::swept_clear(const Vec<D>& a, const Vec<D>& b) const {
+  return host_.query(id_, ddsrun::kSweptClear, a, b);
+}
+template <int D>
+bool RemoteSensor<D>::sight_clear(const Vec<D>& a, const Vec<D>& b) const {
+  return host_.query(id_, ddsrun::kSightClear, a, b);
+}
+
+template <int D>
+void Port<D>::send(int to, const Message& m) {
+  count(m);
+  host_.send_team(id_, to, m);
+}
+template <int D>
+void Port<D>::broadcast(const Message& m) {
+  count(m);
+  host_.broadcast_team(id_, m);
+}
+template <int D>
+double Port<D>::now() const {
+  return host_.now();
+}
+template <int D>
+void Port<D>::call_at(double t, std::function<void()> fn) {
+  host_.call_at(t, std::move(fn));
+}
+template <int D>
+void Port<D>::commit_move(int robot, std::uint64_t epoch, const Move<D>& mv) {
+  RIPSNAV_ASSERT(robot == id_, "an agent reports only its own move");
+  Message m = Host<D>::world_msg(ddsrun::kCommit, epoch);
+  for (int d = 0; d < D; ++d) {
+    m.values[static_cast<std::size_t>(d)] = mv.from[d];
+    m.values[static_cast<std::size_t>(3 + d)] = mv.to[d];
+  }
+  host_.to_world(id_, m);
+}
+template <int D>
+void Port<D>::start_push(int head, std::uint64_t epoch) {
+  RIPSNAV_ASSERT(head == id_, "only the head starts the push");
+  host_.to_world(id_, Host<D>::world_msg(ddsrun::kPush, epoch));
+}
+template <int D>
+void Port<D>::decided(std::uint64_t epoch, int tail, const CandidateKey& key, const Vec<D>& f,
+                      std::span<const int> viewers, int examined) {
+  for (std::size_t at = 0; at < viewers.size(); at += Message::kSlots) {
+    Message v = Host<D>::world_msg(ddsrun::kViewers, epoch);
+    const std::size_t cnt = std::min(Message::kSlots, viewers.size() - at);
+    v.ids[0] = static_cast<std::int32_t>(at / Message::kSlots);
+    v.ids[1] = static_cast<std::int32_t>(cnt);
+    for (std::size_t i = 0; i < cnt; ++i) v.values[i] = viewers[at + i];
+    host_.to_world(id_, v);
+  }
+  Message m = Host<D>::world_msg(ddsrun::kDecided, epoch);
+  m.ids[0] = tail;
+  m.ids[1] = key.kind;
+  for (int i = 0; i < 3; ++i) m.ids[static_cast<std::size_t>(2 + i)] = key.simplex[static_cast<std::size_t>(i)];
+  m.values[0] = key.key;
+  for (int d = 0; d < D; ++d) m.values[static_cast<std::size_t>(1 + d)] = f[d];
+  m.values[4] = examined;
+  m.values[5] = key.sample;
+  m.values[6] = key.side;
+  m.values[7] = static_cast<double>(viewers.size());
+  host_.to_world(id_, m);
+}
+
+}  // namespace
+
+template <int D>
+HostExit run_agent_host(const AgentHostDef& def, const GoalHeuristic<D>& h) {
+  Host<D> host(def, h);
+  return host.run();
+}
+
+template HostExit run_agent_host<2>(const AgentHostDef&, const GoalHeuristic<2>&);
+template HostExit run_agent_host<3>(const AgentHostDef&, const GoalHeuristic<3>&);
+
+}  // namespace ripsnav

@@ -1,0 +1,48 @@
+// The agent side of the DDS mode (`ripsnav agent`): one process hosting one or more robots'
+// Agents (coordination/agent.hpp). Two DdsTransports, both in this thread:
+//  * the team's (partition P): the Agents' protocol messages between robots, and each robot's
+//    pose on rt/ripsnav/robot_state (published by its own process when the world starts a step:
+//    the robot's localization);
+//  * the world channel (partition P.world, dds_world_protocol.hpp): START per step, sensing
+//    queries (the LocalSensor: synchronous request/response, the only way an Agent learns about
+//    obstacles) and the Actuator reports.
+// Timers (AgentNet::call_at) run from the poll loop in the team transport's clock.
+//
+// Range: as SimNetwork, a message reaches robot r only if its sender was within R of r when it
+// was sent. Poses are fixed within a step, so this host delivers a message of step e only once it
+// knows the sender's pose of step e (its robot_state sample carries e) and r has started e;
+// until then the message waits here (it may overtake the pose or r's START, which travel on
+// other topics). Messages of earlier steps are dropped, as the Agent would.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "coordination/agent.hpp"
+#include "coordination/heuristic.hpp"
+
+namespace ripsnav {
+
+struct AgentHostDef {
+  int domain_id = 0;
+  std::string partition = "ripsnav";
+  std::string config_file;
+  int processes = 1;       // agent processes of the team (participant count, READY)
+  int process_index = 0;   // this one's, 0 .. processes-1
+  int team = 0;            // robots of the team
+  std::vector<int> robots; // hosted here, distinct, ascending
+  AgentDef agent;          // latency_bound_ms: the discovery window over DDS (wall ms)
+  double start_timeout_ms = 30000;   // peers matched
+  double world_timeout_ms = 120000;  // no world message for this long: the world is gone
+  double query_timeout_ms = 10000;   // one sensing answer
+  std::function<bool()> stop;        // polled: SIGINT, parent gone
+};
+
+enum class HostExit { Quit, Stopped };
+
+// Runs until the world's QUIT (Quit) or stop() (Stopped). Throws std::runtime_error when the
+// world stops answering within the timeouts, DdsError / InputError from the transports.
+template <int D>
+HostExit run_agent_host(const AgentHostDef& def, const GoalHeuristic<D>& h);
+
+}  // namespace ripsnav

@@ -1,0 +1,359 @@
+#include "coordination/dds/dds_planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "coordination/dds/dds_transport.hpp"
+#include "coordination/dds/dds_world_protocol.hpp"
+#include "geometry/assert.hpp"
+#include "geometry/predicates.hpp"
+#include "topology/graph.hpp"
+
+namespace ripsnav {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+template <int D>
+Vec<D> vec_at(const Message& m, std::size_t at) {
+  Vec<D> p;
+  for (int d = 0; d < D; ++d) p[d] = m.values[at + static_cast<std::size_t>(d)];
+  return p;
+}
+
+FrontierKind kind_of(int D, std::int8_t k) {
+  if (k == 0) return FrontierKind::Fence;
+  return (D == 3 && k == 1) ? FrontierKind::Degenerate1 : FrontierKind::Degenerate0;
+}
+
+}  // namespace
+
+template <int D>
+struct DdsPlanner<D>::Impl {
+  PlannerDef pdef;
+  RobotDef rdef;
+  Environment<D>& env;
+  DdsRunDef def;
+
+  int n = 0, world = -1;
+  std::unique_ptr<DdsTransport> tr;
+  std::vector<char> ready;
+  int ready_count = 0;
+  std::uint64_t epoch = 0;
+  std::vector<Vec<D>> pos;
+  std::uint64_t queries = 0, out_of_range = 0;
+  std::string cancel_reason;
+
+  // This step's reports.
+  bool decided = false;
+  int tail = -1, head = -1, examined = 0, viewer_count = 0;
+  CandidateKey key;
+  Vec<D> f = Vec<D>::Zero();
+  std::map<int, Move<D>> committed;
+  std::vector<int> viewers;
+  int reports = 0;
+  std::vector<std::vector<int>> nbr_lists[3];
+  std::vector<int> fences;
+  std::vector<char> reported;  // [robot] its REPORT of this step arrived
+  std::array<std::uint64_t, 7> by_stage{};
+
+  Impl(const PlannerDef& p, const RobotDef& r, Environment<D>& e, const DdsRunDef& d)
+      : pdef(p), rdef(r), env(e), def(d) {}
+
+  ~Impl() {
+    if (!tr) return;
+    try {
+      Message q;
+      q.stage = ddsrun::kWorldStage;
+      q.ids[5] = ddsrun::kQuit;
+      q.epoch = epoch;
+      tr->broadcast(world, q);
+      tr->flush(1000);  // the agents exit on QUIT; a dead one is the caller's to reap
+    } catch (const std::exception&) {
+      // Shutting down: the agent processes also exit when their parent does.
+    }
+  }
+
+  bool aborted() const { return def.abort && def.abort(); }
+
+  void setup(int robots) {
+    n = robots;
+    world = n;
+    DdsDef dd;
+    dd.domain_id = def.domain_id;
+    dd.local_robots = {world};
+    dd.robots = n + 1;
+    dd.max_participants = ddsrun::participants_for(def.processes);
+    dd.config_file = def.config_file;
+    dd.partition = ddsrun::world_partition(def.partition);
+    tr = std::make_unique<DdsTransport>(dd);
+    tr->on_receive(world, [this](const Message& m) { on_message(m); });
+    ready.assign(static_cast<std::size_t>(def.processes), 0);
+    for (auto& l : nbr_lists) l.assign(static_cast<std::size_t>(n), {});
+    fences.assign(static_cast<std::size_t>(n), 0);
+    const auto deadline = Clock::now() + std::chrono::duration<double, std::milli>(def.start_timeout_ms);
+    while (ready_count < def.processes) {
+      if (aborted()) throw DdsStartError("the agent processes stopped before the first step");
+      if (Clock::now() >= deadline)
+        throw DdsStartError("only " + std::to_string(ready_count) + " of " +
+                            std::to_string(def.processes) + " agent processes came up within " +
+                            std::to_string(static_cast<int>(def.start_timeout_ms / 1000)) + " s");
+      tr->poll(5.0);
+    }
+  }
+
+  void answer(const Message& m) {
+    const int r = m.sender;
+    const Vec<D> a = vec_at<D>(m, 0), b = vec_at<D>(m, 3);
+    const Vec<D>& self = pos[static_cast<std::size_t>(r)];
+    // The agent's LocalSensor contract: points within R of the robot (counted, as WorldSensor).
+    bool ok = false;
+    switch (m.ids[0]) {
+      case ddsrun::kBodyFits:
+        queries += 1;
+        out_of_range += within<D>(a, self, pdef.R) ? 0 : 1;
+        ok = env.body_fits(a);
+        break;
+      case ddsrun::kSweptClear:
+      case ddsrun::kSightClear:
+        queries += 2;
+        out_of_range += (within<D>(a, self, pdef.R) ? 0 : 1) + (within<D>(b, self, pdef.R) ? 0 : 1);
+        ok = m.ids[0] == ddsrun::kSweptClear ? env.swept_clear(a, b) : env.sight_clear(a, b);
+        break;
+      default: RIPSNAV_ASSERT(false, "unknown sensing query kind");
+    }
+    Message out;
+    out.stage = ddsrun::kWorldStage;
+    out.epoch = m.epoch;
+    out.ids[5] = ddsrun::kAnswer;
+    out.ids[0] = ok ? 1 : 0;
+    out.ids[1] = m.ids[1];
+    tr->send(world, r, out);
+  }
+
+  void on_message(const Message& m) {
+    if (m.stage != ddsrun::kWorldStage || m.sender < 0 || m.sender >= n) return;
+    const int k = m.ids[5];
+    if (k == ddsrun::kReady) {
+      const int p = m.ids[0];
+      if (p >= 0 && p < def.processes && ready[static_cast<std::size_t>(p)] == 0) {
+        ready[static_cast<std::size_t>(p)] = 1;
+        ++ready_count;
+      }
+      return;
+    }
+    if (m.epoch != epoch) return;  // an earlier step's late report
+    const auto r = static_cast<std::size_t>(m.sender);
+    switch (k) {
+      case ddsrun::kQuery: answer(m); break;
+      case ddsrun::kCommit: committed[m.sender] = Move<D>{m.sender, vec_at<D>(m, 0), vec_at<D>(m, 3)}; break;
+      case ddsrun::kPush: head = m.sender; break;
+      case ddsrun::kViewers:
+        for (int i = 0; i < m.ids[1]; ++i) viewers.push_back(static_cast<int>(m.values[static_cast<std::size_t>(i)]));
+        break;
+      case ddsrun::kDecided:
+        decided = true;
+        tail = m.ids[0];
+        key = CandidateKey{};
+        key.kind = static_cast<std::int8_t>(m.ids[1]);
+        for (int i = 0; i < 3; ++i) key.simplex[static_cast<std::size_t>(i)] = m.ids[2 + i];
+        key.key = m.values[0];
+        f = vec_at<D>(m, 1);
+        examined = static_cast<int>(m.values[4]);
+        key.sample = static_cast<int>(m.values[5]);
+        key.side = static_cast<std::int8_t>(m.values[6]);
+        viewer_count = static_cast<int>(m.values[7]);
+        RIPSNAV_ASSERT(static_cast<int>(viewers.size()) == viewer_count,
+                       "DECIDED before all its VIEWERS chunks (one writer delivers in order)");
+        break;
+      case ddsrun::kNbrs:
+        if (reported[r] != 0) break;
+        RIPSNAV_ASSERT(m.ids[0] >= 0 && m.ids[0] < 3, "unknown neighbour list");
+        for (int i = 0; i < m.ids[1]; ++i)
+          nbr_lists[m.ids[0]][r].push_back(static_cast<int>(m.values[static_cast<std::size_t>(i)]));
+        break;
+      case ddsrun::kReport:
+        if (reported[r] != 0) break;
+        reported[r] = 1;
+        fences[r] = m.ids[0];
+        for (std::size_t s = 0; s < by_stage.size(); ++s)
+          by_stage[s] += static_cast<std::uint64_t>(m.values[s]);
+        ++reports;
+        break;
+      default: break;
+    }
+  }
+
+  // The push in execution order (head first), once every robot of it has committed.
+  std::optional<std::vector<Move<D>>> chain() const {
+    if (head < 0) return std::nullopt;
+    std::vector<Move<D>> moves;
+    int at = head;
+    while (true) {
+      auto it = committed.find(at);
+      if (it == committed.end()) return std::nullopt;  // its COMMIT report is still on the way
+      moves.push_back(it->second);
+      if (at == tail) return moves;
+      int next = -1;
+      for (const auto& [r, mv] : committed)
+        if (mv.to == it->second.from) next = r;
+      if (next < 0) return std::nullopt;
+      at = next;
+      if (moves.size() > committed.size()) return std::nullopt;
+    }
+  }
+
+  // Polls until done() or the deadline / abort; false when it gave up.
+  template <class Done>
+  bool wait(Done done, Clock::time_point deadline, const char* what) {
+    while (!done()) {
+      if (aborted()) {
+        cancel_reason = std::string("stopped while waiting for ") + what;
+        return false;
+      }
+      if (Clock::now() >= deadline) {
+        cancel_reason = std::string("timed out waiting for ") + what;
+        return false;
+      }
+      tr->poll(2.0);
+    }
+    return true;
+  }
+
+  StepPlan<D> plan(std::span<const Vec<D>> p) {
+    if (!tr) setup(static_cast<int>(p.size()));
+    const auto t0 = Clock::now();  // after startup: the step's own time
+    RIPSNAV_ASSERT(static_cast<int>(p.size()) == n, "the DDS team cannot change size");
+    pos.assign(p.begin(), p.end());
+    ++epoch;
+    decided = false;
+    tail = head = -1;
+    examined = viewer_count = 0;
+    committed.clear();
+    viewers.clear();
+    reports = 0;
+    for (auto& l : nbr_lists)
+      for (auto& v : l) v.clear();
+    std::fill(fences.begin(), fences.end(), 0);
+    reported.assign(static_cast<std::size_t>(n), 0);
+    by_stage.fill(0);
+    cancel_reason.clear();
+
+    for (int i = 0; i < n; ++i) {
+      Message s;
+      s.stage = ddsrun::kWorldStage;
+      s.epoch = epoch;
+      s.ids[5] = ddsrun::kStart;
+      s.ids[0] = 0;  // roster minimum: the mission renumbers the active team 0..n-1
+      for (int d = 0; d < D; ++d) s.values[static_cast<std::size_t>(d)] = p[static_cast<std::size_t>(i)][d];
+      tr->send(world, i, s);
+    }
+    const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double, std::milli>(def.step_timeout_ms));
+    StepPlan<D> plan;
+    plan.decentralized = true;
+    plan.net.robots = n;
+    std::optional<std::vector<Move<D>>> moves;
+    const bool ok = wait(
+        [&] {
+          if (!decided) return false;
+          if (tail < 0) return true;
+          moves = chain();
+          return moves.has_value();
+        },
+        deadline, "the agents' decision");
+    if (!ok) {
+      if (std::getenv("RIPSNAV_DEBUG_DEC") != nullptr)
+        std::fprintf(stderr, "dds step %llu cancelled: decided %d tail %d head %d committed %zu\n",
+                     static_cast<unsigned long long>(epoch), decided ? 1 : 0, tail, head,
+                     committed.size());
+      plan.status = PlanStatus::Cancelled;
+      return plan;
+    }
+    // Reporting (component counts, traffic), as DecentralizedPlanner reads from its agents.
+    Message end;
+    end.stage = ddsrun::kWorldStage;
+    end.epoch = epoch;
+    end.ids[5] = ddsrun::kEnd;
+    tr->broadcast(world, end);
+    if (!wait([&] { return reports == n; }, deadline, "the agents' step reports")) {
+      plan.status = PlanStatus::Cancelled;
+      return plan;
+    }
+    fill_report(plan);
+    plan.candidates_examined = examined;
+    plan.net.converge_sim_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    if (tail < 0) {
+      plan.status = PlanStatus::FixedPoint;
+      return plan;
+    }
+    RIPSNAV_ASSERT(moves->size() == committed.size(), "committed robots off the path");
+    plan.status = PlanStatus::Moved;
+    plan.kind = kind_of(D, key.kind);
+    plan.key = key;
+    plan.frontier = f;
+    for (const int v : key.simplex)
+      if (v >= 0) plan.simplex.push_back(v);
+    plan.tail = tail;
+    plan.viewers = viewers;
+    for (auto it = moves->rbegin(); it != moves->rend(); ++it) plan.path.push_back(it->robot);
+    plan.moves = std::move(*moves);
+    return plan;
+  }
+
+  void fill_report(StepPlan<D>& plan) const {
+    std::vector<std::array<int, 2>> e[3];
+    for (int l = 0; l < 3; ++l)
+      for (int i = 0; i < n; ++i)
+        for (const int j : nbr_lists[l][static_cast<std::size_t>(i)])
+          if (j > i) e[l].push_back({i, j});
+    std::vector<int> scratch;
+    plan.comm_components = count_components(n, e[0], scratch);
+    plan.sensing_components = count_components(n, e[1], scratch);
+    plan.motion_components = count_components(n, e[2], scratch);
+    int total = 0;
+    for (const int x : fences) total += x;
+    plan.num_fences = total;
+    plan.net.by_stage = by_stage;
+    plan.net.messages = 0;
+    for (const auto x : by_stage) plan.net.messages += x;
+  }
+};
+
+template <int D>
+DdsPlanner<D>::DdsPlanner(const PlannerDef& pdef, const RobotDef& rdef, Environment<D>& env,
+                          const DdsRunDef& def)
+    : impl_(std::make_unique<Impl>(pdef, rdef, env, def)) {
+  RIPSNAV_ASSERT(def.processes >= 1, "at least one agent process");
+}
+template <int D>
+DdsPlanner<D>::~DdsPlanner() = default;
+template <int D>
+void DdsPlanner<D>::set_heuristic(const GoalHeuristic<D>*) {}
+template <int D>
+StepPlan<D> DdsPlanner<D>::plan(std::span<const Vec<D>> pos, bool) {
+  return impl_->plan(pos);
+}
+template <int D>
+std::uint64_t DdsPlanner<D>::sensor_queries() const {
+  return impl_->queries;
+}
+template <int D>
+std::uint64_t DdsPlanner<D>::sensor_out_of_range() const {
+  return impl_->out_of_range;
+}
+template <int D>
+const std::string& DdsPlanner<D>::cancel_reason() const {
+  return impl_->cancel_reason;
+}
+
+template class DdsPlanner<2>;
+template class DdsPlanner<3>;
+
+}  // namespace ripsnav
