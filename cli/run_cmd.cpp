@@ -311,6 +311,17 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
     sum = run_mission<D>(def, env, *h, std::move(pos), certify, sink, &g_interrupt, heuristic_for);
   } catch (...) {
     std::signal(SIGINT, prev);
+#ifdef RIPSNAV_HAS_DDS
+    // The team never came up: say which child failed (its log has its own error line).
+    try {
+      throw;
+    } catch (const DdsStartError& e) {
+      agents.poll();
+      const std::string who = agents.died().empty() ? "" : " (" + agents.died() + "; see its log in " + dir + ")";
+      std::fprintf(stderr, "ripsnav: DDS team: %s%s\n", e.what(), who.c_str());
+      return 1;
+    }
+#endif
     throw;
   }
   std::signal(SIGINT, prev);

@@ -46,4 +46,14 @@ if(TARGET ripsnav)
   if(TARGET cli_tests)
     add_dependencies(cli_tests ripsnav)
   endif()
+  # run --mode dds end to end (agent processes over Cyclone DDS); its own DDS domain per test.
+  if(TARGET ripsnav_dds_world)
+    add_executable(dds_run_cli_tests cli/dds_run_cli_test.cpp)
+    target_link_libraries(dds_run_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+    target_compile_definitions(dds_run_cli_tests PRIVATE
+      RIPSNAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RIPSNAV_BINARY="${CMAKE_BINARY_DIR}/bin/ripsnav")
+    add_dependencies(dds_run_cli_tests ripsnav)
+    gtest_discover_tests(dds_run_cli_tests DISCOVERY_TIMEOUT 60
+      PROPERTIES LABELS unit TIMEOUT 120)
+  endif()
 endif()

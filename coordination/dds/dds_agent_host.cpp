@@ -31,6 +31,8 @@ Vec3 to3(const Vec<D>& p) {
 template <int D>
 class Host;
 
+struct QuitRequested {};  // thrown out of a sensing wait when the world sent QUIT
+
 // The robot's obstacle sensing: every query is a request to the world process, answered there.
 template <int D>
 class RemoteSensor final : public LocalSensor<D> {
@@ -169,6 +171,9 @@ class Host {
         }
       }
       if (def_.stop && def_.stop()) throw std::runtime_error("stopped while sensing");
+      // The world ended the mission while this robot waited (e.g. it cancelled the step).
+      for (const Message& m : world_inbox_)
+        if (m.ids[5] == ddsrun::kQuit) throw QuitRequested{};
       if (Clock::now() >= deadline)
         throw std::runtime_error("the world process did not answer a sensing query within " +
                                  std::to_string(static_cast<int>(def_.query_timeout_ms / 1000)) + " s");
@@ -385,7 +390,11 @@ void Port<D>::decided(std::uint64_t epoch, int tail, const CandidateKey& key, co
 template <int D>
 HostExit run_agent_host(const AgentHostDef& def, const GoalHeuristic<D>& h) {
   Host<D> host(def, h);
-  return host.run();
+  try {
+    return host.run();
+  } catch (const QuitRequested&) {
+    return HostExit::Quit;
+  }
 }
 
 template HostExit run_agent_host<2>(const AgentHostDef&, const GoalHeuristic<2>&);

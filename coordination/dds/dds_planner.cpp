@@ -111,7 +111,7 @@ struct DdsPlanner<D>::Impl {
   void answer(const Message& m) {
     const int r = m.sender;
     const Vec<D> a = vec_at<D>(m, 0), b = vec_at<D>(m, 3);
-    const Vec<D>& self = pos[static_cast<std::size_t>(r)];
+    const Vec<D>& self = pos[static_cast<std::size_t>(r)];  // this step's (range counts only)
     // The agent's LocalSensor contract: points within R of the robot (counted, as WorldSensor).
     bool ok = false;
     switch (m.ids[0]) {
@@ -148,10 +148,14 @@ struct DdsPlanner<D>::Impl {
       }
       return;
     }
+    // Sensing is answered in any step: an agent still busy with a cancelled step waits for it.
+    if (k == ddsrun::kQuery) {
+      answer(m);
+      return;
+    }
     if (m.epoch != epoch) return;  // an earlier step's late report
     const auto r = static_cast<std::size_t>(m.sender);
     switch (k) {
-      case ddsrun::kQuery: answer(m); break;
       case ddsrun::kCommit: committed[m.sender] = Move<D>{m.sender, vec_at<D>(m, 0), vec_at<D>(m, 3)}; break;
       case ddsrun::kPush: head = m.sender; break;
       case ddsrun::kViewers:

@@ -1,0 +1,244 @@
+// `ripsnav run --mode dds`: agent processes over Cyclone DDS give the decentralized mode's
+// missions byte for byte; a killed agent or SIGINT ends the run without hanging or orphans.
+// Built only with Cyclone DDS (its own executable, each test with a TIMEOUT). As root every test
+// runs in a private network namespace with only loopback up, and each uses its own DDS domain.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <net/if.h>
+#include <sched.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "cli_runner.hpp"
+
+namespace ripsnav::test {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+const std::string kPreset = std::string(RIPSNAV_SOURCE_DIR) + "/maps/presets/thesis-dense.yaml";
+
+// Private network namespace with only loopback up (root only), as dds_transport_test does.
+bool enter_loopback_netns() {
+  if (::geteuid() != 0) return false;
+  if (::unshare(CLONE_NEWNET) != 0) return false;
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) return false;
+  ifreq ifr{};
+  std::strncpy(ifr.ifr_name, "lo", IFNAMSIZ - 1);
+  bool ok = ::ioctl(fd, SIOCGIFFLAGS, &ifr) == 0;
+  ifr.ifr_flags = static_cast<short>(ifr.ifr_flags | IFF_UP);
+  ok = ok && ::ioctl(fd, SIOCSIFFLAGS, &ifr) == 0;
+  ::close(fd);
+  return ok;
+}
+
+// Children of `parent` (from /proc), with their command lines.
+std::vector<std::pair<pid_t, std::string>> children_of(pid_t parent) {
+  std::vector<std::pair<pid_t, std::string>> out;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream st(e.path() / "stat");
+    std::string stat;
+    std::getline(st, stat);
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid != parent) continue;
+    std::ifstream cl(e.path() / "cmdline");
+    std::string cmd((std::istreambuf_iterator<char>(cl)), std::istreambuf_iterator<char>());
+    std::replace(cmd.begin(), cmd.end(), '\0', ' ');
+    out.push_back({static_cast<pid_t>(std::stoi(name)), cmd});
+  }
+  return out;
+}
+
+bool alive_agent(pid_t pid) {
+  std::ifstream cl("/proc/" + std::to_string(pid) + "/cmdline");
+  std::string cmd((std::istreambuf_iterator<char>(cl)), std::istreambuf_iterator<char>());
+  return cmd.find("agent") != std::string::npos;
+}
+
+std::size_t lines(const fs::path& p) {
+  const std::string s = slurp(p);
+  return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
+}
+
+class DdsRunCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    netns_ = enter_loopback_netns();
+    std::printf("[ network ] %s\n", netns_ ? "private network namespace, loopback only" : "host loopback");
+    dir_ = scratch_dir("dds_run_cli");
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  json mission(const std::string& name, std::vector<std::string> args) {
+    const fs::path out = dir_ / name;
+    args.insert(args.begin(), "run");
+    args.insert(args.end(), {"--out", out.string(), "--quiet"});
+    const CliResult r = run_cli(dir_, args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out, out.string() + "\n");
+    return json::parse(slurp(out / "summary.json"));
+  }
+  void expect_check_clean(const std::string& name) {
+    const CliResult r = run_cli(dir_, {"check", (dir_ / name).string()});
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  }
+
+  // Starts a long dds mission in the background; waits until it has recorded `steps` steps.
+  pid_t start_long(const std::string& name, int domain, int processes, std::size_t steps) {
+    const fs::path out = dir_ / name;
+    std::vector<std::string> all = {RIPSNAV_BINARY, "run", kPreset, "--robots", "12", "--max-steps",
+                                    "400", "--mode", "dds", "--processes", std::to_string(processes),
+                                    "--dds-domain", std::to_string(domain), "--out", out.string(),
+                                    "--quiet"};
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const std::string err = (dir_ / (name + ".stderr")).string();
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, RIPSNAV_BINARY, &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) {
+      ADD_FAILURE() << "posix_spawn: " << rc;
+      return -1;
+    }
+    const auto deadline = Clock::now() + std::chrono::seconds(60);
+    while (lines(out / "steps.csv") < steps + 1) {  // + header
+      int status = 0;
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        ADD_FAILURE() << "the run ended early: " << slurp(err);
+        return -1;
+      }
+      if (Clock::now() > deadline) {
+        ::kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        ADD_FAILURE() << "the run recorded no steps within 60 s";
+        return -1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return pid;
+  }
+  // Waits (bounded) for the run to exit; its exit code, or -1 when it had to be killed.
+  static int finish(pid_t pid) {
+    const auto deadline = Clock::now() + std::chrono::seconds(30);
+    int status = 0;
+    while (waitpid(pid, &status, WNOHANG) != pid) {
+      if (Clock::now() > deadline) {
+        ::kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        ADD_FAILURE() << "the run did not end within 30 s";
+        return -1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  bool netns_ = false;
+  fs::path dir_;
+};
+
+// The acceptance case: the same scenario and seed, 12 robots in two agent processes (robots
+// round-robin, so most neighbours talk across processes) give the in-process decentralized
+// mission byte for byte.
+TEST_F(DdsRunCli, TwoAgentProcessesGiveTheDecentralizedTrajectory) {
+  const std::vector<std::string> base = {kPreset, "--robots", "12", "--max-steps", "15"};
+  std::vector<std::string> dec = base, dds = base;
+  dec.insert(dec.end(), {"--mode", "decentralized"});
+  dds.insert(dds.end(), {"--mode", "dds", "--processes", "2", "--dds-domain", "41"});
+  const json d = mission("dec", dec);
+  const json x = mission("dds", dds);
+  EXPECT_EQ(slurp(dir_ / "dds" / "trajectory.csv"), slurp(dir_ / "dec" / "trajectory.csv"));
+  EXPECT_EQ(slurp(dir_ / "dds" / "paths.csv"), slurp(dir_ / "dec" / "paths.csv"));
+  EXPECT_GT(lines(dir_ / "dds" / "trajectory.csv"), 12u);  // robots moved
+  EXPECT_EQ(x["mode"], "dds");
+  EXPECT_EQ(x["status"], d["status"]);
+  EXPECT_EQ(x["steps"], d["steps"]);
+  EXPECT_EQ(x["cancelled_steps"], 0);
+  EXPECT_GT(x["messages_per_robot_per_step"].get<double>(), 5.0);
+  EXPECT_TRUE(fs::exists(dir_ / "dds" / "agent-0.log"));
+  EXPECT_TRUE(fs::exists(dir_ / "dds" / "agent-1.log"));
+  expect_check_clean("dds");
+}
+
+// SIGKILL of one agent process mid-mission: the waiting step is cancelled, the run ends
+// `interrupted` with one error line naming the process, the other agents are stopped and reaped,
+// and what was recorded before still passes the certificate.
+TEST_F(DdsRunCli, KilledAgentProcessEndsTheRunCleanly) {
+  const pid_t run = start_long("kill", 42, 3, 3);
+  ASSERT_GT(run, 0);
+  const auto kids = children_of(run);
+  ASSERT_EQ(kids.size(), 3u);
+  pid_t victim = -1;
+  for (const auto& [pid, cmd] : kids)
+    if (cmd.find("--process-index 1 ") != std::string::npos) victim = pid;
+  ASSERT_GT(victim, 0);
+  ASSERT_EQ(::kill(victim, SIGKILL), 0);
+  EXPECT_EQ(finish(run), 1);
+  const std::string err = slurp(dir_ / "kill.stderr");
+  EXPECT_NE(err.find("agent process 1 (pid " + std::to_string(victim) + ") was killed by signal 9"),
+            std::string::npos)
+      << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;  // --quiet: the error only
+  for (const auto& [pid, cmd] : kids) EXPECT_FALSE(alive_agent(pid)) << cmd;
+  const json s = json::parse(slurp(dir_ / "kill" / "summary.json"));
+  EXPECT_EQ(s["status"], "interrupted");
+  EXPECT_GE(s["cancelled_steps"].get<int>(), 1);
+  expect_check_clean("kill");
+}
+
+// SIGINT to the run process only: the step is cancelled, QUIT stops the agents, exit 0.
+TEST_F(DdsRunCli, SigintStopsTheTeam) {
+  const pid_t run = start_long("int", 43, 2, 2);
+  ASSERT_GT(run, 0);
+  const auto kids = children_of(run);
+  ASSERT_EQ(kids.size(), 2u);
+  ASSERT_EQ(::kill(run, SIGINT), 0);
+  EXPECT_EQ(finish(run), 0);
+  for (const auto& [pid, cmd] : kids) EXPECT_FALSE(alive_agent(pid)) << cmd;
+  const json s = json::parse(slurp(dir_ / "int" / "summary.json"));
+  EXPECT_EQ(s["status"], "interrupted");
+  expect_check_clean("int");
+}
+
+TEST_F(DdsRunCli, BadDdsOptionsAreOneLineExitTwo) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"run", kPreset, "--robots", "4", "--mode", "dds", "--processes", "5"},
+        std::vector<std::string>{"run", kPreset, "--robots", "4", "--mode", "dds", "--processes", "0"},
+        std::vector<std::string>{"agent", "--id", "7", "--robots", "4"},
+        std::vector<std::string>{"agent", "--robots", "4"}}) {
+    const CliResult r = run_cli(dir_, args);
+    EXPECT_EQ(r.exit_code, 2) << args.back() << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.out, "");
+  }
+}
+
+}  // namespace
+}  // namespace ripsnav::test
