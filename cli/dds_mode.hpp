@@ -50,6 +50,9 @@ class AgentProcesses {
   // since the start. The first such child's description in died().
   bool poll();
   const std::string& died() const { return died_; }
+  // Latched by the world when a death interrupted the mission (not the exits after QUIT).
+  void mark_lost() { lost_ = true; }
+  bool lost() const { return lost_; }
   // Waits up to grace_ms for every child to exit by itself, then SIGKILLs and reaps the rest.
   // Returns the number that had to be killed.
   int stop(double grace_ms);
@@ -63,6 +66,7 @@ class AgentProcesses {
   void reaped(Child& c, int status);
   std::vector<Child> children_;
   std::string died_;
+  bool lost_ = false;
 };
 
 }  // namespace ripsnav::cli

@@ -176,7 +176,10 @@ void start_dds_team(MissionDef<D>& def, const RunOptions& opt, const std::string
   rd.step_timeout_ms = opt.dds.step_timeout_s * 1000.0;
   // A child's death or SIGINT cancels the waiting step; the mission then ends `interrupted`.
   rd.abort = [&agents] {
-    if (agents.poll()) g_interrupt.store(true);
+    if (agents.poll()) {
+      agents.mark_lost();
+      g_interrupt.store(true);
+    }
     return g_interrupt.load();
   };
   def.make_planner = [&def, rd](Environment<D>& e) -> std::unique_ptr<StepPlanner<D>> {
@@ -327,8 +330,8 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
   std::signal(SIGINT, prev);
   std::string child_error;
   if (dds) {
-    const bool died = agents.poll();  // before our QUIT made them exit
-    if (died) child_error = agents.died();
+    // Only a death the mission noticed: after the last step the agents exit on our QUIT.
+    if (agents.lost()) child_error = agents.died();
     agents.stop(5000);
   }
   if (!opt.quiet)
