@@ -183,7 +183,9 @@ int run_agent(const AgentOptions& opt) {
   std::sort(ids.begin(), ids.end());
   const ScenarioWorld sw = load_world(s);
   g_agent_stop.store(false);
-  std::signal(SIGINT, on_agent_signal);
+  // Under `ripsnav run` a terminal's Ctrl-C reaches the whole process group: the world stops
+  // the team (QUIT), so that the run ends `interrupted` rather than with "an agent died".
+  std::signal(SIGINT, opt.parent_pid > 0 ? SIG_IGN : on_agent_signal);
   std::signal(SIGTERM, on_agent_signal);
   return s.dim == 2 ? agent_dim<2>(s, sw, opt, team, ids) : agent_dim<3>(s, sw, opt, team, ids);
 #else

@@ -120,9 +120,15 @@ class DdsRunCli : public ::testing::Test {
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
     posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    // Its own process group (as a shell job): a group SIGINT reaches it and its agents only.
+    posix_spawnattr_t at;
+    posix_spawnattr_init(&at);
+    posix_spawnattr_setflags(&at, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&at, 0);
     pid_t pid = -1;
-    const int rc = posix_spawn(&pid, RIPSNAV_BINARY, &fa, nullptr, argv.data(), environ);
+    const int rc = posix_spawn(&pid, RIPSNAV_BINARY, &fa, &at, argv.data(), environ);
     posix_spawn_file_actions_destroy(&fa);
+    posix_spawnattr_destroy(&at);
     if (rc != 0) {
       ADD_FAILURE() << "posix_spawn: " << rc;
       return -1;
@@ -213,18 +219,24 @@ TEST_F(DdsRunCli, KilledAgentProcessEndsTheRunCleanly) {
   expect_check_clean("kill");
 }
 
-// SIGINT to the run process only: the step is cancelled, QUIT stops the agents, exit 0.
+// SIGINT to the run process only, and to its whole process group (a terminal's Ctrl-C): the
+// step is cancelled, QUIT stops the agents, the run ends `interrupted` with exit 0 (no "agent
+// died" error: the agents leave SIGINT to the world).
 TEST_F(DdsRunCli, SigintStopsTheTeam) {
-  const pid_t run = start_long("int", 43, 2, 2);
-  ASSERT_GT(run, 0);
-  const auto kids = children_of(run);
-  ASSERT_EQ(kids.size(), 2u);
-  ASSERT_EQ(::kill(run, SIGINT), 0);
-  EXPECT_EQ(finish(run), 0);
-  for (const auto& [pid, cmd] : kids) EXPECT_FALSE(alive_agent(pid)) << cmd;
-  const json s = json::parse(slurp(dir_ / "int" / "summary.json"));
-  EXPECT_EQ(s["status"], "interrupted");
-  expect_check_clean("int");
+  for (const bool group : {false, true}) {
+    const std::string name = group ? "int_group" : "int";
+    const pid_t run = start_long(name, group ? 44 : 43, 2, 2);
+    ASSERT_GT(run, 0);
+    const auto kids = children_of(run);
+    ASSERT_EQ(kids.size(), 2u);
+    ASSERT_EQ(::kill(group ? -run : run, SIGINT), 0);
+    EXPECT_EQ(finish(run), 0) << name;
+    EXPECT_EQ(slurp(dir_ / (name + ".stderr")).find("agent process"), std::string::npos) << name;
+    for (const auto& [pid, cmd] : kids) EXPECT_FALSE(alive_agent(pid)) << cmd;
+    const json s = json::parse(slurp(dir_ / name / "summary.json"));
+    EXPECT_EQ(s["status"], "interrupted") << name;
+    expect_check_clean(name);
+  }
 }
 
 TEST_F(DdsRunCli, BadDdsOptionsAreOneLineExitTwo) {
