@@ -68,6 +68,10 @@ struct DdsPlanner<D>::Impl {
 
   ~Impl() {
     if (!tr) return;
+    if (std::getenv("RIPSNAV_DEBUG_DEC") != nullptr)
+      std::fprintf(stderr, "dds world: %llu sensing points queried over %llu steps, %llu out of range\n",
+                   static_cast<unsigned long long>(queries), static_cast<unsigned long long>(epoch),
+                   static_cast<unsigned long long>(out_of_range));
     try {
       Message q;
       q.stage = ddsrun::kWorldStage;
