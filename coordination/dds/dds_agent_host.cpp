@@ -78,6 +78,7 @@ struct Robot {
   int id = -1;
   std::uint64_t epoch = 0;  // the step it runs (0: none yet)
   std::uint64_t reported = 0;  // the last step it reported (a broadcast END arrives per robot)
+  std::uint64_t refused = 0;   // the last step it told the world it refused
   std::unique_ptr<RemoteSensor<D>> sensor;
   std::unique_ptr<Port<D>> port;
   std::unique_ptr<Agent<D>> agent;
@@ -141,6 +142,7 @@ class Host {
       if (handle_world()) return HostExit::Quit;
       retry_waiting();
       fire_timers(team_->now());
+      report_refusals();
       if (Clock::now() - last_world_ > std::chrono::duration<double, std::milli>(def_.world_timeout_ms))
         throw std::runtime_error("no message from the world process for " +
                                  std::to_string(static_cast<int>(def_.world_timeout_ms / 1000)) + " s");
@@ -235,6 +237,16 @@ class Host {
       if (!deliver(to, m)) keep.push_back({to, m});
     keep.insert(keep.end(), waiting_.begin(), waiting_.end());
     waiting_.swap(keep);
+  }
+
+  // A poisoned Agent never reports up, so its step cannot decide: tell the world, which cancels
+  // the step now instead of at its timeout (the outcome, Cancelled, is the same).
+  void report_refusals() {
+    for (Robot<D>& r : robots_) {
+      if (r.epoch == 0 || r.refused == r.epoch || !r.agent->poisoned()) continue;
+      r.refused = r.epoch;
+      world_->send(r.id, world_id_, world_msg(ddsrun::kRefused, r.epoch));
+    }
   }
 
   void fire_timers(double now) {

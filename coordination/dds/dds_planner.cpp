@@ -52,6 +52,7 @@ struct DdsPlanner<D>::Impl {
 
   // This step's reports.
   bool decided = false;
+  int refused_by = -1;  // a robot that refused this step
   int tail = -1, head = -1, examined = 0, viewer_count = 0;
   CandidateKey key;
   Vec<D> f = Vec<D>::Zero();
@@ -162,6 +163,9 @@ struct DdsPlanner<D>::Impl {
     switch (k) {
       case ddsrun::kCommit: committed[m.sender] = Move<D>{m.sender, vec_at<D>(m, 0), vec_at<D>(m, 3)}; break;
       case ddsrun::kPush: head = m.sender; break;
+      case ddsrun::kRefused:
+        if (refused_by < 0) refused_by = m.sender;
+        break;
       case ddsrun::kViewers:
         for (int i = 0; i < m.ids[1]; ++i) viewers.push_back(static_cast<int>(m.values[static_cast<std::size_t>(i)]));
         break;
@@ -241,6 +245,7 @@ struct DdsPlanner<D>::Impl {
     pos.assign(p.begin(), p.end());
     ++epoch;
     decided = false;
+    refused_by = -1;
     tail = head = -1;
     examined = viewer_count = 0;
     committed.clear();
@@ -270,12 +275,19 @@ struct DdsPlanner<D>::Impl {
     std::optional<std::vector<Move<D>>> moves;
     const bool ok = wait(
         [&] {
+          if (refused_by >= 0) return true;
           if (!decided) return false;
           if (tail < 0) return true;
           moves = chain();
           return moves.has_value();
         },
         deadline, "the agents' decision");
+    if (ok && refused_by >= 0) {
+      cancel_reason = "robot " + std::to_string(refused_by) +
+                      " refused the step (a HELLO arrived after its discovery window)";
+      plan.status = PlanStatus::Cancelled;
+      return plan;
+    }
     if (!ok) {
       if (std::getenv("RIPSNAV_DEBUG_DEC") != nullptr)
         std::fprintf(stderr, "dds step %llu cancelled: decided %d tail %d head %d committed %zu\n",

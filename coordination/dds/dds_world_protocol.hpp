@@ -21,6 +21,8 @@
 //                                 values[0..7] neighbour ids
 //   robot -> world        REPORT  ids[0] = owned fences, values[0..6] = messages sent per stage
 //                                 (sent after its NBRS messages)
+//   robot -> world        REFUSED the robot refused the step (Agent::poisoned: a late HELLO);
+//                                 the step cannot decide, the world cancels it at once
 // Once per process, before the first step:
 //   robot -> world        READY   ids[0] = process index (sent by the process's first robot)
 // At the end:
@@ -48,6 +50,7 @@ enum Kind : std::int32_t {
   kReport = 10,
   kReady = 11,
   kQuit = 12,
+  kRefused = 13,
 };
 
 enum QueryKind : std::int32_t { kBodyFits = 0, kSweptClear = 1, kSightClear = 2 };

@@ -177,7 +177,9 @@ TEST_F(DdsRunCli, TwoAgentProcessesGiveTheDecentralizedTrajectory) {
   const std::vector<std::string> base = {kPreset, "--robots", "12", "--max-steps", "15"};
   std::vector<std::string> dec = base, dds = base;
   dec.insert(dec.end(), {"--mode", "decentralized"});
-  dds.insert(dds.end(), {"--mode", "dds", "--processes", "2", "--dds-domain", "41"});
+  // A wide discovery window: a process descheduled for longer than the window (a loaded CI
+  // machine) makes a step cancelled, which is safe but would add a step to the trajectory.
+  dds.insert(dds.end(), {"--mode", "dds", "--processes", "2", "--dds-domain", "41", "--window-ms", "400"});
   const json d = mission("dec", dec);
   const json x = mission("dds", dds);
   EXPECT_EQ(slurp(dir_ / "dds" / "trajectory.csv"), slurp(dir_ / "dec" / "trajectory.csv"));
@@ -237,6 +239,20 @@ TEST_F(DdsRunCli, SigintStopsTheTeam) {
     EXPECT_EQ(s["status"], "interrupted") << name;
     expect_check_clean(name);
   }
+}
+
+// A discovery window far below the DDS latency: robots hear HELLOs after their FLAGS and refuse
+// every step. Each refusal reaches the world, which cancels the step at once (with a step
+// timeout of 100 s, six steps would outlast the test's 120 s TIMEOUT otherwise); nobody moves.
+TEST_F(DdsRunCli, RefusedStepsAreCancelledAtOnce) {
+  const json s = mission("refused", {kPreset, "--robots", "12", "--max-steps", "6", "--mode", "dds",
+                                     "--processes", "3", "--dds-domain", "45", "--window-ms",
+                                     "0.01", "--step-timeout", "100"});
+  EXPECT_EQ(s["cancelled_steps"], 6);
+  EXPECT_EQ(s["steps"], 6);
+  EXPECT_EQ(s["status"], "max_steps");
+  EXPECT_EQ(s["makespan_s"], 0);
+  expect_check_clean("refused");
 }
 
 TEST_F(DdsRunCli, BadDdsOptionsAreOneLineExitTwo) {
