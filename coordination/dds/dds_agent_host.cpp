@@ -62,7 +62,7 @@ class Port final : public AgentNet, public Actuator<D> {
   void commit_move(int robot, std::uint64_t epoch, const Move<D>& mv) override;
   void start_push(int head, std::uint64_t epoch) override;
   void decided(std::uint64_t epoch, int tail, const CandidateKey& key, const Vec<D>& f,
-               std::span<const int> viewers, int examined) override;
+               std::span<const int> viewers, int examined, bool bridge) override;
   std::array<std::uint64_t, 7> sent{};  // this step's protocol messages, by stage
 
  private:
@@ -375,7 +375,7 @@ void Port<D>::start_push(int head, std::uint64_t epoch) {
 }
 template <int D>
 void Port<D>::decided(std::uint64_t epoch, int tail, const CandidateKey& key, const Vec<D>& f,
-                      std::span<const int> viewers, int examined) {
+                      std::span<const int> viewers, int examined, bool bridge) {
   for (std::size_t at = 0; at < viewers.size(); at += Message::kSlots) {
     Message v = Host<D>::world_msg(ddsrun::kViewers, epoch);
     const std::size_t cnt = std::min(Message::kSlots, viewers.size() - at);
@@ -394,6 +394,7 @@ void Port<D>::decided(std::uint64_t epoch, int tail, const CandidateKey& key, co
   m.values[5] = key.sample;
   m.values[6] = key.side;
   m.values[7] = static_cast<double>(viewers.size());
+  m.ids[6] = bridge ? 1 : 0;  // no link layer on DDS: ids[6] is free here
   host_.to_world(id_, m);
 }
 

@@ -54,6 +54,7 @@ struct DdsPlanner<D>::Impl {
   bool decided = false;
   int refused_by = -1;  // a robot that refused this step
   int tail = -1, head = -1, examined = 0, viewer_count = 0;
+  bool bridge = false;
   CandidateKey key;
   Vec<D> f = Vec<D>::Zero();
   std::map<int, Move<D>> committed;
@@ -181,6 +182,7 @@ struct DdsPlanner<D>::Impl {
         key.sample = static_cast<int>(m.values[5]);
         key.side = static_cast<std::int8_t>(m.values[6]);
         viewer_count = static_cast<int>(m.values[7]);
+        bridge = m.ids[6] != 0;
         RIPSNAV_ASSERT(static_cast<int>(viewers.size()) == viewer_count,
                        "DECIDED before all its VIEWERS chunks (one writer delivers in order)");
         break;
@@ -248,6 +250,7 @@ struct DdsPlanner<D>::Impl {
     refused_by = -1;
     tail = head = -1;
     examined = viewer_count = 0;
+    bridge = false;
     committed.clear();
     viewers.clear();
     reports = 0;
@@ -322,6 +325,7 @@ struct DdsPlanner<D>::Impl {
       if (v >= 0) plan.simplex.push_back(v);
     plan.tail = tail;
     plan.viewers = viewers;
+    plan.bridge = bridge;
     for (auto it = moves->rbegin(); it != moves->rend(); ++it) plan.path.push_back(it->robot);
     plan.moves = std::move(*moves);
     return plan;
