@@ -131,14 +131,15 @@ TEST_F(RunCli, StressRegressionOneRobotPathStaysConnected) {
 // The grid's one miss before the bridge rule (thesis-sparse, 100 robots, seed 1): 8 robots start
 // behind an obstacle corner, linked to the team only by a sensing edge a body cannot travel
 // (robots 61-18). Every robot between that edge and the goal became a cut vertex: at step 264
-// no candidate progressed (fixed point, `rendezvous`). The bridge step puts a robot on the
+// no candidate progressed (fixed point, `rendezvous`; since the swept-clearance reuse fix the
+// team gets there one step later). The bridge step puts a robot on the
 // fence node of {18, 61}, which both see along swept-clear lines; then the team gathers.
 TEST_F(RunCli, BridgeJoinsMotionComponentsAndTheTeamGathers) {
   const json s = mission("bridge", {kPresets + "thesis-sparse.yaml", "--robots", "100", "--seed", "1"});
   EXPECT_EQ(s["status"], "reached") << "after " << s["steps"] << " steps";
   EXPECT_EQ(s["violations"], 0);
   const std::string events = slurp(dir_ / "bridge" / "events.jsonl");
-  EXPECT_NE(events.find(R"({"event":"bridge","step":264})"), std::string::npos) << events;
+  EXPECT_NE(events.find(R"({"event":"bridge","step":265})"), std::string::npos) << events;
   EXPECT_NE(events.find(R"("event":"gathered")"), std::string::npos);
   expect_check_clean("bridge");
 }
