@@ -248,6 +248,7 @@ struct Agent<D>::Impl {
     epoch = e;
     root = roster_min;
     poisoned = false;
+    flags_sent_ = false;
     pos = sensor.self();
     hv = h->value(pos);
     nbrs.clear();
@@ -1496,7 +1497,6 @@ template <int D>
 Agent<D>::~Agent() = default;
 template <int D>
 void Agent<D>::begin_epoch(std::uint64_t e, int roster_min) {
-  impl_->flags_sent_ = false;
   impl_->begin(e, roster_min);
 }
 template <int D>

@@ -5,10 +5,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <optional>
 
 #include "geometry/assert.hpp"
 #include "geometry/predicates.hpp"
 #include "coordination/reliable_link.hpp"
+#include "coordination/step_decision.hpp"
 #include "topology/graph.hpp"
 
 namespace ripsnav {
@@ -157,11 +159,6 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
     }
   }
 
-  static FrontierKind kind_of(std::int8_t k) {
-    if (k == 0) return FrontierKind::Fence;
-    return (D == 3 && k == 1) ? FrontierKind::Degenerate1 : FrontierKind::Degenerate0;
-  }
-
   StepPlan<D> plan(std::span<const Vec<D>> pos) {
     RIPSNAV_ASSERT(h != nullptr, "decentralized planner needs a heuristic");
     const int n = static_cast<int>(pos.size());
@@ -196,32 +193,10 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
       plan.status = PlanStatus::Cancelled;
       return plan;
     }
-    // The push in execution order: the head, then whoever moves into the position it left.
-    std::vector<Move<D>> moves;
-    int at = head_;
-    while (true) {
-      auto it = committed_.find(at);
-      RIPSNAV_ASSERT(it != committed_.end(), "the push chain reaches an uncommitted robot");
-      moves.push_back(it->second);
-      if (at == tail_) break;
-      int next = -1;
-      for (const auto& [r, mv] : committed_)
-        if (mv.to == it->second.from) next = r;
-      RIPSNAV_ASSERT(next >= 0, "the push chain is broken");
-      at = next;
-    }
-    RIPSNAV_ASSERT(moves.size() == committed_.size(), "committed robots off the path");
-    plan.status = PlanStatus::Moved;
-    plan.kind = kind_of(key_.kind);
-    plan.key = key_;
-    plan.frontier = f_;
-    for (const int v : key_.simplex)
-      if (v >= 0) plan.simplex.push_back(v);
-    plan.tail = tail_;
-    plan.viewers = viewers_;
-    plan.bridge = bridge_;
-    for (auto it = moves.rbegin(); it != moves.rend(); ++it) plan.path.push_back(it->robot);
-    plan.moves = std::move(moves);
+    std::optional<std::vector<Move<D>>> moves = push_chain<D>(committed_, head_, tail_);
+    RIPSNAV_ASSERT(moves.has_value(), "the push chain reaches an uncommitted robot");
+    RIPSNAV_ASSERT(moves->size() == committed_.size(), "committed robots off the path");
+    fill_moved_plan<D>(plan, key_, f_, tail_, viewers_, bridge_, std::move(*moves));
     return plan;
   }
 

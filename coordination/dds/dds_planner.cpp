@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "coordination/dds/dds_transport.hpp"
+#include "coordination/step_decision.hpp"
 #include "coordination/dds/dds_world_protocol.hpp"
 #include "geometry/assert.hpp"
 #include "geometry/predicates.hpp"
@@ -25,11 +26,6 @@ Vec<D> vec_at(const Message& m, std::size_t at) {
   Vec<D> p;
   for (int d = 0; d < D; ++d) p[d] = m.values[at + static_cast<std::size_t>(d)];
   return p;
-}
-
-FrontierKind kind_of(int D, std::int8_t k) {
-  if (k == 0) return FrontierKind::Fence;
-  return (D == 3 && k == 1) ? FrontierKind::Degenerate1 : FrontierKind::Degenerate0;
 }
 
 }  // namespace
@@ -205,23 +201,7 @@ struct DdsPlanner<D>::Impl {
   }
 
   // The push in execution order (head first), once every robot of it has committed.
-  std::optional<std::vector<Move<D>>> chain() const {
-    if (head < 0) return std::nullopt;
-    std::vector<Move<D>> moves;
-    int at = head;
-    while (true) {
-      auto it = committed.find(at);
-      if (it == committed.end()) return std::nullopt;  // its COMMIT report is still on the way
-      moves.push_back(it->second);
-      if (at == tail) return moves;
-      int next = -1;
-      for (const auto& [r, mv] : committed)
-        if (mv.to == it->second.from) next = r;
-      if (next < 0) return std::nullopt;
-      at = next;
-      if (moves.size() > committed.size()) return std::nullopt;
-    }
-  }
+  std::optional<std::vector<Move<D>>> chain() const { return push_chain<D>(committed, head, tail); }
 
   // Polls until done() or the deadline / abort; false when it gave up.
   template <class Done>
@@ -317,17 +297,7 @@ struct DdsPlanner<D>::Impl {
       return plan;
     }
     RIPSNAV_ASSERT(moves->size() == committed.size(), "committed robots off the path");
-    plan.status = PlanStatus::Moved;
-    plan.kind = kind_of(D, key.kind);
-    plan.key = key;
-    plan.frontier = f;
-    for (const int v : key.simplex)
-      if (v >= 0) plan.simplex.push_back(v);
-    plan.tail = tail;
-    plan.viewers = viewers;
-    plan.bridge = bridge;
-    for (auto it = moves->rbegin(); it != moves->rend(); ++it) plan.path.push_back(it->robot);
-    plan.moves = std::move(*moves);
+    fill_moved_plan<D>(plan, key, f, tail, viewers, bridge, std::move(*moves));
     return plan;
   }
 
