@@ -47,7 +47,9 @@ enum Mt : std::int32_t {
   kReady,
 };
 // Rounds on the aggregation tree.
-enum Rk : int { kQuery = 1, kCheck, kBfs, kTreeRound, kCap, kDecide, kLabel, kCount };
+enum Rk : int { kQuery = 1, kCheck, kBfs, kTreeRound, kCap, kDecide, kLabel, kCount, kWave };
+// Waves of the hop-tree flood's termination detection before the root gives the step up.
+constexpr int kMaxWaves = 256;
 constexpr int kMotion = 0, kPush = 1;  // the two hop-tree graphs
 constexpr int kLabels = 2;             // the motion-component flood (its value is a label)
 constexpr std::uint8_t kLos = 1, kClear = 2, kPushOk = 4;
@@ -123,6 +125,8 @@ struct Agent<D>::Impl {
     int ds_parent = -2;  // -2 idle, -1 the virtual root (a viewer), else a neighbour id
     bool capable = false;
     bool root_done = false;
+    bool send_pending = false;  // an improvement waits for its coalesced send
+    int send_gen = 0;
   };
   struct Tree {  // the hop tree of one graph, once its depths are final
     bool active = false;
@@ -180,6 +184,13 @@ struct Agent<D>::Impl {
   int q_nv = 0;
   int check_bits = 0;
   bool bfs_capable = false;
+  // Hop-tree flood: DEPTH links sent and received this CHECK (termination by counting waves).
+  double flood_sent = 0, flood_recv = 0;
+  double acc_sent = 0, acc_recv = 0;  // a wave's subtree sums
+  int acc_pending = 0;
+  // Root: the previous wave's sums, and the waves so far.
+  double wave_sent = -1, wave_recv = -1;
+  int wave_pending = 1, waves = 0;
   std::optional<LeafKey> t_best;
   int t_count = 0;
   int cap_count = 0;
@@ -805,23 +816,26 @@ struct Agent<D>::Impl {
         for (Tree& t : tree) t = Tree{};
         for (auto& pp : pending_parent) pp.clear();
         for (int g = 0; g < 2; ++g) bfs[g].nd.assign(graph_nbrs[g].size(), kInf);
+        flood_sent = flood_recv = 0;
         for (int& l : slot_labels) l = -1;
         check_bits = witness();
         if (bridging && my_slot() >= 0) slot_labels[my_slot()] = mlabel;
         own_ready = true;
         break;
-      case kBfs: {
+      case kBfs: {  // starts the hop-tree flood at the viewers; also its first wave
         const int g = m.ids[0];
         round_graph = g;
         viewers = m.ids[1];
         head_block = m.ids[2] & 7;
         anchors = (m.ids[2] >> 4) & 7;
-        bfs_capable = false;
         const int slot = my_slot();
         if (slot >= 0 && (viewers >> slot & 1)) bfs_start_root(g);
-        else own_ready = true;
+        start_wave();
         break;
       }
+      case kWave:
+        start_wave();
+        break;
       case kTreeRound:
         round_graph = m.ids[0];
         bridging = m.ids[1] != 0;
@@ -939,7 +953,13 @@ struct Agent<D>::Impl {
         for (int q = 0; q < 3; ++q) slot_labels[q] = std::max(slot_labels[q], m.ids[static_cast<std::size_t>(1 + q)]);
         break;
       case kCount: count_acc += m.ids[0]; break;
-      case kBfs: bfs_capable = bfs_capable || m.ids[0] != 0; break;
+      case kBfs:
+      case kWave:
+        bfs_capable = bfs_capable || m.ids[0] != 0;
+        acc_pending += m.ids[1];
+        acc_sent += m.values[1];
+        acc_recv += m.values[2];
+        break;
       case kTreeRound:
         t_count += m.ids[2];
         if (m.ids[0] > 0) {
@@ -974,7 +994,14 @@ struct Agent<D>::Impl {
           for (int q = 0; q < 3; ++q) m.ids[static_cast<std::size_t>(1 + q)] = slot_labels[q];
           break;
         case kCount: m.ids[0] = count_acc; break;
-        case kBfs: m.ids[0] = bfs_capable ? 1 : 0; break;
+        case kBfs:
+        case kWave:
+          add_own_wave();
+          m.ids[0] = bfs_capable ? 1 : 0;
+          m.ids[1] = acc_pending;
+          m.values[1] = acc_sent;
+          m.values[2] = acc_recv;
+          break;
         case kTreeRound:
           m.ids[2] = t_count;
           if (t_best) {
@@ -1083,27 +1110,17 @@ struct Agent<D>::Impl {
         return;
       }
       case kBfs:
-        if (round_graph == kMotion && bridging) {  // motion-clear trees only, no progress test
-          graphs_left = {kMotion};
-          tree_round(kMotion);
-          return;
-        }
-        if (round_graph == kMotion) {
-          if (!bfs_capable) {  // no tail can progress in the viewers' motion components
-            reject_current();
+      case kWave:
+        add_own_wave();
+        if (!flood_terminated()) {
+          if (++waves > kMaxWaves) {  // a message lost for good (the link layer gave up)
+            poison();
             return;
           }
-          ++searched;
-          if (push_edges == motion_edges) {
-            graphs_left = {kMotion};
-            tree_round(kMotion);
-          } else {
-            graphs_left = {kPush, kMotion};
-            bfs_round(kPush);
-          }
-        } else {
-          tree_round(kPush);
+          root_round(kWave, {down_msg(kWave)});
+          return;
         }
+        flood_done();
         return;
       case kTreeRound: {
         if (t_best && t_count > def.planner.max_leaves) {
@@ -1124,6 +1141,48 @@ struct Agent<D>::Impl {
         return;
       case kDecide: return;
     }
+  }
+  // Mattern's counting waves on the aggregation tree: the flood has ended when two consecutive
+  // waves see no pending send and the same totals, sent = received. (A robot sends only at the
+  // start or after receiving, so no message can hide between two such waves.) This costs two
+  // messages per robot per wave instead of an acknowledgment per DEPTH link.
+  bool flood_terminated() {
+    const bool done = round_kind == kWave && acc_pending == 0 && wave_pending == 0 &&
+                      acc_sent == acc_recv && acc_sent == wave_sent && acc_recv == wave_recv;
+    if (round_kind == kBfs) waves = 0;
+    wave_sent = acc_sent;
+    wave_recv = acc_recv;
+    wave_pending = acc_pending;
+    return done;
+  }
+  // The robot's own counters join its subtree's sums once, as its wave reply leaves.
+  void add_own_wave() {
+    acc_sent += flood_sent;
+    acc_recv += flood_recv;
+    acc_pending += bfs[kMotion].send_pending ? 1 : 0;
+    bfs_capable = bfs_capable || capable_here(kMotion);
+  }
+  void start_wave() {
+    bfs_capable = false;
+    acc_sent = acc_recv = 0;
+    acc_pending = 0;
+    own_ready = true;
+  }
+  // One flood gave both graphs' depths (push-clear edges are motion-clear).
+  void flood_done() {
+    if (bridging) {  // motion-clear trees only, no progress test
+      graphs_left = {kMotion};
+      tree_round(kMotion);
+      return;
+    }
+    if (!bfs_capable) {  // no tail can progress in the viewers' motion components
+      reject_current();
+      return;
+    }
+    ++searched;
+    if (push_edges == motion_edges) graphs_left = {kMotion};
+    else graphs_left = {kPush, kMotion};
+    tree_round(graphs_left.front());
   }
   void bfs_round(int g) {
     Message m = down_msg(kBfs);
@@ -1170,15 +1229,43 @@ struct Agent<D>::Impl {
   }
 
   // ---------------------------------------------------------------- stage 4: hop trees
+  // The hop-tree flood is one diffusing computation for both graphs (g = kMotion): a DEPTH
+  // message carries the sender's motion depth (ids[0]) and push depth (ids[1]); push depths only
+  // travel along push-clear edges, which are all motion-clear. The label flood is g = kLabels.
   void bfs_send(int g) {
     Bfs& b = bfs[g];
     Message m = msg(Stage::Tail, kDepth);
     m.ids[0] = b.depth;
+    m.ids[1] = g == kMotion ? bfs[kPush].depth : kInf;
     m.ids[3] = g;
     m.ids[4] = cur.serial;
     const auto& gn = flood_nbrs(g);
-    b.deficit += static_cast<int>(gn.size());
+    if (g == kLabels) b.deficit += static_cast<int>(gn.size());
+    else flood_sent += static_cast<double>(gn.size());
     if (!gn.empty()) net.broadcast_to(m, gn);
+  }
+  // An improvement is sent after flood_hold_ms, with whatever improved meanwhile: with random
+  // latencies a robot's depth often improves several times within one latency, and every
+  // DEPTH costs a message per neighbour plus their acknowledgments. The values and the
+  // termination do not depend on the hold (a robot with a send pending stays engaged).
+  void bfs_changed(int g) {
+    Bfs& b = bfs[g];
+    if (def.flood_hold_ms <= 0) {
+      bfs_send(g);
+      return;
+    }
+    if (b.send_pending) return;
+    b.send_pending = true;
+    const int gen = ++b.send_gen;
+    const std::uint64_t e = epoch;
+    const int serial = cur.serial;
+    net.call_at(net.now() + def.flood_hold_ms, [this, e, serial, g, gen] {
+      Bfs& c = bfs[g];
+      if (epoch != e || cur.serial != serial || !c.send_pending || c.send_gen != gen || poisoned) return;
+      c.send_pending = false;
+      bfs_send(g);
+      bfs_try_finish(g);
+    });
   }
   const std::vector<int>& flood_nbrs(int g) const { return graph_nbrs[g == kLabels ? kMotion : g]; }
   // Every robot starts the label flood as its own root with its id.
@@ -1188,7 +1275,7 @@ struct Agent<D>::Impl {
     const bool was_idle = b.ds_parent == -2;
     if (id < b.depth) {
       b.depth = id;
-      bfs_send(kLabels);
+      bfs_changed(kLabels);
     }
     if (was_idle) b.ds_parent = -1;
     else b.root_done = true;
@@ -1196,33 +1283,27 @@ struct Agent<D>::Impl {
     if (b.root_done) own_ready = true;
   }
   bool capable_here(int g) const { return g == kMotion && bfs[g].depth != kInf && progress_noncut(); }
+  // A viewer: depth 1 in both graphs (final at once, so sent without a hold).
   void bfs_start_root(int g) {
     Bfs& b = bfs[g];
-    const bool was_idle = b.ds_parent == -2;
-    if (1 < b.depth) {
+    if (1 < b.depth || 1 < bfs[kPush].depth) {
       b.depth = 1;
+      bfs[kPush].depth = 1;
+      b.send_pending = false;
       bfs_send(g);
     }
-    if (was_idle) b.ds_parent = -1;
-    else b.root_done = true;  // already engaged by a neighbour: nothing of ours to wait for
-    bfs_try_finish(g);
-    if (b.root_done) own_ready = true;
   }
+  // Dijkstra-Scholten termination of the label flood (g = kLabels).
   void bfs_try_finish(int g) {
     Bfs& b = bfs[g];
-    if (b.ds_parent == -2 || b.deficit > 0) return;
+    if (g != kLabels) return;
+    if (b.ds_parent == -2 || b.deficit > 0 || b.send_pending) return;
     b.capable = b.capable || capable_here(g);
     const int parent = b.ds_parent;
     b.ds_parent = -2;
     if (parent == -1) {
       b.root_done = true;
-      if (g == kLabels && round_kind == kLabel && !own_ready) {
-        own_ready = true;
-        maybe_up();
-        return;
-      }
-      if (round_kind == kBfs && round_graph == g && !own_ready) {
-        bfs_capable = bfs_capable || b.capable;
+      if (round_kind == kLabel && !own_ready) {
         own_ready = true;
         maybe_up();
       }
@@ -1234,23 +1315,38 @@ struct Agent<D>::Impl {
     a.ids[4] = cur.serial;
     net.send(parent, a);
   }
+  // Lowers depth to offer + 1 (hop depths) and nd to offer; true if depth improved.
+  static bool offer_depth(Bfs& b, std::size_t k, int offer) {
+    if (offer == kInf) return false;
+    b.nd[k] = std::min(b.nd[k], offer);
+    if (offer + 1 >= b.depth) return false;
+    b.depth = offer + 1;
+    return true;
+  }
   void on_depth(const Message& m) {
     if (m.ids[4] != cur.serial) return;
     const int g = m.ids[3];
     const int k = index_of(flood_nbrs(g), m.sender);
     if (k < 0) return;  // not an edge of this graph
     Bfs& b = bfs[g];
-    // Hop depths grow by one per edge; labels travel unchanged (least id wins).
-    const int offer = g == kLabels ? m.ids[0] : m.ids[0] + 1;
+    bool improved = false;
+    if (g == kLabels) {  // labels travel unchanged (least id wins)
+      if (m.ids[0] < b.depth) {
+        b.depth = m.ids[0];
+        improved = true;
+      }
+    } else {
+      improved = offer_depth(b, static_cast<std::size_t>(k), m.ids[0]);
+      const int kp = index_of(graph_nbrs[kPush], m.sender);
+      if (kp >= 0) improved = offer_depth(bfs[kPush], static_cast<std::size_t>(kp), m.ids[1]) || improved;
+    }
     if (g != kLabels) {
-      int& nd = b.nd[static_cast<std::size_t>(k)];
-      nd = std::min(nd, m.ids[0]);
+      flood_recv += 1;
+      if (improved) bfs_changed(g);
+      return;
     }
     const bool idle = b.ds_parent == -2;
-    if (offer < b.depth) {
-      b.depth = offer;
-      bfs_send(g);
-    }
+    if (improved) bfs_changed(g);
     if (idle) {
       b.ds_parent = m.sender;
     } else {

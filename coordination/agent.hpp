@@ -95,6 +95,7 @@ struct AgentDef {
   // the step is cancelled (nobody moves).
   double latency_bound_ms = 1.0;
   int hello_repeats = 1;  // HELLO copies (for lossy links), spaced latency_bound_ms apart
+  double flood_hold_ms = 0.0;  // hop-tree floods: delay that coalesces a robot's improvements
 };
 
 enum class Stage : std::uint8_t {

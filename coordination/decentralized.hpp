@@ -21,6 +21,9 @@ struct DecentralizedDef {
   // Link layer (on whenever loss or dup > 0): sends per message before giving up. A message
   // given up stalls its stage; the step ends without a push (PlanStatus::Cancelled).
   int max_attempts = 40;
+  // Hop-tree floods coalesce a robot's improvements for this many latency bounds before
+  // sending them (0: send each at once). Changes message counts and simulated time only.
+  double flood_hold = 1.0;
 };
 
 // A LocalSensor over the world that also checks every query's range (the test's recording

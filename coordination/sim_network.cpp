@@ -16,11 +16,14 @@ namespace {
 // Below this team size a linear scan finds broadcast neighbours faster than the grid.
 constexpr std::size_t kGridMinRobots = 64;
 
-// Min-heap order: the earliest time first, ties by scheduling order.
-template <class E>
-bool later(const E& a, const E& b) {
-  return a.time > b.time || (a.time == b.time && a.seq > b.seq);
-}
+// Min-heap order: the earliest time first, ties by scheduling order. A functor, so that the
+// heap operations inline it (a function pointer costs a call per comparison).
+struct Later {
+  template <class E>
+  bool operator()(const E& a, const E& b) const {
+    return a.time > b.time || (a.time == b.time && a.seq > b.seq);
+  }
+};
 
 // nullptr when l is a valid distribution, else what is wrong (for messages and asserts).
 const char* latency_problem(const Latency& l) {
@@ -182,6 +185,7 @@ void SimNetwork::set_positions(std::span<const Vec3> pos) {
 void SimNetwork::set_silent(int robot, bool silent) {
   check_robot(robot);
   silent_[static_cast<std::size_t>(robot)] = silent ? 1 : 0;
+  grid_dirty_ = true;
 }
 
 void SimNetwork::on_receive(int robot, Handler handler) {
@@ -272,7 +276,7 @@ int SimNetwork::schedule_link(std::uint32_t slot, int from, int to, const Messag
   if (copies == 2) count(from, msg, &TrafficCounts::duplicated);
   for (int c = 0; c < copies; ++c) {
     heap_.push_back(Event{now_ + draw_latency(c == 0 ? u_first : u_second), seq_++, slot, to});
-    std::push_heap(heap_.begin(), heap_.end(), later<Event>);
+    std::push_heap(heap_.begin(), heap_.end(), Later{});
     ++refs_[slot];
   }
   return copies;
@@ -299,26 +303,39 @@ void SimNetwork::send(int from, int to, const Message& msg) {
   if (heap_.empty()) counters_.last_idle_ms = now_;
 }
 
-void SimNetwork::neighbours(int robot) {
-  nbr_.clear();
-  const Vec3& p = pos_[static_cast<std::size_t>(robot)];
-  auto consider = [&](int k) {
-    if (k != robot && !silent_[static_cast<std::size_t>(k)] &&
-        within<3>(p, pos_[static_cast<std::size_t>(k)], def_.R))
-      nbr_.push_back(k);
-  };
-  if (pos_.size() < kGridMinRobots || def_.R <= 0) {
-    for (int k = 0; k < robots(); ++k) consider(k);
-    return;
-  }
-  if (grid_dirty_) {
-    grid_.build(pos_, def_.R);
-    grid_dirty_ = false;
-  }
+// Links only change with positions or silence, which stay fixed for a whole epoch: the lists
+// of every robot are built once (ascending ids) and reused by every broadcast.
+void SimNetwork::build_links() {
+  const std::size_t n = pos_.size();
+  link_start_.assign(n + 1, 0);
+  link_ids_.clear();
+  const bool use_grid = n >= kGridMinRobots && def_.R > 0;
+  if (use_grid) grid_.build(pos_, def_.R);
   const Vec3 r = Vec3::Constant(def_.R);
-  grid_.for_each_in_box(p - r, p + r, consider);
-  // Ascending ids: the random draws follow robot ids, not the grid's cell order.
-  std::sort(nbr_.begin(), nbr_.end());
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t first = link_ids_.size();
+    const Vec3& p = pos_[i];
+    auto consider = [&](int k) {
+      if (static_cast<std::size_t>(k) != i && !silent_[static_cast<std::size_t>(k)] &&
+          within<3>(p, pos_[static_cast<std::size_t>(k)], def_.R))
+        link_ids_.push_back(k);
+    };
+    if (use_grid) {
+      grid_.for_each_in_box(p - r, p + r, consider);
+      // Ascending ids: the random draws follow robot ids, not the grid's cell order.
+      std::sort(link_ids_.begin() + static_cast<std::ptrdiff_t>(first), link_ids_.end());
+    } else {
+      for (int k = 0; k < robots(); ++k) consider(k);
+    }
+    link_start_[i + 1] = link_ids_.size();
+  }
+  grid_dirty_ = false;
+}
+
+std::span<const int> SimNetwork::neighbours(int robot) {
+  if (grid_dirty_) build_links();
+  const auto i = static_cast<std::size_t>(robot);
+  return {link_ids_.data() + link_start_[i], link_start_[i + 1] - link_start_[i]};
 }
 
 void SimNetwork::broadcast(int from, const Message& msg) {
@@ -329,17 +346,17 @@ void SimNetwork::broadcast(int from, const Message& msg) {
   m.sender = from;
   m.receiver = kBroadcast;
   sent_one(from, m);
-  neighbours(from);
-  if (!nbr_.empty()) {
+  const std::span<const int> nbrs = neighbours(from);
+  if (!nbrs.empty()) {
     const std::uint32_t slot = acquire(m);  // one stored message for all receivers
-    for (int to : nbr_) schedule_link(slot, from, to, m);
+    for (int to : nbrs) schedule_link(slot, from, to, m);
     release(slot);
   }
   if (heap_.empty()) counters_.last_idle_ms = now_;
 }
 
 void SimNetwork::deliver_next() {
-  std::pop_heap(heap_.begin(), heap_.end(), later<Event>);
+  std::pop_heap(heap_.begin(), heap_.end(), Later{});
   const Event e = heap_.back();
   heap_.pop_back();
   now_ = e.time;
@@ -377,7 +394,7 @@ void SimNetwork::call_at(double t_ms, std::function<void()> fn) {
     timer_fns_.push_back(std::move(fn));
   }
   timers_.push_back(Timer{std::max(t_ms, now_), seq_++, slot});
-  std::push_heap(timers_.begin(), timers_.end(), later<Timer>);
+  std::push_heap(timers_.begin(), timers_.end(), Later{});
 }
 
 bool SimNetwork::timer_first() const {
@@ -389,7 +406,7 @@ bool SimNetwork::timer_first() const {
 }
 
 void SimNetwork::fire_next_timer() {
-  std::pop_heap(timers_.begin(), timers_.end(), later<Timer>);
+  std::pop_heap(timers_.begin(), timers_.end(), Later{});
   const Timer t = timers_.back();
   timers_.pop_back();
   now_ = t.time;

@@ -174,7 +174,8 @@ class SimNetwork final : public Transport, public TimerService {
   TrafficCounts& epoch_cell(std::uint64_t epoch);
   void count(int robot, const Message& msg, Field f, std::uint64_t n = 1);
   void sent_one(int from, const Message& msg);
-  void neighbours(int robot);  // fills nbr_ ascending
+  void build_links();
+  std::span<const int> neighbours(int robot);  // in range and not silent, ascending
 
   SimNetworkDef def_;
   Rng rng_;
@@ -187,8 +188,9 @@ class SimNetwork final : public Transport, public TimerService {
   std::vector<std::uint8_t> silent_;
   std::vector<Handler> handlers_;
   PointGrid<3> grid_;  // cells of size R for broadcasts in large teams
-  bool grid_dirty_ = true;
-  std::vector<int> nbr_;  // scratch
+  bool grid_dirty_ = true;                // positions or silence changed: rebuild the links
+  std::vector<std::size_t> link_start_;   // CSR of the links per robot
+  std::vector<int> link_ids_;
 
   struct Timer {
     double time;
