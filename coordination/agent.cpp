@@ -157,6 +157,7 @@ struct Agent<D>::Impl {
   // Stage 1
   std::vector<Nbr> nbrs;  // sorted by id
   bool flags_ready = false;
+  std::size_t nbrs_complete = 0;  // neighbours whose FLAGS chunks all arrived
   std::vector<int> comm_ids, sens, graph_nbrs[2];  // ids ascending; graph 0 motion, 1 push
   std::vector<Message> deferred;                   // tree-stage messages before flags_ready
   int owned_fences = 0;
@@ -245,6 +246,7 @@ struct Agent<D>::Impl {
   bool known_body_near(const Vec<D>& a, const Vec<D>& b, double c, bool strict, int skip_a,
                        int skip_b) const {
     const auto near = [&](const Vec<D>& q) {
+      if (surely_far_from_segment<D>(q, a, b, c)) return false;
       const Sign s = compare_point_segment_distance<D>(q, a, b, c);
       return strict ? s == Sign::Negative : s != Sign::Positive;
     };
@@ -263,6 +265,7 @@ struct Agent<D>::Impl {
     pos = sensor.self();
     hv = h->value(pos);
     nbrs.clear();
+    nbrs_complete = 0;
     flags_ready = false;
     comm_ids.clear();
     sens.clear();
@@ -402,8 +405,10 @@ struct Agent<D>::Impl {
       poison();
       return;
     }
+    const bool was_complete = w->chunks_total >= 0 && std::popcount(w->chunks_got) >= w->chunks_total;
     w->chunks_total = m.ids[2];
     w->chunks_got |= std::uint64_t{1} << (m.ids[1] & 63);
+    if (!was_complete && std::popcount(w->chunks_got) >= w->chunks_total) ++nbrs_complete;
     for (int k = 0; k < m.ids[3]; ++k) {
       if (static_cast<int>(m.values[static_cast<std::size_t>(k)]) != id) continue;
       w->lists_me = true;
@@ -414,8 +419,7 @@ struct Agent<D>::Impl {
 
   void check_flags_ready() {
     if (flags_ready || poisoned || !flags_sent_) return;
-    for (const Nbr& w : nbrs)
-      if (w.chunks_total < 0 || std::popcount(w.chunks_got) < w.chunks_total) return;
+    if (nbrs_complete < nbrs.size()) return;
     for (const Nbr& w : nbrs)
       if (!w.lists_me) {
         poison();
@@ -468,8 +472,12 @@ struct Agent<D>::Impl {
     if (compare_distance<D>(pos, p, 2 * r) == Sign::Negative) return true;
     for (const Nbr& w : nbrs)
       if (compare_distance<D>(w.p, p, 2 * r) == Sign::Negative) return true;
-    for (const int w : sens)
-      if (compare_point_segment_distance<D>(p, pos, nbr(w)->p, r) != Sign::Positive) return true;
+    for (const int w : sens) {
+      const Vec<D>& q = nbr(w)->p;
+      if (!surely_far_from_segment<D>(p, pos, q, r) &&
+          compare_point_segment_distance<D>(p, pos, q, r) != Sign::Positive)
+        return true;
+    }
     if (sole_viewer && (!sensor.swept_clear(pos, p) || known_body_near(pos, p, r, false, id, -1)))
       return true;
     return false;
@@ -901,7 +909,10 @@ struct Agent<D>::Impl {
     if (compare_distance<D>(pos, p, 2 * r) == Sign::Negative) bits |= kOverlap;
     for (const int w : sens) {
       if (w < id) continue;
-      if (compare_point_segment_distance<D>(p, pos, nbr(w)->p, r) != Sign::Positive) bits |= kCuts;
+      const Vec<D>& q = nbr(w)->p;
+      if (!surely_far_from_segment<D>(p, pos, q, r) &&
+          compare_point_segment_distance<D>(p, pos, q, r) != Sign::Positive)
+        bits |= kCuts;
     }
     if (slot >= 0 && sensor.swept_clear(pos, p) && !known_body_near(pos, p, r, false, id, -1))
       bits |= 1 << (kViewerShift + slot);

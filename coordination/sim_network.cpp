@@ -220,6 +220,17 @@ TrafficCounts& SimNetwork::epoch_cell(std::uint64_t epoch) {
   return it->counts;
 }
 
+void SimNetwork::count2(int robot, const Message& msg, Field f, Field g, std::uint64_t ng) {
+  TrafficCounts& c = cell(robot, msg.stage);
+  TrafficCounts& e = epoch_cell(msg.epoch);
+  c.*f += 1;
+  e.*f += 1;
+  counters_.total.*f += 1;
+  c.*g += ng;
+  e.*g += ng;
+  counters_.total.*g += ng;
+}
+
 void SimNetwork::count(int robot, const Message& msg, Field f, std::uint64_t n) {
   cell(robot, msg.stage).*f += n;
   epoch_cell(msg.epoch).*f += n;
@@ -227,8 +238,7 @@ void SimNetwork::count(int robot, const Message& msg, Field f, std::uint64_t n) 
 }
 
 void SimNetwork::sent_one(int from, const Message& msg) {
-  count(from, msg, &TrafficCounts::sent);
-  count(from, msg, &TrafficCounts::bytes_sent, Message::kWireBytes);
+  count2(from, msg, &TrafficCounts::sent, &TrafficCounts::bytes_sent, Message::kWireBytes);
   if (counters_.first_send_ms < 0) counters_.first_send_ms = now_;
 }
 
@@ -275,8 +285,7 @@ int SimNetwork::schedule_link(std::uint32_t slot, int from, int to, const Messag
   const int copies = u_dup < def_.dup ? 2 : 1;
   if (copies == 2) count(from, msg, &TrafficCounts::duplicated);
   for (int c = 0; c < copies; ++c) {
-    heap_.push_back(Event{now_ + draw_latency(c == 0 ? u_first : u_second), seq_++, slot, to});
-    std::push_heap(heap_.begin(), heap_.end(), Later{});
+    heap_.push(Event{now_ + draw_latency(c == 0 ? u_first : u_second), seq_++, slot, to});
     ++refs_[slot];
   }
   return copies;
@@ -356,9 +365,8 @@ void SimNetwork::broadcast(int from, const Message& msg) {
 }
 
 void SimNetwork::deliver_next() {
-  std::pop_heap(heap_.begin(), heap_.end(), Later{});
-  const Event e = heap_.back();
-  heap_.pop_back();
+  const Event e = heap_.top();
+  heap_.pop();
   now_ = e.time;
   // A copy: handlers may send, which can grow the pool and move its messages.
   const Message m = pool_[e.slot];
@@ -370,8 +378,7 @@ void SimNetwork::deliver_next() {
     count(e.to, m, &TrafficCounts::dropped);
     return;
   }
-  count(e.to, m, &TrafficCounts::delivered);
-  count(e.to, m, &TrafficCounts::bytes_delivered, Message::kWireBytes);
+  count2(e.to, m, &TrafficCounts::delivered, &TrafficCounts::bytes_delivered, Message::kWireBytes);
   if (handlers_[to]) {
     struct Guard {  // also reset when a handler throws
       bool& flag;
@@ -397,11 +404,11 @@ void SimNetwork::call_at(double t_ms, std::function<void()> fn) {
   std::push_heap(timers_.begin(), timers_.end(), Later{});
 }
 
-bool SimNetwork::timer_first() const {
+bool SimNetwork::timer_first() {
   if (timers_.empty()) return false;
   if (heap_.empty()) return true;
   const Timer& t = timers_.front();
-  const Event& e = heap_.front();
+  const Event& e = heap_.top();
   return t.time < e.time || (t.time == e.time && t.seq < e.seq);
 }
 
@@ -436,7 +443,7 @@ void SimNetwork::step_until(double t) {
   RIPSNAV_ASSERT(std::isfinite(t) && t >= now_, "step_until into the past");
   while (true) {
     if (timer_first() && timers_.front().time <= t) fire_next_timer();
-    else if (!heap_.empty() && heap_.front().time <= t) deliver_next();
+    else if (!heap_.empty() && heap_.top().time <= t) deliver_next();
     else break;
   }
   now_ = t;

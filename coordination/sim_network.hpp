@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "coordination/point_grid.hpp"
+#include "coordination/event_queue.hpp"
 #include "coordination/transport.hpp"
 #include "geometry/rng.hpp"
 #include "geometry/types.hpp"
@@ -169,10 +170,11 @@ class SimNetwork final : public Transport, public TimerService {
   double draw_latency(double u) const;
   void deliver_next();
   void fire_next_timer();
-  bool timer_first() const;  // the next event is a timer
+  bool timer_first();  // the next event is a timer
   TrafficCounts& cell(int robot, std::uint8_t stage);
   TrafficCounts& epoch_cell(std::uint64_t epoch);
   void count(int robot, const Message& msg, Field f, std::uint64_t n = 1);
+  void count2(int robot, const Message& msg, Field f, Field g, std::uint64_t ng);  // f += 1, g += ng
   void sent_one(int from, const Message& msg);
   void build_links();
   std::span<const int> neighbours(int robot);  // in range and not silent, ascending
@@ -200,7 +202,7 @@ class SimNetwork final : public Transport, public TimerService {
   std::vector<Timer> timers_;  // min-heap on (time, seq); seq shared with heap_
   std::vector<std::function<void()>> timer_fns_;
   std::vector<std::uint32_t> timer_free_;
-  std::vector<Event> heap_;          // min-heap on (time, seq)
+  MonotoneQueue<Event> heap_;        // messages in flight, in (time, seq) order
   std::vector<Message> pool_;        // messages in flight; one slot per transmission
   std::vector<std::uint32_t> refs_;  // copies in flight per slot
   std::vector<std::uint32_t> free_;

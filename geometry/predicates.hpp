@@ -2,6 +2,8 @@
 // goes through these; the implementation (predicates_exact.cpp) uses CGAL's filtered Epick
 // predicates and, where CGAL has none, interval arithmetic with an Exact_rational fallback.
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <span>
 
 #include "geometry/types.hpp"
@@ -44,5 +46,20 @@ Sign ahead_of_edge(const Vec3& a, const Vec3& b, const Vec3& g, const Vec3& p);
 // closer than c to the segment (Negative), exactly at c (Zero), or farther (Positive).
 template <int D>
 Sign compare_point_segment_distance(const Vec<D>& p, const Vec<D>& a, const Vec<D>& b, double c);
+
+// A filter, not a decision: true only when p lies outside the box of [a,b] grown by |c| with a
+// margin (1e-9 relative) far above the rounding of these few operations, which implies
+// compare_point_segment_distance(p, a, b, c) == Positive. false says nothing. For loops that
+// test many bodies against one segment, most of which are far.
+template <int D>
+inline bool surely_far_from_segment(const Vec<D>& p, const Vec<D>& a, const Vec<D>& b, double c) {
+  const double cc = std::fabs(c);
+  for (int i = 0; i < D; ++i) {
+    const double lo = std::min(a[i], b[i]), hi = std::max(a[i], b[i]);
+    const double m = cc + 1e-9 * (cc + std::fabs(lo) + std::fabs(hi) + std::fabs(p[i]));
+    if (p[i] < lo - m || p[i] > hi + m) return true;
+  }
+  return false;
+}
 
 }  // namespace ripsnav

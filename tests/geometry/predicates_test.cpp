@@ -616,5 +616,39 @@ TEST(Predicates, RandomMixAgreesWithOracle) {
   EXPECT_GT(zeros, 100);
 }
 
+// The box filter: never claims "far" for a point at distance <= |c| (exact predicate as the
+// reference), including points exactly on the grown box's faces and lattice-like ties; and it
+// does claim far points, or it would filter nothing.
+TEST(PointSegmentDistance, SurelyFarFilterIsConservative) {
+  const Vec2 a(0, 0), b(4, 0);
+  EXPECT_FALSE(surely_far_from_segment<2>(Vec2(-1, 0), a, b, 1));  // at distance exactly 1
+  EXPECT_FALSE(surely_far_from_segment<2>(Vec2(5, 0), a, b, 1));
+  EXPECT_FALSE(surely_far_from_segment<2>(Vec2(2, 1), a, b, 1));
+  EXPECT_FALSE(surely_far_from_segment<2>(Vec2(5, 1), a, b, 1));  // box corner: not near, not filtered
+  EXPECT_TRUE(surely_far_from_segment<2>(Vec2(2, 1.01), a, b, 1));
+  EXPECT_TRUE(surely_far_from_segment<2>(Vec2(-1.01, 0), a, b, -1));  // |c|
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-20, 20);
+  std::uniform_int_distribution<int> lat(-8, 8);
+  int far = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const bool lattice = k % 2 == 0;  // exact ties and collinearity
+    const auto v3 = [&] {
+      return lattice ? Vec3(0.5 * lat(rng), 0.5 * lat(rng), 0.5 * lat(rng)) : Vec3(u(rng), u(rng), u(rng));
+    };
+    const Vec3 p = v3(), q = v3(), r = v3();
+    const double c = lattice ? 0.5 * std::abs(lat(rng)) : std::abs(u(rng)) / 4;
+    const Vec2 p2 = p.head<2>(), q2 = q.head<2>(), r2 = r.head<2>();
+    if (surely_far_from_segment<2>(p2, q2, r2, c)) {
+      ++far;
+      ASSERT_EQ(compare_point_segment_distance<2>(p2, q2, r2, c), Sign::Positive) << k;
+    }
+    if (surely_far_from_segment<3>(p, q, r, c)) {
+      ASSERT_EQ(compare_point_segment_distance<3>(p, q, r, c), Sign::Positive) << k;
+    }
+  }
+  EXPECT_GT(far, 50000);
+}
+
 }  // namespace
 }  // namespace ripsnav
