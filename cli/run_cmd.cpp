@@ -49,6 +49,7 @@ struct RunOptions {
   std::string mode;  // overrides the scenario's mode
   std::string latency = "uniform:0.1:1.0";
   double loss = 0.0, dup = 0.0;
+  std::string consensus = "tree";
   DdsRunOptions dds;
 };
 
@@ -243,6 +244,7 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
     dd.net.loss = opt.loss;
     dd.net.dup = opt.dup;
     dd.net.seed = s.robots.seed;
+    dd.consensus = opt.consensus == "flood" ? Consensus::Flood : Consensus::Tree;
     def.make_planner = [&def, dd](Environment<D>& e) -> std::unique_ptr<StepPlanner<D>> {
       return std::make_unique<DecentralizedPlanner<D>>(def.planner, def.robot, e, dd);
     };
@@ -277,7 +279,8 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
                    std::to_string(opt.dds.processes) + " window " + fmt_double(opt.dds.window_ms) + " ms";
   if (decentralized)
     meta.network = "latency " + to_string(dd.net.latency) + " loss " + fmt_double(dd.net.loss) +
-                   " dup " + fmt_double(dd.net.dup);
+                   " dup " + fmt_double(dd.net.dup) +
+                   (dd.consensus == Consensus::Flood ? " consensus flood" : "");
   RunFolderSink<D> folder(dir, meta);
   const bool tty = isatty(STDERR_FILENO);
   const bool show = !opt.quiet && (opt.progress == "always" || (opt.progress == "auto" && tty));
@@ -387,6 +390,9 @@ Command register_run(CLI::App& parent) {
       ->check(CLI::Range(0.0, 1.0));
   app->add_option("--dup", opt->dup, "Decentralized: probability that a message copy arrives twice")
       ->check(CLI::Range(0.0, 1.0));
+  app->add_option("--consensus", opt->consensus,
+                  "Decentralized: frontier agreement by tree convergecast, or by the thesis's flooding")
+      ->check(CLI::IsMember({"tree", "flood"}))->capture_default_str();
   return {app, [opt]() {
             Scenario s = opt->scenario.empty() ? default_scenario() : load_scenario(opt->scenario);
             apply_overrides(s, opt->robots, opt->seed, opt->map_seed, opt->max_steps, opt->heuristic);

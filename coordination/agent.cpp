@@ -45,9 +45,11 @@ enum Mt : std::int32_t {
   kPrepare,
   kCommit,
   kReady,
+  kCons,     // flooding consensus (Consensus::Flood): a robot's best candidate key
+  kConsAck,  // its Dijkstra-Scholten acknowledgment
 };
 // Rounds on the aggregation tree.
-enum Rk : int { kQuery = 1, kCheck, kBfs, kTreeRound, kCap, kDecide, kLabel, kCount, kWave };
+enum Rk : int { kQuery = 1, kCheck, kBfs, kTreeRound, kCap, kDecide, kLabel, kCount, kWave, kFlood };
 // Waves of the hop-tree flood's termination detection before the root gives the step up.
 constexpr int kMaxWaves = 256;
 constexpr int kMotion = 0, kPush = 1;  // the two hop-tree graphs
@@ -202,6 +204,17 @@ struct Agent<D>::Impl {
   std::vector<Cand> owned[3];
   bool owned_built[3] = {false, false, false};
 
+  // Flooding consensus on the least candidate key (Consensus::Flood), one per kFlood round.
+  struct Cons {
+    int ds_parent = -2;  // -2 idle, -1 the initiator (the root), else the engaging neighbour
+    int deficit = 0;
+    bool sent = false;
+    bool has = false;
+    CandidateKey key;
+  };
+  Cons cons;
+  std::vector<Message> cons_early;  // kCons of a round this robot has not started yet
+
   Current cur;
   int viewers = 0, head_block = 0, anchors = 0;
   Bfs bfs[3];  // motion, push, motion-component labels
@@ -293,6 +306,8 @@ struct Agent<D>::Impl {
     for (Bfs& b : bfs) b = Bfs{};
     for (Tree& t : tree) t = Tree{};
     for (auto& pp : pending_parent) pp.clear();
+    cons = Cons{};
+    cons_early.clear();
     bridging = false;
     mlabel = -1;
     down_parts.clear();
@@ -734,7 +749,7 @@ struct Agent<D>::Impl {
   }
 
   Stage round_stage(int rk) const {
-    if (rk == kQuery || rk == kCheck) return cand_stage();
+    if (rk == kQuery || rk == kCheck || rk == kFlood) return cand_stage();
     if (rk == kDecide) return Stage::Path;
     return Stage::Tail;
   }
@@ -791,6 +806,7 @@ struct Agent<D>::Impl {
     up_sent = false;
     const Message& m = down_parts[0];
     switch (round_kind) {
+      case kFlood:
       case kQuery: {
         q_best.reset();
         const int k = m.ids[0];
@@ -803,8 +819,9 @@ struct Agent<D>::Impl {
         lk.side = static_cast<std::int8_t>(m.values[2]);
         lk.sample = static_cast<int>(m.values[3]);
         lk.simplex = {static_cast<int>(m.values[4]), static_cast<int>(m.values[5]), static_cast<int>(m.values[6])};
+        const bool exact = m.ids[2] != 0;  // fetch the flood's winner from its owner
         for (const Cand& c : owned[k])
-          if (!hl || lk < c.key) {
+          if (exact ? c.key == lk : (!hl || lk < c.key)) {
             q_best = c;
             break;
           }
@@ -812,6 +829,10 @@ struct Agent<D>::Impl {
         if (q_best) {
           q_nv = simplex_size(q_best->key);
           for (int v = 0; v < q_nv; ++v) q_verts[static_cast<std::size_t>(v)] = vertex_pos(q_best->key.simplex[static_cast<std::size_t>(v)]);
+        }
+        if (rk_of(m.ids[3]) == kFlood) {
+          cons_start();
+          break;
         }
         own_ready = true;
         break;
@@ -1053,7 +1074,7 @@ struct Agent<D>::Impl {
     m.values[2] = last.side;
     m.values[3] = last.sample;
     for (int s = 0; s < 3; ++s) m.values[static_cast<std::size_t>(4 + s)] = last.simplex[static_cast<std::size_t>(s)];
-    root_round(kQuery, {m});
+    root_round(def.consensus == Consensus::Flood ? kFlood : kQuery, {m});
   }
   void next_kind() {
     ++ki;
@@ -1081,6 +1102,20 @@ struct Agent<D>::Impl {
         searched = 0;
         next_query();
         return;
+      case kFlood: {
+        if (!cons.has) {
+          next_kind();
+          return;
+        }
+        // The flood agreed on a key; its owner alone knows the node and the vertices.
+        Message m = down_msg(kQuery);
+        m.ids[0] = ki;
+        m.ids[1] = 1;
+        m.ids[2] = 1;
+        put_key(m, cons.key);
+        root_round(kQuery, {m});
+        return;
+      }
       case kQuery: {
         if (!q_best) {
           next_kind();
@@ -1153,6 +1188,99 @@ struct Agent<D>::Impl {
       case kDecide: return;
     }
   }
+  // ---------------------------------------------------------------- flooding consensus
+  // The thesis's Alg. 2 scheme, kept for reproduction: every robot floods its least candidate
+  // key over the sensing graph and re-sends on every improvement; instead of the thesis's time
+  // limit, Dijkstra-Scholten acknowledgments tell the root (the initiator) that the flood has
+  // ended, when every robot holds the team's least key. Decisions equal the tree scheme's.
+  static void put_key(Message& m, const CandidateKey& k) {
+    m.values[0] = k.key;
+    m.values[1] = k.kind;
+    m.values[2] = k.side;
+    m.values[3] = k.sample;
+    for (int s = 0; s < 3; ++s) m.values[static_cast<std::size_t>(4 + s)] = k.simplex[static_cast<std::size_t>(s)];
+  }
+  static CandidateKey get_key(const Message& m) {
+    CandidateKey k;
+    k.key = m.values[0];
+    k.kind = static_cast<std::int8_t>(m.values[1]);
+    k.side = static_cast<std::int8_t>(m.values[2]);
+    k.sample = static_cast<int>(m.values[3]);
+    for (int s = 0; s < 3; ++s) k.simplex[static_cast<std::size_t>(s)] = static_cast<int>(m.values[static_cast<std::size_t>(4 + s)]);
+    return k;
+  }
+  void cons_start() {
+    cons = Cons{};
+    cons.has = q_best.has_value();
+    if (q_best) cons.key = q_best->key;
+    ups_pending = 0;  // no convergecast: the root learns the end from the acknowledgments
+    if (id != root) up_sent = true;
+    if (id == root) {
+      cons.ds_parent = -1;
+      cons_send();
+      cons_try_finish();
+    }
+    std::vector<Message> early;
+    early.swap(cons_early);
+    for (const Message& e : early) on_cons(e);
+  }
+  void cons_send() {
+    Message m = msg(cand_stage(), kCons);
+    m.ids[0] = cons.has ? 1 : 0;
+    m.ids[3] = kFlood;
+    m.ids[4] = round;
+    put_key(m, cons.key);
+    cons.sent = true;
+    cons.deficit += static_cast<int>(sens.size());
+    if (!sens.empty()) net.broadcast_to(m, sens);
+  }
+  void on_cons(const Message& m) {
+    if (index_of(sens, m.sender) < 0) return;  // heard in range, not a sensing neighbour
+    const int rnd = m.ids[4];
+    if (rnd > round || (rnd == round && !round_started)) {
+      cons_early.push_back(m);
+      return;
+    }
+    if (rnd < round || round_kind != kFlood) return;
+    bool improved = false;
+    if (m.ids[0] != 0) {
+      const CandidateKey k = get_key(m);
+      if (!cons.has || k < cons.key) {
+        cons.has = true;
+        cons.key = k;
+        improved = true;
+      }
+    }
+    const bool idle = cons.ds_parent == -2;
+    if (improved || !cons.sent) cons_send();
+    if (idle) {
+      cons.ds_parent = m.sender;
+    } else {
+      Message a = msg(cand_stage(), kConsAck);
+      a.ids[4] = round;
+      net.send(m.sender, a);
+    }
+    cons_try_finish();
+  }
+  void on_cons_ack(const Message& m) {
+    if (m.ids[4] != round || round_kind != kFlood) return;
+    --cons.deficit;
+    cons_try_finish();
+  }
+  void cons_try_finish() {
+    if (cons.ds_parent == -2 || cons.deficit > 0) return;
+    const int parent = cons.ds_parent;
+    cons.ds_parent = -2;
+    if (parent == -1) {
+      own_ready = true;
+      maybe_up();
+      return;
+    }
+    Message a = msg(cand_stage(), kConsAck);
+    a.ids[4] = round;
+    net.send(parent, a);
+  }
+
   // Mattern's counting waves on the aggregation tree: the flood has ended when two consecutive
   // waves see no pending send and the same totals, sent = received. (A robot sends only at the
   // start or after receiving, so no message can hide between two such waves.) This costs two
@@ -1591,6 +1719,8 @@ struct Agent<D>::Impl {
       case kPrepare: on_prepare(m); break;
       case kCommit: on_commit(m); break;
       case kReady: on_ready(m); break;
+      case kCons: on_cons(m); break;
+      case kConsAck: on_cons_ack(m); break;
       default: break;
     }
   }

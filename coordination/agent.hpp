@@ -87,6 +87,11 @@ class Actuator {
                        std::span<const int> viewers, int candidates_examined, bool bridge) = 0;
 };
 
+// How the team agrees on the least candidate (stage 3): a convergecast on the aggregation tree
+// (two messages per robot per candidate), or the thesis's flooding (every robot re-sends on
+// every improvement; messages grow with the team's diameter). Same decisions.
+enum class Consensus : std::uint8_t { Tree, Flood };
+
 struct AgentDef {
   PlannerDef planner;
   RobotDef robot;
@@ -95,7 +100,8 @@ struct AgentDef {
   // the step is cancelled (nobody moves).
   double latency_bound_ms = 1.0;
   int hello_repeats = 1;  // HELLO copies (for lossy links), spaced latency_bound_ms apart
-  double flood_hold_ms = 0.0;  // hop-tree floods: delay that coalesces a robot's improvements
+  double flood_hold_ms = 0.0;
+  Consensus consensus = Consensus::Tree;  // hop-tree floods: delay that coalesces a robot's improvements
 };
 
 enum class Stage : std::uint8_t {

@@ -24,6 +24,7 @@ struct DecentralizedDef {
   // Hop-tree floods coalesce a robot's improvements for this many latency bounds before
   // sending them (0: send each at once). Changes message counts and simulated time only.
   double flood_hold = 1.0;
+  Consensus consensus = Consensus::Tree;  // frontier agreement (agent.hpp)
 };
 
 // A LocalSensor over the world that also checks every query's range (the test's recording

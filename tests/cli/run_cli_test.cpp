@@ -386,6 +386,30 @@ TEST_F(RunCli, DecentralizedModeGivesTheCentralizedTrajectory) {
   expect_check_clean("lossy");
 }
 
+// --consensus flood (the thesis's flooding, for reproduction): the same trajectory, more
+// messages in the frontier stage; a bad value is one clear error with exit code 2.
+TEST_F(RunCli, FloodingConsensusGivesTheSameTrajectoryWithMoreMessages) {
+  const std::string sc = kPresets + "thesis-sparse.yaml";
+  const std::vector<std::string> base = {sc, "--robots", "25", "--max-steps", "40", "--mode", "decentralized"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> v = base;
+    v.insert(v.end(), extra.begin(), extra.end());
+    return v;
+  };
+  const json t = mission("tree", base);
+  const json f = mission("flood", with({"--consensus", "flood"}));
+  EXPECT_EQ(slurp(dir_ / "flood" / "trajectory.csv"), slurp(dir_ / "tree" / "trajectory.csv"));
+  EXPECT_GT(f["messages_per_robot_per_step"].get<double>(), t["messages_per_robot_per_step"].get<double>());
+  const Csv ft = read_csv(dir_ / "flood" / "steps.csv"), tt = read_csv(dir_ / "tree" / "steps.csv");
+  ASSERT_FALSE(ft.rows.empty());
+  const auto frontier = [](const Csv& c) { return std::stod(c.rows[0][static_cast<std::size_t>(c.col("messages_frontier"))]); };
+  EXPECT_GT(frontier(ft), 2 * frontier(tt));
+  const CliResult bad = run_cli(dir_, {"run", sc, "--mode", "decentralized", "--consensus", "gossip",
+                                       "--out", (dir_ / "bad").string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--consensus"), std::string::npos) << bad.err;
+}
+
 // Scenario events in the decentralized mode: failed robots go silent (their bodies stay), new
 // robots join the network, the goal moves; the same trajectory as the centralized mission.
 TEST_F(RunCli, DecentralizedEventsMatchCentralized) {

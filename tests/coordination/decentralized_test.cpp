@@ -134,7 +134,8 @@ Site<D>& site(const std::string& map, std::uint64_t seed) {
 // Differential test: seeded random configurations (map, map seed, team size, placement seed,
 // latency distribution), each compared step by step for `steps` steps from its placement.
 template <int D>
-void random_configurations(int count, std::uint64_t seed, int steps, int& compared) {
+void random_configurations(int count, std::uint64_t seed, int steps, int& compared,
+                           Consensus consensus = Consensus::Tree) {
   static const char* maps2[] = {"thesis-free", "thesis-sparse", "thesis-dense"};
   static const char* lat[] = {"const:0", "const:1", "uniform:0.1:1.0", "uniform:0:5", "exp:0.5"};
   Rng rng(seed);
@@ -158,6 +159,7 @@ void random_configurations(int count, std::uint64_t seed, int steps, int& compar
     DecentralizedDef dd;
     dd.net.latency = parse_latency(latency);
     dd.net.seed = place;
+    dd.consensus = consensus;
     DecentralizedPlanner<D> dec(def, robot, *st.env, dd);
     dec.set_heuristic(st.h.get());
     for (int s = 0; s < steps; ++s) {
@@ -199,7 +201,8 @@ TEST(Decentralized, DifferentialTwoHundredRandomConfigurations) {
 // Loss and duplication only delay or cancel a step: every step the runtime finishes decides what
 // the centralized planner decides, and a cancelled step moves nobody. With the default retries
 // the lossy run finishes every step; with two attempts per message many steps are cancelled.
-void expect_lossy_steps_safe(double loss, double dup, int attempts, int& moved, int& cancelled) {
+void expect_lossy_steps_safe(double loss, double dup, int attempts, int& moved, int& cancelled,
+                             Consensus consensus = Consensus::Tree) {
   Site<2>& st = site<2>("thesis-dense", 1);
   const RobotDef robot{st.g.r, 1.0};
   PlacementDef pd;
@@ -216,6 +219,7 @@ void expect_lossy_steps_safe(double loss, double dup, int attempts, int& moved, 
   dd.net.dup = dup;
   dd.net.seed = 9;
   dd.max_attempts = attempts;
+  dd.consensus = consensus;
   DecentralizedPlanner<2> dec(def, robot, *st.env, dd);
   dec.set_heuristic(st.h.get());
   moved = cancelled = 0;
@@ -246,6 +250,52 @@ TEST(Decentralized, LossAndDuplicationOnlyDelayOrCancel) {
   expect_lossy_steps_safe(0.5, 0.2, 2, moved, cancelled);
   EXPECT_GT(cancelled, 5);
   EXPECT_GT(moved + cancelled, 0);
+}
+
+// The thesis's flooding consensus (kept for reproduction) decides what the tree convergecast
+// decides, on reliable networks of every latency kind and on lossy ones; it costs more
+// messages in the frontier stages, and more the larger the team.
+TEST(Decentralized, FloodingConsensusEqualsCentralized) {
+  int compared = 0;
+  random_configurations<2>(40 / kConfigDivisor, 21, 10, compared, Consensus::Flood);
+  random_configurations<3>(12 / kConfigDivisor, 22, 10, compared, Consensus::Flood);
+  EXPECT_GT(compared, 52 / kConfigDivisor * 5);
+  int moved = 0, cancelled = 0;
+  expect_lossy_steps_safe(0.2, 0.1, 40, moved, cancelled, Consensus::Flood);
+  EXPECT_EQ(cancelled, 0);
+  EXPECT_EQ(moved, 30);
+}
+
+TEST(Decentralized, FloodingConsensusCostsMoreMessagesAsTheTeamGrows) {
+  Site<2>& st = site<2>("thesis-free", 1);
+  const RobotDef robot{st.g.r, 1.0};
+  PlannerDef def;
+  def.R = st.g.R;
+  def.delta = std::max(st.g.r, 0.15 * st.g.R);
+  double per_robot[2][2] = {};  // [team 20, 80][tree, flood]: frontier-stage messages per robot
+  const int teams[2] = {20, 80};
+  for (int t = 0; t < 2; ++t) {
+    PlacementDef pd;
+    pd.count = teams[t];
+    pd.seed = 3;
+    const std::vector<Vec<2>> pos = place_robots<2>(pd, st.g.start, st.g.R, robot, *st.env);
+    StepPlan<2> plans[2];
+    for (int c = 0; c < 2; ++c) {
+      DecentralizedDef dd;
+      dd.consensus = c == 0 ? Consensus::Tree : Consensus::Flood;
+      DecentralizedPlanner<2> dec(def, robot, *st.env, dd);
+      dec.set_heuristic(st.h.get());
+      plans[c] = dec.plan(pos);
+      ASSERT_EQ(plans[c].status, PlanStatus::Moved);
+      per_robot[t][c] = static_cast<double>(plans[c].net.by_stage[static_cast<int>(Stage::Frontier)]) / teams[t];
+    }
+    EXPECT_EQ(plans[0].path, plans[1].path);
+    EXPECT_EQ(plans[0].key, plans[1].key);
+    EXPECT_GT(per_robot[t][1], 2 * per_robot[t][0]) << "team " << teams[t];
+  }
+  // The convergecast costs the same per robot at any size; flooding grows with the diameter.
+  EXPECT_LT(per_robot[1][0], 1.5 * per_robot[0][0]);
+  EXPECT_GT(per_robot[1][1] / per_robot[1][0], per_robot[0][1] / per_robot[0][0]);
 }
 
 TEST(Decentralized, TotalLossCancelsEveryStep) {
