@@ -56,6 +56,8 @@ constexpr int kMotion = 0, kPush = 1;  // the two hop-tree graphs
 constexpr int kLabels = 2;             // the motion-component flood (its value is a label)
 constexpr std::uint8_t kLos = 1, kClear = 2, kPushOk = 4;
 constexpr int kInf = INT_MAX;
+constexpr int kFlagsPerChunk = 16;
+constexpr double kIdShift = 67108864.0;  // 2^26: two robot ids per FLAGS double
 // CHECK witness bits.
 constexpr int kObstacle = 1, kOverlap = 2, kCuts = 4;
 constexpr int kViewerShift = 3, kHeadShift = 6, kAnchorShift = 9;
@@ -236,7 +238,9 @@ struct Agent<D>::Impl {
 
   Impl(int id_, int n_, const AgentDef& d, const LocalSensor<D>& s, const GoalHeuristic<D>& h_,
        AgentNet& net_, Actuator<D>& a)
-      : id(id_), n(n_), def(d), sensor(s), h(&h_), net(net_), act(a) {}
+      : id(id_), n(n_), def(d), sensor(s), h(&h_), net(net_), act(a) {
+    RIPSNAV_ASSERT(n_ >= 1 && n_ <= (1 << 26), "team size outside 1..2^26 (FLAGS packs two ids per double)");
+  }
 
   Message msg(Stage st, Mt t) const {
     Message m;
@@ -390,20 +394,24 @@ struct Agent<D>::Impl {
       fl.push_back(f);
     }
     memo.swap(memo_next);
-    const int total = std::max<int>(1, static_cast<int>((ids.size() + 7) / 8));
+    // 16 neighbours per chunk: two ids per double (exact below 2^26 robots), 3 bits each in
+    // ids[0] (entries 0-7) and ids[4] (8-15).
+    const int total = std::max<int>(1, static_cast<int>((ids.size() + kFlagsPerChunk - 1) / kFlagsPerChunk));
+    const std::vector<int> to = ids_of_nbrs();
     for (int c = 0; c < total; ++c) {
       Message m = msg(Stage::Discover, kFlags);
       m.ids[1] = c;
       m.ids[2] = total;
-      std::int32_t bits = 0;
+      std::int32_t bits[2] = {0, 0};
       int cnt = 0;
-      for (std::size_t k = static_cast<std::size_t>(c) * 8; k < ids.size() && cnt < 8; ++k, ++cnt) {
-        m.values[static_cast<std::size_t>(cnt)] = ids[k];
-        bits |= fl[k] << (3 * cnt);
+      for (std::size_t k = static_cast<std::size_t>(c) * kFlagsPerChunk; k < ids.size() && cnt < kFlagsPerChunk; ++k, ++cnt) {
+        m.values[static_cast<std::size_t>(cnt / 2)] += cnt % 2 == 0 ? ids[k] * kIdShift : ids[k];
+        bits[cnt / 8] |= fl[k] << (3 * (cnt % 8));
       }
-      m.ids[0] = bits;
+      m.ids[0] = bits[0];
+      m.ids[4] = bits[1];
       m.ids[3] = cnt;
-      net.broadcast_to(m, ids_of_nbrs());
+      net.broadcast_to(m, to);
     }
     check_flags_ready();
   }
@@ -425,9 +433,12 @@ struct Agent<D>::Impl {
     w->chunks_got |= std::uint64_t{1} << (m.ids[1] & 63);
     if (!was_complete && std::popcount(w->chunks_got) >= w->chunks_total) ++nbrs_complete;
     for (int k = 0; k < m.ids[3]; ++k) {
-      if (static_cast<int>(m.values[static_cast<std::size_t>(k)]) != id) continue;
+      const double v = m.values[static_cast<std::size_t>(k / 2)];
+      const double hi = std::floor(v / kIdShift);
+      const int listed = static_cast<int>(k % 2 == 0 ? hi : v - hi * kIdShift);
+      if (listed != id) continue;
       w->lists_me = true;
-      w->theirs = static_cast<std::uint8_t>((m.ids[0] >> (3 * k)) & 7);
+      w->theirs = static_cast<std::uint8_t>((m.ids[k / 8 == 0 ? 0 : 4] >> (3 * (k % 8))) & 7);
     }
     check_flags_ready();
   }

@@ -125,7 +125,7 @@ void ReliableLink::broadcast(int from, const Message& msg) {
 
 void ReliableLink::broadcast_to(int from, const Message& msg, std::span<const int> receivers) {
   check_reserved(msg);
-  if (!def_.enabled) return inner_.broadcast(from, msg);
+  if (!def_.enabled) return inner_.multicast(from, msg, receivers);
   check_robot(from);
   std::vector<int> waiting(receivers.begin(), receivers.end());
   std::sort(waiting.begin(), waiting.end());

@@ -44,7 +44,7 @@
 //    old epochs anyway). Timers of acked, given-up or cancelled messages fire and do nothing, so a
 //    SimNetwork run always becomes idle.
 //  * enabled == false: send, broadcast and broadcast_to are the inner send, broadcast and
-//    broadcast (no header, no sequence numbers, no acks, no timers): lossless runs count only
+//    multicast (no header, no sequence numbers, no acks, no timers): lossless runs count only
 //    protocol messages.
 //
 // No randomness of its own: over SimNetwork a run is reproducible bit for bit. Upper handlers may

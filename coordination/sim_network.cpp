@@ -364,6 +364,32 @@ void SimNetwork::broadcast(int from, const Message& msg) {
   if (heap_.empty()) counters_.last_idle_ms = now_;
 }
 
+void SimNetwork::multicast(int from, const Message& msg, std::span<const int> receivers) {
+  check_robot(from);
+  RIPSNAV_ASSERT(has_positions_, "set_positions before the first multicast");
+  if (silent(from)) return;
+  Message m = msg;
+  m.sender = from;
+  m.receiver = kBroadcast;
+  sent_one(from, m);
+  const auto f = static_cast<std::size_t>(from);
+  std::uint32_t slot = 0;
+  bool stored = false;
+  for (const int to : receivers) {
+    check_robot(to);
+    RIPSNAV_ASSERT(to != from, "multicast lists the sender");
+    const auto t = static_cast<std::size_t>(to);
+    if (silent_[t] || !within<3>(pos_[f], pos_[t], def_.R)) continue;
+    if (!stored) {
+      slot = acquire(m);  // one stored message for all receivers
+      stored = true;
+    }
+    schedule_link(slot, from, to, m);
+  }
+  if (stored) release(slot);
+  if (heap_.empty()) counters_.last_idle_ms = now_;
+}
+
 void SimNetwork::deliver_next() {
   const Event e = heap_.top();
   heap_.pop();

@@ -125,6 +125,8 @@ class SimNetwork final : public Transport, public TimerService {
   int robots() const override { return static_cast<int>(pos_.size()); }
   void send(int from, int to, const Message& msg) override;
   void broadcast(int from, const Message& msg) override;
+  // Links only to the listed receivers in range (ascending as given); one transmission.
+  void multicast(int from, const Message& msg, std::span<const int> receivers) override;
   void on_receive(int robot, Handler handler) override;
   double now() const override { return now_; }
   // A timer at max(t, now()); it shares the (time, sequence) order with deliveries and keeps the

@@ -86,6 +86,12 @@ class Transport {
   virtual void send(int from, int to, const Message& msg) = 0;
   // To every robot within R of `from` (not `from` itself).
   virtual void broadcast(int from, const Message& msg) = 0;
+  // To the listed robots among those within R of `from`: one transmission, as a broadcast whose
+  // unlisted receivers drop it by its header. The default broadcasts (they then drop it above).
+  virtual void multicast(int from, const Message& msg, std::span<const int> receivers) {
+    (void)receivers;
+    broadcast(from, msg);
+  }
   // Replaces the robot's handler; an empty function unregisters it.
   virtual void on_receive(int robot, Handler handler) = 0;
   // Milliseconds.

@@ -104,8 +104,11 @@ TEST(ReliableLink, DisabledIsExactlyPassThrough) {
     const Message m = tagged(k, static_cast<std::uint8_t>(k % 3), static_cast<std::uint64_t>(k / 50));
     const int from = k % 6;
     if (k % 7 == 0) {
-      raw.broadcast(from, m);
-      link.broadcast_to(from, m, std::span<const int>(nbrs));  // disabled: one broadcast
+      std::vector<int> to;
+      for (const int v : nbrs)
+        if (v != from) to.push_back(v);
+      raw.multicast(from, m, to);
+      link.broadcast_to(from, m, to);  // disabled: one multicast
     } else if (k % 5 == 0) {
       raw.broadcast(from, m);
       link.broadcast(from, m);
