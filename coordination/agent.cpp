@@ -262,8 +262,9 @@ struct Agent<D>::Impl {
   // Some known body other than skip_a, skip_b within c of segment [a,b] (strict: < c).
   bool known_body_near(const Vec<D>& a, const Vec<D>& b, double c, bool strict, int skip_a,
                        int skip_b) const {
+    const SegmentBox<D> box(a, b, c);
     const auto near = [&](const Vec<D>& q) {
-      if (surely_far_from_segment<D>(q, a, b, c)) return false;
+      if (box.far(q)) return false;
       const Sign s = compare_point_segment_distance<D>(q, a, b, c);
       return strict ? s == Sign::Negative : s != Sign::Positive;
     };
@@ -368,11 +369,24 @@ struct Agent<D>::Impl {
     return &*it;
   }
 
+  // One pass over the known bodies but mine and the other end's: none within r of the edge
+  // (sight), and none strictly within 2r (push clearance; only asked when the first holds).
+  std::pair<bool, bool> bodies_clear_of_edge(const Vec<D>& b, int skip) const {
+    const double r = def.robot.radius;
+    const SegmentBox<D> box(pos, b, 2 * r);
+    bool push = true;
+    for (const Nbr& w : nbrs) {
+      if (w.id == skip || box.far(w.p)) continue;
+      if (compare_point_segment_distance<D>(w.p, pos, b, r) != Sign::Positive) return {false, false};
+      if (push && compare_point_segment_distance<D>(w.p, pos, b, 2 * r) == Sign::Negative) push = false;
+    }
+    return {true, push};
+  }
+
   // My half of each edge's facts: sight (no obstacle, no known body within r), swept clearance,
   // and 2r clearance from every known body. Bodies that matter lie within R of an endpoint.
   void send_flags() {
     flags_sent_ = true;
-    const double r = def.robot.radius;
     std::vector<int> ids;
     std::vector<std::uint8_t> fl;
     memo_next.clear();
@@ -382,11 +396,14 @@ struct Agent<D>::Impl {
       const bool sight = m ? m->sight : sensor.sight_clear(pos, w.p);
       const bool swept = m ? m->swept : sight && sensor.swept_clear(pos, w.p);
       if (sight) memo_next.push_back({w.id, pos, w.p, sight, swept});
-      if (sight && !known_body_near(pos, w.p, r, false, id, w.id)) {
-        f |= kLos;
-        if (swept) {
-          f |= kClear;
-          if (!known_body_near(pos, w.p, 2 * r, true, id, w.id)) f |= kPushOk;
+      if (sight) {
+        const auto [los, push] = bodies_clear_of_edge(w.p, w.id);
+        if (los) {
+          f |= kLos;
+          if (swept) {
+            f |= kClear;
+            if (push) f |= kPushOk;
+          }
         }
       }
       w.half = f;
@@ -432,13 +449,21 @@ struct Agent<D>::Impl {
     w->chunks_total = m.ids[2];
     w->chunks_got |= std::uint64_t{1} << (m.ids[1] & 63);
     if (!was_complete && std::popcount(w->chunks_got) >= w->chunks_total) ++nbrs_complete;
-    for (int k = 0; k < m.ids[3]; ++k) {
+    // The listed ids ascend (the sender's neighbours in id order): bisect for mine.
+    const auto listed = [&m](int k) {
       const double v = m.values[static_cast<std::size_t>(k / 2)];
-      const double hi = std::floor(v / kIdShift);
-      const int listed = static_cast<int>(k % 2 == 0 ? hi : v - hi * kIdShift);
-      if (listed != id) continue;
+      const double hi = std::floor(v * (1.0 / kIdShift));
+      return static_cast<int>(k % 2 == 0 ? hi : v - hi * kIdShift);
+    };
+    int lo = 0, hi = m.ids[3];
+    while (lo < hi) {
+      const int mid = (lo + hi) / 2;
+      if (listed(mid) < id) lo = mid + 1;
+      else hi = mid;
+    }
+    if (lo < m.ids[3] && listed(lo) == id) {
       w->lists_me = true;
-      w->theirs = static_cast<std::uint8_t>((m.ids[k / 8 == 0 ? 0 : 4] >> (3 * (k % 8))) & 7);
+      w->theirs = static_cast<std::uint8_t>((m.ids[lo / 8 == 0 ? 0 : 4] >> (3 * (lo % 8))) & 7);
     }
     check_flags_ready();
   }
@@ -1527,10 +1552,13 @@ struct Agent<D>::Impl {
     }
     t.active = true;
     const auto& gn = graph_nbrs[g];
+    std::vector<int>& up = scratch_ids;  // neighbours one level up: they wait for my PARENT
+    up.clear();
     for (std::size_t k = 0; k < gn.size(); ++k) {
       const int d = b.nd[k];
       if (d == b.depth + 1) ++t.expect;
       if (b.depth >= 2 && d == b.depth - 1) {
+        up.push_back(gn[k]);
         const Nbr* w = nbr(gn[k]);
         if (t.parent < 0) t.parent = w->id;
         else {
@@ -1545,7 +1573,7 @@ struct Agent<D>::Impl {
       m.ids[1] = b.depth;
       m.ids[3] = g;
       m.ids[4] = cur.serial;
-      net.broadcast_to(m, gn);
+      net.broadcast_to(m, up);
     } else {
       const int slot = my_slot();
       t.path_ok = !(head_block >> slot & 1);
@@ -1558,6 +1586,7 @@ struct Agent<D>::Impl {
     tree_progress(g);
   }
   std::vector<std::pair<int, int>> pending_parent[2];  // (sender, its parent) before tree_start
+  std::vector<int> scratch_ids;
 
   void on_parent(const Message& m) {
     if (m.ids[4] != cur.serial) return;

@@ -47,19 +47,35 @@ Sign ahead_of_edge(const Vec3& a, const Vec3& b, const Vec3& g, const Vec3& p);
 template <int D>
 Sign compare_point_segment_distance(const Vec<D>& p, const Vec<D>& a, const Vec<D>& b, double c);
 
-// A filter, not a decision: true only when p lies outside the box of [a,b] grown by |c| with a
-// margin (1e-9 relative) far above the rounding of these few operations, which implies
-// compare_point_segment_distance(p, a, b, c) == Positive. false says nothing. For loops that
-// test many bodies against one segment, most of which are far.
+// A filter, not a decision: far(p) is true only when p lies outside the box of [a,b] grown by
+// |c| plus a margin (1e-9 relative) far above the rounding of the box's corners, which implies
+// compare_point_segment_distance(p, a, b, c) == Positive (the comparison with a corner is
+// exact). false says nothing. For loops that test many bodies against one segment.
+template <int D>
+class SegmentBox {
+ public:
+  SegmentBox(const Vec<D>& a, const Vec<D>& b, double c) {
+    const double cc = std::fabs(c);
+    for (int i = 0; i < D; ++i) {
+      const double l = std::min(a[i], b[i]), h = std::max(a[i], b[i]);
+      const double m = cc + 1e-9 * (cc + std::fabs(l) + std::fabs(h));
+      lo_[i] = l - m;
+      hi_[i] = h + m;
+    }
+  }
+  bool far(const Vec<D>& p) const {
+    for (int i = 0; i < D; ++i)
+      if (p[i] < lo_[i] || p[i] > hi_[i]) return true;
+    return false;
+  }
+
+ private:
+  Vec<D> lo_, hi_;
+};
+
 template <int D>
 inline bool surely_far_from_segment(const Vec<D>& p, const Vec<D>& a, const Vec<D>& b, double c) {
-  const double cc = std::fabs(c);
-  for (int i = 0; i < D; ++i) {
-    const double lo = std::min(a[i], b[i]), hi = std::max(a[i], b[i]);
-    const double m = cc + 1e-9 * (cc + std::fabs(lo) + std::fabs(hi) + std::fabs(p[i]));
-    if (p[i] < lo - m || p[i] > hi + m) return true;
-  }
-  return false;
+  return SegmentBox<D>(a, b, c).far(p);
 }
 
 }  // namespace ripsnav
