@@ -76,6 +76,7 @@ struct ScaleOptions {
   int dim = 2;
   std::int64_t steps = 200;
   std::string mode = "centralized";
+  std::string consensus = "tree";  // decentralized missions: ripsnav run --consensus
   std::string out = "bench-out/scale";
 };
 
@@ -519,9 +520,10 @@ int run_scale(const ScaleOptions& opt) {
                   " (" + std::to_string(i + 1) + "/" + std::to_string(runs.size()) + ")");
     fs::remove_all(base);
     // One mission at a time: its timings and peak memory are its own.
-    const pid_t pid = spawn_self(
-        {"run", base + ".yaml", "--out", base, "--quiet", "--progress", "never", "--no-certify"},
-        base + ".log", {});
+    std::vector<std::string> args = {"run", base + ".yaml", "--out", base, "--quiet",
+                                     "--progress", "never", "--no-certify"};
+    if (runs[i].mode == "decentralized") args.insert(args.end(), {"--consensus", opt.consensus});
+    const pid_t pid = spawn_self(args, base + ".log", {});
     const ChildExit ex = wait_child(pid);
     std::string failure;
     const auto row = scale_row(runs[i], opt.dim, base, ex, failure);
@@ -584,6 +586,9 @@ Command register_bench(CLI::App& parent) {
   s->add_option("--mode", sc->mode,
                 "centralized | decentralized | centralized,decentralized (one row each)")
       ->capture_default_str();
+  s->add_option("--consensus", sc->consensus,
+                "Decentralized missions: tree convergecast or the thesis's flooding")
+      ->check(CLI::IsMember({"tree", "flood"}))->capture_default_str();
   s->add_option("--out", sc->out, "Output folder")->capture_default_str();
 
   const auto stress = add_stress(*app);
