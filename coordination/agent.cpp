@@ -369,6 +369,24 @@ struct Agent<D>::Impl {
     return &*it;
   }
 
+  // Last epoch's view, for the robots whose neighbourhood did not move: my halves of the edge
+  // facts (they depend on my position, the positions I heard and the static obstacles) and my
+  // fence candidates. A real robot would not re-scan what it saw still.
+  struct Seen {
+    int id;
+    Vec<D> p;
+    bool operator==(const Seen&) const = default;
+  };
+  std::vector<Seen> seen_prev, seen_now;
+  Vec<D> pos_prev = Vec<D>::Constant(std::numeric_limits<double>::quiet_NaN());
+  std::vector<std::uint8_t> halves_prev;
+  bool same_neighbourhood = false;
+  std::vector<Cand> memo_fences;
+  int memo_owned_fences = 0;
+  std::vector<int> memo_sens;
+  std::uint64_t h_gen = 0, memo_h_gen = 0;
+  bool memo_fences_valid = false;
+
   // One pass over the known bodies but mine and the other end's: none within r of the edge
   // (sight), and none strictly within 2r (push clearance; only asked when the first holds).
   std::pair<bool, bool> bodies_clear_of_edge(const Vec<D>& b, int skip) const {
@@ -389,8 +407,19 @@ struct Agent<D>::Impl {
     flags_sent_ = true;
     std::vector<int> ids;
     std::vector<std::uint8_t> fl;
+    seen_now.clear();
+    for (const Nbr& w : nbrs) seen_now.push_back({w.id, w.p});
+    same_neighbourhood = pos == pos_prev && seen_now == seen_prev;
+    if (same_neighbourhood) {
+      for (std::size_t k = 0; k < nbrs.size(); ++k) {
+        nbrs[k].half = halves_prev[k];
+        ids.push_back(nbrs[k].id);
+        fl.push_back(halves_prev[k]);
+      }
+    }
     memo_next.clear();
     for (Nbr& w : nbrs) {
+      if (same_neighbourhood) break;
       std::uint8_t f = 0;
       const EdgeMemo* m = recall(w.id, w.p);
       const bool sight = m ? m->sight : sensor.sight_clear(pos, w.p);
@@ -410,7 +439,12 @@ struct Agent<D>::Impl {
       ids.push_back(w.id);
       fl.push_back(f);
     }
-    memo.swap(memo_next);
+    if (!same_neighbourhood) {
+      memo.swap(memo_next);
+      seen_prev.swap(seen_now);
+      pos_prev = pos;
+      halves_prev = fl;
+    }
     // 16 neighbours per chunk: two ids per double (exact below 2^26 robots), 3 bits each in
     // ids[0] (entries 0-7) and ids[4] (8-15).
     const int total = std::max<int>(1, static_cast<int>((ids.size() + kFlagsPerChunk - 1) / kFlagsPerChunk));
@@ -507,9 +541,26 @@ struct Agent<D>::Impl {
   void build_owned(int k) {
     if (owned_built[k]) return;
     owned_built[k] = true;
+    if (k == 0 && fences_memo_valid()) {
+      owned[0] = memo_fences;
+      owned_fences = memo_owned_fences;
+      return;
+    }
     if (k == 0) build_fences();
     else build_degenerate(D - 1 - k);
     std::sort(owned[k].begin(), owned[k].end(), [](const Cand& a, const Cand& b) { return a.key < b.key; });
+    if (k == 0) {
+      memo_fences = owned[0];
+      memo_owned_fences = owned_fences;
+      memo_sens = sens;
+      memo_h_gen = h_gen;
+      memo_fences_valid = true;
+    }
+  }
+  // My fences and their candidates depend only on where I and the robots I hear stand, on my
+  // sensing edges (the filter) and on the heuristic: last epoch's hold when none changed.
+  bool fences_memo_valid() const {
+    return memo_fences_valid && same_neighbourhood && memo_h_gen == h_gen && memo_sens == sens;
   }
 
   // What the owner can rule out alone, so that such a candidate never costs a round: the body
@@ -1783,6 +1834,7 @@ void Agent<D>::receive(const Message& m) {
 template <int D>
 void Agent<D>::set_heuristic(const GoalHeuristic<D>* h) {
   impl_->h = h;
+  ++impl_->h_gen;  // fence keys change with the heuristic
 }
 template <int D>
 int Agent<D>::id() const {
