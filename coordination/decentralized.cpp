@@ -157,7 +157,9 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
       ports.push_back(std::make_unique<Port>(*link, *net, i));
       agents.push_back(std::make_unique<Agent<D>>(i, n, ad, *sensors.back(), *h, *ports.back(), *this));
       Agent<D>* a = agents.back().get();
-      link->on_receive(i, [a](const Message& m) { a->receive(m); });
+      // Without the link layer its receive side is a pass-through: skip that hop.
+      if (rd.enabled) link->on_receive(i, [a](const Message& m) { a->receive(m); });
+      else net->on_receive(i, [a](const Message& m) { a->receive(m); });
     }
   }
 
