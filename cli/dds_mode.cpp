@@ -25,6 +25,7 @@
 #ifdef RIPSNAV_HAS_DDS
 #include "coordination/dds/dds_agent_host.hpp"
 #include "coordination/dds/dds_transport.hpp"
+#include "coordination/sim_network.hpp"
 #include "coordination/world_env.hpp"
 #endif
 
@@ -98,6 +99,12 @@ int AgentProcesses::stop(double grace_ms) {
   return killed;
 }
 
+void AgentProcesses::retire(double grace_ms) {
+  stop(grace_ms);
+  children_.clear();
+  died_.clear();
+}
+
 // ---- ripsnav agent ---------------------------------------------------------------------------
 
 namespace {
@@ -116,6 +123,9 @@ struct AgentOptions {
   std::string config;
   double window_ms = 100.0;
   std::int64_t parent_pid = 0;
+  std::optional<std::int64_t> team;  // robots of the team (events change it); default: the scenario's
+  std::string inject_delay;           // e.g. uniform:0:2 (wall ms)
+  std::string discovery = "wait";
 };
 
 #ifdef RIPSNAV_HAS_DDS
@@ -134,10 +144,11 @@ int agent_dim(const Scenario& s, const ScenarioWorld& sw, const AgentOptions& op
   // The map serves the goal heuristic only (what every robot is given); obstacles are sensed
   // through the world process.
   WorldEnvironment<D> env(world, r, R);
-  const Vec<D> goal = to_vec<D>(s.goal.position);
-  std::unique_ptr<GoalHeuristic<D>> h = s.heuristic == Heuristic::Geodesic
-                                            ? make_geodesic<D>(env, goal, {}, r)
-                                            : make_euclidean<D>(goal);
+  const GoalHeuristicFn<D> heuristic_for = [&env, &s, r](const Vec<D>& goal) {
+    return s.heuristic == Heuristic::Geodesic ? make_geodesic<D>(env, goal, {}, r)
+                                              : make_euclidean<D>(goal);
+  };
+  std::unique_ptr<GoalHeuristic<D>> h = heuristic_for(to_vec<D>(s.goal.position));
   AgentHostDef def;
   def.domain_id = opt.domain;
   def.partition = opt.partition;
@@ -154,9 +165,12 @@ int agent_dim(const Scenario& s, const ScenarioWorld& sw, const AgentOptions& op
   def.agent.robot = RobotDef{r, s.robots.max_speed};
   def.agent.latency_bound_ms = opt.window_ms;
   def.agent.hello_repeats = 1;  // the topic is reliable
+  def.wait_for_hellos = opt.discovery == "wait";
+  if (!opt.inject_delay.empty()) def.inject_delay = parse_latency(opt.inject_delay, "--dds-inject-delay");
+  def.delay_seed = s.robots.seed;
   const pid_t parent = static_cast<pid_t>(opt.parent_pid);
   def.stop = [parent] { return g_agent_stop.load() || (parent > 0 && getppid() != parent); };
-  const HostExit e = run_agent_host<D>(def, *h);
+  const HostExit e = run_agent_host<D>(def, *h, heuristic_for);
   return e == HostExit::Quit ? 0 : bench::kExitInterrupted;
 }
 #endif
@@ -171,8 +185,10 @@ int run_agent(const AgentOptions& opt) {
   }
   Scenario s = opt.scenario.empty() ? default_scenario() : load_scenario(opt.scenario);
   apply_overrides(s, opt.robots, opt.seed, opt.map_seed, std::nullopt, opt.heuristic);
-  const int team = s.robots.count > 0 ? static_cast<int>(s.robots.count)
-                                      : static_cast<int>(load_robot_positions(s).size());
+  const int team = opt.team ? static_cast<int>(*opt.team)
+                   : s.robots.count > 0 ? static_cast<int>(s.robots.count)
+                                        : static_cast<int>(load_robot_positions(s).size());
+  if (team < 1) throw InputError("--team", "expected a positive number of robots");
   bench::check_range("--processes", opt.processes, 1, 49);
   bench::check_range("--process-index", opt.process_index, 0, opt.processes - 1);
   bench::check_range("--dds-domain", opt.domain, 0, 230);
@@ -214,6 +230,12 @@ Command register_agent(CLI::App& parent) {
   app->add_option("--dds-config", opt->config, "Cyclone DDS XML config (default: built-in loopback-only)");
   app->add_option("--window-ms", opt->window_ms, "Discovery window in wall ms")->capture_default_str();
   app->add_option("--parent-pid", opt->parent_pid, "Exit when this parent process is gone");
+  app->add_option("--team", opt->team, "Robots of the team, ids 0..N-1 (default: the scenario's)");
+  app->add_option("--dds-inject-delay", opt->inject_delay,
+                  "Extra random delay per received message in wall ms: const:MS | uniform:LO:HI | exp:MEAN");
+  app->add_option("--dds-discovery", opt->discovery,
+                  "wait: the window closes once every robot in range was heard; window: wall time only")
+      ->check(CLI::IsMember({"wait", "window"}))->capture_default_str();
   return {app, [opt]() { return run_agent(*opt); }};
 }
 

@@ -30,6 +30,8 @@ struct DdsRunOptions {
   std::string config;          // --dds-config
   double window_ms = 100.0;    // discovery window (wall ms) of the agents
   double step_timeout_s = 20;  // a step without decision is cancelled
+  std::string inject_delay;    // --dds-inject-delay (agents' extra delay per message, wall ms)
+  std::string discovery = "wait";  // --dds-discovery
 };
 
 // The robots of process p of k for a team of n (round-robin).
@@ -56,6 +58,8 @@ class AgentProcesses {
   // Waits up to grace_ms for every child to exit by itself, then SIGKILLs and reaps the rest.
   // Returns the number that had to be killed.
   int stop(double grace_ms);
+  // stop(grace_ms), then forgets these children (their exits are no death): a new team follows.
+  void retire(double grace_ms);
 
  private:
   struct Child {

@@ -143,15 +143,10 @@ std::vector<MissionEvent<D>> mission_events(const Scenario& s, std::int64_t init
   return out;
 }
 
-// Spawns the agent processes and plugs the world side (DdsPlanner) into the mission.
-template <int D>
-void start_dds_team(MissionDef<D>& def, const RunOptions& opt, const std::string& dir, int team,
-                    AgentProcesses& agents) {
-  require_dds("--mode");
-#ifdef RIPSNAV_HAS_DDS
-  const int k = opt.dds.processes;
-  // One partition per run: teams on the same domain never hear each other.
-  const std::string partition = "ripsnav-" + std::to_string(getpid());
+// Starts the k agent processes of a team of n robots (generation g of the run: logs
+// agent-<p>.log for the first team, agent-<p>-<g>.log after team changes).
+void spawn_agents(const RunOptions& opt, const std::string& dir, int n, int k,
+                  const std::string& partition, int g, AgentProcesses& agents) {
   for (int p = 0; p < k; ++p) {
     std::vector<std::string> a{"agent"};
     if (!opt.scenario.empty()) a.insert(a.end(), {"--scenario", opt.scenario});
@@ -160,20 +155,42 @@ void start_dds_team(MissionDef<D>& def, const RunOptions& opt, const std::string
     if (opt.map_seed) a.insert(a.end(), {"--map-seed", std::to_string(*opt.map_seed)});
     if (!opt.heuristic.empty()) a.insert(a.end(), {"--heuristic", opt.heuristic});
     if (!opt.dds.config.empty()) a.insert(a.end(), {"--dds-config", opt.dds.config});
+    if (!opt.dds.inject_delay.empty()) a.insert(a.end(), {"--dds-inject-delay", opt.dds.inject_delay});
     std::string ids;
-    for (const int i : robots_of_process(team, k, p)) ids += (ids.empty() ? "" : ",") + std::to_string(i);
-    a.insert(a.end(), {"--id", ids, "--processes", std::to_string(k), "--process-index",
-                       std::to_string(p), "--dds-domain", std::to_string(opt.dds.domain),
-                       "--partition", partition, "--window-ms", fmt_double(opt.dds.window_ms),
+    for (const int i : robots_of_process(n, k, p)) ids += (ids.empty() ? "" : ",") + std::to_string(i);
+    a.insert(a.end(), {"--id", ids, "--team", std::to_string(n), "--processes", std::to_string(k),
+                       "--process-index", std::to_string(p), "--dds-domain",
+                       std::to_string(opt.dds.domain), "--partition", partition, "--window-ms",
+                       fmt_double(opt.dds.window_ms), "--dds-discovery", opt.dds.discovery,
                        "--parent-pid", std::to_string(getpid())});
-    agents.start(a, dir + "/agent-" + std::to_string(p) + ".log");
+    agents.start(a, dir + "/agent-" + std::to_string(p) + (g > 0 ? "-" + std::to_string(g) : "") + ".log");
   }
+}
+
+// Plugs the world side (DdsPlanner) into the mission; it starts the agent processes.
+template <int D>
+void start_dds_team(MissionDef<D>& def, const RunOptions& opt, const std::string& dir,
+                    AgentProcesses& agents) {
+  require_dds("--mode");
+#ifdef RIPSNAV_HAS_DDS
+  // Each planner (a new one after every team change) starts its own team of agent processes;
+  // the previous team got QUIT from its planner and is reaped first.
+  auto gen = std::make_shared<int>(0);
+  const auto launch = [&agents, opt, dir, gen](int n, DdsRunDef& rd) {
+    agents.retire(5000);
+    const int g = (*gen)++;
+    rd.processes = std::min(opt.dds.processes, n);
+    // One partition per run and team: teams on the same domain never hear each other.
+    rd.partition = "ripsnav-" + std::to_string(getpid()) + (g > 0 ? "-" + std::to_string(g) : "");
+    spawn_agents(opt, dir, n, rd.processes, rd.partition, g, agents);
+  };
   DdsRunDef rd;
   rd.domain_id = opt.dds.domain;
-  rd.partition = partition;
   rd.config_file = opt.dds.config;
-  rd.processes = k;
+  rd.processes = opt.dds.processes;
   rd.step_timeout_ms = opt.dds.step_timeout_s * 1000.0;
+  for (int d = 0; d < D; ++d) rd.goal[static_cast<std::size_t>(d)] = def.goal[d];
+  rd.launch = launch;
   // A child's death or SIGINT cancels the waiting step; the mission then ends `interrupted`.
   rd.abort = [&agents] {
     if (agents.poll()) {
@@ -186,7 +203,7 @@ void start_dds_team(MissionDef<D>& def, const RunOptions& opt, const std::string
     return std::make_unique<DdsPlanner<D>>(def.planner, def.robot, e, rd);
   };
 #else
-  (void)def, (void)opt, (void)dir, (void)team, (void)agents;
+  (void)def, (void)opt, (void)dir, (void)agents;
 #endif
 }
 
@@ -231,8 +248,6 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
   DecentralizedDef dd;
   const bool dds = opt.mode == "dds";
   const bool decentralized = s.mode == PlannerMode::Decentralized && !dds;
-  if (dds && !def.events.empty())
-    throw scenario_error(s, "events", "events: mode dds does not support scenario events yet");
   const int team = static_cast<int>(pos.size());
   if (dds && (opt.dds.processes < 1 || opt.dds.processes > std::min(team, 49)))
     throw InputError("--processes", "expected an integer in 1.." + std::to_string(std::min(team, 49)) +
@@ -247,6 +262,11 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
       return std::make_unique<DecentralizedPlanner<D>>(def.planner, def.robot, e, dd);
     };
   }
+
+  if (!dds && !decentralized)
+    def.make_planner = [&def](Environment<D>& e) -> std::unique_ptr<StepPlanner<D>> {
+      return std::make_unique<Planner<D>>(def.planner, def.robot, e);
+    };
 
   const HeuristicFn<D> heuristic_for = [&env, &s, r](const Vec<D>& goal) {
     return s.heuristic == Heuristic::Geodesic ? make_geodesic<D>(env, goal, {}, r)
@@ -308,7 +328,7 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt) {
   // DDS mode: this process is the world; the agents run in children, stopped and reaped on
   // every path (AgentProcesses' destructor kills what is left).
   AgentProcesses agents;
-  if (dds) start_dds_team<D>(def, opt, dir, team, agents);
+  if (dds) start_dds_team<D>(def, opt, dir, agents);
   MissionSummary sum;
   try {
     sum = run_mission<D>(def, env, *h, std::move(pos), certify, sink, &g_interrupt, heuristic_for);
@@ -380,6 +400,13 @@ Command register_run(CLI::App& parent) {
   app->add_option("--step-timeout", opt->dds.step_timeout_s,
                   "DDS: seconds without a decision before a step is cancelled")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  app->add_option("--dds-inject-delay", opt->dds.inject_delay,
+                  "DDS: extra random delay per message in the agent processes, wall ms "
+                  "(const:MS | uniform:LO:HI | exp:MEAN; seeded)");
+  app->add_option("--dds-discovery", opt->dds.discovery,
+                  "DDS: wait (the window closes once every robot in range was heard) | window "
+                  "(wall time only: a late HELLO refuses the step)")
+      ->check(CLI::IsMember({"wait", "window"}))->capture_default_str();
   app->add_option("--latency", opt->latency,
                   "Decentralized: message latency in simulated ms, const:MS | uniform:LO:HI | exp:MEAN")
       ->capture_default_str();
@@ -391,6 +418,7 @@ Command register_run(CLI::App& parent) {
             Scenario s = opt->scenario.empty() ? default_scenario() : load_scenario(opt->scenario);
             apply_overrides(s, opt->robots, opt->seed, opt->map_seed, opt->max_steps, opt->heuristic);
             if (opt->mode == "dds") require_dds("--mode");
+            if (!opt->dds.inject_delay.empty()) parse_latency(opt->dds.inject_delay, "--dds-inject-delay");
             if (!opt->mode.empty())
               s.mode = opt->mode == "centralized" ? PlannerMode::Centralized : PlannerMode::Decentralized;
             if (s.mode == PlannerMode::Decentralized && s.planner.tail == TailRule::Naive)

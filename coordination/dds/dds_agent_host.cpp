@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
@@ -15,6 +17,7 @@
 #include "coordination/dds/dds_world_protocol.hpp"
 #include "geometry/assert.hpp"
 #include "geometry/predicates.hpp"
+#include "geometry/rng.hpp"
 
 namespace ripsnav {
 namespace {
@@ -30,6 +33,51 @@ Vec3 to3(const Vec<D>& p) {
 
 template <int D>
 class Host;
+
+// Messages held back by an injected delay. A message is released at max(its own random due time,
+// the previous release on its link), so a link stays in order while links interleave.
+class DelayLine {
+ public:
+  DelayLine(const Latency& l, std::uint64_t seed) : lat_(l), rng_(seed) {}
+  void push(std::uint64_t link, int to, const Message& m, double now) {
+    double t = now + draw();
+    auto [it, fresh] = last_.try_emplace(link, t);
+    if (!fresh) it->second = t = std::max(t, it->second);
+    q_.push(Item{t, ++seq_, to, m});
+  }
+  // The next release time, or +inf.
+  double next() const { return q_.empty() ? std::numeric_limits<double>::infinity() : q_.top().t; }
+  template <class Fn>
+  void release(double now, Fn fn) {
+    while (!q_.empty() && q_.top().t <= now) {
+      const Item it = q_.top();
+      q_.pop();
+      fn(it.to, it.m);
+    }
+  }
+
+ private:
+  double draw() {
+    switch (lat_.kind) {
+      case LatencyKind::Const: return lat_.a;
+      case LatencyKind::Uniform: return rng_.uniform(lat_.a, lat_.b);
+      case LatencyKind::Exp: return -lat_.a * std::log1p(-rng_.uniform());
+    }
+    return 0.0;
+  }
+  struct Item {
+    double t;
+    std::uint64_t seq;
+    int to;
+    Message m;
+    bool operator>(const Item& o) const { return t != o.t ? t > o.t : seq > o.seq; }
+  };
+  Latency lat_;
+  Rng rng_;
+  std::uint64_t seq_ = 0;
+  std::map<std::uint64_t, double> last_;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q_;
+};
 
 struct QuitRequested {};  // thrown out of a sensing wait when the world sent QUIT
 
@@ -82,12 +130,14 @@ struct Robot {
   std::unique_ptr<RemoteSensor<D>> sensor;
   std::unique_ptr<Port<D>> port;
   std::unique_ptr<Agent<D>> agent;
+  std::vector<std::uint64_t> heard;  // [sender] the last step a message of it was delivered here
 };
 
 template <int D>
 class Host {
  public:
-  Host(const AgentHostDef& def, const GoalHeuristic<D>& h) : def_(def) {
+  Host(const AgentHostDef& def, const GoalHeuristic<D>& h, const GoalHeuristicFn<D>& heuristic_for)
+      : def_(def), heuristic_for_(heuristic_for) {
     RIPSNAV_ASSERT(!def.robots.empty(), "an agent process hosts at least one robot");
     RIPSNAV_ASSERT(def.process_index >= 0 && def.process_index < def.processes,
                    "process index outside the team's processes");
@@ -114,12 +164,35 @@ class Host {
       r.sensor = std::make_unique<RemoteSensor<D>>(*this, id);
       r.port = std::make_unique<Port<D>>(*this, id);
       r.agent = std::make_unique<Agent<D>>(id, def.team, def.agent, *r.sensor, h, *r.port, *r.port);
+      r.heard.assign(static_cast<std::size_t>(def.team), 0);
       robots_.push_back(std::move(r));
     }
-    for (const int id : def.robots) {
-      team_->on_receive(id, [this, id](const Message& m) { on_team(id, m); });
-      world_->on_receive(id, [this](const Message& m) { world_inbox_.push_back(m); });
+    if (def.inject_delay) {
+      team_delay_ = std::make_unique<DelayLine>(*def.inject_delay, Rng::mix(def.delay_seed, 2 * def.process_index));
+      world_delay_ = std::make_unique<DelayLine>(*def.inject_delay, Rng::mix(def.delay_seed, 2 * def.process_index + 1));
     }
+    const auto link = [this](int from, int to) {
+      return static_cast<std::uint64_t>(from) * static_cast<std::uint64_t>(def_.team + 1) +
+             static_cast<std::uint64_t>(to);
+    };
+    for (const int id : def.robots) {
+      team_->on_receive(id, [this, id, link](const Message& m) {
+        if (team_delay_) team_delay_->push(link(m.sender, id), id, m, team_->now());
+        else on_team(id, m);
+      });
+      // Sensing answers are not delayed: a query blocks its robot (delaying it only slows).
+      world_->on_receive(id, [this, id, link](const Message& m) {
+        if (world_delay_ && m.ids[5] != ddsrun::kAnswer) world_delay_->push(link(m.sender, id), id, m, team_->now());
+        else world_inbox_.push_back(m);
+      });
+    }
+  }
+
+  // Hands over the messages whose injected delay has passed.
+  void release_delayed() {
+    const double now = team_->now();
+    if (team_delay_) team_delay_->release(now, [this](int to, const Message& m) { on_team(to, m); });
+    if (world_delay_) world_delay_->release(now, [this](int, const Message& m) { world_inbox_.push_back(m); });
   }
 
   HostExit run() {
@@ -138,16 +211,22 @@ class Host {
       // a discovery window must be seen before that window's timer.
       team_->poll(0);
       world_->poll(0);
+      release_delayed();
       if (!world_inbox_.empty()) last_world_ = Clock::now();
       if (handle_world()) return HostExit::Quit;
       retry_waiting();
       fire_timers(team_->now());
+      fire_held();
       report_refusals();
       if (Clock::now() - last_world_ > std::chrono::duration<double, std::milli>(def_.world_timeout_ms))
         throw std::runtime_error("no message from the world process for " +
                                  std::to_string(static_cast<int>(def_.world_timeout_ms / 1000)) + " s");
-      double wait = 1.0;
-      if (!timers_.empty()) wait = std::clamp(timers_.top().t - team_->now(), 0.0, 1.0);
+      double next = team_->now() + 1.0;
+      if (!timers_.empty()) next = std::min(next, timers_.top().t);
+      if (team_delay_) next = std::min({next, team_delay_->next(), world_delay_->next()});
+      // A held window waits for deliveries and poses (team samples) and for START (world).
+      if (!held_.empty()) next = std::min(next, team_->now() + 0.2);
+      const double wait = std::clamp(next - team_->now(), 0.0, 1.0);
       if (wait > 0) team_->poll(wait);
     }
   }
@@ -173,6 +252,9 @@ class Host {
         }
       }
       if (def_.stop && def_.stop()) throw std::runtime_error("stopped while sensing");
+      // World messages only: a team message would reach an Agent in the middle of its query.
+      if (world_delay_)
+        world_delay_->release(team_->now(), [this](int, const Message& m) { world_inbox_.push_back(m); });
       // The world ended the mission while this robot waited (e.g. it cancelled the step).
       for (const Message& m : world_inbox_)
         if (m.ids[5] == ddsrun::kQuit) throw QuitRequested{};
@@ -186,7 +268,9 @@ class Host {
   void broadcast_team(int from, const Message& m) { team_->broadcast(from, m); }
   void to_world(int from, const Message& m) { world_->send(from, world_id_, m); }
   double now() const { return team_->now(); }
-  void call_at(double t, std::function<void()> fn) { timers_.push(Timer{t, ++timer_seq_, std::move(fn)}); }
+  void call_at(int robot, double t, std::function<void()> fn) {
+    timers_.push(Timer{t, ++timer_seq_, robot, robot_of(robot).epoch, std::move(fn)});
+  }
   static Message world_msg(ddsrun::Kind k, std::uint64_t epoch) {
     Message m;
     m.stage = ddsrun::kWorldStage;
@@ -199,6 +283,8 @@ class Host {
   struct Timer {
     double t;
     std::uint64_t seq;
+    int robot;
+    std::uint64_t epoch;  // the robot's step when it was set
     std::function<void()> fn;
     bool operator>(const Timer& o) const { return t != o.t ? t > o.t : seq > o.seq; }
   };
@@ -219,6 +305,7 @@ class Host {
     if (!se || *se < m.epoch) return false;  // the sender's pose of that step is on its way
     if (*se > m.epoch) return true;          // the sender is already in a later step
     if (!within<3>(*team_->state(m.sender), *team_->state(to), def_.agent.planner.R)) return true;
+    r.heard[static_cast<std::size_t>(m.sender)] = m.epoch;
     r.agent->receive(m);
     return true;
   }
@@ -249,11 +336,45 @@ class Host {
     }
   }
 
+  // Has every robot within R of `t.robot` in its step been heard (its HELLO delivered)? Known
+  // once every robot's pose of the step has arrived. A robot already in a later step means this
+  // step is over (the Agent ignores the timer then).
+  bool discovery_complete(const Timer& t) {
+    Robot<D>& r = robot_of(t.robot);
+    if (r.epoch != t.epoch) return true;
+    const Vec3 self = *team_->state(r.id);
+    for (int s = 0; s < def_.team; ++s) {
+      if (s == r.id) continue;
+      const auto se = team_->state_epoch(s);
+      if (!se || *se < t.epoch) return false;
+      if (*se > t.epoch) return true;
+      if (r.heard[static_cast<std::size_t>(s)] != t.epoch &&
+          within<3>(*team_->state(s), self, def_.agent.planner.R))
+        return false;
+    }
+    return true;
+  }
+
   void fire_timers(double now) {
     while (!timers_.empty() && timers_.top().t <= now) {
-      auto fn = timers_.top().fn;
+      Timer t = timers_.top();
       timers_.pop();
+      if (def_.wait_for_hellos && !discovery_complete(t)) held_.push_back(std::move(t));
+      else t.fn();
+    }
+  }
+
+  // Held discovery windows whose HELLOs are now all in, in the order they were set.
+  void fire_held() {
+    for (std::size_t i = 0; i < held_.size();) {
+      if (!discovery_complete(held_[i])) {
+        ++i;
+        continue;
+      }
+      auto fn = std::move(held_[i].fn);
+      held_.erase(held_.begin() + static_cast<std::ptrdiff_t>(i));
       fn();
+      i = 0;  // fn may have changed what the others wait for
     }
   }
 
@@ -267,10 +388,25 @@ class Host {
         case ddsrun::kStart: start(m); break;
         case ddsrun::kEnd: report(m.epoch); break;
         case ddsrun::kQuit: return true;
+        case ddsrun::kGoal: set_goal(m); break;
         default: break;  // a late ANSWER
       }
     }
     return false;
+  }
+
+  // A goal event: every robot of this process gets the new goal's heuristic before its next step
+  // (the world sends GOAL before that step's START, on the same ordered link).
+  void set_goal(const Message& m) {
+    RIPSNAV_ASSERT(static_cast<bool>(heuristic_for_), "a GOAL needs heuristic_for");
+    Vec<D> g;
+    for (int d = 0; d < D; ++d) g[d] = m.values[static_cast<std::size_t>(d)];
+    if (goal_set_ && g == goal_) return;  // one GOAL per robot of this process arrives
+    goal_set_ = true;
+    goal_ = g;
+    auto h = heuristic_for_(g);
+    for (Robot<D>& r : robots_) r.agent->set_heuristic(h.get());
+    h_ = std::move(h);
   }
 
   void start(const Message& m) {
@@ -315,6 +451,12 @@ class Host {
   }
 
   AgentHostDef def_;
+  GoalHeuristicFn<D> heuristic_for_;
+  std::unique_ptr<GoalHeuristic<D>> h_;  // the moved goal's
+  bool goal_set_ = false;
+  Vec<D> goal_ = Vec<D>::Zero();
+  std::unique_ptr<DelayLine> team_delay_, world_delay_;
+  std::vector<Timer> held_;  // discovery windows past their time, waiting for HELLOs
   int world_id_ = -1;
   std::unique_ptr<DdsTransport> team_, world_;
   std::vector<int> local_;  // [robot] index into robots_, or -1
@@ -356,7 +498,7 @@ double Port<D>::now() const {
 }
 template <int D>
 void Port<D>::call_at(double t, std::function<void()> fn) {
-  host_.call_at(t, std::move(fn));
+  host_.call_at(id_, t, std::move(fn));
 }
 template <int D>
 void Port<D>::commit_move(int robot, std::uint64_t epoch, const Move<D>& mv) {
@@ -401,8 +543,9 @@ void Port<D>::decided(std::uint64_t epoch, int tail, const CandidateKey& key, co
 }  // namespace
 
 template <int D>
-HostExit run_agent_host(const AgentHostDef& def, const GoalHeuristic<D>& h) {
-  Host<D> host(def, h);
+HostExit run_agent_host(const AgentHostDef& def, const GoalHeuristic<D>& h,
+                        const GoalHeuristicFn<D>& heuristic_for) {
+  Host<D> host(def, h, heuristic_for);
   try {
     return host.run();
   } catch (const QuitRequested&) {
@@ -410,7 +553,9 @@ HostExit run_agent_host(const AgentHostDef& def, const GoalHeuristic<D>& h) {
   }
 }
 
-template HostExit run_agent_host<2>(const AgentHostDef&, const GoalHeuristic<2>&);
-template HostExit run_agent_host<3>(const AgentHostDef&, const GoalHeuristic<3>&);
+template HostExit run_agent_host<2>(const AgentHostDef&, const GoalHeuristic<2>&,
+                                    const GoalHeuristicFn<2>&);
+template HostExit run_agent_host<3>(const AgentHostDef&, const GoalHeuristic<3>&,
+                                    const GoalHeuristicFn<3>&);
 
 }  // namespace ripsnav

@@ -13,13 +13,28 @@
 // knows the sender's pose of step e (its robot_state sample carries e) and r has started e;
 // until then the message waits here (it may overtake the pose or r's START, which travel on
 // other topics). Messages of earlier steps are dropped, as the Agent would.
+//
+// Discovery (wait_for_hellos): the host emulates the range, so it knows which robots are within
+// R of r in step e once every robot's pose of e has arrived. r's discovery window (its only
+// timer: one HELLO copy on a reliable topic) then closes no earlier than the window and no
+// earlier than the HELLO of every robot in range has been delivered to r: on a lossless network a
+// slow process or a delayed message cannot make r refuse the step. Off: the plain wall-time
+// window (a late HELLO refuses the step, as the thesis's latency bound).
+//
+// Injected delays (inject_delay): every team message and every world message but a sensing
+// answer is handed to its robot only after a random extra delay (wall ms, seeded), so arrivals
+// reorder across senders; one link (sender -> receiver robot) stays in order, as one DDS writer.
 #pragma once
+#include <cstdint>
 #include <functional>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "coordination/agent.hpp"
 #include "coordination/heuristic.hpp"
+#include "coordination/sim_network.hpp"  // Latency: the injected delay's distribution
 
 namespace ripsnav {
 
@@ -36,13 +51,21 @@ struct AgentHostDef {
   double world_timeout_ms = 120000;  // no world message for this long: the world is gone
   double query_timeout_ms = 10000;   // one sensing answer
   std::function<bool()> stop;        // polled: SIGINT, parent gone
+  bool wait_for_hellos = true;       // discovery closes once every in-range HELLO arrived
+  std::optional<Latency> inject_delay;  // extra delivery delay per message (wall ms)
+  std::uint64_t delay_seed = 1;
 };
 
 enum class HostExit { Quit, Stopped };
 
+// The heuristic of a new goal (the world's GOAL message: a goal event).
+template <int D>
+using GoalHeuristicFn = std::function<std::unique_ptr<GoalHeuristic<D>>(const Vec<D>& goal)>;
+
 // Runs until the world's QUIT (Quit) or stop() (Stopped). Throws std::runtime_error when the
 // world stops answering within the timeouts, DdsError / InputError from the transports.
 template <int D>
-HostExit run_agent_host(const AgentHostDef& def, const GoalHeuristic<D>& h);
+HostExit run_agent_host(const AgentHostDef& def, const GoalHeuristic<D>& h,
+                        const GoalHeuristicFn<D>& heuristic_for);
 
 }  // namespace ripsnav

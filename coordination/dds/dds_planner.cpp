@@ -45,6 +45,7 @@ struct DdsPlanner<D>::Impl {
   std::vector<Vec<D>> pos;
   std::uint64_t queries = 0, out_of_range = 0;
   std::string cancel_reason;
+  Vec<D> agents_goal = Vec<D>::Zero(), goal = Vec<D>::Zero();  // what the agents have, what they need
 
   // This step's reports.
   bool decided = false;
@@ -62,7 +63,9 @@ struct DdsPlanner<D>::Impl {
   std::array<std::uint64_t, 7> by_stage{};
 
   Impl(const PlannerDef& p, const RobotDef& r, Environment<D>& e, const DdsRunDef& d)
-      : pdef(p), rdef(r), env(e), def(d) {}
+      : pdef(p), rdef(r), env(e), def(d) {
+    for (int k = 0; k < D; ++k) agents_goal[k] = goal[k] = d.goal[static_cast<std::size_t>(k)];
+  }
 
   ~Impl() {
     if (!tr) return;
@@ -87,6 +90,7 @@ struct DdsPlanner<D>::Impl {
   void setup(int robots) {
     n = robots;
     world = n;
+    if (def.launch) def.launch(n, def);
     DdsDef dd;
     dd.domain_id = def.domain_id;
     dd.local_robots = {world};
@@ -241,6 +245,15 @@ struct DdsPlanner<D>::Impl {
     by_stage.fill(0);
     cancel_reason.clear();
 
+    if (goal != agents_goal) {
+      Message g;
+      g.stage = ddsrun::kWorldStage;
+      g.epoch = epoch;
+      g.ids[5] = ddsrun::kGoal;
+      for (int d = 0; d < D; ++d) g.values[static_cast<std::size_t>(d)] = goal[d];
+      tr->broadcast(world, g);
+      agents_goal = goal;
+    }
     for (int i = 0; i < n; ++i) {
       Message s;
       s.stage = ddsrun::kWorldStage;
@@ -329,7 +342,9 @@ DdsPlanner<D>::DdsPlanner(const PlannerDef& pdef, const RobotDef& rdef, Environm
 template <int D>
 DdsPlanner<D>::~DdsPlanner() = default;
 template <int D>
-void DdsPlanner<D>::set_heuristic(const GoalHeuristic<D>*) {}
+void DdsPlanner<D>::set_heuristic(const GoalHeuristic<D>* h) {
+  if (h != nullptr) impl_->goal = h->goal();
+}
 template <int D>
 StepPlan<D> DdsPlanner<D>::plan(std::span<const Vec<D>> pos, bool) {
   return impl_->plan(pos);

@@ -7,6 +7,7 @@
 // No decision within step_timeout_ms, or abort() true while waiting (a child died, SIGINT):
 // PlanStatus::Cancelled, nobody moves.
 #pragma once
+#include <array>
 #include <functional>
 #include <memory>
 #include <span>
@@ -24,8 +25,12 @@ struct DdsRunDef {
   int processes = 1;                  // agent processes
   double start_timeout_ms = 30000;    // agents matched and READY
   double step_timeout_ms = 20000;     // one step's decision and reports
+  std::array<double, 3> goal{};       // the goal the agents start with (the scenario's)
   // Polled while waiting; true stops the wait (the step is cancelled, or startup throws).
   std::function<bool()> abort;
+  // Called once, before startup, with the team's size: starts the agent processes of this
+  // planner's team and may set `processes` and `partition` (a team change starts a new team).
+  std::function<void(int robots, DdsRunDef& def)> launch;
 };
 
 // The agents' processes did not come up (or died) before the first step.
@@ -39,7 +44,8 @@ class DdsPlanner final : public StepPlanner<D> {
   DdsPlanner(const PlannerDef& pdef, const RobotDef& rdef, Environment<D>& env,
              const DdsRunDef& def);
   ~DdsPlanner() override;  // sends QUIT to the agents
-  // The agents build their own heuristic from the scenario; this one is not used.
+  // The agents build their own heuristic from the scenario; a new goal (h->goal()) is sent to
+  // them (GOAL) before the next step.
   void set_heuristic(const GoalHeuristic<D>* h) override;
   StepPlan<D> plan(std::span<const Vec<D>> pos, bool record = false) override;
 

@@ -17,6 +17,8 @@
 //                                 values[0] key.key, [1..3] f, [4] examined, [5] sample,
 //                                 [6] side, [7] viewers (sent after its VIEWERS chunks)
 //   world -> all          END     the step is over: report
+//   world -> all          GOAL    values[0..2] the new goal (a goal event; before the START of
+//                                 the first step that uses it)
 //   robot -> world        NBRS    ids[0] = list (0 comm, 1 sensing, 2 motion), ids[1] = count,
 //                                 values[0..7] neighbour ids
 //   robot -> world        REPORT  ids[0] = owned fences, values[0..6] = messages sent per stage
@@ -51,6 +53,7 @@ enum Kind : std::int32_t {
   kReady = 11,
   kQuit = 12,
   kRefused = 13,
+  kGoal = 14,
 };
 
 enum QueryKind : std::int32_t { kBodyFits = 0, kSweptClear = 1, kSightClear = 2 };

@@ -195,6 +195,91 @@ TEST_F(DdsRunCli, TwoAgentProcessesGiveTheDecentralizedTrajectory) {
   expect_check_clean("dds");
 }
 
+// Injected random delays in the agent processes (every message handed over 0..2 ms late, so
+// arrivals reorder across senders) with a window far below the delays: discovery waits for the
+// HELLO of every robot in range, so no step is refused and the mission is the decentralized one.
+TEST_F(DdsRunCli, InjectedDelaysKeepTheDecentralizedTrajectory) {
+  struct Case {
+    const char* name;
+    const char* robots;
+    const char* processes;
+    const char* steps;
+    const char* domain;
+  };
+  for (const Case& c : {Case{"d12", "12", "3", "15", "46"}, Case{"d20", "20", "4", "10", "47"}}) {
+    const std::vector<std::string> base = {kPreset, "--robots", c.robots, "--max-steps", c.steps};
+    std::vector<std::string> dec = base, dds = base;
+    dec.insert(dec.end(), {"--mode", "decentralized"});
+    dds.insert(dds.end(), {"--mode", "dds", "--processes", c.processes, "--dds-domain", c.domain,
+                           "--window-ms", "0.01", "--dds-inject-delay", "uniform:0:2"});
+    const std::string n = c.name;
+    const json d = mission(n + "dec", dec);
+    const json x = mission(n + "dds", dds);
+    EXPECT_EQ(slurp(dir_ / (n + "dds") / "trajectory.csv"), slurp(dir_ / (n + "dec") / "trajectory.csv")) << n;
+    EXPECT_EQ(slurp(dir_ / (n + "dds") / "paths.csv"), slurp(dir_ / (n + "dec") / "paths.csv")) << n;
+    EXPECT_GT(lines(dir_ / (n + "dds") / "paths.csv"), 1u) << n;  // robots moved
+    EXPECT_EQ(x["cancelled_steps"], 0) << n;
+    EXPECT_EQ(x["steps"], d["steps"]) << n;
+    expect_check_clean(n + "dds");
+  }
+}
+
+// Scenario events: a failure, an insertion (the team restarts with its new roster) and a goal
+// change (GOAL to every agent) give the decentralized mission byte for byte.
+TEST_F(DdsRunCli, ScenarioEventsGiveTheDecentralizedTrajectory) {
+  const std::string head =
+      "dim: 2\nmap: {builtin: thesis-free, seed: 1}\nradius: 10\ndelta: 1.5\n"
+      "robots: {count: 10, radius: 1.0, start: [0, 0], seed: 2}\n"
+      "goal: {position: [0, 70], radius: auto}\nheuristic: geodesic\nmax_steps: 14\nevents:\n";
+  struct Case {
+    const char* name;
+    const char* events;
+    const char* domain;
+    const char* expect;  // in events.jsonl
+  };
+  for (const Case& c : {Case{"fail", "  - fail: {step: 4, count: 2}\n", "48", R"({"event":"fail","step":4,)"},
+                        Case{"insert", "  - insert: {step: 4, count: 3}\n", "49", R"({"event":"insert","step":4,"robots":[10,11,12],)"},
+                        Case{"goal", "  - goal: {step: 4, position: [40, 60]}\n", "50", R"({"event":"goal","step":4,)"}}) {
+    const std::string n = c.name;
+    const fs::path yaml = dir_ / (n + ".yaml");
+    std::ofstream(yaml) << head << c.events;
+    const json d = mission(n + "dec", {yaml.string(), "--mode", "decentralized"});
+    const json x = mission(n + "dds", {yaml.string(), "--mode", "dds", "--processes", "2",
+                                       "--dds-domain", c.domain, "--window-ms", "5"});
+    EXPECT_EQ(slurp(dir_ / (n + "dds") / "trajectory.csv"), slurp(dir_ / (n + "dec") / "trajectory.csv")) << n;
+    EXPECT_EQ(slurp(dir_ / (n + "dds") / "paths.csv"), slurp(dir_ / (n + "dec") / "paths.csv")) << n;
+    EXPECT_NE(slurp(dir_ / (n + "dds") / "events.jsonl").find(c.expect), std::string::npos) << n;
+    EXPECT_EQ(x["status"], d["status"]) << n;
+    EXPECT_EQ(x["robots"], d["robots"]) << n;
+    EXPECT_EQ(x["goal"], d["goal"]) << n;
+    EXPECT_EQ(x["cancelled_steps"], 0) << n;
+    expect_check_clean(n + "dds");
+  }
+  // The team that follows a change is a new set of agent processes with its own logs.
+  EXPECT_TRUE(fs::exists(dir_ / "faildds" / "agent-1-1.log"));
+}
+
+// A failing articulation robot splits the team: the mission ends `partitioned` as in the
+// decentralized mode (the line of five, 8 apart, after one step: robot 1 is a cut vertex).
+TEST_F(DdsRunCli, FailureOfABridgeRobotEndsPartitioned) {
+  std::ofstream(dir_ / "line.csv") << "x,y\n0,0\n8,0\n16,0\n24,0\n32,0\n";
+  std::ofstream(dir_ / "part.yaml")
+      << "dim: 2\nmap: {builtin: thesis-free, seed: 1}\nradius: 10\ndelta: 1.5\n"
+         "robots: {positions: line.csv, radius: 1.0}\ngoal: {position: [16, 200], radius: auto}\n"
+         "heuristic: euclidean\nmax_steps: 50\nevents:\n  - fail: {step: 2, robots: [1]}\n";
+  const std::string yaml = (dir_ / "part.yaml").string();
+  const json d = mission("partdec", {yaml, "--mode", "decentralized"});
+  const json x = mission("partdds", {yaml, "--mode", "dds", "--processes", "2", "--dds-domain", "51",
+                                     "--window-ms", "5"});
+  EXPECT_EQ(d["status"], "partitioned");
+  EXPECT_EQ(x["status"], "partitioned");
+  EXPECT_EQ(x["steps"], 2);
+  EXPECT_EQ(d["steps"], 2);
+  EXPECT_EQ(slurp(dir_ / "partdds" / "trajectory.csv"), slurp(dir_ / "partdec" / "trajectory.csv"));
+  EXPECT_NE(slurp(dir_ / "partdds" / "events.jsonl").find(R"("event":"partitioned")"), std::string::npos);
+  expect_check_clean("partdds");
+}
+
 // SIGKILL of one agent process mid-mission: the waiting step is cancelled, the run ends
 // `interrupted` with one error line naming the process, the other agents are stopped and reaped,
 // and what was recorded before still passes the certificate.
@@ -241,13 +326,13 @@ TEST_F(DdsRunCli, SigintStopsTheTeam) {
   }
 }
 
-// A discovery window far below the DDS latency: robots hear HELLOs after their FLAGS and refuse
-// every step. Each refusal reaches the world, which cancels the step at once (with a step
+// The wall-time window (--dds-discovery window) far below the DDS latency: robots hear HELLOs
+// after their FLAGS and refuse every step. Each refusal reaches the world, which cancels the step at once (with a step
 // timeout of 100 s, six steps would outlast the test's 120 s TIMEOUT otherwise); nobody moves.
 TEST_F(DdsRunCli, RefusedStepsAreCancelledAtOnce) {
   const json s = mission("refused", {kPreset, "--robots", "12", "--max-steps", "6", "--mode", "dds",
                                      "--processes", "3", "--dds-domain", "45", "--window-ms",
-                                     "0.01", "--step-timeout", "100"});
+                                     "0.01", "--dds-discovery", "window", "--step-timeout", "100"});
   EXPECT_EQ(s["cancelled_steps"], 6);
   EXPECT_EQ(s["steps"], 6);
   EXPECT_EQ(s["status"], "max_steps");
@@ -260,7 +345,9 @@ TEST_F(DdsRunCli, BadDdsOptionsAreOneLineExitTwo) {
        {std::vector<std::string>{"run", kPreset, "--robots", "4", "--mode", "dds", "--processes", "5"},
         std::vector<std::string>{"run", kPreset, "--robots", "4", "--mode", "dds", "--processes", "0"},
         std::vector<std::string>{"agent", "--id", "7", "--robots", "4"},
-        std::vector<std::string>{"agent", "--robots", "4"}}) {
+        std::vector<std::string>{"agent", "--robots", "4"},
+        std::vector<std::string>{"run", kPreset, "--robots", "4", "--mode", "dds", "--dds-inject-delay", "uniform:2:1"},
+        std::vector<std::string>{"run", kPreset, "--robots", "4", "--mode", "dds", "--dds-discovery", "never"}}) {
     const CliResult r = run_cli(dir_, args);
     EXPECT_EQ(r.exit_code, 2) << args.back() << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
