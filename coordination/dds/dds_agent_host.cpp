@@ -310,7 +310,14 @@ class Host {
     return true;
   }
 
+  // A link stays in order: behind a waiting message of the same sender to the same robot (its
+  // HELLO waiting for the pose, say), a later one (its FLAGS) waits too.
   void on_team(int to, const Message& m) {
+    for (const auto& [t, w] : waiting_)
+      if (t == to && w.sender == m.sender) {
+        waiting_.push_back({to, m});
+        return;
+      }
     if (!deliver(to, m)) waiting_.push_back({to, m});
   }
 
