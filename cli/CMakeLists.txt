@@ -1,4 +1,9 @@
+# ripsnav-world (the DDS mode's world process) is built from these alone: no planner, no agent.
+set(world_srcs world_main.cpp cli_main.cpp run_core.cpp run_support.cpp dds_children.cpp)
+list(TRANSFORM world_srcs PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+
 file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM srcs ${CMAKE_CURRENT_SOURCE_DIR}/world_main.cpp)
 add_executable(ripsnav ${srcs})
 target_compile_definitions(ripsnav PRIVATE RIPSNAV_VERSION="${RIPSNAV_GIT_DESCRIBE}"
   RIPSNAV_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")  # bench runs scripts/fig6_2.py
@@ -10,6 +15,21 @@ foreach(m coordination render)
 endforeach()
 # The DDS mode (run --mode dds, agent): only with Cyclone DDS; without it both say so.
 if(TARGET ripsnav_dds_world)
-  target_link_libraries(ripsnav PRIVATE ripsnav::dds_world ripsnav::dds_agent)
+  target_link_libraries(ripsnav PRIVATE ripsnav::dds_agent)
   target_compile_definitions(ripsnav PRIVATE RIPSNAV_HAS_DDS=1)
+  # The world owns the physics and links only the planner-free libraries (checked: the link
+  # libraries below, and the test DdsRunCli.WorldBinaryHasNoPlannerOrAgent on its symbols).
+  add_executable(ripsnav-world ${world_srcs})
+  target_compile_definitions(ripsnav-world PRIVATE RIPSNAV_VERSION="${RIPSNAV_GIT_DESCRIBE}" RIPSNAV_HAS_DDS=1)
+  target_link_libraries(ripsnav-world PRIVATE ripsnav::dds_world ripsnav::mission CLI11::CLI11)
+  add_dependencies(ripsnav ripsnav-world)  # run --mode dds starts it
+  # Configure-time check of the declared dependencies (the symbol test checks the result).
+  foreach(lib ripsnav_dds_world ripsnav_dds ripsnav_mission)
+    get_target_property(deps ${lib} LINK_LIBRARIES)
+    foreach(bad ripsnav::coordination ripsnav_coordination ripsnav::dds_agent ripsnav_dds_agent)
+      if(bad IN_LIST deps)
+        message(FATAL_ERROR "${lib} links ${bad}: the DDS world must not link the planner or the agents")
+      endif()
+    endforeach()
+  endforeach()
 endif()

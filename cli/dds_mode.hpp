@@ -1,7 +1,8 @@
-// The DDS mode of `ripsnav run` (--mode dds) and `ripsnav agent`: the run process is the world
-// (coordination/dds/dds_planner.hpp) and starts K agent processes (this executable, `agent`),
-// each hosting robots i with i % K == its index (round-robin: neighbours sit in different
-// processes, so most protocol traffic really crosses DDS).
+// The DDS mode of `ripsnav run` (--mode dds) and `ripsnav agent`: `ripsnav run` starts the world,
+// the executable ripsnav-world next to it (cli/world_main.cpp: coordination/dds/dds_planner.hpp,
+// no planner linked), which starts K agent processes (`ripsnav agent`), each hosting robots i
+// with i % K == its index (round-robin: neighbours sit in different processes, so most protocol
+// traffic really crosses DDS).
 #pragma once
 #include <sys/types.h>
 
@@ -34,6 +35,12 @@ struct DdsRunOptions {
   std::string discovery = "wait";  // --dds-discovery
 };
 
+// `name` in the directory of this executable (ripsnav and ripsnav-world find each other so).
+std::string sibling_binary(const std::string& name);
+// Starts program with args (program not included); its stdout and stderr go to log_path.
+pid_t spawn_logged(const std::string& program, const std::vector<std::string>& args,
+                   const std::string& log_path);
+
 // The robots of process p of k for a team of n (round-robin).
 std::vector<int> robots_of_process(int n, int k, int p);
 
@@ -46,7 +53,7 @@ class AgentProcesses {
   AgentProcesses(const AgentProcesses&) = delete;
   AgentProcesses& operator=(const AgentProcesses&) = delete;
 
-  // Starts one child with these arguments (after `ripsnav`); its output goes to log_path.
+  // Starts one `ripsnav` (next to this executable) with these arguments; output to log_path.
   void start(const std::vector<std::string>& args, const std::string& log_path);
   // Reaps exited children without blocking; true when one of them has exited (any reason)
   // since the start. The first such child's description in died().

@@ -454,8 +454,8 @@ MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const 
       best_step = step;
     }
     if (!planner) {
-      if (def.make_planner) planner = def.make_planner(tenv);
-      else planner = std::make_unique<Planner<D>>(def.planner, def.robot, tenv);
+      RIPSNAV_ASSERT(static_cast<bool>(def.make_planner), "MissionDef::make_planner is required");
+      planner = def.make_planner(tenv);
       planner->set_heuristic(hc);
     }
     const auto t0 = std::chrono::steady_clock::now();

@@ -81,8 +81,9 @@ struct MissionDef {
   // event does not change the picks of the others.
   std::uint64_t event_seed = 1;
   int insert_attempts = 64;  // per robot of an insert `count`: candidate points tried
-  // The planner of every step: empty = the centralized Planner; the decentralized runtime
-  // (coordination/decentralized.hpp) plugs in here. Called again whenever the team changes.
+  // The planner of every step (required): the centralized Planner, the decentralized runtime
+  // (coordination/decentralized.hpp) or the DDS world's. Called again whenever the team changes.
+  // Not defaulted here, so that the mission runner links no planner (ripsnav::mission).
   std::function<std::unique_ptr<StepPlanner<D>>(Environment<D>& env)> make_planner;
 };
 

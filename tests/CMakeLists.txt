@@ -54,8 +54,9 @@ if(TARGET ripsnav)
     add_executable(dds_run_cli_tests cli/dds_run_cli_test.cpp)
     target_link_libraries(dds_run_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
     target_compile_definitions(dds_run_cli_tests PRIVATE
-      RIPSNAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RIPSNAV_BINARY="${CMAKE_BINARY_DIR}/bin/ripsnav")
-    add_dependencies(dds_run_cli_tests ripsnav)
+      RIPSNAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RIPSNAV_BINARY="${CMAKE_BINARY_DIR}/bin/ripsnav"
+      RIPSNAV_WORLD_BINARY="$<TARGET_FILE:ripsnav-world>")
+    add_dependencies(dds_run_cli_tests ripsnav ripsnav-world)
     gtest_discover_tests(dds_run_cli_tests DISCOVERY_TIMEOUT 60
       PROPERTIES LABELS unit TIMEOUT 120)
   endif()

@@ -4,14 +4,15 @@ add_library(ripsnav_dds STATIC dds_transport.cpp)
 add_library(ripsnav::dds ALIAS ripsnav_dds)
 target_include_directories(ripsnav_dds PUBLIC ${CMAKE_SOURCE_DIR})
 # The generated C sources and headers stay private: users see dds_transport.hpp only.
-target_link_libraries(ripsnav_dds PUBLIC ripsnav::coordination PRIVATE ripsnav_dds_msgs CycloneDDS::ddsc)
+# Message and Transport (transport.hpp) are planner-free: ripsnav::mission, not ripsnav::coordination.
+target_link_libraries(ripsnav_dds PUBLIC ripsnav::mission PRIVATE ripsnav_dds_msgs CycloneDDS::ddsc)
 
 # The DDS mode's two sides (dds_world_protocol.hpp). The world side owns the physics and answers
-# sensing; it includes no Agent and no Planner header (only the StepPlanner interface). The agent
-# side runs Agents. Both reach Cyclone only through ripsnav::dds.
+# sensing; it links no Agent and no Planner (ripsnav::mission only: the StepPlanner interface is a
+# header). The agent side runs Agents. Both reach Cyclone only through ripsnav::dds.
 add_library(ripsnav_dds_world STATIC dds_planner.cpp)
 add_library(ripsnav::dds_world ALIAS ripsnav_dds_world)
-target_link_libraries(ripsnav_dds_world PUBLIC ripsnav::dds)
+target_link_libraries(ripsnav_dds_world PUBLIC ripsnav::dds ripsnav::mission)
 add_library(ripsnav_dds_agent STATIC dds_agent_host.cpp)
 add_library(ripsnav::dds_agent ALIAS ripsnav_dds_agent)
 target_link_libraries(ripsnav_dds_agent PUBLIC ripsnav::dds ripsnav::coordination)

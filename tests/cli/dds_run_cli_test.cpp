@@ -70,6 +70,14 @@ std::vector<std::pair<pid_t, std::string>> children_of(pid_t parent) {
   return out;
 }
 
+// The agent processes of a run: the children of its world process (ripsnav-world, the run's
+// only child).
+std::vector<std::pair<pid_t, std::string>> agents_of(pid_t run) {
+  for (const auto& [pid, cmd] : children_of(run))
+    if (cmd.find("ripsnav-world") != std::string::npos) return children_of(pid);
+  return {};
+}
+
 bool alive_agent(pid_t pid) {
   std::ifstream cl("/proc/" + std::to_string(pid) + "/cmdline");
   std::string cmd((std::istreambuf_iterator<char>(cl)), std::istreambuf_iterator<char>());
@@ -215,8 +223,8 @@ TEST_F(DdsRunCli, InjectedDelaysKeepTheDecentralizedTrajectory) {
     const std::string n = c.name;
     const json d = mission(n + "dec", dec);
     const json x = mission(n + "dds", dds);
-    EXPECT_EQ(slurp(dir_ / (n + "dds") / "trajectory.csv"), slurp(dir_ / (n + "dec") / "trajectory.csv")) << n;
-    EXPECT_EQ(slurp(dir_ / (n + "dds") / "paths.csv"), slurp(dir_ / (n + "dec") / "paths.csv")) << n;
+    EXPECT_TRUE(slurp(dir_ / (n + "dds") / "trajectory.csv") == slurp(dir_ / (n + "dec") / "trajectory.csv")) << n;
+    EXPECT_TRUE(slurp(dir_ / (n + "dds") / "paths.csv") == slurp(dir_ / (n + "dec") / "paths.csv")) << n;
     EXPECT_GT(lines(dir_ / (n + "dds") / "paths.csv"), 1u) << n;  // robots moved
     EXPECT_EQ(x["cancelled_steps"], 0) << n;
     EXPECT_EQ(x["steps"], d["steps"]) << n;
@@ -246,8 +254,8 @@ TEST_F(DdsRunCli, ScenarioEventsGiveTheDecentralizedTrajectory) {
     const json d = mission(n + "dec", {yaml.string(), "--mode", "decentralized"});
     const json x = mission(n + "dds", {yaml.string(), "--mode", "dds", "--processes", "2",
                                        "--dds-domain", c.domain, "--window-ms", "5"});
-    EXPECT_EQ(slurp(dir_ / (n + "dds") / "trajectory.csv"), slurp(dir_ / (n + "dec") / "trajectory.csv")) << n;
-    EXPECT_EQ(slurp(dir_ / (n + "dds") / "paths.csv"), slurp(dir_ / (n + "dec") / "paths.csv")) << n;
+    EXPECT_TRUE(slurp(dir_ / (n + "dds") / "trajectory.csv") == slurp(dir_ / (n + "dec") / "trajectory.csv")) << n;
+    EXPECT_TRUE(slurp(dir_ / (n + "dds") / "paths.csv") == slurp(dir_ / (n + "dec") / "paths.csv")) << n;
     EXPECT_NE(slurp(dir_ / (n + "dds") / "events.jsonl").find(c.expect), std::string::npos) << n;
     EXPECT_EQ(x["status"], d["status"]) << n;
     EXPECT_EQ(x["robots"], d["robots"]) << n;
@@ -275,7 +283,7 @@ TEST_F(DdsRunCli, FailureOfABridgeRobotEndsPartitioned) {
   EXPECT_EQ(x["status"], "partitioned");
   EXPECT_EQ(x["steps"], 2);
   EXPECT_EQ(d["steps"], 2);
-  EXPECT_EQ(slurp(dir_ / "partdds" / "trajectory.csv"), slurp(dir_ / "partdec" / "trajectory.csv"));
+  EXPECT_TRUE(slurp(dir_ / "partdds" / "trajectory.csv") == slurp(dir_ / "partdec" / "trajectory.csv"));
   EXPECT_NE(slurp(dir_ / "partdds" / "events.jsonl").find(R"("event":"partitioned")"), std::string::npos);
   expect_check_clean("partdds");
 }
@@ -286,7 +294,7 @@ TEST_F(DdsRunCli, FailureOfABridgeRobotEndsPartitioned) {
 TEST_F(DdsRunCli, KilledAgentProcessEndsTheRunCleanly) {
   const pid_t run = start_long("kill", 42, 3, 3);
   ASSERT_GT(run, 0);
-  const auto kids = children_of(run);
+  const auto kids = agents_of(run);
   ASSERT_EQ(kids.size(), 3u);
   pid_t victim = -1;
   for (const auto& [pid, cmd] : kids)
@@ -314,7 +322,7 @@ TEST_F(DdsRunCli, SigintStopsTheTeam) {
     const std::string name = group ? "int_group" : "int";
     const pid_t run = start_long(name, group ? 44 : 43, 2, 2);
     ASSERT_GT(run, 0);
-    const auto kids = children_of(run);
+    const auto kids = agents_of(run);
     ASSERT_EQ(kids.size(), 2u);
     ASSERT_EQ(::kill(group ? -run : run, SIGINT), 0);
     EXPECT_EQ(finish(run), 0) << name;
@@ -338,6 +346,30 @@ TEST_F(DdsRunCli, RefusedStepsAreCancelledAtOnce) {
   EXPECT_EQ(s["status"], "max_steps");
   EXPECT_EQ(s["makespan_s"], 0);
   expect_check_clean("refused");
+}
+
+// The process that owns the physics links no planner: ripsnav-world defines the DDS world
+// (DdsPlanner) and none of Planner, Agent, DecentralizedPlanner, SimNetwork, which ripsnav does.
+std::string defined_symbols(const std::string& binary) {
+  std::string out;
+  FILE* p = ::popen(("nm -C --defined-only " + binary + " 2>/dev/null").c_str(), "r");
+  if (p == nullptr) return out;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+  ::pclose(p);
+  return out;
+}
+
+TEST_F(DdsRunCli, WorldBinaryHasNoPlannerOrAgent) {
+  const std::string world = defined_symbols(RIPSNAV_WORLD_BINARY);
+  const std::string full = defined_symbols(RIPSNAV_BINARY);
+  ASSERT_NE(world.find("ripsnav::DdsPlanner<2>::plan"), std::string::npos) << "nm found no symbols";
+  EXPECT_NE(world.find("ripsnav::run_mission<2>"), std::string::npos);
+  for (const char* s : {"ripsnav::Planner<", "ripsnav::Agent<", "ripsnav::DecentralizedPlanner<",
+                        "ripsnav::SimNetwork::"}) {
+    EXPECT_NE(full.find(s), std::string::npos) << s << " (the pattern must match in ripsnav)";
+    EXPECT_EQ(world.find(s), std::string::npos) << s << " is linked into ripsnav-world";
+  }
 }
 
 TEST_F(DdsRunCli, BadDdsOptionsAreOneLineExitTwo) {

@@ -82,9 +82,17 @@ CertifyFn<D> simple_certificate(double R, double r) {
   };
 }
 
+// The centralized Planner for def (the mission has no default planner).
+std::function<std::unique_ptr<StepPlanner<2>>(Environment<2>&)> centralized_planner(const MissionDef<2>& def) {
+  return [&def](Environment<2>& e) -> std::unique_ptr<StepPlanner<2>> {
+    return std::make_unique<Planner<2>>(def.planner, def.robot, e);
+  };
+}
+
 TEST(Mission, FreeBoxTeamReachesGoal2D) {
   test::FreeBox<2> env(200, 1.0);
   MissionDef<2> def;
+  def.make_planner = centralized_planner(def);
   def.goal = Vec2(0, 120);
   def.goal_radius = goal_radius_auto(2, 20, def.planner.R - def.planner.delta);
   def.max_steps = 2000;
@@ -111,6 +119,7 @@ struct EventMission {
   HeuristicFn<2> heuristic_for = [](const Vec2& g) { return make_euclidean<2>(g); };
 
   explicit EventMission(int n = 12, Vec2 goal = Vec2(0, 60)) {
+    def.make_planner = centralized_planner(def);
     def.goal = goal;
     def.goal_radius = goal_radius_auto(2, n + 4, def.planner.R - def.planner.delta);
     def.max_steps = 1500;

@@ -1,5 +1,5 @@
-// ripsnav agent: one process of a DDS team (see cli/dds_mode.hpp), and the child management of
-// `ripsnav run --mode dds`.
+// ripsnav agent: one process of a DDS team (see cli/dds_mode.hpp); the world starts it
+// (cli/dds_children.cpp).
 #include "cli/dds_mode.hpp"
 
 #include <CLI/CLI.hpp>
@@ -30,80 +30,6 @@
 #endif
 
 namespace ripsnav::cli {
-
-void require_dds(const char* option) {
-  if (!kHaveDds)
-    throw InputError(option, "this ripsnav was built without Cyclone DDS (RIPSNAV_WITH_DDS=OFF)");
-}
-
-std::vector<int> robots_of_process(int n, int k, int p) {
-  std::vector<int> out;
-  for (int i = p; i < n; i += k) out.push_back(i);
-  return out;
-}
-
-// ---- children -------------------------------------------------------------------------------
-
-AgentProcesses::~AgentProcesses() { stop(0); }
-
-void AgentProcesses::start(const std::vector<std::string>& args, const std::string& log_path) {
-  Child c;
-  c.index = static_cast<int>(children_.size());
-  c.pid = bench::spawn_self(args, log_path, {});
-  children_.push_back(c);
-}
-
-void AgentProcesses::reaped(Child& c, int status) {
-  c.reaped = true;
-  if (!died_.empty()) return;
-  std::string how = WIFEXITED(status) ? "exited with status " + std::to_string(WEXITSTATUS(status))
-                    : WIFSIGNALED(status) ? std::string("was killed by signal ") +
-                                                std::to_string(WTERMSIG(status))
-                                          : std::string("stopped");
-  died_ = "agent process " + std::to_string(c.index) + " (pid " + std::to_string(c.pid) + ") " + how;
-}
-
-bool AgentProcesses::poll() {
-  for (Child& c : children_) {
-    if (c.reaped) continue;
-    int status = 0;
-    const pid_t got = waitpid(c.pid, &status, WNOHANG);
-    if (got == c.pid) reaped(c, status);
-  }
-  return !died_.empty();
-}
-
-int AgentProcesses::stop(double grace_ms) {
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double, std::milli>(grace_ms);
-  for (;;) {
-    poll();
-    bool running = false;
-    for (const Child& c : children_) running = running || !c.reaped;
-    if (!running) return 0;
-    if (std::chrono::steady_clock::now() >= deadline) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  int killed = 0;
-  for (Child& c : children_) {
-    if (c.reaped) continue;
-    ::kill(c.pid, SIGKILL);
-    int status = 0;
-    pid_t got = -1;
-    do {
-      got = waitpid(c.pid, &status, 0);
-    } while (got < 0 && errno == EINTR);
-    c.reaped = true;  // SIGKILL cannot be ignored: the wait returns (or ECHILD: already gone)
-    ++killed;
-  }
-  return killed;
-}
-
-void AgentProcesses::retire(double grace_ms) {
-  stop(grace_ms);
-  children_.clear();
-  died_.clear();
-}
 
 // ---- ripsnav agent ---------------------------------------------------------------------------
 
