@@ -233,6 +233,13 @@ class Host {
 
   // ---- used by RemoteSensor and Port
   bool query(int robot, ddsrun::QueryKind kind, const Vec<D>& a, const Vec<D>& b) {
+    const auto t0 = Clock::now();
+    ++prof_.queries;
+    struct Done {  // the round trip, however query() leaves
+      Profile& p;
+      Clock::time_point t0;
+      ~Done() { p.sense_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+    } done{prof_, t0};
     Message q = world_msg(ddsrun::kQuery, robot_of(robot).epoch);
     q.ids[0] = kind;
     q.ids[1] = ++query_seq_;
@@ -264,9 +271,9 @@ class Host {
       world_->poll(1.0);
     }
   }
-  void send_team(int from, int to, const Message& m) { team_->send(from, to, m); }
-  void broadcast_team(int from, const Message& m) { team_->broadcast(from, m); }
-  void to_world(int from, const Message& m) { world_->send(from, world_id_, m); }
+  void send_team(int from, int to, const Message& m) { timed(prof_.write_ms, [&] { team_->send(from, to, m); }); }
+  void broadcast_team(int from, const Message& m) { timed(prof_.write_ms, [&] { team_->broadcast(from, m); }); }
+  void to_world(int from, const Message& m) { timed(prof_.write_ms, [&] { world_->send(from, world_id_, m); }); }
   double now() const { return team_->now(); }
   void call_at(int robot, double t, std::function<void()> fn) {
     timers_.push(Timer{t, ++timer_seq_, robot, robot_of(robot).epoch, std::move(fn)});
@@ -306,7 +313,7 @@ class Host {
     if (*se > m.epoch) return true;          // the sender is already in a later step
     if (!within<3>(*team_->state(m.sender), *team_->state(to), def_.agent.planner.R)) return true;
     r.heard[static_cast<std::size_t>(m.sender)] = m.epoch;
-    r.agent->receive(m);
+    in_agent([&] { r.agent->receive(m); });
     return true;
   }
 
@@ -367,7 +374,7 @@ class Host {
       Timer t = timers_.top();
       timers_.pop();
       if (def_.wait_for_hellos && !discovery_complete(t)) held_.push_back(std::move(t));
-      else t.fn();
+      else in_agent(t.fn);
     }
   }
 
@@ -380,7 +387,7 @@ class Host {
       }
       auto fn = std::move(held_[i].fn);
       held_.erase(held_.begin() + static_cast<std::ptrdiff_t>(i));
-      fn();
+      in_agent(fn);
       i = 0;  // fn may have changed what the others wait for
     }
   }
@@ -424,12 +431,17 @@ class Host {
                    r.agent->debug_state().c_str());
     Vec<D> p;
     for (int d = 0; d < D; ++d) p[d] = m.values[static_cast<std::size_t>(d)];
+    if (m.epoch > prof_epoch_) {
+      if (prof_.steps == 0) prof_.first_start = Clock::now();
+      prof_epoch_ = m.epoch;
+      ++prof_.steps;
+    }
     r.epoch = m.epoch;
     r.sensor->self_ = p;
     r.port->sent.fill(0);
     // The pose first: peers deliver this robot's messages of the step only once they have it.
     team_->publish_state(r.id, to3<D>(p), m.epoch);
-    r.agent->begin_epoch(m.epoch, m.ids[0]);
+    in_agent([&] { r.agent->begin_epoch(m.epoch, m.ids[0]); });
     retry_waiting();
   }
 
@@ -457,6 +469,43 @@ class Host {
     }
   }
 
+  // Where this process's wall time goes (printed at exit): inside the Agents (their own work),
+  // sensing round trips to the world, DDS writes; the rest is taking samples and waiting.
+  struct Profile {
+    double agent_ms = 0, sense_ms = 0, write_ms = 0;
+    std::uint64_t queries = 0;
+    std::uint64_t steps = 0;
+    Clock::time_point first_start;
+  };
+  template <class F>
+  static void timed(double& acc, F&& f) {
+    const auto t0 = Clock::now();
+    f();
+    acc += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  }
+  // An Agent call, less the sensing and writes it made.
+  template <class F>
+  void in_agent(F&& f) {
+    const double nested = prof_.sense_ms + prof_.write_ms;
+    const auto t0 = Clock::now();
+    f();
+    prof_.agent_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count() -
+                      (prof_.sense_ms + prof_.write_ms - nested);
+  }
+ public:
+  void print_profile() const {
+    if (prof_.steps == 0) return;
+    const double total = std::chrono::duration<double, std::milli>(Clock::now() - prof_.first_start).count();
+    const double rest = total - prof_.agent_ms - prof_.sense_ms - prof_.write_ms;
+    std::fprintf(stderr,
+                 "profile: %llu steps, %.1f ms since the first START: agents %.1f ms, sensing %.1f ms "
+                 "(%llu round trips), DDS writes %.1f ms, taking and waiting %.1f ms\n",
+                 static_cast<unsigned long long>(prof_.steps), total, prof_.agent_ms, prof_.sense_ms,
+                 static_cast<unsigned long long>(prof_.queries), prof_.write_ms, rest);
+  }
+ private:
+  Profile prof_;
+  std::uint64_t prof_epoch_ = 0;
   AgentHostDef def_;
   GoalHeuristicFn<D> heuristic_for_;
   std::unique_ptr<GoalHeuristic<D>> h_;  // the moved goal's
@@ -553,11 +602,13 @@ template <int D>
 HostExit run_agent_host(const AgentHostDef& def, const GoalHeuristic<D>& h,
                         const GoalHeuristicFn<D>& heuristic_for) {
   Host<D> host(def, h, heuristic_for);
+  HostExit e = HostExit::Quit;
   try {
-    return host.run();
+    e = host.run();
   } catch (const QuitRequested&) {
-    return HostExit::Quit;
   }
+  host.print_profile();
+  return e;
 }
 
 template HostExit run_agent_host<2>(const AgentHostDef&, const GoalHeuristic<2>&,

@@ -44,6 +44,7 @@ struct DdsPlanner<D>::Impl {
   std::uint64_t epoch = 0;
   std::vector<Vec<D>> pos;
   std::uint64_t queries = 0, out_of_range = 0;
+  double answer_ms = 0;  // computing sensing answers (RIPSNAV_DEBUG_DEC prints it)
   std::string cancel_reason;
   Vec<D> agents_goal = Vec<D>::Zero(), goal = Vec<D>::Zero();  // what the agents have, what they need
 
@@ -70,9 +71,9 @@ struct DdsPlanner<D>::Impl {
   ~Impl() {
     if (!tr) return;
     if (std::getenv("RIPSNAV_DEBUG_DEC") != nullptr)
-      std::fprintf(stderr, "dds world: %llu sensing points queried over %llu steps, %llu out of range\n",
+      std::fprintf(stderr, "dds world: %llu sensing points queried over %llu steps, %llu out of range, answers computed in %.1f ms\n",
                    static_cast<unsigned long long>(queries), static_cast<unsigned long long>(epoch),
-                   static_cast<unsigned long long>(out_of_range));
+                   static_cast<unsigned long long>(out_of_range), answer_ms);
     try {
       Message q;
       q.stage = ddsrun::kWorldStage;
@@ -115,6 +116,7 @@ struct DdsPlanner<D>::Impl {
   }
 
   void answer(const Message& m) {
+    const auto t0 = Clock::now();
     const int r = m.sender;
     const Vec<D> a = vec_at<D>(m, 0), b = vec_at<D>(m, 3);
     const Vec<D>& self = pos[static_cast<std::size_t>(r)];  // this step's (range counts only)
@@ -140,6 +142,7 @@ struct DdsPlanner<D>::Impl {
     out.ids[5] = ddsrun::kAnswer;
     out.ids[0] = ok ? 1 : 0;
     out.ids[1] = m.ids[1];
+    answer_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     tr->send(world, r, out);
   }
 
