@@ -33,8 +33,10 @@ struct LocalMode {
       dd.net.loss = opt.loss;
       dd.net.dup = opt.dup;
       dd.net.seed = s.robots.seed;
+      dd.consensus = opt.consensus == "flood" ? Consensus::Flood : Consensus::Tree;
       out.network = "latency " + to_string(dd.net.latency) + " loss " + fmt_double(dd.net.loss) +
-                    " dup " + fmt_double(dd.net.dup);
+                    " dup " + fmt_double(dd.net.dup) +
+                    (dd.consensus == Consensus::Flood ? " consensus flood" : "");
       def.make_planner = [&def, dd](Environment<D>& e) -> std::unique_ptr<StepPlanner<D>> {
         return std::make_unique<DecentralizedPlanner<D>>(def.planner, def.robot, e, dd);
       };
@@ -80,6 +82,8 @@ std::vector<std::string> world_args(const RunOptions& opt, const std::string& di
 int run_dds(const RunOptions& opt, const Scenario& s) {
   require_dds("--mode");
   if (!opt.dds.inject_delay.empty()) parse_latency(opt.dds.inject_delay, "--dds-inject-delay");
+  // The agent processes run the tree convergecast (the flooding consensus is in-process only).
+  if (opt.consensus != "tree") throw InputError("--consensus", "mode dds supports only --consensus tree");
   // The folder is named here so that the renderer knows it.
   const std::string dir = opt.out.empty() ? default_run_dir(s, opt.seed.value_or(s.robots.seed)) : opt.out;
   std::vector<std::string> all{sibling_binary("ripsnav-world")};

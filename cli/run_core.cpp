@@ -55,6 +55,9 @@ void add_run_options(CLI::App* app, RunOptions& o) {
       ->check(CLI::Range(0.0, 1.0));
   app->add_option("--dup", opt->dup, "Decentralized: probability that a message copy arrives twice")
       ->check(CLI::Range(0.0, 1.0));
+  app->add_option("--consensus", opt->consensus,
+                  "Decentralized: frontier agreement by tree convergecast, or by the thesis's flooding")
+      ->check(CLI::IsMember({"tree", "flood"}))->capture_default_str();
 }
 
 Scenario run_scenario(const RunOptions& opt) {

@@ -44,6 +44,7 @@ struct RunOptions {
   std::string mode;  // overrides the scenario's mode
   std::string latency = "uniform:0.1:1.0";
   double loss = 0.0, dup = 0.0;
+  std::string consensus = "tree";  // decentralized: tree | flood
   DdsRunOptions dds;
 };
 

@@ -45,13 +45,19 @@ enum Mt : std::int32_t {
   kPrepare,
   kCommit,
   kReady,
+  kCons,     // flooding consensus (Consensus::Flood): a robot's best candidate key
+  kConsAck,  // its Dijkstra-Scholten acknowledgment
 };
 // Rounds on the aggregation tree.
-enum Rk : int { kQuery = 1, kCheck, kBfs, kTreeRound, kCap, kDecide, kLabel, kCount };
+enum Rk : int { kQuery = 1, kCheck, kBfs, kTreeRound, kCap, kDecide, kLabel, kCount, kWave, kFlood };
+// Waves of the hop-tree flood's termination detection before the root gives the step up.
+constexpr int kMaxWaves = 256;
 constexpr int kMotion = 0, kPush = 1;  // the two hop-tree graphs
 constexpr int kLabels = 2;             // the motion-component flood (its value is a label)
 constexpr std::uint8_t kLos = 1, kClear = 2, kPushOk = 4;
 constexpr int kInf = INT_MAX;
+constexpr int kFlagsPerChunk = 16;
+constexpr double kIdShift = 67108864.0;  // 2^26: two robot ids per FLAGS double
 // CHECK witness bits.
 constexpr int kObstacle = 1, kOverlap = 2, kCuts = 4;
 constexpr int kViewerShift = 3, kHeadShift = 6, kAnchorShift = 9;
@@ -123,6 +129,8 @@ struct Agent<D>::Impl {
     int ds_parent = -2;  // -2 idle, -1 the virtual root (a viewer), else a neighbour id
     bool capable = false;
     bool root_done = false;
+    bool send_pending = false;  // an improvement waits for its coalesced send
+    int send_gen = 0;
   };
   struct Tree {  // the hop tree of one graph, once its depths are final
     bool active = false;
@@ -153,6 +161,7 @@ struct Agent<D>::Impl {
   // Stage 1
   std::vector<Nbr> nbrs;  // sorted by id
   bool flags_ready = false;
+  std::size_t nbrs_complete = 0;  // neighbours whose FLAGS chunks all arrived
   std::vector<int> comm_ids, sens, graph_nbrs[2];  // ids ascending; graph 0 motion, 1 push
   std::vector<Message> deferred;                   // tree-stage messages before flags_ready
   int owned_fences = 0;
@@ -180,6 +189,13 @@ struct Agent<D>::Impl {
   int q_nv = 0;
   int check_bits = 0;
   bool bfs_capable = false;
+  // Hop-tree flood: DEPTH links sent and received this CHECK (termination by counting waves).
+  double flood_sent = 0, flood_recv = 0;
+  double acc_sent = 0, acc_recv = 0;  // a wave's subtree sums
+  int acc_pending = 0;
+  // Root: the previous wave's sums, and the waves so far.
+  double wave_sent = -1, wave_recv = -1;
+  int wave_pending = 1, waves = 0;
   std::optional<LeafKey> t_best;
   int t_count = 0;
   int cap_count = 0;
@@ -189,6 +205,17 @@ struct Agent<D>::Impl {
   // Candidates owned (lowest vertex of the simplex), per kind index, sorted; built lazily.
   std::vector<Cand> owned[3];
   bool owned_built[3] = {false, false, false};
+
+  // Flooding consensus on the least candidate key (Consensus::Flood), one per kFlood round.
+  struct Cons {
+    int ds_parent = -2;  // -2 idle, -1 the initiator (the root), else the engaging neighbour
+    int deficit = 0;
+    bool sent = false;
+    bool has = false;
+    CandidateKey key;
+  };
+  Cons cons;
+  std::vector<Message> cons_early;  // kCons of a round this robot has not started yet
 
   Current cur;
   int viewers = 0, head_block = 0, anchors = 0;
@@ -211,7 +238,9 @@ struct Agent<D>::Impl {
 
   Impl(int id_, int n_, const AgentDef& d, const LocalSensor<D>& s, const GoalHeuristic<D>& h_,
        AgentNet& net_, Actuator<D>& a)
-      : id(id_), n(n_), def(d), sensor(s), h(&h_), net(net_), act(a) {}
+      : id(id_), n(n_), def(d), sensor(s), h(&h_), net(net_), act(a) {
+    RIPSNAV_ASSERT(n_ >= 1 && n_ <= (1 << 26), "team size outside 1..2^26 (FLAGS packs two ids per double)");
+  }
 
   Message msg(Stage st, Mt t) const {
     Message m;
@@ -234,6 +263,7 @@ struct Agent<D>::Impl {
   bool known_body_near(const Vec<D>& a, const Vec<D>& b, double c, bool strict, int skip_a,
                        int skip_b) const {
     const auto near = [&](const Vec<D>& q) {
+      if (surely_far_from_segment<D>(q, a, b, c)) return false;
       const Sign s = compare_point_segment_distance<D>(q, a, b, c);
       return strict ? s == Sign::Negative : s != Sign::Positive;
     };
@@ -252,6 +282,7 @@ struct Agent<D>::Impl {
     pos = sensor.self();
     hv = h->value(pos);
     nbrs.clear();
+    nbrs_complete = 0;
     flags_ready = false;
     comm_ids.clear();
     sens.clear();
@@ -279,6 +310,8 @@ struct Agent<D>::Impl {
     for (Bfs& b : bfs) b = Bfs{};
     for (Tree& t : tree) t = Tree{};
     for (auto& pp : pending_parent) pp.clear();
+    cons = Cons{};
+    cons_early.clear();
     bridging = false;
     mlabel = -1;
     down_parts.clear();
@@ -361,20 +394,24 @@ struct Agent<D>::Impl {
       fl.push_back(f);
     }
     memo.swap(memo_next);
-    const int total = std::max<int>(1, static_cast<int>((ids.size() + 7) / 8));
+    // 16 neighbours per chunk: two ids per double (exact below 2^26 robots), 3 bits each in
+    // ids[0] (entries 0-7) and ids[4] (8-15).
+    const int total = std::max<int>(1, static_cast<int>((ids.size() + kFlagsPerChunk - 1) / kFlagsPerChunk));
+    const std::vector<int> to = ids_of_nbrs();
     for (int c = 0; c < total; ++c) {
       Message m = msg(Stage::Discover, kFlags);
       m.ids[1] = c;
       m.ids[2] = total;
-      std::int32_t bits = 0;
+      std::int32_t bits[2] = {0, 0};
       int cnt = 0;
-      for (std::size_t k = static_cast<std::size_t>(c) * 8; k < ids.size() && cnt < 8; ++k, ++cnt) {
-        m.values[static_cast<std::size_t>(cnt)] = ids[k];
-        bits |= fl[k] << (3 * cnt);
+      for (std::size_t k = static_cast<std::size_t>(c) * kFlagsPerChunk; k < ids.size() && cnt < kFlagsPerChunk; ++k, ++cnt) {
+        m.values[static_cast<std::size_t>(cnt / 2)] += cnt % 2 == 0 ? ids[k] * kIdShift : ids[k];
+        bits[cnt / 8] |= fl[k] << (3 * (cnt % 8));
       }
-      m.ids[0] = bits;
+      m.ids[0] = bits[0];
+      m.ids[4] = bits[1];
       m.ids[3] = cnt;
-      net.broadcast_to(m, ids_of_nbrs());
+      net.broadcast_to(m, to);
     }
     check_flags_ready();
   }
@@ -391,20 +428,24 @@ struct Agent<D>::Impl {
       poison();
       return;
     }
+    const bool was_complete = w->chunks_total >= 0 && std::popcount(w->chunks_got) >= w->chunks_total;
     w->chunks_total = m.ids[2];
     w->chunks_got |= std::uint64_t{1} << (m.ids[1] & 63);
+    if (!was_complete && std::popcount(w->chunks_got) >= w->chunks_total) ++nbrs_complete;
     for (int k = 0; k < m.ids[3]; ++k) {
-      if (static_cast<int>(m.values[static_cast<std::size_t>(k)]) != id) continue;
+      const double v = m.values[static_cast<std::size_t>(k / 2)];
+      const double hi = std::floor(v / kIdShift);
+      const int listed = static_cast<int>(k % 2 == 0 ? hi : v - hi * kIdShift);
+      if (listed != id) continue;
       w->lists_me = true;
-      w->theirs = static_cast<std::uint8_t>((m.ids[0] >> (3 * k)) & 7);
+      w->theirs = static_cast<std::uint8_t>((m.ids[k / 8 == 0 ? 0 : 4] >> (3 * (k % 8))) & 7);
     }
     check_flags_ready();
   }
 
   void check_flags_ready() {
     if (flags_ready || poisoned || !flags_sent_) return;
-    for (const Nbr& w : nbrs)
-      if (w.chunks_total < 0 || std::popcount(w.chunks_got) < w.chunks_total) return;
+    if (nbrs_complete < nbrs.size()) return;
     for (const Nbr& w : nbrs)
       if (!w.lists_me) {
         poison();
@@ -457,8 +498,12 @@ struct Agent<D>::Impl {
     if (compare_distance<D>(pos, p, 2 * r) == Sign::Negative) return true;
     for (const Nbr& w : nbrs)
       if (compare_distance<D>(w.p, p, 2 * r) == Sign::Negative) return true;
-    for (const int w : sens)
-      if (compare_point_segment_distance<D>(p, pos, nbr(w)->p, r) != Sign::Positive) return true;
+    for (const int w : sens) {
+      const Vec<D>& q = nbr(w)->p;
+      if (!surely_far_from_segment<D>(p, pos, q, r) &&
+          compare_point_segment_distance<D>(p, pos, q, r) != Sign::Positive)
+        return true;
+    }
     if (sole_viewer && (!sensor.swept_clear(pos, p) || known_body_near(pos, p, r, false, id, -1)))
       return true;
     return false;
@@ -715,7 +760,7 @@ struct Agent<D>::Impl {
   }
 
   Stage round_stage(int rk) const {
-    if (rk == kQuery || rk == kCheck) return cand_stage();
+    if (rk == kQuery || rk == kCheck || rk == kFlood) return cand_stage();
     if (rk == kDecide) return Stage::Path;
     return Stage::Tail;
   }
@@ -772,6 +817,7 @@ struct Agent<D>::Impl {
     up_sent = false;
     const Message& m = down_parts[0];
     switch (round_kind) {
+      case kFlood:
       case kQuery: {
         q_best.reset();
         const int k = m.ids[0];
@@ -784,8 +830,9 @@ struct Agent<D>::Impl {
         lk.side = static_cast<std::int8_t>(m.values[2]);
         lk.sample = static_cast<int>(m.values[3]);
         lk.simplex = {static_cast<int>(m.values[4]), static_cast<int>(m.values[5]), static_cast<int>(m.values[6])};
+        const bool exact = m.ids[2] != 0;  // fetch the flood's winner from its owner
         for (const Cand& c : owned[k])
-          if (!hl || lk < c.key) {
+          if (exact ? c.key == lk : (!hl || lk < c.key)) {
             q_best = c;
             break;
           }
@@ -793,6 +840,10 @@ struct Agent<D>::Impl {
         if (q_best) {
           q_nv = simplex_size(q_best->key);
           for (int v = 0; v < q_nv; ++v) q_verts[static_cast<std::size_t>(v)] = vertex_pos(q_best->key.simplex[static_cast<std::size_t>(v)]);
+        }
+        if (rk_of(m.ids[3]) == kFlood) {
+          cons_start();
+          break;
         }
         own_ready = true;
         break;
@@ -805,23 +856,26 @@ struct Agent<D>::Impl {
         for (Tree& t : tree) t = Tree{};
         for (auto& pp : pending_parent) pp.clear();
         for (int g = 0; g < 2; ++g) bfs[g].nd.assign(graph_nbrs[g].size(), kInf);
+        flood_sent = flood_recv = 0;
         for (int& l : slot_labels) l = -1;
         check_bits = witness();
         if (bridging && my_slot() >= 0) slot_labels[my_slot()] = mlabel;
         own_ready = true;
         break;
-      case kBfs: {
+      case kBfs: {  // starts the hop-tree flood at the viewers; also its first wave
         const int g = m.ids[0];
         round_graph = g;
         viewers = m.ids[1];
         head_block = m.ids[2] & 7;
         anchors = (m.ids[2] >> 4) & 7;
-        bfs_capable = false;
         const int slot = my_slot();
         if (slot >= 0 && (viewers >> slot & 1)) bfs_start_root(g);
-        else own_ready = true;
+        start_wave();
         break;
       }
+      case kWave:
+        start_wave();
+        break;
       case kTreeRound:
         round_graph = m.ids[0];
         bridging = m.ids[1] != 0;
@@ -887,7 +941,10 @@ struct Agent<D>::Impl {
     if (compare_distance<D>(pos, p, 2 * r) == Sign::Negative) bits |= kOverlap;
     for (const int w : sens) {
       if (w < id) continue;
-      if (compare_point_segment_distance<D>(p, pos, nbr(w)->p, r) != Sign::Positive) bits |= kCuts;
+      const Vec<D>& q = nbr(w)->p;
+      if (!surely_far_from_segment<D>(p, pos, q, r) &&
+          compare_point_segment_distance<D>(p, pos, q, r) != Sign::Positive)
+        bits |= kCuts;
     }
     if (slot >= 0 && sensor.swept_clear(pos, p) && !known_body_near(pos, p, r, false, id, -1))
       bits |= 1 << (kViewerShift + slot);
@@ -939,7 +996,13 @@ struct Agent<D>::Impl {
         for (int q = 0; q < 3; ++q) slot_labels[q] = std::max(slot_labels[q], m.ids[static_cast<std::size_t>(1 + q)]);
         break;
       case kCount: count_acc += m.ids[0]; break;
-      case kBfs: bfs_capable = bfs_capable || m.ids[0] != 0; break;
+      case kBfs:
+      case kWave:
+        bfs_capable = bfs_capable || m.ids[0] != 0;
+        acc_pending += m.ids[1];
+        acc_sent += m.values[1];
+        acc_recv += m.values[2];
+        break;
       case kTreeRound:
         t_count += m.ids[2];
         if (m.ids[0] > 0) {
@@ -974,7 +1037,14 @@ struct Agent<D>::Impl {
           for (int q = 0; q < 3; ++q) m.ids[static_cast<std::size_t>(1 + q)] = slot_labels[q];
           break;
         case kCount: m.ids[0] = count_acc; break;
-        case kBfs: m.ids[0] = bfs_capable ? 1 : 0; break;
+        case kBfs:
+        case kWave:
+          add_own_wave();
+          m.ids[0] = bfs_capable ? 1 : 0;
+          m.ids[1] = acc_pending;
+          m.values[1] = acc_sent;
+          m.values[2] = acc_recv;
+          break;
         case kTreeRound:
           m.ids[2] = t_count;
           if (t_best) {
@@ -1015,7 +1085,7 @@ struct Agent<D>::Impl {
     m.values[2] = last.side;
     m.values[3] = last.sample;
     for (int s = 0; s < 3; ++s) m.values[static_cast<std::size_t>(4 + s)] = last.simplex[static_cast<std::size_t>(s)];
-    root_round(kQuery, {m});
+    root_round(def.consensus == Consensus::Flood ? kFlood : kQuery, {m});
   }
   void next_kind() {
     ++ki;
@@ -1043,6 +1113,20 @@ struct Agent<D>::Impl {
         searched = 0;
         next_query();
         return;
+      case kFlood: {
+        if (!cons.has) {
+          next_kind();
+          return;
+        }
+        // The flood agreed on a key; its owner alone knows the node and the vertices.
+        Message m = down_msg(kQuery);
+        m.ids[0] = ki;
+        m.ids[1] = 1;
+        m.ids[2] = 1;
+        put_key(m, cons.key);
+        root_round(kQuery, {m});
+        return;
+      }
       case kQuery: {
         if (!q_best) {
           next_kind();
@@ -1083,27 +1167,17 @@ struct Agent<D>::Impl {
         return;
       }
       case kBfs:
-        if (round_graph == kMotion && bridging) {  // motion-clear trees only, no progress test
-          graphs_left = {kMotion};
-          tree_round(kMotion);
-          return;
-        }
-        if (round_graph == kMotion) {
-          if (!bfs_capable) {  // no tail can progress in the viewers' motion components
-            reject_current();
+      case kWave:
+        add_own_wave();
+        if (!flood_terminated()) {
+          if (++waves > kMaxWaves) {  // a message lost for good (the link layer gave up)
+            poison();
             return;
           }
-          ++searched;
-          if (push_edges == motion_edges) {
-            graphs_left = {kMotion};
-            tree_round(kMotion);
-          } else {
-            graphs_left = {kPush, kMotion};
-            bfs_round(kPush);
-          }
-        } else {
-          tree_round(kPush);
+          root_round(kWave, {down_msg(kWave)});
+          return;
         }
+        flood_done();
         return;
       case kTreeRound: {
         if (t_best && t_count > def.planner.max_leaves) {
@@ -1124,6 +1198,141 @@ struct Agent<D>::Impl {
         return;
       case kDecide: return;
     }
+  }
+  // ---------------------------------------------------------------- flooding consensus
+  // The thesis's Alg. 2 scheme, kept for reproduction: every robot floods its least candidate
+  // key over the sensing graph and re-sends on every improvement; instead of the thesis's time
+  // limit, Dijkstra-Scholten acknowledgments tell the root (the initiator) that the flood has
+  // ended, when every robot holds the team's least key. Decisions equal the tree scheme's.
+  static void put_key(Message& m, const CandidateKey& k) {
+    m.values[0] = k.key;
+    m.values[1] = k.kind;
+    m.values[2] = k.side;
+    m.values[3] = k.sample;
+    for (int s = 0; s < 3; ++s) m.values[static_cast<std::size_t>(4 + s)] = k.simplex[static_cast<std::size_t>(s)];
+  }
+  static CandidateKey get_key(const Message& m) {
+    CandidateKey k;
+    k.key = m.values[0];
+    k.kind = static_cast<std::int8_t>(m.values[1]);
+    k.side = static_cast<std::int8_t>(m.values[2]);
+    k.sample = static_cast<int>(m.values[3]);
+    for (int s = 0; s < 3; ++s) k.simplex[static_cast<std::size_t>(s)] = static_cast<int>(m.values[static_cast<std::size_t>(4 + s)]);
+    return k;
+  }
+  void cons_start() {
+    cons = Cons{};
+    cons.has = q_best.has_value();
+    if (q_best) cons.key = q_best->key;
+    ups_pending = 0;  // no convergecast: the root learns the end from the acknowledgments
+    if (id != root) up_sent = true;
+    if (id == root) {
+      cons.ds_parent = -1;
+      cons_send();
+      cons_try_finish();
+    }
+    std::vector<Message> early;
+    early.swap(cons_early);
+    for (const Message& e : early) on_cons(e);
+  }
+  void cons_send() {
+    Message m = msg(cand_stage(), kCons);
+    m.ids[0] = cons.has ? 1 : 0;
+    m.ids[3] = kFlood;
+    m.ids[4] = round;
+    put_key(m, cons.key);
+    cons.sent = true;
+    cons.deficit += static_cast<int>(sens.size());
+    if (!sens.empty()) net.broadcast_to(m, sens);
+  }
+  void on_cons(const Message& m) {
+    if (index_of(sens, m.sender) < 0) return;  // heard in range, not a sensing neighbour
+    const int rnd = m.ids[4];
+    if (rnd > round || (rnd == round && !round_started)) {
+      cons_early.push_back(m);
+      return;
+    }
+    if (rnd < round || round_kind != kFlood) return;
+    bool improved = false;
+    if (m.ids[0] != 0) {
+      const CandidateKey k = get_key(m);
+      if (!cons.has || k < cons.key) {
+        cons.has = true;
+        cons.key = k;
+        improved = true;
+      }
+    }
+    const bool idle = cons.ds_parent == -2;
+    if (improved || !cons.sent) cons_send();
+    if (idle) {
+      cons.ds_parent = m.sender;
+    } else {
+      Message a = msg(cand_stage(), kConsAck);
+      a.ids[4] = round;
+      net.send(m.sender, a);
+    }
+    cons_try_finish();
+  }
+  void on_cons_ack(const Message& m) {
+    if (m.ids[4] != round || round_kind != kFlood) return;
+    --cons.deficit;
+    cons_try_finish();
+  }
+  void cons_try_finish() {
+    if (cons.ds_parent == -2 || cons.deficit > 0) return;
+    const int parent = cons.ds_parent;
+    cons.ds_parent = -2;
+    if (parent == -1) {
+      own_ready = true;
+      maybe_up();
+      return;
+    }
+    Message a = msg(cand_stage(), kConsAck);
+    a.ids[4] = round;
+    net.send(parent, a);
+  }
+
+  // Mattern's counting waves on the aggregation tree: the flood has ended when two consecutive
+  // waves see no pending send and the same totals, sent = received. (A robot sends only at the
+  // start or after receiving, so no message can hide between two such waves.) This costs two
+  // messages per robot per wave instead of an acknowledgment per DEPTH link.
+  bool flood_terminated() {
+    const bool done = round_kind == kWave && acc_pending == 0 && wave_pending == 0 &&
+                      acc_sent == acc_recv && acc_sent == wave_sent && acc_recv == wave_recv;
+    if (round_kind == kBfs) waves = 0;
+    wave_sent = acc_sent;
+    wave_recv = acc_recv;
+    wave_pending = acc_pending;
+    return done;
+  }
+  // The robot's own counters join its subtree's sums once, as its wave reply leaves.
+  void add_own_wave() {
+    acc_sent += flood_sent;
+    acc_recv += flood_recv;
+    acc_pending += bfs[kMotion].send_pending ? 1 : 0;
+    bfs_capable = bfs_capable || capable_here(kMotion);
+  }
+  void start_wave() {
+    bfs_capable = false;
+    acc_sent = acc_recv = 0;
+    acc_pending = 0;
+    own_ready = true;
+  }
+  // One flood gave both graphs' depths (push-clear edges are motion-clear).
+  void flood_done() {
+    if (bridging) {  // motion-clear trees only, no progress test
+      graphs_left = {kMotion};
+      tree_round(kMotion);
+      return;
+    }
+    if (!bfs_capable) {  // no tail can progress in the viewers' motion components
+      reject_current();
+      return;
+    }
+    ++searched;
+    if (push_edges == motion_edges) graphs_left = {kMotion};
+    else graphs_left = {kPush, kMotion};
+    tree_round(graphs_left.front());
   }
   void bfs_round(int g) {
     Message m = down_msg(kBfs);
@@ -1170,15 +1379,43 @@ struct Agent<D>::Impl {
   }
 
   // ---------------------------------------------------------------- stage 4: hop trees
+  // The hop-tree flood is one diffusing computation for both graphs (g = kMotion): a DEPTH
+  // message carries the sender's motion depth (ids[0]) and push depth (ids[1]); push depths only
+  // travel along push-clear edges, which are all motion-clear. The label flood is g = kLabels.
   void bfs_send(int g) {
     Bfs& b = bfs[g];
     Message m = msg(Stage::Tail, kDepth);
     m.ids[0] = b.depth;
+    m.ids[1] = g == kMotion ? bfs[kPush].depth : kInf;
     m.ids[3] = g;
     m.ids[4] = cur.serial;
     const auto& gn = flood_nbrs(g);
-    b.deficit += static_cast<int>(gn.size());
+    if (g == kLabels) b.deficit += static_cast<int>(gn.size());
+    else flood_sent += static_cast<double>(gn.size());
     if (!gn.empty()) net.broadcast_to(m, gn);
+  }
+  // An improvement is sent after flood_hold_ms, with whatever improved meanwhile: with random
+  // latencies a robot's depth often improves several times within one latency, and every
+  // DEPTH costs a message per neighbour plus their acknowledgments. The values and the
+  // termination do not depend on the hold (a robot with a send pending stays engaged).
+  void bfs_changed(int g) {
+    Bfs& b = bfs[g];
+    if (def.flood_hold_ms <= 0) {
+      bfs_send(g);
+      return;
+    }
+    if (b.send_pending) return;
+    b.send_pending = true;
+    const int gen = ++b.send_gen;
+    const std::uint64_t e = epoch;
+    const int serial = cur.serial;
+    net.call_at(net.now() + def.flood_hold_ms, [this, e, serial, g, gen] {
+      Bfs& c = bfs[g];
+      if (epoch != e || cur.serial != serial || !c.send_pending || c.send_gen != gen || poisoned) return;
+      c.send_pending = false;
+      bfs_send(g);
+      bfs_try_finish(g);
+    });
   }
   const std::vector<int>& flood_nbrs(int g) const { return graph_nbrs[g == kLabels ? kMotion : g]; }
   // Every robot starts the label flood as its own root with its id.
@@ -1188,7 +1425,7 @@ struct Agent<D>::Impl {
     const bool was_idle = b.ds_parent == -2;
     if (id < b.depth) {
       b.depth = id;
-      bfs_send(kLabels);
+      bfs_changed(kLabels);
     }
     if (was_idle) b.ds_parent = -1;
     else b.root_done = true;
@@ -1196,33 +1433,27 @@ struct Agent<D>::Impl {
     if (b.root_done) own_ready = true;
   }
   bool capable_here(int g) const { return g == kMotion && bfs[g].depth != kInf && progress_noncut(); }
+  // A viewer: depth 1 in both graphs (final at once, so sent without a hold).
   void bfs_start_root(int g) {
     Bfs& b = bfs[g];
-    const bool was_idle = b.ds_parent == -2;
-    if (1 < b.depth) {
+    if (1 < b.depth || 1 < bfs[kPush].depth) {
       b.depth = 1;
+      bfs[kPush].depth = 1;
+      b.send_pending = false;
       bfs_send(g);
     }
-    if (was_idle) b.ds_parent = -1;
-    else b.root_done = true;  // already engaged by a neighbour: nothing of ours to wait for
-    bfs_try_finish(g);
-    if (b.root_done) own_ready = true;
   }
+  // Dijkstra-Scholten termination of the label flood (g = kLabels).
   void bfs_try_finish(int g) {
     Bfs& b = bfs[g];
-    if (b.ds_parent == -2 || b.deficit > 0) return;
+    if (g != kLabels) return;
+    if (b.ds_parent == -2 || b.deficit > 0 || b.send_pending) return;
     b.capable = b.capable || capable_here(g);
     const int parent = b.ds_parent;
     b.ds_parent = -2;
     if (parent == -1) {
       b.root_done = true;
-      if (g == kLabels && round_kind == kLabel && !own_ready) {
-        own_ready = true;
-        maybe_up();
-        return;
-      }
-      if (round_kind == kBfs && round_graph == g && !own_ready) {
-        bfs_capable = bfs_capable || b.capable;
+      if (round_kind == kLabel && !own_ready) {
         own_ready = true;
         maybe_up();
       }
@@ -1234,23 +1465,38 @@ struct Agent<D>::Impl {
     a.ids[4] = cur.serial;
     net.send(parent, a);
   }
+  // Lowers depth to offer + 1 (hop depths) and nd to offer; true if depth improved.
+  static bool offer_depth(Bfs& b, std::size_t k, int offer) {
+    if (offer == kInf) return false;
+    b.nd[k] = std::min(b.nd[k], offer);
+    if (offer + 1 >= b.depth) return false;
+    b.depth = offer + 1;
+    return true;
+  }
   void on_depth(const Message& m) {
     if (m.ids[4] != cur.serial) return;
     const int g = m.ids[3];
     const int k = index_of(flood_nbrs(g), m.sender);
     if (k < 0) return;  // not an edge of this graph
     Bfs& b = bfs[g];
-    // Hop depths grow by one per edge; labels travel unchanged (least id wins).
-    const int offer = g == kLabels ? m.ids[0] : m.ids[0] + 1;
+    bool improved = false;
+    if (g == kLabels) {  // labels travel unchanged (least id wins)
+      if (m.ids[0] < b.depth) {
+        b.depth = m.ids[0];
+        improved = true;
+      }
+    } else {
+      improved = offer_depth(b, static_cast<std::size_t>(k), m.ids[0]);
+      const int kp = index_of(graph_nbrs[kPush], m.sender);
+      if (kp >= 0) improved = offer_depth(bfs[kPush], static_cast<std::size_t>(kp), m.ids[1]) || improved;
+    }
     if (g != kLabels) {
-      int& nd = b.nd[static_cast<std::size_t>(k)];
-      nd = std::min(nd, m.ids[0]);
+      flood_recv += 1;
+      if (improved) bfs_changed(g);
+      return;
     }
     const bool idle = b.ds_parent == -2;
-    if (offer < b.depth) {
-      b.depth = offer;
-      bfs_send(g);
-    }
+    if (improved) bfs_changed(g);
     if (idle) {
       b.ds_parent = m.sender;
     } else {
@@ -1484,6 +1730,8 @@ struct Agent<D>::Impl {
       case kPrepare: on_prepare(m); break;
       case kCommit: on_commit(m); break;
       case kReady: on_ready(m); break;
+      case kCons: on_cons(m); break;
+      case kConsAck: on_cons_ack(m); break;
       default: break;
     }
   }

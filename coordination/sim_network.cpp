@@ -16,11 +16,14 @@ namespace {
 // Below this team size a linear scan finds broadcast neighbours faster than the grid.
 constexpr std::size_t kGridMinRobots = 64;
 
-// Min-heap order: the earliest time first, ties by scheduling order.
-template <class E>
-bool later(const E& a, const E& b) {
-  return a.time > b.time || (a.time == b.time && a.seq > b.seq);
-}
+// Min-heap order: the earliest time first, ties by scheduling order. A functor, so that the
+// heap operations inline it (a function pointer costs a call per comparison).
+struct Later {
+  template <class E>
+  bool operator()(const E& a, const E& b) const {
+    return a.time > b.time || (a.time == b.time && a.seq > b.seq);
+  }
+};
 
 // nullptr when l is a valid distribution, else what is wrong (for messages and asserts).
 const char* latency_problem(const Latency& l) {
@@ -182,6 +185,7 @@ void SimNetwork::set_positions(std::span<const Vec3> pos) {
 void SimNetwork::set_silent(int robot, bool silent) {
   check_robot(robot);
   silent_[static_cast<std::size_t>(robot)] = silent ? 1 : 0;
+  grid_dirty_ = true;
 }
 
 void SimNetwork::on_receive(int robot, Handler handler) {
@@ -216,6 +220,17 @@ TrafficCounts& SimNetwork::epoch_cell(std::uint64_t epoch) {
   return it->counts;
 }
 
+void SimNetwork::count2(int robot, const Message& msg, Field f, Field g, std::uint64_t ng) {
+  TrafficCounts& c = cell(robot, msg.stage);
+  TrafficCounts& e = epoch_cell(msg.epoch);
+  c.*f += 1;
+  e.*f += 1;
+  counters_.total.*f += 1;
+  c.*g += ng;
+  e.*g += ng;
+  counters_.total.*g += ng;
+}
+
 void SimNetwork::count(int robot, const Message& msg, Field f, std::uint64_t n) {
   cell(robot, msg.stage).*f += n;
   epoch_cell(msg.epoch).*f += n;
@@ -223,8 +238,7 @@ void SimNetwork::count(int robot, const Message& msg, Field f, std::uint64_t n) 
 }
 
 void SimNetwork::sent_one(int from, const Message& msg) {
-  count(from, msg, &TrafficCounts::sent);
-  count(from, msg, &TrafficCounts::bytes_sent, Message::kWireBytes);
+  count2(from, msg, &TrafficCounts::sent, &TrafficCounts::bytes_sent, Message::kWireBytes);
   if (counters_.first_send_ms < 0) counters_.first_send_ms = now_;
 }
 
@@ -271,8 +285,7 @@ int SimNetwork::schedule_link(std::uint32_t slot, int from, int to, const Messag
   const int copies = u_dup < def_.dup ? 2 : 1;
   if (copies == 2) count(from, msg, &TrafficCounts::duplicated);
   for (int c = 0; c < copies; ++c) {
-    heap_.push_back(Event{now_ + draw_latency(c == 0 ? u_first : u_second), seq_++, slot, to});
-    std::push_heap(heap_.begin(), heap_.end(), later<Event>);
+    heap_.push(Event{now_ + draw_latency(c == 0 ? u_first : u_second), seq_++, slot, to});
     ++refs_[slot];
   }
   return copies;
@@ -299,26 +312,39 @@ void SimNetwork::send(int from, int to, const Message& msg) {
   if (heap_.empty()) counters_.last_idle_ms = now_;
 }
 
-void SimNetwork::neighbours(int robot) {
-  nbr_.clear();
-  const Vec3& p = pos_[static_cast<std::size_t>(robot)];
-  auto consider = [&](int k) {
-    if (k != robot && !silent_[static_cast<std::size_t>(k)] &&
-        within<3>(p, pos_[static_cast<std::size_t>(k)], def_.R))
-      nbr_.push_back(k);
-  };
-  if (pos_.size() < kGridMinRobots || def_.R <= 0) {
-    for (int k = 0; k < robots(); ++k) consider(k);
-    return;
-  }
-  if (grid_dirty_) {
-    grid_.build(pos_, def_.R);
-    grid_dirty_ = false;
-  }
+// Links only change with positions or silence, which stay fixed for a whole epoch: the lists
+// of every robot are built once (ascending ids) and reused by every broadcast.
+void SimNetwork::build_links() {
+  const std::size_t n = pos_.size();
+  link_start_.assign(n + 1, 0);
+  link_ids_.clear();
+  const bool use_grid = n >= kGridMinRobots && def_.R > 0;
+  if (use_grid) grid_.build(pos_, def_.R);
   const Vec3 r = Vec3::Constant(def_.R);
-  grid_.for_each_in_box(p - r, p + r, consider);
-  // Ascending ids: the random draws follow robot ids, not the grid's cell order.
-  std::sort(nbr_.begin(), nbr_.end());
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t first = link_ids_.size();
+    const Vec3& p = pos_[i];
+    auto consider = [&](int k) {
+      if (static_cast<std::size_t>(k) != i && !silent_[static_cast<std::size_t>(k)] &&
+          within<3>(p, pos_[static_cast<std::size_t>(k)], def_.R))
+        link_ids_.push_back(k);
+    };
+    if (use_grid) {
+      grid_.for_each_in_box(p - r, p + r, consider);
+      // Ascending ids: the random draws follow robot ids, not the grid's cell order.
+      std::sort(link_ids_.begin() + static_cast<std::ptrdiff_t>(first), link_ids_.end());
+    } else {
+      for (int k = 0; k < robots(); ++k) consider(k);
+    }
+    link_start_[i + 1] = link_ids_.size();
+  }
+  grid_dirty_ = false;
+}
+
+std::span<const int> SimNetwork::neighbours(int robot) {
+  if (grid_dirty_) build_links();
+  const auto i = static_cast<std::size_t>(robot);
+  return {link_ids_.data() + link_start_[i], link_start_[i + 1] - link_start_[i]};
 }
 
 void SimNetwork::broadcast(int from, const Message& msg) {
@@ -329,19 +355,44 @@ void SimNetwork::broadcast(int from, const Message& msg) {
   m.sender = from;
   m.receiver = kBroadcast;
   sent_one(from, m);
-  neighbours(from);
-  if (!nbr_.empty()) {
+  const std::span<const int> nbrs = neighbours(from);
+  if (!nbrs.empty()) {
     const std::uint32_t slot = acquire(m);  // one stored message for all receivers
-    for (int to : nbr_) schedule_link(slot, from, to, m);
+    for (int to : nbrs) schedule_link(slot, from, to, m);
     release(slot);
   }
   if (heap_.empty()) counters_.last_idle_ms = now_;
 }
 
+void SimNetwork::multicast(int from, const Message& msg, std::span<const int> receivers) {
+  check_robot(from);
+  RIPSNAV_ASSERT(has_positions_, "set_positions before the first multicast");
+  if (silent(from)) return;
+  Message m = msg;
+  m.sender = from;
+  m.receiver = kBroadcast;
+  sent_one(from, m);
+  const auto f = static_cast<std::size_t>(from);
+  std::uint32_t slot = 0;
+  bool stored = false;
+  for (const int to : receivers) {
+    check_robot(to);
+    RIPSNAV_ASSERT(to != from, "multicast lists the sender");
+    const auto t = static_cast<std::size_t>(to);
+    if (silent_[t] || !within<3>(pos_[f], pos_[t], def_.R)) continue;
+    if (!stored) {
+      slot = acquire(m);  // one stored message for all receivers
+      stored = true;
+    }
+    schedule_link(slot, from, to, m);
+  }
+  if (stored) release(slot);
+  if (heap_.empty()) counters_.last_idle_ms = now_;
+}
+
 void SimNetwork::deliver_next() {
-  std::pop_heap(heap_.begin(), heap_.end(), later<Event>);
-  const Event e = heap_.back();
-  heap_.pop_back();
+  const Event e = heap_.top();
+  heap_.pop();
   now_ = e.time;
   // A copy: handlers may send, which can grow the pool and move its messages.
   const Message m = pool_[e.slot];
@@ -353,8 +404,7 @@ void SimNetwork::deliver_next() {
     count(e.to, m, &TrafficCounts::dropped);
     return;
   }
-  count(e.to, m, &TrafficCounts::delivered);
-  count(e.to, m, &TrafficCounts::bytes_delivered, Message::kWireBytes);
+  count2(e.to, m, &TrafficCounts::delivered, &TrafficCounts::bytes_delivered, Message::kWireBytes);
   if (handlers_[to]) {
     struct Guard {  // also reset when a handler throws
       bool& flag;
@@ -377,19 +427,19 @@ void SimNetwork::call_at(double t_ms, std::function<void()> fn) {
     timer_fns_.push_back(std::move(fn));
   }
   timers_.push_back(Timer{std::max(t_ms, now_), seq_++, slot});
-  std::push_heap(timers_.begin(), timers_.end(), later<Timer>);
+  std::push_heap(timers_.begin(), timers_.end(), Later{});
 }
 
-bool SimNetwork::timer_first() const {
+bool SimNetwork::timer_first() {
   if (timers_.empty()) return false;
   if (heap_.empty()) return true;
   const Timer& t = timers_.front();
-  const Event& e = heap_.front();
+  const Event& e = heap_.top();
   return t.time < e.time || (t.time == e.time && t.seq < e.seq);
 }
 
 void SimNetwork::fire_next_timer() {
-  std::pop_heap(timers_.begin(), timers_.end(), later<Timer>);
+  std::pop_heap(timers_.begin(), timers_.end(), Later{});
   const Timer t = timers_.back();
   timers_.pop_back();
   now_ = t.time;
@@ -419,7 +469,7 @@ void SimNetwork::step_until(double t) {
   RIPSNAV_ASSERT(std::isfinite(t) && t >= now_, "step_until into the past");
   while (true) {
     if (timer_first() && timers_.front().time <= t) fire_next_timer();
-    else if (!heap_.empty() && heap_.front().time <= t) deliver_next();
+    else if (!heap_.empty() && heap_.top().time <= t) deliver_next();
     else break;
   }
   now_ = t;

@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "coordination/point_grid.hpp"
+#include "coordination/event_queue.hpp"
 #include "coordination/transport.hpp"
 #include "geometry/rng.hpp"
 #include "geometry/types.hpp"
@@ -124,6 +125,8 @@ class SimNetwork final : public Transport, public TimerService {
   int robots() const override { return static_cast<int>(pos_.size()); }
   void send(int from, int to, const Message& msg) override;
   void broadcast(int from, const Message& msg) override;
+  // Links only to the listed receivers in range (ascending as given); one transmission.
+  void multicast(int from, const Message& msg, std::span<const int> receivers) override;
   void on_receive(int robot, Handler handler) override;
   double now() const override { return now_; }
   // A timer at max(t, now()); it shares the (time, sequence) order with deliveries and keeps the
@@ -169,12 +172,14 @@ class SimNetwork final : public Transport, public TimerService {
   double draw_latency(double u) const;
   void deliver_next();
   void fire_next_timer();
-  bool timer_first() const;  // the next event is a timer
+  bool timer_first();  // the next event is a timer
   TrafficCounts& cell(int robot, std::uint8_t stage);
   TrafficCounts& epoch_cell(std::uint64_t epoch);
   void count(int robot, const Message& msg, Field f, std::uint64_t n = 1);
+  void count2(int robot, const Message& msg, Field f, Field g, std::uint64_t ng);  // f += 1, g += ng
   void sent_one(int from, const Message& msg);
-  void neighbours(int robot);  // fills nbr_ ascending
+  void build_links();
+  std::span<const int> neighbours(int robot);  // in range and not silent, ascending
 
   SimNetworkDef def_;
   Rng rng_;
@@ -187,8 +192,9 @@ class SimNetwork final : public Transport, public TimerService {
   std::vector<std::uint8_t> silent_;
   std::vector<Handler> handlers_;
   PointGrid<3> grid_;  // cells of size R for broadcasts in large teams
-  bool grid_dirty_ = true;
-  std::vector<int> nbr_;  // scratch
+  bool grid_dirty_ = true;                // positions or silence changed: rebuild the links
+  std::vector<std::size_t> link_start_;   // CSR of the links per robot
+  std::vector<int> link_ids_;
 
   struct Timer {
     double time;
@@ -198,7 +204,7 @@ class SimNetwork final : public Transport, public TimerService {
   std::vector<Timer> timers_;  // min-heap on (time, seq); seq shared with heap_
   std::vector<std::function<void()>> timer_fns_;
   std::vector<std::uint32_t> timer_free_;
-  std::vector<Event> heap_;          // min-heap on (time, seq)
+  MonotoneQueue<Event> heap_;        // messages in flight, in (time, seq) order
   std::vector<Message> pool_;        // messages in flight; one slot per transmission
   std::vector<std::uint32_t> refs_;  // copies in flight per slot
   std::vector<std::uint32_t> free_;
