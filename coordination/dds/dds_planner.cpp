@@ -44,7 +44,9 @@ struct DdsPlanner<D>::Impl {
   std::uint64_t epoch = 0;
   std::vector<Vec<D>> pos;
   std::uint64_t queries = 0, out_of_range = 0;
+  double answer_ms = 0;  // computing sensing answers (RIPSNAV_DEBUG_DEC prints it)
   std::string cancel_reason;
+  Vec<D> agents_goal = Vec<D>::Zero(), goal = Vec<D>::Zero();  // what the agents have, what they need
 
   // This step's reports.
   bool decided = false;
@@ -62,14 +64,16 @@ struct DdsPlanner<D>::Impl {
   std::array<std::uint64_t, 7> by_stage{};
 
   Impl(const PlannerDef& p, const RobotDef& r, Environment<D>& e, const DdsRunDef& d)
-      : pdef(p), rdef(r), env(e), def(d) {}
+      : pdef(p), rdef(r), env(e), def(d) {
+    for (int k = 0; k < D; ++k) agents_goal[k] = goal[k] = d.goal[static_cast<std::size_t>(k)];
+  }
 
   ~Impl() {
     if (!tr) return;
     if (std::getenv("RIPSNAV_DEBUG_DEC") != nullptr)
-      std::fprintf(stderr, "dds world: %llu sensing points queried over %llu steps, %llu out of range\n",
+      std::fprintf(stderr, "dds world: %llu sensing points queried over %llu steps, %llu out of range, answers computed in %.1f ms\n",
                    static_cast<unsigned long long>(queries), static_cast<unsigned long long>(epoch),
-                   static_cast<unsigned long long>(out_of_range));
+                   static_cast<unsigned long long>(out_of_range), answer_ms);
     try {
       Message q;
       q.stage = ddsrun::kWorldStage;
@@ -87,6 +91,7 @@ struct DdsPlanner<D>::Impl {
   void setup(int robots) {
     n = robots;
     world = n;
+    if (def.launch) def.launch(n, def);
     DdsDef dd;
     dd.domain_id = def.domain_id;
     dd.local_robots = {world};
@@ -111,6 +116,7 @@ struct DdsPlanner<D>::Impl {
   }
 
   void answer(const Message& m) {
+    const auto t0 = Clock::now();
     const int r = m.sender;
     const Vec<D> a = vec_at<D>(m, 0), b = vec_at<D>(m, 3);
     const Vec<D>& self = pos[static_cast<std::size_t>(r)];  // this step's (range counts only)
@@ -136,6 +142,7 @@ struct DdsPlanner<D>::Impl {
     out.ids[5] = ddsrun::kAnswer;
     out.ids[0] = ok ? 1 : 0;
     out.ids[1] = m.ids[1];
+    answer_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     tr->send(world, r, out);
   }
 
@@ -241,6 +248,15 @@ struct DdsPlanner<D>::Impl {
     by_stage.fill(0);
     cancel_reason.clear();
 
+    if (goal != agents_goal) {
+      Message g;
+      g.stage = ddsrun::kWorldStage;
+      g.epoch = epoch;
+      g.ids[5] = ddsrun::kGoal;
+      for (int d = 0; d < D; ++d) g.values[static_cast<std::size_t>(d)] = goal[d];
+      tr->broadcast(world, g);
+      agents_goal = goal;
+    }
     for (int i = 0; i < n; ++i) {
       Message s;
       s.stage = ddsrun::kWorldStage;
@@ -329,7 +345,9 @@ DdsPlanner<D>::DdsPlanner(const PlannerDef& pdef, const RobotDef& rdef, Environm
 template <int D>
 DdsPlanner<D>::~DdsPlanner() = default;
 template <int D>
-void DdsPlanner<D>::set_heuristic(const GoalHeuristic<D>*) {}
+void DdsPlanner<D>::set_heuristic(const GoalHeuristic<D>* h) {
+  if (h != nullptr) impl_->goal = h->goal();
+}
 template <int D>
 StepPlan<D> DdsPlanner<D>::plan(std::span<const Vec<D>> pos, bool) {
   return impl_->plan(pos);

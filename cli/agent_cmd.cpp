@@ -1,5 +1,5 @@
-// ripsnav agent: one process of a DDS team (see cli/dds_mode.hpp), and the child management of
-// `ripsnav run --mode dds`.
+// ripsnav agent: one process of a DDS team (see cli/dds_mode.hpp); the world starts it
+// (cli/dds_children.cpp).
 #include "cli/dds_mode.hpp"
 
 #include <CLI/CLI.hpp>
@@ -25,78 +25,11 @@
 #ifdef RIPSNAV_HAS_DDS
 #include "coordination/dds/dds_agent_host.hpp"
 #include "coordination/dds/dds_transport.hpp"
+#include "coordination/sim_network.hpp"
 #include "coordination/world_env.hpp"
 #endif
 
 namespace ripsnav::cli {
-
-void require_dds(const char* option) {
-  if (!kHaveDds)
-    throw InputError(option, "this ripsnav was built without Cyclone DDS (RIPSNAV_WITH_DDS=OFF)");
-}
-
-std::vector<int> robots_of_process(int n, int k, int p) {
-  std::vector<int> out;
-  for (int i = p; i < n; i += k) out.push_back(i);
-  return out;
-}
-
-// ---- children -------------------------------------------------------------------------------
-
-AgentProcesses::~AgentProcesses() { stop(0); }
-
-void AgentProcesses::start(const std::vector<std::string>& args, const std::string& log_path) {
-  Child c;
-  c.index = static_cast<int>(children_.size());
-  c.pid = bench::spawn_self(args, log_path, {});
-  children_.push_back(c);
-}
-
-void AgentProcesses::reaped(Child& c, int status) {
-  c.reaped = true;
-  if (!died_.empty()) return;
-  std::string how = WIFEXITED(status) ? "exited with status " + std::to_string(WEXITSTATUS(status))
-                    : WIFSIGNALED(status) ? std::string("was killed by signal ") +
-                                                std::to_string(WTERMSIG(status))
-                                          : std::string("stopped");
-  died_ = "agent process " + std::to_string(c.index) + " (pid " + std::to_string(c.pid) + ") " + how;
-}
-
-bool AgentProcesses::poll() {
-  for (Child& c : children_) {
-    if (c.reaped) continue;
-    int status = 0;
-    const pid_t got = waitpid(c.pid, &status, WNOHANG);
-    if (got == c.pid) reaped(c, status);
-  }
-  return !died_.empty();
-}
-
-int AgentProcesses::stop(double grace_ms) {
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double, std::milli>(grace_ms);
-  for (;;) {
-    poll();
-    bool running = false;
-    for (const Child& c : children_) running = running || !c.reaped;
-    if (!running) return 0;
-    if (std::chrono::steady_clock::now() >= deadline) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  int killed = 0;
-  for (Child& c : children_) {
-    if (c.reaped) continue;
-    ::kill(c.pid, SIGKILL);
-    int status = 0;
-    pid_t got = -1;
-    do {
-      got = waitpid(c.pid, &status, 0);
-    } while (got < 0 && errno == EINTR);
-    c.reaped = true;  // SIGKILL cannot be ignored: the wait returns (or ECHILD: already gone)
-    ++killed;
-  }
-  return killed;
-}
 
 // ---- ripsnav agent ---------------------------------------------------------------------------
 
@@ -116,6 +49,9 @@ struct AgentOptions {
   std::string config;
   double window_ms = 100.0;
   std::int64_t parent_pid = 0;
+  std::optional<std::int64_t> team;  // robots of the team (events change it); default: the scenario's
+  std::string inject_delay;           // e.g. uniform:0:2 (wall ms)
+  std::string discovery = "wait";
 };
 
 #ifdef RIPSNAV_HAS_DDS
@@ -134,10 +70,11 @@ int agent_dim(const Scenario& s, const ScenarioWorld& sw, const AgentOptions& op
   // The map serves the goal heuristic only (what every robot is given); obstacles are sensed
   // through the world process.
   WorldEnvironment<D> env(world, r, R);
-  const Vec<D> goal = to_vec<D>(s.goal.position);
-  std::unique_ptr<GoalHeuristic<D>> h = s.heuristic == Heuristic::Geodesic
-                                            ? make_geodesic<D>(env, goal, {}, r)
-                                            : make_euclidean<D>(goal);
+  const GoalHeuristicFn<D> heuristic_for = [&env, &s, r](const Vec<D>& goal) {
+    return s.heuristic == Heuristic::Geodesic ? make_geodesic<D>(env, goal, {}, r)
+                                              : make_euclidean<D>(goal);
+  };
+  std::unique_ptr<GoalHeuristic<D>> h = heuristic_for(to_vec<D>(s.goal.position));
   AgentHostDef def;
   def.domain_id = opt.domain;
   def.partition = opt.partition;
@@ -154,9 +91,12 @@ int agent_dim(const Scenario& s, const ScenarioWorld& sw, const AgentOptions& op
   def.agent.robot = RobotDef{r, s.robots.max_speed};
   def.agent.latency_bound_ms = opt.window_ms;
   def.agent.hello_repeats = 1;  // the topic is reliable
+  def.wait_for_hellos = opt.discovery == "wait";
+  if (!opt.inject_delay.empty()) def.inject_delay = parse_latency(opt.inject_delay, "--dds-inject-delay");
+  def.delay_seed = s.robots.seed;
   const pid_t parent = static_cast<pid_t>(opt.parent_pid);
   def.stop = [parent] { return g_agent_stop.load() || (parent > 0 && getppid() != parent); };
-  const HostExit e = run_agent_host<D>(def, *h);
+  const HostExit e = run_agent_host<D>(def, *h, heuristic_for);
   return e == HostExit::Quit ? 0 : bench::kExitInterrupted;
 }
 #endif
@@ -171,8 +111,10 @@ int run_agent(const AgentOptions& opt) {
   }
   Scenario s = opt.scenario.empty() ? default_scenario() : load_scenario(opt.scenario);
   apply_overrides(s, opt.robots, opt.seed, opt.map_seed, std::nullopt, opt.heuristic);
-  const int team = s.robots.count > 0 ? static_cast<int>(s.robots.count)
-                                      : static_cast<int>(load_robot_positions(s).size());
+  const int team = opt.team ? static_cast<int>(*opt.team)
+                   : s.robots.count > 0 ? static_cast<int>(s.robots.count)
+                                        : static_cast<int>(load_robot_positions(s).size());
+  if (team < 1) throw InputError("--team", "expected a positive number of robots");
   bench::check_range("--processes", opt.processes, 1, 49);
   bench::check_range("--process-index", opt.process_index, 0, opt.processes - 1);
   bench::check_range("--dds-domain", opt.domain, 0, 230);
@@ -214,6 +156,12 @@ Command register_agent(CLI::App& parent) {
   app->add_option("--dds-config", opt->config, "Cyclone DDS XML config (default: built-in loopback-only)");
   app->add_option("--window-ms", opt->window_ms, "Discovery window in wall ms")->capture_default_str();
   app->add_option("--parent-pid", opt->parent_pid, "Exit when this parent process is gone");
+  app->add_option("--team", opt->team, "Robots of the team, ids 0..N-1 (default: the scenario's)");
+  app->add_option("--dds-inject-delay", opt->inject_delay,
+                  "Extra random delay per received message in wall ms: const:MS | uniform:LO:HI | exp:MEAN");
+  app->add_option("--dds-discovery", opt->discovery,
+                  "wait: the window closes once every robot in range was heard; window: wall time only")
+      ->check(CLI::IsMember({"wait", "window"}))->capture_default_str();
   return {app, [opt]() { return run_agent(*opt); }};
 }
 
