@@ -56,6 +56,7 @@ constexpr const char* kScaleHeader =
 struct NetOptions {
   std::optional<std::string> latency;
   std::optional<double> loss, dup;
+  std::optional<std::string> consensus;  // tree | flood
 };
 
 struct Fig62Options {
@@ -103,7 +104,11 @@ void check_probability(const char* option, const std::optional<double>& p) {
 // The `ripsnav run` flags of the network options; checked here so that a bad value is one error
 // before any mission starts. They mean nothing to centralized missions: an error there.
 std::vector<std::string> net_flags(const NetOptions& net, bool decentralized) {
-  const char* given = net.latency ? "--latency" : net.loss ? "--loss" : net.dup ? "--dup" : nullptr;
+  const char* given = net.latency     ? "--latency"
+                      : net.loss      ? "--loss"
+                      : net.dup       ? "--dup"
+                      : net.consensus ? "--consensus"
+                                      : nullptr;
   if (!decentralized && given)
     throw InputError(given,
                      "only with --mode decentralized (centralized missions send no messages)");
@@ -116,6 +121,7 @@ std::vector<std::string> net_flags(const NetOptions& net, bool decentralized) {
   check_probability("--dup", net.dup);
   if (net.loss) out.insert(out.end(), {"--loss", fmt(*net.loss)});
   if (net.dup) out.insert(out.end(), {"--dup", fmt(*net.dup)});
+  if (net.consensus) out.insert(out.end(), {"--consensus", *net.consensus});
   return out;
 }
 
@@ -570,6 +576,10 @@ Command register_bench(CLI::App& parent) {
                 "Decentralized: probability that a message copy is lost (run's default 0)");
   f->add_option("--dup", fig->net.dup,
                 "Decentralized: probability that a message copy arrives twice (run's default 0)");
+  f->add_option("--consensus", fig->net.consensus,
+                "Decentralized: tree (run's default) or flood (the thesis's scheme, for its "
+                "messages panel); give each its own --out")
+      ->check(CLI::IsMember({"tree", "flood"}));
   f->add_option("--heuristic", fig->heuristic, "geodesic | euclidean")
       ->check(CLI::IsMember({"geodesic", "euclidean"}))
       ->capture_default_str();

@@ -207,6 +207,8 @@ TEST_F(BenchCli, BadInputsExitTwoWithOneLine) {
       {"--mode", "both"},
       {"--loss", "0.1"},  // network flags need --mode decentralized
       {"--latency", "const:1"},
+      {"--consensus", "flood"},
+      {"--consensus", "gossip"},
   };
   for (const auto& c : cases) {
     const fs::path out = dir_ / "bad";
