@@ -249,26 +249,65 @@ void Planner<D>::degenerate_candidates(std::span<const Vec<D>> pos, int k,
   // Rings: R - delta (the thesis's distance) and, with degenerate_short_ring, half of it; each ring
   // ahead along g and (degenerate_both_ways) along -g. Sample ids: +100 behind, +200 short ring.
   std::vector<DegenerateFrontierCandidate<D>> found;
-  const auto add = [&](double delta, const DescentDirectionFn<D>& d, int offset) {
-    auto more = ripsnav::degenerate_candidates<D>(cx_, pos, k, pdef_.R, delta, key, d);
-    for (auto& dc : more) dc.key.sample += offset;
-    const std::size_t mid = found.size();
-    found.insert(found.end(), more.begin(), more.end());
-    std::inplace_merge(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(mid), found.end(),
-                       [](const auto& a, const auto& b) { return a.key < b.key; });
-  };
-  const DescentDirectionFn<D> back = [&dir](std::span<const int> ids) { return Vec<D>(-dir(ids)); };
   const double half = 0.5 * (pdef_.R + pdef_.delta);  // distance (R - delta) / 2 from the simplex
-  add(pdef_.delta, dir, 0);
-  if (pdef_.degenerate_both_ways) add(pdef_.delta, back, 100);
-  if (pdef_.degenerate_short_ring) {
-    add(half, dir, 200);
-    if (pdef_.degenerate_both_ways) add(half, back, 300);
+  if (k == 0) {
+    vertex_degenerate(pos, key, half, found);
+  } else {
+    const auto add = [&](double delta, const DescentDirectionFn<D>& d, int offset) {
+      auto more = ripsnav::degenerate_candidates<D>(cx_, pos, k, pdef_.R, delta, key, d);
+      for (auto& dc : more) dc.key.sample += offset;
+      const std::size_t mid = found.size();
+      found.insert(found.end(), more.begin(), more.end());
+      std::inplace_merge(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(mid), found.end(),
+                         [](const auto& a, const auto& b) { return a.key < b.key; });
+    };
+    const DescentDirectionFn<D> back = [&dir](std::span<const int> ids) { return Vec<D>(-dir(ids)); };
+    add(pdef_.delta, dir, 0);
+    if (pdef_.degenerate_both_ways) add(pdef_.delta, back, 100);
+    if (pdef_.degenerate_short_ring) {
+      add(half, dir, 200);
+      if (pdef_.degenerate_both_ways) add(half, back, 300);
+    }
   }
   out.clear();
   out.reserve(found.size());
   const FrontierKind kind = k == 0 ? FrontierKind::Degenerate0 : FrontierKind::Degenerate1;
   for (const auto& dc : found) out.push_back({dc.key, kind, dc.p});
+}
+
+// Vertex candidates depend only on the vertex's position and the heuristic (its value and its
+// descent there): those of robots that did not move are kept from earlier steps (at 10k robots,
+// generating them all was most of a step once the band gathers near the goal). The union is
+// sorted by key, the same total order as the per-ring merge it replaces.
+template <int D>
+void Planner<D>::vertex_degenerate(std::span<const Vec<D>> pos, const PointKeyFn<D>& key, double half,
+                                   std::vector<DegenerateFrontierCandidate<D>>& found) {
+  const auto n = pos.size();
+  if (deg_of_ != h_ || deg_cache_.size() != n) {
+    deg_cache_.assign(n, {});
+    deg_pos_.assign(n, Vec<D>::Constant(std::numeric_limits<double>::quiet_NaN()));
+    deg_of_ = h_;
+  }
+  const PlannerDef& d = pdef_;
+#pragma omp parallel for schedule(dynamic, 64) if (n > kParallelEdges)
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+    const auto v = static_cast<std::size_t>(i);
+    if (deg_pos_[v] == pos[v]) continue;  // NaN never equals: computed once
+    auto& c = deg_cache_[v];
+    c.clear();
+    const Vec<D> g = h_->descent(pos[v]);
+    const int id = static_cast<int>(i);
+    vertex_degenerate_candidates<D>(id, pos[v], g, d.R, d.delta, key, 0, c);
+    if (d.degenerate_both_ways) vertex_degenerate_candidates<D>(id, pos[v], Vec<D>(-g), d.R, d.delta, key, 100, c);
+    if (d.degenerate_short_ring) {
+      vertex_degenerate_candidates<D>(id, pos[v], g, d.R, half, key, 200, c);
+      if (d.degenerate_both_ways) vertex_degenerate_candidates<D>(id, pos[v], Vec<D>(-g), d.R, half, key, 300, c);
+    }
+    deg_pos_[v] = pos[v];
+  }
+  found.clear();
+  for (const auto& c : deg_cache_) found.insert(found.end(), c.begin(), c.end());
+  std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
 }
 
 template <int D>

@@ -16,6 +16,7 @@
 #include "coordination/defs.hpp"
 #include "coordination/environment.hpp"
 #include "coordination/heuristic.hpp"
+#include "topology/degenerate.hpp"
 #include "coordination/move.hpp"
 #include "topology/fences.hpp"
 #include "topology/graph.hpp"
@@ -114,6 +115,7 @@ class Planner final : public StepPlanner<D> {
   void set_heuristic(const GoalHeuristic<D>* h) override {
     h_ = h;
     hk_of_ = nullptr;  // recompute every robot's value next step
+    deg_of_ = nullptr;
   }
 
   // Plans one step on `pos`. With record, every examined candidate is kept with its reason.
@@ -137,6 +139,8 @@ class Planner final : public StepPlanner<D> {
   void classify_edges(std::span<const Vec<D>> pos);
   void fence_candidates(std::span<const Vec<D>> pos, std::vector<Candidate>& out, int& nf);
   void degenerate_candidates(std::span<const Vec<D>> pos, int k, std::vector<Candidate>& out);
+  void vertex_degenerate(std::span<const Vec<D>> pos, const PointKeyFn<D>& key, double half,
+                         std::vector<DegenerateFrontierCandidate<D>>& found);
   Reject feasible(std::span<const Vec<D>> pos, const Candidate& c, std::vector<int>& viewers) const;
   Reject find_tail(std::span<const Vec<D>> pos, const Candidate& c, const std::vector<int>& viewers,
                    StepPlan<D>& plan);
@@ -168,6 +172,10 @@ class Planner final : public StepPlanner<D> {
   std::vector<double> comp_best_;  // per motion component: best possible tail heuristic
   std::vector<double> hk_;
   const GoalHeuristic<D>* hk_of_ = nullptr;  // the heuristic hk_ was computed with
+  // Vertex degenerate candidates per robot, and the position and heuristic they were made for.
+  std::vector<std::vector<DegenerateFrontierCandidate<D>>> deg_cache_;
+  std::vector<Vec<D>> deg_pos_;
+  const GoalHeuristic<D>* deg_of_ = nullptr;
   PointGrid<D> bodies_;
   HopTree tree_;
   std::vector<int> leaves_;

@@ -66,6 +66,17 @@ std::vector<DegenerateFrontierCandidate<D>> degenerate_candidates(
 }
 
 template <int D>
+void vertex_degenerate_candidates(int v, const Vec<D>& p, const Vec<D>& g, double R, double delta,
+                                  const PointKeyFn<D>& key, int sample_offset,
+                                  std::vector<DegenerateFrontierCandidate<D>>& out) {
+  const std::size_t first = out.size();
+  const std::array<int, 1> simplex{v};
+  append_keyed<D>(degenerate_vertex_candidates<D>(p, g, Vec<D>(p + g), R, delta), simplex,
+                  static_cast<std::int8_t>(D - 1), key, out);
+  for (std::size_t i = first; i < out.size(); ++i) out[i].key.sample += sample_offset;
+}
+
+template <int D>
 DescentDirectionFn<D> euclidean_descent(std::span<const Vec<D>> pts, const Vec<D>& goal) {
   return [pts, goal](std::span<const int> s) -> Vec<D> {
     if (s.size() == 1) return goal - pts[s[0]];
@@ -85,6 +96,12 @@ template std::vector<DegenerateFrontierCandidate<2>> degenerate_candidates<2>(
 template std::vector<DegenerateFrontierCandidate<3>> degenerate_candidates<3>(
     const RipsComplex<3>&, std::span<const Vec<3>>, int, double, double, const PointKeyFn<3>&,
     const DescentDirectionFn<3>&);
+template void vertex_degenerate_candidates<2>(int, const Vec<2>&, const Vec<2>&, double, double,
+                                              const PointKeyFn<2>&, int,
+                                              std::vector<DegenerateFrontierCandidate<2>>&);
+template void vertex_degenerate_candidates<3>(int, const Vec<3>&, const Vec<3>&, double, double,
+                                              const PointKeyFn<3>&, int,
+                                              std::vector<DegenerateFrontierCandidate<3>>&);
 template DescentDirectionFn<2> euclidean_descent<2>(std::span<const Vec<2>>, const Vec<2>&);
 template DescentDirectionFn<3> euclidean_descent<3>(std::span<const Vec<3>>, const Vec<3>&);
 template PointKeyFn<2> euclidean_key<2>(const Vec<2>&);

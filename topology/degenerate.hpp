@@ -45,6 +45,15 @@ std::vector<DegenerateFrontierCandidate<D>> degenerate_candidates(const RipsComp
 
 // Euclidean descent towards goal: goal - p for a vertex, goal - midpoint for an edge. Keeps a
 // view of pts, which must outlive the returned function.
+// The degenerate-(d-2) candidates of one vertex v at p (k = 0), keyed, in generation order, with
+// `sample_offset` added to their sample ids: what degenerate_candidates(cx, pts, 0, ...) yields
+// for v (before sorting) when dir({v}) == g. For callers that keep the candidates of vertices
+// that did not move.
+template <int D>
+void vertex_degenerate_candidates(int v, const Vec<D>& p, const Vec<D>& g, double R, double delta,
+                                  const PointKeyFn<D>& key, int sample_offset,
+                                  std::vector<DegenerateFrontierCandidate<D>>& out);
+
 template <int D>
 DescentDirectionFn<D> euclidean_descent(std::span<const Vec<D>> pts, const Vec<D>& goal);
 

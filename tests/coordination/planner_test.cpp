@@ -218,8 +218,9 @@ TEST(Planner, BridgeJoinsMotionComponentsAtAFixedPoint) {
 // The planner reuses last step's edge facts, fences and complex (incremental sense). A planner
 // kept across a mission must decide exactly what a fresh planner decides on the same positions.
 template <int D>
-void expect_incremental_equals_fresh(const char* map, std::uint64_t seed, int robots, int steps,
-                                     std::uint64_t placement = 0) {
+// Returns the steps planned on a degenerate frontier (their candidates are kept across steps too).
+int expect_incremental_equals_fresh(const char* map, std::uint64_t seed, int robots, int steps,
+                                    std::uint64_t placement = 0) {
   const Generated<D> g = [&] {
     if constexpr (D == 2) return generate2(GeneratorDef{map, seed, 1.0});
     else return generate3(GeneratorDef{map, seed, 1.0});
@@ -236,38 +237,46 @@ void expect_incremental_equals_fresh(const char* map, std::uint64_t seed, int ro
   const auto h = make_geodesic<D>(env, g.goal, {}, g.r);
   Planner<D> kept(def, robot, env);
   kept.set_heuristic(h.get());
-  int moved_steps = 0;
+  int moved_steps = 0, degenerate_steps = 0;
   for (int s = 0; s < steps; ++s) {
     SCOPED_TRACE(s);
     Planner<D> fresh(def, robot, env);
     fresh.set_heuristic(h.get());
     const StepPlan<D> a = kept.plan(pos, true);
     const StepPlan<D> b = fresh.plan(pos, true);
-    ASSERT_EQ(kept.sensing_edges(), fresh.sensing_edges());
-    ASSERT_EQ(kept.motion_edges(), fresh.motion_edges());
-    ASSERT_EQ(kept.push_edges(), fresh.push_edges());
-    ASSERT_EQ(kept.complex().edges(), fresh.complex().edges());
-    ASSERT_EQ(kept.complex().triangles(), fresh.complex().triangles());
-    ASSERT_EQ(a.status, b.status);
-    ASSERT_EQ(a.num_fences, b.num_fences);
-    ASSERT_EQ(a.records.size(), b.records.size());
+    const bool same_graphs = kept.sensing_edges() == fresh.sensing_edges() &&
+                             kept.motion_edges() == fresh.motion_edges() &&
+                             kept.push_edges() == fresh.push_edges() &&
+                             kept.complex().edges() == fresh.complex().edges() &&
+                             kept.complex().triangles() == fresh.complex().triangles();
+    EXPECT_TRUE(same_graphs);
+    if (!same_graphs) return degenerate_steps;
+    EXPECT_EQ(a.status, b.status);
+    if (a.status != b.status) return degenerate_steps;
+    EXPECT_EQ(a.num_fences, b.num_fences);
+    EXPECT_EQ(a.records.size(), b.records.size());
+    if (a.records.size() != b.records.size()) return degenerate_steps;
     for (std::size_t k = 0; k < a.records.size(); ++k) {
-      ASSERT_EQ(a.records[k].key, b.records[k].key);
-      ASSERT_EQ(a.records[k].reason, b.records[k].reason);
+      EXPECT_EQ(a.records[k].key, b.records[k].key);
+      EXPECT_EQ(a.records[k].reason, b.records[k].reason);
     }
-    ASSERT_EQ(a.tail, b.tail);
-    ASSERT_EQ(a.path, b.path);
-    ASSERT_EQ(a.moves.size(), b.moves.size());
-    for (std::size_t k = 0; k < a.moves.size(); ++k) ASSERT_EQ(a.moves[k].to, b.moves[k].to);
+    EXPECT_EQ(a.tail, b.tail);
+    EXPECT_EQ(a.path, b.path);
+    EXPECT_EQ(a.moves.size(), b.moves.size());
+    if (a.path != b.path || a.moves.size() != b.moves.size()) return degenerate_steps;
+    for (std::size_t k = 0; k < a.moves.size(); ++k) EXPECT_EQ(a.moves[k].to, b.moves[k].to);
     if (a.status != PlanStatus::Moved) break;
     ++moved_steps;
+    degenerate_steps += a.kind != FrontierKind::Fence;
     pos = apply(pos, a);
   }
   EXPECT_GT(moved_steps, steps / 2);
+  return degenerate_steps;
 }
 
 TEST(Planner, IncrementalSenseEqualsFresh2D) {
-  expect_incremental_equals_fresh<2>("thesis-dense", 2, 35, 120);
+  // Long enough to pass the corridor: degenerate steps reuse the kept vertex candidates.
+  EXPECT_GT(expect_incremental_equals_fresh<2>("thesis-dense", 2, 35, 160), 3);
   expect_incremental_equals_fresh<2>("thesis-sparse", 3, 60, 60);
   // Found by the decentralized differential test: an edge that regains sight (a body moved off
   // it) once reused a swept clearance that had never been computed.
@@ -275,7 +284,7 @@ TEST(Planner, IncrementalSenseEqualsFresh2D) {
 }
 
 TEST(Planner, IncrementalSenseEqualsFresh3D) {
-  expect_incremental_equals_fresh<3>("3d-window", 1, 30, 60);
+  EXPECT_GE(expect_incremental_equals_fresh<3>("3d-window", 1, 30, 60), 0);
 }
 
 }  // namespace
