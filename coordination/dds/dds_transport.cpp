@@ -5,10 +5,12 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -120,9 +122,91 @@ void drop_inherited_uri() {
   ::unsetenv("CYCLONEDDS_URI");
 }
 
+// Cyclone reports why a domain cannot be created only in its log (dds_create_domain returns a
+// bare DDS_RETCODE_ERROR). While one is created, its log lines are captured instead of printed,
+// so that the failure becomes one line of ours; on success they are printed as Cyclone would.
+// The sink is process-wide: lines of other domains' threads in that window are captured (and
+// printed) too. Called with the registry lock held, so captures never nest.
+class LogCapture {
+ public:
+  LogCapture() { dds_set_log_sink(&LogCapture::sink, this); }
+  ~LogCapture() { dds_set_log_sink(nullptr, nullptr); }
+  LogCapture(const LogCapture&) = delete;
+  LogCapture& operator=(const LogCapture&) = delete;
+  // The captured lines (trailing white space removed); restores the default sink first.
+  std::vector<std::string> finish() {
+    dds_set_log_sink(nullptr, nullptr);  // synchronous: no callback runs after this
+    return std::move(lines_);
+  }
+
+ private:
+  static void sink(void* self, const dds_log_data_t* d) {
+    std::string line(d->message, d->size);
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+    auto* c = static_cast<LogCapture*>(self);
+    std::lock_guard lock(c->mu_);
+    c->lines_.push_back(std::move(line));
+  }
+  std::mutex mu_;
+  std::vector<std::string> lines_;
+};
+
+// "config: ... (CYCLONEDDS_URI+0 line 1)": Cyclone names the XML it was given after the
+// environment variable even when it came from dds_create_domain (here: the file's text).
+std::string tidy_cyclone_line(std::string line) {
+  const std::string uri = "CYCLONEDDS_URI+0 line";
+  if (auto at = line.find(uri); at != std::string::npos) line.replace(at, uri.size(), "line");
+  return line;
+}
+
+// The one-line reason a dds_create_domain failed, from Cyclone's log lines.
+[[noreturn]] void throw_domain_error(int domain_id, int max_participants,
+                                     const std::string& source, dds_return_t rc,
+                                     const std::vector<std::string>& log) {
+  const std::string file = source.empty() ? "built-in DDS config" : source;
+  const std::string domain = "DDS domain " + std::to_string(domain_id);
+  for (const std::string& l : log) {
+    // A fixed <ParticipantIndex> whose unicast ports another socket of this host holds.
+    int d = 0, index = 0;
+    unsigned disc = 0, data = 0;
+    const auto at = l.find("failed to create unicast sockets for domain");
+    if (at != std::string::npos &&
+        std::sscanf(l.c_str() + at,
+                    "failed to create unicast sockets for domain %d participant index %d "
+                    "(ports %u, %u)",
+                    &d, &index, &disc, &data) == 4)
+      throw InputError(file, domain + ": participant index " + std::to_string(index) +
+                                 " is already in use on this host (UDP port " +
+                                 std::to_string(disc) + " or " + std::to_string(data) +
+                                 " is bound by another process, e.g. a DDS participant with the "
+                                 "same fixed <ParticipantIndex>); use another index, "
+                                 "<ParticipantIndex>auto</ParticipantIndex> or another domain");
+    // ParticipantIndex auto, and every index up to MaxAutoParticipantIndex is taken.
+    if (l.find("Failed to find a free participant index") != std::string::npos) {
+      const std::string range =
+          source.empty() ? " (0 .. " + std::to_string(max_participants) + ", UDP ports " +
+                               std::to_string(7410 + 250 * domain_id) + " .. " +
+                               std::to_string(7411 + 250 * domain_id + 2 * max_participants) + ")"
+                         : " up to its MaxAutoParticipantIndex";
+      throw InputError(file, domain + ": no free participant index" + range +
+                                 ": all are in use on this host (other DDS processes of this "
+                                 "domain, or other programs on those ports); stop them, or use "
+                                 "another domain or more participants");
+    }
+  }
+  std::string why;  // Cyclone's own explanation, e.g. an unknown element
+  for (const std::string& l : log) why += (why.empty() ? "" : "; ") + tidy_cyclone_line(l);
+  if (why.empty()) why = dds_strretcode(rc);
+  if (source.empty())
+    throw DdsError("dds_create_domain(" + std::to_string(domain_id) +
+                   ") with the built-in loopback config: " + why);
+  throw InputError(source, "Cyclone DDS rejected this configuration for " + domain + " (" + why +
+                               ")");
+}
+
 // `source` names the config in errors: the file, or empty for the built-in one.
 std::shared_ptr<Domain> acquire_domain(int domain_id, const std::string& config,
-                                       const std::string& source) {
+                                       const std::string& source, int max_participants) {
   std::lock_guard lock(g_domains_mu);
   drop_inherited_uri();
   if (auto d = g_domains[domain_id].lock()) {
@@ -135,14 +219,11 @@ std::shared_ptr<Domain> acquire_domain(int domain_id, const std::string& config,
   }
   // Must come before any participant: a participant of a domain that does not exist yet makes
   // Cyclone create it implicitly with its default config, on every interface.
+  LogCapture capture;
   const dds_entity_t h = dds_create_domain(domain_id, config.c_str());
-  if (h < 0) {
-    if (source.empty())
-      throw DdsError("dds_create_domain(" + std::to_string(domain_id) +
-                     ") with the built-in loopback config: " + dds_strretcode(h));
-    throw InputError(source, std::string("Cyclone DDS rejected this configuration (") +
-                                 dds_strretcode(h) + "; its log line above names the element)");
-  }
+  const std::vector<std::string> log = capture.finish();
+  if (h < 0) throw_domain_error(domain_id, max_participants, source, h, log);
+  for (const std::string& l : log) std::fprintf(stderr, "%s\n", l.c_str());
   auto d = std::make_shared<Domain>();
   d->handle = Entity(h, "dds_create_domain");
   d->config = config;
@@ -184,6 +265,9 @@ struct DdsTransport::Impl {
   Entity participant;
   dds_entity_t msg_writer = 0, msg_reader = 0, state_writer = 0, state_reader = 0;
   dds_entity_t waitset = 0;
+  // Readers of the built-in DCPSPublication / DCPSSubscription topics, created at the first
+  // readiness timeout (they are filled from what discovery knows already).
+  dds_entity_t pub_info = 0, sub_info = 0;
   std::vector<char> local;  // [robot] hosted here
   std::vector<Handler> handlers;
   std::vector<std::optional<Vec3>> pos;
@@ -204,6 +288,7 @@ struct DdsTransport::Impl {
   std::size_t take_messages(std::size_t max_samples, std::size_t& delivered);
   void deliver(const ripsnav_dds_Msg& s, std::size_t& delivered);
   void deliver_to(int robot, const ripsnav_dds_Msg& s, std::size_t& delivered);
+  std::vector<std::string> foreign_types();
 };
 
 DdsTransport::DdsTransport(const DdsDef& def) : impl_(std::make_unique<Impl>()) {
@@ -233,7 +318,7 @@ DdsTransport::DdsTransport(const DdsDef& def) : impl_(std::make_unique<Impl>()) 
     I.config = read_config_file(def.config_file);
     source = def.config_file;
   }
-  I.domain = acquire_domain(def.domain_id, I.config, source);
+  I.domain = acquire_domain(def.domain_id, I.config, source, def.max_participants);
   I.participant =
       Entity(dds_create_participant(def.domain_id, nullptr, nullptr), "dds_create_participant");
   const dds_entity_t p = I.participant.get();
@@ -458,9 +543,79 @@ WaitStatus DdsTransport::wait_for_transports(int transports, double timeout_ms) 
     if (pm.current_count >= need && ps.current_count >= need && sm.current_count >= need &&
         ss.current_count >= need)
       return WaitStatus::Ready;
-    if (std::chrono::steady_clock::now() >= deadline) return WaitStatus::Timeout;
+    if (std::chrono::steady_clock::now() >= deadline) {
+      // Endpoints on our topics in our partition with another type never match: say so.
+      const std::vector<std::string> foreign = I.foreign_types();
+      if (foreign.empty()) return WaitStatus::Timeout;
+      const std::uint32_t matched =
+          std::min({pm.current_count, ps.current_count, sm.current_count, ss.current_count});
+      std::string what;
+      for (const std::string& f : foreign) what += (what.empty() ? "" : "; ") + f;
+      throw InputError("DDS domain " + std::to_string(I.def.domain_id),
+                       "no peer with the ripsnav message types matched within " +
+                           std::to_string(static_cast<long long>(timeout_ms)) + " ms (" +
+                           std::to_string(matched) + " of " + std::to_string(need) +
+                           " transports, this one included, in partition '" + I.def.partition +
+                           "'): " + what + " (a program built from another IDL?)");
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+}
+
+std::vector<std::string> DdsTransport::Impl::foreign_types() {
+  const dds_entity_t p = participant.get();
+  if (pub_info == 0)
+    pub_info = check(dds_create_reader(p, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
+                     "dds_create_reader(DCPSPublication)");
+  if (sub_info == 0)
+    sub_info = check(dds_create_reader(p, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr),
+                     "dds_create_reader(DCPSSubscription)");
+  const std::pair<const char*, const char*> ours[] = {
+      {kMsgTopic, ripsnav_dds_Msg_desc.m_typename},
+      {kStateTopic, ripsnav_dds_RobotState_desc.m_typename}};
+  // "topic T: type 'X' instead of 'Y' (n writers, m readers)", one entry per topic and type.
+  std::map<std::pair<std::string, std::string>, std::pair<int, int>> seen;
+  for (const dds_entity_t r : {pub_info, sub_info}) {
+    constexpr std::size_t kMax = 256;
+    std::array<void*, kMax> samples{};  // null: loaned samples
+    std::array<dds_sample_info_t, kMax> info{};
+    const dds_return_t n = check(dds_read(r, samples.data(), info.data(), kMax, kMax),
+                                 "dds_read(built-in endpoints)");
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!info[static_cast<std::size_t>(i)].valid_data) continue;
+      const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[static_cast<std::size_t>(i)]);
+      if (e->topic_name == nullptr || e->type_name == nullptr) continue;
+      const char* want = nullptr;
+      for (const auto& [topic, type] : ours)
+        if (std::strcmp(e->topic_name, topic) == 0) want = type;
+      if (want == nullptr || std::strcmp(e->type_name, want) == 0) continue;
+      // Only endpoints that would be our peers: in our partition (exact name).
+      uint32_t np = 0;
+      char** ps = nullptr;
+      bool ours_partition = false;
+      if (e->qos != nullptr && dds_qget_partition(e->qos, &np, &ps)) {
+        for (uint32_t k = 0; k < np; ++k) {
+          ours_partition = ours_partition || def.partition == ps[k];
+          dds_free(ps[k]);
+        }
+        dds_free(ps);
+      }
+      if (!ours_partition) continue;
+      auto& [writers, readers] = seen[{e->topic_name, e->type_name}];
+      ++(r == pub_info ? writers : readers);
+    }
+    if (n > 0) dds_return_loan(r, samples.data(), n);
+  }
+  std::vector<std::string> out;
+  for (const auto& [key, count] : seen) {
+    const char* want = std::strcmp(key.first.c_str(), kMsgTopic) == 0
+                           ? ripsnav_dds_Msg_desc.m_typename
+                           : ripsnav_dds_RobotState_desc.m_typename;
+    out.push_back("topic " + key.first + " has type '" + key.second + "' instead of '" + want +
+                  "' (" + std::to_string(count.first) + " writer(s), " +
+                  std::to_string(count.second) + " reader(s))");
+  }
+  return out;
 }
 
 WaitStatus DdsTransport::flush(double timeout_ms) {

@@ -2,21 +2,86 @@
 //   dds_transport_peer DOMAIN PARTITION
 // Exit codes: 0 done, 2 usage, 3 process A never appeared, 4 no kQuit within the deadline,
 // 5 an exception (its text on stderr).
+//   dds_transport_peer DOMAIN PARTITION --foreign-type
+// Instead, a program with another IDL: a bare Cyclone participant (built-in loopback config)
+// with a writer and a reader on "rt/ripsnav/msg" in PARTITION, but of the type RobotState. It
+// prints "seen" once it has discovered a writer of ripsnav::dds::Msg on that topic (in any
+// partition), then idles until killed (exit 6 after 25 s; 7 when a Cyclone call fails).
+#include <dds/dds.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <string>
+#include <thread>
 
 #include "coordination/dds/dds_transport.hpp"
 #include "tests/coordination/dds_test_protocol.hpp"
 
+// The transport's generated descriptor (ripsnav_msgs.idl, compiled into ripsnav::dds): the
+// foreign program publishes this type under the message topic's name.
+extern "C" const dds_topic_descriptor_t ripsnav_dds_RobotState_desc;
+
 using namespace ripsnav;
 using namespace ripsnav::ddstest;
 
+namespace {
+
+int foreign_type(int domain, const char* partition) {
+  auto ok = [](dds_return_t rc, const char* what) {
+    if (rc < 0) {
+      std::fprintf(stderr, "dds_transport_peer: %s: %s\n", what, dds_strretcode(rc));
+      std::exit(7);
+    }
+    return rc;
+  };
+  const std::string config = dds_loopback_config(8);
+  ok(dds_create_domain(domain, config.c_str()), "dds_create_domain");
+  const dds_entity_t p = ok(dds_create_participant(domain, nullptr, nullptr), "participant");
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_partition1(q, partition);
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  const dds_entity_t pub = ok(dds_create_publisher(p, q, nullptr), "publisher");
+  const dds_entity_t sub = ok(dds_create_subscriber(p, q, nullptr), "subscriber");
+  const dds_entity_t t =
+      ok(dds_create_topic(p, &ripsnav_dds_RobotState_desc, "rt/ripsnav/msg", q, nullptr), "topic");
+  ok(dds_create_writer(pub, t, q, nullptr), "writer");
+  ok(dds_create_reader(sub, t, q, nullptr), "reader");
+  dds_delete_qos(q);
+  const dds_entity_t pubs =
+      ok(dds_create_reader(p, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr), "builtin");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(25);
+  bool seen = false;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (!seen) {
+      void* samples[64] = {};
+      dds_sample_info_t info[64];
+      const dds_return_t n = ok(dds_read(pubs, samples, info, 64, 64), "dds_read");
+      for (dds_return_t i = 0; i < n; ++i) {
+        const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+        seen = seen || (info[i].valid_data && std::strcmp(e->topic_name, "rt/ripsnav/msg") == 0 &&
+                        std::strcmp(e->type_name, "ripsnav::dds::Msg") == 0);
+      }
+      if (n > 0) dds_return_loan(pubs, samples, n);
+      if (seen) {
+        std::printf("seen\n");
+        std::fflush(stdout);
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return 6;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (argc == 4 && std::strcmp(argv[3], "--foreign-type") == 0)
+    return foreign_type(std::atoi(argv[1]), argv[2]);
   if (argc != 3) {
-    std::fprintf(stderr, "usage: dds_transport_peer DOMAIN PARTITION\n");
+    std::fprintf(stderr, "usage: dds_transport_peer DOMAIN PARTITION [--foreign-type]\n");
     return 2;
   }
   try {

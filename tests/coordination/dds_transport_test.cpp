@@ -1,7 +1,8 @@
 // DdsTransport over Cyclone DDS on loopback: the wire fields survive DDS bit for bit (two
 // transports in one process), a second process (dds_transport_peer) exchanging unicasts,
 // broadcasts, range-filtered samples and 10,000-message bursts both ways without loss, bad
-// configurations, a peer that never appears, and an inherited CYCLONEDDS_URI.
+// configurations (a bad file, a participant index or port already in use, a topic of ours with
+// another type), a peer that never appears, and an inherited CYCLONEDDS_URI.
 //
 // Isolation: every test has its own DDS domain (base + index, spread by the pid so concurrent
 // ctest runs differ) and its own partition (pid + test name), so even two runs that land on one
@@ -10,9 +11,11 @@
 // Either way the transport's built-in config keeps traffic on 127.0.0.1.
 #include "coordination/dds/dds_transport.hpp"
 
+#include <arpa/inet.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <net/if.h>
+#include <netinet/in.h>
 #include <sched.h>
 #include <signal.h>
 #include <spawn.h>
@@ -24,6 +27,7 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -32,6 +36,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -48,7 +53,8 @@ namespace {
 using namespace ddstest;
 using Clock = std::chrono::steady_clock;
 
-// Domain ids 0 .. 230; each test passes its own index (0 .. 7).
+// Domain ids 0 .. 230; each test passes its own index (0 .. 7; 6 and 7: the port clash and the
+// foreign type).
 int test_domain(int index) {
   constexpr int kTests = 8, kBase = 3;
   return kBase + static_cast<int>(::getpid() % 28) * kTests + index;  // at most 3 + 27*8 + 7 = 226
@@ -189,13 +195,15 @@ bool enter_loopback_netns() {
 // The peer process; killed on scope exit if it is still running (a failed ASSERT returns early).
 class Peer {
  public:
-  Peer(int domain, const std::string& partition, const std::filesystem::path& dir)
+  Peer(int domain, const std::string& partition, const std::filesystem::path& dir,
+       const std::vector<std::string>& extra = {})
       : out_((dir / "peer_stdout.txt").string()), err_((dir / "peer_stderr.txt").string()) {
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
     posix_spawn_file_actions_addopen(&fa, 2, err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
     std::vector<std::string> args = {RIPSNAV_DDS_PEER, std::to_string(domain), partition};
+    args.insert(args.end(), extra.begin(), extra.end());
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -225,6 +233,15 @@ class Peer {
     return -1;
   }
   std::string out() const { return slurp(out_); }
+  // Waits up to `seconds` for `text` on its stdout.
+  bool wait_for_output(const std::string& text, double seconds) const {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+    while (out().find(text) == std::string::npos) {
+      if (Clock::now() > deadline) return false;
+      ::usleep(10000);
+    }
+    return true;
+  }
   std::string err() const { return slurp(err_); }
 
  private:
@@ -425,6 +442,121 @@ TEST(DdsTransport, MissingPeerTimesOut) {
   t.poll(50);
   EXPECT_EQ(heard, 0);
   EXPECT_EQ(t.counters().taken, 1u);
+}
+
+// Holds UDP 127.0.0.1:port as another program would (no SO_REUSEADDR). held(): bound here, or
+// already bound by someone else (then the port is in use all the same).
+class UdpPortHolder {
+ public:
+  explicit UdpPortHolder(int port) : fd_(::socket(AF_INET, SOCK_DGRAM, 0)) {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    held_ = fd_ >= 0 && (::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 ||
+                         errno == EADDRINUSE);
+  }
+  ~UdpPortHolder() { release(); }
+  UdpPortHolder(const UdpPortHolder&) = delete;
+  UdpPortHolder& operator=(const UdpPortHolder&) = delete;
+  bool held() const { return held_; }
+  void release() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+
+ private:
+  int fd_;
+  bool held_ = false;
+};
+
+TEST(DdsTransport, PortClashNamesTheIndexTheDomainAndTheConfig) {
+  const auto dir = scratch("port_clash");
+  DdsDef def = make_def(6, {0}, 1);
+  const std::string domain = "DDS domain " + std::to_string(def.domain_id);
+  // Cyclone's ports for participant index i: discovery 7400 + 250 d + 10 + 2 i, data one above.
+  const int base = 7410 + 250 * def.domain_id;
+
+  // A config file that pins participant index 0, whose discovery port another socket holds.
+  std::string xml = dds_loopback_config(4);
+  const std::string kAuto = "<ParticipantIndex>auto</ParticipantIndex>";
+  ASSERT_NE(xml.find(kAuto), std::string::npos);
+  xml.replace(xml.find(kAuto), kAuto.size(), "<ParticipantIndex>0</ParticipantIndex>");
+  def.config_file = (dir / "pinned.xml").string();
+  std::ofstream(def.config_file) << xml;
+  auto index0 = std::make_unique<UdpPortHolder>(base);
+  ASSERT_TRUE(index0->held());
+  ::testing::internal::CaptureStderr();  // the error is ours alone: Cyclone's log line is in it
+  try {
+    DdsTransport t(def);
+    ADD_FAILURE() << "no error for a participant index whose port is in use";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file, def.config_file);
+    EXPECT_NE(e.message.find(domain + ": participant index 0 is already in use on this host (UDP "
+                                      "port " +
+                             std::to_string(base) + " or " + std::to_string(base + 1)),
+              std::string::npos)
+        << e.what();
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+
+  // The built-in config (participant index auto, 0 .. max_participants) with every index taken.
+  DdsDef autodef = make_def(6, {0}, 1);
+  autodef.max_participants = 1;
+  UdpPortHolder index1(base + 2);
+  ASSERT_TRUE(index1.held());
+  try {
+    DdsTransport t(autodef);
+    ADD_FAILURE() << "no error when every participant index is in use";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file, "built-in DDS config");
+    EXPECT_NE(e.message.find(domain + ": no free participant index (0 .. 1, UDP ports " +
+                             std::to_string(base) + " .. " + std::to_string(base + 3) + ")"),
+              std::string::npos)
+        << e.what();
+  }
+
+  // The clash was the only problem: with the port free again, the pinned config works.
+  index0.reset();
+  DdsTransport t(def);
+  EXPECT_EQ(t.wait_for_transports(1, 3000), WaitStatus::Ready);
+}
+
+TEST(DdsTransport, TopicOfAnotherTypeIsNamedWhenNoPeerMatches) {
+  DdsTransport t(make_def(7, {0}, 2));
+  const DdsDef& def = t.def();
+  // A program with another IDL on our topic name, first in another partition: not a would-be
+  // peer, so only the plain timeout. "seen": it has discovered our writer (and we, most likely,
+  // its endpoints; if not, the next check fails rather than passes).
+  Peer elsewhere(def.domain_id, def.partition + "-other", scratch("foreign_elsewhere"),
+                 {"--foreign-type"});
+  ASSERT_TRUE(elsewhere.started());
+  ASSERT_TRUE(elsewhere.wait_for_output("seen", 15)) << elsewhere.err();
+  EXPECT_EQ(t.wait_for_transports(2, 1000), WaitStatus::Timeout);
+
+  // In our partition: the wait still ends at its timeout, now with the reason.
+  Peer foreign(def.domain_id, def.partition, scratch("foreign_type"), {"--foreign-type"});
+  ASSERT_TRUE(foreign.started());
+  ASSERT_TRUE(foreign.wait_for_output("seen", 15)) << foreign.err();
+  try {
+    t.wait_for_transports(2, 3000);
+    ADD_FAILURE() << "no error for a topic of ours with another type";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file, "DDS domain " + std::to_string(def.domain_id));
+    EXPECT_NE(e.message.find("no peer with the ripsnav message types matched within 3000 ms (1 of "
+                             "2 transports, this one included, in partition '" +
+                             def.partition + "')"),
+              std::string::npos)
+        << e.what();
+    // Only the endpoints in our partition: one writer and one reader.
+    EXPECT_NE(e.message.find("topic rt/ripsnav/msg has type 'ripsnav::dds::RobotState' instead "
+                             "of 'ripsnav::dds::Msg' (1 writer(s), 1 reader(s))"),
+              std::string::npos)
+        << e.what();
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(t.wait_for_transports(1, 3000), WaitStatus::Ready);  // itself still works
 }
 
 // ---- (d) inherited CYCLONEDDS_URI --------------------------------------------------------------
