@@ -80,7 +80,11 @@ struct DdsCounters {
 class DdsTransport final : public Transport {
  public:
   // Asserts a valid def. Throws InputError(config_file, ...) for an unreadable or rejected
-  // config file and DdsError when Cyclone cannot create an entity.
+  // config file (with Cyclone's reason in the one line), InputError(config_file or "built-in
+  // DDS config", "DDS domain D: participant index I is already in use ...") when the unicast
+  // ports of a fixed ParticipantIndex are bound by another socket of this host (or "no free
+  // participant index" when auto finds none up to its maximum), and DdsError when Cyclone
+  // cannot create an entity.
   explicit DdsTransport(const DdsDef& def);
   ~DdsTransport() override;
   DdsTransport(const DdsTransport&) = delete;
@@ -108,6 +112,10 @@ class DdsTransport final : public Transport {
   std::size_t poll(double timeout_ms, std::size_t max_samples = 4096);
   // Waits until `transports` DdsTransports of this team (this one included) have matched both
   // topics in both directions; samples written before a match are not delivered to that reader.
+  // At the timeout, if endpoints in this partition use one of our topic names with another type
+  // name (a program built from another IDL: they never match), throws InputError("DDS domain D",
+  // "no peer with the ripsnav message types matched within T ms ...: topic T has type 'X'
+  // instead of 'Y' (n writer(s), m reader(s)) ...") instead of returning Timeout.
   WaitStatus wait_for_transports(int transports, double timeout_ms);
   // Waits until every reader matched so far acknowledged everything written (before exiting).
   WaitStatus flush(double timeout_ms);
