@@ -54,10 +54,11 @@ using namespace ddstest;
 using Clock = std::chrono::steady_clock;
 
 // Domain ids 0 .. 230; each test passes its own index (0 .. 7; 6 and 7: the port clash and the
-// foreign type).
+// foreign type). 60 and up: the CLI tests (dds_run_cli_test.cpp) use fixed domains 41 .. 51, and
+// ctest runs both executables at once (the port-clash test holds real ports of its domain).
 int test_domain(int index) {
-  constexpr int kTests = 8, kBase = 3;
-  return kBase + static_cast<int>(::getpid() % 28) * kTests + index;  // at most 3 + 27*8 + 7 = 226
+  constexpr int kTests = 8, kBase = 60;
+  return kBase + static_cast<int>(::getpid() % 21) * kTests + index;  // at most 60 + 20*8 + 7 = 227
 }
 
 std::string test_partition() {
