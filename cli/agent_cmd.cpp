@@ -56,13 +56,6 @@ struct AgentOptions {
 
 #ifdef RIPSNAV_HAS_DDS
 template <int D>
-Vec<D> to_vec(const std::vector<double>& v) {
-  Vec<D> p;
-  for (int d = 0; d < D; ++d) p[d] = v[static_cast<std::size_t>(d)];
-  return p;
-}
-
-template <int D>
 int agent_dim(const Scenario& s, const ScenarioWorld& sw, const AgentOptions& opt, int team,
               const std::vector<int>& ids) {
   const auto& world = std::get<WorldOf<D>>(sw.world);

@@ -70,13 +70,6 @@ struct RunSide {
   std::function<std::string()> finish;
 };
 
-template <int D>
-Vec<D> to_vec(const std::vector<double>& v) {
-  Vec<D> p;
-  for (int d = 0; d < D; ++d) p[d] = v[static_cast<std::size_t>(d)];
-  return p;
-}
-
 // Progress on stderr (TTY only unless forced) and warnings (unless --quiet), forwarding
 // everything to the run folder.
 template <int D>

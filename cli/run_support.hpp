@@ -4,10 +4,20 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "geometry/types.hpp"
 #include "maps/scenario.hpp"
 
 namespace ripsnav::cli {
+
+// A scenario's coordinate list (D values, checked by the scenario loader) as a point.
+template <int D>
+Vec<D> to_vec(const std::vector<double>& v) {
+  Vec<D> p;
+  for (int d = 0; d < D; ++d) p[d] = v[static_cast<std::size_t>(d)];
+  return p;
+}
 
 // The built-in thesis-dense preset with 35 robots (what `ripsnav run` runs without a scenario).
 Scenario default_scenario();

@@ -347,14 +347,22 @@ std::span<const int> SimNetwork::neighbours(int robot) {
   return {link_ids_.data() + link_start_[i], link_start_[i + 1] - link_start_[i]};
 }
 
-void SimNetwork::broadcast(int from, const Message& msg) {
+// The sender side of one radio transmission: stamped and counted once, whatever reaches it.
+std::optional<Message> SimNetwork::transmission(int from, const Message& msg) {
   check_robot(from);
   RIPSNAV_ASSERT(has_positions_, "set_positions before the first broadcast");
-  if (silent(from)) return;
+  if (silent(from)) return std::nullopt;
   Message m = msg;
   m.sender = from;
   m.receiver = kBroadcast;
   sent_one(from, m);
+  return m;
+}
+
+void SimNetwork::broadcast(int from, const Message& msg) {
+  const std::optional<Message> sent = transmission(from, msg);
+  if (!sent) return;
+  const Message& m = *sent;
   const std::span<const int> nbrs = neighbours(from);
   if (!nbrs.empty()) {
     const std::uint32_t slot = acquire(m);  // one stored message for all receivers
@@ -365,13 +373,9 @@ void SimNetwork::broadcast(int from, const Message& msg) {
 }
 
 void SimNetwork::multicast(int from, const Message& msg, std::span<const int> receivers) {
-  check_robot(from);
-  RIPSNAV_ASSERT(has_positions_, "set_positions before the first multicast");
-  if (silent(from)) return;
-  Message m = msg;
-  m.sender = from;
-  m.receiver = kBroadcast;
-  sent_one(from, m);
+  const std::optional<Message> sent = transmission(from, msg);
+  if (!sent) return;
+  const Message& m = *sent;
   const auto f = static_cast<std::size_t>(from);
   std::uint32_t slot = 0;
   bool stored = false;

@@ -32,6 +32,7 @@
 #pragma once
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -179,6 +180,7 @@ class SimNetwork final : public Transport, public TimerService {
   void count2(int robot, const Message& msg, Field f, Field g, std::uint64_t ng);  // f += 1, g += ng
   void sent_one(int from, const Message& msg);
   void build_links();
+  std::optional<Message> transmission(int from, const Message& msg);
   std::span<const int> neighbours(int robot);  // in range and not silent, ascending
 
   SimNetworkDef def_;
