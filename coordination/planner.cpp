@@ -206,6 +206,7 @@ void Planner<D>::sense(std::span<const Vec<D>> pos) {
     b = std::max(b, hk_[k]);
   }
   moved_.assign(static_cast<std::size_t>(n), 0);
+  push_label_ok_ = false;
 }
 
 template <int D>
@@ -237,8 +238,42 @@ void Planner<D>::fence_candidates(std::span<const Vec<D>> pos, std::vector<Candi
 }
 
 template <int D>
-void Planner<D>::degenerate_candidates(std::span<const Vec<D>> pos, int k,
-                                       std::vector<Candidate>& out) {
+Planner<D>::CandidateStream::CandidateStream(
+    const std::vector<std::vector<DegenerateFrontierCandidate<D>>>& lists, FrontierKind kind)
+    : lists_(&lists), kind_(kind) {
+  for (std::size_t l = 0; l < lists.size(); ++l)
+    if (!lists[l].empty()) heap_.push_back({lists[l].front().key, static_cast<int>(l), 0});
+  std::make_heap(heap_.begin(), heap_.end(), [](const Head& a, const Head& b) { return b.key < a.key; });
+}
+
+// Keys are a total order (CandidateKey ends in simplex and sample ids), so the merge yields
+// exactly the order of sorting everything.
+template <int D>
+bool Planner<D>::CandidateStream::next(Candidate& c) {
+  if (list_ != nullptr) {
+    if (at_ == list_->size()) return false;
+    c = (*list_)[at_++];
+    return true;
+  }
+  if (heap_.empty()) return false;
+  const auto later = [](const Head& a, const Head& b) { return b.key < a.key; };
+  std::pop_heap(heap_.begin(), heap_.end(), later);
+  Head& h = heap_.back();
+  const auto& list = (*lists_)[static_cast<std::size_t>(h.list)];
+  const auto& dc = list[static_cast<std::size_t>(h.index)];
+  c = {dc.key, kind_, dc.p};
+  if (static_cast<std::size_t>(++h.index) < list.size()) {
+    h.key = list[static_cast<std::size_t>(h.index)].key;
+    std::push_heap(heap_.begin(), heap_.end(), later);
+  } else {
+    heap_.pop_back();
+  }
+  return true;
+}
+
+template <int D>
+typename Planner<D>::CandidateStream Planner<D>::degenerate_candidates(std::span<const Vec<D>> pos, int k,
+                                                                        std::vector<Candidate>& out) {
   const GoalHeuristic<D>* h = h_;
   const PointKeyFn<D> key = [h](const Vec<D>& p) { return h->value(p); };
   const DescentDirectionFn<D> dir = [h, pos](std::span<const int> ids) {
@@ -251,7 +286,8 @@ void Planner<D>::degenerate_candidates(std::span<const Vec<D>> pos, int k,
   std::vector<DegenerateFrontierCandidate<D>> found;
   const double half = 0.5 * (pdef_.R + pdef_.delta);  // distance (R - delta) / 2 from the simplex
   if (k == 0) {
-    vertex_degenerate(pos, key, half, found);
+    vertex_degenerate(pos, key, half);
+    return CandidateStream(deg_cache_, FrontierKind::Degenerate0);
   } else {
     const auto add = [&](double delta, const DescentDirectionFn<D>& d, int offset) {
       auto more = ripsnav::degenerate_candidates<D>(cx_, pos, k, pdef_.R, delta, key, d);
@@ -271,17 +307,17 @@ void Planner<D>::degenerate_candidates(std::span<const Vec<D>> pos, int k,
   }
   out.clear();
   out.reserve(found.size());
-  const FrontierKind kind = k == 0 ? FrontierKind::Degenerate0 : FrontierKind::Degenerate1;
+  const FrontierKind kind = FrontierKind::Degenerate1;
   for (const auto& dc : found) out.push_back({dc.key, kind, dc.p});
+  return CandidateStream(out);
 }
 
 // Vertex candidates depend only on the vertex's position and the heuristic (its value and its
 // descent there): those of robots that did not move are kept from earlier steps (at 10k robots,
-// generating them all was most of a step once the band gathers near the goal). The union is
-// sorted by key, the same total order as the per-ring merge it replaces.
+// generating them all was most of a step once the band gathers near the goal). Each robot's list
+// is sorted by key; CandidateStream merges them in the same total order as sorting the union.
 template <int D>
-void Planner<D>::vertex_degenerate(std::span<const Vec<D>> pos, const PointKeyFn<D>& key, double half,
-                                   std::vector<DegenerateFrontierCandidate<D>>& found) {
+void Planner<D>::vertex_degenerate(std::span<const Vec<D>> pos, const PointKeyFn<D>& key, double half) {
   const auto n = pos.size();
   if (deg_of_ != h_ || deg_cache_.size() != n) {
     deg_cache_.assign(n, {});
@@ -303,11 +339,9 @@ void Planner<D>::vertex_degenerate(std::span<const Vec<D>> pos, const PointKeyFn
       vertex_degenerate_candidates<D>(id, pos[v], g, d.R, half, key, 200, c);
       if (d.degenerate_both_ways) vertex_degenerate_candidates<D>(id, pos[v], Vec<D>(-g), d.R, half, key, 300, c);
     }
+    std::sort(c.begin(), c.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
     deg_pos_[v] = pos[v];
   }
-  found.clear();
-  for (const auto& c : deg_cache_) found.insert(found.end(), c.begin(), c.end());
-  std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
 }
 
 template <int D>
@@ -380,9 +414,9 @@ Reject Planner<D>::find_tail(std::span<const Vec<D>> pos, const Candidate& c,
 template <int D>
 Reject Planner<D>::tail_in(const CsrGraph& g, std::span<const Vec<D>> pos, const Candidate& c,
                            const std::vector<int>& viewers, StepPlan<D>& plan) {
-  bfs_hop_tree(g, viewers, hk_, tree_);
   const int n = static_cast<int>(pos.size());
   leaves_.clear();
+  if (pdef_.tail == TailRule::Naive || bridging_) bfs_hop_tree(g, viewers, hk_, tree_);
   if (pdef_.tail == TailRule::Naive) {
     // Thesis Fig. 4.4 counterexample: farthest robot from the goal, no cut-vertex test.
     for (int i = 0; i < n; ++i)
@@ -404,8 +438,31 @@ Reject Planner<D>::tail_in(const CsrGraph& g, std::span<const Vec<D>> pos, const
       return a < b;
     });
   } else {
-    for (int i = 0; i < n; ++i)
-      if (tree_.is_leaf[static_cast<std::size_t>(i)]) leaves_.push_back(i);
+    // Only a non-cut robot farther from the goal than the node by eta can be the tail (the loop
+    // below skips the others), so the tree is grown only as far as those robots need. Robots of
+    // other components are never reached: wanting them would grow the whole tree.
+    if (&g == &push_ && !push_label_ok_) {
+      connected_components(push_, push_label_);
+      push_label_ok_ = true;
+    }
+    const std::vector<int>& label = &g == &push_ ? push_label_ : motion_label_;
+    const auto seen = [&](int i) {
+      for (const int v : viewers)
+        if (label[static_cast<std::size_t>(v)] == label[static_cast<std::size_t>(i)]) return true;
+      return false;
+    };
+    wanted_.resize(static_cast<std::size_t>(n));
+    int num = 0;
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const bool tail = !is_cut_[k] && hk_[k] > c.key.key + pdef_.eta && seen(i);
+      wanted_[k] = tail ? 1 : 0;
+      num += tail;
+    }
+    if (num == 0) return Reject::NoProgress;
+    bfs_hop_tree_until(g, viewers, hk_, wanted_, num, tree_);
+    for (const int i : tree_.order)
+      if (wanted_[static_cast<std::size_t>(i)] && tree_.is_leaf[static_cast<std::size_t>(i)]) leaves_.push_back(i);
     std::sort(leaves_.begin(), leaves_.end(), [&](int a, int b) {
       const int da = tree_.depth[static_cast<std::size_t>(a)], db = tree_.depth[static_cast<std::size_t>(b)];
       if (da != db) return da > db;
@@ -485,11 +542,11 @@ bool Planner<D>::anchored(std::span<const Vec<D>> pos, const Vec<D>& p, int leav
 }
 
 template <int D>
-bool Planner<D>::try_kind(std::span<const Vec<D>> pos, std::vector<Candidate>& cands, bool record,
+bool Planner<D>::try_kind(std::span<const Vec<D>> pos, CandidateStream cands, bool record,
                           StepPlan<D>& plan) {
   std::vector<int> viewers;
   int searched = 0;
-  for (const Candidate& c : cands) {
+  for (Candidate c; cands.next(c);) {
     Reject why;
     if (searched >= pdef_.max_candidates) {
       why = Reject::CapReached;
@@ -541,11 +598,9 @@ StepPlan<D> Planner<D>::plan(std::span<const Vec<D>> pos, bool record) {
       pdef_.bridge_components && pdef_.tail == TailRule::Deepest && comp_best_.size() > 1;
   std::vector<Candidate> fence_cands;
   if (may_bridge) fence_cands = cands;
-  if (try_kind(pos, cands, record, plan)) return done(), plan;
-  for (int k = D - 2; k >= 0; --k) {
-    degenerate_candidates(pos, k, cands);
-    if (try_kind(pos, cands, record, plan)) return done(), plan;
-  }
+  if (try_kind(pos, CandidateStream(cands), record, plan)) return done(), plan;
+  for (int k = D - 2; k >= 0; --k)
+    if (try_kind(pos, degenerate_candidates(pos, k, cands), record, plan)) return done(), plan;
   // Bridge (README, "Bridge"): no candidate makes progress, but the motion-clear graph has several
   // components, so some robots can never be reached by a push. A candidate whose viewers lie in
   // two or more of them joins them: its node keeps swept-clear, body-free lines to those viewers.
@@ -553,11 +608,9 @@ StepPlan<D> Planner<D>::plan(std::span<const Vec<D>> pos, bool record) {
   // and needs no progress; afterwards those components are one and pushes can reach their robots.
   if (may_bridge) {
     bridging_ = true;
-    bool found = try_kind(pos, fence_cands, record, plan);
-    for (int k = D - 2; k >= 0 && !found; --k) {
-      degenerate_candidates(pos, k, cands);
-      found = try_kind(pos, cands, record, plan);
-    }
+    bool found = try_kind(pos, CandidateStream(fence_cands), record, plan);
+    for (int k = D - 2; k >= 0 && !found; --k)
+      found = try_kind(pos, degenerate_candidates(pos, k, cands), record, plan);
     bridging_ = false;
     if (found) return done(), plan;
   }

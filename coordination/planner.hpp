@@ -132,15 +132,36 @@ class Planner final : public StepPlanner<D> {
     FrontierKind kind;
     Vec<D> p;
   };
+  // One kind's candidates in key order: a sorted list, or a k-way merge of per-robot sorted lists
+  // (vertex candidates: 44 per robot, so sorting all 440,000 at 10k robots cost more than the few
+  // thousand a step examines).
+  class CandidateStream {
+   public:
+    explicit CandidateStream(const std::vector<Candidate>& list) : list_(&list) {}
+    CandidateStream(const std::vector<std::vector<DegenerateFrontierCandidate<D>>>& lists,
+                    FrontierKind kind);
+    bool next(Candidate& c);
+
+   private:
+    struct Head {
+      CandidateKey key;
+      int list, index;
+    };
+    const std::vector<Candidate>* list_ = nullptr;
+    std::size_t at_ = 0;
+    const std::vector<std::vector<DegenerateFrontierCandidate<D>>>* lists_ = nullptr;
+    FrontierKind kind_ = FrontierKind::Degenerate0;
+    std::vector<Head> heap_;
+  };
   void sense(std::span<const Vec<D>> pos);
   void lap(PlanPhase p);  // adds the time since the last lap to the current plan's phase p
   void detect_moves(std::span<const Vec<D>> pos);
   void mark_dirty();
   void classify_edges(std::span<const Vec<D>> pos);
   void fence_candidates(std::span<const Vec<D>> pos, std::vector<Candidate>& out, int& nf);
-  void degenerate_candidates(std::span<const Vec<D>> pos, int k, std::vector<Candidate>& out);
-  void vertex_degenerate(std::span<const Vec<D>> pos, const PointKeyFn<D>& key, double half,
-                         std::vector<DegenerateFrontierCandidate<D>>& found);
+  // k >= 1: fills out and streams it; k == 0: streams the per-robot vertex candidates.
+  CandidateStream degenerate_candidates(std::span<const Vec<D>> pos, int k, std::vector<Candidate>& out);
+  void vertex_degenerate(std::span<const Vec<D>> pos, const PointKeyFn<D>& key, double half);
   Reject feasible(std::span<const Vec<D>> pos, const Candidate& c, std::vector<int>& viewers) const;
   Reject find_tail(std::span<const Vec<D>> pos, const Candidate& c, const std::vector<int>& viewers,
                    StepPlan<D>& plan);
@@ -151,8 +172,7 @@ class Planner final : public StepPlanner<D> {
   bool anchored(std::span<const Vec<D>> pos, const Vec<D>& p, int leaving,
                 const std::vector<int>& viewers) const;
   bool may_progress(const Candidate& c, const std::vector<int>& viewers) const;
-  bool try_kind(std::span<const Vec<D>> pos, std::vector<Candidate>& cands, bool record,
-                StepPlan<D>& plan);
+  bool try_kind(std::span<const Vec<D>> pos, CandidateStream cands, bool record, StepPlan<D>& plan);
   bool spans_components(const std::vector<int>& viewers) const;
 
   PlannerDef pdef_;
@@ -178,6 +198,9 @@ class Planner final : public StepPlanner<D> {
   const GoalHeuristic<D>* deg_of_ = nullptr;
   PointGrid<D> bodies_;
   HopTree tree_;
+  std::vector<std::uint8_t> wanted_;  // possible tails of the candidate being searched
+  std::vector<int> push_label_;       // components of push_, computed once a step needs them
+  bool push_label_ok_ = false;
   std::vector<int> leaves_;
   std::vector<std::uint8_t> moved_;
   bool bridging_ = false;  // the bridge pass of plan(): no progress test, motion-clear trees only

@@ -84,46 +84,94 @@ int connected_components(const CsrGraph& g, std::vector<int>& label) {
   return count;
 }
 
-void bfs_hop_tree(const CsrGraph& g, std::span<const int> root_links, std::span<const double> key,
-                  HopTree& out) {
+namespace {
+// Depths level by level from the roots; with a wanted set, stops after the level below the last
+// wanted vertex reached. Returns the deepest level whose vertices' children are all known.
+int grow_levels(const CsrGraph& g, std::span<const int> root_links,
+                std::span<const std::uint8_t> wanted, int num_wanted, HopTree& out) {
   const int n = g.num_vertices();
-  RIPSNAV_ASSERT(static_cast<int>(key.size()) == n, "one key per vertex");
-  out.depth.assign(n, -1);
-  out.parent.assign(n, -1);
-  out.is_leaf.assign(n, 0);
-  std::vector<int> queue;
-  queue.reserve(n);
+  out.depth.assign(static_cast<std::size_t>(n), -1);
+  auto& queue = out.order;
+  queue.clear();
+  const bool truncate = !wanted.empty();
+  int remaining = num_wanted;
+  const auto reach = [&](int u, int d) {
+    out.depth[static_cast<std::size_t>(u)] = d;
+    queue.push_back(u);
+    if (truncate && wanted[static_cast<std::size_t>(u)]) --remaining;
+  };
   for (int r : root_links) {
     RIPSNAV_ASSERT(r >= 0 && r < n, "root link out of range");
-    if (out.depth[r] == -1) {
-      out.depth[r] = 1;
-      queue.push_back(r);
-    }
+    if (out.depth[static_cast<std::size_t>(r)] == -1) reach(r, 1);
   }
+  int stop = !truncate || remaining > 0 ? n + 1 : 1;  // last level to expand
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const int v = queue[head];
+    const int d = out.depth[static_cast<std::size_t>(v)];
+    if (d > stop) return stop;
     for (int u : g.neighbors(v)) {
-      if (out.depth[u] == -1) {
-        out.depth[u] = out.depth[v] + 1;
-        queue.push_back(u);
-      }
+      if (out.depth[static_cast<std::size_t>(u)] != -1) continue;
+      reach(u, d + 1);
+      if (truncate && remaining == 0 && stop > n) stop = d + 1;
     }
   }
+  return n + 1;  // everything reachable was expanded
+}
+}  // namespace
+
+void bfs_hop_tree(const CsrGraph& g, std::span<const int> root_links, std::span<const double> key,
+                  HopTree& out) {
+  bfs_hop_tree_until(g, root_links, key, {}, 0, out);
+}
+
+void bfs_hop_tree_until(const CsrGraph& g, std::span<const int> root_links,
+                        std::span<const double> key, std::span<const std::uint8_t> wanted,
+                        int num_wanted, HopTree& out) {
+  const int n = g.num_vertices();
+  RIPSNAV_ASSERT(static_cast<int>(key.size()) == n, "one key per vertex");
+  RIPSNAV_ASSERT(wanted.empty() || static_cast<int>(wanted.size()) == n, "one wanted flag per vertex");
+  const int known = grow_levels(g, root_links, wanted, num_wanted, out);
+  out.parent.assign(static_cast<std::size_t>(n), -1);
+  out.is_leaf.assign(static_cast<std::size_t>(n), 0);
+  const auto& depth = out.depth;
   // Parents are chosen after all depths are known, so the choice cannot depend on visiting order.
-  std::vector<std::uint8_t> has_child(n, 0);
-  for (int v : queue) {
-    if (out.depth[v] < 2) continue;
+  const auto parent_of = [&](int v) {
+    const int dv = depth[static_cast<std::size_t>(v)];
     int best = -1;
     for (int u : g.neighbors(v)) {
-      if (out.depth[u] != out.depth[v] - 1) continue;
+      if (depth[static_cast<std::size_t>(u)] != dv - 1) continue;
       RIPSNAV_ASSERT(!std::isnan(key[u]), "hop-tree keys must not be NaN");
       if (best == -1 || key[u] < key[best] || (key[u] == key[best] && u < best)) best = u;
     }
     RIPSNAV_ASSERT(best != -1, "BFS vertex without a parent");
-    out.parent[v] = best;
-    has_child[best] = 1;
+    return best;
+  };
+  if (!wanted.empty() && static_cast<std::size_t>(num_wanted) * 16 < out.order.size()) {
+    // Few wanted vertices: decide their leaf status from their neighbours one level down, and
+    // give parents only to the ancestors of the wanted leaves.
+    for (int q : out.order) {
+      const auto k = static_cast<std::size_t>(q);
+      if (!wanted[k] || depth[k] > known) continue;
+      bool leaf = true;
+      for (int w : g.neighbors(q))
+        if (leaf && depth[static_cast<std::size_t>(w)] == depth[k] + 1 && parent_of(w) == q) leaf = false;
+      out.is_leaf[k] = leaf ? 1 : 0;
+      for (int v = q; leaf && depth[static_cast<std::size_t>(v)] >= 2 && out.parent[static_cast<std::size_t>(v)] == -1;
+           v = out.parent[static_cast<std::size_t>(v)])
+        out.parent[static_cast<std::size_t>(v)] = parent_of(v);
+    }
+    return;
   }
-  for (int v : queue) out.is_leaf[v] = has_child[v] ? 0 : 1;
+  out.has_child.assign(static_cast<std::size_t>(n), 0);
+  for (int v : out.order) {
+    if (depth[static_cast<std::size_t>(v)] < 2) continue;
+    const int best = parent_of(v);
+    out.parent[static_cast<std::size_t>(v)] = best;
+    out.has_child[static_cast<std::size_t>(best)] = 1;
+  }
+  for (int v : out.order)
+    if (out.depth[static_cast<std::size_t>(v)] <= known)
+      out.is_leaf[static_cast<std::size_t>(v)] = out.has_child[static_cast<std::size_t>(v)] ? 0 : 1;
 }
 
 void articulation_points(const CsrGraph& g, std::vector<std::uint8_t>& is_cut) {

@@ -38,9 +38,23 @@ struct HopTree {
   std::vector<int> depth;
   std::vector<int> parent;
   std::vector<std::uint8_t> is_leaf;  // reachable and no child
+  std::vector<int> order;             // reached vertices in BFS order (also scratch)
+  std::vector<std::uint8_t> has_child;  // scratch
 };
 void bfs_hop_tree(const CsrGraph& g, std::span<const int> root_links, std::span<const double> key,
                   HopTree& out);
+
+// The same tree, grown only as far as the `wanted` vertices (wanted[v] != 0, num_wanted of them)
+// need: once all are reached, at depth <= L (L >= 1), the BFS completes level L + 1 and stops
+// (when some wanted vertex is unreachable, the whole tree is built). Guaranteed equal to
+// bfs_hop_tree's: depth for every vertex of depth <= L + 1 (deeper ones read -1), is_leaf for
+// every wanted vertex, and parent along the path from every wanted leaf to the root. With few
+// wanted vertices (num_wanted * 16 < vertices reached) other parents read -1 and other is_leaf
+// 0; otherwise parent and is_leaf are exact up to depth L + 1 and L. The planner's tails must be
+// wanted (non-cut, farther from the goal than the node): often few, and near the node.
+void bfs_hop_tree_until(const CsrGraph& g, std::span<const int> root_links,
+                        std::span<const double> key, std::span<const std::uint8_t> wanted,
+                        int num_wanted, HopTree& out);
 
 // is_cut[v] = 1 iff removing v increases the number of connected components.
 void articulation_points(const CsrGraph& g, std::vector<std::uint8_t>& is_cut);

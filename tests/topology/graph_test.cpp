@@ -149,6 +149,71 @@ Edges random_graph(std::mt19937_64& rng, int n, double p) {
   return e;
 }
 
+// The truncated tree agrees with the full one wherever it claims to: depth and parent up to
+// level L + 1, is_leaf for every wanted vertex, and it is really truncated on a long path.
+TEST(Graph, TruncatedHopTreeAgreesWithFullTree) {
+  std::mt19937_64 rng(29);
+  int truncated = 0, paths = 0, sparse_cases = 0;
+  for (int rep = 0; rep < 300; ++rep) {
+    const int n = 5 + rep % 120;
+    const auto g = CsrGraph::from_edges(n, random_graph(rng, n, 2.5 / n));
+    std::vector<double> key(n);
+    for (auto& k : key) k = static_cast<double>(rng() % 3);
+    const std::vector<int> roots{static_cast<int>(rng() % n)};
+    std::vector<std::uint8_t> wanted(n, 0);
+    int num = 0;
+    for (int v = 0; v < n; ++v)
+      if (rng() % (rep % 3 == 0 ? 48 : 8) == 0) {
+        wanted[v] = 1;
+        ++num;
+      }
+    HopTree full, part;
+    bfs_hop_tree(g, roots, key, full);
+    bfs_hop_tree_until(g, roots, key, wanted, num, part);
+    int deepest = 1;  // the roots' level is always expanded
+    bool all_reached = true;
+    for (int v = 0; v < n; ++v)
+      if (wanted[v]) {
+        all_reached = all_reached && full.depth[v] > 0;
+        deepest = std::max(deepest, full.depth[v]);
+      }
+    const bool sparse = static_cast<std::size_t>(num) * 16 < part.order.size();
+    for (int v = 0; v < n; ++v) {
+      const bool exact = !all_reached || (full.depth[v] >= 0 && full.depth[v] <= deepest + 1);
+      if (exact) {
+        ASSERT_EQ(part.depth[v], full.depth[v]) << rep << " " << v;
+        if (!sparse) {
+          ASSERT_EQ(part.parent[v], full.parent[v]) << rep << " " << v;
+        }
+      } else {
+        ASSERT_EQ(part.depth[v], -1) << rep << " " << v;
+        ++truncated;
+      }
+      if (!wanted[v]) continue;
+      ASSERT_EQ(part.is_leaf[v], full.is_leaf[v]) << rep << " " << v;
+      if (!full.is_leaf[v]) continue;
+      ++paths;
+      for (int u = v; u >= 0; u = full.parent[u]) ASSERT_EQ(part.parent[u], full.parent[u]) << rep << " " << u;
+    }
+    sparse_cases += sparse;
+  }
+  EXPECT_GT(truncated, 100);  // the cases do exercise the early stop,
+  EXPECT_GT(paths, 100);      // wanted leaves
+  EXPECT_GT(sparse_cases, 20);  // and the few-wanted path
+  // Path 0 - 1 - ... - 9 rooted at 0, wanted {2}: levels up to 4 (vertex 3) are built.
+  Edges path;
+  for (int v = 0; v + 1 < 10; ++v) path.push_back({v, v + 1});
+  const auto g = CsrGraph::from_edges(10, path);
+  std::vector<std::uint8_t> wanted(10, 0);
+  wanted[2] = 1;
+  HopTree t;
+  const std::vector<int> root{0};
+  bfs_hop_tree_until(g, root, std::vector<double>(10, 0.0), wanted, 1, t);
+  EXPECT_EQ(t.depth, (std::vector<int>{1, 2, 3, 4, -1, -1, -1, -1, -1, -1}));
+  EXPECT_EQ(t.parent, (std::vector<int>{-1, 0, 1, 2, -1, -1, -1, -1, -1, -1}));
+  EXPECT_EQ(t.is_leaf[2], 0);
+}
+
 TEST(Graph, HopTreeMatchesDefinitionOnRandomGraphs) {
   std::mt19937_64 rng(17);
   for (int rep = 0; rep < 40; ++rep) {
