@@ -82,6 +82,11 @@ Radii read_radii(const std::string& path) {
   out.r = number_key(root, path, "robot_radius", true, "the robot radius r");
   const auto st = root.find("status");
   out.partitioned = st != root.end() && st->is_string() && st->get<std::string>() == "partitioned";
+  const auto every = root.find("trajectory_every");
+  if (every != root.end() && !(every->is_number_integer() && every->get<int>() == 1))
+    throw InputError(path, "trajectory_every is " + every->dump() +
+                               ": trajectory.csv lacks steps; check needs every step (run with "
+                               "--trajectory-every 1)");
   return out;
 }
 

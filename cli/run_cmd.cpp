@@ -66,6 +66,7 @@ std::vector<std::string> world_args(const RunOptions& opt, const std::string& di
   if (opt.max_steps) a.insert(a.end(), {"--max-steps", std::to_string(*opt.max_steps)});
   if (!opt.heuristic.empty()) a.insert(a.end(), {"--heuristic", opt.heuristic});
   if (opt.no_certify) a.push_back("--no-certify");
+  if (opt.trajectory_every != 1) a.insert(a.end(), {"--trajectory-every", std::to_string(opt.trajectory_every)});
   if (opt.quiet) a.push_back("--quiet");
   a.insert(a.end(), {"--out", dir, "--progress", opt.progress, "--mode", "dds", "--processes",
                      std::to_string(opt.dds.processes), "--dds-domain", std::to_string(opt.dds.domain),

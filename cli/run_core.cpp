@@ -21,6 +21,10 @@ void add_run_options(CLI::App* app, RunOptions& o) {
       ->check(CLI::IsMember({"geodesic", "euclidean"}));
   app->add_option("--out", opt->out, "Run folder (default runs/<scenario>-s<seed>-<UTC time>/)");
   app->add_flag("--no-certify", opt->no_certify, "Skip the per-step certificate (benchmarks)");
+  app->add_option("--trajectory-every", opt->trajectory_every,
+                  "Write step 0, every K-th step and the last one to trajectory.csv (0: first and "
+                  "last only; `check` and `render` need 1)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   app->add_option("--progress", opt->progress, "auto | always | never")
       ->check(CLI::IsMember({"auto", "always", "never"}));
   app->add_flag("--quiet", opt->quiet, "Print only the run folder");

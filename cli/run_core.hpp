@@ -37,6 +37,7 @@ struct RunOptions {
   std::string heuristic;
   std::string out;
   bool no_certify = false;
+  int trajectory_every = 1;  // RunMeta::trajectory_every
   std::string progress = "auto";
   bool quiet = false;
   bool render = false;
@@ -221,6 +222,7 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt, M
   meta.heuristic = to_string(s.heuristic);
   meta.mode = planner_side.mode;
   meta.network = planner_side.network;
+  meta.trajectory_every = opt.trajectory_every;
   RunFolderSink<D> folder(dir, meta);
   const bool tty = isatty(STDERR_FILENO);
   const bool show = !opt.quiet && (opt.progress == "always" || (opt.progress == "auto" && tty));

@@ -81,7 +81,15 @@ void RunFolderSink<D>::begin(std::span<const Vec<D>> pos, std::span<const RobotS
 template <int D>
 void RunFolderSink<D>::step(const StepPlan<D>& plan, const StepStats& st,
                             std::span<const Vec<D>> pos, std::span<const RobotState> state) {
-  traj_->write_step(st.step, pos, state);
+  const int every = meta_.trajectory_every;
+  if (every == 1 || (every > 1 && st.step % every == 0)) {
+    traj_->write_step(st.step, pos, state);
+    written_step_ = st.step;
+  } else {
+    last_pos_.assign(pos.begin(), pos.end());
+    last_state_.assign(state.begin(), state.end());
+  }
+  last_step_ = st.step;
   paths_->write_step(st.step, plan.moves);
   const bool planned = plan.status == PlanStatus::Moved;
   std::string row = std::to_string(st.step) + "," + (planned ? to_string(plan.kind) : "none");
@@ -135,6 +143,10 @@ void RunFolderSink<D>::violation(int step, const CertifyResult<D>& v,
 
 template <int D>
 void RunFolderSink<D>::finish(const MissionSummary& s) {
+  if (last_step_ > written_step_) {
+    traj_->write_step(last_step_, last_pos_, last_state_);
+    written_step_ = last_step_;
+  }
   const std::vector<double>& g = s.goal.empty() ? meta_.goal : s.goal;
   std::string goal = "[";
   for (std::size_t i = 0; i < g.size(); ++i) goal += (i ? "," : "") + fmt_double(g[i]);
@@ -169,6 +181,7 @@ void RunFolderSink<D>::finish(const MissionSummary& s) {
   kv("min_separation", fmt_double(s.min_separation));
   kv("min_clearance", fmt_double(s.min_clearance));
   kv("messages_per_robot_per_step", fmt_double(s.messages_per_robot_per_step));
+  if (meta_.trajectory_every != 1) kv("trajectory_every", std::to_string(meta_.trajectory_every));
   if (decentralized()) {
     kv("messages_total", std::to_string(s.messages_total));
     kv("cancelled_steps", std::to_string(s.cancelled_steps));

@@ -33,6 +33,9 @@ struct RunMeta {
   std::string heuristic;
   std::string mode = "centralized";
   std::string network;  // decentralized: e.g. "latency uniform:0.1:1 loss 0 dup 0"
+  // trajectory.csv holds step 0, every k-th step and the last one (k = 0: only the first and the
+  // last): at 10k robots one step is 0.5 MB, a whole mission tens of GB.
+  int trajectory_every = 1;
 };
 
 template <int D>
@@ -55,6 +58,10 @@ class RunFolderSink final : public MissionSink<D> {
   std::unique_ptr<PathsWriter<D>> paths_;
   std::FILE* steps_ = nullptr;
   std::FILE* events_ = nullptr;
+  // With trajectory_every != 1: the newest step, written at finish() unless it already was.
+  std::vector<Vec<D>> last_pos_;
+  std::vector<RobotState> last_state_;
+  int last_step_ = 0, written_step_ = 0;
   bool decentralized() const { return meta_.mode != "centralized"; }
 };
 

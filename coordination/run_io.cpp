@@ -278,7 +278,7 @@ TrajectoryWriter<D>::~TrajectoryWriter() {
 template <int D>
 void TrajectoryWriter<D>::write_step(int step, std::span<const Vec<D>> positions,
                                      std::span<const RobotState> state) {
-  RIPSNAV_ASSERT(step == next_step_, "trajectory steps are written as 0,1,2,...");
+  RIPSNAV_ASSERT(step >= next_step_, "trajectory steps are written in increasing order");
   RIPSNAV_ASSERT(positions.size() == state.size() && !positions.empty(),
                  "one state per robot, at least one robot");
   RIPSNAV_ASSERT(static_cast<int>(positions.size()) >= num_robots_,

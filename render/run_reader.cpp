@@ -222,6 +222,12 @@ RunSummary read_summary(const std::string& path, const std::string& label, int w
   if (j.contains("steps") && j["steps"].is_number_integer()) s.steps = j["steps"].get<int>();
   if (j.contains("status") && j["status"].is_string()) s.status = j["status"].get<std::string>();
   if (j.contains("mode") && j["mode"].is_string()) s.mode = j["mode"].get<std::string>();
+  if (j.contains("trajectory_every")) {
+    const auto& e = j["trajectory_every"];
+    if (!e.is_number_integer() || e.get<int>() < 0)
+      throw InputError(label, "expected 'trajectory_every' to be an integer >= 0");
+    s.trajectory_every = e.get<int>();
+  }
   return s;
 }
 
@@ -229,6 +235,13 @@ RunSummary read_summary(const std::string& path, const std::string& label, int w
 
 bool selected(int step, const StepSelection& sel) {
   return step >= sel.from && (!sel.to || step <= *sel.to) && (step - sel.from) % sel.every == 0;
+}
+
+// The step that may follow `prev` in trajectory.csv (-1: none yet).
+bool next_step_ok(const RunSummary& s, int prev, long long step) {
+  const int k = s.trajectory_every;
+  if (k == 1 || prev < 0) return step == prev + 1;
+  return step > prev && ((k > 0 && step % k == 0) || (s.steps && step == *s.steps));
 }
 
 void read_trajectory(RunData& run, const StepSelection& sel) {
@@ -268,9 +281,14 @@ void read_trajectory(RunData& run, const StepSelection& sel) {
     const long long step = integer(f, row, c_step, "step");
     const long long robot = integer(f, row, c_robot, "robot");
     if (step != cur.step) {
-      if (step != cur.step + 1) {
-        f.fail("expected step " + std::to_string(cur.step + 1) +
-               " (steps run 0,1,2,... without gaps), got " + std::to_string(step));
+      if (!next_step_ok(run.summary, cur.step, step)) {
+        f.fail(run.summary.trajectory_every == 1
+                   ? "expected step " + std::to_string(cur.step + 1) +
+                         " (steps run 0,1,2,... without gaps), got " + std::to_string(step)
+                   : "expected step 0, a multiple of trajectory_every (" +
+                         std::to_string(run.summary.trajectory_every) +
+                         ") or the last step after " + std::to_string(cur.step) + ", got " +
+                         std::to_string(step));
       }
       finish_step(true);
       if (sel.to && step > *sel.to) {

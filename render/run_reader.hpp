@@ -33,6 +33,7 @@ struct RunSummary {
   Vec3 goal = Vec3::Zero();  // z = 0 in 2D
   double goal_radius = 0;
   std::optional<int> steps;  // planning steps of the whole run, when recorded
+  int trajectory_every = 1;  // trajectory.csv: step 0, multiples of it, the last step (0: first, last)
 };
 
 // One trajectory step. Positions always have three coordinates (z = 0 in 2D).

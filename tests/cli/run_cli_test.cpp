@@ -251,6 +251,43 @@ bool has_line_starting(const std::string& text, const std::string& prefix) {
 
 // Fail, insert and goal events in one mission: certified at every step, accepted by check,
 // failed robots listed at every step, inserted ones from their step on, byte-identical output.
+// --trajectory-every K keeps step 0, the multiples of K and the last step, each exactly as the
+// full trajectory has it; check refuses such a folder (it needs every step), render draws it.
+TEST_F(RunCli, TrajectoryEveryKStepsKeepsThoseStepsExactly) {
+  const json full = mission("full", {kPresets + "thesis-dense.yaml", "--max-steps", "23"});
+  const json some = mission("some", {kPresets + "thesis-dense.yaml", "--max-steps", "23",
+                                     "--trajectory-every", "5"});
+  const json ends = mission("ends", {kPresets + "thesis-dense.yaml", "--max-steps", "23",
+                                     "--trajectory-every", "0"});
+  ASSERT_EQ(full["steps"], 23);
+  EXPECT_FALSE(full.contains("trajectory_every"));
+  EXPECT_EQ(some["trajectory_every"], 5);
+  EXPECT_EQ(ends["trajectory_every"], 0);
+  EXPECT_EQ(slurp(dir_ / "some" / "paths.csv"), slurp(dir_ / "full" / "paths.csv"));
+  const auto rows_of = [&](const std::string& run, const std::vector<std::string>& steps) {
+    std::string out;
+    for (const std::string& line : lines_of(slurp(dir_ / run / "trajectory.csv")))
+      for (const std::string& st : steps)
+        if (line.rfind(st + ",", 0) == 0) out += line + "\n";
+    return out;
+  };
+  const std::vector<std::string> kept{"0", "5", "10", "15", "20", "23"};
+  const std::string want = rows_of("full", kept);
+  EXPECT_EQ(rows_of("some", kept), want);
+  EXPECT_EQ(lines_of(slurp(dir_ / "some" / "trajectory.csv")).size(), 1 + 6 * 35u);
+  EXPECT_EQ(rows_of("ends", {"0", "23"}), rows_of("full", {"0", "23"}));
+  EXPECT_EQ(lines_of(slurp(dir_ / "ends" / "trajectory.csv")).size(), 1 + 2 * 35u);
+  const CliResult c = run_cli(dir_, {"check", (dir_ / "some").string()});
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_NE(c.err.find("summary.json"), std::string::npos) << c.err;
+  EXPECT_NE(c.err.find("--trajectory-every 1"), std::string::npos) << c.err;
+  const CliResult r = run_cli(dir_, {"render", (dir_ / "some").string(), "--size", "64x48"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  int frames = 0;
+  for (const auto& e : fs::directory_iterator(dir_ / "some" / "frames")) frames += e.path().extension() == ".png";
+  EXPECT_EQ(frames, 6);
+}
+
 TEST_F(RunCli, EventsAreCertifiedCheckedAndDeterministic) {
   write_file(dir_ / "ev.yaml",
              "dim: 2\nmap: {builtin: thesis-free, seed: 1}\nradius: 10\ndelta: 1.5\n"
