@@ -34,16 +34,24 @@ double goal_radius_auto(int dim, int n, double s, double slack) {
 
 template <int D>
 double min_separation(std::span<const Vec<D>> pos, double R) {
+  // A pair closer than R / 4 is nearly always there: when the search within R / 4 finds one, no
+  // pair outside it can be closer, so only a team without one pays for the search within R.
+  // sqrt is monotone and norm() is sqrt(squaredNorm()): the same value as taking norms.
   PointGrid<D> idx;
-  idx.build(pos, R);
-  double best = R;
-  const Vec<D> m = Vec<D>::Constant(R);
-  for (std::size_t i = 0; i < pos.size(); ++i) {
-    idx.for_each_in_box(pos[i] - m, pos[i] + m, [&](int j) {
-      if (static_cast<std::size_t>(j) > i) best = std::min(best, (pos[i] - pos[static_cast<std::size_t>(j)]).norm());
-    });
+  for (const double s : {0.25 * R, R}) {
+    idx.build(pos, s);
+    double best2 = std::numeric_limits<double>::infinity();
+    const Vec<D> m = Vec<D>::Constant(s);
+    for (std::size_t i = 0; i < pos.size(); ++i) {
+      idx.for_each_in_box(pos[i] - m, pos[i] + m, [&](int j) {
+        if (static_cast<std::size_t>(j) > i)
+          best2 = std::min(best2, (pos[i] - pos[static_cast<std::size_t>(j)]).squaredNorm());
+      });
+    }
+    const double best = std::sqrt(best2);
+    if (best < s || s == R) return std::min(R, best);
   }
-  return best;
+  return R;
 }
 
 namespace {
@@ -66,6 +74,33 @@ double min_clearance(std::span<const Vec<D>> pos, const Environment<D>& env) {
   for (const auto& p : pos) best = std::min(best, env.clearance(p));
   return best;
 }
+
+// Per-robot values of a function of position alone (clearance, heuristic), re-evaluated only
+// where the position changed: a step moves one path, and at 10k robots evaluating every robot
+// every step was a fifth of a late step. Same values, summed in the same order: bit-identical.
+template <int D>
+class PositionMemo {
+ public:
+  template <class F>
+  std::span<const double> values(std::span<const Vec<D>> pos, std::uint64_t fn, F&& f) {
+    if (fn != fn_ || at_.size() != pos.size()) {
+      fn_ = fn;
+      at_.assign(pos.size(), Vec<D>::Constant(std::numeric_limits<double>::quiet_NaN()));
+      v_.assign(pos.size(), 0.0);
+    }
+    for (std::size_t i = 0; i < pos.size(); ++i)
+      if (!(at_[i] == pos[i])) {  // NaN never equals: evaluated once
+        v_[i] = f(pos[i]);
+        at_[i] = pos[i];
+      }
+    return v_;
+  }
+
+ private:
+  std::uint64_t fn_ = 0;  // which function: the values are dropped when it changes
+  std::vector<Vec<D>> at_;
+  std::vector<double> v_;
+};
 
 // Robots inside the closed goal ball (plain double: a reporting rule, not a safety one).
 template <int D>
@@ -341,6 +376,7 @@ MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const 
   double msg_per_robot_sum = 0;
   int msg_steps = 0;
   EventRunner<D> events(def, env, team, sink);
+  std::uint64_t h_changes = 0;  // goal events so far (a new heuristic each)
 
   sink.event(R"({"event":"start","robots":)" + std::to_string(team.pos.size()) + "}");
   const auto apply = [&](int step) {
@@ -350,6 +386,7 @@ MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const 
       goal = eff.new_goal;
       owned_h = heuristic_for(goal);
       hc = owned_h.get();
+      ++h_changes;
       if (planner) planner->set_heuristic(hc);
     }
     if (eff.team) {
@@ -370,9 +407,12 @@ MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const 
   const std::vector<Move<D>> no_moves;
   sum.status = MissionStatus::MaxSteps;
 
+  PositionMemo<D> clearance_of, h_of;
   const auto fill_stats = [&](StepStats& st) {
     st.min_separation = min_separation<D>(team.pos, R);
-    st.min_clearance = min_clearance<D>(team.pos, env);
+    st.min_clearance = std::numeric_limits<double>::infinity();
+    for (const double c : clearance_of.values(team.pos, 1, [&](const Vec<D>& p) { return env.clearance(p); }))
+      st.min_clearance = std::min(st.min_clearance, c);
     st.active = team.num_active();
     st.near_goal = count_within<D>(team.apos, goal, def.goal_radius);
     sum.min_separation = std::min(sum.min_separation, st.min_separation);
@@ -515,7 +555,8 @@ MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const 
       break;
     }
     double mean_h = 0;
-    for (const auto& p : team.apos) mean_h += hc->value(p);
+    for (const double v : h_of.values(team.apos, 1 + h_changes, [&](const Vec<D>& p) { return hc->value(p); }))
+      mean_h += v;
     mean_h /= static_cast<double>(team.apos.size());
     const int window = def.stall_window > 0 ? def.stall_window : std::max(200, 4 * st.active);
     if (mean_h < best_team - def.planner.eta) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
 #include <set>
 
 #include "coordination/certificate.hpp"
@@ -87,6 +88,42 @@ std::function<std::unique_ptr<StepPlanner<2>>(Environment<2>&)> centralized_plan
   return [&def](Environment<2>& e) -> std::unique_ptr<StepPlanner<2>> {
     return std::make_unique<Planner<2>>(def.planner, def.robot, e);
   };
+}
+
+// min(R, closest pair) exactly, whether or not some pair is closer than the R / 4 probe.
+template <int D>
+void expect_min_separation_exact(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const double R = 10;
+  for (int rep = 0; rep < 60; ++rep) {
+    const int n = 2 + rep * 3;
+    const double side = 3.0 + static_cast<double>(rep % 6) * static_cast<double>(n);  // dense .. sparse
+    std::uniform_real_distribution<double> u(0, side);
+    std::vector<Vec<D>> pos(static_cast<std::size_t>(n));
+    for (auto& p : pos)
+      for (int d = 0; d < D; ++d) p[d] = u(rng);
+    double want = R;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) want = std::min(want, (pos[i] - pos[j]).norm());
+    EXPECT_EQ(min_separation<D>(pos, R), want) << rep;
+  }
+  // A lattice of spacing 3 (> R / 4) and one of spacing 11 (> R): the probe finds nothing.
+  for (const double a : {3.0, 11.0}) {
+    std::vector<Vec<D>> pos;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        Vec<D> p = Vec<D>::Zero();
+        p[0] = a * i;
+        p[1] = a * j;
+        pos.push_back(p);
+      }
+    EXPECT_EQ(min_separation<D>(pos, R), std::min(R, a));
+  }
+}
+
+TEST(Mission, MinSeparationIsTheClosestPairCappedAtR) {
+  expect_min_separation_exact<2>(5);
+  expect_min_separation_exact<3>(6);
 }
 
 TEST(Mission, FreeBoxTeamReachesGoal2D) {
