@@ -37,6 +37,13 @@ if(TARGET ripsnav_dds)
   gtest_discover_tests(dds_transport_tests DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS unit TIMEOUT 30)
 endif()
+# The DDS mode's world side (DdsPlanner) against a scripted agent in the same process.
+if(TARGET ripsnav_dds_world)
+  add_executable(dds_planner_tests coordination/dds_planner_test.cpp)
+  target_link_libraries(dds_planner_tests PRIVATE ripsnav::dds_world GTest::gtest_main)
+  gtest_discover_tests(dds_planner_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS unit TIMEOUT 60)
+endif()
 if(TARGET ripsnav_render)
   ripsnav_module_tests(render ripsnav::render)
 endif()

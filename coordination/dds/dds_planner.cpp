@@ -40,6 +40,7 @@ struct DdsPlanner<D>::Impl {
   int n = 0, world = -1;
   std::unique_ptr<DdsTransport> tr;
   std::vector<char> ready;
+  std::vector<int> ready_from;  // [process] the robot whose READY came (names its participant)
   int ready_count = 0;
   std::uint64_t epoch = 0;
   std::vector<Vec<D>> pos;
@@ -102,6 +103,7 @@ struct DdsPlanner<D>::Impl {
     tr = std::make_unique<DdsTransport>(dd);
     tr->on_receive(world, [this](const Message& m) { on_message(m); });
     ready.assign(static_cast<std::size_t>(def.processes), 0);
+    ready_from.assign(static_cast<std::size_t>(def.processes), -1);
     for (auto& l : nbr_lists) l.assign(static_cast<std::size_t>(n), {});
     fences.assign(static_cast<std::size_t>(n), 0);
     const auto deadline = Clock::now() + std::chrono::duration<double, std::milli>(def.start_timeout_ms);
@@ -110,6 +112,21 @@ struct DdsPlanner<D>::Impl {
       if (Clock::now() >= deadline)
         throw DdsStartError("only " + std::to_string(ready_count) + " of " +
                             std::to_string(def.processes) + " agent processes came up within " +
+                            std::to_string(static_cast<int>(def.start_timeout_ms / 1000)) + " s");
+      tr->poll(5.0);
+    }
+    // READY says the process's writer and readers matched ours; not that our writer matched its
+    // reader (discovery matches each side on its own). A START written before that match is
+    // lost (volatile topic) and its step hangs until the timeout, so wait for that match too.
+    const auto reached = [&] {
+      for (const int r : ready_from)
+        if (!tr->reaches(r)) return false;
+      return true;
+    };
+    while (!reached()) {
+      if (aborted()) throw DdsStartError("the agent processes stopped before the first step");
+      if (Clock::now() >= deadline)
+        throw DdsStartError("the world's writer did not match every agent process's reader within " +
                             std::to_string(static_cast<int>(def.start_timeout_ms / 1000)) + " s");
       tr->poll(5.0);
     }
@@ -153,6 +170,7 @@ struct DdsPlanner<D>::Impl {
       const int p = m.ids[0];
       if (p >= 0 && p < def.processes && ready[static_cast<std::size_t>(p)] == 0) {
         ready[static_cast<std::size_t>(p)] = 1;
+        ready_from[static_cast<std::size_t>(p)] = m.sender;
         ++ready_count;
       }
       return;

@@ -77,6 +77,18 @@ class Qos {
   dds_qos_t* q_;
 };
 
+// Protocol topic: reliable + keep-all. Keep-last N would let a fast writer overwrite samples
+// that a slow reader has not taken yet (the reader's history keeps only N per instance, and
+// a keyless topic is one instance), and let the writer replace unacknowledged samples: a burst
+// of more than N messages (a broadcast round of a large team) would lose some silently. With
+// keep-all the writer blocks instead (flow control, up to kMaxBlocking) and nothing is lost.
+// Volatile: no history for late joiners, as the contract asks.
+void msg_qos(Qos& q) {
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, kMaxBlocking);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
+}
+
 // ---- One domain per process and domain id --------------------------------------------------
 
 // Cyclone creates a domain once per process (a second dds_create_domain fails), so the
@@ -264,6 +276,7 @@ struct DdsTransport::Impl {
   // publisher, subscriber, topics, readers, writers, read conditions and the waitset.
   Entity participant;
   dds_entity_t msg_writer = 0, msg_reader = 0, state_writer = 0, state_reader = 0;
+  dds_entity_t subscriber = 0, msg_topic = 0;  // for a deferred msg_reader
   dds_entity_t waitset = 0;
   // Readers of the built-in DCPSPublication / DCPSSubscription topics, created at the first
   // readiness timeout (they are filled from what discovery knows already).
@@ -272,6 +285,9 @@ struct DdsTransport::Impl {
   std::vector<Handler> handlers;
   std::vector<std::optional<Vec3>> pos;
   std::vector<std::uint64_t> pos_epoch;  // [robot] epoch of pos (meaningful when pos is set)
+  // [robot] the writer its last sample came from, and that writer's participant (reaches()).
+  std::vector<dds_instance_handle_t> sender_writer;
+  std::vector<std::optional<dds_guid_t>> sender_participant;
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
   DdsCounters counters;
 
@@ -284,6 +300,8 @@ struct DdsTransport::Impl {
                    "robot is not hosted by this DdsTransport");
   }
   void write(int from, std::int32_t to, const Message& m);
+  void make_msg_reader();
+  void note_sender(int sender, dds_instance_handle_t writer);
   std::size_t take_states();
   std::size_t take_messages(std::size_t max_samples, std::size_t& delivered);
   void deliver(const ripsnav_dds_Msg& s, std::size_t& delivered);
@@ -310,6 +328,8 @@ DdsTransport::DdsTransport(const DdsDef& def) : impl_(std::make_unique<Impl>()) 
   I.handlers.resize(static_cast<std::size_t>(def.robots));
   I.pos.resize(static_cast<std::size_t>(def.robots));
   I.pos_epoch.assign(static_cast<std::size_t>(def.robots), 0);
+  I.sender_writer.assign(static_cast<std::size_t>(def.robots), 0);
+  I.sender_participant.resize(static_cast<std::size_t>(def.robots));
 
   std::string source;
   if (def.config_file.empty()) {
@@ -329,22 +349,16 @@ DdsTransport::DdsTransport(const DdsDef& def) : impl_(std::make_unique<Impl>()) 
       check(dds_create_publisher(p, part.get(), nullptr), "dds_create_publisher");
   const dds_entity_t sub =
       check(dds_create_subscriber(p, part.get(), nullptr), "dds_create_subscriber");
+  I.subscriber = sub;
 
-  // Protocol topic: reliable + keep-all. Keep-last N would let a fast writer overwrite samples
-  // that a slow reader has not taken yet (the reader's history keeps only N per instance, and
-  // a keyless topic is one instance), and let the writer replace unacknowledged samples: a burst
-  // of more than N messages (a broadcast round of a large team) would lose some silently. With
-  // keep-all the writer blocks instead (flow control, up to kMaxBlocking) and nothing is lost.
-  // Volatile: no history for late joiners, as the contract asks.
+  // Protocol topic: msg_qos.
   Qos mq;
-  dds_qset_reliability(mq.get(), DDS_RELIABILITY_RELIABLE, kMaxBlocking);
-  dds_qset_history(mq.get(), DDS_HISTORY_KEEP_ALL, 0);
-  dds_qset_durability(mq.get(), DDS_DURABILITY_VOLATILE);
+  msg_qos(mq);
   const dds_entity_t mt =
       check(dds_create_topic(p, &ripsnav_dds_Msg_desc, kMsgTopic, mq.get(), nullptr),
             "dds_create_topic(msg)");
+  I.msg_topic = mt;
   I.msg_writer = check(dds_create_writer(pub, mt, mq.get(), nullptr), "dds_create_writer(msg)");
-  I.msg_reader = check(dds_create_reader(sub, mt, mq.get(), nullptr), "dds_create_reader(msg)");
 
   // Robot states: only the latest pose per robot matters (keep-last 1 per key); transient-local
   // so that a process that joins later still gets every robot's last pose.
@@ -361,12 +375,24 @@ DdsTransport::DdsTransport(const DdsDef& def) : impl_(std::make_unique<Impl>()) 
       check(dds_create_reader(sub, st, sq.get(), nullptr), "dds_create_reader(robot_state)");
 
   I.waitset = check(dds_create_waitset(p), "dds_create_waitset");
-  const dds_entity_t mc =
-      check(dds_create_readcondition(I.msg_reader, DDS_ANY_STATE), "dds_create_readcondition");
   const dds_entity_t sc =
       check(dds_create_readcondition(I.state_reader, DDS_ANY_STATE), "dds_create_readcondition");
-  check(dds_waitset_attach(I.waitset, mc, 0), "dds_waitset_attach");
   check(dds_waitset_attach(I.waitset, sc, 1), "dds_waitset_attach");
+  if (def.open_reader) I.make_msg_reader();
+}
+
+void DdsTransport::Impl::make_msg_reader() {
+  Qos mq;
+  msg_qos(mq);
+  msg_reader =
+      check(dds_create_reader(subscriber, msg_topic, mq.get(), nullptr), "dds_create_reader(msg)");
+  const dds_entity_t mc =
+      check(dds_create_readcondition(msg_reader, DDS_ANY_STATE), "dds_create_readcondition");
+  check(dds_waitset_attach(waitset, mc, 0), "dds_waitset_attach");
+}
+
+void DdsTransport::open_reader() {
+  if (impl_->msg_reader == 0) impl_->make_msg_reader();
 }
 
 DdsTransport::~DdsTransport() = default;
@@ -488,7 +514,20 @@ void DdsTransport::Impl::deliver(const ripsnav_dds_Msg& s, std::size_t& delivere
     if (r != s.sender) deliver_to(r, s, delivered);
 }
 
+void DdsTransport::Impl::note_sender(int sender, dds_instance_handle_t writer) {
+  if (sender < 0 || sender >= def.robots) return;  // malformed: counted by deliver
+  const auto s = static_cast<std::size_t>(sender);
+  if (sender_writer[s] == writer && sender_participant[s]) return;
+  sender_writer[s] = writer;
+  // The writer is matched (we just took its sample); null only if it vanished since.
+  dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(msg_reader, writer);
+  if (e == nullptr) return;
+  sender_participant[s] = e->participant_key;
+  dds_builtintopic_free_endpoint(e);
+}
+
 std::size_t DdsTransport::Impl::take_messages(std::size_t max_samples, std::size_t& delivered) {
+  if (msg_reader == 0) return 0;
   std::array<ripsnav_dds_Msg, kTakeBatch> buf{};
   std::array<void*, kTakeBatch> ptr{};
   std::array<dds_sample_info_t, kTakeBatch> info{};
@@ -503,6 +542,8 @@ std::size_t DdsTransport::Impl::take_messages(std::size_t max_samples, std::size
     for (dds_return_t i = 0; i < n; ++i) {
       if (!info[static_cast<std::size_t>(i)].valid_data) continue;
       ++counters.taken;
+      note_sender(buf[static_cast<std::size_t>(i)].sender,
+                  info[static_cast<std::size_t>(i)].publication_handle);
       deliver(buf[static_cast<std::size_t>(i)], delivered);
     }
     total += static_cast<std::size_t>(n);
@@ -535,8 +576,11 @@ WaitStatus DdsTransport::wait_for_transports(int transports, double timeout_ms) 
           "dds_get_publication_matched_status");
     check(dds_get_publication_matched_status(I.state_writer, &ps),
           "dds_get_publication_matched_status");
-    check(dds_get_subscription_matched_status(I.msg_reader, &sm),
-          "dds_get_subscription_matched_status");
+    if (I.msg_reader != 0)
+      check(dds_get_subscription_matched_status(I.msg_reader, &sm),
+            "dds_get_subscription_matched_status");
+    else
+      sm.current_count = static_cast<std::uint32_t>(std::max(transports, 0));
     check(dds_get_subscription_matched_status(I.state_reader, &ss),
           "dds_get_subscription_matched_status");
     const auto need = static_cast<std::uint32_t>(std::max(transports, 0));
@@ -560,6 +604,33 @@ WaitStatus DdsTransport::wait_for_transports(int transports, double timeout_ms) 
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+}
+
+bool DdsTransport::reaches(int robot) const {
+  const Impl& I = *impl_;
+  I.check_robot(robot);
+  if (I.local[static_cast<std::size_t>(robot)] != 0) return true;
+  const auto& who = I.sender_participant[static_cast<std::size_t>(robot)];
+  if (!who) return false;
+  // By identity, not by count: a count says nothing about whose reader matched.
+  std::vector<dds_instance_handle_t> rd(16);
+  for (;;) {
+    const dds_return_t n = check(dds_get_matched_subscriptions(I.msg_writer, rd.data(), rd.size()),
+                                 "dds_get_matched_subscriptions");
+    if (static_cast<std::size_t>(n) <= rd.size()) {
+      rd.resize(static_cast<std::size_t>(n));
+      break;
+    }
+    rd.resize(static_cast<std::size_t>(n));
+  }
+  for (const dds_instance_handle_t h : rd) {
+    dds_builtintopic_endpoint_t* e = dds_get_matched_subscription_data(I.msg_writer, h);
+    if (e == nullptr) continue;  // unmatched meanwhile
+    const bool same = std::memcmp(e->participant_key.v, who->v, sizeof who->v) == 0;
+    dds_builtintopic_free_endpoint(e);
+    if (same) return true;
+  }
+  return false;
 }
 
 std::vector<std::string> DdsTransport::Impl::foreign_types() {

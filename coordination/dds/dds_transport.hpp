@@ -62,6 +62,9 @@ struct DdsDef {
   std::string config_file;        // empty: the built-in loopback config; else a Cyclone XML file
   double R = std::numeric_limits<double>::infinity();  // emulated radius, >= 0; inf: no filter
   std::string partition = "ripsnav";  // DDS partition of both topics; keeps teams apart
+  // false: no protocol reader until open_reader() (a test seam: a process whose reader the
+  // peers match late, as discovery may do under load).
+  bool open_reader = true;
 };
 
 enum class WaitStatus : std::uint8_t { Ready, Timeout };
@@ -111,12 +114,22 @@ class DdsTransport final : public Transport {
   // are taken in the same call while max_samples allows.
   std::size_t poll(double timeout_ms, std::size_t max_samples = 4096);
   // Waits until `transports` DdsTransports of this team (this one included) have matched both
-  // topics in both directions; samples written before a match are not delivered to that reader.
+  // topics in both directions, as this side sees it (a peer may not have matched our reader
+  // yet: see reaches); samples written before a match are not delivered to that reader. A
+  // reader not opened yet (DdsDef::open_reader) is not waited for.
   // At the timeout, if endpoints in this partition use one of our topic names with another type
   // name (a program built from another IDL: they never match), throws InputError("DDS domain D",
   // "no peer with the ripsnav message types matched within T ms ...: topic T has type 'X'
   // instead of 'Y' (n writer(s), m reader(s)) ...") instead of returning Timeout.
   WaitStatus wait_for_transports(int transports, double timeout_ms);
+  // Whether a protocol sample sent to `robot` now reaches its process: a sample of `robot` has
+  // been taken here (which names its DDS participant) and our writer has matched that
+  // participant's reader. Discovery matches each endpoint on each side separately, so hearing
+  // from a process does not mean reaching it, and a volatile sample written before the match
+  // is lost. Local robots: always.
+  bool reaches(int robot) const;
+  // Creates the protocol reader when DdsDef::open_reader was false (else a no-op).
+  void open_reader();
   // Waits until every reader matched so far acknowledged everything written (before exiting).
   WaitStatus flush(double timeout_ms);
 

@@ -27,6 +27,9 @@
 //                                 the step cannot decide, the world cancels it at once
 // Once per process, before the first step:
 //   robot -> world        READY   ids[0] = process index (sent by the process's first robot)
+//                                 once its endpoints matched ours; the world's first START
+//                                 waits until the world's writer matched that process's reader
+//                                 too (DdsTransport::reaches: READY proves only the other way)
 // At the end:
 //   world -> all          QUIT
 // One DDS writer per process delivers in order (reliable, keep-all), which the "sent after"

@@ -53,12 +53,12 @@ namespace {
 using namespace ddstest;
 using Clock = std::chrono::steady_clock;
 
-// Domain ids 0 .. 230; each test passes its own index (0 .. 7; 6 and 7: the port clash and the
+// Domain ids 0 .. 230; each test passes its own index (0 .. 8; 6 and 7: the port clash and the
 // foreign type). 60 and up: the CLI tests (dds_run_cli_test.cpp) use fixed domains 41 .. 51, and
 // ctest runs both executables at once (the port-clash test holds real ports of its domain).
 int test_domain(int index) {
-  constexpr int kTests = 8, kBase = 60;
-  return kBase + static_cast<int>(::getpid() % 21) * kTests + index;  // at most 60 + 20*8 + 7 = 227
+  constexpr int kTests = 9, kBase = 60;
+  return kBase + static_cast<int>(::getpid() % 19) * kTests + index;  // at most 60 + 18*9 + 8 = 230
 }
 
 std::string test_partition() {
@@ -174,6 +174,36 @@ TEST(DdsTransport, RangeFilterUsesPublishedStatesInOneProcess) {
   a.send(0, 2, Message{});
   ASSERT_TRUE(pump({&a, &b}, [&] { return b.counters().taken == 3; }));
   EXPECT_EQ(heard, (std::vector<int>{0, 1, 1}));
+}
+
+// Hearing a peer is not reaching it: its writer can be matched while its reader is not (here:
+// not created yet, as discovery under load may leave it unmatched for a while).
+TEST(DdsTransport, ReachesOnlyOnceThePeersReaderIsMatched) {
+  DdsTransport w(make_def(8, {1}, 2));
+  DdsDef late = make_def(8, {0}, 2);
+  late.open_reader = false;
+  DdsTransport a(late);
+  // 1: with no reader of its own, only w's reader counts for a's writer.
+  ASSERT_EQ(a.wait_for_transports(1, 10000), WaitStatus::Ready);
+  EXPECT_TRUE(w.reaches(1));   // local
+  EXPECT_FALSE(w.reaches(0));  // nothing heard of robot 0 yet
+  int at_w = 0;
+  w.on_receive(1, [&](const Message&) { ++at_w; });
+  a.send(0, 1, Message{});
+  ASSERT_TRUE(pump({&w, &a}, [&] { return at_w == 1; }));
+  EXPECT_FALSE(w.reaches(0));  // heard, but a has no reader
+  Message m;
+  m.ids[0] = 1;
+  w.send(1, 0, m);  // lost: no reader of a's is matched (volatile: no history for it later)
+  a.open_reader();
+  ASSERT_TRUE(pump({&w}, [&] { return w.reaches(0); }));
+  std::vector<int> at_a;
+  a.on_receive(0, [&](const Message& x) { at_a.push_back(x.ids[0]); });
+  m.ids[0] = 2;
+  w.send(1, 0, m);
+  ASSERT_TRUE(pump({&w, &a}, [&] { return !at_a.empty(); }));
+  a.poll(50);
+  EXPECT_EQ(at_a, std::vector<int>{2});  // one writer delivers in order: 1 would come first
 }
 
 // ---- (b) two processes ---------------------------------------------------------------------
