@@ -33,12 +33,14 @@ double goal_radius_auto(int dim, int n, double s, double slack) {
 }
 
 template <int D>
-double min_separation(std::span<const Vec<D>> pos, double R) {
-  // A pair closer than R / 4 is nearly always there: when the search within R / 4 finds one, no
-  // pair outside it can be closer, so only a team without one pays for the search within R.
-  // sqrt is monotone and norm() is sqrt(squaredNorm()): the same value as taking norms.
+double min_separation(std::span<const Vec<D>> pos, double R, double probe) {
+  // When the search within `probe` (default R / 4; the mission passes a little more than last
+  // step's answer) finds a pair, no pair outside it can be closer, so only a team without one
+  // pays for the search within R. sqrt is monotone and norm() is sqrt(squaredNorm()): the same
+  // value as taking norms.
   PointGrid<D> idx;
-  for (const double s : {0.25 * R, R}) {
+  const double first = probe > 0 && probe < R ? probe : 0.25 * R;
+  for (const double s : {first, R}) {
     idx.build(pos, s);
     double best2 = std::numeric_limits<double>::infinity();
     const Vec<D> m = Vec<D>::Constant(s);
@@ -399,6 +401,7 @@ MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const 
   const EventEffects<D> first = apply(0);  // step-0 events shape the initial configuration
   sink.begin(team.pos, team.state);
   sum.min_separation = min_separation<D>(team.pos, R);
+  double last_separation = sum.min_separation;
   sum.min_clearance = min_clearance<D>(team.pos, env);
   double best_team = std::numeric_limits<double>::infinity();
   int best_step = 0;
@@ -409,7 +412,8 @@ MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const 
 
   PositionMemo<D> clearance_of, h_of;
   const auto fill_stats = [&](StepStats& st) {
-    st.min_separation = min_separation<D>(team.pos, R);
+    st.min_separation = min_separation<D>(team.pos, R, 1.25 * last_separation);
+    last_separation = st.min_separation;
     st.min_clearance = std::numeric_limits<double>::infinity();
     for (const double c : clearance_of.values(team.pos, 1, [&](const Vec<D>& p) { return env.clearance(p); }))
       st.min_clearance = std::min(st.min_clearance, c);
@@ -666,8 +670,8 @@ template std::vector<int> sensing_components<2>(std::span<const Vec2>,
 template std::vector<int> sensing_components<3>(std::span<const Vec3>,
                                                 std::span<const std::uint8_t>, double,
                                                 Environment<3>&);
-template double min_separation<2>(std::span<const Vec2>, double);
-template double min_separation<3>(std::span<const Vec3>, double);
+template double min_separation<2>(std::span<const Vec2>, double, double);
+template double min_separation<3>(std::span<const Vec3>, double, double);
 template MissionSummary run_mission<2>(const MissionDef<2>&, Environment<2>&,
                                        const GoalHeuristic<2>&, std::vector<Vec2>,
                                        const CertifyFn<2>&, MissionSink<2>&,

@@ -208,6 +208,6 @@ std::vector<int> sensing_components(std::span<const Vec<D>> pos,
 // Minimum pairwise centre distance (neighbours within R only; R if none) and minimum obstacle /
 // bounds clearance of the bodies' centres, for reporting.
 template <int D>
-double min_separation(std::span<const Vec<D>> pos, double R);
+double min_separation(std::span<const Vec<D>> pos, double R, double probe = 0);
 
 }  // namespace ripsnav

@@ -57,12 +57,15 @@ void Planner<D>::detect_moves(std::span<const Vec<D>> pos) {
   const std::size_t n = pos.size();
   have_prev_ = prev_pos_.size() == n && cx_.num_vertices() == static_cast<int>(n);
   moved_now_.assign(n, have_prev_ ? 0 : 1);
+  ++plan_no_;
+  if (!have_prev_) last_moved_.assign(n, plan_no_);
   changed_pts_.clear();
   num_moved_ = have_prev_ ? 0 : n;
   if (!have_prev_) return;
   for (std::size_t i = 0; i < n; ++i) {
     if (pos[i] == prev_pos_[i]) continue;
     moved_now_[i] = 1;
+    last_moved_[i] = plan_no_;
     ++num_moved_;
     changed_pts_.push_back(prev_pos_[i]);
     changed_pts_.push_back(pos[i]);
@@ -259,6 +262,8 @@ bool Planner<D>::CandidateStream::next(Candidate& c) {
   const auto later = [](const Head& a, const Head& b) { return b.key < a.key; };
   std::pop_heap(heap_.begin(), heap_.end(), later);
   Head& h = heap_.back();
+  last_list_ = h.list;
+  last_index_ = h.index;
   const auto& list = (*lists_)[static_cast<std::size_t>(h.list)];
   const auto& dc = list[static_cast<std::size_t>(h.index)];
   c = {dc.key, kind_, dc.p};
@@ -321,6 +326,7 @@ void Planner<D>::vertex_degenerate(std::span<const Vec<D>> pos, const PointKeyFn
   const auto n = pos.size();
   if (deg_of_ != h_ || deg_cache_.size() != n) {
     deg_cache_.assign(n, {});
+    deg_blocked_.assign(n, {});
     deg_pos_.assign(n, Vec<D>::Constant(std::numeric_limits<double>::quiet_NaN()));
     deg_of_ = h_;
   }
@@ -340,16 +346,20 @@ void Planner<D>::vertex_degenerate(std::span<const Vec<D>> pos, const PointKeyFn
       if (d.degenerate_both_ways) vertex_degenerate_candidates<D>(id, pos[v], Vec<D>(-g), d.R, half, key, 300, c);
     }
     std::sort(c.begin(), c.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
+    deg_blocked_[v].assign(c.size(), Blocked{});
     deg_pos_[v] = pos[v];
   }
 }
 
 template <int D>
 Reject Planner<D>::feasible(std::span<const Vec<D>> pos, const Candidate& c,
-                            std::vector<int>& viewers) const {
+                            std::vector<int>& viewers, Blocked* by) const {
   const double r = rdef_.radius;
   if (!env_.body_fits(c.p)) return Reject::Obstacle;
-  if (bodies_.any_closer_than(c.p, 2 * r)) return Reject::BodyOverlap;
+  if (const int k = bodies_.closer_than(c.p, 2 * r); k >= 0) {
+    if (by) by->a = k;
+    return Reject::BodyOverlap;
+  }
   // Theorem 1 needs the tree's edges to survive: no sensing segment may touch the new body.
   // A segment of length <= R within r of p has an endpoint within R/2 + r of p: scan the sensing
   // edges of the robots in that box (each edge may be seen from both ends; the answer is an "any").
@@ -358,7 +368,14 @@ Reject Planner<D>::feasible(std::span<const Vec<D>> pos, const Candidate& c,
   bodies_.for_each_in_box(c.p - m, c.p + m, [&](int v) {
     for (const int w : sensing_.neighbors(v)) {
       if (cuts) return;
-      if (compare_point_segment_distance<D>(c.p, pos[v], pos[w], r) != Sign::Positive) cuts = true;
+      if (surely_far_from_segment<D>(c.p, pos[v], pos[w], r)) continue;
+      if (compare_point_segment_distance<D>(c.p, pos[v], pos[w], r) != Sign::Positive) {
+        cuts = true;
+        if (by) {
+          by->a = v;
+          by->b = w;
+        }
+      }
     }
   });
   if (cuts) return Reject::CutsSensingEdge;
@@ -370,6 +387,32 @@ Reject Planner<D>::feasible(std::span<const Vec<D>> pos, const Candidate& c,
     viewers.push_back(v);
   }
   return viewers.empty() ? Reject::NotVisible : Reject::None;
+}
+
+// feasible() for a kept vertex candidate, reusing an earlier verdict while what decided it stands:
+// an obstacle always; a body while it has not moved; a sensing edge while neither end moved and
+// it is still an edge, once no body has come within 2r (that test comes first in feasible()).
+// The same Reject as feasible() every time.
+template <int D>
+Reject Planner<D>::feasible_vertex(std::span<const Vec<D>> pos, const Candidate& c, int list,
+                                   int index, std::vector<int>& viewers) {
+  Blocked& m = deg_blocked_[static_cast<std::size_t>(list)][static_cast<std::size_t>(index)];
+  const auto still = [&](int v) { return last_moved_[static_cast<std::size_t>(v)] <= m.made; };
+  if (m.reason == Reject::Obstacle) return m.reason;
+  if (m.reason == Reject::BodyOverlap && still(m.a)) return m.reason;
+  if (m.reason == Reject::CutsSensingEdge && still(m.a) && still(m.b) &&
+      !bodies_.any_closer_than(c.p, 2 * rdef_.radius)) {
+    const auto nb = sensing_.neighbors(m.a);
+    if (std::binary_search(nb.begin(), nb.end(), m.b)) return m.reason;
+  }
+  Blocked by;
+  by.reason = feasible(pos, c, viewers, &by);
+  by.made = plan_no_;
+  m = by.reason == Reject::Obstacle || by.reason == Reject::BodyOverlap ||
+              by.reason == Reject::CutsSensingEdge
+          ? by
+          : Blocked{};
+  return by.reason;
 }
 
 template <int D>
@@ -552,7 +595,8 @@ bool Planner<D>::try_kind(std::span<const Vec<D>> pos, CandidateStream cands, bo
       why = Reject::CapReached;
     } else {
       ++plan.candidates_examined;
-      why = feasible(pos, c, viewers);
+      why = cands.merged() ? feasible_vertex(pos, c, cands.last_list(), cands.last_index(), viewers)
+                           : feasible(pos, c, viewers);
       // The bridge pass looks only at candidates whose viewers lie in several motion components.
       if (bridging_ && (why != Reject::None || !spans_components(viewers))) {
         --plan.candidates_examined;

@@ -141,6 +141,10 @@ class Planner final : public StepPlanner<D> {
     CandidateStream(const std::vector<std::vector<DegenerateFrontierCandidate<D>>>& lists,
                     FrontierKind kind);
     bool next(Candidate& c);
+    // The robot and index in its list of the candidate next() gave (merged streams only).
+    bool merged() const { return lists_ != nullptr; }
+    int last_list() const { return last_list_; }
+    int last_index() const { return last_index_; }
 
    private:
     struct Head {
@@ -152,6 +156,15 @@ class Planner final : public StepPlanner<D> {
     const std::vector<std::vector<DegenerateFrontierCandidate<D>>>* lists_ = nullptr;
     FrontierKind kind_ = FrontierKind::Degenerate0;
     std::vector<Head> heap_;
+    int last_list_ = -1, last_index_ = -1;
+  };
+  // Why a vertex candidate was infeasible, and what made it so: Obstacle (static), BodyOverlap
+  // (body a), CutsSensingEdge (edge a-b). In a gathered band most of the 440,000 vertex
+  // candidates are infeasible for a body or an edge that has not moved since.
+  struct Blocked {
+    Reject reason = Reject::None;
+    int a = -1, b = -1;
+    std::uint32_t made = 0;  // plan number it was decided in
   };
   void sense(std::span<const Vec<D>> pos);
   void lap(PlanPhase p);  // adds the time since the last lap to the current plan's phase p
@@ -162,7 +175,10 @@ class Planner final : public StepPlanner<D> {
   // k >= 1: fills out and streams it; k == 0: streams the per-robot vertex candidates.
   CandidateStream degenerate_candidates(std::span<const Vec<D>> pos, int k, std::vector<Candidate>& out);
   void vertex_degenerate(std::span<const Vec<D>> pos, const PointKeyFn<D>& key, double half);
-  Reject feasible(std::span<const Vec<D>> pos, const Candidate& c, std::vector<int>& viewers) const;
+  Reject feasible(std::span<const Vec<D>> pos, const Candidate& c, std::vector<int>& viewers,
+                  Blocked* by = nullptr) const;
+  Reject feasible_vertex(std::span<const Vec<D>> pos, const Candidate& c, int list, int index,
+                         std::vector<int>& viewers);
   Reject find_tail(std::span<const Vec<D>> pos, const Candidate& c, const std::vector<int>& viewers,
                    StepPlan<D>& plan);
   Reject tail_in(const CsrGraph& g, std::span<const Vec<D>> pos, const Candidate& c,
@@ -194,6 +210,9 @@ class Planner final : public StepPlanner<D> {
   const GoalHeuristic<D>* hk_of_ = nullptr;  // the heuristic hk_ was computed with
   // Vertex degenerate candidates per robot, and the position and heuristic they were made for.
   std::vector<std::vector<DegenerateFrontierCandidate<D>>> deg_cache_;
+  std::vector<std::vector<Blocked>> deg_blocked_;  // per cached candidate
+  std::vector<std::uint32_t> last_moved_;          // [robot] plan number it was last seen moved
+  std::uint32_t plan_no_ = 0;
   std::vector<Vec<D>> deg_pos_;
   const GoalHeuristic<D>* deg_of_ = nullptr;
   PointGrid<D> bodies_;

@@ -44,12 +44,12 @@ void PointGrid<D>::build(std::span<const Vec<D>> pos, double cell) {
 }
 
 template <int D>
-bool PointGrid<D>::any_closer_than(const Vec<D>& p, double c, int skip_a, int skip_b) const {
+int PointGrid<D>::closer_than(const Vec<D>& p, double c, int skip_a, int skip_b) const {
   const Vec<D> m = Vec<D>::Constant(c);
-  bool found = false;
+  int found = -1;
   for_each_in_box(p - m, p + m, [&](int k) {
-    if (found || k == skip_a || k == skip_b) return;
-    if (compare_distance<D>(p, pos_[k], c) == Sign::Negative) found = true;
+    if (found >= 0 || k == skip_a || k == skip_b) return;
+    if (compare_distance<D>(p, pos_[k], c) == Sign::Negative) found = k;
   });
   return found;
 }

@@ -22,7 +22,11 @@ class PointGrid {
   void for_each_in_box(const Vec<D>& lo, const Vec<D>& hi, F&& f) const;
 
   // Some body k (k != skip_a, k != skip_b) with ||p - pos_k|| < c, decided exactly.
-  bool any_closer_than(const Vec<D>& p, double c, int skip_a = -1, int skip_b = -1) const;
+  bool any_closer_than(const Vec<D>& p, double c, int skip_a = -1, int skip_b = -1) const {
+    return closer_than(p, c, skip_a, skip_b) >= 0;
+  }
+  // The first such body in the grid's order (cells, then ascending id), or -1.
+  int closer_than(const Vec<D>& p, double c, int skip_a = -1, int skip_b = -1) const;
   // Some body k (not skipped, not flagged in `ignore` if non-empty) whose centre is at distance
   // <= c (touching: strict=false) or < c (strict=true) from segment [a,b], decided exactly.
   bool segment_near_body(const Vec<D>& a, const Vec<D>& b, double c, bool strict, int skip_a,

@@ -106,6 +106,7 @@ void expect_min_separation_exact(std::uint64_t seed) {
     for (int i = 0; i < n; ++i)
       for (int j = i + 1; j < n; ++j) want = std::min(want, (pos[i] - pos[j]).norm());
     EXPECT_EQ(min_separation<D>(pos, R), want) << rep;
+    for (const double probe : {0.5, 2.0, 9.0, 100.0}) EXPECT_EQ(min_separation<D>(pos, R, probe), want) << rep;
   }
   // A lattice of spacing 3 (> R / 4) and one of spacing 11 (> R): the probe finds nothing.
   for (const double a : {3.0, 11.0}) {
