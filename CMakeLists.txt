@@ -58,13 +58,6 @@ if(RIPSNAV_WITH_DDS)
   enable_language(C)  # idlc generates C sources for the sample types
 endif()
 
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE RIPSNAV_GIT_DESCRIBE
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT RIPSNAV_GIT_DESCRIBE)
-  set(RIPSNAV_GIT_DESCRIBE "unknown")
-endif()
-
 # Every module library is named ripsnav_<module> with alias ripsnav::<module>.
 function(ripsnav_module name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

@@ -2,11 +2,22 @@
 set(world_srcs world_main.cpp cli_main.cpp run_core.cpp run_support.cpp dds_children.cpp)
 list(TRANSFORM world_srcs PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 
+# The version is taken at build time (scripts/write_version.cmake), not at configure time.
+set(version_cpp ${CMAKE_BINARY_DIR}/generated/version.cpp)
+add_custom_target(ripsnav_version_file
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${version_cpp}
+          -P ${CMAKE_SOURCE_DIR}/scripts/write_version.cmake
+  BYPRODUCTS ${version_cpp} VERBATIM)
+add_library(ripsnav_version STATIC ${version_cpp})
+add_dependencies(ripsnav_version ripsnav_version_file)
+target_include_directories(ripsnav_version PRIVATE ${CMAKE_SOURCE_DIR})
+
 file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM srcs ${CMAKE_CURRENT_SOURCE_DIR}/world_main.cpp)
 add_executable(ripsnav ${srcs})
-target_compile_definitions(ripsnav PRIVATE RIPSNAV_VERSION="${RIPSNAV_GIT_DESCRIBE}"
+target_compile_definitions(ripsnav PRIVATE
   RIPSNAV_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")  # bench runs scripts/fig6_2.py
+target_link_libraries(ripsnav PRIVATE ripsnav_version)
 target_link_libraries(ripsnav PRIVATE ripsnav::topology ripsnav::maps CLI11::CLI11 nlohmann_json::nlohmann_json)
 foreach(m coordination render)
   if(TARGET ripsnav_${m})
@@ -20,7 +31,8 @@ if(TARGET ripsnav_dds_world)
   # The world owns the physics and links only the planner-free libraries (checked: the link
   # libraries below, and the test DdsRunCli.WorldBinaryHasNoPlannerOrAgent on its symbols).
   add_executable(ripsnav-world ${world_srcs})
-  target_compile_definitions(ripsnav-world PRIVATE RIPSNAV_VERSION="${RIPSNAV_GIT_DESCRIBE}" RIPSNAV_HAS_DDS=1)
+  target_compile_definitions(ripsnav-world PRIVATE RIPSNAV_HAS_DDS=1)
+  target_link_libraries(ripsnav-world PRIVATE ripsnav_version)
   target_link_libraries(ripsnav-world PRIVATE ripsnav::dds_world ripsnav::mission CLI11::CLI11)
   add_dependencies(ripsnav ripsnav-world)  # run --mode dds starts it
   # Configure-time check of the declared dependencies (the symbol test checks the result).

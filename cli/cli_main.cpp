@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "maps/input_error.hpp"
+#include "cli/version.hpp"
 
 namespace ripsnav::cli {
 namespace {
@@ -39,7 +40,7 @@ void write_stdout(std::string_view text) {
 
 int cli_main(int argc, char** argv, const char* description, std::span<const RegisterFn> commands_in) {
   CLI::App app{description, "ripsnav"};
-  app.set_version_flag("--version", RIPSNAV_VERSION);
+  app.set_version_flag("--version", cli::version());
   app.require_subcommand(0, 1);  // none is reported below, with the list of subcommands
   std::vector<Command> commands;
   for (const auto reg : commands_in) commands.push_back(reg(app));

@@ -26,6 +26,7 @@
 #include "maps/input_error.hpp"
 #include "maps/scenario.hpp"
 #include "maps/world_json.hpp"
+#include "cli/version.hpp"
 
 namespace ripsnav::cli {
 
@@ -211,7 +212,7 @@ int run_dim(const Scenario& s, const ScenarioWorld& sw, const RunOptions& opt, M
 
   RunMeta meta;
   meta.scenario = scenario_name(s);
-  meta.version = RIPSNAV_VERSION;
+  meta.version = cli::version();
   meta.seed = s.robots.seed;
   meta.map_seed = s.map.seed;
   meta.R = R;

@@ -1,4 +1,5 @@
 #include "cli/run_support.hpp"
+#include "cli/version.hpp"
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -68,7 +69,7 @@ std::string default_run_dir(const Scenario& s, std::uint64_t seed) {
 void write_resolved_scenario(const std::string& path, const Scenario& s) {
   std::ofstream f(path);
   if (!f) throw InputError(path, 0, 0, "cannot create file");
-  f << "# ripsnav " << RIPSNAV_VERSION << "\n" << resolved_yaml(s);
+  f << "# ripsnav " << cli::version() << "\n" << resolved_yaml(s);
   if (!f) throw InputError(path, 0, 0, "cannot write file");
 }
 
