@@ -240,13 +240,43 @@ void Planner<D>::fence_candidates(std::span<const Vec<D>> pos, std::vector<Candi
   std::sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) { return a.key < b.key; });
 }
 
+namespace {
+// Heap order of the merge: the smallest key on top (the double first: most pairs differ there).
+template <class H>
+bool later(const H& a, const H& b) {
+  if (a.key.key != b.key.key) return a.key.key > b.key.key;
+  return b.key < a.key;
+}
+}  // namespace
+
 template <int D>
 Planner<D>::CandidateStream::CandidateStream(
-    const std::vector<std::vector<DegenerateFrontierCandidate<D>>>& lists, FrontierKind kind)
-    : lists_(&lists), kind_(kind) {
-  for (std::size_t l = 0; l < lists.size(); ++l)
-    if (!lists[l].empty()) heap_.push_back({lists[l].front().key, static_cast<int>(l), 0});
-  std::make_heap(heap_.begin(), heap_.end(), [](const Head& a, const Head& b) { return b.key < a.key; });
+    const std::vector<std::vector<DegenerateFrontierCandidate<D>>>& lists, FrontierKind kind,
+    const Planner* skip_known)
+    : lists_(&lists), kind_(kind), skip_(skip_known) {
+  for (std::size_t l = 0; l < lists.size(); ++l) {
+    const int i = first_open(static_cast<int>(l), 0);
+    if (static_cast<std::size_t>(i) < lists[l].size())
+      heap_.push_back({lists[l][static_cast<std::size_t>(i)].key, static_cast<int>(l), i});
+  }
+  std::make_heap(heap_.begin(), heap_.end(), later<Head>);
+}
+
+template <int D>
+int Planner<D>::CandidateStream::first_open(int list, int from) {
+  const auto size = static_cast<int>((*lists_)[static_cast<std::size_t>(list)].size());
+  while (skip_ != nullptr && from < size && skip_->known_blocked(list, from)) {
+    ++from;
+    ++skipped_;
+  }
+  return from;
+}
+
+template <int D>
+bool Planner<D>::known_blocked(int list, int index) const {
+  const Blocked& m = deg_blocked_[static_cast<std::size_t>(list)][static_cast<std::size_t>(index)];
+  return m.reason == Reject::Obstacle ||
+         (m.reason == Reject::BodyOverlap && last_moved_[static_cast<std::size_t>(m.a)] <= m.made);
 }
 
 // Keys are a total order (CandidateKey ends in simplex and sample ids), so the merge yields
@@ -259,17 +289,17 @@ bool Planner<D>::CandidateStream::next(Candidate& c) {
     return true;
   }
   if (heap_.empty()) return false;
-  const auto later = [](const Head& a, const Head& b) { return b.key < a.key; };
-  std::pop_heap(heap_.begin(), heap_.end(), later);
+  std::pop_heap(heap_.begin(), heap_.end(), later<Head>);
   Head& h = heap_.back();
   last_list_ = h.list;
   last_index_ = h.index;
   const auto& list = (*lists_)[static_cast<std::size_t>(h.list)];
   const auto& dc = list[static_cast<std::size_t>(h.index)];
   c = {dc.key, kind_, dc.p};
-  if (static_cast<std::size_t>(++h.index) < list.size()) {
+  h.index = first_open(h.list, h.index + 1);
+  if (static_cast<std::size_t>(h.index) < list.size()) {
     h.key = list[static_cast<std::size_t>(h.index)].key;
-    std::push_heap(heap_.begin(), heap_.end(), later);
+    std::push_heap(heap_.begin(), heap_.end(), later<Head>);
   } else {
     heap_.pop_back();
   }
@@ -292,7 +322,7 @@ typename Planner<D>::CandidateStream Planner<D>::degenerate_candidates(std::span
   const double half = 0.5 * (pdef_.R + pdef_.delta);  // distance (R - delta) / 2 from the simplex
   if (k == 0) {
     vertex_degenerate(pos, key, half);
-    return CandidateStream(deg_cache_, FrontierKind::Degenerate0);
+    return CandidateStream(deg_cache_, FrontierKind::Degenerate0, skip_known_ ? this : nullptr);
   } else {
     const auto add = [&](double delta, const DescentDirectionFn<D>& d, int offset) {
       auto more = ripsnav::degenerate_candidates<D>(cx_, pos, k, pdef_.R, delta, key, d);
@@ -609,9 +639,12 @@ bool Planner<D>::try_kind(std::span<const Vec<D>> pos, CandidateStream cands, bo
       }
     }
     if (record) plan.records.push_back({c.key, c.kind, c.p, why});
-    if (why == Reject::None) return true;
-    if (why == Reject::CapReached && !record) return false;
+    if (why == Reject::None || (why == Reject::CapReached && !record)) {
+      if (!bridging_) plan.candidates_examined += cands.skipped();
+      return why == Reject::None;
+    }
   }
+  if (!bridging_) plan.candidates_examined += cands.skipped();
   return false;
 }
 
@@ -619,6 +652,7 @@ template <int D>
 StepPlan<D> Planner<D>::plan(std::span<const Vec<D>> pos, bool record) {
   RIPSNAV_ASSERT(h_ != nullptr, "planner needs a heuristic");
   StepPlan<D> plan;
+  skip_known_ = !record;  // a recorded plan lists every candidate with its reason
   lap_plan_ = &plan;
   lap_t_ = std::chrono::steady_clock::now();
   sense(pos);

@@ -92,7 +92,7 @@ struct StepPlan {
   std::vector<int> component_size;
   std::vector<double> component_best;
   int num_fences = 0;
-  int candidates_examined = 0;
+  int candidates_examined = 0;  // (vertex candidates known to be infeasible count when skipped)
   std::array<double, kPlanPhases> phase_ms{};  // wall-clock per PlanPhase
   std::vector<CandidateRecord<D>> records;  // filled only when recording
   bool decentralized = false;               // net below is meaningful
@@ -138,13 +138,16 @@ class Planner final : public StepPlanner<D> {
   class CandidateStream {
    public:
     explicit CandidateStream(const std::vector<Candidate>& list) : list_(&list) {}
+    // With `skip_known`, entries whose kept verdict is an obstacle or an unmoved body are passed
+    // over without a heap visit (counted in skipped()): they would be rejected in their turn.
     CandidateStream(const std::vector<std::vector<DegenerateFrontierCandidate<D>>>& lists,
-                    FrontierKind kind);
+                    FrontierKind kind, const Planner* skip_known = nullptr);
     bool next(Candidate& c);
     // The robot and index in its list of the candidate next() gave (merged streams only).
     bool merged() const { return lists_ != nullptr; }
     int last_list() const { return last_list_; }
     int last_index() const { return last_index_; }
+    int skipped() const { return skipped_; }
 
    private:
     struct Head {
@@ -157,7 +160,11 @@ class Planner final : public StepPlanner<D> {
     FrontierKind kind_ = FrontierKind::Degenerate0;
     std::vector<Head> heap_;
     int last_list_ = -1, last_index_ = -1;
+    const Planner* skip_ = nullptr;
+    int skipped_ = 0;
+    int first_open(int list, int from);  // first index >= from not skipped (size if none)
   };
+  bool known_blocked(int list, int index) const;
   // Why a vertex candidate was infeasible, and what made it so: Obstacle (static), BodyOverlap
   // (body a), CutsSensingEdge (edge a-b). In a gathered band most of the 440,000 vertex
   // candidates are infeasible for a body or an edge that has not moved since.
@@ -213,6 +220,7 @@ class Planner final : public StepPlanner<D> {
   std::vector<std::vector<Blocked>> deg_blocked_;  // per cached candidate
   std::vector<std::uint32_t> last_moved_;          // [robot] plan number it was last seen moved
   std::uint32_t plan_no_ = 0;
+  bool skip_known_ = true;
   std::vector<Vec<D>> deg_pos_;
   const GoalHeuristic<D>* deg_of_ = nullptr;
   PointGrid<D> bodies_;
