@@ -39,7 +39,7 @@ double min_separation(std::span<const Vec<D>> pos, double R, double probe) {
   // pays for the search within R. sqrt is monotone and norm() is sqrt(squaredNorm()): the same
   // value as taking norms.
   PointGrid<D> idx;
-  const double first = probe > 0 && probe < R ? probe : 0.25 * R;
+  const double first = probe > 0 ? std::min(probe, R) : 0.25 * R;  // == R: one search
   for (const double s : {first, R}) {
     idx.build(pos, s);
     double best2 = std::numeric_limits<double>::infinity();

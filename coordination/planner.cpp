@@ -273,10 +273,15 @@ int Planner<D>::CandidateStream::first_open(int list, int from) {
 }
 
 template <int D>
+bool Planner<D>::unmoved_since(int v, std::uint32_t made) const {
+  return last_moved_[static_cast<std::size_t>(v)] <= made;
+}
+
+// A kept verdict that stands without any test: an obstacle, or a body that has not moved.
+template <int D>
 bool Planner<D>::known_blocked(int list, int index) const {
   const Blocked& m = deg_blocked_[static_cast<std::size_t>(list)][static_cast<std::size_t>(index)];
-  return m.reason == Reject::Obstacle ||
-         (m.reason == Reject::BodyOverlap && last_moved_[static_cast<std::size_t>(m.a)] <= m.made);
+  return m.reason == Reject::Obstacle || (m.reason == Reject::BodyOverlap && unmoved_since(m.a, m.made));
 }
 
 // Keys are a total order (CandidateKey ends in simplex and sample ids), so the merge yields
@@ -427,10 +432,8 @@ template <int D>
 Reject Planner<D>::feasible_vertex(std::span<const Vec<D>> pos, const Candidate& c, int list,
                                    int index, std::vector<int>& viewers) {
   Blocked& m = deg_blocked_[static_cast<std::size_t>(list)][static_cast<std::size_t>(index)];
-  const auto still = [&](int v) { return last_moved_[static_cast<std::size_t>(v)] <= m.made; };
-  if (m.reason == Reject::Obstacle) return m.reason;
-  if (m.reason == Reject::BodyOverlap && still(m.a)) return m.reason;
-  if (m.reason == Reject::CutsSensingEdge && still(m.a) && still(m.b) &&
+  if (known_blocked(list, index)) return m.reason;
+  if (m.reason == Reject::CutsSensingEdge && unmoved_since(m.a, m.made) && unmoved_since(m.b, m.made) &&
       !bodies_.any_closer_than(c.p, 2 * rdef_.radius)) {
     const auto nb = sensing_.neighbors(m.a);
     if (std::binary_search(nb.begin(), nb.end(), m.b)) return m.reason;
@@ -619,6 +622,10 @@ bool Planner<D>::try_kind(std::span<const Vec<D>> pos, CandidateStream cands, bo
                           StepPlan<D>& plan) {
   std::vector<int> viewers;
   int searched = 0;
+  const auto finish = [&](bool found) {
+    if (!bridging_) plan.candidates_examined += cands.skipped();
+    return found;
+  };
   for (Candidate c; cands.next(c);) {
     Reject why;
     if (searched >= pdef_.max_candidates) {
@@ -639,13 +646,10 @@ bool Planner<D>::try_kind(std::span<const Vec<D>> pos, CandidateStream cands, bo
       }
     }
     if (record) plan.records.push_back({c.key, c.kind, c.p, why});
-    if (why == Reject::None || (why == Reject::CapReached && !record)) {
-      if (!bridging_) plan.candidates_examined += cands.skipped();
-      return why == Reject::None;
-    }
+    if (why == Reject::None) return finish(true);
+    if (why == Reject::CapReached && !record) return finish(false);
   }
-  if (!bridging_) plan.candidates_examined += cands.skipped();
-  return false;
+  return finish(false);
 }
 
 template <int D>

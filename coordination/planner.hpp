@@ -165,6 +165,7 @@ class Planner final : public StepPlanner<D> {
     int first_open(int list, int from);  // first index >= from not skipped (size if none)
   };
   bool known_blocked(int list, int index) const;
+  bool unmoved_since(int v, std::uint32_t made) const;
   // Why a vertex candidate was infeasible, and what made it so: Obstacle (static), BodyOverlap
   // (body a), CutsSensingEdge (edge a-b). In a gathered band most of the 440,000 vertex
   // candidates are infeasible for a body or an edge that has not moved since.
