@@ -11,11 +11,11 @@
 #include <memory>
 #include <vector>
 
-#include "coordination/decentralized.hpp"
-#include "coordination/heuristic.hpp"
-#include "coordination/placement.hpp"
-#include "coordination/planner.hpp"
-#include "coordination/world_env.hpp"
+#include "coordination/decentralized/decentralized.hpp"
+#include "coordination/mission/heuristic.hpp"
+#include "coordination/mission/placement.hpp"
+#include "coordination/planner/planner.hpp"
+#include "coordination/mission/world_env.hpp"
 #include "maps/generators.hpp"
 
 namespace ripsnav {

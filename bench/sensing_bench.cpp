@@ -14,8 +14,8 @@
 #include "geometry/predicates.hpp"
 #include "geometry/rng.hpp"
 #include "geometry/sensing.hpp"
-#include "coordination/placement.hpp"
-#include "coordination/world_env.hpp"
+#include "coordination/mission/placement.hpp"
+#include "coordination/mission/world_env.hpp"
 #include "maps/generators.hpp"
 #include "topology/rips.hpp"
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "coordination/sim_network.hpp"
+#include "coordination/decentralized/sim_network.hpp"
 #include "geometry/predicates.hpp"
 #include "geometry/rng.hpp"
 

@@ -19,7 +19,7 @@ target_compile_definitions(ripsnav PRIVATE
   RIPSNAV_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")  # bench runs scripts/fig6_2.py
 target_link_libraries(ripsnav PRIVATE ripsnav_version)
 target_link_libraries(ripsnav PRIVATE ripsnav::topology ripsnav::maps CLI11::CLI11 nlohmann_json::nlohmann_json)
-foreach(m coordination render)
+foreach(m planner decentralized render)
   if(TARGET ripsnav_${m})
     target_link_libraries(ripsnav PRIVATE ripsnav::${m})
   endif()
@@ -38,7 +38,8 @@ if(TARGET ripsnav_dds_world)
   # Configure-time check of the declared dependencies (the symbol test checks the result).
   foreach(lib ripsnav_dds_world ripsnav_dds ripsnav_mission)
     get_target_property(deps ${lib} LINK_LIBRARIES)
-    foreach(bad ripsnav::coordination ripsnav_coordination ripsnav::dds_agent ripsnav_dds_agent)
+    foreach(bad ripsnav::planner ripsnav_planner ripsnav::decentralized ripsnav_decentralized
+                ripsnav::dds_agent ripsnav_dds_agent)
       if(bad IN_LIST deps)
         message(FATAL_ERROR "${lib} links ${bad}: the DDS world must not link the planner or the agents")
       endif()

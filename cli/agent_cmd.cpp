@@ -25,8 +25,8 @@
 #ifdef RIPSNAV_HAS_DDS
 #include "coordination/dds/dds_agent_host.hpp"
 #include "coordination/dds/dds_transport.hpp"
-#include "coordination/sim_network.hpp"
-#include "coordination/world_env.hpp"
+#include "coordination/decentralized/sim_network.hpp"
+#include "coordination/mission/world_env.hpp"
 #endif
 
 namespace ripsnav::cli {

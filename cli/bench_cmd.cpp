@@ -30,7 +30,7 @@
 #include "cli/bench_cmds.hpp"
 #include "cli/bench_support.hpp"
 #include "cli/commands.hpp"
-#include "coordination/sim_network.hpp"
+#include "coordination/decentralized/sim_network.hpp"
 #include "maps/generators.hpp"
 #include "maps/input_error.hpp"
 #include "maps/scenario.hpp"

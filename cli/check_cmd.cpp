@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "coordination/certificate.hpp"
-#include "coordination/run_io.hpp"
+#include "coordination/mission/certificate.hpp"
+#include "coordination/mission/run_io.hpp"
 #include "geometry/predicates.hpp"
 #include "geometry/sensing.hpp"
 #include "maps/input_error.hpp"

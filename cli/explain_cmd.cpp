@@ -10,10 +10,10 @@
 
 #include "cli/commands.hpp"
 #include "cli/json_out.hpp"
-#include "coordination/planner.hpp"
-#include "coordination/run_folder.hpp"
-#include "coordination/run_io.hpp"
-#include "coordination/world_env.hpp"
+#include "coordination/planner/planner.hpp"
+#include "coordination/mission/run_folder.hpp"
+#include "coordination/mission/run_io.hpp"
+#include "coordination/mission/world_env.hpp"
 #include "maps/scenario.hpp"
 #include "maps/world_json.hpp"
 

@@ -15,8 +15,8 @@
 #include "cli/commands.hpp"
 #include "cli/dds_mode.hpp"
 #include "cli/run_core.hpp"
-#include "coordination/decentralized.hpp"
-#include "coordination/planner.hpp"
+#include "coordination/decentralized/decentralized.hpp"
+#include "coordination/planner/planner.hpp"
 
 namespace ripsnav::cli {
 namespace {

@@ -1,35 +1,37 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-# One test executable per module: tests/<module>/*_test.cpp -> <module>_tests.
+# One test executable per module: tests/<module>/*_test.cpp -> <name>_tests, where name is the
+# module's last folder (coordination/planner -> planner_tests).
 function(ripsnav_module_tests module)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  get_filename_component(name ${module} NAME)
   # DDS tests are their own executable (below), built only with RIPSNAV_WITH_DDS.
   list(FILTER srcs EXCLUDE REGEX "/dds_[^/]*_test\\.cpp$")
   if(NOT srcs)
     return()
   endif()
-  add_executable(${module}_tests ${srcs})
-  target_link_libraries(${module}_tests PRIVATE ${ARGN} GTest::gtest_main GTest::gmock)
-  target_compile_definitions(${module}_tests PRIVATE
+  add_executable(${name}_tests ${srcs})
+  target_link_libraries(${name}_tests PRIVATE ${ARGN} GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name}_tests PRIVATE
     RIPSNAV_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     RIPSNAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     RIPSNAV_BINARY="${CMAKE_BINARY_DIR}/bin/ripsnav")
-  gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
 ripsnav_module_tests(geometry ripsnav::geometry CGAL::CGAL)
 ripsnav_module_tests(topology ripsnav::topology)
 # The OctoMap tests write their own trees with OctoMap.
 ripsnav_module_tests(maps ripsnav::maps octomap)
-if(TARGET ripsnav_coordination)
-  ripsnav_module_tests(coordination ripsnav::coordination)
-endif()
+ripsnav_module_tests(coordination/mission ripsnav::mission ripsnav::planner)
+ripsnav_module_tests(coordination/planner ripsnav::planner)
+ripsnav_module_tests(coordination/decentralized ripsnav::decentralized ripsnav::planner)
 # Cyclone DDS transport: tests plus the peer process they spawn. Every test has its own DDS
 # domain and a TIMEOUT, so a missing peer fails the test instead of hanging ctest.
 if(TARGET ripsnav_dds)
-  add_executable(dds_transport_peer coordination/dds_transport_peer.cpp)
+  add_executable(dds_transport_peer coordination/dds/dds_transport_peer.cpp)
   target_link_libraries(dds_transport_peer PRIVATE ripsnav::dds)
-  add_executable(dds_transport_tests coordination/dds_transport_test.cpp)
+  add_executable(dds_transport_tests coordination/dds/dds_transport_test.cpp)
   target_link_libraries(dds_transport_tests PRIVATE ripsnav::dds GTest::gtest_main)
   target_compile_definitions(dds_transport_tests PRIVATE
     RIPSNAV_DDS_PEER="$<TARGET_FILE:dds_transport_peer>")
@@ -39,7 +41,7 @@ if(TARGET ripsnav_dds)
 endif()
 # The DDS mode's world side (DdsPlanner) against a scripted agent in the same process.
 if(TARGET ripsnav_dds_world)
-  add_executable(dds_planner_tests coordination/dds_planner_test.cpp)
+  add_executable(dds_planner_tests coordination/dds/dds_planner_test.cpp)
   target_link_libraries(dds_planner_tests PRIVATE ripsnav::dds_world GTest::gtest_main)
   gtest_discover_tests(dds_planner_tests DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS unit TIMEOUT 60)

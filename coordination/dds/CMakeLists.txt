@@ -4,7 +4,7 @@ add_library(ripsnav_dds STATIC dds_transport.cpp)
 add_library(ripsnav::dds ALIAS ripsnav_dds)
 target_include_directories(ripsnav_dds PUBLIC ${CMAKE_SOURCE_DIR})
 # The generated C sources and headers stay private: users see dds_transport.hpp only.
-# Message and Transport (transport.hpp) are planner-free: ripsnav::mission, not ripsnav::coordination.
+# Message and Transport (mission/transport.hpp) are planner-free: ripsnav::mission.
 target_link_libraries(ripsnav_dds PUBLIC ripsnav::mission PRIVATE ripsnav_dds_msgs CycloneDDS::ddsc)
 
 # The DDS mode's two sides (dds_world_protocol.hpp). The world side owns the physics and answers
@@ -15,4 +15,4 @@ add_library(ripsnav::dds_world ALIAS ripsnav_dds_world)
 target_link_libraries(ripsnav_dds_world PUBLIC ripsnav::dds ripsnav::mission)
 add_library(ripsnav_dds_agent STATIC dds_agent_host.cpp)
 add_library(ripsnav::dds_agent ALIAS ripsnav_dds_agent)
-target_link_libraries(ripsnav_dds_agent PUBLIC ripsnav::dds ripsnav::coordination)
+target_link_libraries(ripsnav_dds_agent PUBLIC ripsnav::dds ripsnav::decentralized)

@@ -32,9 +32,9 @@
 #include <string>
 #include <vector>
 
-#include "coordination/agent.hpp"
-#include "coordination/heuristic.hpp"
-#include "coordination/sim_network.hpp"  // Latency: the injected delay's distribution
+#include "coordination/decentralized/agent.hpp"
+#include "coordination/mission/heuristic.hpp"
+#include "coordination/decentralized/sim_network.hpp"  // Latency: the injected delay's distribution
 
 namespace ripsnav {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "coordination/dds/dds_transport.hpp"
-#include "coordination/step_decision.hpp"
+#include "coordination/mission/step_decision.hpp"
 #include "coordination/dds/dds_world_protocol.hpp"
 #include "geometry/assert.hpp"
 #include "geometry/predicates.hpp"

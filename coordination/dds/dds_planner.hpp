@@ -13,8 +13,8 @@
 #include <span>
 #include <string>
 
-#include "coordination/environment.hpp"
-#include "coordination/planner.hpp"
+#include "coordination/mission/environment.hpp"
+#include "coordination/mission/step_plan.hpp"
 
 namespace ripsnav {
 

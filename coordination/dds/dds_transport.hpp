@@ -44,7 +44,7 @@
 #include <string>
 #include <vector>
 
-#include "coordination/transport.hpp"
+#include "coordination/mission/transport.hpp"
 #include "geometry/types.hpp"
 
 namespace ripsnav {

@@ -4,8 +4,8 @@
 #pragma once
 #include <algorithm>
 
-#include "coordination/point_grid.hpp"
-#include "coordination/environment.hpp"
+#include "geometry/point_grid.hpp"
+#include "coordination/mission/environment.hpp"
 
 namespace ripsnav::test {
 

@@ -1,0 +1,148 @@
+// One robot of the decentralized runtime (thesis Ch. 5, with the project's fixes). An Agent knows
+// only what a real robot knows: its id and position, what its LocalSensor reports within R, the
+// team roster (ids), the map (for the goal heuristic) and the messages it receives. Everything
+// else it learns from messages; the types enforce it (an Agent holds no positions but its own,
+// its neighbours' from their messages, and no Environment).
+//
+// One step (epoch e) runs these stages; every message carries e and its stage, older epochs are
+// ignored. Decisions equal the centralized Planner's (tested step by step); what each robot
+// decides, and from what, is written next to each stage in agent.cpp. In short:
+//   1 Discover (Alg. 1): HELLO (position, heuristic value) to the robots in range; each robot
+//     decides its half of every edge fact (sight, swept clearance, 2r push clearance) from the
+//     bodies it knows and its own obstacle sensing, and sends them (FLAGS); an edge's facts are
+//     the AND of both halves, which is exact because every body and obstacle that matters lies
+//     within R of one endpoint. Fences and degenerate candidates follow from neighbour positions.
+//   2 Tree: a depth-first token over the sensing graph from the lowest id gives every robot its
+//     cut-vertex status (Tarjan's low values, returned with the token) and the team's
+//     aggregation tree (the DFS tree) for the rounds below.
+//   3 Frontier (Alg. 2): rounds on the aggregation tree. QUERY: the least untried candidate of the
+//     current kind (owners = lowest vertex of the simplex); CHECK: the candidate and its vertices
+//     are broadcast down and every robot witnesses for its own body and edges (body overlap,
+//     sensing edges cut, viewer sight, head move, anchors). Fixed point when no kind has one.
+//   4 Tail (Alg. 3, fixed): BFS hop depths by an asynchronous flood with Dijkstra-Scholten
+//     termination over motion-clear edges (then push-clear), parents by the centralized
+//     tie-break (key, id) chosen once depths are final, leaf status from the children's
+//     PARENT messages, path clearance flowing down the tree (PATHOK); the deepest qualifying leaf
+//     by a convergecast (depth desc, heuristic desc, id) instead of the thesis's flood.
+//   5 Path (Alg. 4, fixed): PREPARE tail -> head, COMMIT head -> tail, READY tail -> head; the
+//     head moves to the frontier node (not to its own position), each robot into the position
+//     its parent vacated. Nobody moves before READY reached the head (commit protocol).
+//   6 Degenerate frontiers: stage 3 again for the kinds degenerate-(d-2) .. degenerate-0.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "coordination/mission/defs.hpp"
+#include "coordination/mission/heuristic.hpp"
+#include "coordination/mission/move.hpp"
+#include "coordination/mission/transport.hpp"
+#include "topology/order.hpp"
+
+namespace ripsnav {
+
+// What one robot can sense. Every query's points must lie within R of the robot's own centre
+// (capsule and body queries then reach R + r: a robot senses obstacles up to its body's width
+// beyond R). The simulation answers from the world; a recording proxy checks the ranges (test).
+template <int D>
+class LocalSensor {
+ public:
+  virtual ~LocalSensor() = default;
+  virtual Vec<D> self() const = 0;
+  // A body of radius r at p fits (bounds, obstacles).
+  virtual bool body_fits(const Vec<D>& p) const = 0;
+  // A body of radius r moving a -> b keeps r from obstacles and stays in bounds.
+  virtual bool swept_clear(const Vec<D>& a, const Vec<D>& b) const = 0;
+  // The segment a-b touches no obstacle.
+  virtual bool sight_clear(const Vec<D>& a, const Vec<D>& b) const = 0;
+};
+
+// A robot's network port: its own id is stamped by the transport, it cannot send as another.
+class AgentNet {
+ public:
+  virtual ~AgentNet() = default;
+  virtual void send(int to, const Message& m) = 0;
+  virtual void broadcast(const Message& m) = 0;  // unreliable, to whoever is in range
+  // To known neighbours (reliable when the link layer is; a plain broadcast otherwise).
+  virtual void broadcast_to(const Message& m, std::span<const int> receivers) = 0;
+  virtual double now() const = 0;
+  virtual void call_at(double t_ms, std::function<void()> fn) = 0;
+};
+
+// What the agents report to the world (the simulator moves bodies, the runner logs decisions).
+template <int D>
+class Actuator {
+ public:
+  virtual ~Actuator() = default;
+  // A committed robot's move of epoch e (from its position to its parent's old one, or to f).
+  virtual void commit_move(int robot, std::uint64_t epoch, const Move<D>& mv) = 0;
+  // The head received READY: the push of epoch e starts (head first).
+  virtual void start_push(int head, std::uint64_t epoch) = 0;
+  // The root's outcome of epoch e: the frontier and tail, or a fixed point (tail = -1).
+  virtual void decided(std::uint64_t epoch, int tail, const CandidateKey& key, const Vec<D>& f,
+                       std::span<const int> viewers, int candidates_examined, bool bridge) = 0;
+};
+
+// How the team agrees on the least candidate (stage 3): a convergecast on the aggregation tree
+// (two messages per robot per candidate), or the thesis's flooding (every robot re-sends on
+// every improvement; messages grow with the team's diameter). Same decisions.
+enum class Consensus : std::uint8_t { Tree, Flood };
+
+struct AgentDef {
+  PlannerDef planner;
+  RobotDef robot;
+  // Upper bound of one message's latency (ms): the neighbour discovery window. A robot that
+  // hears a neighbour's FLAGS without its HELLO (a later or lost message) refuses to go on, and
+  // the step is cancelled (nobody moves).
+  double latency_bound_ms = 1.0;
+  int hello_repeats = 1;  // HELLO copies (for lossy links), spaced latency_bound_ms apart
+  double flood_hold_ms = 0.0;
+  Consensus consensus = Consensus::Tree;  // hop-tree floods: delay that coalesces a robot's improvements
+};
+
+enum class Stage : std::uint8_t {
+  Discover = 1,
+  Tree = 2,
+  Frontier = 3,
+  Tail = 4,
+  Path = 5,
+  Degenerate = 6,
+};
+inline constexpr int kStages = 7;  // counters index stages 0..6
+const char* to_string(Stage s);
+
+template <int D>
+class Agent {
+ public:
+  Agent(int id, int team_size, const AgentDef& def, const LocalSensor<D>& sensor,
+        const GoalHeuristic<D>& h, AgentNet& net, Actuator<D>& act);
+  ~Agent();
+  Agent(const Agent&) = delete;
+  Agent& operator=(const Agent&) = delete;
+
+  // Starts epoch e at the current time (all robots start together: the previous push ended).
+  // `roster_min` is the lowest id of the active team (the DFS root).
+  void begin_epoch(std::uint64_t e, int roster_min);
+  void receive(const Message& m);
+  void set_heuristic(const GoalHeuristic<D>* h);
+  int id() const;
+  bool poisoned() const;  // refused this epoch (inconsistent discovery)
+  std::string debug_state() const;
+
+  // Reporting for the harness (not used by decisions): this epoch's LOS neighbours and motion
+  // neighbours, owned fences.
+  std::span<const int> communication_neighbours() const;
+  std::span<const int> sensing_neighbours() const;
+  std::span<const int> motion_neighbours() const;
+  int owned_fences() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ripsnav

@@ -1,0 +1,495 @@
+#include "coordination/mission/certificate.hpp"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <unordered_map>
+#include <utility>
+
+#include "geometry/assert.hpp"
+#include "geometry/predicates.hpp"
+#include "geometry/sensing.hpp"
+
+namespace ripsnav {
+
+const char* to_string(ViolationKind k) {
+  switch (k) {
+    case ViolationKind::CommDisconnected:
+      return "CommDisconnected";
+    case ViolationKind::SensingDisconnected:
+      return "SensingDisconnected";
+    case ViolationKind::Collision:
+      return "Collision";
+    case ViolationKind::ObstacleClearance:
+      return "ObstacleClearance";
+    case ViolationKind::OutOfBounds:
+      return "OutOfBounds";
+    case ViolationKind::SweptObstacle:
+      return "SweptObstacle";
+    case ViolationKind::SweptCollision:
+      return "SweptCollision";
+    case ViolationKind::MoveMismatch:
+      return "MoveMismatch";
+  }
+  return "Unknown";
+}
+
+namespace {
+
+// ---- small helpers ----------------------------------------------------------------------------
+
+// Below this many robots a thread team costs more than it saves.
+constexpr int kParallelMin = 512;
+
+std::string num(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip form
+  return std::string(buf, r.ptr);
+}
+
+template <int D>
+std::string point(const Vec<D>& p) {
+  std::string s = "(";
+  for (int i = 0; i < D; ++i) s += (i ? ", " : "") + num(p[i]);
+  return s + ")";
+}
+
+CertificateResult violated(ViolationKind kind, int step, std::vector<int> robots,
+                           std::string detail) {
+  CertificateResult res;
+  res.status = CertStatus::Violated;
+  res.violation = {kind, step, std::move(robots), std::move(detail)};
+  return res;
+}
+
+bool is_active(const TeamFlags& team, int i) {
+  return team.active.empty() || team.active[static_cast<std::size_t>(i)] != 0;
+}
+
+// Dynamic hash grid over robot centres; only proposes candidates, never decides. Cells are
+// chosen >= 1.5x the query distance, so float round-off in the cell index cannot lose a point.
+template <int D>
+class CellGrid {
+ public:
+  using Key = std::array<std::int64_t, D>;
+  explicit CellGrid(double cell) : inv_(1.0 / cell) {
+    RIPSNAV_ASSERT(cell > 0 && std::isfinite(inv_), "grid cell must be positive");
+  }
+  Key key(const Vec<D>& p) const {
+    constexpr double kLim = 1152921504606846976.0;  // 2^60; clamping only merges far cells
+    Key k;
+    for (int i = 0; i < D; ++i) {
+      k[i] = static_cast<std::int64_t>(std::clamp(std::floor(p[i] * inv_), -kLim, kLim));
+    }
+    return k;
+  }
+  void insert(int id, const Vec<D>& p) { cells_[key(p)].push_back(id); }
+  void erase(int id, const Vec<D>& p) {
+    auto it = cells_.find(key(p));
+    RIPSNAV_ASSERT(it != cells_.end(), "erasing a robot from the cell it was inserted in");
+    auto& v = it->second;
+    const auto pos = std::find(v.begin(), v.end(), id);
+    RIPSNAV_ASSERT(pos != v.end(), "erasing a robot that is in the grid");
+    v.erase(pos);
+  }
+  // Calls f(id) for every id in the 3^D cells around cell c.
+  template <class F>
+  void for_each_near(const Key& c, F&& f) const {
+    Key k;
+    visit<0>(c, k, f);
+  }
+
+ private:
+  template <int A, class F>
+  void visit(const Key& c, Key& k, F& f) const {
+    if constexpr (A == D) {
+      const auto it = cells_.find(k);
+      if (it != cells_.end())
+        for (const int id : it->second) f(id);
+    } else {
+      for (std::int64_t o = -1; o <= 1; ++o) {
+        k[A] = c[A] + o;
+        visit<A + 1>(c, k, f);
+      }
+    }
+  }
+  struct Hash {
+    std::size_t operator()(const Key& k) const {
+      std::uint64_t h = 0x9E3779B97F4A7C15ull;
+      for (const std::int64_t v : k) {
+        h ^= static_cast<std::uint64_t>(v) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+      }
+      return static_cast<std::size_t>(h);
+    }
+  };
+  double inv_;
+  std::unordered_map<Key, std::vector<int>, Hash> cells_;
+};
+
+struct UnionFind {
+  explicit UnionFind(int n) : parent(static_cast<std::size_t>(n)) {
+    for (int i = 0; i < n; ++i) parent[static_cast<std::size_t>(i)] = i;
+  }
+  int find(int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) {
+      auto& p = parent[static_cast<std::size_t>(x)];
+      p = parent[static_cast<std::size_t>(p)];
+      x = p;
+    }
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+  }
+  std::vector<int> parent;
+};
+
+// Communication edges (i < j, both active, within R exactly), sorted lexicographically.
+template <int D>
+std::vector<Edge> comm_edges(std::span<const Vec<D>> pos, double R, const TeamFlags& team) {
+  const int n = static_cast<int>(pos.size());
+  CellGrid<D> grid(1.5 * R);
+  for (int i = 0; i < n; ++i)
+    if (is_active(team, i)) grid.insert(i, pos[static_cast<std::size_t>(i)]);
+  std::vector<std::vector<int>> nbr(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(dynamic, 64) if (n > kParallelMin)
+  for (int i = 0; i < n; ++i) {
+    if (!is_active(team, i)) continue;
+    const Vec<D>& p = pos[static_cast<std::size_t>(i)];
+    auto& out = nbr[static_cast<std::size_t>(i)];
+    grid.for_each_near(grid.key(p), [&](int j) {
+      if (j > i && within<D>(p, pos[static_cast<std::size_t>(j)], R)) out.push_back(j);
+    });
+    std::sort(out.begin(), out.end());
+  }
+  std::vector<Edge> edges;
+  for (int i = 0; i < n; ++i)
+    for (const int j : nbr[static_cast<std::size_t>(i)]) edges.push_back({i, j});
+  return edges;
+}
+
+struct Disconnection {
+  int a = -1, b = -1;  // a: smallest member of the group, b: smallest member not reached from a
+  int group = 0;
+  int components = 0;  // within that group
+};
+
+// Connectivity of the active robots (per declared group) under `edges`.
+std::optional<Disconnection> find_disconnection(int n, std::span<const Edge> edges,
+                                                const TeamFlags& team) {
+  const bool grouped = !team.partition.empty();
+  auto group = [&](int i) { return grouped ? team.partition[static_cast<std::size_t>(i)] : 0; };
+  UnionFind uf(n);
+  for (const auto& [i, j] : edges)
+    if (group(i) == group(j)) uf.unite(i, j);
+  std::map<int, int> first;  // group -> smallest active member
+  std::optional<Disconnection> bad;
+  for (int i = 0; i < n && !bad; ++i) {
+    if (!is_active(team, i)) continue;
+    const auto [it, fresh] = first.emplace(group(i), i);
+    if (!fresh && uf.find(i) != uf.find(it->second)) bad = Disconnection{it->second, i, group(i)};
+  }
+  if (!bad) return bad;
+  std::vector<int> roots;
+  for (int i = 0; i < n; ++i)
+    if (is_active(team, i) && group(i) == bad->group) roots.push_back(uf.find(i));
+  std::sort(roots.begin(), roots.end());
+  bad->components = static_cast<int>(std::unique(roots.begin(), roots.end()) - roots.begin());
+  return bad;
+}
+
+std::string disconnection_detail(const Disconnection& d, const char* graph, bool grouped) {
+  std::string s = std::string(graph) + " graph: robots " + std::to_string(d.a) + " and " +
+                  std::to_string(d.b) + " are not connected (" + std::to_string(d.components) +
+                  " components";
+  if (grouped) s += " in group " + std::to_string(d.group);
+  return s + ")";
+}
+
+// Smallest index i in [0, n) with bad(i), or -1. Parallel, thread-count independent.
+template <class F>
+int first_index(int n, F&& bad) {
+  int first = INT_MAX;
+#pragma omp parallel for schedule(dynamic, 64) reduction(min : first) if (n > kParallelMin)
+  for (int i = 0; i < n; ++i) {
+    if (i < first && bad(i)) first = i;
+  }
+  return first == INT_MAX ? -1 : first;
+}
+
+}  // namespace
+
+// ---- Certifier --------------------------------------------------------------------------------
+
+template <int D>
+struct Certifier<D>::Impl {
+  Impl(const WorldOf<D>& w, const CertDef& d) : world(w), def(d), scene(w, d.r) {}
+  const WorldOf<D>& world;
+  CertDef def;
+  SensingScene<D> scene;
+
+  std::optional<CertificateResult> check_static(int step, std::span<const Vec<D>> pos,
+                                                const TeamFlags& team);
+  std::optional<CertificateResult> check_match(int step, std::span<const Vec<D>> before,
+                                               std::span<const Move<D>> moves,
+                                               std::span<const Vec<D>> after);
+  std::optional<CertificateResult> check_push(int step, std::span<const Vec<D>> before,
+                                              std::span<const Move<D>> moves);
+};
+
+template <int D>
+std::optional<CertificateResult> Certifier<D>::Impl::check_static(int step,
+                                                                  std::span<const Vec<D>> pos,
+                                                                  const TeamFlags& team) {
+  const int n = static_cast<int>(pos.size());
+  const double r = def.r;
+  auto at = [&](int i) -> const Vec<D>& { return pos[static_cast<std::size_t>(i)]; };
+
+  if (const int i =
+          first_index(n, [&](int k) { return !inside_shrunk_bounds<D>(world.bounds(), at(k), r); });
+      i >= 0) {
+    return violated(ViolationKind::OutOfBounds, step, {i},
+                    "robot " + std::to_string(i) + " at " + point<D>(at(i)) +
+                        " is not inside the bounds shrunk by r = " + num(r));
+  }
+  if (const int i =
+          first_index(n, [&](int k) { return !point_clear_of_obstacles(world, at(k), r); });
+      i >= 0) {
+    return violated(ViolationKind::ObstacleClearance, step, {i},
+                    "robot " + std::to_string(i) + " at " + point<D>(at(i)) +
+                        " is closer than r = " + num(r) + " to an obstacle");
+  }
+  if (r > 0) {
+    CellGrid<D> grid(3.0 * r);
+    for (int i = 0; i < n; ++i) grid.insert(i, at(i));
+    std::vector<int> partner(static_cast<std::size_t>(n), INT_MAX);
+#pragma omp parallel for schedule(dynamic, 64) if (n > kParallelMin)
+    for (int i = 0; i < n; ++i) {
+      int& best = partner[static_cast<std::size_t>(i)];
+      grid.for_each_near(grid.key(at(i)), [&](int j) {
+        if (j > i && j < best && compare_distance<D>(at(i), at(j), 2 * r) == Sign::Negative)
+          best = j;
+      });
+    }
+    for (int i = 0; i < n; ++i) {
+      const int j = partner[static_cast<std::size_t>(i)];
+      if (j == INT_MAX) continue;
+      return violated(ViolationKind::Collision, step, {i, j},
+                      "robots " + std::to_string(i) + " at " + point<D>(at(i)) + " and " +
+                          std::to_string(j) + " at " + point<D>(at(j)) +
+                          " are closer than 2r = " + num(2 * r));
+    }
+  }
+  const bool grouped = !team.partition.empty();
+  const std::vector<Edge> comm = comm_edges<D>(pos, def.R, team);
+  if (const auto d = find_disconnection(n, comm, team)) {
+    return violated(ViolationKind::CommDisconnected, step, {d->a, d->b},
+                    disconnection_detail(*d, "communication", grouped));
+  }
+  scene.update_robots(pos);
+  const std::vector<Edge> sensing = scene.sensing_edges(comm);
+  if (const auto d = find_disconnection(n, sensing, team)) {
+    return violated(ViolationKind::SensingDisconnected, step, {d->a, d->b},
+                    disconnection_detail(*d, "sensing", grouped));
+  }
+  return std::nullopt;
+}
+
+template <int D>
+std::optional<CertificateResult> Certifier<D>::Impl::check_match(int step,
+                                                                 std::span<const Vec<D>> before,
+                                                                 std::span<const Move<D>> moves,
+                                                                 std::span<const Vec<D>> after) {
+  const int n = static_cast<int>(before.size());
+  std::vector<Vec<D>> cur(before.begin(), before.end());
+  for (std::size_t k = 0; k < moves.size(); ++k) {
+    const Move<D>& m = moves[k];
+    if (m.robot < 0 || m.robot >= n) {
+      return violated(ViolationKind::MoveMismatch, step, {},
+                      "move " + std::to_string(k) + " names robot " + std::to_string(m.robot) +
+                          " of " + std::to_string(n));
+    }
+    Vec<D>& p = cur[static_cast<std::size_t>(m.robot)];
+    if (m.from != p) {
+      return violated(ViolationKind::MoveMismatch, step, {m.robot},
+                      "move " + std::to_string(k) + " of robot " + std::to_string(m.robot) +
+                          " starts at " + point<D>(m.from) + " but the robot is at " + point<D>(p));
+    }
+    p = m.to;
+  }
+  for (int i = 0; i < n; ++i) {
+    const auto& c = cur[static_cast<std::size_t>(i)];
+    const auto& a = after[static_cast<std::size_t>(i)];
+    if (c != a) {
+      return violated(ViolationKind::MoveMismatch, step, {i},
+                      "robot " + std::to_string(i) + " is at " + point<D>(a) +
+                          " but its moves end at " + point<D>(c));
+    }
+  }
+  return std::nullopt;
+}
+
+template <int D>
+std::optional<CertificateResult> Certifier<D>::Impl::check_push(int step,
+                                                                std::span<const Vec<D>> before,
+                                                                std::span<const Move<D>> moves) {
+  const int n = static_cast<int>(before.size());
+  const double r = def.r;
+  std::vector<Vec<D>> cur(before.begin(), before.end());
+  // Candidate cells: samples every 2r along the segment; a centre closer than 2r to the
+  // segment is within 3r of some sample, well inside the 4r cell neighbourhood.
+  std::optional<CellGrid<D>> grid;
+  if (r > 0) {
+    grid.emplace(4.0 * r);
+    for (int i = 0; i < n; ++i) grid->insert(i, cur[static_cast<std::size_t>(i)]);
+  }
+  std::vector<int> cand;
+  for (std::size_t k = 0; k < moves.size(); ++k) {
+    const Move<D>& m = moves[k];
+    const std::string what = "move " + std::to_string(k) + " of robot " + std::to_string(m.robot) +
+                             " from " + point<D>(m.from) + " to " + point<D>(m.to);
+    for (const Vec<D>* p : {&m.from, &m.to}) {
+      if (!inside_shrunk_bounds<D>(world.bounds(), *p, r)) {
+        return violated(
+            ViolationKind::OutOfBounds, step, {m.robot},
+            what + ": " + point<D>(*p) + " is not inside the bounds shrunk by r = " + num(r));
+      }
+    }
+    if (!swept_clear(world, m.from, m.to, r)) {
+      return violated(ViolationKind::SweptObstacle, step, {m.robot},
+                      what + " passes closer than r = " + num(r) + " to an obstacle");
+    }
+    if (r > 0) {
+      cand.clear();
+      const double len = (m.to - m.from).norm();
+      const double samples = std::ceil(len / (2 * r));
+      if (!(samples * std::pow(3.0, D) < n)) {
+        for (int j = 0; j < n; ++j) cand.push_back(j);
+      } else {
+        const int ns = static_cast<int>(samples);
+        typename CellGrid<D>::Key last{};
+        for (int s = 0; s <= ns; ++s) {
+          const double t = ns == 0 ? 0.0 : static_cast<double>(s) / ns;
+          const auto key = grid->key(m.from + t * (m.to - m.from));
+          if (s > 0 && key == last) continue;
+          last = key;
+          grid->for_each_near(key, [&](int j) { cand.push_back(j); });
+        }
+        std::sort(cand.begin(), cand.end());
+        cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+      }
+      for (const int j : cand) {
+        if (j == m.robot) continue;
+        const Vec<D>& q = cur[static_cast<std::size_t>(j)];
+        if (compare_point_segment_distance<D>(q, m.from, m.to, 2 * r) == Sign::Negative) {
+          return violated(ViolationKind::SweptCollision, step, {m.robot, j},
+                          what + " passes closer than 2r = " + num(2 * r) + " to robot " +
+                              std::to_string(j) + " at " + point<D>(q));
+        }
+      }
+      grid->erase(m.robot, cur[static_cast<std::size_t>(m.robot)]);
+      grid->insert(m.robot, m.to);
+    }
+    cur[static_cast<std::size_t>(m.robot)] = m.to;
+  }
+  return std::nullopt;
+}
+
+template <int D>
+Certifier<D>::Certifier(const WorldOf<D>& world, const CertDef& def) {
+  RIPSNAV_ASSERT(std::isfinite(def.R) && def.R > 0, "communication radius R > 0");
+  RIPSNAV_ASSERT(std::isfinite(def.r) && def.r >= 0, "robot radius r >= 0");
+  impl_ = std::make_unique<Impl>(world, def);
+}
+
+template <int D>
+Certifier<D>::~Certifier() = default;
+template <int D>
+Certifier<D>::Certifier(Certifier&&) noexcept = default;
+template <int D>
+Certifier<D>& Certifier<D>::operator=(Certifier&&) noexcept = default;
+
+namespace {
+template <int D>
+void check_team(std::size_t n, const TeamFlags& team) {
+  RIPSNAV_ASSERT(team.active.empty() || team.active.size() == n, "one active flag per robot");
+  RIPSNAV_ASSERT(team.partition.empty() || team.partition.size() == n, "one group per robot");
+}
+}  // namespace
+
+template <int D>
+CertificateResult Certifier<D>::configuration(int step, std::span<const Vec<D>> pos,
+                                              const TeamFlags& team) {
+  check_team<D>(pos.size(), team);
+  if (auto v = impl_->check_static(step, pos, team)) return *v;
+  return {};
+}
+
+template <int D>
+CertificateResult Certifier<D>::step(int step, std::span<const Vec<D>> before,
+                                     std::span<const Move<D>> moves, std::span<const Vec<D>> after,
+                                     const TeamFlags& team) {
+  RIPSNAV_ASSERT(before.size() == after.size(), "same robots before and after a step");
+  check_team<D>(after.size(), team);
+  if (auto v = impl_->check_static(step, after, team)) return *v;
+  if (auto v = impl_->check_match(step, before, moves, after)) return *v;
+  if (auto v = impl_->check_push(step, before, moves)) return *v;
+  return {};
+}
+
+template <int D>
+CertificateResult certify_configuration(const WorldOf<D>& world, const CertDef& def, int step,
+                                        std::span<const Vec<D>> pos, const TeamFlags& team) {
+  Certifier<D> c(world, def);
+  return c.configuration(step, pos, team);
+}
+
+template <int D>
+CertificateResult certify_step(const WorldOf<D>& world, const CertDef& def, int step,
+                               std::span<const Vec<D>> before, std::span<const Move<D>> moves,
+                               std::span<const Vec<D>> after, const TeamFlags& team) {
+  Certifier<D> c(world, def);
+  return c.step(step, before, moves, after, team);
+}
+
+template <int D>
+std::vector<int> communication_components(std::span<const Vec<D>> pos, double R,
+                                          std::span<const std::uint8_t> active) {
+  const int n = static_cast<int>(pos.size());
+  const TeamFlags team{active, {}};
+  UnionFind uf(n);
+  for (const auto& [i, j] : comm_edges<D>(pos, R, team)) uf.unite(i, j);
+  std::vector<int> label(static_cast<std::size_t>(n), -1);
+  std::unordered_map<int, int> root_label;
+  for (int i = 0; i < n; ++i) {
+    if (!is_active(team, i)) continue;
+    const auto [it, fresh] = root_label.emplace(uf.find(i), static_cast<int>(root_label.size()));
+    label[static_cast<std::size_t>(i)] = it->second;
+  }
+  return label;
+}
+
+template class Certifier<2>;
+template class Certifier<3>;
+template CertificateResult certify_configuration<2>(const World2&, const CertDef&, int,
+                                                    std::span<const Vec2>, const TeamFlags&);
+template CertificateResult certify_configuration<3>(const World3&, const CertDef&, int,
+                                                    std::span<const Vec3>, const TeamFlags&);
+template CertificateResult certify_step<2>(const World2&, const CertDef&, int,
+                                           std::span<const Vec2>, std::span<const Move<2>>,
+                                           std::span<const Vec2>, const TeamFlags&);
+template CertificateResult certify_step<3>(const World3&, const CertDef&, int,
+                                           std::span<const Vec3>, std::span<const Move<3>>,
+                                           std::span<const Vec3>, const TeamFlags&);
+template std::vector<int> communication_components<2>(std::span<const Vec2>, double,
+                                                      std::span<const std::uint8_t>);
+template std::vector<int> communication_components<3>(std::span<const Vec3>, double,
+                                                      std::span<const std::uint8_t>);
+
+}  // namespace ripsnav

@@ -1,0 +1,111 @@
+// The safety certificate: an independent re-check of every step from the positions, the moves
+// and the world alone (no planner data structure is trusted or reused).
+//
+// Rules (r = robot radius, R = communication radius; every decision exact):
+//  * bodies inside the bounds shrunk by r and at distance >= r from every obstacle;
+//  * every pairwise centre distance >= 2r (exactly 2r is clean);
+//  * communication graph (active robots, pairs within R inclusive) connected;
+//  * sensing graph (communication edges whose closed segment meets no obstacle and no closed body
+//    of any other robot, failed ones included) connected;
+//  * the moves are the sequential push from `before` to `after`: executed one at a time in the
+//    given order, each a straight segment of one robot while every other robot stands at its
+//    current position. Each segment must be swept-clear of obstacles and bounds (capsule of
+//    radius r) and keep distance >= 2r from every other body.
+// Failed robots (active flag 0) still occupy space and block sight, but are not vertices of the
+// connectivity graphs. With a declared partition (a group label per robot), connectivity is
+// required within each group (the subgraph induced by its active robots) instead of over all
+// active robots.
+//
+// Check order, so the first violation is deterministic: on `after`: OutOfBounds,
+// ObstacleClearance, Collision, CommDisconnected, SensingDisconnected; then MoveMismatch; then
+// move by move in execution order: OutOfBounds (from, to), SweptObstacle, SweptCollision.
+// Within a check the smallest robot id (pair, group) is reported. certify_step does not re-check
+// `before` (it was certified as the previous step's `after`).
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "coordination/mission/move.hpp"
+#include "geometry/clearance.hpp"
+#include "geometry/types.hpp"
+
+namespace ripsnav {
+
+enum class ViolationKind : std::uint8_t {
+  CommDisconnected,
+  SensingDisconnected,
+  Collision,          // two bodies closer than 2r
+  ObstacleClearance,  // a body closer than r to an obstacle (or its centre inside one)
+  OutOfBounds,        // a body not inside the bounds
+  SweptObstacle,      // a move's capsule meets an obstacle
+  SweptCollision,     // a moving body comes closer than 2r to another body
+  MoveMismatch,       // the moves do not lead from `before` to `after`
+};
+const char* to_string(ViolationKind k);
+
+struct Violation {
+  ViolationKind kind = ViolationKind::CommDisconnected;
+  int step = 0;
+  std::vector<int> robots;  // the robots involved, ascending (a move's robot first for Swept*)
+  std::string detail;       // one line, human readable
+};
+
+enum class CertStatus : std::uint8_t { Clean, Violated };
+
+struct CertificateResult {
+  CertStatus status = CertStatus::Clean;
+  Violation violation;  // meaningful only when status == Violated
+  bool ok() const { return status == CertStatus::Clean; }
+};
+
+struct CertDef {
+  double R = 10.0;  // communication radius, > 0
+  double r = 0.5;   // robot radius, >= 0
+};
+
+// Per-robot flags; empty spans mean "all active" and "no declared partition".
+struct TeamFlags {
+  std::span<const std::uint8_t> active;  // 1 = active, 0 = failed
+  std::span<const int> partition;        // group label per robot (ignored for failed robots)
+};
+
+// Reusable checker: keeps the world's sensing scene between steps. Not thread-safe (one step at a
+// time); internally OpenMP-parallel with thread-count independent results.
+template <int D>
+class Certifier {
+ public:
+  // `world` must outlive the certifier.
+  Certifier(const WorldOf<D>& world, const CertDef& def);
+  ~Certifier();
+  Certifier(Certifier&&) noexcept;
+  Certifier& operator=(Certifier&&) noexcept;
+
+  CertificateResult configuration(int step, std::span<const Vec<D>> pos,
+                                  const TeamFlags& team = {});
+  CertificateResult step(int step, std::span<const Vec<D>> before, std::span<const Move<D>> moves,
+                         std::span<const Vec<D>> after, const TeamFlags& team = {});
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One-shot forms (build the sensing scene each call).
+template <int D>
+CertificateResult certify_configuration(const WorldOf<D>& world, const CertDef& def, int step,
+                                        std::span<const Vec<D>> pos, const TeamFlags& team = {});
+template <int D>
+CertificateResult certify_step(const WorldOf<D>& world, const CertDef& def, int step,
+                               std::span<const Vec<D>> before, std::span<const Move<D>> moves,
+                               std::span<const Vec<D>> after, const TeamFlags& team = {});
+
+// Component label per robot of the communication graph of the active robots (labels 0.. in order
+// of the smallest member id), -1 for failed robots. Used to declare a partition after failures.
+template <int D>
+std::vector<int> communication_components(std::span<const Vec<D>> pos, double R,
+                                          std::span<const std::uint8_t> active = {});
+
+}  // namespace ripsnav

@@ -1,0 +1,225 @@
+#include "coordination/mission/heuristic.hpp"
+
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "geometry/assert.hpp"
+
+namespace ripsnav {
+namespace {
+
+constexpr double kUnreachable = 1e9;
+
+template <int D>
+class Euclidean final : public GoalHeuristic<D> {
+ public:
+  explicit Euclidean(const Vec<D>& g) : goal_(g) {}
+  double value(const Vec<D>& p) const override { return (p - goal_).norm(); }
+  Vec<D> descent(const Vec<D>& p) const override {
+    const Vec<D> d = goal_ - p;
+    const double n = d.norm();
+    return n > 0 ? Vec<D>(d / n) : Vec<D>::Zero();
+  }
+  const Vec<D>& goal() const override { return goal_; }
+
+ private:
+  Vec<D> goal_;
+};
+
+template <int D>
+class Geodesic final : public GoalHeuristic<D> {
+ public:
+  Geodesic(const Environment<D>& env, const Vec<D>& goal, const GeodesicDef& def, double r)
+      : goal_(goal), min_(env.bounds_min()) {
+    const Vec<D> ext = env.bounds_max() - min_;
+    h_ = def.spacing > 0 ? def.spacing : r / 4;
+    // Grow the spacing until the grid fits the node cap.
+    while (true) {
+      std::size_t n = 1;
+      for (int d = 0; d < D; ++d) {
+        dims_[d] = static_cast<std::int64_t>(std::floor(ext[d] / h_)) + 1;
+        n *= static_cast<std::size_t>(dims_[d]);
+      }
+      if (n <= def.max_nodes) break;
+      h_ *= 1.25;
+    }
+    const std::size_t n = total();
+    free_.assign(n, 0);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
+      free_[static_cast<std::size_t>(i)] = env.body_fits(node_pos(static_cast<std::size_t>(i)));
+    field_.assign(n, std::numeric_limits<double>::infinity());
+    dijkstra();
+  }
+
+  double value(const Vec<D>& p) const override {
+    double best = std::numeric_limits<double>::infinity();
+    Cell c0;
+    for (int d = 0; d < D; ++d) c0[d] = static_cast<std::int64_t>(std::floor((p[d] - min_[d]) / h_)) - 1;
+    visit_block(c0, 4, [&](std::size_t i) {
+      if (!std::isfinite(field_[i])) return;
+      best = std::min(best, field_[i] + (p - node_pos(i)).norm());
+    });
+    return std::isfinite(best) ? best : kUnreachable + (p - goal_).norm();
+  }
+
+  Vec<D> descent(const Vec<D>& p) const override {
+    Vec<D> g;
+    for (int d = 0; d < D; ++d) {
+      Vec<D> e = Vec<D>::Zero();
+      e[d] = h_;
+      g[d] = value(p - e) - value(p + e);
+    }
+    const double n = g.norm();
+    if (n > 0 && std::isfinite(n)) return g / n;
+    const Vec<D> d = goal_ - p;
+    return d.norm() > 0 ? Vec<D>(d / d.norm()) : Vec<D>::Zero();
+  }
+  const Vec<D>& goal() const override { return goal_; }
+  std::size_t memory_bytes() const override { return total() * (sizeof(double) + 1); }
+
+ private:
+  using Cell = Eigen::Matrix<std::int64_t, D, 1>;
+
+  std::size_t total() const {
+    std::size_t n = 1;
+    for (int d = 0; d < D; ++d) n *= static_cast<std::size_t>(dims_[d]);
+    return n;
+  }
+  Vec<D> node_pos(std::size_t i) const {
+    Vec<D> p;
+    for (int d = 0; d < D; ++d) {
+      p[d] = min_[d] + static_cast<double>(static_cast<std::int64_t>(i) % dims_[d]) * h_;
+      i /= static_cast<std::size_t>(dims_[d]);
+    }
+    return p;
+  }
+  // Calls f(index) for the in-range nodes of the w^D block starting at cell c0.
+  template <class F>
+  void visit_block(const Cell& c0, int w, F&& f) const {
+    Cell o = Cell::Zero();
+    while (true) {
+      bool in = true;
+      std::size_t idx = 0, mul = 1;
+      for (int d = 0; d < D; ++d) {
+        const std::int64_t c = c0[d] + o[d];
+        if (c < 0 || c >= dims_[d]) {
+          in = false;
+          break;
+        }
+        idx += static_cast<std::size_t>(c) * mul;
+        mul *= static_cast<std::size_t>(dims_[d]);
+      }
+      if (in) f(idx);
+      int d = 0;
+      for (; d < D; ++d) {
+        if (++o[d] < w) break;
+        o[d] = 0;
+      }
+      if (d == D) break;
+    }
+  }
+
+  void dijkstra() {
+    using Item = std::pair<double, std::size_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
+    Cell c0;
+    for (int d = 0; d < D; ++d) c0[d] = static_cast<std::int64_t>(std::floor((goal_[d] - min_[d]) / h_));
+    // Seed the free nodes around the goal with their straight distance.
+    visit_block(c0, 2, [&](std::size_t i) {
+      if (!free_[i]) return;
+      const double v = (goal_ - node_pos(i)).norm();
+      if (v < field_[i]) {
+        field_[i] = v;
+        pq.push({v, i});
+      }
+    });
+    std::vector<std::pair<std::ptrdiff_t, double>> nbrs;
+    std::vector<Cell> offs;
+    Cell o = Cell::Constant(-1);
+    while (true) {
+      if (!o.isZero()) offs.push_back(o);
+      int d = 0;
+      for (; d < D; ++d) {
+        if (++o[d] <= 1) break;
+        o[d] = -1;
+      }
+      if (d == D) break;
+    }
+    while (!pq.empty()) {
+      const auto [dist, i] = pq.top();
+      pq.pop();
+      if (dist > field_[i]) continue;
+      Cell c;
+      std::size_t rem = i;
+      for (int d = 0; d < D; ++d) {
+        c[d] = static_cast<std::int64_t>(rem % static_cast<std::size_t>(dims_[d]));
+        rem /= static_cast<std::size_t>(dims_[d]);
+      }
+      for (const Cell& off : offs) {
+        const Cell n = c + off;
+        bool in = true;
+        std::size_t idx = 0, mul = 1;
+        for (int d = 0; d < D; ++d) {
+          if (n[d] < 0 || n[d] >= dims_[d]) {
+            in = false;
+            break;
+          }
+          idx += static_cast<std::size_t>(n[d]) * mul;
+          mul *= static_cast<std::size_t>(dims_[d]);
+        }
+        if (!in || !free_[idx] || !corner_free(c, off)) continue;
+        const double nd = dist + h_ * off.template cast<double>().norm();
+        if (nd < field_[idx]) {
+          field_[idx] = nd;
+          pq.push({nd, idx});
+        }
+      }
+    }
+  }
+  // A diagonal step needs every axis-aligned intermediate node free (no corner cutting).
+  bool corner_free(const Cell& c, const Cell& off) const {
+    for (int d = 0; d < D; ++d) {
+      if (off[d] == 0) continue;
+      Cell m = c;
+      m[d] += off[d];
+      std::size_t idx = 0, mul = 1;
+      for (int e = 0; e < D; ++e) {
+        idx += static_cast<std::size_t>(m[e]) * mul;
+        mul *= static_cast<std::size_t>(dims_[e]);
+      }
+      if (!free_[idx]) return false;
+    }
+    return true;
+  }
+
+  Vec<D> goal_;
+  Vec<D> min_;
+  double h_ = 1.0;
+  Cell dims_ = Cell::Ones();
+  std::vector<std::uint8_t> free_;
+  std::vector<double> field_;
+};
+
+}  // namespace
+
+template <int D>
+std::unique_ptr<GoalHeuristic<D>> make_euclidean(const Vec<D>& goal) {
+  return std::make_unique<Euclidean<D>>(goal);
+}
+
+template <int D>
+std::unique_ptr<GoalHeuristic<D>> make_geodesic(const Environment<D>& env, const Vec<D>& goal,
+                                            const GeodesicDef& def, double robot_radius) {
+  return std::make_unique<Geodesic<D>>(env, goal, def, robot_radius);
+}
+
+template std::unique_ptr<GoalHeuristic<2>> make_euclidean<2>(const Vec2&);
+template std::unique_ptr<GoalHeuristic<3>> make_euclidean<3>(const Vec3&);
+template std::unique_ptr<GoalHeuristic<2>> make_geodesic<2>(const Environment<2>&, const Vec2&,
+                                                        const GeodesicDef&, double);
+template std::unique_ptr<GoalHeuristic<3>> make_geodesic<3>(const Environment<3>&, const Vec3&,
+                                                        const GeodesicDef&, double);
+
+}  // namespace ripsnav

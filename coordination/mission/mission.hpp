@@ -1,0 +1,213 @@
+// The mission runner: each step runs sense -> plan -> execute -> certify, and reports to a sink
+// (the run folder in production, memory in tests).
+//
+// Final status rules (documented for users in README):
+//  * every robot lies inside the goal ball (stop_when_gathered, the default)  -> reached
+//  * the planner reached a fixed point (no candidate of any kind yields a tail) and
+//      - the mean robot-goal distance is <= goal_radius            -> reached
+//      - otherwise, some robot lies within goal_radius              -> rendezvous
+//      - otherwise                                                   -> stalled
+//  * the team's mean heuristic distance has not improved by eta over stall_window steps -> stalled
+//  * max_steps steps ran                                           -> max_steps
+//  * the certificate found a violation                             -> violation
+//  * a failure split the sensing graph of the active robots         -> partitioned
+//  * every robot failed                                            -> stalled
+//  * an interrupt flag was raised (SIGINT)                         -> interrupted
+// "Every robot", "mean distance" and "team" mean the active robots: failed ones stand still.
+//
+// Events (MissionEvent) apply at the start of their step, before it is planned, in list order;
+// step-0 events apply to the initial configuration before it is recorded. Robots keep their ids
+// for the whole mission: failed robots stay in every position vector (state Failed), inserted ones
+// get the next ids. The planner is given the active robots only, renumbered 0..n-1 in id order,
+// over a TeamEnvironment that adds the failed bodies to the world (they block sight and take up
+// space); its plans are mapped back to robot ids before the sink and the certificate see them.
+#pragma once
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "coordination/mission/certificate.hpp"
+#include "coordination/mission/defs.hpp"
+#include "coordination/mission/environment.hpp"
+#include "coordination/mission/heuristic.hpp"
+#include "coordination/mission/step_plan.hpp"
+#include "geometry/point_grid.hpp"
+#include "coordination/mission/run_io.hpp"
+
+namespace ripsnav {
+
+enum class MissionStatus : std::uint8_t {
+  Reached,
+  Rendezvous,
+  Stalled,
+  MaxSteps,
+  Violation,
+  Partitioned,
+  Interrupted,
+};
+const char* to_string(MissionStatus s);
+
+enum class MissionEventKind : std::uint8_t { Fail, Insert, Goal };
+
+// A scenario event (maps/scenario.hpp) in the mission's terms.
+template <int D>
+struct MissionEvent {
+  MissionEventKind kind = MissionEventKind::Fail;
+  int step = 0;
+  std::vector<int> robots;        // Fail: these ids; empty = `count` random active robots
+  std::vector<Vec<D>> positions;  // Insert: these centres; empty = `count` placed next to the team
+  int count = 0;
+  Vec<D> goal = Vec<D>::Zero();  // Goal: the new goal position
+};
+
+template <int D>
+struct MissionDef {
+  PlannerDef planner;
+  RobotDef robot;
+  Vec<D> goal = Vec<D>::Zero();
+  double goal_radius = 30.0;  // resolved (auto is resolved by goal_radius_auto)
+  int max_steps = 5000;
+  bool certify = true;
+  // End `reached` as soon as the whole team is inside the goal ball (the thesis's "steps to the
+  // goal"); false runs on until the planner's fixed point (the team packs around the goal).
+  bool stop_when_gathered = true;
+  int stall_window = 0;  // 0 = auto: max(200, 4 N), N = active robots
+  std::vector<MissionEvent<D>> events;
+  // Random fail / insert picks: one Rng stream per (event_seed, step, event index), so adding an
+  // event does not change the picks of the others.
+  std::uint64_t event_seed = 1;
+  int insert_attempts = 64;  // per robot of an insert `count`: candidate points tried
+  // The planner of every step (required): the centralized Planner, the decentralized runtime
+  // (coordination/decentralized.hpp) or the DDS world's. Called again whenever the team changes.
+  // Not defaulted here, so that the mission runner links no planner (ripsnav::mission).
+  std::function<std::unique_ptr<StepPlanner<D>>(Environment<D>& env)> make_planner;
+};
+
+// Radius of a disc (ball in 3D) holding n robots at lattice spacing s = R - delta, times slack:
+// 2D: sqrt(n * (sqrt(3)/2) s^2 / pi) * slack; 3D: cbrt(n * s^3 / sqrt(2) * 3 / (4 pi)) * slack.
+double goal_radius_auto(int dim, int n, double spacing, double slack = 1.5);
+
+struct StepStats {
+  int step = 0;
+  double compute_ms = 0.0;   // planning only
+  double certify_ms = 0.0;
+  double duration_s = 0.0;   // time of the sequential push at max_speed
+  double min_separation = 0.0;  // after the step
+  double min_clearance = 0.0;   // after the step
+  int active = 0;               // active robots after the step
+  int near_goal = 0;            // of them, inside the (current) goal ball
+};
+
+struct MissionSummary {
+  MissionStatus status = MissionStatus::MaxSteps;
+  int steps = 0;
+  int robots = 0;                    // every robot that took part (inserted ones included)
+  std::vector<double> goal;          // the goal at the end (goal events move it)
+  double final_mean_distance = 0.0;  // active robots
+  double final_max_distance = 0.0;
+  double makespan_s = 0.0;
+  double compute_ms_total = 0.0;
+  double certify_ms_total = 0.0;
+  int violations = 0;
+  double min_separation = 0.0;  // over the whole mission
+  double min_clearance = 0.0;
+  // Decentralized runs: transmissions over the mission, and their mean per robot and step.
+  std::uint64_t messages_total = 0;
+  double messages_per_robot_per_step = 0.0;
+  int cancelled_steps = 0;  // steps the runtime could not finish (nobody moved)
+};
+
+// A certificate check of one step: returns a description of the first violation, if any.
+template <int D>
+struct CertifyResult {
+  bool ok = true;
+  std::string kind;
+  std::vector<int> robots;
+  std::string detail;
+};
+// Positions are every robot's (failed ones included); team.active marks the active robots, and
+// team.partition is set only on the step that ends a mission `partitioned` (its groups).
+template <int D>
+using CertifyFn = std::function<CertifyResult<D>(
+    int step, std::span<const Vec<D>> before, std::span<const Move<D>> moves,
+    std::span<const Vec<D>> after, const TeamFlags& team)>;
+
+// The heuristic for a new goal (goal events).
+template <int D>
+using HeuristicFn = std::function<std::unique_ptr<GoalHeuristic<D>>(const Vec<D>& goal)>;
+
+// Receives the mission as it runs. Positions and states cover every robot by id; a step whose
+// plan has status FixedPoint and no moves is one where events changed the team and the mission
+// then ended before anything moved (partition, fixed point): it is recorded so that the change
+// shows in the trajectory.
+template <int D>
+class MissionSink {
+ public:
+  virtual ~MissionSink() = default;
+  virtual void begin(std::span<const Vec<D>> pos, std::span<const RobotState> state) = 0;
+  virtual void step(const StepPlan<D>& plan, const StepStats& st, std::span<const Vec<D>> pos,
+                    std::span<const RobotState> state) = 0;
+  virtual void event(const std::string& json_object) = 0;
+  // A one-line note for the user (a refused insertion, a fail id naming no active robot).
+  virtual void warning(const std::string& /*message*/) {}
+  virtual void violation(int step, const CertifyResult<D>& v, std::span<const Vec<D>> before,
+                         std::span<const Vec<D>> after) = 0;
+  virtual void finish(const MissionSummary& s) = 0;
+};
+
+// `h` is the heuristic for def.goal; heuristic_for builds one per goal event (required when
+// def.events has any).
+template <int D>
+MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const GoalHeuristic<D>& h,
+                           std::vector<Vec<D>> pos, const CertifyFn<D>& certify,
+                           MissionSink<D>& sink, const std::atomic<bool>* interrupt = nullptr,
+                           const HeuristicFn<D>& heuristic_for = {});
+
+// The world as the planner of a team with failed robots must see it: the failed bodies are added
+// to the obstacles. A body fits only >= 2r from every failed centre, a move only if its segment
+// stays >= 2r from them (exactly 2r is clean, as between robots: the certificate's rule), and a
+// sight line is blocked by a failed body it touches (distance <= r), as by any robot body.
+// sensing() gets the active robots' positions and appends the failed bodies before asking the
+// world. clearance() stays the obstacle clearance (reporting).
+template <int D>
+class TeamEnvironment final : public Environment<D> {
+ public:
+  // `world` must outlive this object.
+  TeamEnvironment(Environment<D>& world, double robot_radius, double R);
+  void set_failed(std::span<const Vec<D>> failed);  // copied
+  bool body_fits(const Vec<D>& p) const override;
+  bool swept_clear(const Vec<D>& a, const Vec<D>& b) const override;
+  bool sight_clear(const Vec<D>& a, const Vec<D>& b) const override;
+  void sensing(std::span<const Vec<D>> pos, std::span<const std::array<int, 2>> edges,
+               std::vector<std::uint8_t>& los) override;
+  double clearance(const Vec<D>& p) const override { return world_.clearance(p); }
+  Vec<D> bounds_min() const override { return world_.bounds_min(); }
+  Vec<D> bounds_max() const override { return world_.bounds_max(); }
+
+ private:
+  Environment<D>& world_;
+  double r_, R_;
+  std::vector<Vec<D>> failed_, all_;
+  PointGrid<D> grid_;  // over failed_
+};
+
+// Component label per robot of the sensing graph of the active robots (pairs within R, decided
+// exactly, whose segment `env` finds clear of obstacles and of every other body, failed ones
+// included), -1 for failed robots; labels 0.. in order of the smallest member id. A failure can
+// split it while the communication graph stays connected (a failed body still blocks the line
+// between its neighbours), so this is the partition rule. `pos` are all bodies.
+template <int D>
+std::vector<int> sensing_components(std::span<const Vec<D>> pos,
+                                    std::span<const std::uint8_t> active, double R,
+                                    Environment<D>& env);
+
+// Minimum pairwise centre distance (neighbours within R only; R if none) and minimum obstacle /
+// bounds clearance of the bodies' centres, for reporting.
+template <int D>
+double min_separation(std::span<const Vec<D>> pos, double R, double probe = 0);
+
+}  // namespace ripsnav

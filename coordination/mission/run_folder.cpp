@@ -1,0 +1,198 @@
+#include "coordination/mission/run_folder.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include "maps/input_error.hpp"
+
+namespace ripsnav {
+
+std::string fmt_double(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+namespace {
+
+std::FILE* open_or_throw(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw InputError(path, 0, 0, std::string("cannot create file: ") + std::strerror(errno));
+  return f;
+}
+
+std::string join_ids(const std::vector<int>& ids) {
+  std::string s;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (i) s += ';';
+    s += std::to_string(ids[i]);
+  }
+  return s;
+}
+
+template <int D>
+std::string json_point(const Vec<D>& p) {
+  std::string s = "[";
+  for (int d = 0; d < D; ++d) s += (d ? "," : "") + fmt_double(p[d]);
+  return s + "]";
+}
+
+void write_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = open_or_throw(tmp);
+  std::fwrite(text.data(), 1, text.size(), f);
+  std::fclose(f);
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
+template <int D>
+RunFolderSink<D>::RunFolderSink(const std::string& dir, RunMeta meta)
+    : dir_(dir), meta_(std::move(meta)) {
+  std::filesystem::create_directories(dir_);
+  traj_ = std::make_unique<TrajectoryWriter<D>>(dir_ + "/trajectory.csv");
+  paths_ = std::make_unique<PathsWriter<D>>(dir_ + "/paths.csv");
+  steps_ = open_or_throw(dir_ + "/steps.csv");
+  events_ = open_or_throw(dir_ + "/events.jsonl");
+  std::fprintf(steps_, "step,frontier_kind,frontier_x,frontier_y%s,tail,path_length,moved,"
+                       "duration_s,compute_ms,certify_ms,comm_components,sensing_components,"
+                       "min_separation,min_clearance,fence,viewers,path%s\n",
+               D == 3 ? ",frontier_z" : "",
+               decentralized() ? ",messages,messages_per_robot,messages_discover,messages_tree,"
+                                 "messages_frontier,messages_tail,messages_path,"
+                                 "messages_degenerate,converge_sim_ms"
+                               : "");
+}
+
+template <int D>
+RunFolderSink<D>::~RunFolderSink() {
+  if (steps_) std::fclose(steps_);
+  if (events_) std::fclose(events_);
+}
+
+template <int D>
+void RunFolderSink<D>::begin(std::span<const Vec<D>> pos, std::span<const RobotState> state) {
+  traj_->write_step(0, pos, state);
+}
+
+template <int D>
+void RunFolderSink<D>::step(const StepPlan<D>& plan, const StepStats& st,
+                            std::span<const Vec<D>> pos, std::span<const RobotState> state) {
+  const int every = meta_.trajectory_every;
+  if (every == 1 || (every > 1 && st.step % every == 0)) {
+    traj_->write_step(st.step, pos, state);
+    written_step_ = st.step;
+  } else {
+    last_pos_.assign(pos.begin(), pos.end());
+    last_state_.assign(state.begin(), state.end());
+  }
+  last_step_ = st.step;
+  paths_->write_step(st.step, plan.moves);
+  const bool planned = plan.status == PlanStatus::Moved;
+  std::string row = std::to_string(st.step) + "," + (planned ? to_string(plan.kind) : "none");
+  for (int d = 0; d < D; ++d) row += "," + (planned ? fmt_double(plan.frontier[d]) : "");
+  row += "," + std::to_string(plan.tail) + "," + std::to_string(plan.path.size()) + "," +
+         std::to_string(plan.moves.size()) + "," + fmt_double(st.duration_s) + "," +
+         fmt_double(st.compute_ms) + "," + fmt_double(st.certify_ms) + "," +
+         std::to_string(plan.comm_components) + "," + std::to_string(plan.sensing_components) +
+         "," + fmt_double(st.min_separation) + "," + fmt_double(st.min_clearance) + "," +
+         join_ids(plan.simplex) + "," + join_ids(plan.viewers) + "," + join_ids(plan.path);
+  if (decentralized()) {
+    const StepTraffic& t = plan.net;
+    row += "," + std::to_string(t.messages) + "," +
+           fmt_double(static_cast<double>(t.messages) / std::max(1, t.robots));
+    for (std::size_t s = 1; s < t.by_stage.size(); ++s) row += "," + std::to_string(t.by_stage[s]);
+    row += "," + fmt_double(t.converge_sim_ms);
+  }
+  row += "\n";
+  std::fputs(row.c_str(), steps_);
+  std::fflush(steps_);
+}
+
+template <int D>
+void RunFolderSink<D>::event(const std::string& json_object) {
+  std::fprintf(events_, "%s\n", json_object.c_str());
+  std::fflush(events_);
+}
+
+template <int D>
+void RunFolderSink<D>::violation(int step, const CertifyResult<D>& v,
+                                 std::span<const Vec<D>> before, std::span<const Vec<D>> after) {
+  std::string s = "{\"schema\":1,\"step\":" + std::to_string(step) + ",\"kind\":\"" + v.kind +
+                  "\",\"robots\":[";
+  for (std::size_t i = 0; i < v.robots.size(); ++i) s += (i ? "," : "") + std::to_string(v.robots[i]);
+  s += "],\"detail\":\"" + v.detail + "\",\"before\":[";
+  for (std::size_t i = 0; i < before.size(); ++i) s += (i ? "," : "") + json_point<D>(before[i]);
+  s += "],\"after\":[";
+  for (std::size_t i = 0; i < after.size(); ++i) s += (i ? "," : "") + json_point<D>(after[i]);
+  s += "]}\n";
+  write_atomic(dir_ + "/violation.json", s);
+  // A scenario that reproduces the step: the positions before it, everything else as resolved.
+  std::FILE* f = open_or_throw(dir_ + "/violation_positions.csv");
+  std::fputs(D == 2 ? "x,y\n" : "x,y,z\n", f);
+  for (const auto& p : before) {
+    std::string row;
+    for (int d = 0; d < D; ++d) row += (d ? "," : "") + fmt_double(p[d]);
+    std::fprintf(f, "%s\n", row.c_str());
+  }
+  std::fclose(f);
+}
+
+template <int D>
+void RunFolderSink<D>::finish(const MissionSummary& s) {
+  if (last_step_ > written_step_) {
+    traj_->write_step(last_step_, last_pos_, last_state_);
+    written_step_ = last_step_;
+  }
+  const std::vector<double>& g = s.goal.empty() ? meta_.goal : s.goal;
+  std::string goal = "[";
+  for (std::size_t i = 0; i < g.size(); ++i) goal += (i ? "," : "") + fmt_double(g[i]);
+  goal += "]";
+  const double per_step = s.steps > 0 ? s.compute_ms_total / s.steps : 0.0;
+  std::string j = "{\n";
+  auto kv = [&](const std::string& k, const std::string& v, bool last = false) {
+    j += "  \"" + k + "\": " + v + (last ? "\n" : ",\n");
+  };
+  kv("schema", "1");
+  kv("status", std::string("\"") + to_string(s.status) + "\"");
+  kv("steps", std::to_string(s.steps));
+  kv("robots", std::to_string(s.robots));
+  kv("dim", std::to_string(D));
+  kv("mode", "\"" + meta_.mode + "\"");
+  kv("scenario", "\"" + meta_.scenario + "\"");
+  kv("version", "\"" + meta_.version + "\"");
+  kv("seed", std::to_string(meta_.seed));
+  kv("map_seed", std::to_string(meta_.map_seed));
+  kv("heuristic", "\"" + meta_.heuristic + "\"");
+  kv("radius", fmt_double(meta_.R));
+  kv("robot_radius", fmt_double(meta_.r));
+  kv("delta", fmt_double(meta_.delta));
+  kv("goal", goal);
+  kv("goal_radius", fmt_double(meta_.goal_radius));
+  kv("final_mean_distance", fmt_double(s.final_mean_distance));
+  kv("final_max_distance", fmt_double(s.final_max_distance));
+  kv("makespan_s", fmt_double(s.makespan_s));
+  kv("compute_ms_total", fmt_double(s.compute_ms_total));
+  kv("compute_ms_per_step", fmt_double(per_step));
+  kv("certify_ms_total", fmt_double(s.certify_ms_total));
+  kv("min_separation", fmt_double(s.min_separation));
+  kv("min_clearance", fmt_double(s.min_clearance));
+  kv("messages_per_robot_per_step", fmt_double(s.messages_per_robot_per_step));
+  if (meta_.trajectory_every != 1) kv("trajectory_every", std::to_string(meta_.trajectory_every));
+  if (decentralized()) {
+    kv("messages_total", std::to_string(s.messages_total));
+    kv("cancelled_steps", std::to_string(s.cancelled_steps));
+    kv("network", "\"" + meta_.network + "\"");
+  }
+  kv("violations", std::to_string(s.violations), true);
+  j += "}\n";
+  write_atomic(dir_ + "/summary.json", j);
+}
+
+template class RunFolderSink<2>;
+template class RunFolderSink<3>;
+
+}  // namespace ripsnav

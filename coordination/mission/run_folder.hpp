@@ -1,0 +1,71 @@
+// The run folder sink: streams trajectory.csv, steps.csv, paths.csv and events.jsonl while the
+// mission runs, and writes summary.json atomically (write, then rename) at the end, so an
+// interrupted run still leaves a valid folder. world.json and scenario.resolved.yaml are written
+// by the caller, which owns the world and the scenario.
+//
+// steps.csv: step,frontier_kind,frontier_x,frontier_y[,frontier_z],tail,path_length,moved,
+//   duration_s,compute_ms,certify_ms,comm_components,sensing_components,min_separation,
+//   min_clearance,fence,viewers,path
+//   Row k is planned on the positions after step k-1; fence, viewers and path are robot ids
+//   joined by ';' (path runs tail -> head), which the renderer uses to colour roles. A step in
+//   which events changed the team and nothing moved (the mission then ended) has frontier_kind
+//   `none`, empty frontier coordinates and tail -1.
+// events.jsonl: one JSON object per line, "event" first: start, fail, insert, insert_refused,
+//   goal, partitioned, no_active_robots, corridor_entered / corridor_left, bridge, gathered,
+//   fixed_point, oscillation, violation, termination.
+#pragma once
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "coordination/mission/mission.hpp"
+#include "coordination/mission/run_io.hpp"
+
+namespace ripsnav {
+
+struct RunMeta {
+  std::string scenario;   // scenario name
+  std::string version;    // ripsnav version (git describe)
+  std::uint64_t seed = 0;
+  std::uint64_t map_seed = 0;
+  double R = 0, r = 0, delta = 0, goal_radius = 0;
+  std::vector<double> goal;  // at the start (summary.json has the final one)
+  std::string heuristic;
+  std::string mode = "centralized";
+  std::string network;  // decentralized: e.g. "latency uniform:0.1:1 loss 0 dup 0"
+  // trajectory.csv holds step 0, every k-th step and the last one (k = 0: only the first and the
+  // last): at 10k robots one step is 0.5 MB, a whole mission tens of GB.
+  int trajectory_every = 1;
+};
+
+template <int D>
+class RunFolderSink final : public MissionSink<D> {
+ public:
+  RunFolderSink(const std::string& dir, RunMeta meta);
+  ~RunFolderSink() override;
+  void begin(std::span<const Vec<D>> pos, std::span<const RobotState> state) override;
+  void step(const StepPlan<D>& plan, const StepStats& st, std::span<const Vec<D>> pos,
+            std::span<const RobotState> state) override;
+  void event(const std::string& json_object) override;
+  void violation(int step, const CertifyResult<D>& v, std::span<const Vec<D>> before,
+                 std::span<const Vec<D>> after) override;
+  void finish(const MissionSummary& s) override;
+
+ private:
+  std::string dir_;
+  RunMeta meta_;
+  std::unique_ptr<TrajectoryWriter<D>> traj_;
+  std::unique_ptr<PathsWriter<D>> paths_;
+  std::FILE* steps_ = nullptr;
+  std::FILE* events_ = nullptr;
+  // With trajectory_every != 1: the newest step, written at finish() unless it already was.
+  std::vector<Vec<D>> last_pos_;
+  std::vector<RobotState> last_state_;
+  int last_step_ = 0, written_step_ = 0;
+  bool decentralized() const { return meta_.mode != "centralized"; }
+};
+
+// Formats a double so that it reads back bit-identical (%.17g).
+std::string fmt_double(double v);
+
+}  // namespace ripsnav

@@ -1,0 +1,438 @@
+// Certificate: hand-built violations of every kind are caught with the right robots, clean
+// configurations exactly on every boundary pass, the sequential push is checked move by move
+// against the current (partly moved) positions, and seeded random cases agree with brute-force
+// oracles. 2D and 3D.
+#include "coordination/mission/certificate.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "geometry/predicates.hpp"
+#include "geometry/rng.hpp"
+
+namespace ripsnav {
+namespace {
+
+using VK = ViolationKind;
+
+double up(double x) { return std::nextafter(x, std::numeric_limits<double>::infinity()); }
+double down(double x) { return std::nextafter(x, -std::numeric_limits<double>::infinity()); }
+
+Polygon box(double x0, double y0, double x1, double y1) {
+  return Polygon{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}};
+}
+
+World2 world2(std::vector<Polygon> obs = {}, Aabb2 b = Aabb2{{-100, -100}, {100, 100}}) {
+  return World2::create(b, std::move(obs), "test");
+}
+
+World3 world3(std::vector<Triangle3> tris = {},
+              Aabb3 b = Aabb3{{-100, -100, -100}, {100, 100, 100}}) {
+  return World3::create(b, std::move(tris), "test");
+}
+
+// Closed box [lo, hi] as 12 triangles.
+std::vector<Triangle3> cube(const Vec3& lo, const Vec3& hi) {
+  auto v = [&](int i) {
+    return Vec3((i & 1) ? hi[0] : lo[0], (i & 2) ? hi[1] : lo[1], (i & 4) ? hi[2] : lo[2]);
+  };
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  std::vector<Triangle3> t;
+  for (const auto& q : quads) {
+    t.push_back({v(q[0]), v(q[1]), v(q[2])});
+    t.push_back({v(q[0]), v(q[2]), v(q[3])});
+  }
+  return t;
+}
+
+// A large open triangle in the plane z = 2 containing the disc of radius 2.5 around the z axis.
+Triangle3 roof() { return {Vec3{-5, -5, 2}, Vec3{5, -5, 2}, Vec3{0, 5, 2}}; }
+
+const CertDef kDef{10.0, 1.0};  // R = 10, r = 1
+
+template <int D>
+CertificateResult config(const WorldOf<D>& w, std::vector<Vec<D>> pos, const TeamFlags& t = {},
+                         CertDef def = kDef) {
+  return certify_configuration<D>(w, def, 0, pos, t);
+}
+
+template <int D>
+CertificateResult stepc(const WorldOf<D>& w, std::vector<Vec<D>> before, std::vector<Move<D>> moves,
+                        std::vector<Vec<D>> after, int step = 1, const TeamFlags& t = {}) {
+  return certify_step<D>(w, kDef, step, before, moves, after, t);
+}
+
+void expect_clean(const CertificateResult& res) {
+  EXPECT_TRUE(res.ok()) << to_string(res.violation.kind) << ": " << res.violation.detail;
+}
+
+void expect_violation(const CertificateResult& res, VK kind, std::vector<int> robots,
+                      int step = -1) {
+  ASSERT_FALSE(res.ok()) << "expected " << to_string(kind);
+  EXPECT_EQ(res.status, CertStatus::Violated);
+  EXPECT_EQ(to_string(res.violation.kind), std::string(to_string(kind))) << res.violation.detail;
+  EXPECT_EQ(res.violation.robots, robots) << res.violation.detail;
+  if (step >= 0) {
+    EXPECT_EQ(res.violation.step, step);
+  }
+  EXPECT_FALSE(res.violation.detail.empty());
+}
+
+// ---- static checks, 2D ----------------------------------------------------------------------
+
+TEST(Certificate2, CleanExactlyOnEveryBoundary) {
+  // Bounds shrunk by r = 1 start at 0: robot 0 sits exactly on that corner. Robot 1 is exactly
+  // 2r from robot 0, robot 2 exactly R from robot 0, robot 3 exactly r from the obstacle's edge
+  // x = 5 and exactly 2r from robot 1.
+  const World2 w = world2({box(5, -1, 7, 1)}, Aabb2{{-1, -1}, {20, 20}});
+  expect_clean(config<2>(w, {{0, 0}, {2, 0}, {6, 8}, {4, 0}}));
+}
+
+TEST(Certificate2, CommRangeExactlyR) {
+  const World2 w = world2();
+  expect_clean(config<2>(w, {{0, 0}, {6, 8}}));
+  expect_violation(config<2>(w, {{0, 0}, {6, up(8)}}), VK::CommDisconnected, {0, 1}, 0);
+}
+
+TEST(Certificate2, CollisionExactly2r) {
+  const World2 w = world2();
+  expect_clean(config<2>(w, {{0, 0}, {2, 0}}));
+  expect_violation(config<2>(w, {{0, 0}, {down(2), 0}}), VK::Collision, {0, 1});
+  expect_violation(config<2>(w, {{3, 3}, {3, 3}}), VK::Collision, {0, 1});  // coincident
+}
+
+TEST(Certificate2, ObstacleClearanceExactlyR) {
+  const World2 w = world2({box(5, -1, 7, 1)});
+  expect_clean(config<2>(w, {{4, 0}}));
+  expect_violation(config<2>(w, {{up(4), 0}}), VK::ObstacleClearance, {0});
+  expect_violation(config<2>(w, {{6, 0}}), VK::ObstacleClearance, {0});  // centre inside
+}
+
+TEST(Certificate2, ObstacleClearanceAtACorner) {
+  // Corner (10, 0); (7, 4) is exactly 5 away (3-4-5) and the nearest obstacle point.
+  const World2 w = world2({box(10, -4, 14, 0)});
+  const CertDef def{10.0, 5.0};
+  expect_clean(config<2>(w, {{7, 4}}, {}, def));
+  expect_violation(config<2>(w, {{7, down(4)}}, {}, def), VK::ObstacleClearance, {0});
+}
+
+TEST(Certificate2, OutOfBoundsExactlyR) {
+  const World2 w = world2({}, Aabb2{{-1, -1}, {20, 20}});
+  expect_clean(config<2>(w, {{0, 0}, {0, 8}, {8, 8}, {8, 0}}));
+  expect_clean(config<2>(w, {{19, 19}}));
+  expect_violation(config<2>(w, {{down(0), 0}}), VK::OutOfBounds, {0});
+  expect_violation(config<2>(w, {{5, 5}, {19, up(19)}}), VK::OutOfBounds, {1});
+}
+
+TEST(Certificate2, SensingBlockedByWall) {
+  const World2 w = world2({box(3.5, -5, 4.5, 5)});
+  expect_violation(config<2>(w, {{0, 0}, {8, 0}}), VK::SensingDisconnected, {0, 1});
+  expect_clean(config<2>(w, {{0, 6}, {8, 6}}));  // line above the wall, 1 away from it
+}
+
+TEST(Certificate2, SightTouchingAFailedBodyIsBlocked) {
+  const World2 w = world2();
+  const std::vector<std::uint8_t> failed_mid{1, 0, 1};
+  // Robot 1's body touches the segment 0-2 exactly (distance r): blocked.
+  expect_violation(config<2>(w, {{0, 0}, {4, 1}, {8, 0}}, {failed_mid, {}}),
+                   VK::SensingDisconnected, {0, 2});
+  expect_clean(config<2>(w, {{0, 0}, {4, 1.5}, {8, 0}}, {failed_mid, {}}));
+  // All active: 0-1-2 sense each other around the body.
+  expect_clean(config<2>(w, {{0, 0}, {4, 1}, {8, 0}}));
+}
+
+TEST(Certificate2, FailedRobotIsNoRelayButOccupiesSpace) {
+  const World2 w = world2();
+  const std::vector<Vec2> line{{0, 0}, {9, 0}, {18, 0}};
+  const std::vector<std::uint8_t> failed_mid{1, 0, 1};
+  expect_clean(config<2>(w, line));
+  expect_violation(config<2>(w, line, {failed_mid, {}}), VK::CommDisconnected, {0, 2});
+  // A failed robot still collides.
+  expect_violation(config<2>(w, {{0, 0}, {1, 0}}, {std::vector<std::uint8_t>{1, 0}, {}}),
+                   VK::Collision, {0, 1});
+}
+
+TEST(Certificate2, DeclaredPartitionChecksEachGroup) {
+  const World2 w = world2();
+  const std::vector<Vec2> line{{0, 0}, {9, 0}, {18, 0}};
+  const std::vector<std::uint8_t> failed_mid{1, 0, 1};
+  const std::vector<int> split{0, 0, 1};
+  const std::vector<int> one{0, 0, 0};
+  expect_clean(config<2>(w, line, {failed_mid, split}));
+  const auto res = config<2>(w, line, {failed_mid, one});
+  expect_violation(res, VK::CommDisconnected, {0, 2});
+  EXPECT_NE(res.violation.detail.find("group 0"), std::string::npos) << res.violation.detail;
+  // Groups use their induced subgraph: 0 and 2 connect only through robot 1 of another group.
+  const std::vector<int> induced{0, 1, 0};
+  expect_violation(config<2>(w, line, {{}, induced}), VK::CommDisconnected, {0, 2});
+}
+
+TEST(Certificate2, CheckOrderIsFixed) {
+  const World2 w = world2({box(5, -1, 7, 1)});
+  // Collision (0,1) and a disconnected robot 2: Collision first.
+  expect_violation(config<2>(w, {{0, 0}, {1, 0}, {50, 0}}), VK::Collision, {0, 1});
+  // Robot 0 in the obstacle, robot 1 out of bounds: OutOfBounds first.
+  expect_violation(config<2>(w, {{6, 0}, {99.5, 0}}), VK::OutOfBounds, {1});
+  // Smallest colliding pair by (i, j): (1, 4) before (2, 3).
+  expect_violation(config<2>(w, {{-20, 0}, {-10, 0}, {-15, 9}, {-15, 10}, {-10, 1}}), VK::Collision,
+                   {1, 4});
+}
+
+TEST(Certificate2, LatticeAtExactly2rIsCleanAndOneShiftIsCaught) {
+  const World2 w = world2();
+  std::vector<Vec2> pos;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) pos.push_back(Vec2(2.0 * i - 20, 2.0 * j - 20));
+  expect_clean(config<2>(w, pos));
+  pos[7 * 20 + 9][0] = up(pos[7 * 20 + 9][0]);  // closer to (8, 9)
+  expect_violation(config<2>(w, pos), VK::Collision, {7 * 20 + 9, 8 * 20 + 9});
+}
+
+// ---- the sequential push, 2D ----------------------------------------------------------------
+
+TEST(Certificate2, SweptObstacleExactlyR) {
+  const Move<2> m{0, {0, 0}, {10, 0}};
+  expect_clean(stepc<2>(world2({box(4, 1, 6, 3)}), {{0, 0}}, {m}, {{10, 0}}));
+  expect_violation(stepc<2>(world2({box(4, down(1), 6, 3)}), {{0, 0}}, {m}, {{10, 0}}, 5),
+                   VK::SweptObstacle, {0}, 5);
+  // Straight through a thin wall: both ends clear.
+  const World2 wall = world2({box(4.5, -50, 5.5, 50)});
+  expect_clean(config<2>(wall, {{0, 0}}));
+  expect_clean(config<2>(wall, {{10, 0}}));
+  expect_violation(stepc<2>(wall, {{0, 0}}, {m}, {{10, 0}}), VK::SweptObstacle, {0});
+}
+
+TEST(Certificate2, MidMoveCollisionWithCleanEnds) {
+  const World2 w = world2();
+  const Move<2> m{0, {0, 0}, {8, 0}};
+  const std::vector<Vec2> before{{0, 0}, {4, 1}}, after{{8, 0}, {4, 1}};
+  expect_clean(config<2>(w, before));
+  expect_clean(config<2>(w, after));
+  expect_violation(stepc<2>(w, before, {m}, after), VK::SweptCollision, {0, 1});
+  // Passing exactly 2r from the body is clean.
+  expect_clean(stepc<2>(w, {{0, 0}, {4, 2}}, {m}, {{8, 0}, {4, 2}}));
+  expect_violation(stepc<2>(w, {{0, 0}, {4, down(2)}}, {m}, {{8, 0}, {4, down(2)}}),
+                   VK::SweptCollision, {0, 1});
+}
+
+TEST(Certificate2, PushOrderMatters) {
+  const World2 w = world2();
+  const std::vector<Vec2> before{{0, 0}, {4, 0}, {8, 0}}, after{{4, 0}, {8, 0}, {12, 0}};
+  const Move<2> a{0, {0, 0}, {4, 0}}, b{1, {4, 0}, {8, 0}}, c{2, {8, 0}, {12, 0}};
+  expect_clean(stepc<2>(w, before, {c, b, a}, after));  // head first
+  expect_violation(stepc<2>(w, before, {a, b, c}, after), VK::SweptCollision, {0, 1});
+}
+
+TEST(Certificate2, MovedRobotsStandAtTheirArrival) {
+  const World2 w = world2();
+  const std::vector<Vec2> before{{0, 0}, {6, 0}}, after{{5, 3}, {6, 6}};
+  const Move<2> m0{0, {0, 0}, {5, 3}}, m1{1, {6, 0}, {6, 6}};
+  // Robot 1's segment x = 6 passes 1 from robot 0's arrival (5, 3), 6 from its start.
+  expect_violation(stepc<2>(w, before, {m0, m1}, after), VK::SweptCollision, {1, 0});
+  expect_clean(stepc<2>(w, before, {m1, m0}, after));
+}
+
+TEST(Certificate2, MovesMustLeadFromBeforeToAfter) {
+  const World2 w = world2();
+  const std::vector<Vec2> before{{0, 0}, {4, 0}};
+  expect_violation(stepc<2>(w, before, {}, {{0, 0}, {4, 1}}), VK::MoveMismatch, {1});
+  expect_violation(stepc<2>(w, before, {{1, {4, 1}, {4, 2}}}, {{0, 0}, {4, 2}}), VK::MoveMismatch,
+                   {1});
+  expect_violation(stepc<2>(w, before, {{2, {4, 0}, {4, 2}}}, {{0, 0}, {4, 2}}), VK::MoveMismatch,
+                   {});
+  expect_violation(stepc<2>(w, before, {{1, {4, 0}, {4, 2}}}, {{0, 0}, {4, 3}}), VK::MoveMismatch,
+                   {1});
+  // A robot may move twice; the second move starts where the first ended.
+  expect_clean(stepc<2>(w, before, {{1, {4, 0}, {4, 2}}, {1, {4, 2}, {5, 2}}}, {{0, 0}, {5, 2}}));
+}
+
+TEST(Certificate2, IntermediateStopOutOfBounds) {
+  const World2 w = world2({}, Aabb2{{-10, -10}, {10, 10}});
+  const std::vector<Vec2> at{{0, 0}};
+  expect_clean(stepc<2>(w, at, {{0, {0, 0}, {0, 9}}, {0, {0, 9}, {0, 0}}}, at));
+  expect_violation(stepc<2>(w, at, {{0, {0, 0}, {0, 9.5}}, {0, {0, 9.5}, {0, 0}}}, at, 7),
+                   VK::OutOfBounds, {0}, 7);
+}
+
+TEST(Certificate2, StaticChecksOfAfterComeBeforeTheMoves) {
+  const World2 w = world2();
+  // After: robot 1 collides with robot 0 and its move also sweeps through robot 0.
+  const Move<2> m{1, {-4, 0}, {1, 0}};
+  expect_violation(stepc<2>(w, {{0, 0}, {-4, 0}}, {m}, {{0, 0}, {1, 0}}), VK::Collision, {0, 1});
+}
+
+TEST(Certificate2, LongMoveThroughACrowdUsesTheRightCandidates) {
+  // 30 x 20 lattice, spacing 3 (enough robots that the grid, not the all-robots scan, proposes
+  // the candidates); robot 0 travels along y = -5, 2 below the lattice's lowest row y = -3:
+  // exactly 2r from every robot of that row -> clean; a hair closer -> the first robot in id
+  // order it passes is reported.
+  const World2 w = world2();
+  std::vector<Vec2> before{{-45, -5}};
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 20; ++j) before.push_back(Vec2(3.0 * i - 44, 3.0 * j - 3));
+  std::vector<Vec2> after = before;
+  after[0] = Vec2(50, -5);
+  expect_clean(stepc<2>(w, before, {{0, before[0], after[0]}}, after));
+  std::vector<Vec2> b2 = before, a2 = after;
+  b2[0][1] = a2[0][1] = up(-5);
+  expect_violation(stepc<2>(w, b2, {{0, b2[0], a2[0]}}, a2), VK::SweptCollision, {0, 1});
+}
+
+// ---- 3D -------------------------------------------------------------------------------------
+
+TEST(Certificate3, ExactBoundaries) {
+  const World3 w = world3();
+  expect_clean(config<3>(w, {{0, 0, 0}, {2, 0, 0}}));
+  expect_violation(config<3>(w, {{0, 0, 0}, {down(2), 0, 0}}), VK::Collision, {0, 1});
+  const CertDef def7{7.0, 1.0};
+  expect_clean(config<3>(w, {{0, 0, 0}, {2, 3, 6}}, {}, def7));  // distance exactly 7
+  expect_violation(config<3>(w, {{0, 0, 0}, {2, 3, up(6)}}, {}, def7), VK::CommDisconnected,
+                   {0, 1});
+  expect_clean(config<3>(w, {{-99, -99, -99}}));
+  expect_violation(config<3>(w, {{-99, -99, down(-99)}}), VK::OutOfBounds, {0});
+}
+
+TEST(Certificate3, ObstacleClearance) {
+  const World3 w = world3({roof()});
+  expect_clean(config<3>(w, {{0, 0, 1}}));
+  expect_violation(config<3>(w, {{0, 0, up(1)}}), VK::ObstacleClearance, {0});
+  // Deep inside a closed box (far from every face) is still an obstacle.
+  const World3 solid = world3(cube({-10, -10, -10}, {10, 10, 10}));
+  expect_violation(config<3>(solid, {{0, 0, 0}}), VK::ObstacleClearance, {0});
+  expect_clean(config<3>(solid, {{0, 0, 11}}));
+}
+
+TEST(Certificate3, Sensing) {
+  const World3 w = world3({roof()});
+  expect_violation(config<3>(w, {{0, 0, 0}, {0, 0, 4}}), VK::SensingDisconnected, {0, 1});
+  const World3 free = world3();
+  const std::vector<std::uint8_t> failed_mid{1, 0, 1};
+  expect_violation(config<3>(free, {{0, 0, 0}, {0, 1, 4}, {0, 0, 8}}, {failed_mid, {}}),
+                   VK::SensingDisconnected, {0, 2});
+  expect_clean(config<3>(free, {{0, 0, 0}, {0, 1.5, 4}, {0, 0, 8}}, {failed_mid, {}}));
+}
+
+TEST(Certificate3, Push) {
+  const World3 w = world3({roof()});
+  // Through the roof: both ends clean, the capsule is not.
+  expect_clean(config<3>(w, {{0, 0, 4}}));
+  expect_violation(stepc<3>(w, {{0, 0, 0}}, {{0, {0, 0, 0}, {0, 0, 4}}}, {{0, 0, 4}}),
+                   VK::SweptObstacle, {0});
+  // Parallel to the roof at exactly r.
+  expect_clean(stepc<3>(w, {{-2, 0, 1}}, {{0, {-2, 0, 1}, {2, 0, 1}}}, {{2, 0, 1}}));
+  const World3 free = world3();
+  const Move<3> m{0, {0, 0, 0}, {8, 0, 0}};
+  expect_violation(stepc<3>(free, {{0, 0, 0}, {4, 1, 1}}, {m}, {{8, 0, 0}, {4, 1, 1}}),
+                   VK::SweptCollision, {0, 1});
+  expect_clean(stepc<3>(free, {{0, 0, 0}, {4, 0, 2}}, {m}, {{8, 0, 0}, {4, 0, 2}}));
+  const std::vector<Vec3> before{{0, 0, 0}, {0, 0, 4}, {0, 0, 8}};
+  const std::vector<Vec3> after{{0, 0, 4}, {0, 0, 8}, {0, 0, 12}};
+  const Move<3> a{0, before[0], after[0]}, b{1, before[1], after[1]}, c{2, before[2], after[2]};
+  expect_clean(stepc<3>(free, before, {c, b, a}, after));
+  expect_violation(stepc<3>(free, before, {b, c, a}, after), VK::SweptCollision, {1, 2});
+}
+
+// ---- helpers and seeded properties ----------------------------------------------------------
+
+TEST(Certificate, CommunicationComponents) {
+  const std::vector<Vec2> pos{{0, 0}, {20, 0}, {5, 0}, {25, 0}, {50, 0}};
+  EXPECT_EQ(communication_components<2>(pos, 10.0), (std::vector<int>{0, 1, 0, 1, 2}));
+  const std::vector<std::uint8_t> active{1, 1, 0, 1, 1};
+  EXPECT_EQ(communication_components<2>(pos, 10.0, active), (std::vector<int>{0, 1, -1, 1, 2}));
+  const std::vector<Vec3> p3{{0, 0, 0}, {6, 0, 8}, {6, 0, up(8)}};
+  EXPECT_EQ(communication_components<3>(p3, 10.0), (std::vector<int>{0, 0, 0}));
+}
+
+TEST(Certificate, RandomCollisionsMatchBruteForce) {
+  const World2 w = world2();
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    Rng rng(seed);
+    const int n = 20 + 10 * static_cast<int>(seed);
+    std::vector<Vec2> pos;
+    for (int i = 0; i < n; ++i) pos.push_back(Vec2(rng.uniform(0, 60), rng.uniform(0, 60)));
+    int bi = -1, bj = -1;
+    for (int i = 0; i < n && bi < 0; ++i)
+      for (int j = i + 1; j < n && bi < 0; ++j)
+        if (compare_distance<2>(pos[i], pos[j], 2.0) == Sign::Negative) bi = i, bj = j;
+    const auto res = config<2>(w, pos);
+    if (bi >= 0) {
+      expect_violation(res, VK::Collision, {bi, bj});
+    } else {
+      EXPECT_TRUE(res.ok() || res.violation.kind != VK::Collision) << "seed " << seed;
+    }
+  }
+}
+
+TEST(Certificate, RandomSweptMovesMatchBruteForce) {
+  const World2 w = world2();
+  std::vector<Vec2> lattice;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j) lattice.push_back(Vec2(5.0 * i, 5.0 * j));
+  const int n = static_cast<int>(lattice.size());
+  Certifier<2> cert(w, kDef);
+  int checked = 0, swept = 0;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    Rng rng(seed);
+    const int k = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
+    // Short and long moves: the grid proposes candidates for short ones, long ones scan all.
+    const double reach = seed % 2 ? 8.0 : 40.0;
+    const Vec2 to = (lattice[k] + Vec2(rng.uniform(-reach, reach), rng.uniform(-reach, reach)))
+                        .cwiseMax(0.0)
+                        .cwiseMin(55.0);
+    std::vector<Vec2> after = lattice;
+    after[k] = to;
+    if (!cert.configuration(0, after).ok()) continue;
+    int hit = -1;
+    for (int j = 0; j < n && hit < 0; ++j)
+      if (j != k &&
+          compare_point_segment_distance<2>(lattice[j], lattice[k], to, 2.0) == Sign::Negative)
+        hit = j;
+    const std::vector<Move<2>> moves{{k, lattice[k], to}};
+    const auto res = cert.step(1, lattice, moves, after);
+    ++checked;
+    if (hit >= 0) {
+      ++swept;
+      expect_violation(res, VK::SweptCollision, {k, hit});
+    } else {
+      expect_clean(res);
+    }
+  }
+  EXPECT_GT(checked, 50);
+  EXPECT_GT(swept, 10);
+  EXPECT_GT(checked - swept, 10);
+}
+
+TEST(Certificate, ResultIndependentOfThreadCount) {
+  const World2 w = world2({box(20, 20, 24, 24)});
+  Rng rng(99);
+  std::vector<Vec2> pos;
+  for (int i = 0; i < 2000; ++i) pos.push_back(Vec2(rng.uniform(-90, 90), rng.uniform(-90, 90)));
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const auto one = config<2>(w, pos);
+  omp_set_num_threads(4);
+  const auto four = config<2>(w, pos);
+  omp_set_num_threads(threads);
+  ASSERT_FALSE(one.ok());
+  EXPECT_EQ(one.violation.kind, four.violation.kind);
+  EXPECT_EQ(one.violation.robots, four.violation.robots);
+  EXPECT_EQ(one.violation.detail, four.violation.detail);
+}
+
+TEST(Certificate, CertifierReuseMatchesOneShot) {
+  const World2 w = world2({box(3.5, -5, 4.5, 5)});
+  Certifier<2> c(w, kDef);
+  const std::vector<Vec2> blocked{{0, 0}, {8, 0}}, open{{0, 6}, {8, 6}};
+  expect_violation(c.configuration(3, blocked), VK::SensingDisconnected, {0, 1}, 3);
+  expect_clean(c.configuration(4, open));
+  expect_violation(c.configuration(5, blocked), VK::SensingDisconnected, {0, 1}, 5);
+  EXPECT_STREQ(to_string(VK::SweptCollision), "SweptCollision");
+}
+
+}  // namespace
+}  // namespace ripsnav
