@@ -19,7 +19,7 @@ target_compile_definitions(ripsnav PRIVATE
   RIPSNAV_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")  # bench runs scripts/fig6_2.py
 target_link_libraries(ripsnav PRIVATE ripsnav_version)
 target_link_libraries(ripsnav PRIVATE ripsnav::topology ripsnav::maps CLI11::CLI11 nlohmann_json::nlohmann_json)
-foreach(m planner decentralized render)
+foreach(m modes planner decentralized render)
   if(TARGET ripsnav_${m})
     target_link_libraries(ripsnav PRIVATE ripsnav::${m})
   endif()

@@ -26,6 +26,7 @@
 #include "coordination/dds/dds_agent_host.hpp"
 #include "coordination/dds/dds_transport.hpp"
 #include "coordination/decentralized/sim_network.hpp"
+#include "coordination/mission/session.hpp"
 #include "coordination/mission/world_env.hpp"
 #endif
 
@@ -63,11 +64,10 @@ int agent_dim(const Scenario& s, const ScenarioWorld& sw, const AgentOptions& op
   // The map serves the goal heuristic only (what every robot is given); obstacles are sensed
   // through the world process.
   WorldEnvironment<D> env(world, r, R);
-  const GoalHeuristicFn<D> heuristic_for = [&env, &s, r](const Vec<D>& goal) {
-    return s.heuristic == Heuristic::Geodesic ? make_geodesic<D>(env, goal, {}, r)
-                                              : make_euclidean<D>(goal);
+  const GoalHeuristicFn<D> heuristic_for = [&env, &s](const Vec<D>& goal) {
+    return scenario_heuristic<D>(s, env, goal);
   };
-  std::unique_ptr<GoalHeuristic<D>> h = heuristic_for(to_vec<D>(s.goal.position));
+  std::unique_ptr<GoalHeuristic<D>> h = heuristic_for(scenario_point<D>(s.goal.position));
   AgentHostDef def;
   def.domain_id = opt.domain;
   def.partition = opt.partition;
@@ -76,11 +76,7 @@ int agent_dim(const Scenario& s, const ScenarioWorld& sw, const AgentOptions& op
   def.process_index = opt.process_index;
   def.team = team;
   def.robots = ids;
-  def.agent.planner.R = R;
-  def.agent.planner.delta = s.delta;
-  def.agent.planner.eta = s.planner.eta;
-  def.agent.planner.tail = s.planner.tail;
-  def.agent.planner.max_candidates = static_cast<int>(s.planner.max_candidates);
+  def.agent.planner = planner_def(s);
   def.agent.robot = RobotDef{r, s.robots.max_speed};
   def.agent.latency_bound_ms = opt.window_ms;
   def.agent.hello_repeats = 1;  // the topic is reliable

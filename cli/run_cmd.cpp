@@ -1,6 +1,6 @@
-// ripsnav run: loads a scenario (or the built-in thesis-dense preset), places the team, runs the
-// mission (centralized, or decentralized in process) with the certificate after every step, and
-// writes the run folder (cli/run_core.hpp). --mode dds runs the world as its own executable,
+// ripsnav run: runs the mission of a scenario (or the built-in thesis-dense preset) through the
+// mission API (coordination/mission/session.hpp, centralized or decentralized in process), with
+// the certificate after every step, and writes the run folder. --mode dds runs the world as its own executable,
 // ripsnav-world, which links no planner; this process waits for it and renders.
 #include <CLI/CLI.hpp>
 #include <signal.h>
@@ -15,39 +15,14 @@
 #include "cli/commands.hpp"
 #include "cli/dds_mode.hpp"
 #include "cli/run_core.hpp"
-#include "coordination/decentralized/decentralized.hpp"
-#include "coordination/planner/planner.hpp"
+#include "cli/run_support.hpp"
+#include "coordination/decentralized/sim_network.hpp"  // parse_latency
+#include "coordination/mission/run_folder.hpp"       // fmt_double
+#include "coordination/modes/local_planners.hpp"
+#include "maps/input_error.hpp"
 
 namespace ripsnav::cli {
 namespace {
-
-// The planner side of this executable: the centralized Planner or the in-process agents.
-struct LocalMode {
-  template <int D>
-  RunSide<D> side(const Scenario& s, const RunOptions& opt, int /*team*/, MissionDef<D>& def) {
-    RunSide<D> out;
-    out.mode = to_string(s.mode);
-    if (s.mode == PlannerMode::Decentralized) {
-      DecentralizedDef dd;
-      dd.net.latency = parse_latency(opt.latency, "--latency");
-      dd.net.loss = opt.loss;
-      dd.net.dup = opt.dup;
-      dd.net.seed = s.robots.seed;
-      dd.consensus = opt.consensus == "flood" ? Consensus::Flood : Consensus::Tree;
-      out.network = "latency " + to_string(dd.net.latency) + " loss " + fmt_double(dd.net.loss) +
-                    " dup " + fmt_double(dd.net.dup) +
-                    (dd.consensus == Consensus::Flood ? " consensus flood" : "");
-      def.make_planner = [&def, dd](Environment<D>& e) -> std::unique_ptr<StepPlanner<D>> {
-        return std::make_unique<DecentralizedPlanner<D>>(def.planner, def.robot, e, dd);
-      };
-    } else {
-      def.make_planner = [&def](Environment<D>& e) -> std::unique_ptr<StepPlanner<D>> {
-        return std::make_unique<Planner<D>>(def.planner, def.robot, e);
-      };
-    }
-    return out;
-  }
-};
 
 std::atomic<pid_t> g_world{-1};
 // A SIGINT to this process alone (not its group) must reach the world too.
@@ -86,7 +61,7 @@ int run_dds(const RunOptions& opt, const Scenario& s) {
   // The agent processes run the tree convergecast (the flooding consensus is in-process only).
   if (opt.consensus != "tree") throw InputError("--consensus", "mode dds supports only --consensus tree");
   // The folder is named here so that the renderer knows it.
-  const std::string dir = opt.out.empty() ? default_run_dir(s, opt.seed.value_or(s.robots.seed)) : opt.out;
+  const std::string dir = run_dir(opt, s);
   std::vector<std::string> all{sibling_binary("ripsnav-world")};
   for (const std::string& a : world_args(opt, dir)) all.push_back(a);
   std::vector<char*> argv;
@@ -126,10 +101,9 @@ Command register_run(CLI::App& parent) {
   return {app, [opt]() {
             const Scenario s = run_scenario(*opt);
             if (opt->mode == "dds") return run_dds(*opt, s);
-            const ScenarioWorld sw = load_world(s);
-            check_against_world(s, sw);
-            LocalMode mode;
-            return s.dim == 2 ? run_dim<2>(s, sw, *opt, mode) : run_dim<3>(s, sw, *opt, mode);
+            const NetworkOptions net{opt->latency, opt->loss, opt->dup, opt->consensus};
+            Session session = open_session(s, session_options(*opt, s), net);
+            return drive_session(session, *opt);
           }};
 }
 

@@ -1,6 +1,16 @@
-#include <CLI/CLI.hpp>
-
 #include "cli/run_core.hpp"
+
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+
+#include "cli/commands.hpp"
+#include "cli/run_support.hpp"
+#include "cli/version.hpp"
+#include "maps/input_error.hpp"
 
 namespace ripsnav::cli {
 
@@ -8,7 +18,89 @@ std::atomic<bool>& run_interrupt() {
   static std::atomic<bool> flag{false};
   return flag;
 }
+
+namespace {
+
 extern "C" void on_run_sigint(int) { run_interrupt().store(true); }
+
+bool show_progress(const RunOptions& opt) {
+  return !opt.quiet && (opt.progress == "always" || (opt.progress == "auto" && isatty(STDERR_FILENO)));
+}
+
+// The progress line on stderr, at most four times a second.
+class Progress {
+ public:
+  explicit Progress(bool show) : show_(show), t0_(std::chrono::steady_clock::now()) {}
+  void step(const StepResult& r) {
+    if (!show_ || !r.recorded) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(250)) return;
+    last_ = now;
+    const double secs = std::chrono::duration<double>(now - t0_).count();
+    std::fprintf(stderr, "\rstep %d  %s  %d/%d near goal  %.1f steps/s   ", r.step, to_string(r.kind),
+                 r.stats.near_goal, r.stats.active, secs > 0 ? r.step / secs : 0.0);
+  }
+  void end() const {
+    if (show_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool show_;
+  std::chrono::steady_clock::time_point t0_, last_{};
+};
+
+}  // namespace
+
+std::string run_dir(const RunOptions& opt, const Scenario& s) {
+  return opt.out.empty() ? default_run_dir(s, opt.seed.value_or(s.robots.seed)) : opt.out;
+}
+
+SessionOptions session_options(const RunOptions& opt, const Scenario& s) {
+  SessionOptions o;
+  o.out = run_dir(opt, s);
+  o.certify = !opt.no_certify;
+  o.trajectory_every = opt.trajectory_every;
+  o.version = cli::version();
+  o.interrupt = &run_interrupt();
+  if (!opt.quiet) {
+    const bool show = show_progress(opt);
+    o.on_warning = [show](const std::string& w) {
+      std::fprintf(stderr, "%swarning: %s\n", show ? "\n" : "", w.c_str());
+    };
+  }
+  return o;
+}
+
+int drive_session(Session& session, const RunOptions& opt, const RunHooks& hooks) {
+  run_interrupt().store(false);
+  auto prev = std::signal(SIGINT, on_run_sigint);
+  Progress progress(show_progress(opt));
+  if (hooks.start) hooks.start();
+  MissionSummary sum;
+  try {
+    while (!session.done()) progress.step(session.step());
+    progress.end();
+    sum = session.finish();
+  } catch (...) {
+    std::signal(SIGINT, prev);
+    if (hooks.failed)
+      if (const std::optional<int> code = hooks.failed(std::current_exception())) return *code;
+    throw;
+  }
+  std::signal(SIGINT, prev);
+  const std::string side_error = hooks.finish ? hooks.finish() : "";
+  if (!opt.quiet)
+    std::fprintf(stderr, "%s after %d steps, %d robots, mean distance to goal %.2f (goal radius %.2f)\n",
+                 to_string(sum.status), sum.steps, sum.robots, sum.final_mean_distance,
+                 session.goal_radius());
+  if (opt.render) render_run(session.dir(), opt.video);
+  write_stdout(session.dir() + "\n");
+  if (!side_error.empty()) {
+    std::fprintf(stderr, "ripsnav: %s\n", side_error.c_str());
+    return 1;
+  }
+  return sum.status == MissionStatus::Violation ? 1 : 0;
+}
 
 void add_run_options(CLI::App* app, RunOptions& o) {
   RunOptions* opt = &o;  // as the options bind in register_run

@@ -49,30 +49,6 @@ void apply_overrides(Scenario& s, std::optional<std::int64_t> robots,
   if (heuristic == "euclidean") s.heuristic = Heuristic::Euclidean;
 }
 
-std::string scenario_name(const Scenario& s) {
-  const std::string stem = std::filesystem::path(s.file).stem().string();
-  return stem.empty() ? "scenario" : stem;
-}
-
-std::string default_run_dir(const Scenario& s, std::uint64_t seed) {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &tm);
-  std::string base = "runs/" + scenario_name(s) + "-s" + std::to_string(seed) + "-" + stamp;
-  std::string dir = base;
-  for (int k = 2; std::filesystem::exists(dir); ++k) dir = base + "-" + std::to_string(k);
-  return dir;
-}
-
-void write_resolved_scenario(const std::string& path, const Scenario& s) {
-  std::ofstream f(path);
-  if (!f) throw InputError(path, 0, 0, "cannot create file");
-  f << "# ripsnav " << cli::version() << "\n" << resolved_yaml(s);
-  if (!f) throw InputError(path, 0, 0, "cannot write file");
-}
-
 void render_run(const std::string& dir, const std::string& video) {
   std::vector<std::string> args{"/proc/self/exe", "render", dir};
   if (!video.empty()) {

@@ -13,6 +13,8 @@
 #include "cli/dds_mode.hpp"
 #include "cli/run_core.hpp"
 #include "coordination/dds/dds_planner.hpp"
+#include "coordination/mission/run_folder.hpp"  // fmt_double
+#include "maps/input_error.hpp"
 
 namespace ripsnav::cli {
 namespace {
@@ -48,47 +50,56 @@ struct DdsWorldMode {
   int generation = 0;
 
   template <int D>
-  RunSide<D> side(const Scenario& s, const RunOptions& opt, int team, MissionDef<D>& def) {
-    (void)s;
-    if (opt.dds.processes < 1 || opt.dds.processes > std::min(team, 49))
-      throw InputError("--processes", "expected an integer in 1.." + std::to_string(std::min(team, 49)) +
-                                          " (at most one process per robot), got " +
-                                          std::to_string(opt.dds.processes));
-    RunSide<D> out;
+  PlannerFactory<D> factory(const DdsRunDef& rd) {
+    return [rd](const PlannerDef& pd, const RobotDef& r, Environment<D>& e) -> std::unique_ptr<StepPlanner<D>> {
+      return std::make_unique<DdsPlanner<D>>(pd, r, e, rd);
+    };
+  }
+
+  PlannerSource source(const Scenario& s, const RunOptions& opt, const std::string& dir) {
+    PlannerSource out;
     out.mode = "dds";
     out.network = "dds domain " + std::to_string(opt.dds.domain) + " processes " +
                   std::to_string(opt.dds.processes) + " window " + fmt_double(opt.dds.window_ms) + " ms";
-    out.start = [this, &def, opt](const std::string& dir) {
-      DdsRunDef rd;
-      rd.domain_id = opt.dds.domain;
-      rd.config_file = opt.dds.config;
-      rd.processes = opt.dds.processes;
-      rd.step_timeout_ms = opt.dds.step_timeout_s * 1000.0;
-      for (int d = 0; d < D; ++d) rd.goal[static_cast<std::size_t>(d)] = def.goal[d];
-      // Each planner (a new one after every team change) starts its own team of agent
-      // processes; the previous team got QUIT from its planner and is reaped first.
-      rd.launch = [this, opt, dir](int n, DdsRunDef& r) {
-        agents.retire(5000);
-        const int g = generation++;
-        r.processes = std::min(opt.dds.processes, n);
-        // One partition per run and team: teams on the same domain never hear each other.
-        r.partition = "ripsnav-" + std::to_string(getpid()) + (g > 0 ? "-" + std::to_string(g) : "");
-        spawn_agents(opt, dir, n, r.processes, r.partition, g, agents);
-      };
-      // A child's death or SIGINT cancels the waiting step; the mission then ends `interrupted`.
-      rd.abort = [this] {
-        if (agents.poll()) {
-          agents.mark_lost();
-          run_interrupt().store(true);
-        }
-        return run_interrupt().load();
-      };
-      def.make_planner = [&def, rd](Environment<D>& e) -> std::unique_ptr<StepPlanner<D>> {
-        return std::make_unique<DdsPlanner<D>>(def.planner, def.robot, e, rd);
-      };
+    out.validate = [opt](int team) {
+      if (opt.dds.processes < 1 || opt.dds.processes > std::min(team, 49))
+        throw InputError("--processes", "expected an integer in 1.." + std::to_string(std::min(team, 49)) +
+                                            " (at most one process per robot), got " +
+                                            std::to_string(opt.dds.processes));
     };
+    DdsRunDef rd;
+    rd.domain_id = opt.dds.domain;
+    rd.config_file = opt.dds.config;
+    rd.processes = opt.dds.processes;
+    rd.step_timeout_ms = opt.dds.step_timeout_s * 1000.0;
+    for (int d = 0; d < s.dim; ++d) rd.goal[static_cast<std::size_t>(d)] = s.goal.position[static_cast<std::size_t>(d)];
+    // Each planner (a new one after every team change) starts its own team of agent
+    // processes; the previous team got QUIT from its planner and is reaped first.
+    rd.launch = [this, opt, dir](int n, DdsRunDef& r) {
+      agents.retire(5000);
+      const int g = generation++;
+      r.processes = std::min(opt.dds.processes, n);
+      // One partition per run and team: teams on the same domain never hear each other.
+      r.partition = "ripsnav-" + std::to_string(getpid()) + (g > 0 ? "-" + std::to_string(g) : "");
+      spawn_agents(opt, dir, n, r.processes, r.partition, g, agents);
+    };
+    // A child's death or SIGINT cancels the waiting step; the mission then ends `interrupted`.
+    rd.abort = [this] {
+      if (agents.poll()) {
+        agents.mark_lost();
+        run_interrupt().store(true);
+      }
+      return run_interrupt().load();
+    };
+    out.make2 = factory<2>(rd);
+    out.make3 = factory<3>(rd);
+    return out;
+  }
+
+  RunHooks hooks(const std::string& dir) {
+    RunHooks h;
     // The team never came up: say which child failed (its log has its own error line).
-    out.failed = [this](std::exception_ptr e, const std::string& dir) -> std::optional<int> {
+    h.failed = [this, dir](std::exception_ptr e) -> std::optional<int> {
       try {
         std::rethrow_exception(e);
       } catch (const DdsStartError& err) {
@@ -101,13 +112,13 @@ struct DdsWorldMode {
         return std::nullopt;
       }
     };
-    out.finish = [this]() {
+    h.finish = [this]() {
       // Only a death the mission noticed: after the last step the agents exit on our QUIT.
       const std::string error = agents.lost() ? agents.died() + " during the mission; its step was cancelled" : "";
       agents.stop(5000);
       return error;
     };
-    return out;
+    return h;
   }
 };
 
@@ -131,10 +142,10 @@ Command register_world_run(CLI::App& parent) {
             run.mode = "dds";
             run.render = false;  // ripsnav run renders once the world is done
             const Scenario s = run_scenario(run);
-            const ScenarioWorld sw = load_world(s);
-            check_against_world(s, sw);
             DdsWorldMode mode;
-            return s.dim == 2 ? run_dim<2>(s, sw, run, mode) : run_dim<3>(s, sw, run, mode);
+            const SessionOptions so = session_options(run, s);
+            Session session(s, so, mode.source(s, run, so.out));
+            return drive_session(session, run, mode.hooks(so.out));
           }};
 }
 

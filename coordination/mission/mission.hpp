@@ -159,8 +159,42 @@ class MissionSink {
   virtual void finish(const MissionSummary& s) = 0;
 };
 
-// `h` is the heuristic for def.goal; heuristic_for builds one per goal event (required when
-// def.events has any).
+// A mission run one step at a time: the constructor applies step 0's events and records the
+// initial configuration; each step() applies the step's events, plans, executes, certifies and
+// reports to the sink; finish() ends it (termination event, sink.finish). `h` is the heuristic for
+// def.goal; heuristic_for builds one per goal event (required when def.events has any). env, h,
+// sink and interrupt must outlive the run.
+template <int D>
+class MissionRun {
+ public:
+  MissionRun(const MissionDef<D>& def, Environment<D>& env, const GoalHeuristic<D>& h,
+             std::vector<Vec<D>> pos, CertifyFn<D> certify, MissionSink<D>& sink,
+             const std::atomic<bool>* interrupt = nullptr, HeuristicFn<D> heuristic_for = {});
+  ~MissionRun();
+  MissionRun(const MissionRun&) = delete;
+  MissionRun& operator=(const MissionRun&) = delete;
+
+  // Runs the next step; false (nothing run) once the mission is over.
+  bool step();
+  bool over() const;
+  // The summary so far; final after finish(). finish() runs once (later calls return it).
+  const MissionSummary& summary() const;
+  const MissionSummary& finish();
+  int steps() const;  // steps recorded so far
+  // Every robot by id (failed ones included) and its state.
+  std::span<const Vec<D>> positions() const;
+  std::span<const RobotState> states() const;
+  // The last recorded step's plan (robot ids) and statistics; step 0 before any step ran.
+  const StepPlan<D>& last_plan() const;
+  const StepStats& last_stats() const;
+  const Vec<D>& goal() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+// The whole mission: a MissionRun stepped to its end.
 template <int D>
 MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const GoalHeuristic<D>& h,
                            std::vector<Vec<D>> pos, const CertifyFn<D>& certify,
