@@ -1,7 +1,8 @@
 // DdsTransport: the Transport of transport.hpp over Eclipse Cyclone DDS 0.10 (C API), for robots
 // that run in separate processes (or machines). One DDS participant per process; the process
 // hosts any number of robots (DdsDef::local_robots). This header includes no DDS header: the
-// Cyclone types stay inside dds_transport.cpp, so only ripsnav::dds depends on Cyclone.
+// Cyclone types stay inside dds_transport*.cpp (dds_transport_impl.hpp is private to them), so
+// only ripsnav::dds depends on Cyclone.
 //
 // Topics (types in coordination/dds/ripsnav_msgs.idl, in the DDS partition DdsDef::partition):
 //  * "rt/ripsnav/msg"          ripsnav::dds::Msg, the fields of Message one to one. Every process
