@@ -8,16 +8,6 @@
 
 namespace ripsnav::cli {
 
-std::string format_double(double v) {
-  RIPSNAV_ASSERT(std::isfinite(v), "JSON has no representation for nan/inf");
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
-  RIPSNAV_ASSERT(res.ec == std::errc{}, "to_chars buffer too small");
-  std::string s(buf, res.ptr);
-  if (s.find_first_of(".e") == std::string::npos) s += ".0";
-  return s;
-}
-
 void JsonWriter::before_value() {
   if (after_key_) {
     after_key_ = false;

@@ -7,10 +7,9 @@
 #include <string_view>
 #include <vector>
 
-namespace ripsnav::cli {
+#include "coordination/mission/run_folder.hpp"  // format_double
 
-// Round-trip text of a finite double, e.g. 10.0 -> "10.0", 0.1 -> "0.10000000000000001".
-std::string format_double(double v);
+namespace ripsnav::cli {
 
 // Compact output; the caller is responsible for well-formed nesting (checked by RIPSNAV_ASSERT).
 class JsonWriter {

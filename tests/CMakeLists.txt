@@ -26,6 +26,11 @@ ripsnav_module_tests(maps ripsnav::maps octomap)
 ripsnav_module_tests(coordination/mission ripsnav::mission ripsnav::planner)
 ripsnav_module_tests(coordination/planner ripsnav::planner)
 ripsnav_module_tests(coordination/decentralized ripsnav::decentralized ripsnav::planner)
+# The mission API against `ripsnav run` (the binary must be built).
+ripsnav_module_tests(coordination/modes ripsnav::modes)
+if(TARGET ripsnav AND TARGET modes_tests)
+  add_dependencies(modes_tests ripsnav)
+endif()
 # Cyclone DDS transport: tests plus the peer process they spawn. Every test has its own DDS
 # domain and a TIMEOUT, so a missing peer fails the test instead of hanging ctest.
 if(TARGET ripsnav_dds)

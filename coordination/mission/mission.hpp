@@ -176,6 +176,8 @@ class MissionRun {
 
   // Runs the next step; false (nothing run) once the mission is over.
   bool step();
+  // Ends the mission `interrupted` before its next step (no-op once over).
+  void stop();
   bool over() const;
   // The summary so far; final after finish(). finish() runs once (later calls return it).
   const MissionSummary& summary() const;

@@ -374,6 +374,13 @@ bool MissionRun<D>::step() {
 }
 
 template <int D>
+void MissionRun<D>::stop() {
+  if (s_->over) return;
+  s_->sum.status = MissionStatus::Interrupted;
+  s_->over = true;
+}
+
+template <int D>
 const MissionSummary& MissionRun<D>::finish() {
   State& s = *s_;
   if (s.finished) return s.sum;

@@ -1,13 +1,26 @@
 #include "coordination/mission/run_folder.hpp"
 
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
+#include "geometry/assert.hpp"
 #include "maps/input_error.hpp"
 
 namespace ripsnav {
+
+std::string format_double(double v) {
+  RIPSNAV_ASSERT(std::isfinite(v), "JSON has no representation for nan/inf");
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+  RIPSNAV_ASSERT(res.ec == std::errc{}, "to_chars buffer too small");
+  std::string s(buf, res.ptr);
+  if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  return s;
+}
 
 std::string fmt_double(double v) {
   char buf[40];

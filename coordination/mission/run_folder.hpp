@@ -67,5 +67,8 @@ class RunFolderSink final : public MissionSink<D> {
 
 // Formats a double so that it reads back bit-identical (%.17g).
 std::string fmt_double(double v);
+// Round-trip text of a finite double that always looks like floating point (JSON output):
+// 10.0 -> "10.0", 0.1 -> "0.10000000000000001".
+std::string format_double(double v);
 
 }  // namespace ripsnav

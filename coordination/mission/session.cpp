@@ -355,7 +355,10 @@ const StepResult& Session::step() {
 const MissionSummary& Session::run(int max_steps, const std::function<bool(const StepResult&)>& callback) {
   for (int k = 0; (max_steps < 0 || k < max_steps) && !done(); ++k) {
     const StepResult& r = step();
-    if (callback && !callback(r)) break;
+    if (callback && !callback(r)) {
+      impl_->visit([](auto& d) { d.run->stop(); });
+      break;
+    }
   }
   return finish();
 }

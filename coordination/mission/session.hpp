@@ -90,8 +90,8 @@ class Session {
 
   // Runs one step (a no-op result with recorded = false once done()).
   const StepResult& step();
-  // Steps until done() or `max_steps` more steps (< 0: no limit) or until callback returns false,
-  // then finish(). The callback sees every step.
+  // Steps until done() or `max_steps` more steps (< 0: no limit) or until callback returns false
+  // (the mission then ends `interrupted`), then finish(). The callback sees every step.
   const MissionSummary& run(int max_steps = -1,
                             const std::function<bool(const StepResult&)>& callback = {});
   // Ends the mission: termination event, summary.json. Runs once; later calls return it.

@@ -1,0 +1,110 @@
+#include "coordination/planner/explain.hpp"
+
+#include <algorithm>
+#include <array>
+#include <map>
+#include <sstream>
+#include <variant>
+
+#include "coordination/mission/run_folder.hpp"  // fmt_double
+#include "coordination/mission/run_io.hpp"
+#include "coordination/mission/session.hpp"
+#include "coordination/mission/world_env.hpp"
+#include "coordination/planner/planner.hpp"
+#include "maps/input_error.hpp"
+#include "maps/scenario.hpp"
+#include "maps/world_json.hpp"
+
+namespace ripsnav {
+namespace {
+
+std::string ids(const std::array<int, 3>& s) {
+  std::string out;
+  for (const int v : s)
+    if (v >= 0) out += (out.empty() ? "" : ",") + std::to_string(v);
+  return "{" + out + "}";
+}
+
+template <int D>
+std::string pt(const Vec<D>& p) {
+  std::string s = "(";
+  for (int d = 0; d < D; ++d) s += (d ? ", " : "") + fmt_double(p[d]);
+  return s + ")";
+}
+
+template <int D>
+std::string explain_dim(const std::string& dir, int step, int limit, const Scenario& s,
+                        const WorldOf<D>& world) {
+  const auto traj = read_trajectory<D>(dir + "/trajectory.csv");
+  // The step after the last recorded one is the one that ended the mission (e.g. a fixed point).
+  if (step < 1 || step > static_cast<int>(traj.size()))
+    throw InputError("--step", 0, 0,
+                     "expected a step in 1.." + std::to_string(static_cast<int>(traj.size())) +
+                         " (steps recorded in " + dir + "/trajectory.csv)");
+  // Re-planning replays no scenario events (failed bodies, inserted robots, a moved goal) yet.
+  std::int64_t first_event = s.max_steps + 1;
+  for (const auto& ev : s.events)
+    first_event = std::min(first_event, std::visit([](const auto& e) { return e.step; }, ev));
+  if (first_event <= step)
+    throw InputError("--step", 0, 0,
+                     "expected a step before the first scenario event (step " +
+                         std::to_string(first_event) + "): explain does not replay events yet");
+  const std::vector<Vec<D>>& pos = traj[static_cast<std::size_t>(step - 1)].positions;
+  WorldEnvironment<D> env(world, s.robots.radius, s.radius);
+  auto h = scenario_heuristic<D>(s, env, scenario_point<D>(s.goal.position));
+  Planner<D> planner(planner_def(s), RobotDef{s.robots.radius, s.robots.max_speed}, env);
+  planner.set_heuristic(h.get());
+  const StepPlan<D> plan = planner.plan(pos, true);
+
+  std::ostringstream out;
+  out << "step " << step << ": planned on the positions after step " << step - 1 << ", "
+      << pos.size() << " robots, heuristic " << to_string(s.heuristic) << "\n";
+  out << "communication components " << plan.comm_components << ", sensing components "
+      << plan.sensing_components << ", motion-clear components " << plan.motion_components
+      << ", fences " << plan.num_fences << ", candidates examined "
+      << plan.candidates_examined << "\n";
+  if (plan.motion_components > 1) {
+    out << "motion-clear components (size, best possible tail heuristic):";
+    for (std::size_t c = 0; c < plan.component_size.size(); ++c)
+      out << "  [" << plan.component_size[c] << ", " << format_double(plan.component_best[c]) << "]";
+    out << "\n";
+  }
+  std::map<std::string, int> by_reason;
+  for (const auto& rec : plan.records) ++by_reason[std::string(to_string(rec.kind)) + " " + to_string(rec.reason)];
+  out << "candidates by kind and outcome:";
+  for (const auto& [k, n] : by_reason) out << "  " << k << "=" << n;
+  out << "\n#  kind          key                    simplex       side sample node -> outcome\n";
+  int shown = 0;
+  for (const auto& rec : plan.records) {
+    if (rec.reason == Reject::CapReached) continue;
+    if (shown++ >= limit) break;
+    char line[160];
+    std::snprintf(line, sizeof line, "%-3d%-14s%-23s", shown, to_string(rec.kind),
+                  fmt_double(rec.key.key).c_str());
+    out << line << ids(rec.key.simplex) << " " << int(rec.key.side) << " " << rec.key.sample << " "
+        << pt<D>(rec.p) << " -> " << to_string(rec.reason) << "\n";
+  }
+  if (plan.status == PlanStatus::FixedPoint) {
+    out << "result: fixed point (no candidate of any kind yields a tail): the mission terminates\n";
+  } else {
+    out << "result: " << to_string(plan.kind) << " frontier " << pt<D>(plan.frontier) << " of simplex";
+    for (const int v : plan.simplex) out << " " << v;
+    out << ", tail " << plan.tail << (plan.bridge ? " (bridge: joins motion-clear components, no progress test)" : "")
+        << ", path (tail -> head):";
+    for (const int v : plan.path) out << " " << v;
+    out << "\nmoves in execution order:\n";
+    for (const auto& mv : plan.moves) out << "  robot " << mv.robot << " " << pt<D>(mv.from) << " -> " << pt<D>(mv.to) << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace
+
+std::string explain_step(const std::string& dir, int step, int limit) {
+  const Scenario s = load_scenario(dir + "/scenario.resolved.yaml");
+  const AnyWorld w = read_world_json(dir + "/world.json");
+  if (s.dim == 2) return explain_dim<2>(dir, step, limit, s, std::get<World2>(w));
+  return explain_dim<3>(dir, step, limit, s, std::get<World3>(w));
+}
+
+}  // namespace ripsnav

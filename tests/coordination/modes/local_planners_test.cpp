@@ -1,0 +1,131 @@
+// The mission API end to end: a Session opened for a scenario's mode runs the same mission as
+// `ripsnav run`, byte for byte, and its step-by-step view agrees with the run folder.
+#include "coordination/modes/local_planners.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "coordination/mission/run_io.hpp"
+#include "maps/input_error.hpp"
+#include "tests/cli/cli_runner.hpp"
+
+namespace ripsnav::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kScenario =
+    "dim: 2\nmap: {builtin: thesis-free, seed: 1}\nradius: 10\ndelta: 1.5\n"
+    "robots: {count: 12, radius: 1.0, start: [0, 0], seed: 4}\n"
+    "goal: {position: [0, 70], radius: auto}\nheuristic: geodesic\nmax_steps: 60\n"
+    "events:\n  - fail: {step: 3, count: 1}\n  - insert: {step: 6, count: 2}\n";
+
+// steps.csv without its timing columns (compute_ms, certify_ms: 9th and 10th).
+std::string untimed_steps(const fs::path& p) {
+  std::istringstream in(slurp(p));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (i != 8 && i != 9) out += cells[i] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+class LocalPlanners : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = scratch_dir("local_planners");
+    std::ofstream(dir_ / "s.yaml") << kScenario;
+  }
+  fs::path dir_;
+};
+
+TEST_F(LocalPlanners, SessionEqualsRipsnavRun) {
+  for (const char* mode : {"centralized", "decentralized"}) {
+    SCOPED_TRACE(mode);
+    const fs::path cli = dir_ / (std::string("cli-") + mode), api = dir_ / (std::string("api-") + mode);
+    const CliResult r = run_cli(dir_, {"run", (dir_ / "s.yaml").string(), "--mode", mode, "--quiet",
+                                       "--out", cli.string(), "--loss", "0.05"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+
+    Scenario s = load_scenario((dir_ / "s.yaml").string());
+    s.mode = std::string(mode) == "decentralized" ? PlannerMode::Decentralized : PlannerMode::Centralized;
+    SessionOptions o;
+    o.out = api.string();
+    NetworkOptions net;
+    net.loss = 0.05;
+    Session session = open_session(s, o, net);
+    EXPECT_EQ(session.dim(), 2);
+    EXPECT_EQ(session.robots(), 12);
+    int recorded = 0;
+    while (!session.done()) {
+      const StepResult& st = session.step();
+      if (!st.recorded) continue;
+      ++recorded;
+      EXPECT_EQ(st.step, session.step_count());
+      EXPECT_EQ(st.move_from.size(), 2 * st.move_robot.size());
+      // The session's positions are where the step's moves ended.
+      for (std::size_t k = 0; k < st.move_robot.size(); ++k)
+        for (int d = 0; d < 2; ++d)
+          EXPECT_EQ(session.positions()[static_cast<std::size_t>(st.move_robot[k]) * 2 + d], st.move_to[2 * k + d]);
+    }
+    const MissionSummary& sum = session.finish();
+    EXPECT_EQ(recorded, sum.steps);
+    EXPECT_EQ(session.robots(), 14);  // the failed one stays by id, two inserted
+    EXPECT_EQ(static_cast<int>(session.positions().size()), 14 * 2);
+    EXPECT_EQ(&session.finish(), &sum);  // once
+    for (const char* f : {"trajectory.csv", "paths.csv", "events.jsonl"})
+      EXPECT_EQ(slurp(cli / f), slurp(api / f)) << f;
+    EXPECT_EQ(untimed_steps(cli / "steps.csv"), untimed_steps(api / "steps.csv"));
+    // The last trajectory row is the session's final configuration.
+    const auto traj = read_trajectory<2>((api / "trajectory.csv").string());
+    ASSERT_FALSE(traj.empty());
+    const auto& last = traj.back().positions;
+    ASSERT_EQ(last.size() * 2, session.positions().size());
+    for (std::size_t i = 0; i < last.size(); ++i)
+      for (int d = 0; d < 2; ++d) EXPECT_EQ(last[i][d], session.positions()[2 * i + d]);
+  }
+}
+
+TEST_F(LocalPlanners, RunStopsWhenTheCallbackSaysSoAndWritesNoFolderWithoutOut) {
+  const Scenario s = load_scenario((dir_ / "s.yaml").string());
+  Session session = open_session(s, SessionOptions{});
+  int seen = 0;
+  const MissionSummary& sum = session.run(-1, [&](const StepResult& r) {
+    EXPECT_TRUE(r.recorded);
+    return ++seen < 4;
+  });
+  EXPECT_EQ(seen, 4);
+  EXPECT_EQ(sum.steps, 4);
+  EXPECT_EQ(sum.status, MissionStatus::Interrupted);
+  EXPECT_EQ(session.dir(), "");
+  EXPECT_TRUE(session.done());
+  EXPECT_FALSE(session.step().recorded);  // nothing runs after finish()
+  EXPECT_EQ(session.step_count(), 4);
+}
+
+TEST_F(LocalPlanners, BadNetworkOptionIsAnInputError) {
+  Scenario s = load_scenario((dir_ / "s.yaml").string());
+  s.mode = PlannerMode::Decentralized;
+  NetworkOptions net;
+  net.latency = "uniform:2:1";
+  EXPECT_THROW(local_planners(s, net), InputError);
+  net = {};
+  net.consensus = "vote";
+  EXPECT_THROW(local_planners(s, net), InputError);
+  s.mode = PlannerMode::Centralized;
+  EXPECT_NO_THROW(local_planners(s, net));  // no network in centralized mode
+}
+
+}  // namespace
+}  // namespace ripsnav::test
