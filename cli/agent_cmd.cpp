@@ -26,8 +26,6 @@
 #include "coordination/dds/dds_agent_host.hpp"
 #include "coordination/dds/dds_transport.hpp"
 #include "coordination/decentralized/sim_network.hpp"
-#include "coordination/mission/session.hpp"
-#include "coordination/mission/world_env.hpp"
 #endif
 
 namespace ripsnav::cli {
@@ -56,18 +54,8 @@ struct AgentOptions {
 };
 
 #ifdef RIPSNAV_HAS_DDS
-template <int D>
-int agent_dim(const Scenario& s, const ScenarioWorld& sw, const AgentOptions& opt, int team,
-              const std::vector<int>& ids) {
-  const auto& world = std::get<WorldOf<D>>(sw.world);
-  const double R = s.radius, r = s.robots.radius;
-  // The map serves the goal heuristic only (what every robot is given); obstacles are sensed
-  // through the world process.
-  WorldEnvironment<D> env(world, r, R);
-  const GoalHeuristicFn<D> heuristic_for = [&env, &s](const Vec<D>& goal) {
-    return scenario_heuristic<D>(s, env, goal);
-  };
-  std::unique_ptr<GoalHeuristic<D>> h = heuristic_for(scenario_point<D>(s.goal.position));
+// The host's options of this command line (the scenario supplies the rest).
+AgentHostDef host_def(const AgentOptions& opt, int team, const std::vector<int>& ids) {
   AgentHostDef def;
   def.domain_id = opt.domain;
   def.partition = opt.partition;
@@ -76,17 +64,13 @@ int agent_dim(const Scenario& s, const ScenarioWorld& sw, const AgentOptions& op
   def.process_index = opt.process_index;
   def.team = team;
   def.robots = ids;
-  def.agent.planner = planner_def(s);
-  def.agent.robot = RobotDef{r, s.robots.max_speed};
   def.agent.latency_bound_ms = opt.window_ms;
   def.agent.hello_repeats = 1;  // the topic is reliable
   def.wait_for_hellos = opt.discovery == "wait";
   if (!opt.inject_delay.empty()) def.inject_delay = parse_latency(opt.inject_delay, "--dds-inject-delay");
-  def.delay_seed = s.robots.seed;
   const pid_t parent = static_cast<pid_t>(opt.parent_pid);
   def.stop = [parent] { return g_agent_stop.load() || (parent > 0 && getppid() != parent); };
-  const HostExit e = run_agent_host<D>(def, *h, heuristic_for);
-  return e == HostExit::Quit ? 0 : bench::kExitInterrupted;
+  return def;
 }
 #endif
 
@@ -112,13 +96,13 @@ int run_agent(const AgentOptions& opt) {
   for (const std::int64_t i : bench::parse_int_list("--id", opt.ids, 0, team - 1))
     ids.push_back(static_cast<int>(i));
   std::sort(ids.begin(), ids.end());
-  const ScenarioWorld sw = load_world(s);
+  const AgentHostDef def = host_def(opt, team, ids);
   g_agent_stop.store(false);
   // Under `ripsnav run` a terminal's Ctrl-C reaches the whole process group: the world stops
   // the team (QUIT), so that the run ends `interrupted` rather than with "an agent died".
   std::signal(SIGINT, opt.parent_pid > 0 ? SIG_IGN : on_agent_signal);
   std::signal(SIGTERM, on_agent_signal);
-  return s.dim == 2 ? agent_dim<2>(s, sw, opt, team, ids) : agent_dim<3>(s, sw, opt, team, ids);
+  return run_scenario_agents(s, def) == HostExit::Quit ? 0 : bench::kExitInterrupted;
 #else
   return 2;
 #endif

@@ -15,6 +15,6 @@ target_link_libraries(ripsnav_dds PUBLIC ripsnav::mission PRIVATE ripsnav_dds_ms
 add_library(ripsnav_dds_world STATIC dds_planner.cpp)
 add_library(ripsnav::dds_world ALIAS ripsnav_dds_world)
 target_link_libraries(ripsnav_dds_world PUBLIC ripsnav::dds ripsnav::mission)
-add_library(ripsnav_dds_agent STATIC dds_agent_host.cpp)
+add_library(ripsnav_dds_agent STATIC dds_agent_host.cpp dds_scenario_agents.cpp)
 add_library(ripsnav::dds_agent ALIAS ripsnav_dds_agent)
 target_link_libraries(ripsnav_dds_agent PUBLIC ripsnav::dds ripsnav::decentralized)

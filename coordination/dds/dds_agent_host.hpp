@@ -34,6 +34,7 @@
 
 #include "coordination/decentralized/agent.hpp"
 #include "coordination/mission/heuristic.hpp"
+#include "maps/scenario.hpp"
 #include "coordination/decentralized/sim_network.hpp"  // Latency: the injected delay's distribution
 
 namespace ripsnav {
@@ -67,5 +68,9 @@ using GoalHeuristicFn = std::function<std::unique_ptr<GoalHeuristic<D>>(const Ve
 template <int D>
 HostExit run_agent_host(const AgentHostDef& def, const GoalHeuristic<D>& h,
                         const GoalHeuristicFn<D>& heuristic_for);
+
+// The hosted robots of a scenario's team: def's planner, robot and delay_seed come from the
+// scenario, the goal heuristic from its map (obstacles are sensed through the world process).
+HostExit run_scenario_agents(const Scenario& s, AgentHostDef def);
 
 }  // namespace ripsnav
