@@ -6,7 +6,7 @@
 //
 // One step (epoch e) runs these stages; every message carries e and its stage, older epochs are
 // ignored. Decisions equal the centralized Planner's (tested step by step); what each robot
-// decides, and from what, is written next to each stage in agent.cpp. In short:
+// decides, and from what, heads each stage's file (agent_<stage>.cpp). In short:
 //   1 Discover (Alg. 1): HELLO (position, heuristic value) to the robots in range; each robot
 //     decides its half of every edge fact (sight, swept clearance, 2r push clearance) from the
 //     bodies it knows and its own obstacle sensing, and sends them (FLAGS); an edge's facts are

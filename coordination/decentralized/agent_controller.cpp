@@ -1,0 +1,215 @@
+// The root's controller (the lowest id of the roster). It decides the step from the rounds'
+// results (the UPs of its DFS children, agent_rounds.cpp): which candidate to check next (QUERY),
+// whether it passed (CHECK's witness bits), when the hop-depth flood has ended (WAVE), which
+// graph's tree to search and whether a tail was found (TREE, CAP), and finally the tail or a
+// fixed point (DECIDE, reported to the Actuator).
+#include "coordination/decentralized/agent_impl.hpp"
+
+namespace ripsnav {
+
+using namespace agent_detail;
+
+template <int D>
+void Agent<D>::Impl::next_query() {
+  if (ctl.ki >= D) {
+    // Would-be fixed point: the bridge pass (planner.cpp) when the motion-clear graph has
+    // several components; first label them (least id), then count them.
+    if (!bridge.active && def.planner.bridge_components && def.planner.tail == TailRule::Deepest) {
+      root_round(kLabel, {down_msg(kLabel)});
+      return;
+    }
+    decide_fixed();
+    return;
+  }
+  if (ctl.searched >= def.planner.max_candidates) {
+    next_kind();
+    return;
+  }
+  Message m = down_msg(kQuery);
+  m.ids[0] = ctl.ki;
+  m.ids[1] = ctl.has_last ? 1 : 0;
+  put_key(m, ctl.last);
+  root_round(def.consensus == Consensus::Flood ? kFlood : kQuery, {m});
+}
+
+template <int D>
+void Agent<D>::Impl::next_kind() {
+  ++ctl.ki;
+  ctl.has_last = false;
+  ctl.searched = 0;
+  next_query();
+}
+
+template <int D>
+void Agent<D>::Impl::reject_current() {
+  ctl.has_last = true;
+  ctl.last = cur.key;
+  next_query();
+}
+
+template <int D>
+void Agent<D>::Impl::round_done() {
+  switch (rnd.kind) {
+    case kLabel:
+      root_round(kCount, {down_msg(kCount)});
+      return;
+    case kCount: count_done(); return;
+    case kFlood: cons_done(); return;
+    case kQuery: {
+      if (!query.best) {
+        next_kind();
+        return;
+      }
+      ++ctl.examined;
+      std::vector<Message> parts = cand_messages(cand_stage(), kDown, kCheck, true, query.best->key,
+                                                 query.best->p, query.nv, query.verts);
+      root_round(kCheck, parts);
+      return;
+    }
+    case kCheck: check_done(); return;
+    case kBfs:
+    case kWave:
+      add_own_wave();
+      if (!flood_terminated()) {
+        if (++wave.count > kMaxWaves) {  // a message lost for good (the link layer gave up)
+          poison();
+          return;
+        }
+        root_round(kWave, {down_msg(kWave)});
+        return;
+      }
+      flood_done();
+      return;
+    case kTreeRound: {
+      if (tail.best && tail.count > def.planner.max_leaves) {
+        Message m = down_msg(kCap);
+        m.ids[0] = tail.graph;
+        m.ids[1] = tail.best->depth;
+        m.ids[2] = tail.best->id;
+        m.values[0] = tail.best->h;
+        m.values[1] = bridge.active ? 1 : 0;
+        root_round(kCap, {m});
+        return;
+      }
+      tree_result(tail.best.has_value());
+      return;
+    }
+    case kCap:
+      tree_result(tail.cap_count < def.planner.max_leaves);
+      return;
+    case kDecide: return;
+  }
+}
+
+// CHECK's verdict: rejected when some robot witnessed an obstacle, an overlap or a cut sensing
+// edge, or no vertex sees the node; otherwise the viewers start the hop-depth flood.
+template <int D>
+void Agent<D>::Impl::check_done() {
+  const int vmask = (check.bits >> kViewerShift) & 7;
+  if ((check.bits & (kObstacle | kOverlap | kCuts)) != 0 || vmask == 0) {
+    reject_current();
+    return;
+  }
+  check.viewers = vmask;
+  check.head_block = (check.bits >> kHeadShift) & 7;
+  check.anchors = (check.bits >> kAnchorShift) & 7;
+  if (bridge.active) {
+    // Only candidates whose viewers lie in two or more motion components, and only those
+    // count against the cap.
+    if (!viewers_span_components()) {
+      reject_current();
+      return;
+    }
+    ++ctl.searched;
+  }
+  bfs_round(kMotion);
+}
+
+// One flood gave both graphs' depths (push-clear edges are motion-clear).
+template <int D>
+void Agent<D>::Impl::flood_done() {
+  if (bridge.active) {  // motion-clear trees only, no progress test
+    ctl.graphs_left = {kMotion};
+    tree_round(kMotion);
+    return;
+  }
+  if (!wave.capable) {  // no tail can progress in the viewers' motion components
+    reject_current();
+    return;
+  }
+  ++ctl.searched;
+  if (ctl.push_edges == ctl.motion_edges) ctl.graphs_left = {kMotion};
+  else ctl.graphs_left = {kPush, kMotion};
+  tree_round(ctl.graphs_left.front());
+}
+
+template <int D>
+void Agent<D>::Impl::bfs_round(int g) {
+  Message m = down_msg(kBfs);
+  m.ids[0] = g;
+  m.ids[1] = check.viewers;
+  m.ids[2] = check.head_block | (check.anchors << 4);
+  root_round(kBfs, {m});
+}
+
+template <int D>
+void Agent<D>::Impl::tree_round(int g) {
+  Message m = down_msg(kTreeRound);
+  m.ids[0] = g;
+  m.ids[1] = bridge.active ? 1 : 0;
+  root_round(kTreeRound, {m});
+}
+
+template <int D>
+void Agent<D>::Impl::tree_result(bool found) {
+  const int g = tail.graph;
+  if (found) {
+    decide_tail(tail.best->id, g);
+    return;
+  }
+  ctl.graphs_left.erase(ctl.graphs_left.begin());
+  if (!ctl.graphs_left.empty()) {
+    tree_round(ctl.graphs_left.front());
+    return;
+  }
+  reject_current();
+}
+
+template <int D>
+void Agent<D>::Impl::decide_tail(int tail_id, int g) {
+  std::vector<int> vs;
+  for (int s = 0; s < cur.nv; ++s)
+    if (check.viewers >> s & 1) vs.push_back(cur.key.simplex[static_cast<std::size_t>(s)]);
+  act.decided(epoch, tail_id, cur.key, cur.p, vs, ctl.examined, bridge.active);
+  Message m = down_msg(kDecide);
+  m.ids[0] = 1;
+  m.ids[1] = tail_id;
+  m.ids[2] = g;
+  root_round(kDecide, {m});
+}
+
+template <int D>
+void Agent<D>::Impl::decide_fixed() {
+  act.decided(epoch, -1, CandidateKey{}, Vec<D>::Zero(), {}, ctl.examined, false);
+  Message m = down_msg(kDecide);
+  m.ids[0] = 0;
+  root_round(kDecide, {m});
+}
+
+#define RIPSNAV_AGENT_CONTROLLER(D)                      \
+  template void Agent<D>::Impl::next_query();            \
+  template void Agent<D>::Impl::next_kind();             \
+  template void Agent<D>::Impl::reject_current();        \
+  template void Agent<D>::Impl::round_done();            \
+  template void Agent<D>::Impl::check_done();            \
+  template void Agent<D>::Impl::flood_done();            \
+  template void Agent<D>::Impl::bfs_round(int);          \
+  template void Agent<D>::Impl::tree_round(int);         \
+  template void Agent<D>::Impl::tree_result(bool);       \
+  template void Agent<D>::Impl::decide_tail(int, int);   \
+  template void Agent<D>::Impl::decide_fixed();
+RIPSNAV_AGENT_CONTROLLER(2)
+RIPSNAV_AGENT_CONTROLLER(3)
+#undef RIPSNAV_AGENT_CONTROLLER
+
+}  // namespace ripsnav
