@@ -12,11 +12,9 @@
 #include <vector>
 
 #include "coordination/decentralized/decentralized.hpp"
-#include "coordination/mission/heuristic.hpp"
-#include "coordination/mission/placement.hpp"
+#include "bench/bench_team.hpp"
 #include "coordination/planner/planner.hpp"
 #include "coordination/mission/world_env.hpp"
-#include "maps/generators.hpp"
 
 namespace ripsnav {
 namespace {
@@ -33,22 +31,12 @@ double p90(std::vector<double> v) {
 template <int D>
 void dec_bench(benchmark::State& state, const char* latency, double loss) {
   const int n = static_cast<int>(state.range(0));
-  const double scale = D == 2 ? std::clamp(std::sqrt(n / 35.0), 1.0, 10.0)
-                              : std::clamp(std::cbrt(n / 50.0), 1.0, 2.0);
-  const GeneratorDef gd{D == 2 ? "thesis-sparse" : "3d-sparse", 1, scale};
-  const Generated<D> g = [&] {
-    if constexpr (D == 2) return generate2(gd);
-    else return generate3(gd);
-  }();
-  WorldEnvironment<D> env(g.world, g.r, g.R);
-  const RobotDef robot{g.r, 1.0};
-  PlacementDef pd;
-  pd.count = n;
-  std::vector<Vec<D>> pos = place_robots<D>(pd, g.start, g.R, robot, env);
-  PlannerDef def;
-  def.R = g.R;
-  def.delta = std::max(g.r, 0.15 * g.R);
-  const auto h = make_euclidean<D>(g.goal);
+  bench_team::Team<D> t(n);
+  std::vector<Vec<D>> pos = t.pos;
+  const PlannerDef& def = t.pdef;
+  const RobotDef& robot = t.robot;
+  WorldEnvironment<D>& env = *t.env;
+  const auto& h = t.h;
   Planner<D> central(def, robot, env);
   central.set_heuristic(h.get());
   DecentralizedDef dd;

@@ -1,9 +1,7 @@
 // Per-step cost of the centralized planner on scaled built-in maps (thesis-sparse in 2D,
 // 3d-sparse in 3D), with and without the per-step certificate. Each iteration is one mission
 // step: plan on the current positions, then execute the push, so the team keeps advancing from
-// its start cluster as in a real run. The map scale grows with N so that the start region holds
-// the team at the default placement density; the heuristic is euclidean (the geodesic field is
-// computed once per mission and is not a per-step cost).
+// its start cluster as in a real run. The team and map: bench/bench_team.hpp.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -14,54 +12,36 @@
 #include <memory>
 #include <vector>
 
+#include "bench/bench_team.hpp"
 #include "coordination/mission/certificate.hpp"
-#include "coordination/mission/heuristic.hpp"
-#include "coordination/mission/placement.hpp"
+#include "coordination/modes/local_planners.hpp"
 #include "coordination/planner/planner.hpp"
-#include "coordination/mission/world_env.hpp"
-#include "maps/generators.hpp"
 
 namespace ripsnav {
 namespace {
 
 template <int D>
 struct Mission {
-  explicit Mission(Generated<D> g) : map(std::move(g)) {}
-  Generated<D> map;
-  std::unique_ptr<WorldEnvironment<D>> env;
-  std::unique_ptr<GoalHeuristic<D>> h;
+  explicit Mission(int n) : team(n) {}
+  bench_team::Team<D> team;
   std::unique_ptr<Planner<D>> planner;
   std::unique_ptr<Certifier<D>> cert;
   std::vector<Vec<D>> pos, before;
   int steps = 0;
 };
 
-// Scale at which the start region's clear ball roughly holds n robots at density 8 neighbours.
-double scale_for(int dim, int n) {
-  return dim == 2 ? std::clamp(std::sqrt(n / 35.0), 1.0, 10.0) : std::clamp(std::cbrt(n / 50.0), 1.0, 2.0);
-}
-
 template <int D>
 Mission<D>& mission(int n) {
   static std::map<int, std::unique_ptr<Mission<D>>> cache;
   auto& slot = cache[n];
   if (slot) return *slot;
-  const GeneratorDef g{D == 2 ? "thesis-sparse" : "3d-sparse", 1, scale_for(D, n)};
-  if constexpr (D == 2) slot = std::make_unique<Mission<D>>(generate2(g));
-  else slot = std::make_unique<Mission<D>>(generate3(g));
+  slot = std::make_unique<Mission<D>>(n);
   Mission<D>& m = *slot;
-  const RobotDef robot{m.map.r, 1.0};
-  m.env = std::make_unique<WorldEnvironment<D>>(m.map.world, m.map.r, m.map.R);
-  PlacementDef pd;
-  pd.count = n;
-  m.pos = place_robots<D>(pd, m.map.start, m.map.R, robot, *m.env);
-  PlannerDef pdef;
-  pdef.R = m.map.R;
-  pdef.delta = std::max(m.map.r, 0.15 * m.map.R);
-  m.h = make_euclidean<D>(m.map.goal);
-  m.planner = std::make_unique<Planner<D>>(pdef, robot, *m.env);
-  m.planner->set_heuristic(m.h.get());
-  m.cert = std::make_unique<Certifier<D>>(m.map.world, CertDef{m.map.R, m.map.r});
+  bench_team::Team<D>& t = m.team;
+  m.pos = t.pos;
+  m.planner = std::make_unique<Planner<D>>(t.pdef, t.robot, *t.env);
+  m.planner->set_heuristic(t.h.get());
+  m.cert = std::make_unique<Certifier<D>>(t.world, CertDef{t.s.radius, t.s.robots.radius});
   return m;
 }
 
@@ -116,6 +96,30 @@ void certify_bench(benchmark::State& state) {
   state.counters["violations"] = static_cast<double>(bad);
 }
 
+// A whole certified mission step through the mission API (Session: events, plan, execute,
+// certify, statistics), as `ripsnav run` takes it, without a run folder.
+void BM_SessionStep2D(benchmark::State& state) {
+  static std::map<int, std::unique_ptr<Session>> cache;
+  const int n = static_cast<int>(state.range(0));
+  auto& slot = cache[n];
+  if (!slot) {
+    Scenario sc = bench_team::scenario(2, n);
+    sc.max_steps = 100000;
+    slot = std::make_unique<Session>(open_session(sc, SessionOptions{}));
+  }
+  std::vector<double> plan_ms, cert_ms;
+  for (auto _ : state) {
+    const StepResult& r = slot->step();
+    plan_ms.push_back(r.stats.compute_ms);
+    cert_ms.push_back(r.stats.certify_ms);
+  }
+  std::sort(plan_ms.begin(), plan_ms.end());
+  std::sort(cert_ms.begin(), cert_ms.end());
+  state.counters["plan_median_ms"] = plan_ms[plan_ms.size() / 2];
+  state.counters["certify_median_ms"] = cert_ms[cert_ms.size() / 2];
+  state.counters["robots"] = n;
+}
+
 void BM_PlannerStep2D(benchmark::State& s) { step_bench<2>(s, false); }
 void BM_PlannerStepCertified2D(benchmark::State& s) { step_bench<2>(s, true); }
 void BM_PlannerStep3D(benchmark::State& s) { step_bench<3>(s, false); }
@@ -125,6 +129,7 @@ void BM_Certify3D(benchmark::State& s) { certify_bench<3>(s); }
 
 // Fixed iteration counts: a step changes the configuration, so every run of the binary measures
 // the same sequence of steps (steps 1..K of the mission).
+BENCHMARK(BM_SessionStep2D)->Arg(1000)->Iterations(30)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlannerStep2D)->Arg(100)->Arg(1000)->Arg(10000)->Iterations(60)
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlannerStepCertified2D)->Arg(100)->Arg(1000)->Arg(10000)->Iterations(30)
