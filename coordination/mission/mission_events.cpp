@@ -17,13 +17,6 @@ std::string json_point(const Vec<D>& p) {
   return s + "]";
 }
 
-template <int D>
-std::string text_point(const Vec<D>& p) {
-  std::string s = "(";
-  for (int d = 0; d < D; ++d) s += (d ? ", " : "") + fmt_double(p[d]);
-  return s + ")";
-}
-
 std::string json_ids(const std::vector<int>& ids) {
   std::string s = "[";
   for (std::size_t i = 0; i < ids.size(); ++i) s += (i ? "," : "") + std::to_string(ids[i]);

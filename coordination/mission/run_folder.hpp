@@ -70,5 +70,12 @@ std::string fmt_double(double v);
 // Round-trip text of a finite double that always looks like floating point (JSON output):
 // 10.0 -> "10.0", 0.1 -> "0.10000000000000001".
 std::string format_double(double v);
+// "(x, y[, z])" with fmt_double coordinates (warnings, explain).
+template <int D>
+std::string text_point(const Vec<D>& p) {
+  std::string s = "(";
+  for (int d = 0; d < D; ++d) s += (d ? ", " : "") + fmt_double(p[d]);
+  return s + ")";
+}
 
 }  // namespace ripsnav

@@ -26,13 +26,6 @@ std::string ids(const std::array<int, 3>& s) {
 }
 
 template <int D>
-std::string pt(const Vec<D>& p) {
-  std::string s = "(";
-  for (int d = 0; d < D; ++d) s += (d ? ", " : "") + fmt_double(p[d]);
-  return s + ")";
-}
-
-template <int D>
 std::string explain_dim(const std::string& dir, int step, int limit, const Scenario& s,
                         const WorldOf<D>& world) {
   const auto traj = read_trajectory<D>(dir + "/trajectory.csv");
@@ -82,18 +75,18 @@ std::string explain_dim(const std::string& dir, int step, int limit, const Scena
     std::snprintf(line, sizeof line, "%-3d%-14s%-23s", shown, to_string(rec.kind),
                   fmt_double(rec.key.key).c_str());
     out << line << ids(rec.key.simplex) << " " << int(rec.key.side) << " " << rec.key.sample << " "
-        << pt<D>(rec.p) << " -> " << to_string(rec.reason) << "\n";
+        << text_point<D>(rec.p) << " -> " << to_string(rec.reason) << "\n";
   }
   if (plan.status == PlanStatus::FixedPoint) {
     out << "result: fixed point (no candidate of any kind yields a tail): the mission terminates\n";
   } else {
-    out << "result: " << to_string(plan.kind) << " frontier " << pt<D>(plan.frontier) << " of simplex";
+    out << "result: " << to_string(plan.kind) << " frontier " << text_point<D>(plan.frontier) << " of simplex";
     for (const int v : plan.simplex) out << " " << v;
     out << ", tail " << plan.tail << (plan.bridge ? " (bridge: joins motion-clear components, no progress test)" : "")
         << ", path (tail -> head):";
     for (const int v : plan.path) out << " " << v;
     out << "\nmoves in execution order:\n";
-    for (const auto& mv : plan.moves) out << "  robot " << mv.robot << " " << pt<D>(mv.from) << " -> " << pt<D>(mv.to) << "\n";
+    for (const auto& mv : plan.moves) out << "  robot " << mv.robot << " " << text_point<D>(mv.from) << " -> " << text_point<D>(mv.to) << "\n";
   }
   return out.str();
 }
