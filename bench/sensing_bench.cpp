@@ -54,7 +54,7 @@ World2 make_world() {
 std::vector<Vec2> make_robots(const World2& w) {
   Rng rng(7);
   std::vector<Vec2> out;
-  const BodyIndex<2> none(std::span<const Vec2>{});
+  const PointGrid<2> none;  // no robots
   const double row = kSpacing * std::sqrt(3.0) / 2;
   for (int j = 0; out.size() < kRobots; ++j) {
     for (int i = 0; i * kSpacing < kLength && out.size() < kRobots; ++i) {

@@ -22,31 +22,6 @@ void require_bound(double c) {
   RIPSNAV_ASSERT(std::isfinite(c) && c >= 0, "distance bound must be finite and >= 0");
 }
 
-// Boxes covering the capsule of radius c around [a,b], cut into up to 8 pieces so a long thin
-// capsule does not pull in everything its bounding box meets. Consecutive pieces share the same
-// computed split point; the slack absorbs the rounding of split points and of the box bounds, so
-// the union of the boxes contains the capsule.
-template <int D, class F>
-void for_each_piece_box(const Vec<D>& a, const Vec<D>& b, double c, F&& f) {
-  const double len = (b - a).norm();
-  double scale = 1.0;
-  for (int i = 0; i < D; ++i) scale = std::max({scale, std::fabs(a[i]), std::fabs(b[i])});
-  const double pad = c + 1e-12 * (scale + c);
-  int pieces = 1;
-  if (len > 4 * c) pieces = c > 0 ? static_cast<int>(std::min(8.0, std::ceil(len / (4 * c)))) : 8;
-  Vec<D> prev = a;
-  for (int k = 1; k <= pieces; ++k) {
-    const Vec<D> next = k == pieces ? b : Vec<D>(a + (b - a) * (double(k) / pieces));
-    Aabb<D> box;
-    for (int i = 0; i < D; ++i) {
-      box.min[i] = std::min(prev[i], next[i]) - pad;
-      box.max[i] = std::max(prev[i], next[i]) + pad;
-    }
-    f(box);
-    prev = next;
-  }
-}
-
 // Candidate elements near the capsule, sorted unique: the grid's candidates for each piece box,
 // kept only when the element's own box meets that piece box (an element within c of the segment
 // is within c of some piece, hence meets its box), so far-away cell mates never reach the exact
@@ -56,7 +31,7 @@ void gather(const Near& near, const Overlaps& overlaps, const Vec<D>& a, const V
             std::vector<std::uint32_t>& all) {
   thread_local std::vector<std::uint32_t> part;
   all.clear();
-  for_each_piece_box<D>(a, b, c, [&](const Aabb<D>& box) {
+  detail::for_each_piece_box<D>(a, b, c, [&](const Aabb<D>& box) {
     part.clear();
     near(box, part);
     for (std::uint32_t id : part)
@@ -90,10 +65,6 @@ const std::vector<std::uint32_t>& triangles_near(const World3& w, const Vec3& a,
             [&](std::uint32_t id, const Aabb3& box) { return boxes[id].overlaps(box); }, a, b, c,
             ids);
   return ids;
-}
-
-bool excluded(std::span<const int> exclude, std::uint32_t id) {
-  return std::find(exclude.begin(), exclude.end(), static_cast<int>(id)) != exclude.end();
 }
 
 }  // namespace
@@ -272,66 +243,9 @@ bool swept_clear(const World3& w, const Vec3& a, const Vec3& b, double r) {
 
 // ---- Robots -----------------------------------------------------------------------------------
 
-template <int D>
-BodyIndex<D>::BodyIndex(std::span<const Vec<D>> centres)
-    : centres_(centres.begin(), centres.end()) {
-  if (centres_.empty()) return;
-  std::vector<Aabb<D>> items(centres_.size());
-  Aabb<D> box{centres_[0], centres_[0]};
-  for (std::size_t k = 0; k < centres_.size(); ++k) {
-    items[k] = {centres_[k], centres_[k]};
-    box.min = box.min.cwiseMin(centres_[k]);
-    box.max = box.max.cwiseMax(centres_[k]);
-  }
-  // Padding keeps the grid box non-degenerate (e.g. all robots on one line).
-  const double pad = 1e-3 * ((box.max - box.min).maxCoeff() + 1.0);
-  box.min.array() -= pad;
-  box.max.array() += pad;
-  grid_ = UniformGrid<D>(box, items, 2.0);
-}
-
-template <int D>
-void BodyIndex<D>::candidates(const Vec<D>& a, const Vec<D>& b, double c,
-                              std::vector<std::uint32_t>& out) const {
-  out.clear();
-  if (centres_.empty()) return;
-  gather<D>([&](const Aabb<D>& box, auto& ids) { grid_.query(box, ids); },
-            [&](std::uint32_t id, const Aabb<D>& box) { return box.contains(centres_[id]); }, a, b,
-            c, out);
-}
-
-template <int D>
-bool BodyIndex<D>::segment_clear(const Vec<D>& a, const Vec<D>& b, std::span<const int> exclude,
-                                 double c) const {
-  require_bound(c);
-  thread_local std::vector<std::uint32_t> ids;
-  candidates(a, b, c, ids);
-  for (std::uint32_t k : ids) {
-    if (excluded(exclude, k)) continue;
-    if (compare_point_segment_distance<D>(centres_[k], a, b, c) == Sign::Negative) return false;
-  }
-  return true;
-}
-
-template <int D>
-bool BodyIndex<D>::segment_touches(const Vec<D>& a, const Vec<D>& b, std::span<const int> exclude,
-                                   double c) const {
-  require_bound(c);
-  thread_local std::vector<std::uint32_t> ids;
-  candidates(a, b, c, ids);
-  for (std::uint32_t k : ids) {
-    if (excluded(exclude, k)) continue;
-    if (compare_point_segment_distance<D>(centres_[k], a, b, c) != Sign::Positive) return true;
-  }
-  return false;
-}
-
-template class BodyIndex<2>;
-template class BodyIndex<3>;
-
 namespace {
 template <class W, int D>
-Occupancy occupancy_impl(const W& w, const BodyIndex<D>& bodies, const Vec<D>& p, double r,
+Occupancy occupancy_impl(const W& w, const PointGrid<D>& bodies, const Vec<D>& p, double r,
                          std::span<const int> exclude) {
   if (!inside_shrunk_bounds(w.bounds(), p, r)) return Occupancy::OutsideBounds;
   if (!point_clear_of_obstacles(w, p, r)) return Occupancy::Obstacle;
@@ -340,11 +254,11 @@ Occupancy occupancy_impl(const W& w, const BodyIndex<D>& bodies, const Vec<D>& p
 }
 }  // namespace
 
-Occupancy occupancy(const World2& w, const BodyIndex<2>& bodies, const Vec2& p, double r,
+Occupancy occupancy(const World2& w, const PointGrid<2>& bodies, const Vec2& p, double r,
                     std::span<const int> exclude) {
   return occupancy_impl(w, bodies, p, r, exclude);
 }
-Occupancy occupancy(const World3& w, const BodyIndex<3>& bodies, const Vec3& p, double r,
+Occupancy occupancy(const World3& w, const PointGrid<3>& bodies, const Vec3& p, double r,
                     std::span<const int> exclude) {
   return occupancy_impl(w, bodies, p, r, exclude);
 }

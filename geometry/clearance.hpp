@@ -8,15 +8,18 @@
 // clear": a body may touch an obstacle or another body but not overlap it. Obstacles are closed
 // sets, so a point on an obstacle boundary is never free, even for r = 0.
 //
-// Candidates come from uniform grids (the world's segment / triangle grid, BodyIndex for robot
-// centres); grids only ever add candidates, they never decide anything.
+// Candidates come from grids (the world's segment / triangle grid, PointGrid for robot centres);
+// grids only ever add candidates, they never decide anything.
 #pragma once
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <type_traits>
 #include <vector>
 
+#include "geometry/point_grid.hpp"
 #include "geometry/types.hpp"
 #include "geometry/world.hpp"
 
@@ -48,6 +51,31 @@ namespace detail {
 // Interior-interior candidate of the 3D segment-segment distance (Positive when not applicable).
 Sign compare_segment_segment_interior3(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
                                        double r);
+
+// Boxes covering the capsule of radius c around [a,b], cut into up to 8 pieces so a long thin
+// capsule does not pull in everything its bounding box meets. Consecutive pieces share the same
+// computed split point; the slack absorbs the rounding of split points and of the box bounds, so
+// the union of the boxes contains the capsule.
+template <int D, class F>
+void for_each_piece_box(const Vec<D>& a, const Vec<D>& b, double c, F&& f) {
+  const double len = (b - a).norm();
+  double scale = 1.0;
+  for (int i = 0; i < D; ++i) scale = std::max({scale, std::fabs(a[i]), std::fabs(b[i])});
+  const double pad = c + 1e-12 * (scale + c);
+  int pieces = 1;
+  if (len > 4 * c) pieces = c > 0 ? static_cast<int>(std::min(8.0, std::ceil(len / (4 * c)))) : 8;
+  Vec<D> prev = a;
+  for (int k = 1; k <= pieces; ++k) {
+    const Vec<D> next = k == pieces ? b : Vec<D>(a + (b - a) * (double(k) / pieces));
+    Aabb<D> box;
+    for (int i = 0; i < D; ++i) {
+      box.min[i] = std::min(prev[i], next[i]) - pad;
+      box.max[i] = std::max(prev[i], next[i]) + pad;
+    }
+    f(box);
+    prev = next;
+  }
+}
 }  // namespace detail
 
 // ---- World queries
@@ -76,37 +104,10 @@ bool swept_clear(const World3& w, const Vec3& a, const Vec3& b, double r);
 // ---- Robots
 // -----------------------------------------------------------------------------------------
 
-// Uniform grid over robot centres (ids = positions in the span given at construction).
-template <int D>
-class BodyIndex {
- public:
-  BodyIndex() = default;
-  explicit BodyIndex(std::span<const Vec<D>> centres);
-
-  int size() const { return static_cast<int>(centres_.size()); }
-  const std::vector<Vec<D>>& centres() const { return centres_; }
-
-  // Appends a superset of the ids whose centre may be within c of [a,b], ascending and unique
-  // (out is cleared first).
-  void candidates(const Vec<D>& a, const Vec<D>& b, double c,
-                  std::vector<std::uint32_t>& out) const;
-  // No centre outside `exclude` lies at distance < c from [a,b] (exactly c is clear). Exact.
-  bool segment_clear(const Vec<D>& a, const Vec<D>& b, std::span<const int> exclude,
-                     double c) const;
-  // Some centre outside `exclude` lies at distance <= c from [a,b] (a closed ball of radius c
-  // around it touches the segment). Exact.
-  bool segment_touches(const Vec<D>& a, const Vec<D>& b, std::span<const int> exclude,
-                       double c) const;
-
- private:
-  std::vector<Vec<D>> centres_;
-  UniformGrid<D> grid_;
-};
-
 // No robot centre outside `exclude` within distance < c of [a,b] (the planner's 2r rule uses
 // c = 2r). Same as bodies.segment_clear.
 template <int D>
-bool segment_clear_of_bodies(const BodyIndex<D>& bodies, const Vec<D>& a, const Vec<D>& b,
+bool segment_clear_of_bodies(const PointGrid<D>& bodies, const Vec<D>& a, const Vec<D>& b,
                              std::span<const int> exclude, double c) {
   return bodies.segment_clear(a, b, exclude, c);
 }
@@ -118,10 +119,11 @@ enum class Occupancy : std::uint8_t {
   Robot,          // some robot centre outside `exclude` closer than 2r
 };
 
-// Can a body of radius r be placed at p? Checks in the order of the enum.
-Occupancy occupancy(const World2& w, const BodyIndex<2>& bodies, const Vec2& p, double r,
+// Can a body of radius r be placed at p? Checks in the order of the enum. `bodies` indexes the
+// robot centres (any cell size; ids = positions).
+Occupancy occupancy(const World2& w, const PointGrid<2>& bodies, const Vec2& p, double r,
                     std::span<const int> exclude);
-Occupancy occupancy(const World3& w, const BodyIndex<3>& bodies, const Vec3& p, double r,
+Occupancy occupancy(const World3& w, const PointGrid<3>& bodies, const Vec3& p, double r,
                     std::span<const int> exclude);
 
 }  // namespace ripsnav

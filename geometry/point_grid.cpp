@@ -4,9 +4,32 @@
 #include <cmath>
 #include <numeric>
 
+#include "geometry/assert.hpp"
+#include "geometry/clearance.hpp"
 #include "geometry/predicates.hpp"
 
 namespace ripsnav {
+namespace {
+
+bool excluded(std::span<const int> exclude, int id) {
+  return std::find(exclude.begin(), exclude.end(), id) != exclude.end();
+}
+
+// About two points per cell over their bounding box, padded so that the box is not degenerate
+// (e.g. all robots on one line).
+template <int D>
+double cell_for(std::span<const Vec<D>> pos) {
+  if (pos.empty()) return 1.0;
+  Vec<D> lo = pos[0], hi = pos[0];
+  for (const Vec<D>& p : pos) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const double pad = 1e-3 * ((hi - lo).maxCoeff() + 1.0);
+  double volume = 1.0;
+  for (int d = 0; d < D; ++d) volume *= hi[d] - lo[d] + 2 * pad;
+  const double want = std::max(1.0, static_cast<double>(pos.size()) / 2.0);
+  return std::pow(volume / want, 1.0 / D);
+}
+
+}  // namespace
 
 template <int D>
 typename PointGrid<D>::Cell PointGrid<D>::cell_of(const Vec<D>& p) const {
@@ -41,6 +64,14 @@ void PointGrid<D>::build(std::span<const Vec<D>> pos, double cell) {
     keys_[i] = kv[i].first;
     ids_[i] = kv[i].second;
   }
+  if (n == 0) return;
+  lo_ = hi_ = pos[0];
+  for (const Vec<D>& p : pos) lo_ = lo_.cwiseMin(p), hi_ = hi_.cwiseMax(p);
+}
+
+template <int D>
+void PointGrid<D>::build(std::span<const Vec<D>> pos) {
+  build(pos, cell_for<D>(pos));
 }
 
 template <int D>
@@ -68,6 +99,55 @@ bool PointGrid<D>::segment_near_body(const Vec<D>& a, const Vec<D>& b, double c,
     if (s == Sign::Negative || (!strict && s == Sign::Zero)) found = true;
   });
   return found;
+}
+
+// The boxes are clipped to the bodies' bounding box (which drops no body), so a query far larger
+// than the team never walks more cells than the team spans.
+template <int D>
+template <class F>
+bool PointGrid<D>::walk_capsule(const Vec<D>& a, const Vec<D>& b, double c, F&& stop) const {
+  RIPSNAV_ASSERT(std::isfinite(c) && c >= 0, "distance bound must be finite and >= 0");
+  if (pos_.empty()) return false;
+  bool stopped = false;
+  detail::for_each_piece_box<D>(a, b, c, [&](const Aabb<D>& box) {
+    if (stopped) return;
+    const Vec<D> lo = box.min.cwiseMax(lo_), hi = box.max.cwiseMin(hi_);
+    for (int d = 0; d < D; ++d)
+      if (lo[d] > hi[d]) return;
+    stopped = walk(cell_of(lo), cell_of(hi),
+                   [&](int k) { return box.contains(pos_[k]) && stop(k); });
+  });
+  return stopped;
+}
+
+template <int D>
+void PointGrid<D>::candidates(const Vec<D>& a, const Vec<D>& b, double c,
+                              std::vector<std::uint32_t>& out) const {
+  out.clear();
+  walk_capsule(a, b, c, [&](int k) {
+    out.push_back(static_cast<std::uint32_t>(k));
+    return false;
+  });
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
+template <int D>
+bool PointGrid<D>::segment_clear(const Vec<D>& a, const Vec<D>& b, std::span<const int> exclude,
+                                 double c) const {
+  return !walk_capsule(a, b, c, [&](int k) {
+    return !excluded(exclude, k) &&
+           compare_point_segment_distance<D>(pos_[k], a, b, c) == Sign::Negative;
+  });
+}
+
+template <int D>
+bool PointGrid<D>::segment_touches(const Vec<D>& a, const Vec<D>& b,
+                                   std::span<const int> exclude, double c) const {
+  return walk_capsule(a, b, c, [&](int k) {
+    return !excluded(exclude, k) &&
+           compare_point_segment_distance<D>(pos_[k], a, b, c) != Sign::Positive;
+  });
 }
 
 template class PointGrid<2>;

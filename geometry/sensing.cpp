@@ -20,8 +20,8 @@
 //    a primitive (the crossing then sits at the very end of the ray, or the whole ray lies in a
 //    padded sphere). Such endpoints are flagged exactly (obstacle within 4m, other robot centre
 //    within r + 6m, or outside the box |x_i| <= scale that m is relative to) and their "clear"
-//    answers are confirmed by the exact grid tests of clearance.hpp. A "blocked" answer never
-//    needs confirmation.
+//    answers are confirmed by the exact grid tests of clearance.hpp and PointGrid. A "blocked"
+//    answer never needs confirmation.
 #include "geometry/sensing.hpp"
 
 #include <embree3/rtcore.h>
@@ -139,7 +139,7 @@ struct SensingScene<D>::Impl {
   RTCGeometry robot_geom = nullptr;
   std::size_t robot_capacity = 0;
   std::vector<Vec<D>> centres;
-  BodyIndex<D> bodies;
+  PointGrid<D> bodies;  // over `centres`
   std::vector<std::uint8_t> flags;
   std::vector<Vec<D>> changed;           // update(): old and new centres of the movers
   std::vector<std::uint8_t> refresh;     // update(): endpoints whose flags are recomputed
@@ -362,7 +362,7 @@ struct SensingScene<D>::Impl {
 
   // Endpoint flags depend on the obstacles and on the bodies within r + 6m, so after a step that
   // moved few robots only the movers and the robots near a mover's old or new centre are
-  // re-flagged (BodyIndex::candidates is a superset, so nothing that changed is missed).
+  // re-flagged (PointGrid::candidates is a superset, so nothing that changed is missed).
   void update(std::span<const Vec<D>> positions) {
     for (const Vec<D>& p : positions) RIPSNAV_ASSERT(p.allFinite(), "non-finite robot position");
     const std::size_t n = positions.size();
@@ -376,7 +376,7 @@ struct SensingScene<D>::Impl {
       }
     }
     centres.assign(positions.begin(), positions.end());
-    bodies = BodyIndex<D>(centres);
+    bodies.build(centres);
     update_robot_scene();
     refresh.assign(n, incremental && changed.size() * 4 < n ? 0 : 1);
     if (!refresh.empty() && refresh[0] == 0) {
@@ -545,7 +545,7 @@ std::span<const std::uint8_t> SensingScene<D>::endpoint_flags() const {
   return impl_->flags;
 }
 template <int D>
-const BodyIndex<D>& SensingScene<D>::bodies() const {
+const PointGrid<D>& SensingScene<D>::bodies() const {
   return impl_->bodies;
 }
 

@@ -13,7 +13,8 @@
 // filtered out by primitive id. Primitives are padded by a margin m (relative to the world's
 // coordinate scale) so that float round-off cannot lose a touching primitive; the remaining
 // cases where it could (a segment endpoint within ~m of an obstacle or of another body) are
-// detected exactly and decided by the exact grid-based tests of geometry/clearance.hpp.
+// detected exactly and decided by the exact grid-based tests of geometry/clearance.hpp (obstacles)
+// and geometry/point_grid.hpp (bodies).
 //
 // Thread safety: const member functions may be called concurrently; update_robots may not.
 #pragma once
@@ -24,6 +25,7 @@
 #include <vector>
 
 #include "geometry/clearance.hpp"
+#include "geometry/point_grid.hpp"
 #include "geometry/types.hpp"
 #include "geometry/world.hpp"
 
@@ -52,14 +54,14 @@ class SensingScene {
   SensingScene& operator=(const SensingScene&) = delete;
 
   // Replaces all robot positions (ids = positions in the span). Rebuilds the robot scene and the
-  // BodyIndex; the static obstacle scene is untouched.
+  // body grid; the static obstacle scene is untouched.
   void update_robots(std::span<const Vec<D>> positions);
 
   int robot_count() const;
   double robot_radius() const;
   double margin() const;
   const WorldOf<D>& world() const;
-  const BodyIndex<D>& bodies() const;
+  const PointGrid<D>& bodies() const;
   // Per robot, the exact fallbacks its segments need (bit 0: centre within ~4m of an obstacle,
   // bit 1: within r + 6m of another body). Diagnostics; kept up to date incrementally.
   std::span<const std::uint8_t> endpoint_flags() const;

@@ -2,35 +2,28 @@
 // corrupted position exits 1 naming the step, kind and robots, and missing or malformed inputs
 // exit 2 with one "FILE[:LINE]: ..." line on stderr.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
+
+#include "cli_runner.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using ripsnav::test::slurp;
 
 struct CliRun {
   int code = -1;
   std::string out, err;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 class CheckCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("ripsnav_check_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
+    dir_ = ripsnav::test::scratch_dir("ripsnav_check_cli");
     fs::create_directories(dir_ / "run");
     write_clean_run();
   }
@@ -59,16 +52,11 @@ class CheckCli : public ::testing::Test {
           "3,0,0,4,0,4,2\n");
   }
 
-  CliRun check(const std::string& extra = "") {
-    const fs::path out = dir_ / "out.txt", err = dir_ / "err.txt";
-    const std::string cmd = std::string(RIPSNAV_BINARY) + " check " + (dir_ / "run").string() +
-                            extra + " >" + out.string() + " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+  CliRun check(const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> args = {"check", (dir_ / "run").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const ripsnav::test::CliResult r = ripsnav::test::run_cli(dir_, args);
+    return {r.exit_code, r.out, r.err};
   }
 
   std::string run_path(const std::string& name) const { return (dir_ / "run" / name).string(); }
@@ -126,7 +114,7 @@ TEST_F(CheckCli, FailedRobotNeedsPerComponentToSplit) {
   EXPECT_EQ(whole.code, 1) << whole.err;
   EXPECT_EQ(whole.out.rfind("violation at step 1: CommDisconnected (robots 0, 2): ", 0), 0u)
       << whole.out;
-  const CliRun split = check(" --per-component");
+  const CliRun split = check({"--per-component"});
   EXPECT_EQ(split.code, 0) << split.err;
   EXPECT_EQ(split.out, "clean: 1 steps, 3 robots\n");
 }

@@ -2,15 +2,12 @@
 // missions byte for byte; a killed agent or SIGINT ends the run without hanging or orphans.
 // Built only with Cyclone DDS (its own executable, each test with a TIMEOUT). As root every test
 // runs in a private network namespace with only loopback up, and each uses its own DDS domain.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <net/if.h>
 #include <sched.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -114,64 +111,42 @@ class DdsRunCli : public ::testing::Test {
   }
 
   // Starts a long dds mission in the background; waits until it has recorded `steps` steps.
-  pid_t start_long(const std::string& name, int domain, int processes, std::size_t steps) {
+  // Its own process group (as a shell job): a group SIGINT reaches it and its agents only, and
+  // a kill on timeout takes the agents along.
+  CliProcess start_long(const std::string& name, int domain, int processes, std::size_t steps) {
     const fs::path out = dir_ / name;
-    std::vector<std::string> all = {RIPSNAV_BINARY, "run", kPreset, "--robots", "12", "--max-steps",
-                                    "400", "--mode", "dds", "--processes", std::to_string(processes),
-                                    "--dds-domain", std::to_string(domain), "--out", out.string(),
-                                    "--quiet"};
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const std::string err = (dir_ / (name + ".stderr")).string();
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    // Its own process group (as a shell job): a group SIGINT reaches it and its agents only.
-    posix_spawnattr_t at;
-    posix_spawnattr_init(&at);
-    posix_spawnattr_setflags(&at, POSIX_SPAWN_SETPGROUP);
-    posix_spawnattr_setpgroup(&at, 0);
-    pid_t pid = -1;
-    const int rc = posix_spawn(&pid, RIPSNAV_BINARY, &fa, &at, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    posix_spawnattr_destroy(&at);
-    if (rc != 0) {
-      ADD_FAILURE() << "posix_spawn: " << rc;
-      return -1;
-    }
+    CliSpawn how;
+    how.err = (dir_ / (name + ".stderr")).string();
+    how.own_group = true;
+    CliProcess run({"run", kPreset, "--robots", "12", "--max-steps", "400", "--mode", "dds",
+                    "--processes", std::to_string(processes), "--dds-domain",
+                    std::to_string(domain), "--out", out.string(), "--quiet"},
+                   how);
+    if (run.pid() <= 0) return {};
     const auto deadline = Clock::now() + std::chrono::seconds(60);
     while (lines(out / "steps.csv") < steps + 1) {  // + header
-      int status = 0;
-      if (waitpid(pid, &status, WNOHANG) == pid) {
-        ADD_FAILURE() << "the run ended early: " << slurp(err);
-        return -1;
+      if (run.poll()) {
+        ADD_FAILURE() << "the run ended early: " << slurp(how.err);
+        return {};
       }
       if (Clock::now() > deadline) {
-        ::kill(pid, SIGKILL);
-        waitpid(pid, &status, 0);
+        run.kill();
         ADD_FAILURE() << "the run recorded no steps within 60 s";
-        return -1;
+        return {};
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    return pid;
+    return run;
   }
-  // Waits (bounded) for the run to exit; its exit code, or -1 when it had to be killed.
-  static int finish(pid_t pid) {
-    const auto deadline = Clock::now() + std::chrono::seconds(30);
-    int status = 0;
-    while (waitpid(pid, &status, WNOHANG) != pid) {
-      if (Clock::now() > deadline) {
-        ::kill(pid, SIGKILL);
-        waitpid(pid, &status, 0);
-        ADD_FAILURE() << "the run did not end within 30 s";
-        return -1;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  // Waits (bounded) for the run to exit; its exit code, or -1 when it had to be killed (with
+  // its process group).
+  static int finish(CliProcess& run) {
+    const std::optional<int> code = run.wait_for(std::chrono::seconds(30));
+    if (!code) {
+      ADD_FAILURE() << "the run did not end within 30 s";
+      return -1;
     }
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return *code;
   }
 
   bool netns_ = false;
@@ -292,9 +267,9 @@ TEST_F(DdsRunCli, FailureOfABridgeRobotEndsPartitioned) {
 // `interrupted` with one error line naming the process, the other agents are stopped and reaped,
 // and what was recorded before still passes the certificate.
 TEST_F(DdsRunCli, KilledAgentProcessEndsTheRunCleanly) {
-  const pid_t run = start_long("kill", 42, 3, 3);
-  ASSERT_GT(run, 0);
-  const auto kids = agents_of(run);
+  CliProcess run = start_long("kill", 42, 3, 3);
+  ASSERT_GT(run.pid(), 0);
+  const auto kids = agents_of(run.pid());
   ASSERT_EQ(kids.size(), 3u);
   pid_t victim = -1;
   for (const auto& [pid, cmd] : kids)
@@ -320,11 +295,11 @@ TEST_F(DdsRunCli, KilledAgentProcessEndsTheRunCleanly) {
 TEST_F(DdsRunCli, SigintStopsTheTeam) {
   for (const bool group : {false, true}) {
     const std::string name = group ? "int_group" : "int";
-    const pid_t run = start_long(name, group ? 44 : 43, 2, 2);
-    ASSERT_GT(run, 0);
-    const auto kids = agents_of(run);
+    CliProcess run = start_long(name, group ? 44 : 43, 2, 2);
+    ASSERT_GT(run.pid(), 0);
+    const auto kids = agents_of(run.pid());
     ASSERT_EQ(kids.size(), 2u);
-    ASSERT_EQ(::kill(group ? -run : run, SIGINT), 0);
+    ASSERT_EQ(run.signal(SIGINT, group), 0);
     EXPECT_EQ(finish(run), 0) << name;
     EXPECT_EQ(slurp(dir_ / (name + ".stderr")).find("agent process"), std::string::npos) << name;
     for (const auto& [pid, cmd] : kids) EXPECT_FALSE(alive_agent(pid)) << cmd;

@@ -1,13 +1,16 @@
 // ripsnav render, end to end through the built executable.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
+
+#include "cli_runner.hpp"
 
 namespace {
 
@@ -18,19 +21,20 @@ struct Result {
   std::string out, err;
 };
 
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+std::string read_all(const fs::path& p) { return ripsnav::test::slurp(p); }
+
+// "a b  c" -> {"a", "b", "c"} (the tests' arguments hold no spaces).
+std::vector<std::string> words(const std::string& s) {
+  std::istringstream in(s);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
 }
 
 class RenderCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("ripsnav_render_cli_" + std::to_string(::getpid()) + "_" + std::string(info->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = ripsnav::test::scratch_dir("ripsnav_render_cli");
     run_ = dir_ / "run";
     fs::copy(fs::path(RIPSNAV_TEST_DATA) / "render_fixture_2d", run_, fs::copy_options::recursive);
   }
@@ -39,17 +43,13 @@ class RenderCli : public ::testing::Test {
     if (!HasFailure()) fs::remove_all(dir_, ec);
   }
 
-  // Runs `ripsnav render ARGS` with an optional environment prefix (e.g. "PATH=/x").
-  Result render(const std::string& args, const std::string& env = "") const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = (env.empty() ? "" : "env " + env + " ") + std::string(RIPSNAV_BINARY) +
-                            " render " + args + " > " + out.string() + " 2> " + err.string();
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = read_all(out);
-    r.err = read_all(err);
-    return r;
+  // Runs `ripsnav render ARGS` (split at spaces) with optional environment entries (e.g.
+  // "PATH=/x", replacing the inherited PATH).
+  Result render(const std::string& args, const std::vector<std::string>& env = {}) const {
+    std::vector<std::string> all = words(args);
+    all.insert(all.begin(), "render");
+    const ripsnav::test::CliResult r = ripsnav::test::run_cli(dir_, all, env);
+    return {r.exit_code, r.out, r.err};
   }
 
   static int png_width(const fs::path& p) {
@@ -62,7 +62,14 @@ class RenderCli : public ::testing::Test {
     if (b.size() < 24) return -1;
     return (static_cast<unsigned char>(b[22]) << 8) | static_cast<unsigned char>(b[23]);
   }
-  static bool has_ffmpeg() { return std::system("command -v ffmpeg > /dev/null 2>&1") == 0; }
+  // An executable ffmpeg on PATH (what `command -v ffmpeg` finds).
+  static bool has_ffmpeg() {
+    const char* path = std::getenv("PATH");
+    std::istringstream dirs(path ? path : "");
+    for (std::string d; std::getline(dirs, d, ':');)
+      if (!d.empty() && ::access((fs::path(d) / "ffmpeg").c_str(), X_OK) == 0) return true;
+    return false;
+  }
 
   fs::path dir_, run_;
 };
@@ -157,7 +164,7 @@ TEST_F(RenderCli, MissingFfmpegKeepsFramesAndExplains) {
   // An empty PATH hides ffmpeg whether or not it is installed.
   fs::create_directories(dir_ / "empty_path");
   const Result r = render(run_.string() + " --size 64x48 --video " + (dir_ / "m.mp4").string(),
-                          "PATH=" + (dir_ / "empty_path").string());
+                          {"PATH=" + (dir_ / "empty_path").string()});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("Debian package ffmpeg"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("ffmpeg -nostdin"), std::string::npos) << r.err;

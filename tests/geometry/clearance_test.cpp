@@ -238,7 +238,8 @@ TEST(ShrunkBounds, ExactAtTheBoundary) {
 TEST(Occupancy, BoundariesAreFree) {
   const World2 w = square_world();  // obstacle [4,6]^2, bounds [0,10]^2
   const std::vector<Vec2> robots{{1, 1}, {1, 3}};
-  const BodyIndex<2> bodies(robots);
+  PointGrid<2> bodies;
+  bodies.build(robots);
   const double r = 1.0;
   // Clearance exactly r from the obstacle edge x = 4 is free; any closer is not.
   EXPECT_EQ(occupancy(w, bodies, {3, 5}, r, {}), Occupancy::Free);
@@ -263,7 +264,7 @@ TEST(Occupancy, BoundariesAreFree) {
 
 TEST(Occupancy, ThreeDimensionalExactFace) {
   const World3 w = cube_world();
-  const BodyIndex<3> none(std::span<const Vec3>{});
+  const PointGrid<3> none;  // no robots
   EXPECT_EQ(occupancy(w, none, {0.5, 0.5, 1.5}, 0.5, {}), Occupancy::Free);
   EXPECT_EQ(occupancy(w, none, {0.5, 0.5, down(1.5)}, 0.5, {}), Occupancy::Obstacle);
   EXPECT_EQ(occupancy(w, none, {0.5, 0.5, 0.5}, 0.1, {}), Occupancy::Obstacle);  // inside
@@ -344,42 +345,6 @@ TEST(SweptClear, RandomMatchesBruteForce) {
   }
   EXPECT_GT(clear, 100);
   EXPECT_LT(clear, 2900);
-}
-
-// ---- bodies ----
-
-TEST(BodyIndex, ExactContactAndExclusion) {
-  const std::vector<Vec2> c{{0, 0}, {5, 1}, {10, 0}, {5, -3}};
-  const BodyIndex<2> idx(c);
-  const int ends[] = {0, 2};
-  // Segment (0,0)-(10,0): robot 1 at distance exactly 1, robot 3 at 3.
-  EXPECT_TRUE(idx.segment_clear(c[0], c[2], ends, 1.0));
-  EXPECT_FALSE(idx.segment_clear(c[0], c[2], ends, up(1.0)));
-  EXPECT_TRUE(idx.segment_touches(c[0], c[2], ends, 1.0));
-  EXPECT_FALSE(idx.segment_touches(c[0], c[2], ends, down(1.0)));
-  const int more[] = {0, 1, 2};
-  EXPECT_TRUE(segment_clear_of_bodies(idx, c[0], c[2], more, 3.0));
-  EXPECT_FALSE(segment_clear_of_bodies(idx, c[0], c[2], more, up(3.0)));
-  EXPECT_FALSE(idx.segment_clear(c[0], c[2], {}, 0.5));  // the endpoints themselves
-}
-
-TEST(BodyIndex, RandomMatchesBruteForce) {
-  Rng rng(5);
-  std::vector<Vec3> c;
-  for (int k = 0; k < 400; ++k)
-    c.emplace_back(double(rng.below(20)), double(rng.below(20)), double(rng.below(5)));
-  const BodyIndex<3> idx(c);
-  for (int it = 0; it < 500; ++it) {
-    const int i = int(rng.below(c.size())), j = int(rng.below(c.size()));
-    const double cc = double(rng.below(6)) * 0.5;
-    const int ex[] = {i, j};
-    bool want = true;
-    for (int k = 0; k < int(c.size()); ++k)
-      if (k != i && k != j &&
-          compare_point_segment_distance<3>(c[k], c[i], c[j], cc) == Sign::Negative)
-        want = false;
-    EXPECT_EQ(idx.segment_clear(c[i], c[j], ex, cc), want);
-  }
 }
 
 }  // namespace
