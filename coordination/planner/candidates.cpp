@@ -1,0 +1,186 @@
+#include "coordination/planner/candidates.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "coordination/planner/feasibility.hpp"
+#include "geometry/virtual_node.hpp"
+
+namespace ripsnav::planner_detail {
+
+template <int D>
+void Candidates<D>::fence_candidates(const StepView<D>& s, const EdgeFacts<D>& facts,
+                                     std::vector<Candidate<D>>& out, int& nf) {
+  const double R = s.def.R, delta = s.def.delta;
+  std::vector<Fence<D>> fences =
+      facts.have_prev ? find_fences<D>(facts.cx, s.pos, R, delta, facts.dirty, prev_fences)
+                      : find_fences<D>(facts.cx, s.pos, R, delta);
+  prev_fences.swap(fences);
+  const auto& fences_now = prev_fences;
+  nf = static_cast<int>(fences_now.size());
+  out.clear();
+  for (const auto& f : fences_now) {
+    for (const Side side : {Side::Positive, Side::Negative}) {
+      const bool outer = side == Side::Positive ? f.outer_positive : f.outer_negative;
+      const VirtualNode<D>& vn = side == Side::Positive ? f.node_positive : f.node_negative;
+      if (!outer || !vn.ok()) continue;
+      Candidate<D> c;
+      c.kind = FrontierKind::Fence;
+      c.p = vn.p;
+      c.key.key = s.h.value(vn.p);
+      c.key.kind = 0;
+      for (int d = 0; d < D; ++d) c.key.simplex[static_cast<std::size_t>(d)] = f.simplex[static_cast<std::size_t>(d)];
+      c.key.side = static_cast<std::int8_t>(to_int(side));
+      out.push_back(c);
+    }
+  }
+  std::sort(out.begin(), out.end(),
+            [](const Candidate<D>& a, const Candidate<D>& b) { return a.key < b.key; });
+}
+
+namespace {
+// Heap order of the merge: the smallest key on top (the double first: most pairs differ there).
+template <class H>
+bool later(const H& a, const H& b) {
+  if (a.key.key != b.key.key) return a.key.key > b.key.key;
+  return b.key < a.key;
+}
+}  // namespace
+
+template <int D>
+CandidateStream<D>::CandidateStream(
+    const std::vector<std::vector<DegenerateFrontierCandidate<D>>>& lists, FrontierKind kind,
+    const Feasibility<D>* skip_known)
+    : lists_(&lists), kind_(kind), skip_(skip_known) {
+  for (std::size_t l = 0; l < lists.size(); ++l) {
+    const int i = first_open(static_cast<int>(l), 0);
+    if (static_cast<std::size_t>(i) < lists[l].size())
+      heap_.push_back({lists[l][static_cast<std::size_t>(i)].key, static_cast<int>(l), i});
+  }
+  std::make_heap(heap_.begin(), heap_.end(), later<Head>);
+}
+
+template <int D>
+int CandidateStream<D>::first_open(int list, int from) {
+  const auto size = static_cast<int>((*lists_)[static_cast<std::size_t>(list)].size());
+  while (skip_ != nullptr && from < size && skip_->known_blocked(list, from)) {
+    ++from;
+    ++skipped_;
+  }
+  return from;
+}
+
+// Keys are a total order (CandidateKey ends in simplex and sample ids), so the merge yields
+// exactly the order of sorting everything.
+template <int D>
+bool CandidateStream<D>::next(Candidate<D>& c) {
+  if (list_ != nullptr) {
+    if (at_ == list_->size()) return false;
+    c = (*list_)[at_++];
+    return true;
+  }
+  if (heap_.empty()) return false;
+  std::pop_heap(heap_.begin(), heap_.end(), later<Head>);
+  Head& h = heap_.back();
+  last_list_ = h.list;
+  last_index_ = h.index;
+  const auto& list = (*lists_)[static_cast<std::size_t>(h.list)];
+  const auto& dc = list[static_cast<std::size_t>(h.index)];
+  c = {dc.key, kind_, dc.p};
+  h.index = first_open(h.list, h.index + 1);
+  if (static_cast<std::size_t>(h.index) < list.size()) {
+    h.key = list[static_cast<std::size_t>(h.index)].key;
+    std::push_heap(heap_.begin(), heap_.end(), later<Head>);
+  } else {
+    heap_.pop_back();
+  }
+  return true;
+}
+
+template <int D>
+CandidateStream<D> Candidates<D>::degenerate_candidates(const StepView<D>& s,
+                                                        const EdgeFacts<D>& facts, int k,
+                                                        std::vector<Candidate<D>>& out,
+                                                        Feasibility<D>& kept, bool skip_known) {
+  const std::span<const Vec<D>> pos = s.pos;
+  const GoalHeuristic<D>* h = &s.h;
+  const PointKeyFn<D> key = [h](const Vec<D>& p) { return h->value(p); };
+  const DescentDirectionFn<D> dir = [h, pos](std::span<const int> ids) {
+    Vec<D> c = Vec<D>::Zero();
+    for (const int i : ids) c += pos[static_cast<std::size_t>(i)];
+    return h->descent(c / static_cast<double>(ids.size()));
+  };
+  // Rings: R - delta (the thesis's distance) and, with degenerate_short_ring, half of it; each ring
+  // ahead along g and (degenerate_both_ways) along -g. Sample ids: +100 behind, +200 short ring.
+  std::vector<DegenerateFrontierCandidate<D>> found;
+  const double half = 0.5 * (s.def.R + s.def.delta);  // distance (R - delta) / 2 from the simplex
+  if (k == 0) {
+    vertex_degenerate(s, key, half, kept);
+    return CandidateStream<D>(deg_cache, FrontierKind::Degenerate0, skip_known ? &kept : nullptr);
+  } else {
+    const auto add = [&](double delta, const DescentDirectionFn<D>& d, int offset) {
+      auto more = ripsnav::degenerate_candidates<D>(facts.cx, pos, k, s.def.R, delta, key, d);
+      for (auto& dc : more) dc.key.sample += offset;
+      const std::size_t mid = found.size();
+      found.insert(found.end(), more.begin(), more.end());
+      std::inplace_merge(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(mid), found.end(),
+                         [](const auto& a, const auto& b) { return a.key < b.key; });
+    };
+    const DescentDirectionFn<D> back = [&dir](std::span<const int> ids) { return Vec<D>(-dir(ids)); };
+    add(s.def.delta, dir, 0);
+    if (s.def.degenerate_both_ways) add(s.def.delta, back, 100);
+    if (s.def.degenerate_short_ring) {
+      add(half, dir, 200);
+      if (s.def.degenerate_both_ways) add(half, back, 300);
+    }
+  }
+  out.clear();
+  out.reserve(found.size());
+  const FrontierKind kind = FrontierKind::Degenerate1;
+  for (const auto& dc : found) out.push_back({dc.key, kind, dc.p});
+  return CandidateStream<D>(out);
+}
+
+// Vertex candidates depend only on the vertex's position and the heuristic (its value and its
+// descent there): those of robots that did not move are kept from earlier steps (at 10k robots,
+// generating them all was most of a step once the band gathers near the goal). Each robot's list
+// is sorted by key; CandidateStream merges them in the same total order as sorting the union.
+template <int D>
+void Candidates<D>::vertex_degenerate(const StepView<D>& s, const PointKeyFn<D>& key, double half,
+                                      Feasibility<D>& kept) {
+  const std::span<const Vec<D>> pos = s.pos;
+  const auto n = pos.size();
+  if (deg_of != &s.h || deg_cache.size() != n) {
+    deg_cache.assign(n, {});
+    kept.forget_all(n);
+    deg_pos.assign(n, Vec<D>::Constant(std::numeric_limits<double>::quiet_NaN()));
+    deg_of = &s.h;
+  }
+  const PlannerDef& d = s.def;
+  const GoalHeuristic<D>& h = s.h;
+#pragma omp parallel for schedule(dynamic, 64) if (n > kParallelEdges)
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+    const auto v = static_cast<std::size_t>(i);
+    if (deg_pos[v] == pos[v]) continue;  // NaN never equals: computed once
+    auto& c = deg_cache[v];
+    c.clear();
+    const Vec<D> g = h.descent(pos[v]);
+    const int id = static_cast<int>(i);
+    vertex_degenerate_candidates<D>(id, pos[v], g, d.R, d.delta, key, 0, c);
+    if (d.degenerate_both_ways) vertex_degenerate_candidates<D>(id, pos[v], Vec<D>(-g), d.R, d.delta, key, 100, c);
+    if (d.degenerate_short_ring) {
+      vertex_degenerate_candidates<D>(id, pos[v], g, d.R, half, key, 200, c);
+      if (d.degenerate_both_ways) vertex_degenerate_candidates<D>(id, pos[v], Vec<D>(-g), d.R, half, key, 300, c);
+    }
+    std::sort(c.begin(), c.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
+    kept.forget(v, c.size());
+    deg_pos[v] = pos[v];
+  }
+}
+
+template class CandidateStream<2>;
+template class CandidateStream<3>;
+template struct Candidates<2>;
+template struct Candidates<3>;
+
+}  // namespace ripsnav::planner_detail

@@ -1,0 +1,81 @@
+// Phase 2 of a planning step: the frontier candidates of one kind in the total order of their
+// keys. Fence candidates (the virtual nodes of outer fence sides) and, per k = d-2 .. 0, the
+// degenerate-k candidates; the vertex ones (k = 0) are kept per robot across steps.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "coordination/mission/step_plan.hpp"
+#include "coordination/planner/edge_facts.hpp"
+#include "coordination/planner/step_view.hpp"
+#include "topology/degenerate.hpp"
+#include "topology/fences.hpp"
+#include "topology/order.hpp"
+
+namespace ripsnav::planner_detail {
+
+template <int D>
+struct Candidate {
+  CandidateKey key;
+  FrontierKind kind;
+  Vec<D> p;
+};
+
+template <int D>
+struct Feasibility;  // its kept verdicts let a stream pass over known-blocked entries
+
+// One kind's candidates in key order: a sorted list, or a k-way merge of per-robot sorted lists
+// (vertex candidates: 44 per robot, so sorting all 440,000 at 10k robots cost more than the few
+// thousand a step examines).
+template <int D>
+class CandidateStream {
+ public:
+  explicit CandidateStream(const std::vector<Candidate<D>>& list) : list_(&list) {}
+  // With `skip_known`, entries whose kept verdict is an obstacle or an unmoved body are passed
+  // over without a heap visit (counted in skipped()): they would be rejected in their turn.
+  CandidateStream(const std::vector<std::vector<DegenerateFrontierCandidate<D>>>& lists,
+                  FrontierKind kind, const Feasibility<D>* skip_known = nullptr);
+  bool next(Candidate<D>& c);
+  // The robot and index in its list of the candidate next() gave (merged streams only).
+  bool merged() const { return lists_ != nullptr; }
+  int last_list() const { return last_list_; }
+  int last_index() const { return last_index_; }
+  int skipped() const { return skipped_; }
+
+ private:
+  struct Head {
+    CandidateKey key;
+    int list, index;
+  };
+  const std::vector<Candidate<D>>* list_ = nullptr;
+  std::size_t at_ = 0;
+  const std::vector<std::vector<DegenerateFrontierCandidate<D>>>* lists_ = nullptr;
+  FrontierKind kind_ = FrontierKind::Degenerate0;
+  std::vector<Head> heap_;
+  int last_list_ = -1, last_index_ = -1;
+  const Feasibility<D>* skip_ = nullptr;
+  int skipped_ = 0;
+  int first_open(int list, int from);  // first index >= from not skipped (size if none)
+};
+
+template <int D>
+struct Candidates {
+  // This step's fence candidates, sorted; nf: the number of fences.
+  void fence_candidates(const StepView<D>& s, const EdgeFacts<D>& facts,
+                        std::vector<Candidate<D>>& out, int& nf);
+  // k >= 1: fills out and streams it; k == 0: streams the per-robot vertex candidates, passing
+  // over kept's known-blocked ones with skip_known (kept's verdicts of regenerated lists reset).
+  CandidateStream<D> degenerate_candidates(const StepView<D>& s, const EdgeFacts<D>& facts, int k,
+                                           std::vector<Candidate<D>>& out, Feasibility<D>& kept,
+                                           bool skip_known);
+  void vertex_degenerate(const StepView<D>& s, const PointKeyFn<D>& key, double half,
+                         Feasibility<D>& kept);
+
+  std::vector<Fence<D>> prev_fences;  // this step's fences once fence_candidates ran
+  // Vertex degenerate candidates per robot, and the position and heuristic they were made for.
+  std::vector<std::vector<DegenerateFrontierCandidate<D>>> deg_cache;
+  std::vector<Vec<D>> deg_pos;
+  const GoalHeuristic<D>* deg_of = nullptr;
+};
+
+}  // namespace ripsnav::planner_detail

@@ -1,0 +1,174 @@
+#include "coordination/planner/edge_facts.hpp"
+
+#include <algorithm>
+
+namespace ripsnav::planner_detail {
+
+// Incremental edge facts. Only the robots on last step's path moved, so most edges keep their
+// line of sight, swept clearance and 2r body clearance. An edge's facts are reused when neither
+// endpoint moved and no moved robot (old or new centre) lies within kNearChanged * r of it: line
+// of sight depends only on bodies within r of the segment (exact rule in geometry/sensing.hpp),
+// the push rule only on bodies within 2r, swept clearance only on the endpoints. The nearness
+// test is plain double arithmetic with a whole r of slack, so it can only recompute too much.
+// Decisions are therefore identical to recomputing everything (tested).
+namespace {
+constexpr double kNearChanged = 3.0;
+constexpr std::uint8_t kLos = 1, kClear = 2, kPush = 4;
+
+template <int D>
+double segment_distance2(const Vec<D>& p, const Vec<D>& a, const Vec<D>& b) {
+  const Vec<D> e = b - a;
+  const double ee = e.squaredNorm();
+  double t = ee > 0 ? (p - a).dot(e) / ee : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  return (p - (a + t * e)).squaredNorm();
+}
+}  // namespace
+
+template <int D>
+void EdgeFacts<D>::detect_moves(std::span<const Vec<D>> pos) {
+  const std::size_t n = pos.size();
+  have_prev = prev_pos.size() == n && cx.num_vertices() == static_cast<int>(n);
+  moved_now.assign(n, have_prev ? 0 : 1);
+  changed_pts.clear();
+  num_moved = have_prev ? 0 : n;
+  if (!have_prev) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (pos[i] == prev_pos[i]) continue;
+    moved_now[i] = 1;
+    ++num_moved;
+    changed_pts.push_back(prev_pos[i]);
+    changed_pts.push_back(pos[i]);
+  }
+}
+
+template <int D>
+void EdgeFacts<D>::update_complex(const StepView<D>& s) {
+  // Incremental while few moved (a push moves one path); rebuilding is cheaper past that.
+  if (have_prev && num_moved * 8 < s.pos.size()) cx.update(s.pos, moved_now);
+  else cx.rebuild(s.pos, s.def.R);
+  mark_dirty();
+}
+
+// dirty: moved robots and their neighbours before and after the move (prev_edges / the new
+// complex). Everything about an edge or ridge with no dirty vertex is unchanged.
+template <int D>
+void EdgeFacts<D>::mark_dirty() {
+  dirty = moved_now;
+  if (!have_prev) return;
+  const auto spread = [&](const std::vector<std::array<int, 2>>& edges) {
+    for (const auto& e : edges) {
+      if (moved_now[static_cast<std::size_t>(e[0])]) dirty[static_cast<std::size_t>(e[1])] = 1;
+      if (moved_now[static_cast<std::size_t>(e[1])]) dirty[static_cast<std::size_t>(e[0])] = 1;
+    }
+  };
+  spread(prev_edges);
+  spread(cx.edges());
+}
+
+template <int D>
+void EdgeFacts<D>::classify_edges(const StepView<D>& s) {
+  const std::span<const Vec<D>> pos = s.pos;
+  const auto& edges = cx.edges();
+  const std::size_t m = edges.size();
+  const double near = kNearChanged * s.robot.radius;
+  // A changed point within near of a segment of length <= R is within R of an endpoint when
+  // near <= R * sqrt(3) / 2 (with slack here), so it is that endpoint's neighbour: edges with no
+  // dirty endpoint need no geometric test.
+  const bool dirty_filter = near < 0.8 * s.def.R;
+  changed.build(changed_pts, std::max(near, s.def.R));
+  // prev_index[e]: the same edge last step (both endpoints fixed), else -1.
+  prev_index.assign(m, -1);
+  std::size_t q = 0;
+  for (std::size_t e = 0; e < m && have_prev; ++e) {
+    const auto& ed = edges[e];
+    if (moved_now[static_cast<std::size_t>(ed[0])] || moved_now[static_cast<std::size_t>(ed[1])]) continue;
+    while (q < prev_edges.size() && prev_edges[q] < ed) ++q;
+    if (q < prev_edges.size() && prev_edges[q] == ed) prev_index[e] = static_cast<std::int64_t>(q);
+  }
+  // reuse[e]: 2 = every fact, 1 = swept clearance only, 0 = nothing.
+  reuse.assign(m, 0);
+  const double near2 = near * near;
+#pragma omp parallel for schedule(dynamic, 1024) if (m > kParallelEdges)
+  for (std::int64_t e = 0; e < static_cast<std::int64_t>(m); ++e) {
+    const std::size_t k = static_cast<std::size_t>(e);
+    if (prev_index[k] < 0) continue;
+    const int i = edges[k][0], j = edges[k][1];
+    if (dirty_filter && !dirty[static_cast<std::size_t>(i)] && !dirty[static_cast<std::size_t>(j)]) {
+      reuse[k] = 2;
+      continue;
+    }
+    const Vec<D>& a = pos[i];
+    const Vec<D>& b = pos[j];
+    const Vec<D> pad = Vec<D>::Constant(near);
+    bool close = false;
+    changed.for_each_in_box(a.cwiseMin(b) - pad, a.cwiseMax(b) + pad, [&](int c) {
+      if (!close && segment_distance2<D>(changed_pts[static_cast<std::size_t>(c)], a, b) <= near2) close = true;
+    });
+    reuse[k] = close ? 1 : 2;
+  }
+}
+
+template <int D>
+void EdgeFacts<D>::sense_edges(const StepView<D>& s, const PointGrid<D>& bodies) {
+  const std::span<const Vec<D>> pos = s.pos;
+  const auto& edges = cx.edges();
+  const std::size_t m = edges.size();
+  classify_edges(s);
+  flags.assign(m, 0);
+  todo.clear();
+  todo_edges.clear();
+  for (std::size_t e = 0; e < m; ++e) {
+    if (reuse[e] == 2) {
+      flags[e] = prev_flags[static_cast<std::size_t>(prev_index[e])];
+    } else {
+      todo.push_back(static_cast<std::int64_t>(e));
+      todo_edges.push_back(edges[e]);
+    }
+  }
+  s.env.sensing(pos, todo_edges, los);
+  const double r2 = 2 * s.robot.radius;
+  // Motion-clear (obstacles) and push-clear (2r from other bodies), per recomputed edge.
+#pragma omp parallel for schedule(dynamic, 64) if (todo.size() > kParallelChecks)
+  for (std::int64_t t = 0; t < static_cast<std::int64_t>(todo.size()); ++t) {
+    const std::size_t k = static_cast<std::size_t>(todo[static_cast<std::size_t>(t)]);
+    if (!los[static_cast<std::size_t>(t)]) continue;
+    const auto& ed = edges[k];
+    // Swept clearance was computed last step only if the edge had sight then (flags hold
+    // kClear only under kLos): an edge that regains sight needs it computed.
+    const std::uint8_t prev = reuse[k] == 1 ? prev_flags[static_cast<std::size_t>(prev_index[k])] : 0;
+    const bool clear = (prev & kLos) != 0 ? (prev & kClear) != 0
+                                          : s.env.swept_clear(pos[ed[0]], pos[ed[1]]);
+    std::uint8_t f = kLos;
+    if (clear) {
+      f |= kClear;
+      if (!bodies.segment_near_body(pos[ed[0]], pos[ed[1]], r2, true, ed[0], ed[1])) f |= kPush;
+    }
+    flags[k] = f;
+  }
+  sens_edges.clear();
+  motion_edges.clear();
+  push_edges.clear();
+  for (std::size_t e = 0; e < m; ++e) {
+    if (flags[e] & kLos) sens_edges.push_back(edges[e]);
+    if (flags[e] & kClear) motion_edges.push_back(edges[e]);
+    if (flags[e] & kPush) push_edges.push_back(edges[e]);
+  }
+  prev_pos.assign(pos.begin(), pos.end());
+  prev_edges.assign(edges.begin(), edges.end());
+  prev_flags.swap(flags);
+}
+
+template <int D>
+int EdgeFacts<D>::build_graphs(int n) {
+  sensing.assign(n, sens_edges);
+  motion.assign(n, motion_edges);
+  push.assign(n, push_edges);
+  articulation_points(sensing, is_cut);
+  return connected_components(motion, motion_label);
+}
+
+template struct EdgeFacts<2>;
+template struct EdgeFacts<3>;
+
+}  // namespace ripsnav::planner_detail

@@ -1,0 +1,55 @@
+// Phase 1 of a planning step: the Rips complex and its edges' facts (sight, swept clearance, push
+// clearance), reused from last step for edges that nothing moved near; from them the sensing,
+// motion-clear and push-clear graphs, the sensing graph's cut vertices and the motion components.
+#pragma once
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "coordination/planner/step_view.hpp"
+#include "geometry/point_grid.hpp"
+#include "topology/graph.hpp"
+#include "topology/rips.hpp"
+
+namespace ripsnav::planner_detail {
+
+template <int D>
+struct EdgeFacts {
+  // The robots that moved since last step (all of them without a last step).
+  void detect_moves(std::span<const Vec<D>> pos);
+  // The complex on pos (updated when few moved, else rebuilt), then mark_dirty().
+  void update_complex(const StepView<D>& s);
+  void mark_dirty();
+  // reuse[e] for every edge of the complex (needs detect_moves, update_complex).
+  void classify_edges(const StepView<D>& s);
+  // Every edge's facts, reused or recomputed (bodies: the robots at s.pos), and the edge lists;
+  // the step's edges and facts become last step's.
+  void sense_edges(const StepView<D>& s, const PointGrid<D>& bodies);
+  // The three graphs, cut vertices of the sensing graph, motion labels; returns the number of
+  // motion components.
+  int build_graphs(int n);
+
+  RipsComplex<D> cx;
+  std::vector<std::array<int, 2>> sens_edges, motion_edges, push_edges;
+  // push: motion-clear edges that also keep 2r from every other body at the current positions;
+  // trees from it rarely need a push rejected (tried first, then motion).
+  CsrGraph sensing, motion, push;
+  std::vector<std::uint8_t> is_cut;
+  std::vector<int> motion_label;
+  std::vector<int> labels;  // scratch for plan()'s component counts
+  std::vector<std::uint8_t> moved_now, dirty;
+  bool have_prev = false;
+  std::size_t num_moved = 0;
+
+  // Last step's edges and their facts (bit 0 sight, 1 swept-clear, 2 push-clear), reused for
+  // edges that nothing moved near (sense_edges()).
+  std::vector<Vec<D>> prev_pos, changed_pts;
+  std::vector<std::array<int, 2>> prev_edges, todo_edges;
+  std::vector<std::uint8_t> prev_flags, flags, reuse, los;
+  std::vector<std::int64_t> prev_index, todo;
+  PointGrid<D> changed;
+};
+
+}  // namespace ripsnav::planner_detail

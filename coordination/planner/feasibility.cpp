@@ -1,0 +1,88 @@
+#include "coordination/planner/feasibility.hpp"
+
+#include <algorithm>
+
+#include "geometry/predicates.hpp"
+
+namespace ripsnav::planner_detail {
+
+template <int D>
+void Feasibility<D>::note_moves(std::span<const std::uint8_t> moved_now, bool have_prev) {
+  ++plan_no;
+  if (!have_prev) {
+    last_moved.assign(moved_now.size(), plan_no);
+    return;
+  }
+  for (std::size_t i = 0; i < moved_now.size(); ++i)
+    if (moved_now[i]) last_moved[i] = plan_no;
+}
+
+template <int D>
+Reject Feasibility<D>::feasible(const StepView<D>& s, const CsrGraph& sensing,
+                                const Candidate<D>& c, std::vector<int>& viewers,
+                                Blocked* by) const {
+  const std::span<const Vec<D>> pos = s.pos;
+  const double r = s.robot.radius;
+  if (!s.env.body_fits(c.p)) return Reject::Obstacle;
+  if (const int k = bodies.closer_than(c.p, 2 * r); k >= 0) {
+    if (by) by->a = k;
+    return Reject::BodyOverlap;
+  }
+  // Theorem 1 needs the tree's edges to survive: no sensing segment may touch the new body.
+  // A segment of length <= R within r of p has an endpoint within R/2 + r of p: scan the sensing
+  // edges of the robots in that box (each edge may be seen from both ends; the answer is an "any").
+  bool cuts = false;
+  const Vec<D> m = Vec<D>::Constant(0.5 * s.def.R + r);
+  bodies.for_each_in_box(c.p - m, c.p + m, [&](int v) {
+    for (const int w : sensing.neighbors(v)) {
+      if (cuts) return;
+      if (surely_far_from_segment<D>(c.p, pos[v], pos[w], r)) continue;
+      if (compare_point_segment_distance<D>(c.p, pos[v], pos[w], r) != Sign::Positive) {
+        cuts = true;
+        if (by) {
+          by->a = v;
+          by->b = w;
+        }
+      }
+    }
+  });
+  if (cuts) return Reject::CutsSensingEdge;
+  viewers.clear();
+  for (const int v : c.key.simplex) {
+    if (v < 0) continue;
+    if (!s.env.swept_clear(pos[v], c.p)) continue;
+    if (bodies.segment_near_body(pos[v], c.p, r, false, v, -1)) continue;
+    viewers.push_back(v);
+  }
+  return viewers.empty() ? Reject::NotVisible : Reject::None;
+}
+
+// feasible() for a kept vertex candidate, reusing an earlier verdict while what decided it stands:
+// an obstacle always; a body while it has not moved; a sensing edge while neither end moved and
+// it is still an edge, once no body has come within 2r (that test comes first in feasible()).
+// The same Reject as feasible() every time.
+template <int D>
+Reject Feasibility<D>::feasible_vertex(const StepView<D>& s, const CsrGraph& sensing,
+                                       const Candidate<D>& c, int list, int index,
+                                       std::vector<int>& viewers) {
+  Blocked& m = deg_blocked[static_cast<std::size_t>(list)][static_cast<std::size_t>(index)];
+  if (known_blocked(list, index)) return m.reason;
+  if (m.reason == Reject::CutsSensingEdge && unmoved_since(m.a, m.made) && unmoved_since(m.b, m.made) &&
+      !bodies.any_closer_than(c.p, 2 * s.robot.radius)) {
+    const auto nb = sensing.neighbors(m.a);
+    if (std::binary_search(nb.begin(), nb.end(), m.b)) return m.reason;
+  }
+  Blocked by;
+  by.reason = feasible(s, sensing, c, viewers, &by);
+  by.made = plan_no;
+  m = by.reason == Reject::Obstacle || by.reason == Reject::BodyOverlap ||
+              by.reason == Reject::CutsSensingEdge
+          ? by
+          : Blocked{};
+  return by.reason;
+}
+
+template struct Feasibility<2>;
+template struct Feasibility<3>;
+
+}  // namespace ripsnav::planner_detail

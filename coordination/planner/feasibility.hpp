@@ -1,0 +1,57 @@
+// Phase 3 of a planning step: whether a candidate's node fits (obstacles, bodies, sensing
+// segments) and which robots of its simplex link to it; for the kept vertex candidates, the
+// verdicts of earlier steps, reused while what decided them stands.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "coordination/mission/step_plan.hpp"
+#include "coordination/planner/candidates.hpp"
+#include "coordination/planner/step_view.hpp"
+#include "geometry/point_grid.hpp"
+#include "topology/graph.hpp"
+
+namespace ripsnav::planner_detail {
+
+// Why a vertex candidate was infeasible, and what made it so: Obstacle (static), BodyOverlap
+// (body a), CutsSensingEdge (edge a-b). In a gathered band most of the 440,000 vertex
+// candidates are infeasible for a body or an edge that has not moved since.
+struct Blocked {
+  Reject reason = Reject::None;
+  int a = -1, b = -1;
+  std::uint32_t made = 0;  // plan number it was decided in
+};
+
+template <int D>
+struct Feasibility {
+  // A new plan number; the robots flagged in moved_now were last seen moved in it (all of them
+  // without a last step).
+  void note_moves(std::span<const std::uint8_t> moved_now, bool have_prev);
+  // The kept verdicts of vertex candidates: n robots' lists, none yet; robot v's list of size.
+  void forget_all(std::size_t n) { deg_blocked.assign(n, {}); }
+  void forget(std::size_t v, std::size_t size) { deg_blocked[v].assign(size, Blocked{}); }
+
+  bool unmoved_since(int v, std::uint32_t made) const {
+    return last_moved[static_cast<std::size_t>(v)] <= made;
+  }
+  // A kept verdict that stands without any test: an obstacle, or a body that has not moved.
+  bool known_blocked(int list, int index) const {
+    const Blocked& m = deg_blocked[static_cast<std::size_t>(list)][static_cast<std::size_t>(index)];
+    return m.reason == Reject::Obstacle || (m.reason == Reject::BodyOverlap && unmoved_since(m.a, m.made));
+  }
+
+  // bodies must hold s.pos; sensing is the step's sensing graph.
+  Reject feasible(const StepView<D>& s, const CsrGraph& sensing, const Candidate<D>& c,
+                  std::vector<int>& viewers, Blocked* by = nullptr) const;
+  Reject feasible_vertex(const StepView<D>& s, const CsrGraph& sensing, const Candidate<D>& c,
+                         int list, int index, std::vector<int>& viewers);
+
+  std::vector<std::vector<Blocked>> deg_blocked;  // per cached candidate (Candidates::deg_cache)
+  std::vector<std::uint32_t> last_moved;          // [robot] plan number it was last seen moved
+  std::uint32_t plan_no = 0;
+  PointGrid<D> bodies;  // the robots at this step's positions
+};
+
+}  // namespace ripsnav::planner_detail

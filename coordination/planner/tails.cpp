@@ -1,0 +1,193 @@
+#include "coordination/planner/tails.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "geometry/predicates.hpp"
+
+namespace ripsnav::planner_detail {
+
+template <int D>
+void Tails<D>::prepare(const StepView<D>& s, const EdgeFacts<D>& facts, int components) {
+  const std::span<const Vec<D>> pos = s.pos;
+  const int n = static_cast<int>(pos.size());
+  // Heuristic values change only for robots that moved (or when the heuristic changed).
+  const bool keep_h = facts.have_prev && hk.size() == static_cast<std::size_t>(n) && hk_of == &s.h;
+  hk.resize(static_cast<std::size_t>(n));
+  hk_of = &s.h;
+#pragma omp parallel for schedule(static) if (static_cast<std::size_t>(n) > kParallelEdges)
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (!keep_h || facts.moved_now[k]) hk[k] = s.h.value(pos[i]);
+  }
+  // Per motion-graph component, the largest heuristic value a tail could have (any robot for the
+  // naive rule, non-cut robots otherwise): a candidate whose viewers' components cannot beat it
+  // makes no progress, decided without a tree and without counting against the candidate cap.
+  comp_best.assign(static_cast<std::size_t>(components), -std::numeric_limits<double>::infinity());
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (s.def.tail == TailRule::Deepest && facts.is_cut[k]) continue;
+    double& b = comp_best[static_cast<std::size_t>(facts.motion_label[k])];
+    b = std::max(b, hk[k]);
+  }
+  push_label_ok = false;
+}
+
+template <int D>
+Reject Tails<D>::find_tail(const StepView<D>& s, const EdgeFacts<D>& facts,
+                           const PointGrid<D>& bodies, PushCheck<D>& push, const Candidate<D>& c,
+                           const std::vector<int>& viewers, bool bridging, StepPlan<D>& plan) {
+  const auto in = [&](const CsrGraph& g) {
+    return tail_in(g, s, facts, bodies, push, c, viewers, bridging, plan);
+  };
+  // A bridge needs a tree of the motion-clear graph: a leaf of a spanning tree is no cut vertex
+  // of it, so removing the tail cannot split what the node joins.
+  if (bridging) return in(facts.motion);
+  const Reject first = in(facts.push);
+  if (first == Reject::None || facts.push_edges.size() == facts.motion_edges.size()) return first;
+  const Reject second = in(facts.motion);
+  if (second == Reject::None) return second;
+  return first == Reject::PushBlocked || second == Reject::PushBlocked ? Reject::PushBlocked : second;
+}
+
+template <int D>
+Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFacts<D>& facts,
+                         const PointGrid<D>& bodies, PushCheck<D>& push, const Candidate<D>& c,
+                         const std::vector<int>& viewers, bool bridging, StepPlan<D>& plan) {
+  const std::span<const Vec<D>> pos = s.pos;
+  const PlannerDef& pdef = s.def;
+  const std::vector<std::uint8_t>& is_cut = facts.is_cut;
+  const int n = static_cast<int>(pos.size());
+  leaves.clear();
+  if (pdef.tail == TailRule::Naive || bridging) bfs_hop_tree(g, viewers, hk, tree);
+  if (pdef.tail == TailRule::Naive) {
+    // Thesis Fig. 4.4 counterexample: farthest robot from the goal, no cut-vertex test.
+    for (int i = 0; i < n; ++i)
+      if (tree.depth[static_cast<std::size_t>(i)] > 0) leaves.push_back(i);
+    std::sort(leaves.begin(), leaves.end(), [&](int a, int b) {
+      if (hk[a] != hk[b]) return hk[a] > hk[b];
+      return a < b;
+    });
+    if (leaves.size() > 1) leaves.erase(leaves.begin() + 1, leaves.end());
+  } else if (bridging) {
+    // No progress is possible; the push's cost h(node) - h(tail) is smallest for the leaf
+    // farthest from the goal.
+    for (int i = 0; i < n; ++i)
+      if (tree.is_leaf[static_cast<std::size_t>(i)]) leaves.push_back(i);
+    std::sort(leaves.begin(), leaves.end(), [&](int a, int b) {
+      if (hk[a] != hk[b]) return hk[a] > hk[b];
+      const int da = tree.depth[static_cast<std::size_t>(a)], db = tree.depth[static_cast<std::size_t>(b)];
+      if (da != db) return da > db;
+      return a < b;
+    });
+  } else {
+    // Only a non-cut robot farther from the goal than the node by eta can be the tail (the loop
+    // below skips the others), so the tree is grown only as far as those robots need. Robots of
+    // other components are never reached: wanting them would grow the whole tree.
+    if (&g == &facts.push && !push_label_ok) {
+      connected_components(facts.push, push_label);
+      push_label_ok = true;
+    }
+    const std::vector<int>& label = &g == &facts.push ? push_label : facts.motion_label;
+    const auto seen = [&](int i) {
+      for (const int v : viewers)
+        if (label[static_cast<std::size_t>(v)] == label[static_cast<std::size_t>(i)]) return true;
+      return false;
+    };
+    wanted.resize(static_cast<std::size_t>(n));
+    int num = 0;
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const bool tail = !is_cut[k] && hk[k] > c.key.key + pdef.eta && seen(i);
+      wanted[k] = tail ? 1 : 0;
+      num += tail;
+    }
+    if (num == 0) return Reject::NoProgress;
+    bfs_hop_tree_until(g, viewers, hk, wanted, num, tree);
+    for (const int i : tree.order)
+      if (wanted[static_cast<std::size_t>(i)] && tree.is_leaf[static_cast<std::size_t>(i)]) leaves.push_back(i);
+    std::sort(leaves.begin(), leaves.end(), [&](int a, int b) {
+      const int da = tree.depth[static_cast<std::size_t>(a)], db = tree.depth[static_cast<std::size_t>(b)];
+      if (da != db) return da > db;
+      if (hk[a] != hk[b]) return hk[a] > hk[b];
+      return a < b;
+    });
+  }
+  const double hf = c.key.key;
+  bool any_progress = false;
+  int tried = 0;
+  std::vector<int> path;
+  for (const int leaf : leaves) {
+    if (!bridging && !(hk[static_cast<std::size_t>(leaf)] > hf + pdef.eta)) continue;
+    if (pdef.tail == TailRule::Deepest && is_cut[static_cast<std::size_t>(leaf)]) continue;
+    any_progress = true;
+    if (++tried > pdef.max_leaves) break;
+    path.clear();
+    for (int u = leaf; u >= 0; u = tree.parent[static_cast<std::size_t>(u)]) path.push_back(u);
+    // A one-robot path empties the head's position: the node must keep a link to the team.
+    if (path.size() == 1 && !anchored(s, bodies, c.p, leaf, viewers)) continue;
+    if (!push.push_clear(s, bodies, path, c.p, plan.moves)) continue;
+    plan.status = PlanStatus::Moved;
+    plan.kind = c.kind;
+    plan.key = c.key;
+    plan.frontier = c.p;
+    plan.simplex.clear();
+    for (const int v : c.key.simplex)
+      if (v >= 0) plan.simplex.push_back(v);
+    plan.viewers = viewers;
+    plan.tail = leaf;
+    plan.bridge = bridging;
+    plan.path = path;
+    return Reject::None;
+  }
+  return any_progress ? Reject::PushBlocked : Reject::NoProgress;
+}
+
+template <int D>
+bool Tails<D>::spans_components(const EdgeFacts<D>& facts, const std::vector<int>& viewers) {
+  const std::vector<int>& label = facts.motion_label;
+  for (const int v : viewers)
+    if (label[static_cast<std::size_t>(v)] != label[static_cast<std::size_t>(viewers.front())])
+      return true;
+  return false;
+}
+
+template <int D>
+bool Tails<D>::may_progress(const PlannerDef& def, const EdgeFacts<D>& facts, const Candidate<D>& c,
+                            const std::vector<int>& viewers) const {
+  for (const int v : viewers)
+    if (comp_best[static_cast<std::size_t>(facts.motion_label[static_cast<std::size_t>(v)])] >
+        c.key.key + def.eta)
+      return true;
+  return false;
+}
+
+// After `leaving` (the head, alone on its path) moves to p, p still needs a communication and
+// sensing link to the team: another viewer (feasible() checked its sight line), or a robot
+// within R - r whose sight line to p meets no obstacle and no body other than its two ends.
+// R - r, not R: every body within r of that sight line is then within R of the anchor, so the
+// anchor decides it alone from the robots it hears (the decentralized runtime does exactly that).
+// Without this a robot whose only motion-clear tree is itself (its sensing links graze obstacles) could
+// walk out of range: a stress mission did exactly that (thesis-sparse, map seed 7, 200 robots).
+template <int D>
+bool Tails<D>::anchored(const StepView<D>& s, const PointGrid<D>& bodies, const Vec<D>& p,
+                        int leaving, const std::vector<int>& viewers) {
+  const std::span<const Vec<D>> pos = s.pos;
+  for (const int v : viewers)
+    if (v != leaving) return true;
+  bool found = false;
+  const double reach = s.def.R - s.robot.radius;
+  const Vec<D> m = Vec<D>::Constant(s.def.R);
+  bodies.for_each_in_box(p - m, p + m, [&](int w) {
+    if (found || w == leaving || !within<D>(p, pos[w], reach)) return;
+    if (!s.env.sight_clear(p, pos[w])) return;
+    if (bodies.segment_near_body(p, pos[w], s.robot.radius, false, w, leaving)) return;
+    found = true;
+  });
+  return found;
+}
+
+template struct Tails<2>;
+template struct Tails<3>;
+
+}  // namespace ripsnav::planner_detail

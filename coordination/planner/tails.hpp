@@ -1,0 +1,47 @@
+// Phase 4 of a planning step: for a feasible candidate, the BFS hop tree of the push-clear (then
+// motion-clear) graph from its viewers and the first qualifying leaf whose push is clear, as the
+// tail; the per-step heuristic values and the per-component bound that skips hopeless candidates.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "coordination/mission/step_plan.hpp"
+#include "coordination/planner/candidates.hpp"
+#include "coordination/planner/edge_facts.hpp"
+#include "coordination/planner/push.hpp"
+#include "coordination/planner/step_view.hpp"
+#include "geometry/point_grid.hpp"
+#include "topology/graph.hpp"
+
+namespace ripsnav::planner_detail {
+
+template <int D>
+struct Tails {
+  // hk and comp_best for this step (after facts.build_graphs, which found `components`).
+  void prepare(const StepView<D>& s, const EdgeFacts<D>& facts, int components);
+  // On success fills plan's move fields and returns None. bridging: the bridge pass of plan(),
+  // no progress test, motion-clear trees only. bodies: the robots at s.pos.
+  Reject find_tail(const StepView<D>& s, const EdgeFacts<D>& facts, const PointGrid<D>& bodies,
+                   PushCheck<D>& push, const Candidate<D>& c, const std::vector<int>& viewers,
+                   bool bridging, StepPlan<D>& plan);
+  // find_tail() on one graph (facts.push or facts.motion).
+  Reject tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFacts<D>& facts,
+                 const PointGrid<D>& bodies, PushCheck<D>& push, const Candidate<D>& c,
+                 const std::vector<int>& viewers, bool bridging, StepPlan<D>& plan);
+  static bool anchored(const StepView<D>& s, const PointGrid<D>& bodies, const Vec<D>& p,
+                       int leaving, const std::vector<int>& viewers);
+  bool may_progress(const PlannerDef& def, const EdgeFacts<D>& facts, const Candidate<D>& c,
+                    const std::vector<int>& viewers) const;
+  static bool spans_components(const EdgeFacts<D>& facts, const std::vector<int>& viewers);
+
+  std::vector<double> hk;                   // [robot] heuristic value
+  const GoalHeuristic<D>* hk_of = nullptr;  // the heuristic hk was computed with
+  std::vector<double> comp_best;  // per motion component: best possible tail heuristic
+  HopTree tree;
+  std::vector<std::uint8_t> wanted;  // possible tails of the candidate being searched
+  std::vector<int> push_label;       // components of facts.push, computed once a step needs them
+  bool push_label_ok = false;
+  std::vector<int> leaves;
+};
+
+}  // namespace ripsnav::planner_detail

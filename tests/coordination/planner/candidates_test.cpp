@@ -1,0 +1,124 @@
+#include "coordination/planner/candidates.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "coordination/planner/feasibility.hpp"
+#include "geometry/rng.hpp"
+
+namespace ripsnav::planner_detail {
+namespace {
+
+using Lists = std::vector<std::vector<DegenerateFrontierCandidate<2>>>;
+
+// Per-robot sorted lists with many equal doubles (a lattice), so the merge must break ties on
+// the rest of the key as the sort does.
+Lists random_lists(std::uint64_t seed, int robots) {
+  Rng rng(seed);
+  Lists lists(static_cast<std::size_t>(robots));
+  for (int v = 0; v < robots; ++v) {
+    auto& l = lists[static_cast<std::size_t>(v)];
+    const int count = static_cast<int>(rng.below(12));  // some lists empty
+    for (int s = 0; s < count; ++s) {
+      DegenerateFrontierCandidate<2> dc;
+      dc.key.key = static_cast<double>(rng.below(6));
+      dc.key.kind = 2;
+      dc.key.simplex = {v, -1, -1};
+      dc.key.sample = static_cast<int>(rng.below(400));
+      dc.p = Vec<2>(v, s);
+      l.push_back(dc);
+    }
+    std::sort(l.begin(), l.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
+    // Equal keys cannot be ordered by the stream; the generator keeps the key total.
+    const auto same = [](const auto& a, const auto& b) { return a.key == b.key; };
+    l.erase(std::unique(l.begin(), l.end(), same), l.end());
+  }
+  return lists;
+}
+
+// The keys the stream gives; each candidate must be the entry last_list()/last_index() name.
+std::vector<CandidateKey> drain(CandidateStream<2> s, const Lists& lists) {
+  std::vector<CandidateKey> out;
+  for (Candidate<2> c; s.next(c);) {
+    const auto& l = lists[static_cast<std::size_t>(s.last_list())];
+    const auto& dc = l[static_cast<std::size_t>(s.last_index())];
+    EXPECT_EQ(dc.key, c.key);
+    EXPECT_EQ(dc.p, c.p);
+    EXPECT_EQ(c.kind, FrontierKind::Degenerate0);
+    out.push_back(c.key);
+  }
+  return out;
+}
+
+TEST(PlannerCandidateStream, MergeEqualsSortedConcatenation) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    SCOPED_TRACE(seed);
+    const Lists lists = random_lists(seed, 30);
+    std::vector<CandidateKey> all;
+    for (const auto& l : lists)
+      for (const auto& dc : l) all.push_back(dc.key);
+    std::sort(all.begin(), all.end());
+    const CandidateStream<2> s(lists, FrontierKind::Degenerate0);
+    EXPECT_TRUE(s.merged());
+    EXPECT_EQ(drain(s, lists), all);
+  }
+}
+
+TEST(PlannerCandidateStream, SortedListIsStreamedAsIs) {
+  std::vector<Candidate<2>> list(3);
+  for (int k = 0; k < 3; ++k) list[static_cast<std::size_t>(k)].key.key = k;
+  CandidateStream<2> s(list);
+  EXPECT_FALSE(s.merged());
+  Candidate<2> c;
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_TRUE(s.next(c));
+    EXPECT_EQ(c.key.key, k);
+  }
+  EXPECT_FALSE(s.next(c));
+}
+
+// Known-blocked entries (an obstacle, or a body unmoved since the verdict) are passed over and
+// counted; a body that moved since, or a sensing edge, keeps its entry in the stream.
+TEST(PlannerCandidateStream, SkipsKnownBlockedEntries) {
+  const Lists lists = random_lists(7, 30);
+  Feasibility<2> kept;
+  kept.note_moves(std::vector<std::uint8_t>(30, 1), false);  // plan 1: everyone placed
+  kept.forget_all(lists.size());
+  for (std::size_t v = 0; v < lists.size(); ++v) kept.forget(v, lists[v].size());
+  kept.note_moves(std::vector<std::uint8_t>(30, 0), true);  // plan 2: nobody moved
+  std::vector<std::uint8_t> moved(30, 0);
+  moved[5] = 1;
+  Rng rng(99);
+  std::vector<CandidateKey> open;
+  int blocked = 0;
+  for (std::size_t v = 0; v < lists.size(); ++v) {
+    for (std::size_t i = 0; i < lists[v].size(); ++i) {
+      Blocked& b = kept.deg_blocked[v][i];
+      const auto pick = rng.below(5);
+      if (pick == 0) b = {Reject::Obstacle, -1, -1, 2};
+      if (pick == 1) b = {Reject::BodyOverlap, 4, -1, 2};      // robot 4 never moves
+      if (pick == 2) b = {Reject::BodyOverlap, 5, -1, 2};      // robot 5 moves in plan 3
+      if (pick == 3) b = {Reject::CutsSensingEdge, 1, 2, 2};   // needs a test, never skipped
+      if (pick <= 1) ++blocked;
+      else open.push_back(lists[v][i].key);
+    }
+  }
+  kept.note_moves(moved, true);  // plan 3: robot 5 moved
+  std::sort(open.begin(), open.end());
+  CandidateStream<2> s(lists, FrontierKind::Degenerate0, &kept);
+  std::vector<CandidateKey> got;
+  for (Candidate<2> c; s.next(c);) {
+    EXPECT_FALSE(kept.known_blocked(s.last_list(), s.last_index()));
+    got.push_back(c.key);
+  }
+  EXPECT_EQ(got, open);
+  EXPECT_EQ(s.skipped(), blocked);
+  EXPECT_GT(blocked, 0);
+  // Without a verdict table nothing is skipped.
+  EXPECT_EQ(drain(CandidateStream<2>(lists, FrontierKind::Degenerate0), lists).size(),
+            open.size() + static_cast<std::size_t>(blocked));
+}
+
+}  // namespace
+}  // namespace ripsnav::planner_detail

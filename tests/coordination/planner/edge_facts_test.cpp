@@ -1,0 +1,93 @@
+#include "coordination/planner/edge_facts.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "tests/coordination/test_env.hpp"
+
+namespace ripsnav::planner_detail {
+namespace {
+
+// r = 1 (so an edge is retested within 3 of a moved robot), R = 10.
+struct Scene {
+  PlannerDef def;
+  RobotDef robot{1.0, 1.0};
+  test::FreeBox<2> env{60, 1.0};
+  std::unique_ptr<GoalHeuristic<2>> h = make_euclidean<2>(Vec<2>(0, 100));
+  PointGrid<2> bodies;
+  // One step of phase 1 on pos.
+  void sense(EdgeFacts<2>& f, const std::vector<Vec<2>>& pos) {
+    const StepView<2> s{def, robot, env, *h, pos};
+    f.detect_moves(pos);
+    f.update_complex(s);
+    bodies.build(pos, def.R);
+    f.sense_edges(s, bodies);
+    f.build_graphs(static_cast<int>(pos.size()));
+  }
+};
+
+int reuse_of(const EdgeFacts<2>& f, std::array<int, 2> e) {
+  const auto& edges = f.cx.edges();
+  const auto it = std::find(edges.begin(), edges.end(), e);
+  EXPECT_NE(it, edges.end());
+  return it == edges.end() ? -1 : f.reuse[static_cast<std::size_t>(it - edges.begin())];
+}
+
+// Robots 0-3 on a line 6 apart, 4-5 far away; robot 3 moves from (18,0) to (14,1), joining 1.
+TEST(PlannerEdgeFacts, ReusesFactsOfEdgesNothingMovedNear) {
+  Scene sc;
+  std::vector<Vec<2>> pos{Vec<2>(0, 0),  Vec<2>(6, 0),  Vec<2>(12, 0),
+                          Vec<2>(18, 0), Vec<2>(40, 0), Vec<2>(46, 0)};
+  EdgeFacts<2> f;
+  sc.sense(f, pos);
+  EXPECT_FALSE(f.have_prev);
+  EXPECT_EQ(f.num_moved, pos.size());
+  EXPECT_TRUE(std::all_of(f.reuse.begin(), f.reuse.end(), [](auto r) { return r == 0; }));
+  pos[3] = Vec<2>(14, 1);
+  sc.sense(f, pos);
+  EXPECT_TRUE(f.have_prev);
+  EXPECT_EQ(f.num_moved, 1u);
+  EXPECT_EQ(f.moved_now, (std::vector<std::uint8_t>{0, 0, 0, 1, 0, 0}));
+  // Neighbours of 3 before (2) and after (1, 2).
+  EXPECT_EQ(f.dirty, (std::vector<std::uint8_t>{0, 1, 1, 1, 0, 0}));
+  EXPECT_EQ(reuse_of(f, {0, 1}), 2);  // dirty end, but 8 or more from (18,0) and (14,1)
+  EXPECT_EQ(reuse_of(f, {1, 2}), 1);  // (14,1) is 2.2 from it: swept clearance only
+  EXPECT_EQ(reuse_of(f, {1, 3}), 0);  // a moved end
+  EXPECT_EQ(reuse_of(f, {2, 3}), 0);
+  EXPECT_EQ(reuse_of(f, {4, 5}), 2);  // no dirty end
+  // The same graphs as a first step on these positions.
+  EdgeFacts<2> fresh;
+  sc.sense(fresh, pos);
+  EXPECT_EQ(f.sens_edges, fresh.sens_edges);
+  EXPECT_EQ(f.motion_edges, fresh.motion_edges);
+  EXPECT_EQ(f.push_edges, fresh.push_edges);
+}
+
+// Sight, swept clearance and push clearance per edge: a body on segment 0-2 blocks its sight; a
+// body 1.5 from segment 3-4 leaves it motion-clear but not push-clear; the box wall (x = 60)
+// makes a swept edge to a robot near it fail.
+TEST(PlannerEdgeFacts, EdgeListsFollowTheFacts) {
+  Scene sc;
+  const std::vector<Vec<2>> pos{Vec<2>(0, 0), Vec<2>(4, 0), Vec<2>(8, 0),
+                                Vec<2>(30, 0), Vec<2>(38, 0), Vec<2>(34, 1.5),
+                                Vec<2>(52, 0), Vec<2>(59.5, 0)};
+  EdgeFacts<2> f;
+  sc.sense(f, pos);
+  const auto has = [](const std::vector<std::array<int, 2>>& l, std::array<int, 2> e) {
+    return std::find(l.begin(), l.end(), e) != l.end();
+  };
+  EXPECT_TRUE(has(f.cx.edges(), {0, 2}));
+  EXPECT_FALSE(has(f.sens_edges, {0, 2}));
+  EXPECT_TRUE(has(f.push_edges, {0, 1}));
+  EXPECT_TRUE(has(f.motion_edges, {3, 4}));
+  EXPECT_FALSE(has(f.push_edges, {3, 4}));
+  EXPECT_TRUE(has(f.sens_edges, {6, 7}));
+  EXPECT_FALSE(has(f.motion_edges, {6, 7}));
+  // Robot 7's only motion link fails: its own motion component.
+  EXPECT_NE(f.motion_label[6], f.motion_label[7]);
+  EXPECT_EQ(f.motion_label[3], f.motion_label[4]);
+}
+
+}  // namespace
+}  // namespace ripsnav::planner_detail

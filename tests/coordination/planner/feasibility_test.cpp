@@ -1,0 +1,122 @@
+#include "coordination/planner/feasibility.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "tests/coordination/test_env.hpp"
+
+namespace ripsnav::planner_detail {
+namespace {
+
+// Robots 0 (0,0), 1 (6,0), 2 (0,3) in an open box, r = 1, R = 10; sensing edges 0-1 and 0-2.
+struct Scene {
+  PlannerDef def;
+  RobotDef robot{1.0, 1.0};
+  test::FreeBox<2> env{50, 1.0};
+  std::unique_ptr<GoalHeuristic<2>> h = make_euclidean<2>(Vec<2>(0, 100));
+  std::vector<Vec<2>> pos{Vec<2>(0, 0), Vec<2>(6, 0), Vec<2>(0, 3)};
+  std::vector<std::array<int, 2>> edges{{0, 1}, {0, 2}};
+  CsrGraph sensing = CsrGraph::from_edges(3, edges);
+  Feasibility<2> kept;
+  Scene() {
+    kept.note_moves(std::vector<std::uint8_t>(3, 1), false);
+    kept.bodies.build(pos, def.R);
+  }
+  StepView<2> view() { return {def, robot, env, *h, pos}; }
+  // Robot k's position changes; flagged: the next plan number sees it moved.
+  void move(int k, const Vec<2>& to, bool flagged) {
+    pos[static_cast<std::size_t>(k)] = to;
+    std::vector<std::uint8_t> moved(3, 0);
+    moved[static_cast<std::size_t>(k)] = flagged ? 1 : 0;
+    kept.note_moves(moved, true);
+    kept.bodies.build(pos, def.R);
+  }
+};
+
+Candidate<2> at(const Vec<2>& p, std::array<int, 3> simplex) {
+  Candidate<2> c{};
+  c.kind = FrontierKind::Degenerate0;
+  c.p = p;
+  c.key.simplex = simplex;
+  return c;
+}
+
+TEST(PlannerFeasibility, EachRejectWithWhatDecidedIt) {
+  Scene s;
+  std::vector<int> viewers;
+  Blocked by;
+  EXPECT_EQ(s.kept.feasible(s.view(), s.sensing, at(Vec<2>(60, 0), {0, -1, -1}), viewers, &by),
+            Reject::Obstacle);
+  by = {};
+  EXPECT_EQ(s.kept.feasible(s.view(), s.sensing, at(Vec<2>(7, 1), {1, -1, -1}), viewers, &by),
+            Reject::BodyOverlap);
+  EXPECT_EQ(by.a, 1);
+  by = {};
+  // 0.5 from segment 0-1, more than 2r from every body.
+  EXPECT_EQ(s.kept.feasible(s.view(), s.sensing, at(Vec<2>(3, -0.5), {0, -1, -1}), viewers, &by),
+            Reject::CutsSensingEdge);
+  EXPECT_EQ(std::min(by.a, by.b), 0);
+  EXPECT_EQ(std::max(by.a, by.b), 1);
+  // Robot 2 sits on the line from robot 0 to the node.
+  EXPECT_EQ(s.kept.feasible(s.view(), s.sensing, at(Vec<2>(0, 6), {0, -1, -1}), viewers),
+            Reject::NotVisible);
+  EXPECT_EQ(s.kept.feasible(s.view(), s.sensing, at(Vec<2>(3, 5), {0, 1, -1}), viewers),
+            Reject::None);
+  EXPECT_EQ(viewers, (std::vector<int>{0, 1}));
+}
+
+TEST(PlannerFeasibility, KeptBodyVerdictStandsUntilTheBodyMoves) {
+  Scene s;
+  s.kept.forget_all(1);
+  s.kept.forget(0, 1);
+  const Candidate<2> c = at(Vec<2>(7, 1), {1, -1, -1});
+  std::vector<int> viewers;
+  EXPECT_FALSE(s.kept.known_blocked(0, 0));
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::BodyOverlap);
+  EXPECT_TRUE(s.kept.known_blocked(0, 0));
+  // Robot 1 leaves unflagged: the kept verdict is reused, not recomputed.
+  const CsrGraph only_02 = CsrGraph::from_edges(3, std::vector<std::array<int, 2>>{{0, 2}});
+  s.move(1, Vec<2>(20, 0), false);
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), only_02, c, 0, 0, viewers), Reject::BodyOverlap);
+  // Flagged as moved: recomputed, and the node is fine now.
+  s.move(1, Vec<2>(20, 0), true);
+  EXPECT_FALSE(s.kept.known_blocked(0, 0));
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), only_02, c, 0, 0, viewers), Reject::None);
+  EXPECT_EQ(viewers, (std::vector<int>{1}));
+  EXPECT_EQ(s.kept.deg_blocked[0][0].reason, Reject::None);
+}
+
+TEST(PlannerFeasibility, KeptEdgeVerdictNeedsUnmovedEndsAndTheEdge) {
+  Scene s;
+  s.kept.forget_all(1);
+  s.kept.forget(0, 1);
+  const Candidate<2> c = at(Vec<2>(3, -0.5), {0, -1, -1});
+  std::vector<int> viewers;
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::CutsSensingEdge);
+  EXPECT_FALSE(s.kept.known_blocked(0, 0));  // an edge verdict always needs a look
+  // Robot 1 leaves unflagged and 0-1 is still a sensing edge: the verdict is reused (a fresh test
+  // on these positions finds the node fine).
+  s.move(1, Vec<2>(6, 10), false);
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::CutsSensingEdge);
+  EXPECT_EQ(s.kept.feasible(s.view(), s.sensing, c, viewers), Reject::None);
+  // No longer a sensing edge: recomputed.
+  const CsrGraph only_02 = CsrGraph::from_edges(3, std::vector<std::array<int, 2>>{{0, 2}});
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), only_02, c, 0, 0, viewers), Reject::None);
+  EXPECT_EQ(viewers, (std::vector<int>{0}));
+}
+
+TEST(PlannerFeasibility, KeptEdgeVerdictYieldsToACloseBody) {
+  Scene s;
+  s.kept.forget_all(1);
+  s.kept.forget(0, 1);
+  const Candidate<2> c = at(Vec<2>(3, -0.5), {0, -1, -1});
+  std::vector<int> viewers;
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::CutsSensingEdge);
+  s.move(2, Vec<2>(3, -2), true);  // within 2r of the node; the edge's ends did not move
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::BodyOverlap);
+  EXPECT_EQ(s.kept.deg_blocked[0][0].a, 2);
+}
+
+}  // namespace
+}  // namespace ripsnav::planner_detail

@@ -1,0 +1,91 @@
+#include "coordination/planner/tails.hpp"
+
+#include <gtest/gtest.h>
+
+#include "tests/coordination/test_env.hpp"
+
+namespace ripsnav::planner_detail {
+namespace {
+
+// A chain 0 (0,0) - 1 (0,6) - 2 (0,12) heading for (0,100), r = 1, R = 10: robot 1 is its only
+// cut vertex. The phases before the tail search run on it as in a planning step.
+struct Chain {
+  PlannerDef def;
+  RobotDef robot{1.0, 1.0};
+  test::FreeBox<2> env{50, 1.0};
+  std::unique_ptr<GoalHeuristic<2>> h = make_euclidean<2>(Vec<2>(0, 100));
+  std::vector<Vec<2>> pos{Vec<2>(0, 0), Vec<2>(0, 6), Vec<2>(0, 12)};
+  EdgeFacts<2> facts;
+  PointGrid<2> bodies;
+  PushCheck<2> push;
+  Tails<2> tails;
+  Chain() {
+    const StepView<2> s = view();
+    facts.detect_moves(pos);
+    facts.update_complex(s);
+    bodies.build(pos, def.R);
+    facts.sense_edges(s, bodies);
+    tails.prepare(s, facts, facts.build_graphs(3));
+    push.reset(3);
+  }
+  StepView<2> view() { return {def, robot, env, *h, pos}; }
+};
+
+Candidate<2> ahead(double key) {
+  Candidate<2> c{};
+  c.kind = FrontierKind::Fence;
+  c.p = Vec<2>(0, 18);
+  c.key.key = key;
+  c.key.simplex = {2, -1, -1};
+  return c;
+}
+
+TEST(PlannerTails, PrepareKeepsHeuristicAndBestNonCutTail) {
+  Chain t;
+  EXPECT_EQ(t.facts.is_cut, (std::vector<std::uint8_t>{0, 1, 0}));
+  EXPECT_EQ(t.tails.hk, (std::vector<double>{100, 94, 88}));
+  EXPECT_EQ(t.tails.comp_best, (std::vector<double>{100}));
+  EXPECT_TRUE(t.tails.may_progress(t.def, t.facts, ahead(82), {2}));
+  EXPECT_FALSE(t.tails.may_progress(t.def, t.facts, ahead(100), {2}));
+}
+
+TEST(PlannerTails, DeepestNonCutLeafIsPushedHeadFirst) {
+  Chain t;
+  StepPlan<2> plan;
+  const Candidate<2> c = ahead(82);
+  ASSERT_EQ(t.tails.find_tail(t.view(), t.facts, t.bodies, t.push, c, {2}, false, plan),
+            Reject::None);
+  EXPECT_EQ(plan.status, PlanStatus::Moved);
+  EXPECT_EQ(plan.tail, 0);
+  EXPECT_EQ(plan.path, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(plan.simplex, (std::vector<int>{2}));
+  ASSERT_EQ(plan.moves.size(), 3u);
+  EXPECT_EQ(plan.moves[0].to, Vec<2>(0, 18));
+  EXPECT_EQ(plan.moves[2].to, Vec<2>(0, 6));
+  // No robot is farther from the goal than the node.
+  StepPlan<2> none;
+  EXPECT_EQ(t.tails.find_tail(t.view(), t.facts, t.bodies, t.push, ahead(150), {2}, false, none),
+            Reject::NoProgress);
+  EXPECT_EQ(none.status, PlanStatus::FixedPoint);
+}
+
+TEST(PlannerTails, SpansComponentsReadsMotionLabels) {
+  EdgeFacts<2> facts;
+  facts.motion_label = {0, 0, 1};
+  EXPECT_FALSE(Tails<2>::spans_components(facts, {0, 1}));
+  EXPECT_TRUE(Tails<2>::spans_components(facts, {0, 2}));
+}
+
+// A head leaving alone needs another viewer or a robot within R - r (not R) of the node.
+TEST(PlannerTails, AnchoredNeedsALinkWithinRMinusR) {
+  Chain t;
+  const StepView<2> s = t.view();
+  EXPECT_TRUE(Tails<2>::anchored(s, t.bodies, Vec<2>(0, 18), 2, {2, 1}));
+  EXPECT_FALSE(Tails<2>::anchored(s, t.bodies, Vec<2>(0, 18), 2, {2}));
+  // Robot 1 at 8.5 / 9.5 of the node; the sight line passes the leaving robot's place.
+  EXPECT_TRUE(Tails<2>::anchored(s, t.bodies, Vec<2>(0, 14.5), 2, {2}));
+  EXPECT_FALSE(Tails<2>::anchored(s, t.bodies, Vec<2>(0, 15.5), 2, {2}));
+}
+
+}  // namespace
+}  // namespace ripsnav::planner_detail
