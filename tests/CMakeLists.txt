@@ -30,6 +30,7 @@ ripsnav_module_tests(coordination/decentralized ripsnav::decentralized ripsnav::
 ripsnav_module_tests(coordination/modes ripsnav::modes)
 if(TARGET ripsnav AND TARGET modes_tests)
   add_dependencies(modes_tests ripsnav)
+  target_compile_definitions(modes_tests PRIVATE RIPSNAV_HAVE_BINARY=1)
 endif()
 # Cyclone DDS transport: tests plus the peer process they spawn. Every test has its own DDS
 # domain and a TIMEOUT, so a missing peer fails the test instead of hanging ctest.

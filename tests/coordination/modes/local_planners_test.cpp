@@ -51,6 +51,9 @@ class LocalPlanners : public ::testing::Test {
 };
 
 TEST_F(LocalPlanners, SessionEqualsRipsnavRun) {
+#ifndef RIPSNAV_HAVE_BINARY
+  GTEST_SKIP() << "needs the ripsnav executable (the sanitizer pass builds libraries and unit tests only)";
+#endif
   for (const char* mode : {"centralized", "decentralized"}) {
     SCOPED_TRACE(mode);
     const fs::path cli = dir_ / (std::string("cli-") + mode), api = dir_ / (std::string("api-") + mode);
