@@ -198,16 +198,23 @@ void draw_figure(const std::string& summary_csv, const std::string& png) {
                  png.c_str());
 }
 
-int run_fig62(const Fig62Options& opt) {
-  check_mode(opt.mode);
-  const auto flags = net_flags(opt.net, opt.mode == "decentralized");
+// The grid of missions, and those still to run (all, unless --resume found some in results.csv);
+// writes each mission's scenario.
+struct Fig62Plan {
+  std::vector<std::string> maps;
+  std::vector<std::int64_t> counts;
+  std::vector<Mission> grid, todo;
+};
+
+Fig62Plan plan_fig62(const Fig62Options& opt, const fs::path& dir, const std::string& results_path) {
   check_range("--trials", opt.trials, 1, 100000);
   check_range("--jobs", opt.jobs, 1, 256);
   check_range("--max-steps", opt.max_steps, 1, kMaxScenarioSteps);
-  const auto counts = parse_int_list("--robots", opt.robots, 1, kMaxScenarioRobots);
-  const auto maps = parse_name_list("--maps", opt.maps);
+  Fig62Plan plan;
+  plan.counts = parse_int_list("--robots", opt.robots, 1, kMaxScenarioRobots);
+  plan.maps = parse_name_list("--maps", opt.maps);
   std::map<std::string, int> dim_of;
-  for (const auto& m : maps) {
+  for (const auto& m : plan.maps) {
     const auto info = find_builtin(m);
     if (!info) {
       std::vector<std::string> names;
@@ -219,8 +226,6 @@ int run_fig62(const Fig62Options& opt) {
     dim_of[m] = info->dim;
   }
 
-  const fs::path dir(opt.out);
-  const std::string results_path = (dir / "results.csv").string();
   fs::create_directories(dir / "runs");
   std::set<std::string> done;
   if (opt.resume) {
@@ -230,17 +235,23 @@ int run_fig62(const Fig62Options& opt) {
       for (const auto& row : old->rows) done.insert(row_key(row));
     }
   }
-  std::vector<Mission> grid, todo;
-  for (const auto& m : maps)
-    for (const auto n : counts)
-      for (std::int64_t t = 1; t <= opt.trials; ++t) grid.push_back({m, n, t, opt.mode});
-  for (const auto& m : grid) {
+  for (const auto& m : plan.maps)
+    for (const auto n : plan.counts)
+      for (std::int64_t t = 1; t <= opt.trials; ++t) plan.grid.push_back({m, n, t, opt.mode});
+  for (const auto& m : plan.grid) {
     if (done.count(m.key())) continue;
     write_scenario((dir / "runs" / (m.key() + ".yaml")).string(),
                    fig_scenario(m, dim_of[m.map], opt.heuristic, opt.max_steps));
-    todo.push_back(m);
+    plan.todo.push_back(m);
   }
+  return plan;
+}
 
+// Runs the missions to do as child processes, --jobs at a time, appending their rows to
+// results.csv; false when interrupted.
+bool run_fig62_missions(const Fig62Options& opt, const std::vector<std::string>& flags,
+                        const fs::path& dir, const std::string& results_path,
+                        const std::vector<Mission>& todo, std::vector<std::string>& failures) {
   // Fresh results unless resuming; rows are appended as missions end.
   const bool fresh = !opt.resume || !fs::exists(results_path);
   std::FILE* results = std::fopen(results_path.c_str(), fresh ? "w" : "a");
@@ -252,7 +263,6 @@ int run_fig62(const Fig62Options& opt) {
   SigintGuard guard;
   std::map<pid_t, Mission> running;
   std::size_t next = 0, finished = 0;
-  std::vector<std::string> failures;
   auto show = [&](const std::string& last) {
     progress.line("bench fig6.2: " + std::to_string(finished) + "/" + std::to_string(todo.size()) +
                   " missions done, " + std::to_string(running.size()) + " running" +
@@ -297,9 +307,17 @@ int run_fig62(const Fig62Options& opt) {
   for (const auto& f : failures) std::fprintf(stderr, "%s\n", f.c_str());
   if (stop_requested()) {
     std::fprintf(stderr, "bench: interrupted; rerun with --resume to finish the grid\n");
-    return kExitInterrupted;
+    return false;
   }
+  return true;
+}
 
+// summary.csv, slopes.csv and fig6_2.png of this grid; prints the slope table.
+int summarize_fig62(const Fig62Options& opt, const fs::path& dir, const std::string& results_path,
+                    const Fig62Plan& plan, const std::vector<std::string>& failures) {
+  const auto& maps = plan.maps;
+  const auto& counts = plan.counts;
+  const auto& grid = plan.grid;
   // Summary over this grid only (results.csv may hold rows of a larger earlier grid).
   const auto all = read_csv(results_path);
   if (!all) throw InputError(results_path, "cannot read file");
@@ -399,6 +417,17 @@ int run_fig62(const Fig62Options& opt) {
   write_stdout(table + dir.string() + "\n");
   if (!failures.empty()) return 1;
   return any_violation ? 1 : 0;
+}
+
+int run_fig62(const Fig62Options& opt) {
+  check_mode(opt.mode);
+  const auto flags = net_flags(opt.net, opt.mode == "decentralized");
+  const fs::path dir(opt.out);
+  const std::string results_path = (dir / "results.csv").string();
+  const Fig62Plan plan = plan_fig62(opt, dir, results_path);
+  std::vector<std::string> failures;
+  if (!run_fig62_missions(opt, flags, dir, results_path, plan.todo, failures)) return kExitInterrupted;
+  return summarize_fig62(opt, dir, results_path, plan, failures);
 }
 
 // ---------------------------------------------------------------------------------- scale
