@@ -41,7 +41,7 @@ Mission<D>& mission(int n) {
   m.pos = t.pos;
   m.planner = std::make_unique<Planner<D>>(t.pdef, t.robot, *t.env);
   m.planner->set_heuristic(t.h.get());
-  m.cert = std::make_unique<Certifier<D>>(t.world, CertDef{t.s.radius, t.s.robots.radius});
+  m.cert = std::make_unique<Certifier<D>>(t.world, CertDef{t.s.radius, t.s.robots.radius, t.s.robots.max_speed});
   return m;
 }
 

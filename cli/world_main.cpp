@@ -59,6 +59,7 @@ struct DdsWorldMode {
   PlannerSource source(const Scenario& s, const RunOptions& opt, const std::string& dir) {
     PlannerSource out;
     out.mode = "dds";
+    out.max_pushes = 1;  // until the agents plan several pushes per epoch
     out.network = "dds domain " + std::to_string(opt.dds.domain) + " processes " +
                   std::to_string(opt.dds.processes) + " window " + fmt_double(opt.dds.window_ms) + " ms";
     out.validate = [opt](int team) {

@@ -36,6 +36,9 @@ const char* to_string(PlannerMode v) {
   return v == PlannerMode::Decentralized ? "decentralized" : "centralized";
 }
 const char* to_string(TailRule v) { return v == TailRule::Naive ? "naive" : "deepest"; }
+const char* to_string(MotionMode v) {
+  return v == MotionMode::Sequential ? "sequential" : "concurrent";
+}
 
 std::optional<MapSource> map_source_of_file(std::string_view file) {
   using maptext::iequals_suffix;

@@ -34,6 +34,10 @@
 //     tail: deepest                     deepest | naive
 //     eta: 1e-6                         in (0, 1)
 //     max_candidates: 64                1..1e5
+//     pushes: auto                      auto | 1..1e5: pushes per step (auto: no cap beyond the
+//                                       candidate cap; resolved to 1 in decentralized and DDS mode)
+//     motion: concurrent                concurrent | sequential: the robots of a step move
+//                                       together on the timed schedule, or one after another
 //   events:                             [] ; a list of one-key maps, steps in 0..max_steps:
 //     - fail: {step: 10, robots: [3, 4]}         or {step, count}: that many random robots
 //     - insert: {step: 20, positions: [[x, y]]}  or {step, count}: placed by the simulator
@@ -64,6 +68,7 @@ enum class UnknownCells : std::uint8_t { Occupied, Free };
 enum class Heuristic : std::uint8_t { Geodesic, Euclidean };
 enum class PlannerMode : std::uint8_t { Centralized, Decentralized };
 enum class TailRule : std::uint8_t { Deepest, Naive };
+enum class MotionMode : std::uint8_t { Concurrent, Sequential };
 
 inline constexpr std::int64_t kMaxScenarioRobots = 1'000'000;
 inline constexpr std::int64_t kMaxScenarioSteps = 100'000'000;
@@ -104,6 +109,8 @@ struct PlannerSpec {
   TailRule tail = TailRule::Deepest;
   double eta = 1e-6;
   std::int64_t max_candidates = 64;
+  std::int64_t pushes = 0;  // 0 = auto
+  MotionMode motion = MotionMode::Concurrent;
   bool operator==(const PlannerSpec&) const = default;
 };
 
@@ -196,5 +203,6 @@ const char* to_string(UnknownCells v);
 const char* to_string(Heuristic v);
 const char* to_string(PlannerMode v);
 const char* to_string(TailRule v);
+const char* to_string(MotionMode v);
 
 }  // namespace ripsnav

@@ -311,7 +311,8 @@ void parse_goal(const Parser& p, const Fields& top, Scenario& s,
 }
 
 void parse_planner(const Parser& p, const YAML::Node& n, PlannerSpec& pl) {
-  const Fields f = p.fields(n, "planner", {"tail", "eta", "max_candidates"});
+  const Fields f =
+      p.fields(n, "planner", {"tail", "eta", "max_candidates", "pushes", "motion"});
   if (const auto* e = f.find("tail"))
     pl.tail = p.choice<TailRule>(e->second, "planner.tail",
                                  {{"deepest", TailRule::Deepest}, {"naive", TailRule::Naive}});
@@ -320,6 +321,21 @@ void parse_planner(const Parser& p, const YAML::Node& n, PlannerSpec& pl) {
         e->second, "planner.eta", [](double v) { return v > 0.0 && v < 1.0; }, "in (0, 1)");
   if (const auto* e = f.find("max_candidates"))
     pl.max_candidates = p.integer(e->second, "planner.max_candidates", 1, 100000);
+  if (const auto* e = f.find("pushes")) {
+    const YAML::Node& v = e->second;
+    if (!(v.IsScalar() && v.Tag() != "!" && v.Scalar() == "auto")) {
+      const auto k = v.IsScalar() && v.Tag() != "!" ? maptext::parse_int(v.Scalar()) : std::nullopt;
+      if (!k || *k < 1 || *k > 100000)
+        p.fail(v, "planner.pushes: expected auto or an integer in [1, 100000], got " + node_kind(v));
+      pl.pushes = *k;
+    } else {
+      pl.pushes = 0;
+    }
+  }
+  if (const auto* e = f.find("motion"))
+    pl.motion = p.choice<MotionMode>(
+        e->second, "planner.motion",
+        {{"concurrent", MotionMode::Concurrent}, {"sequential", MotionMode::Sequential}});
 }
 
 void parse_events(const Parser& p, const YAML::Node& n, Scenario& s) {

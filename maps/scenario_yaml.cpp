@@ -111,7 +111,9 @@ std::string resolved_yaml(const Scenario& s) {
   o << "heuristic: " << to_string(s.heuristic) << "\nmode: " << to_string(s.mode)
     << "\nmax_steps: " << s.max_steps << "\n";
   o << "planner:\n  tail: " << to_string(s.planner.tail) << "\n  eta: " << fmt(s.planner.eta)
-    << "\n  max_candidates: " << s.planner.max_candidates << "\n";
+    << "\n  max_candidates: " << s.planner.max_candidates
+    << "\n  pushes: " << (s.planner.pushes == 0 ? std::string("auto") : std::to_string(s.planner.pushes))
+    << "\n  motion: " << to_string(s.planner.motion) << "\n";
   if (s.events.empty()) {
     o << "events: []\n";
   } else {

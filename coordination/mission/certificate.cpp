@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "geometry/assert.hpp"
+#include "geometry/motion.hpp"
 #include "geometry/predicates.hpp"
 #include "geometry/sensing.hpp"
 
@@ -34,6 +35,10 @@ const char* to_string(ViolationKind k) {
       return "SweptCollision";
     case ViolationKind::MoveMismatch:
       return "MoveMismatch";
+    case ViolationKind::BadTiming:
+      return "BadTiming";
+    case ViolationKind::SpeedExceeded:
+      return "SpeedExceeded";
   }
   return "Unknown";
 }
@@ -239,9 +244,26 @@ struct Certifier<D>::Impl {
   std::optional<CertificateResult> check_match(int step, std::span<const Vec<D>> before,
                                                std::span<const Move<D>> moves,
                                                std::span<const Vec<D>> after);
-  std::optional<CertificateResult> check_push(int step, std::span<const Vec<D>> before,
-                                              std::span<const Move<D>> moves);
+  std::optional<CertificateResult> check_moves(int step, std::span<const Move<D>> moves);
+  std::optional<CertificateResult> check_standing(int step, std::span<const Vec<D>> before,
+                                                  std::span<const Move<D>> moves);
+  std::optional<CertificateResult> check_movers(int step, std::span<const Move<D>> moves);
+
+  std::vector<std::uint8_t> moving;  // per robot: it has a move this step
+  std::vector<int> cand, order;
 };
+
+template <int D>
+TimedMove<D> timed(const Move<D>& m) {
+  return TimedMove<D>{m.from, m.to, m.t_start, m.t_end};
+}
+
+template <int D>
+std::string move_text(std::size_t k, const Move<D>& m) {
+  return "move " + std::to_string(k) + " of robot " + std::to_string(m.robot) + " from " +
+         point<D>(m.from) + " to " + point<D>(m.to) + " during [" + num(m.t_start) + ", " +
+         num(m.t_end) + "] s";
+}
 
 template <int D>
 std::optional<CertificateResult> Certifier<D>::Impl::check_static(int step,
@@ -307,7 +329,7 @@ std::optional<CertificateResult> Certifier<D>::Impl::check_match(int step,
                                                                  std::span<const Move<D>> moves,
                                                                  std::span<const Vec<D>> after) {
   const int n = static_cast<int>(before.size());
-  std::vector<Vec<D>> cur(before.begin(), before.end());
+  moving.assign(static_cast<std::size_t>(n), 0);
   for (std::size_t k = 0; k < moves.size(); ++k) {
     const Move<D>& m = moves[k];
     if (m.robot < 0 || m.robot >= n) {
@@ -315,96 +337,160 @@ std::optional<CertificateResult> Certifier<D>::Impl::check_match(int step,
                       "move " + std::to_string(k) + " names robot " + std::to_string(m.robot) +
                           " of " + std::to_string(n));
     }
-    Vec<D>& p = cur[static_cast<std::size_t>(m.robot)];
-    if (m.from != p) {
+    const auto i = static_cast<std::size_t>(m.robot);
+    if (moving[i]) {
+      return violated(ViolationKind::MoveMismatch, step, {m.robot},
+                      "move " + std::to_string(k) + ": robot " + std::to_string(m.robot) +
+                          " moves a second time in the step");
+    }
+    moving[i] = 1;
+    if (m.from != before[i]) {
       return violated(ViolationKind::MoveMismatch, step, {m.robot},
                       "move " + std::to_string(k) + " of robot " + std::to_string(m.robot) +
-                          " starts at " + point<D>(m.from) + " but the robot is at " + point<D>(p));
+                          " starts at " + point<D>(m.from) + " but the robot is at " +
+                          point<D>(before[i]));
     }
-    p = m.to;
+    if (m.to != after[i]) {
+      return violated(ViolationKind::MoveMismatch, step, {m.robot},
+                      "robot " + std::to_string(m.robot) + " is at " + point<D>(after[i]) +
+                          " but its move ends at " + point<D>(m.to));
+    }
   }
   for (int i = 0; i < n; ++i) {
-    const auto& c = cur[static_cast<std::size_t>(i)];
-    const auto& a = after[static_cast<std::size_t>(i)];
-    if (c != a) {
+    const auto u = static_cast<std::size_t>(i);
+    if (!moving[u] && before[u] != after[u]) {
       return violated(ViolationKind::MoveMismatch, step, {i},
-                      "robot " + std::to_string(i) + " is at " + point<D>(a) +
-                          " but its moves end at " + point<D>(c));
+                      "robot " + std::to_string(i) + " is at " + point<D>(after[u]) +
+                          " but has no move from " + point<D>(before[u]));
     }
   }
   return std::nullopt;
 }
 
+// Per move: its times, its speed, its end points in the bounds and its capsule clear.
 template <int D>
-std::optional<CertificateResult> Certifier<D>::Impl::check_push(int step,
-                                                                std::span<const Vec<D>> before,
-                                                                std::span<const Move<D>> moves) {
-  const int n = static_cast<int>(before.size());
+std::optional<CertificateResult> Certifier<D>::Impl::check_moves(int step,
+                                                                 std::span<const Move<D>> moves) {
   const double r = def.r;
-  std::vector<Vec<D>> cur(before.begin(), before.end());
-  // Candidate cells: samples every 2r along the segment; a centre closer than 2r to the
-  // segment is within 3r of some sample, well inside the 4r cell neighbourhood.
-  std::optional<CellGrid<D>> grid;
-  if (r > 0) {
-    grid.emplace(4.0 * r);
-    for (int i = 0; i < n; ++i) grid->insert(i, cur[static_cast<std::size_t>(i)]);
-  }
-  std::vector<int> cand;
   for (std::size_t k = 0; k < moves.size(); ++k) {
     const Move<D>& m = moves[k];
-    const std::string what = "move " + std::to_string(k) + " of robot " + std::to_string(m.robot) +
-                             " from " + point<D>(m.from) + " to " + point<D>(m.to);
+    if (!(std::isfinite(m.t_start) && std::isfinite(m.t_end) && m.t_start >= 0 &&
+          m.t_start <= m.t_end)) {
+      return violated(ViolationKind::BadTiming, step, {m.robot},
+                      move_text<D>(k, m) + ": expected finite times with 0 <= t_start <= t_end");
+    }
+    if (compare_move_speed<D>(timed(m), def.max_speed) == Sign::Positive) {
+      return violated(ViolationKind::SpeedExceeded, step, {m.robot},
+                      move_text<D>(k, m) + " is faster than max_speed = " + num(def.max_speed));
+    }
     for (const Vec<D>* p : {&m.from, &m.to}) {
       if (!inside_shrunk_bounds<D>(world.bounds(), *p, r)) {
-        return violated(
-            ViolationKind::OutOfBounds, step, {m.robot},
-            what + ": " + point<D>(*p) + " is not inside the bounds shrunk by r = " + num(r));
+        return violated(ViolationKind::OutOfBounds, step, {m.robot},
+                        move_text<D>(k, m) + ": " + point<D>(*p) +
+                            " is not inside the bounds shrunk by r = " + num(r));
       }
     }
     if (!swept_clear(world, m.from, m.to, r)) {
       return violated(ViolationKind::SweptObstacle, step, {m.robot},
-                      what + " passes closer than r = " + num(r) + " to an obstacle");
+                      move_text<D>(k, m) + " passes closer than r = " + num(r) + " to an obstacle");
     }
-    if (r > 0) {
-      cand.clear();
-      const double len = (m.to - m.from).norm();
-      const double samples = std::ceil(len / (2 * r));
-      if (!(samples * std::pow(3.0, D) < n)) {
-        for (int j = 0; j < n; ++j) cand.push_back(j);
-      } else {
-        const int ns = static_cast<int>(samples);
-        typename CellGrid<D>::Key last{};
-        for (int s = 0; s <= ns; ++s) {
-          const double t = ns == 0 ? 0.0 : static_cast<double>(s) / ns;
-          const auto key = grid->key(m.from + t * (m.to - m.from));
-          if (s > 0 && key == last) continue;
-          last = key;
-          grid->for_each_near(key, [&](int j) { cand.push_back(j); });
-        }
-        std::sort(cand.begin(), cand.end());
-        cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
-      }
-      for (const int j : cand) {
-        if (j == m.robot) continue;
-        const Vec<D>& q = cur[static_cast<std::size_t>(j)];
-        if (compare_point_segment_distance<D>(q, m.from, m.to, 2 * r) == Sign::Negative) {
-          return violated(ViolationKind::SweptCollision, step, {m.robot, j},
-                          what + " passes closer than 2r = " + num(2 * r) + " to robot " +
-                              std::to_string(j) + " at " + point<D>(q));
-        }
-      }
-      grid->erase(m.robot, cur[static_cast<std::size_t>(m.robot)]);
-      grid->insert(m.robot, m.to);
-    }
-    cur[static_cast<std::size_t>(m.robot)] = m.to;
   }
   return std::nullopt;
+}
+
+// Movers against the robots that stand for the whole step: the mover covers its whole segment,
+// so the test is the segment's distance to the standing centre, whatever the times.
+template <int D>
+std::optional<CertificateResult> Certifier<D>::Impl::check_standing(int step,
+                                                                    std::span<const Vec<D>> before,
+                                                                    std::span<const Move<D>> moves) {
+  const int n = static_cast<int>(before.size());
+  const double r = def.r;
+  if (r <= 0 || moves.empty()) return std::nullopt;
+  // Candidate cells: samples every 2r along the segment; a centre closer than 2r to the
+  // segment is within 3r of some sample, well inside the 4r cell neighbourhood.
+  CellGrid<D> grid(4.0 * r);
+  for (int i = 0; i < n; ++i)
+    if (!moving[static_cast<std::size_t>(i)]) grid.insert(i, before[static_cast<std::size_t>(i)]);
+  for (std::size_t k = 0; k < moves.size(); ++k) {
+    const Move<D>& m = moves[k];
+    cand.clear();
+    const double samples = std::ceil((m.to - m.from).norm() / (2 * r));
+    if (!(samples * std::pow(3.0, D) < n)) {
+      for (int j = 0; j < n; ++j)
+        if (!moving[static_cast<std::size_t>(j)]) cand.push_back(j);
+    } else {
+      const int ns = static_cast<int>(samples);
+      typename CellGrid<D>::Key last{};
+      for (int q = 0; q <= ns; ++q) {
+        const double t = ns == 0 ? 0.0 : static_cast<double>(q) / ns;
+        const auto key = grid.key(m.from + t * (m.to - m.from));
+        if (q > 0 && key == last) continue;
+        last = key;
+        grid.for_each_near(key, [&](int j) { cand.push_back(j); });
+      }
+      std::sort(cand.begin(), cand.end());
+      cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+    }
+    for (const int j : cand) {
+      const Vec<D>& q = before[static_cast<std::size_t>(j)];
+      if (compare_point_segment_distance<D>(q, m.from, m.to, 2 * r) == Sign::Negative) {
+        return violated(ViolationKind::SweptCollision, step, {m.robot, j},
+                        move_text<D>(k, m) + " passes closer than 2r = " + num(2 * r) +
+                            " to robot " + std::to_string(j) + " standing at " + point<D>(q));
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+// Movers against each other over the whole step, exactly in continuous time. Pairs whose boxes
+// are more than 2r apart on the x axis never meet: a sweep over the boxes sorted by their low x
+// finds the others.
+template <int D>
+std::optional<CertificateResult> Certifier<D>::Impl::check_movers(int step,
+                                                                  std::span<const Move<D>> moves) {
+  const double c = 2 * def.r;
+  const std::size_t m = moves.size();
+  const auto lo = [&](std::size_t k) { return std::min(moves[k].from[0], moves[k].to[0]); };
+  const auto hi = [&](std::size_t k) { return std::max(moves[k].from[0], moves[k].to[0]); };
+  order.resize(m);
+  for (std::size_t k = 0; k < m; ++k) order[k] = static_cast<int>(k);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const double la = lo(static_cast<std::size_t>(a)), lb = lo(static_cast<std::size_t>(b));
+    return la < lb || (la == lb && a < b);
+  });
+  // First violating pair (k, l), k < l, in the order of k then l.
+  std::size_t best_k = m, best_l = m;
+  for (std::size_t a = 0; a < m; ++a) {
+    const auto k = static_cast<std::size_t>(order[a]);
+    for (std::size_t b = a + 1; b < m; ++b) {
+      const auto l = static_cast<std::size_t>(order[b]);
+      if (lo(l) - hi(k) > c) break;  // sorted by low x: every later box is farther
+      const std::size_t i = std::min(k, l), j = std::max(k, l);
+      if (i > best_k || (i == best_k && j >= best_l)) continue;
+      if (motion_boxes_apart<D>(timed(moves[i]), timed(moves[j]), c)) continue;
+      if (compare_motion_separation<D>(timed(moves[i]), timed(moves[j]), c, 0, HUGE_VAL) ==
+          Sign::Negative) {
+        best_k = i;
+        best_l = j;
+      }
+    }
+  }
+  if (best_k == m) return std::nullopt;
+  const Move<D>& a = moves[best_k];
+  const Move<D>& b = moves[best_l];
+  const ClosestApproach ca = closest_approach<D>(timed(a), timed(b), 0, HUGE_VAL);
+  return violated(ViolationKind::SweptCollision, step, {a.robot, b.robot},
+                  move_text<D>(best_k, a) + " and " + move_text<D>(best_l, b) + " come within " +
+                      num(ca.distance) + " < 2r = " + num(c) + " at t = " + num(ca.t) + " s");
 }
 
 template <int D>
 Certifier<D>::Certifier(const WorldOf<D>& world, const CertDef& def) {
   RIPSNAV_ASSERT(std::isfinite(def.R) && def.R > 0, "communication radius R > 0");
   RIPSNAV_ASSERT(std::isfinite(def.r) && def.r >= 0, "robot radius r >= 0");
+  RIPSNAV_ASSERT(std::isfinite(def.max_speed) && def.max_speed > 0, "max_speed > 0");
   impl_ = std::make_unique<Impl>(world, def);
 }
 
@@ -439,7 +525,9 @@ CertificateResult Certifier<D>::step(int step, std::span<const Vec<D>> before,
   check_team<D>(after.size(), team);
   if (auto v = impl_->check_static(step, after, team)) return *v;
   if (auto v = impl_->check_match(step, before, moves, after)) return *v;
-  if (auto v = impl_->check_push(step, before, moves)) return *v;
+  if (auto v = impl_->check_moves(step, moves)) return *v;
+  if (auto v = impl_->check_standing(step, before, moves)) return *v;
+  if (auto v = impl_->check_movers(step, moves)) return *v;
   return {};
 }
 

@@ -7,19 +7,26 @@
 //  * communication graph (active robots, pairs within R inclusive) connected;
 //  * sensing graph (communication edges whose closed segment meets no obstacle and no closed body
 //    of any other robot, failed ones included) connected;
-//  * the moves are the sequential push from `before` to `after`: executed one at a time in the
-//    given order, each a straight segment of one robot while every other robot stands at its
-//    current position. Each segment must be swept-clear of obstacles and bounds (capsule of
-//    radius r) and keep distance >= 2r from every other body.
+//  * the moves are a timed schedule from `before` to `after` (issue 16): each robot moves at most
+//    once, from its `before` to its `after` position (robots without a move do not move), along
+//    its straight segment at constant speed during [t_start, t_end] (0 <= t_start <= t_end,
+//    finite) and stands still otherwise, with |to - from|^2 <= (max_speed (t_end - t_start))^2;
+//  * every segment is swept-clear of obstacles and bounds (capsule of radius r);
+//  * no two bodies come closer than 2r at any instant of the step (decided exactly in continuous
+//    time: geometry/motion.hpp), movers against each other and against the robots standing.
+//    The sequential push is the schedule whose moves run one after another.
 // Failed robots (active flag 0) still occupy space and block sight, but are not vertices of the
 // connectivity graphs. With a declared partition (a group label per robot), connectivity is
 // required within each group (the subgraph induced by its active robots) instead of over all
 // active robots.
 //
 // Check order, so the first violation is deterministic: on `after`: OutOfBounds,
-// ObstacleClearance, Collision, CommDisconnected, SensingDisconnected; then MoveMismatch; then
-// move by move in execution order: OutOfBounds (from, to), SweptObstacle, SweptCollision.
-// Within a check the smallest robot id (pair, group) is reported. certify_step does not re-check
+// ObstacleClearance, Collision, CommDisconnected, SensingDisconnected; then MoveMismatch (robot
+// ids, twice-moving robots, starts, ends, in move order); then move by move in sequential order:
+// BadTiming, SpeedExceeded, OutOfBounds (from, to), SweptObstacle; then SweptCollision against
+// the standing robots (move order, then ascending id); then SweptCollision between two movers
+// (the pair of smallest move indices). Within a check the smallest robot id (pair, group) is
+// reported. certify_step does not re-check
 // `before` (it was certified as the previous step's `after`).
 #pragma once
 #include <cstdint>
@@ -42,7 +49,9 @@ enum class ViolationKind : std::uint8_t {
   OutOfBounds,        // a body not inside the bounds
   SweptObstacle,      // a move's capsule meets an obstacle
   SweptCollision,     // a moving body comes closer than 2r to another body
-  MoveMismatch,       // the moves do not lead from `before` to `after`
+  MoveMismatch,       // the moves do not lead from `before` to `after`, or a robot moves twice
+  BadTiming,          // a move's times are not finite with 0 <= t_start <= t_end
+  SpeedExceeded,      // a move is faster than max_speed
 };
 const char* to_string(ViolationKind k);
 
@@ -64,6 +73,7 @@ struct CertificateResult {
 struct CertDef {
   double R = 10.0;  // communication radius, > 0
   double r = 0.5;   // robot radius, >= 0
+  double max_speed = 1.0;  // > 0
 };
 
 // Per-robot flags; empty spans mean "all active" and "no declared partition".

@@ -21,7 +21,7 @@ namespace ripsnav {
 namespace {
 
 struct Radii {
-  double R = 0, r = 0;
+  double R = 0, r = 0, max_speed = 1;
   bool partitioned = false;  // summary.json status "partitioned"
 };
 
@@ -63,6 +63,7 @@ Radii read_radii(const std::string& path) {
   Radii out;
   out.R = number_key(root, path, "radius", false, "the communication radius R");
   out.r = number_key(root, path, "robot_radius", true, "the robot radius r");
+  out.max_speed = number_key(root, path, "max_speed", false, "the robots' speed bound");
   const auto st = root.find("status");
   out.partitioned = st != root.end() && st->is_string() && st->get<std::string>() == "partitioned";
   const auto every = root.find("trajectory_every");
@@ -140,7 +141,7 @@ RunCheck check_run(const WorldOf<D>& world, const Radii& radii, const std::strin
   const std::string ppath = dir + "/paths.csv";
   TrajectoryReader<D> traj(tpath);
   PathsReader<D> paths(ppath);
-  Certifier<D> cert(world, CertDef{radii.R, radii.r});
+  Certifier<D> cert(world, CertDef{radii.R, radii.r, radii.max_speed});
 
   TrajectoryStep<D> prev, cur;
   traj.next(prev);  // at least one step, or InputError

@@ -32,6 +32,10 @@ struct PlannerDef {
   // only by sensing edges a body cannot travel), a candidate whose viewers lie in two or more of
   // them may be used without the progress test: its push joins the components (README, "Bridge").
   bool bridge_components = true;
+  // Pushes per step (issue 16): 1 = the thesis's single push; 0 = no cap beyond the candidate
+  // cap (scenario `planner.pushes: auto`). Later pushes follow the rules of README, "Several
+  // pushes per step".
+  int max_pushes = 1;
 };
 
 }  // namespace ripsnav

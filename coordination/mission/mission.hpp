@@ -72,6 +72,9 @@ struct MissionDef {
   double goal_radius = 30.0;  // resolved (auto is resolved by goal_radius_auto)
   int max_steps = 5000;
   bool certify = true;
+  // Concurrent: every move gets its times from the schedule rule (schedule.hpp); sequential: one
+  // move after the other (the thesis's push), each as soon as the one before ended.
+  MotionMode motion = MotionMode::Concurrent;
   // End `reached` as soon as the whole team is inside the goal ball (the thesis's "steps to the
   // goal"); false runs on until the planner's fixed point (the team packs around the goal).
   bool stop_when_gathered = true;
@@ -95,7 +98,8 @@ struct StepStats {
   int step = 0;
   double compute_ms = 0.0;   // planning only
   double certify_ms = 0.0;
-  double duration_s = 0.0;   // time of the sequential push at max_speed
+  double duration_s = 0.0;   // the schedule's length (largest t_end), seconds
+  int pushes = 0;            // pushes of the step
   double min_separation = 0.0;  // after the step
   double min_clearance = 0.0;   // after the step
   int active = 0;               // active robots after the step
@@ -109,7 +113,11 @@ struct MissionSummary {
   std::vector<double> goal;          // the goal at the end (goal events move it)
   double final_mean_distance = 0.0;  // active robots
   double final_max_distance = 0.0;
-  double makespan_s = 0.0;
+  double makespan_s = 0.0;  // the sum of the step durations
+  // max over robots of max(0, |s_i - g| - max(goal_radius, |f_i - g|)) / max_speed (start s,
+  // final f, goal g); unset when the mission has events (the team or the goal changed).
+  std::optional<double> makespan_lower_bound_s;
+  int pushes_total = 0;
   double compute_ms_total = 0.0;
   double certify_ms_total = 0.0;
   int violations = 0;

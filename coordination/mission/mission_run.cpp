@@ -6,6 +6,7 @@
 
 #include "coordination/mission/mission.hpp"
 #include "coordination/mission/mission_team.hpp"
+#include "coordination/mission/schedule.hpp"
 #include "geometry/assert.hpp"
 
 namespace ripsnav {
@@ -81,6 +82,24 @@ void to_robot_ids(StepPlan<D>& plan, const std::vector<int>& ids) {
   for (int& v : plan.viewers) map(v);
   for (int& v : plan.key.simplex) map(v);
   for (Move<D>& mv : plan.moves) map(mv.robot);
+  for (PushPlan<D>& p : plan.later) {
+    map(p.tail);
+    for (int& v : p.path) map(v);
+    for (int& v : p.simplex) map(v);
+    for (int& v : p.viewers) map(v);
+    for (int& v : p.key.simplex) map(v);
+  }
+}
+
+// Sequential motion: each move starts when the one before ended (the thesis's push).
+template <int D>
+double sequential_times(std::span<Move<D>> moves, double max_speed) {
+  double t = 0;
+  for (Move<D>& mv : moves) {
+    mv.t_start = t;
+    mv.t_end = t = move_end_time<D>(mv.from, mv.to, max_speed, t);
+  }
+  return t;
 }
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
@@ -119,7 +138,9 @@ struct MissionRun<D>::State {
   int best_step = 0;
   bool corridor = false;
   std::vector<Vec<D>> before;
+  std::vector<Vec<D>> start;  // the initial positions (the makespan's lower bound)
   const std::vector<Move<D>> no_moves;
+  Scheduler<D> scheduler;
   PositionMemo<D> clearance_of, h_of;
   // After failures, when partitioned: the components for the certificate.
   std::vector<int> groups;
@@ -136,6 +157,7 @@ struct MissionRun<D>::State {
   void still_step(int step, const TeamFlags& flags);
   bool ends_after_failure(int step);
   void run_step(int step);
+  double schedule(std::span<const Vec<D>> start, std::span<Move<D>> moves);
   void record(const StepPlan<D>& plan, const StepStats& st) {
     sink.step(plan, st, team.pos, team.state);
     last_plan = plan;
@@ -235,6 +257,20 @@ bool MissionRun<D>::State::ends_after_failure(int step) {
   return true;
 }
 
+// Sets the moves' times (robot ids; start = every body at the step's start) and returns the
+// step's length.
+template <int D>
+double MissionRun<D>::State::schedule(std::span<const Vec<D>> start, std::span<Move<D>> moves) {
+  const double v = def.robot.max_speed;
+  if (def.motion == MotionMode::Sequential) return sequential_times<D>(moves, v);
+  const Schedule sc = scheduler.schedule(start, moves, def.robot.radius, v);
+  for (std::size_t k = 0; k < moves.size(); ++k) {
+    moves[k].t_start = sc.times[k].t_start;
+    moves[k].t_end = sc.times[k].t_end;
+  }
+  return sc.makespan;
+}
+
 // One step of the loop; sets `over` where the mission ends.
 template <int D>
 void MissionRun<D>::State::run_step(int step) {
@@ -294,10 +330,12 @@ void MissionRun<D>::State::run_step(int step) {
   for (const Move<D>& mv : plan.moves) {
     team.apos[static_cast<std::size_t>(mv.robot)] = mv.to;
     team.pos[static_cast<std::size_t>(team.ids[static_cast<std::size_t>(mv.robot)])] = mv.to;
-    st.duration_s += (mv.to - mv.from).norm() / def.robot.max_speed;
   }
   to_robot_ids<D>(plan, team.ids);
+  st.duration_s = schedule(before, plan.moves);
+  st.pushes = push_count(plan);
   sum.makespan_s += st.duration_s;
+  sum.pushes_total += st.pushes;
   sum.steps = step;
   fill_stats(st);
   const CertifyResult<D> cr = certified(step, before, plan.moves, st, {team.active, {}});
@@ -342,6 +380,7 @@ MissionRun<D>::MissionRun(const MissionDef<D>& def, Environment<D>& env, const G
   sink.event(R"({"event":"start","robots":)" + std::to_string(s.team.pos.size()) + "}");
   const EventEffects<D> first = s.apply(0);  // step-0 events shape the initial configuration
   sink.begin(s.team.pos, s.team.state);
+  s.start = s.team.pos;
   s.sum.min_separation = min_separation<D>(s.team.pos, def.planner.R);
   s.last_separation = s.sum.min_separation;
   s.sum.min_clearance = min_clearance<D>(s.team.pos, env);
@@ -390,6 +429,14 @@ const MissionSummary& MissionRun<D>::finish() {
   s.sum.goal.assign(s.goal.data(), s.goal.data() + D);
   s.sum.final_mean_distance =
       mean_distance<D>(team.apos.empty() ? team.pos : team.apos, s.goal, &s.sum.final_max_distance);
+  if (s.def.events.empty()) {
+    double lb = 0;
+    for (std::size_t i = 0; i < team.pos.size(); ++i) {
+      const double left = std::max(s.def.goal_radius, (team.pos[i] - s.goal).norm());
+      lb = std::max(lb, ((s.start[i] - s.goal).norm() - left) / s.def.robot.max_speed);
+    }
+    s.sum.makespan_lower_bound_s = lb;
+  }
   s.sink.event(std::string(R"({"event":"termination","status":")") + to_string(s.sum.status) +
                R"(","steps":)" + std::to_string(s.sum.steps) + "}");
   s.sink.finish(s.sum);

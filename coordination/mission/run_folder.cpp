@@ -69,9 +69,13 @@ RunFolderSink<D>::RunFolderSink(const std::string& dir, RunMeta meta)
   traj_ = std::make_unique<TrajectoryWriter<D>>(dir_ + "/trajectory.csv");
   paths_ = std::make_unique<PathsWriter<D>>(dir_ + "/paths.csv");
   steps_ = open_or_throw(dir_ + "/steps.csv");
+  pushes_ = open_or_throw(dir_ + "/pushes.csv");
+  std::fprintf(pushes_, "step,push,frontier_kind,frontier_x,frontier_y%s,tail,path_length,fence,"
+                        "viewers,path\n",
+               D == 3 ? ",frontier_z" : "");
   events_ = open_or_throw(dir_ + "/events.jsonl");
   std::fprintf(steps_, "step,frontier_kind,frontier_x,frontier_y%s,tail,path_length,moved,"
-                       "duration_s,compute_ms,certify_ms,comm_components,sensing_components,"
+                       "pushes,duration_s,compute_ms,certify_ms,comm_components,sensing_components,"
                        "min_separation,min_clearance,fence,viewers,path%s\n",
                D == 3 ? ",frontier_z" : "",
                decentralized() ? ",messages,messages_per_robot,messages_discover,messages_tree,"
@@ -83,6 +87,7 @@ RunFolderSink<D>::RunFolderSink(const std::string& dir, RunMeta meta)
 template <int D>
 RunFolderSink<D>::~RunFolderSink() {
   if (steps_) std::fclose(steps_);
+  if (pushes_) std::fclose(pushes_);
   if (events_) std::fclose(events_);
 }
 
@@ -108,7 +113,8 @@ void RunFolderSink<D>::step(const StepPlan<D>& plan, const StepStats& st,
   std::string row = std::to_string(st.step) + "," + (planned ? to_string(plan.kind) : "none");
   for (int d = 0; d < D; ++d) row += "," + (planned ? fmt_double(plan.frontier[d]) : "");
   row += "," + std::to_string(plan.tail) + "," + std::to_string(plan.path.size()) + "," +
-         std::to_string(plan.moves.size()) + "," + fmt_double(st.duration_s) + "," +
+         std::to_string(plan.moves.size()) + "," + std::to_string(st.pushes) + "," +
+         fmt_double(st.duration_s) + "," +
          fmt_double(st.compute_ms) + "," + fmt_double(st.certify_ms) + "," +
          std::to_string(plan.comm_components) + "," + std::to_string(plan.sensing_components) +
          "," + fmt_double(st.min_separation) + "," + fmt_double(st.min_clearance) + "," +
@@ -123,6 +129,23 @@ void RunFolderSink<D>::step(const StepPlan<D>& plan, const StepStats& st,
   row += "\n";
   std::fputs(row.c_str(), steps_);
   std::fflush(steps_);
+  if (!planned) return;
+  std::string pushes;
+  const auto push_row = [&](int j, FrontierKind kind, const Vec<D>& f, int tail,
+                            const std::vector<int>& simplex, const std::vector<int>& viewers,
+                            const std::vector<int>& path) {
+    pushes += std::to_string(st.step) + "," + std::to_string(j) + "," + to_string(kind);
+    for (int d = 0; d < D; ++d) pushes += "," + fmt_double(f[d]);
+    pushes += "," + std::to_string(tail) + "," + std::to_string(path.size()) + "," +
+              join_ids(simplex) + "," + join_ids(viewers) + "," + join_ids(path) + "\n";
+  };
+  push_row(0, plan.kind, plan.frontier, plan.tail, plan.simplex, plan.viewers, plan.path);
+  for (std::size_t j = 0; j < plan.later.size(); ++j) {
+    const PushPlan<D>& p = plan.later[j];
+    push_row(static_cast<int>(j) + 1, p.kind, p.frontier, p.tail, p.simplex, p.viewers, p.path);
+  }
+  std::fputs(pushes.c_str(), pushes_);
+  std::fflush(pushes_);
 }
 
 template <int D>
@@ -182,12 +205,17 @@ void RunFolderSink<D>::finish(const MissionSummary& s) {
   kv("heuristic", "\"" + meta_.heuristic + "\"");
   kv("radius", fmt_double(meta_.R));
   kv("robot_radius", fmt_double(meta_.r));
+  kv("max_speed", fmt_double(meta_.max_speed));
   kv("delta", fmt_double(meta_.delta));
   kv("goal", goal);
   kv("goal_radius", fmt_double(meta_.goal_radius));
   kv("final_mean_distance", fmt_double(s.final_mean_distance));
   kv("final_max_distance", fmt_double(s.final_max_distance));
   kv("makespan_s", fmt_double(s.makespan_s));
+  const std::optional<double>& lb = s.makespan_lower_bound_s;
+  kv("makespan_lower_bound_s", lb ? fmt_double(*lb) : "null");
+  kv("makespan_ratio", lb && *lb > 0 ? fmt_double(s.makespan_s / *lb) : "null");
+  kv("pushes_total", std::to_string(s.pushes_total));
   kv("compute_ms_total", fmt_double(s.compute_ms_total));
   kv("compute_ms_per_step", fmt_double(per_step));
   kv("certify_ms_total", fmt_double(s.certify_ms_total));

@@ -4,12 +4,16 @@
 // by the caller, which owns the world and the scenario.
 //
 // steps.csv: step,frontier_kind,frontier_x,frontier_y[,frontier_z],tail,path_length,moved,
-//   duration_s,compute_ms,certify_ms,comm_components,sensing_components,min_separation,
+//   pushes,duration_s,compute_ms,certify_ms,comm_components,sensing_components,min_separation,
 //   min_clearance,fence,viewers,path
-//   Row k is planned on the positions after step k-1; fence, viewers and path are robot ids
-//   joined by ';' (path runs tail -> head), which the renderer uses to colour roles. A step in
-//   which events changed the team and nothing moved (the mission then ended) has frontier_kind
-//   `none`, empty frontier coordinates and tail -1.
+//   Row k is planned on the positions after step k-1; its frontier, tail, fence, viewers and path
+//   describe push 0 (pushes.csv has every push); moved counts every push's moves, duration_s is
+//   the schedule's length (the largest t_end). fence, viewers and path are robot ids joined by
+//   ';' (path runs tail -> head), which the renderer uses to colour roles. A step in which events
+//   changed the team and nothing moved (the mission then ended) has frontier_kind `none`, empty
+//   frontier coordinates, tail -1 and 0 pushes.
+// pushes.csv: step,push,frontier_kind,frontier_x,frontier_y[,frontier_z],tail,path_length,fence,
+//   viewers,path: one row per push of every step that moved, push 0, 1, ... in sequential order.
 // events.jsonl: one JSON object per line, "event" first: start, fail, insert, insert_refused,
 //   goal, partitioned, no_active_robots, corridor_entered / corridor_left, bridge, gathered,
 //   fixed_point, oscillation, violation, termination.
@@ -29,6 +33,7 @@ struct RunMeta {
   std::uint64_t seed = 0;
   std::uint64_t map_seed = 0;
   double R = 0, r = 0, delta = 0, goal_radius = 0;
+  double max_speed = 1;
   std::vector<double> goal;  // at the start (summary.json has the final one)
   std::string heuristic;
   std::string mode = "centralized";
@@ -57,6 +62,7 @@ class RunFolderSink final : public MissionSink<D> {
   std::unique_ptr<TrajectoryWriter<D>> traj_;
   std::unique_ptr<PathsWriter<D>> paths_;
   std::FILE* steps_ = nullptr;
+  std::FILE* pushes_ = nullptr;
   std::FILE* events_ = nullptr;
   // With trajectory_every != 1: the newest step, written at finish() unless it already was.
   std::vector<Vec<D>> last_pos_;

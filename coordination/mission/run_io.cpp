@@ -64,10 +64,12 @@ std::vector<std::string> trajectory_columns(int dim) {
 
 std::vector<std::string> paths_columns(int dim) {
   static constexpr std::array<const char*, 3> kAxis = {"x", "y", "z"};
-  std::vector<std::string> c = {"step", "order", "robot"};
+  std::vector<std::string> c = {"step", "push", "order", "robot"};
   for (const char* end : {"from_", "to_"}) {
     for (int i = 0; i < dim; ++i) c.push_back(std::string(end) + kAxis[i]);
   }
+  c.push_back("t_start");
+  c.push_back("t_end");
   return c;
 }
 
@@ -315,12 +317,15 @@ bool PathsReader<D>::read_row() {
   const auto f = row_fields(line, cols, lines_);
   pending_.line = lines_.line_no();
   pending_.step = parse_index(f[0], "step", lines_);
-  pending_.order = parse_index(f[1], "order", lines_);
-  pending_.move.robot = parse_index(f[2], "robot", lines_);
+  pending_.move.push = parse_index(f[1], "push", lines_);
+  pending_.order = parse_index(f[2], "order", lines_);
+  pending_.move.robot = parse_index(f[3], "robot", lines_);
   for (int i = 0; i < D; ++i) {
-    pending_.move.from[i] = parse_coord(f[3 + i], cols[3 + i], lines_);
-    pending_.move.to[i] = parse_coord(f[3 + D + i], cols[3 + D + i], lines_);
+    pending_.move.from[i] = parse_coord(f[4 + i], cols[4 + i], lines_);
+    pending_.move.to[i] = parse_coord(f[4 + D + i], cols[4 + D + i], lines_);
   }
+  pending_.move.t_start = parse_coord(f[4 + 2 * D], "t_start", lines_);
+  pending_.move.t_end = parse_coord(f[5 + 2 * D], "t_end", lines_);
   if (pending_.step < 1) {
     throw InputError(lines_.path(), pending_.line, f[0].col,
                      "expected step >= 1 (moves of step s lead from step s-1 to s), got 0");
@@ -340,13 +345,20 @@ bool PathsReader<D>::next(StepMoves<D>& out) {
   out.step = pending_.step;
   out.moves.clear();
   out.lines.clear();
+  int push = 0, order = 0;  // the next row's expected push and order
   while (has_pending_ && pending_.step == out.step) {
-    const int expected = static_cast<int>(out.moves.size());
-    if (pending_.order != expected) {
+    if (!out.moves.empty() && pending_.move.push == push + 1) {
+      ++push;  // the next push starts
+      order = 0;
+    }
+    if (pending_.move.push != push || pending_.order != order) {
       throw InputError(lines_.path(), pending_.line,
-                       "expected order " + std::to_string(expected) + ", got order " +
+                       "expected push " + std::to_string(push) + " order " + std::to_string(order) +
+                           (order > 0 ? " (or push " + std::to_string(push + 1) + " order 0)" : "") +
+                           ", got push " + std::to_string(pending_.move.push) + " order " +
                            std::to_string(pending_.order));
     }
+    ++order;
     out.moves.push_back(pending_.move);
     out.lines.push_back(pending_.line);
     read_row();
@@ -378,14 +390,24 @@ template <int D>
 void PathsWriter<D>::write_step(int step, std::span<const Move<D>> moves) {
   RIPSNAV_ASSERT(step > last_step_, "paths steps ascend and start at 1");
   std::string text;
+  int order = 0;
   for (std::size_t i = 0; i < moves.size(); ++i) {
     RIPSNAV_ASSERT(moves[i].robot >= 0, "move of a valid robot");
-    text += std::to_string(step) + ',' + std::to_string(i) + ',' + std::to_string(moves[i].robot);
+    if (i > 0 && moves[i].push != moves[i - 1].push) {
+      RIPSNAV_ASSERT(moves[i].push == moves[i - 1].push + 1, "pushes ascend without gaps");
+      order = 0;
+    }
+    text += std::to_string(step) + ',' + std::to_string(moves[i].push) + ',' +
+            std::to_string(order++) + ',' + std::to_string(moves[i].robot);
     for (const Vec<D>* p : {&moves[i].from, &moves[i].to}) {
       for (int k = 0; k < D; ++k) {
         text += ',';
         append_double(text, (*p)[k]);
       }
+    }
+    for (const double t : {moves[i].t_start, moves[i].t_end}) {
+      text += ',';
+      append_double(text, t);
     }
     text += '\n';
   }

@@ -7,9 +7,11 @@
 //   decreases (robots inserted at step s are listed from step s on, with the next ids; failed
 //   robots stay, with state `failed`). state is `active` or `failed`. Step 0 is the initial
 //   configuration.
-// paths.csv        step,order,robot,from_x,from_y[,from_z],to_x,to_y[,to_z]
-//   The moves of step s (s >= 1) lead from trajectory step s-1 to trajectory step s and are
-//   executed in ascending `order` (0,1,2,... without gaps). Steps appear in ascending order; a
+// paths.csv        step,push,order,robot,from_x,from_y[,from_z],to_x,to_y[,to_z],t_start,t_end
+//   The moves of step s (s >= 1) lead from trajectory step s-1 to trajectory step s. Rows come in
+//   the sequential order: push 0, 1, ... without gaps, and within a push `order` 0, 1, ... (head
+//   first, tail last). The robot stands at `from` until t_start (seconds from the step's start),
+//   moves at constant speed and stands at `to` from t_end on. Steps appear in ascending order; a
 //   step without moves has no rows.
 // Doubles are written as %.17g (locale independent), so they read back bit-identical.
 // Readers accept LF or CRLF, a UTF-8 BOM and blank lines; numbers are parsed strictly (finite,
@@ -40,7 +42,7 @@ struct TrajectoryStep {
 template <int D>
 struct StepMoves {
   int step = 0;
-  std::vector<Move<D>> moves;  // in execution order
+  std::vector<Move<D>> moves;  // in sequential order, with push and times
   std::vector<int> lines;      // line of each move's row
 };
 

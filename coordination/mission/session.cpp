@@ -23,6 +23,7 @@ PlannerDef planner_def(const Scenario& s) {
   pd.eta = s.planner.eta;
   pd.tail = s.planner.tail;
   pd.max_candidates = static_cast<int>(s.planner.max_candidates);
+  pd.max_pushes = static_cast<int>(s.planner.pushes);
   return pd;
 }
 
@@ -174,6 +175,20 @@ void fill_result(const StepPlan<D>& plan, const StepStats& st, StepResult& out) 
     out.move_robot.push_back(mv.robot);
     point(mv.from, out.move_from);
     point(mv.to, out.move_to);
+    out.move_push.push_back(mv.push);
+    out.move_t_start.push_back(mv.t_start);
+    out.move_t_end.push_back(mv.t_end);
+  }
+  out.pushes = push_count(plan);
+  for (const PushPlan<D>& p : plan.later) {
+    StepResult::Push q;
+    q.kind = p.kind;
+    point(p.frontier, q.frontier);
+    q.simplex = p.simplex;
+    q.viewers = p.viewers;
+    q.path = p.path;
+    q.tail = p.tail;
+    out.later.push_back(std::move(q));
   }
   out.comm_components = plan.comm_components;
   out.sensing_components = plan.sensing_components;
@@ -209,7 +224,7 @@ struct SessionDim {
 template <int D>
 SessionDim<D>::SessionDim(const Scenario& s, const WorldOf<D>& world, const SessionOptions& o,
                           PlannerSource& src)
-    : env(world, s.robots.radius, s.radius), cert(world, CertDef{s.radius, s.robots.radius}) {
+    : env(world, s.robots.radius, s.radius), cert(world, CertDef{s.radius, s.robots.radius, s.robots.max_speed}) {
   std::vector<Vec<D>> pos = initial_positions<D>(s, env);
   def.planner = planner_def(s);
   def.robot = RobotDef{s.robots.radius, s.robots.max_speed};
@@ -224,6 +239,7 @@ SessionDim<D>::SessionDim(const Scenario& s, const WorldOf<D>& world, const Sess
   def.goal_radius = goal_radius(s, team_max);
   def.max_steps = static_cast<int>(s.max_steps);
   def.certify = o.certify;
+  def.motion = s.planner.motion;
   if (src.validate) src.validate(static_cast<int>(pos.size()));
   const PlannerFactory<D>& make = [&src]() -> const PlannerFactory<D>& {
     if constexpr (D == 2) return src.make2; else return src.make3;
@@ -244,6 +260,7 @@ SessionDim<D>::SessionDim(const Scenario& s, const WorldOf<D>& world, const Sess
     meta.map_seed = s.map.seed;
     meta.R = s.radius;
     meta.r = s.robots.radius;
+    meta.max_speed = s.robots.max_speed;
     meta.delta = s.delta;
     meta.goal_radius = def.goal_radius;
     meta.goal = s.goal.position;
@@ -300,6 +317,15 @@ Session::Session(const Scenario& scenario, const SessionOptions& options, Planne
   m.scenario = scenario;
   m.options = options;
   m.source = std::move(source);
+  // The planners' own cap on pushes per step: the resolved scenario says what runs.
+  const std::int64_t cap = m.source.max_pushes;
+  if (cap > 0 && (m.scenario.planner.pushes == 0 || m.scenario.planner.pushes > cap)) {
+    if (m.scenario.planner.pushes > cap && m.options.on_warning)
+      m.options.on_warning("planner.pushes: " + std::to_string(m.scenario.planner.pushes) +
+                           " resolved to " + std::to_string(cap) + " (the " + m.source.mode +
+                           " runtime plans at most " + std::to_string(cap) + " per step)");
+    m.scenario.planner.pushes = cap;
+  }
   m.world = std::make_unique<ScenarioWorld>(load_world(m.scenario));
   check_against_world(m.scenario, *m.world);
   if (m.options.on_warning)

@@ -36,6 +36,9 @@ struct PlannerSource {
   PlannerFactory<3> make3;
   // Called with the team size after placement, before anything is written (InputError to refuse).
   std::function<void(int team)> validate;
+  // The most pushes per step these planners plan (0 = any): the decentralized and DDS runtimes
+  // plan one push per step until they plan several (the scenario's `auto` resolves to this).
+  int max_pushes = 0;
 };
 
 struct SessionOptions {
@@ -58,8 +61,19 @@ struct StepResult {
   std::vector<double> frontier;
   std::vector<int> simplex, viewers, path;  // path: tail -> head
   int tail = -1;
+  // Every push's moves in sequential order (the fields above describe push 0).
   std::vector<int> move_robot;                 // [k]
   std::vector<double> move_from, move_to;      // [k * dim + d]
+  std::vector<int> move_push;                  // [k]: which push
+  std::vector<double> move_t_start, move_t_end;  // [k]: seconds from the step's start
+  int pushes = 0;
+  struct Push {  // push 1, 2, ...
+    FrontierKind kind = FrontierKind::Fence;
+    std::vector<double> frontier;
+    std::vector<int> simplex, viewers, path;
+    int tail = -1;
+  };
+  std::vector<Push> later;
   int comm_components = 0, sensing_components = 0, motion_components = 0;
   int num_fences = 0, candidates_examined = 0;
   std::uint64_t messages = 0;  // decentralized and DDS modes

@@ -57,6 +57,20 @@ struct CandidateRecord {
   Reject reason = Reject::None;
 };
 
+// Push 2, 3, ... of a step (issue 16, "Several pushes per step"): planned on the configuration
+// the earlier pushes leave, from robots that have not moved in the step. Its moves follow the
+// earlier pushes' in StepPlan::moves, with Move::push = its index (1 for the second push).
+template <int D>
+struct PushPlan {
+  FrontierKind kind = FrontierKind::Fence;
+  CandidateKey key;
+  Vec<D> frontier = Vec<D>::Zero();
+  std::vector<int> simplex;
+  std::vector<int> viewers;
+  int tail = -1;
+  std::vector<int> path;  // tail, ..., head
+};
+
 template <int D>
 struct StepPlan {
   PlanStatus status = PlanStatus::FixedPoint;
@@ -70,7 +84,10 @@ struct StepPlan {
   // components; its tail was chosen without the progress test (README, "Bridge").
   bool bridge = false;
   std::vector<int> path;          // tail, ..., head
-  std::vector<Move<D>> moves;     // execution order: head first, tail last
+  // Every push's moves in sequential order: push 0 (head first, tail last), then each later
+  // push's. The mission runner sets their times (t_start, t_end) from the schedule.
+  std::vector<Move<D>> moves;
+  std::vector<PushPlan<D>> later;  // pushes 1, 2, ... after the one above (empty: one push)
   // Pre-step facts, for steps.csv and explain.
   int comm_components = 0;
   int sensing_components = 0;
@@ -86,6 +103,12 @@ struct StepPlan {
   bool decentralized = false;               // net below is meaningful
   StepTraffic net;
 };
+
+// Pushes of a plan: 0 when nothing moves.
+template <int D>
+int push_count(const StepPlan<D>& p) {
+  return p.status == PlanStatus::Moved ? 1 + static_cast<int>(p.later.size()) : 0;
+}
 
 // What the mission runner plans with: the centralized Planner or the decentralized runtime.
 template <int D>

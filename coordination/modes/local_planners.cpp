@@ -47,6 +47,7 @@ PlannerSource local_planners(const Scenario& s, const NetworkOptions& net) {
                 (dd.consensus == Consensus::Flood ? " consensus flood" : "");
   out.make2 = decentralized<2>(dd);
   out.make3 = decentralized<3>(dd);
+  out.max_pushes = 1;  // until the agents plan several pushes per epoch
   return out;
 }
 
