@@ -55,6 +55,7 @@ struct CandidateRecord {
   FrontierKind kind;
   Vec<D> p;
   Reject reason = Reject::None;
+  int push = 0;  // which push of the step examined it (0 = the first)
 };
 
 // Push 2, 3, ... of a step (issue 16, "Several pushes per step"): planned on the configuration

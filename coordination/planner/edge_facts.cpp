@@ -168,6 +168,22 @@ int EdgeFacts<D>::build_graphs(int n) {
   return connected_components(motion, motion_label);
 }
 
+template <int D>
+int EdgeFacts<D>::build_later_graphs(int n, const LaterPushContext& ctx) {
+  counted_sensing_edges(sens_edges, ctx, later_edges);
+  sensing.assign(n, later_edges);
+  const auto unmoved = [&](const std::vector<std::array<int, 2>>& edges) {
+    later_edges.clear();
+    for (const auto& e : edges)
+      if (!ctx.moved[static_cast<std::size_t>(e[0])] && !ctx.moved[static_cast<std::size_t>(e[1])])
+        later_edges.push_back(e);
+    return std::span<const std::array<int, 2>>(later_edges);
+  };
+  motion.assign(n, unmoved(motion_edges));
+  push.assign(n, unmoved(push_edges));
+  return connected_components(motion, motion_label);
+}
+
 template struct EdgeFacts<2>;
 template struct EdgeFacts<3>;
 

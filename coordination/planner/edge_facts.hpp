@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "coordination/planner/later_push.hpp"
 #include "coordination/planner/step_view.hpp"
 #include "geometry/point_grid.hpp"
 #include "topology/graph.hpp"
@@ -30,6 +31,11 @@ struct EdgeFacts {
   // The three graphs, cut vertices of the sensing graph, motion labels; returns the number of
   // motion components.
   int build_graphs(int n);
+  // The graphs of a later push (README, "Several pushes per step"): sensing = the edges that
+  // count (ctx's nodes keep only their established lines), motion and push restricted to the
+  // robots that have not moved in the step; no cut vertices (is_cut is not updated). Returns the
+  // number of motion components. The edge lists keep this configuration's full facts.
+  int build_later_graphs(int n, const LaterPushContext& ctx);
 
   RipsComplex<D> cx;
   std::vector<std::array<int, 2>> sens_edges, motion_edges, push_edges;
@@ -39,6 +45,7 @@ struct EdgeFacts {
   std::vector<std::uint8_t> is_cut;
   std::vector<int> motion_label;
   std::vector<int> labels;  // scratch for plan()'s component counts
+  std::vector<std::array<int, 2>> later_edges;  // scratch of build_later_graphs
   std::vector<std::uint8_t> moved_now, dirty;
   bool have_prev = false;
   std::size_t num_moved = 0;

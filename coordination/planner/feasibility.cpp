@@ -20,7 +20,7 @@ void Feasibility<D>::note_moves(std::span<const std::uint8_t> moved_now, bool ha
 template <int D>
 Reject Feasibility<D>::feasible(const StepView<D>& s, const CsrGraph& sensing,
                                 const Candidate<D>& c, std::vector<int>& viewers,
-                                Blocked* by) const {
+                                Blocked* by, std::span<const std::uint8_t> moved) const {
   const std::span<const Vec<D>> pos = s.pos;
   const double r = s.robot.radius;
   if (!s.env.body_fits(c.p)) return Reject::Obstacle;
@@ -49,7 +49,7 @@ Reject Feasibility<D>::feasible(const StepView<D>& s, const CsrGraph& sensing,
   if (cuts) return Reject::CutsSensingEdge;
   viewers.clear();
   for (const int v : c.key.simplex) {
-    if (v < 0) continue;
+    if (v < 0 || (!moved.empty() && moved[static_cast<std::size_t>(v)])) continue;
     if (!s.env.swept_clear(pos[v], c.p)) continue;
     if (bodies.segment_near_body(pos[v], c.p, r, false, v, -1)) continue;
     viewers.push_back(v);
@@ -64,7 +64,8 @@ Reject Feasibility<D>::feasible(const StepView<D>& s, const CsrGraph& sensing,
 template <int D>
 Reject Feasibility<D>::feasible_vertex(const StepView<D>& s, const CsrGraph& sensing,
                                        const Candidate<D>& c, int list, int index,
-                                       std::vector<int>& viewers) {
+                                       std::vector<int>& viewers,
+                                       std::span<const std::uint8_t> moved) {
   Blocked& m = deg_blocked[static_cast<std::size_t>(list)][static_cast<std::size_t>(index)];
   if (known_blocked(list, index)) return m.reason;
   if (m.reason == Reject::CutsSensingEdge && unmoved_since(m.a, m.made) && unmoved_since(m.b, m.made) &&
@@ -73,7 +74,7 @@ Reject Feasibility<D>::feasible_vertex(const StepView<D>& s, const CsrGraph& sen
     if (std::binary_search(nb.begin(), nb.end(), m.b)) return m.reason;
   }
   Blocked by;
-  by.reason = feasible(s, sensing, c, viewers, &by);
+  by.reason = feasible(s, sensing, c, viewers, &by, moved);
   by.made = plan_no;
   m = by.reason == Reject::Obstacle || by.reason == Reject::BodyOverlap ||
               by.reason == Reject::CutsSensingEdge

@@ -42,11 +42,14 @@ struct Feasibility {
     return m.reason == Reject::Obstacle || (m.reason == Reject::BodyOverlap && unmoved_since(m.a, m.made));
   }
 
-  // bodies must hold s.pos; sensing is the step's sensing graph.
+  // bodies must hold s.pos; sensing is the step's sensing graph (a later push's counted one).
+  // Robots flagged in `moved` (a later push: moved earlier in the step) are never viewers.
   Reject feasible(const StepView<D>& s, const CsrGraph& sensing, const Candidate<D>& c,
-                  std::vector<int>& viewers, Blocked* by = nullptr) const;
+                  std::vector<int>& viewers, Blocked* by = nullptr,
+                  std::span<const std::uint8_t> moved = {}) const;
   Reject feasible_vertex(const StepView<D>& s, const CsrGraph& sensing, const Candidate<D>& c,
-                         int list, int index, std::vector<int>& viewers);
+                         int list, int index, std::vector<int>& viewers,
+                         std::span<const std::uint8_t> moved = {});
 
   std::vector<std::vector<Blocked>> deg_blocked;  // per cached candidate (Candidates::deg_cache)
   std::vector<std::uint32_t> last_moved;          // [robot] plan number it was last seen moved

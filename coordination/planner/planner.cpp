@@ -31,7 +31,8 @@ void Planner<D>::sense(const View& s) {
   kept_.bodies.build(s.pos, pdef_.R);
   facts_.sense_edges(s, kept_.bodies);
   lap(PlanPhase::Edges);
-  const int components = facts_.build_graphs(n);
+  const int components = later_ != nullptr ? facts_.build_later_graphs(n, *later_) : facts_.build_graphs(n);
+  tails_.later = later_;
   tails_.prepare(s, facts_, components);
   push_.reset(static_cast<std::size_t>(n));
 }
@@ -44,15 +45,24 @@ bool Planner<D>::try_kind(const View& s, CandidateStream cands, bool record, Ste
     if (!bridging_) plan.candidates_examined += cands.skipped();
     return found;
   };
+  // A later push's viewers are robots that have not moved in the step.
+  const std::span<const std::uint8_t> moved =
+      later_ != nullptr ? std::span<const std::uint8_t>(later_->moved) : std::span<const std::uint8_t>();
+  const auto all_moved = [&](const Candidate& c) {
+    for (const int v : c.key.simplex)
+      if (v >= 0 && !moved[static_cast<std::size_t>(v)]) return false;
+    return true;
+  };
   for (Candidate c; cands.next(c);) {
     Reject why;
     if (searched >= pdef_.max_candidates) {
       why = Reject::CapReached;
     } else {
       ++plan.candidates_examined;
-      why = cands.merged() ? kept_.feasible_vertex(s, facts_.sensing, c, cands.last_list(),
-                                                   cands.last_index(), viewers)
-                           : kept_.feasible(s, facts_.sensing, c, viewers);
+      if (!moved.empty() && all_moved(c)) why = Reject::NotVisible;
+      else why = cands.merged() ? kept_.feasible_vertex(s, facts_.sensing, c, cands.last_list(),
+                                                        cands.last_index(), viewers, moved)
+                                : kept_.feasible(s, facts_.sensing, c, viewers, nullptr, moved);
       // The bridge pass looks only at candidates whose viewers lie in several motion components.
       if (bridging_ && (why != Reject::None || !tails_.spans_components(facts_, viewers))) {
         --plan.candidates_examined;
@@ -73,12 +83,41 @@ bool Planner<D>::try_kind(const View& s, CandidateStream cands, bool record, Ste
 }
 
 template <int D>
+bool Planner<D>::search(const View& s, bool record, bool may_bridge, StepPlan<D>& plan) {
+  candidates_.fence_candidates(s, facts_, cands_, plan.num_fences);
+  lap(PlanPhase::Fences);
+  // A recorded plan lists every candidate with its reason: no known-blocked one is passed over.
+  const auto degenerate = [&](int k) {
+    return candidates_.degenerate_candidates(s, facts_, k, cands_, kept_, !record);
+  };
+  may_bridge = may_bridge && pdef_.bridge_components && pdef_.tail == TailRule::Deepest &&
+               tails_.comp_best.size() > 1;
+  if (may_bridge) fence_cands_ = cands_;
+  if (try_kind(s, CandidateStream(cands_), record, plan)) return true;
+  for (int k = D - 2; k >= 0; --k)
+    if (try_kind(s, degenerate(k), record, plan)) return true;
+  // Bridge (README, "Bridge"): no candidate makes progress, but the motion-clear graph has several
+  // components, so some robots can never be reached by a push. A candidate whose viewers lie in
+  // two or more of them joins them: its node keeps swept-clear, body-free lines to those viewers.
+  // The tail is a leaf of a motion-clear tree (not a cut vertex of the sensing graph, as always)
+  // and needs no progress; afterwards those components are one and pushes can reach their robots.
+  if (!may_bridge) return false;
+  bridging_ = true;
+  bool found = try_kind(s, CandidateStream(fence_cands_), record, plan);
+  for (int k = D - 2; k >= 0 && !found; --k) found = try_kind(s, degenerate(k), record, plan);
+  bridging_ = false;
+  return found;
+}
+
+template <int D>
 StepPlan<D> Planner<D>::plan(std::span<const Vec<D>> pos, bool record) {
   RIPSNAV_ASSERT(h_ != nullptr, "planner needs a heuristic");
   StepPlan<D> plan;
   const View s{pdef_, rdef_, env_, *h_, pos};
   lap_plan_ = &plan;
   lap_t_ = std::chrono::steady_clock::now();
+  later_ = nullptr;
+  anchors_.clear();
   sense(s);
   plan.comm_components =
       count_components(static_cast<int>(pos.size()), facts_.cx.edges(), facts_.labels);
@@ -90,39 +129,89 @@ StepPlan<D> Planner<D>::plan(std::span<const Vec<D>> pos, bool record) {
     for (const int l : facts_.motion_label) ++plan.component_size[static_cast<std::size_t>(l)];
   }
   lap(PlanPhase::Graphs);
-  std::vector<Candidate> cands;
-  candidates_.fence_candidates(s, facts_, cands, plan.num_fences);
-  lap(PlanPhase::Fences);
-  const auto done = [&] {
-    lap(PlanPhase::Search);
-    lap_plan_ = nullptr;
-  };
-  // A recorded plan lists every candidate with its reason: no known-blocked one is passed over.
-  const auto degenerate = [&](int k) {
-    return candidates_.degenerate_candidates(s, facts_, k, cands, kept_, !record);
-  };
-  const bool may_bridge =
-      pdef_.bridge_components && pdef_.tail == TailRule::Deepest && tails_.comp_best.size() > 1;
-  std::vector<Candidate> fence_cands;
-  if (may_bridge) fence_cands = cands;
-  if (try_kind(s, CandidateStream(cands), record, plan)) return done(), plan;
-  for (int k = D - 2; k >= 0; --k)
-    if (try_kind(s, degenerate(k), record, plan)) return done(), plan;
-  // Bridge (README, "Bridge"): no candidate makes progress, but the motion-clear graph has several
-  // components, so some robots can never be reached by a push. A candidate whose viewers lie in
-  // two or more of them joins them: its node keeps swept-clear, body-free lines to those viewers.
-  // The tail is a leaf of a motion-clear tree (not a cut vertex of the sensing graph, as always)
-  // and needs no progress; afterwards those components are one and pushes can reach their robots.
-  if (may_bridge) {
-    bridging_ = true;
-    bool found = try_kind(s, CandidateStream(fence_cands), record, plan);
-    for (int k = D - 2; k >= 0 && !found; --k) found = try_kind(s, degenerate(k), record, plan);
-    bridging_ = false;
-    if (found) return done(), plan;
+  if (!search(s, record, true, plan)) {
+    plan.status = PlanStatus::FixedPoint;
+  } else {
+    anchors_.push_back(tails_.anchor);
+    // A bridge step has one push; the naive tail rule (the thesis's counterexample) too.
+    if (pdef_.max_pushes != 1 && !plan.bridge && pdef_.tail == TailRule::Deepest) {
+      lap(PlanPhase::Search);
+      later_pushes(pos, record, plan);
+    }
   }
-  plan.status = PlanStatus::FixedPoint;
-  done();
+  lap(PlanPhase::Search);
+  lap_plan_ = nullptr;
   return plan;
+}
+
+template <int D>
+bool Planner<D>::later_push(const View& s, const LaterPushContext& ctx, bool record,
+                            StepPlan<D>& q) {
+  later_ = &ctx;
+  sense(s);
+  lap(PlanPhase::Graphs);
+  const bool found = search(s, record, false, q);
+  lap(PlanPhase::Search);
+  later_ = nullptr;
+  tails_.later = nullptr;
+  if (!found) q.status = PlanStatus::FixedPoint;
+  return found;
+}
+
+// The earlier pushes' moves applied one after another give C_{j-1}; the edge facts follow it
+// incrementally (only the last push's robots moved), so after the step they describe the last
+// configuration planned on, and the next step's plan() starts from there.
+template <int D>
+void Planner<D>::later_pushes(std::span<const Vec<D>> pos, bool record, StepPlan<D>& plan) {
+  const int n = static_cast<int>(pos.size());
+  ctx_.start(n, facts_.sensing);  // C0's sensing graph: build_graphs() left it there
+  ctx_.add(plan.path, plan.viewers, anchors_.front());
+  tails_.begin_later(static_cast<std::size_t>(n));
+  cur_.assign(pos.begin(), pos.end());
+  for (const Move<D>& mv : plan.moves) cur_[static_cast<std::size_t>(mv.robot)] = mv.to;
+  StepPlan<D>& q = scratch_;
+  while (pdef_.max_pushes == 0 || ctx_.push < pdef_.max_pushes) {
+    q.status = PlanStatus::FixedPoint;
+    q.moves.clear();
+    q.records.clear();
+    q.candidates_examined = 0;
+    const View s{pdef_, rdef_, env_, *h_, cur_};
+    const bool found = later_push(s, ctx_, record, q);
+    plan.candidates_examined += q.candidates_examined;
+    for (CandidateRecord<D>& rec : q.records) {
+      rec.push = ctx_.push;
+      plan.records.push_back(rec);
+    }
+    if (!found) break;
+    plan.later.push_back({q.kind, q.key, q.frontier, q.simplex, q.viewers, q.tail, q.path});
+    for (Move<D> mv : q.moves) {
+      mv.push = ctx_.push;
+      plan.moves.push_back(mv);
+      cur_[static_cast<std::size_t>(mv.robot)] = mv.to;
+    }
+    anchors_.push_back(tails_.anchor);
+    ctx_.add(q.path, q.viewers, tails_.anchor);
+  }
+}
+
+template <int D>
+StepPlan<D> Planner<D>::plan_push(std::span<const Vec<D>> pos, const LaterPushContext& ctx,
+                                  bool record) {
+  RIPSNAV_ASSERT(h_ != nullptr, "planner needs a heuristic");
+  RIPSNAV_ASSERT(ctx.moved.size() == pos.size(), "the context is for another team");
+  StepPlan<D> q;
+  lap_plan_ = &q;
+  lap_t_ = std::chrono::steady_clock::now();
+  anchors_.clear();
+  tails_.begin_later(pos.size());
+  const View s{pdef_, rdef_, env_, *h_, pos};
+  if (later_push(s, ctx, record, q)) {
+    anchors_.push_back(tails_.anchor);
+    for (Move<D>& mv : q.moves) mv.push = ctx.push;
+  }
+  for (CandidateRecord<D>& rec : q.records) rec.push = ctx.push;
+  lap_plan_ = nullptr;
+  return q;
 }
 
 template class Planner<2>;

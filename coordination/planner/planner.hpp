@@ -20,6 +20,7 @@
 #include "coordination/planner/candidates.hpp"
 #include "coordination/planner/edge_facts.hpp"
 #include "coordination/planner/feasibility.hpp"
+#include "coordination/planner/later_push.hpp"
 #include "coordination/planner/push.hpp"
 #include "coordination/planner/step_view.hpp"
 #include "coordination/planner/tails.hpp"
@@ -44,8 +45,20 @@ class Planner final : public StepPlanner<D> {
     candidates_.deg_of = nullptr;
   }
 
-  // Plans one step on `pos`. With record, every examined candidate is kept with its reason.
+  // Plans one step on `pos`. With record, every examined candidate is kept with its reason
+  // (CandidateRecord::push says for which push). With def.max_pushes != 1 the first push is
+  // followed by later ones (plan_push below) until none qualifies or max_pushes is reached.
   StepPlan<D> plan(std::span<const Vec<D>> pos, bool record = false) override;
+  // Push ctx.push of a step, planned on pos = C_{ctx.push - 1}, the positions the earlier pushes
+  // leave (README, "Several pushes per step"): today's rules recomputed on pos, restricted by
+  // ctx, never the bridge pass. The push is in the returned plan's first-push fields (status
+  // Moved) and its moves carry Move::push = ctx.push. plan() decides each later push exactly so;
+  // a fresh planner given pos and ctx decides the same (tested).
+  StepPlan<D> plan_push(std::span<const Vec<D>> pos, const LaterPushContext& ctx,
+                        bool record = false);
+  // Per push of the last plan() (plan_push: its one push), the robot that anchors its node when
+  // the head moved alone and no other viewer links the node (Tails::anchor_for), else -1.
+  const std::vector<int>& anchors() const { return anchors_; }
 
   const RipsComplex<D>& complex() const { return facts_.cx; }
   const std::vector<std::array<int, 2>>& sensing_edges() const { return facts_.sens_edges; }
@@ -56,10 +69,17 @@ class Planner final : public StepPlanner<D> {
   using Candidate = planner_detail::Candidate<D>;
   using CandidateStream = planner_detail::CandidateStream<D>;
   using View = planner_detail::StepView<D>;
-  // Edge facts and graphs, then what the later phases keep per step.
+  // Edge facts and graphs (a later push's with later_ set), then what the later phases keep.
   void sense(const View& s);
   void lap(PlanPhase p);  // adds the time since the last lap to the current plan's phase p
+  // Candidates of every kind in order (with may_bridge, then the bridge pass) until one yields a
+  // tail: fills plan's first-push fields.
+  bool search(const View& s, bool record, bool may_bridge, StepPlan<D>& plan);
   bool try_kind(const View& s, CandidateStream cands, bool record, StepPlan<D>& plan);
+  // One later push on s.pos with later_ = &ctx, into q.
+  bool later_push(const View& s, const LaterPushContext& ctx, bool record, StepPlan<D>& q);
+  // Pushes 1, 2, ... after plan's first, appended to plan.later and plan.moves.
+  void later_pushes(std::span<const Vec<D>> pos, bool record, StepPlan<D>& plan);
 
   PlannerDef pdef_;
   RobotDef rdef_;
@@ -73,6 +93,12 @@ class Planner final : public StepPlanner<D> {
   planner_detail::Tails<D> tails_;
   planner_detail::PushCheck<D> push_;
   bool bridging_ = false;  // the bridge pass of plan(): no progress test, motion-clear trees only
+  const LaterPushContext* later_ = nullptr;  // while a later push is planned
+  LaterPushContext ctx_;    // plan()'s later pushes
+  std::vector<Vec<D>> cur_;  // C_{j-1}: the step's positions after the earlier pushes
+  StepPlan<D> scratch_;      // a later push, before it joins the step's plan
+  std::vector<int> anchors_;
+  std::vector<Candidate> cands_, fence_cands_;
   StepPlan<D>* lap_plan_ = nullptr;
   std::chrono::steady_clock::time_point lap_t_;
 };

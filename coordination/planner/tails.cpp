@@ -26,7 +26,7 @@ void Tails<D>::prepare(const StepView<D>& s, const EdgeFacts<D>& facts, int comp
   comp_best.assign(static_cast<std::size_t>(components), -std::numeric_limits<double>::infinity());
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    if (s.def.tail == TailRule::Deepest && facts.is_cut[k]) continue;
+    if (s.def.tail == TailRule::Deepest && !possible_tail(facts, i, true)) continue;
     double& b = comp_best[static_cast<std::size_t>(facts.motion_label[k])];
     b = std::max(b, hk[k]);
   }
@@ -44,7 +44,7 @@ Reject Tails<D>::find_tail(const StepView<D>& s, const EdgeFacts<D>& facts,
   // of it, so removing the tail cannot split what the node joins.
   if (bridging) return in(facts.motion);
   const Reject first = in(facts.push);
-  if (first == Reject::None || facts.push_edges.size() == facts.motion_edges.size()) return first;
+  if (first == Reject::None || facts.push.adj.size() == facts.motion.adj.size()) return first;
   const Reject second = in(facts.motion);
   if (second == Reject::None) return second;
   return first == Reject::PushBlocked || second == Reject::PushBlocked ? Reject::PushBlocked : second;
@@ -56,7 +56,6 @@ Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFact
                          const std::vector<int>& viewers, bool bridging, StepPlan<D>& plan) {
   const std::span<const Vec<D>> pos = s.pos;
   const PlannerDef& pdef = s.def;
-  const std::vector<std::uint8_t>& is_cut = facts.is_cut;
   const int n = static_cast<int>(pos.size());
   leaves.clear();
   if (pdef.tail == TailRule::Naive || bridging) bfs_hop_tree(g, viewers, hk, tree);
@@ -98,7 +97,9 @@ Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFact
     int num = 0;
     for (int i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
-      const bool tail = !is_cut[k] && hk[k] > c.key.key + pdef.eta && seen(i);
+      // A later push's link test last: it is memoized, but costs a search of the neighbourhood.
+      const bool tail = hk[k] > c.key.key + pdef.eta && possible_tail(facts, i, true) && seen(i) &&
+                        (later == nullptr || possible_tail(facts, i));
       wanted[k] = tail ? 1 : 0;
       num += tail;
     }
@@ -119,13 +120,18 @@ Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFact
   std::vector<int> path;
   for (const int leaf : leaves) {
     if (!bridging && !(hk[static_cast<std::size_t>(leaf)] > hf + pdef.eta)) continue;
-    if (pdef.tail == TailRule::Deepest && is_cut[static_cast<std::size_t>(leaf)]) continue;
+    if (pdef.tail == TailRule::Deepest && !possible_tail(facts, leaf)) continue;
     any_progress = true;
     if (++tried > pdef.max_leaves) break;
     path.clear();
     for (int u = leaf; u >= 0; u = tree.parent[static_cast<std::size_t>(u)]) path.push_back(u);
     // A one-robot path empties the head's position: the node must keep a link to the team.
-    if (path.size() == 1 && !anchored(s, bodies, c.p, leaf, viewers)) continue;
+    int a = kNoAnchorNeeded;
+    if (path.size() == 1) {
+      a = anchor_for(s, bodies, c.p, leaf, viewers,
+                     later != nullptr ? std::span<const std::uint8_t>(later->moved) : std::span<const std::uint8_t>());
+      if (a == kNoAnchor) continue;
+    }
     if (!push.push_clear(s, bodies, path, c.p, plan.moves)) continue;
     plan.status = PlanStatus::Moved;
     plan.kind = c.kind;
@@ -138,6 +144,7 @@ Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFact
     plan.tail = leaf;
     plan.bridge = bridging;
     plan.path = path;
+    anchor = a;
     return Reject::None;
   }
   return any_progress ? Reject::PushBlocked : Reject::NoProgress;
@@ -170,21 +177,34 @@ bool Tails<D>::may_progress(const PlannerDef& def, const EdgeFacts<D>& facts, co
 // Without this a robot whose only motion-clear tree is itself (its sensing links graze obstacles) could
 // walk out of range: a stress mission did exactly that (thesis-sparse, map seed 7, 200 robots).
 template <int D>
-bool Tails<D>::anchored(const StepView<D>& s, const PointGrid<D>& bodies, const Vec<D>& p,
-                        int leaving, const std::vector<int>& viewers) {
+int Tails<D>::anchor_for(const StepView<D>& s, const PointGrid<D>& bodies, const Vec<D>& p,
+                         int leaving, const std::vector<int>& viewers,
+                         std::span<const std::uint8_t> moved) {
   const std::span<const Vec<D>> pos = s.pos;
   for (const int v : viewers)
-    if (v != leaving) return true;
-  bool found = false;
+    if (v != leaving) return kNoAnchorNeeded;
+  int found = kNoAnchor;
   const double reach = s.def.R - s.robot.radius;
   const Vec<D> m = Vec<D>::Constant(s.def.R);
   bodies.for_each_in_box(p - m, p + m, [&](int w) {
-    if (found || w == leaving || !within<D>(p, pos[w], reach)) return;
+    if (found != kNoAnchor || w == leaving || !within<D>(p, pos[w], reach)) return;
+    if (!moved.empty() && moved[static_cast<std::size_t>(w)]) return;
     if (!s.env.sight_clear(p, pos[w])) return;
     if (bodies.segment_near_body(p, pos[w], s.robot.radius, false, w, leaving)) return;
-    found = true;
+    found = w;
   });
   return found;
+}
+
+template <int D>
+bool Tails<D>::possible_tail(const EdgeFacts<D>& facts, int k, bool cheap) {
+  const auto v = static_cast<std::size_t>(k);
+  if (later == nullptr) return !facts.is_cut[v];
+  if (later->moved[v] || later->linked[v] || later->near_tail[v]) return false;
+  if (cheap) return true;
+  std::uint8_t& m = link_memo[v];
+  if (m == 0) m = link_connected(later->g0, k, link_seen, link_queue) ? 1 : 2;
+  return m == 1;
 }
 
 template struct Tails<2>;

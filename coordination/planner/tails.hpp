@@ -15,10 +15,16 @@
 
 namespace ripsnav::planner_detail {
 
+// anchor_for(): the node needs no anchor (another viewer links it), or none was found.
+inline constexpr int kNoAnchorNeeded = -1, kNoAnchor = -2;
+
 template <int D>
 struct Tails {
-  // hk and comp_best for this step (after facts.build_graphs, which found `components`).
+  // hk and comp_best for this step (after facts.build_graphs, which found `components`; for a
+  // later push set `later` first, after facts.build_later_graphs).
   void prepare(const StepView<D>& s, const EdgeFacts<D>& facts, int components);
+  // A new step's later pushes (their C0 graph): forgets the memoized links.
+  void begin_later(std::size_t n) { link_memo.assign(n, 0); }
   // On success fills plan's move fields and returns None. bridging: the bridge pass of plan(),
   // no progress test, motion-clear trees only. bodies: the robots at s.pos.
   Reject find_tail(const StepView<D>& s, const EdgeFacts<D>& facts, const PointGrid<D>& bodies,
@@ -29,7 +35,18 @@ struct Tails {
                  const PointGrid<D>& bodies, PushCheck<D>& push, const Candidate<D>& c,
                  const std::vector<int>& viewers, bool bridging, StepPlan<D>& plan);
   static bool anchored(const StepView<D>& s, const PointGrid<D>& bodies, const Vec<D>& p,
-                       int leaving, const std::vector<int>& viewers);
+                       int leaving, const std::vector<int>& viewers) {
+    return anchor_for(s, bodies, p, leaving, viewers) != kNoAnchor;
+  }
+  // What links p to the team once `leaving` moved there: kNoAnchorNeeded (another viewer), the
+  // first anchor in the grid's order (robots flagged in `moved` excluded), or kNoAnchor.
+  static int anchor_for(const StepView<D>& s, const PointGrid<D>& bodies, const Vec<D>& p,
+                        int leaving, const std::vector<int>& viewers,
+                        std::span<const std::uint8_t> moved = {});
+  // Whether robot k may be a tail: not a cut vertex (the first push), or the later pushes'
+  // rule: unmoved, no earlier viewer or anchor, adjacent to no earlier tail in C0 and with a
+  // connected link there. cheap: without the link (an upper bound for comp_best).
+  bool possible_tail(const EdgeFacts<D>& facts, int k, bool cheap = false);
   bool may_progress(const PlannerDef& def, const EdgeFacts<D>& facts, const Candidate<D>& c,
                     const std::vector<int>& viewers) const;
   static bool spans_components(const EdgeFacts<D>& facts, const std::vector<int>& viewers);
@@ -42,6 +59,12 @@ struct Tails {
   std::vector<int> push_label;       // components of facts.push, computed once a step needs them
   bool push_label_ok = false;
   std::vector<int> leaves;
+  int anchor = kNoAnchorNeeded;  // of the last tail found (a one-robot path's anchor)
+  // Set while a later push is planned (README, "Several pushes per step").
+  const LaterPushContext* later = nullptr;
+  std::vector<std::uint8_t> link_memo;  // [robot] 0 unknown, 1 link connected in C0, 2 not
+  std::vector<std::uint8_t> link_seen;  // scratch of link_connected
+  std::vector<int> link_queue;
 };
 
 }  // namespace ripsnav::planner_detail
