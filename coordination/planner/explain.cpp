@@ -25,6 +25,58 @@ std::string ids(const std::array<int, 3>& s) {
   return "{" + out + "}";
 }
 
+// The first `limit` examined candidates of push `push` (the recorded cap entries left out).
+template <int D>
+void print_candidates(std::ostringstream& out, const StepPlan<D>& plan, int push, int limit) {
+  out << "#  kind          key                    simplex       side sample node -> outcome\n";
+  int shown = 0;
+  for (const auto& rec : plan.records) {
+    if (rec.push != push || rec.reason == Reject::CapReached) continue;
+    if (shown++ >= limit) break;
+    char line[160];
+    std::snprintf(line, sizeof line, "%-3d%-14s%-23s", shown, to_string(rec.kind),
+                  fmt_double(rec.key.key).c_str());
+    out << line << ids(rec.key.simplex) << " " << int(rec.key.side) << " " << rec.key.sample << " "
+        << text_point<D>(rec.p) << " -> " << to_string(rec.reason) << "\n";
+  }
+}
+
+// The chosen pushes and every move in execution order (pushes after the first are numbered as
+// in paths.csv, from 0).
+template <int D>
+void print_result(std::ostringstream& out, const StepPlan<D>& plan) {
+  if (plan.status == PlanStatus::FixedPoint) {
+    out << "result: fixed point (no candidate of any kind yields a tail): the mission terminates\n";
+    return;
+  }
+  const auto push_line = [&](FrontierKind kind, const Vec<D>& f, const std::vector<int>& simplex,
+                             int tail) {
+    out << to_string(kind) << " frontier " << text_point<D>(f) << " of simplex";
+    for (const int v : simplex) out << " " << v;
+    out << ", tail " << tail;
+  };
+  out << "result: ";
+  push_line(plan.kind, plan.frontier, plan.simplex, plan.tail);
+  out << (plan.bridge ? " (bridge: joins motion-clear components, no progress test)" : "")
+      << ", path (tail -> head):";
+  for (const int v : plan.path) out << " " << v;
+  out << "\n";
+  for (std::size_t j = 0; j < plan.later.size(); ++j) {
+    const PushPlan<D>& p = plan.later[j];
+    out << "push " << j + 1 << ": ";
+    push_line(p.kind, p.frontier, p.simplex, p.tail);
+    out << ", path (tail -> head):";
+    for (const int v : p.path) out << " " << v;
+    out << "\n";
+  }
+  out << "moves in execution order:\n";
+  for (std::size_t k = 0; k < plan.moves.size(); ++k) {
+    const Move<D>& mv = plan.moves[k];
+    if (k > 0 && mv.push != plan.moves[k - 1].push) out << "  push " << mv.push << ":\n";
+    out << "  robot " << mv.robot << " " << text_point<D>(mv.from) << " -> " << text_point<D>(mv.to) << "\n";
+  }
+}
+
 template <int D>
 std::string explain_dim(const std::string& dir, int step, int limit, const Scenario& s,
                         const WorldOf<D>& world) {
@@ -66,28 +118,15 @@ std::string explain_dim(const std::string& dir, int step, int limit, const Scena
   for (const auto& rec : plan.records) ++by_reason[std::string(to_string(rec.kind)) + " " + to_string(rec.reason)];
   out << "candidates by kind and outcome:";
   for (const auto& [k, n] : by_reason) out << "  " << k << "=" << n;
-  out << "\n#  kind          key                    simplex       side sample node -> outcome\n";
-  int shown = 0;
-  for (const auto& rec : plan.records) {
-    if (rec.reason == Reject::CapReached) continue;
-    if (shown++ >= limit) break;
-    char line[160];
-    std::snprintf(line, sizeof line, "%-3d%-14s%-23s", shown, to_string(rec.kind),
-                  fmt_double(rec.key.key).c_str());
-    out << line << ids(rec.key.simplex) << " " << int(rec.key.side) << " " << rec.key.sample << " "
-        << text_point<D>(rec.p) << " -> " << to_string(rec.reason) << "\n";
+  out << "\n";
+  // Later pushes are planned on the positions the earlier ones leave, from unmoved robots only
+  // (README, "Several pushes per step"); their candidates follow, one table per push.
+  const int tables = plan.records.empty() ? 1 : plan.records.back().push + 1;
+  for (int j = 0; j < tables; ++j) {
+    if (j > 0) out << "push " << j << " (planned on the positions after push " << j - 1 << "):\n";
+    print_candidates<D>(out, plan, j, limit);
   }
-  if (plan.status == PlanStatus::FixedPoint) {
-    out << "result: fixed point (no candidate of any kind yields a tail): the mission terminates\n";
-  } else {
-    out << "result: " << to_string(plan.kind) << " frontier " << text_point<D>(plan.frontier) << " of simplex";
-    for (const int v : plan.simplex) out << " " << v;
-    out << ", tail " << plan.tail << (plan.bridge ? " (bridge: joins motion-clear components, no progress test)" : "")
-        << ", path (tail -> head):";
-    for (const int v : plan.path) out << " " << v;
-    out << "\nmoves in execution order:\n";
-    for (const auto& mv : plan.moves) out << "  robot " << mv.robot << " " << text_point<D>(mv.from) << " -> " << text_point<D>(mv.to) << "\n";
-  }
+  print_result<D>(out, plan);
   return out.str();
 }
 

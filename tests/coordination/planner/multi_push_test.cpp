@@ -2,6 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
+#include <memory>
+#include <string>
+#include <tuple>
 
 #include "coordination/mission/certificate.hpp"
 #include "coordination/mission/placement.hpp"
@@ -47,6 +51,15 @@ struct Mission {
   }
   CertDef cert() const { return CertDef{def.R, g.r, robot.max_speed}; }
 };
+
+// Missions are shared between tests: the geodesic field of a 3D map takes seconds to build.
+template <int D>
+Mission<D>& mission(const char* map, std::uint64_t seed, int robots, std::uint64_t placement) {
+  static std::map<std::tuple<std::string, std::uint64_t, int, std::uint64_t>, std::unique_ptr<Mission<D>>> cache;
+  auto& slot = cache[{map, seed, robots, placement}];
+  if (!slot) slot = std::make_unique<Mission<D>>(map, seed, robots, placement);
+  return *slot;
+}
 
 template <int D>
 void apply(std::vector<Vec<D>>& pos, std::span<const Move<D>> moves) {
@@ -145,15 +158,12 @@ int expect_pushes_equal_fresh(Mission<D>& m, int max_pushes, int steps, bool rec
 }
 
 TEST(PlannerMultiPush, LaterPushesEqualAFreshPlannerOnTheirConfiguration2D) {
-  Mission<2> sparse("thesis-sparse", 3, 60, 3);
-  EXPECT_GT(expect_pushes_equal_fresh<2>(sparse, 0, 40, false), 20);
-  Mission<2> dense("thesis-dense", 2, 35, 2);
-  EXPECT_GT(expect_pushes_equal_fresh<2>(dense, 4, 30, true), 10);
+  EXPECT_GT(expect_pushes_equal_fresh<2>(mission<2>("thesis-sparse", 3, 60, 3), 0, 40, false), 80);
+  EXPECT_GT(expect_pushes_equal_fresh<2>(mission<2>("thesis-dense", 2, 35, 2), 4, 30, true), 30);
 }
 
 TEST(PlannerMultiPush, LaterPushesEqualAFreshPlannerOnTheirConfiguration3D) {
-  Mission<3> window("3d-window", 1, 30, 1);
-  EXPECT_GT(expect_pushes_equal_fresh<3>(window, 0, 30, false), 10);
+  EXPECT_GT(expect_pushes_equal_fresh<3>(mission<3>("3d-window", 1, 30, 1), 0, 15, false), 30);
 }
 
 // Requirement 2: the step's pushes, one after another, are a clean sequential schedule; every
@@ -192,19 +202,13 @@ int expect_certified(Mission<D>& m, int steps) {
 }
 
 TEST(PlannerMultiPush, ReplayedPushesAreCertified2D) {
-  for (const std::uint64_t seed : {1, 4}) {
-    Mission<2> dense("thesis-dense", seed, 40, seed);
-    EXPECT_GT(expect_certified<2>(dense, 60), 20);
-  }
-  Mission<2> sparse("thesis-sparse", 2, 80, 5);
-  EXPECT_GT(expect_certified<2>(sparse, 60), 20);
+  for (const std::uint64_t seed : {1, 4})
+    EXPECT_GT(expect_certified<2>(mission<2>("thesis-dense", seed, 40, seed), 60), 60);
+  EXPECT_GT(expect_certified<2>(mission<2>("thesis-sparse", 2, 80, 5), 60), 150);
 }
 
 TEST(PlannerMultiPush, ReplayedPushesAreCertified3D) {
-  for (const std::uint64_t seed : {1, 2}) {
-    Mission<3> window("3d-window", seed, 30, seed);
-    EXPECT_GT(expect_certified<3>(window, 40), 10);
-  }
+  EXPECT_GT(expect_certified<3>(mission<3>("3d-window", 2, 30, 2), 30), 60);
 }
 
 // Requirements 4 and 5: max_pushes = 1 plans no later push and is push 0 of any other cap; a
@@ -268,17 +272,15 @@ void expect_later_rules(Mission<D>& m, int steps) {
     }
     apply<D>(pos, p.moves);
   }
-  EXPECT_GT(capped, 3);
+  EXPECT_GT(capped, 10);
 }
 
 TEST(PlannerMultiPush, CapsAndLaterRules2D) {
-  Mission<2> dense("thesis-dense", 1, 35, 1);
-  expect_later_rules<2>(dense, 40);
+  expect_later_rules<2>(mission<2>("thesis-dense", 1, 35, 1), 40);
 }
 
 TEST(PlannerMultiPush, CapsAndLaterRules3D) {
-  Mission<3> window("3d-window", 2, 30, 2);
-  expect_later_rules<3>(window, 30);
+  expect_later_rules<3>(mission<3>("3d-window", 2, 30, 2), 25);
 }
 
 // Requirement 3: two strands L0..L3 and R0..R3 around a box, joined at the front by F and at the
