@@ -4,6 +4,9 @@
 //  leaf as tail -> sequential push checked for bodies of radius r. When nothing progresses and the
 //  motion-clear graph has several components, a bridge pass (README, "Bridge") tries candidates
 //  whose viewers lie in two or more of them, without the progress test.
+//  With PlannerDef::max_pushes != 1 a step that is no bridge gets later pushes, each planned the
+//  same way on the positions the earlier ones leave, from robots that have not moved in the step
+//  and with the local tail rule of LaterPushContext (README, "Several pushes per step").
 #pragma once
 #include <array>
 #include <chrono>

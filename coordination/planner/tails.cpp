@@ -23,10 +23,14 @@ void Tails<D>::prepare(const StepView<D>& s, const EdgeFacts<D>& facts, int comp
   // Per motion-graph component, the largest heuristic value a tail could have (any robot for the
   // naive rule, non-cut robots otherwise): a candidate whose viewers' components cannot beat it
   // makes no progress, decided without a tree and without counting against the candidate cap.
+  maybe_tail.resize(static_cast<std::size_t>(n));
+  for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k)
+    maybe_tail[k] = later == nullptr ? !facts.is_cut[k]
+                                     : !(later->moved[k] || later->linked[k] || later->near_tail[k]);
   comp_best.assign(static_cast<std::size_t>(components), -std::numeric_limits<double>::infinity());
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    if (s.def.tail == TailRule::Deepest && !possible_tail(facts, i, true)) continue;
+    if (s.def.tail == TailRule::Deepest && !maybe_tail[k]) continue;
     double& b = comp_best[static_cast<std::size_t>(facts.motion_label[k])];
     b = std::max(b, hk[k]);
   }
@@ -98,8 +102,8 @@ Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFact
     for (int i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
       // A later push's link test last: it is memoized, but costs a search of the neighbourhood.
-      const bool tail = hk[k] > c.key.key + pdef.eta && possible_tail(facts, i, true) && seen(i) &&
-                        (later == nullptr || possible_tail(facts, i));
+      const bool tail = maybe_tail[k] && hk[k] > c.key.key + pdef.eta && seen(i) &&
+                        (later == nullptr || link_ok(i));
       wanted[k] = tail ? 1 : 0;
       num += tail;
     }
@@ -120,7 +124,7 @@ Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFact
   std::vector<int> path;
   for (const int leaf : leaves) {
     if (!bridging && !(hk[static_cast<std::size_t>(leaf)] > hf + pdef.eta)) continue;
-    if (pdef.tail == TailRule::Deepest && !possible_tail(facts, leaf)) continue;
+    if (pdef.tail == TailRule::Deepest && !possible_tail(leaf)) continue;
     any_progress = true;
     if (++tried > pdef.max_leaves) break;
     path.clear();
@@ -197,12 +201,8 @@ int Tails<D>::anchor_for(const StepView<D>& s, const PointGrid<D>& bodies, const
 }
 
 template <int D>
-bool Tails<D>::possible_tail(const EdgeFacts<D>& facts, int k, bool cheap) {
-  const auto v = static_cast<std::size_t>(k);
-  if (later == nullptr) return !facts.is_cut[v];
-  if (later->moved[v] || later->linked[v] || later->near_tail[v]) return false;
-  if (cheap) return true;
-  std::uint8_t& m = link_memo[v];
+bool Tails<D>::link_ok(int k) {
+  std::uint8_t& m = link_memo[static_cast<std::size_t>(k)];
   if (m == 0) m = link_connected(later->g0, k, link_seen, link_queue) ? 1 : 2;
   return m == 1;
 }

@@ -43,10 +43,13 @@ struct Tails {
   static int anchor_for(const StepView<D>& s, const PointGrid<D>& bodies, const Vec<D>& p,
                         int leaving, const std::vector<int>& viewers,
                         std::span<const std::uint8_t> moved = {});
-  // Whether robot k may be a tail: not a cut vertex (the first push), or the later pushes'
-  // rule: unmoved, no earlier viewer or anchor, adjacent to no earlier tail in C0 and with a
-  // connected link there. cheap: without the link (an upper bound for comp_best).
-  bool possible_tail(const EdgeFacts<D>& facts, int k, bool cheap = false);
+  // Whether robot k may be a tail (after prepare()): not a cut vertex (the first push), or the
+  // later pushes' rule: unmoved, no earlier viewer or anchor, adjacent to no earlier tail in C0
+  // and with a connected link there (link_ok, memoized per step).
+  bool possible_tail(int k) {
+    return maybe_tail[static_cast<std::size_t>(k)] && (later == nullptr || link_ok(k));
+  }
+  bool link_ok(int k);
   bool may_progress(const PlannerDef& def, const EdgeFacts<D>& facts, const Candidate<D>& c,
                     const std::vector<int>& viewers) const;
   static bool spans_components(const EdgeFacts<D>& facts, const std::vector<int>& viewers);
@@ -56,6 +59,9 @@ struct Tails {
   std::vector<double> comp_best;  // per motion component: best possible tail heuristic
   HopTree tree;
   std::vector<std::uint8_t> wanted;  // possible tails of the candidate being searched
+  // [robot] possible_tail() but for the link test (an upper bound for comp_best and a cheap
+  // first filter): computed by prepare().
+  std::vector<std::uint8_t> maybe_tail;
   std::vector<int> push_label;       // components of facts.push, computed once a step needs them
   bool push_label_ok = false;
   std::vector<int> leaves;
