@@ -3,6 +3,12 @@
 // a robot and its messages (the decentralized runtime will decide the same): which robots moved,
 // which are earlier viewers or anchors, which stand on earlier frontier nodes and which sight
 // lines to those nodes are established, and C0's sensing graph for the local tail conditions.
+//
+// Why the step ends connected (T: the step's tails, G0: C0's sensing graph): G0 - t1 is connected
+// (t1 is no cut vertex); a path of it through a later tail t reroutes through t's link, which is
+// connected and holds no tail (t is adjacent to none), so G0 - T is connected. Its edges survive:
+// a new node keeps r from every counted edge. Each node keeps its established line to a place
+// where a viewer or anchor stood; no tail is one, so that place stays occupied.
 #pragma once
 #include <array>
 #include <cstdint>
