@@ -50,9 +50,10 @@ bool later(const H& a, const H& b) {
 template <int D>
 CandidateStream<D>::CandidateStream(
     const std::vector<std::vector<DegenerateFrontierCandidate<D>>>& lists, FrontierKind kind,
-    const Feasibility<D>* skip_known)
+    const Feasibility<D>* skip_known, std::span<const std::uint8_t> skip_lists)
     : lists_(&lists), kind_(kind), skip_(skip_known) {
   for (std::size_t l = 0; l < lists.size(); ++l) {
+    if (!skip_lists.empty() && skip_lists[l]) continue;
     const int i = first_open(static_cast<int>(l), 0);
     if (static_cast<std::size_t>(i) < lists[l].size())
       heap_.push_back({lists[l][static_cast<std::size_t>(i)].key, static_cast<int>(l), i});
@@ -101,11 +102,15 @@ template <int D>
 CandidateStream<D> Candidates<D>::degenerate_candidates(const StepView<D>& s,
                                                         const EdgeFacts<D>& facts, int k,
                                                         std::vector<Candidate<D>>& out,
-                                                        Feasibility<D>& kept, bool skip_known) {
+                                                        Feasibility<D>& kept, bool skip_known,
+                                                        std::span<const std::uint8_t> moved) {
   const std::span<const Vec<D>> pos = s.pos;
   const GoalHeuristic<D>* h = &s.h;
   const PointKeyFn<D> key = [h](const Vec<D>& p) { return h->value(p); };
-  const DescentDirectionFn<D> dir = [h, pos](std::span<const int> ids) {
+  const DescentDirectionFn<D> dir = [h, pos, moved](std::span<const int> ids) {
+    // A zero direction proposes nothing: no robot of the simplex can be a later push's viewer.
+    if (!moved.empty() && std::all_of(ids.begin(), ids.end(), [&](int i) { return moved[static_cast<std::size_t>(i)] != 0; }))
+      return Vec<D>(Vec<D>::Zero());
     Vec<D> c = Vec<D>::Zero();
     for (const int i : ids) c += pos[static_cast<std::size_t>(i)];
     return h->descent(c / static_cast<double>(ids.size()));
@@ -115,8 +120,8 @@ CandidateStream<D> Candidates<D>::degenerate_candidates(const StepView<D>& s,
   std::vector<DegenerateFrontierCandidate<D>> found;
   const double half = 0.5 * (s.def.R + s.def.delta);  // distance (R - delta) / 2 from the simplex
   if (k == 0) {
-    vertex_degenerate(s, key, half, kept);
-    return CandidateStream<D>(deg_cache, FrontierKind::Degenerate0, skip_known ? &kept : nullptr);
+    vertex_degenerate(s, key, half, kept, moved);
+    return CandidateStream<D>(deg_cache, FrontierKind::Degenerate0, skip_known ? &kept : nullptr, moved);
   } else {
     const auto add = [&](double delta, const DescentDirectionFn<D>& d, int offset) {
       auto more = ripsnav::degenerate_candidates<D>(facts.cx, pos, k, s.def.R, delta, key, d);
@@ -147,7 +152,7 @@ CandidateStream<D> Candidates<D>::degenerate_candidates(const StepView<D>& s,
 // is sorted by key; CandidateStream merges them in the same total order as sorting the union.
 template <int D>
 void Candidates<D>::vertex_degenerate(const StepView<D>& s, const PointKeyFn<D>& key, double half,
-                                      Feasibility<D>& kept) {
+                                      Feasibility<D>& kept, std::span<const std::uint8_t> moved) {
   const std::span<const Vec<D>> pos = s.pos;
   const auto n = pos.size();
   if (deg_of != &s.h || deg_cache.size() != n) {
@@ -162,6 +167,7 @@ void Candidates<D>::vertex_degenerate(const StepView<D>& s, const PointKeyFn<D>&
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
     const auto v = static_cast<std::size_t>(i);
     if (deg_pos[v] == pos[v]) continue;  // NaN never equals: computed once
+    if (!moved.empty() && moved[v]) continue;  // not streamed in this push (stays stale)
     auto& c = deg_cache[v];
     c.clear();
     const Vec<D> g = h.descent(pos[v]);

@@ -3,6 +3,7 @@
 // degenerate-k candidates; the vertex ones (k = 0) are kept per robot across steps.
 #pragma once
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "coordination/mission/step_plan.hpp"
@@ -33,8 +34,11 @@ class CandidateStream {
   explicit CandidateStream(const std::vector<Candidate<D>>& list) : list_(&list) {}
   // With `skip_known`, entries whose kept verdict is an obstacle or an unmoved body are passed
   // over without a heap visit (counted in skipped()): they would be rejected in their turn.
+  // Lists flagged in `skip_lists` (a later push: robots that moved in the step, never viewers)
+  // are left out.
   CandidateStream(const std::vector<std::vector<DegenerateFrontierCandidate<D>>>& lists,
-                  FrontierKind kind, const Feasibility<D>* skip_known = nullptr);
+                  FrontierKind kind, const Feasibility<D>* skip_known = nullptr,
+                  std::span<const std::uint8_t> skip_lists = {});
   bool next(Candidate<D>& c);
   // The robot and index in its list of the candidate next() gave (merged streams only).
   bool merged() const { return lists_ != nullptr; }
@@ -65,11 +69,13 @@ struct Candidates {
                         std::vector<Candidate<D>>& out, int& nf);
   // k >= 1: fills out and streams it; k == 0: streams the per-robot vertex candidates, passing
   // over kept's known-blocked ones with skip_known (kept's verdicts of regenerated lists reset).
+  // A later push passes `moved`: simplices of moved robots only propose nothing (they have no
+  // viewer), and their vertex lists are neither regenerated nor streamed.
   CandidateStream<D> degenerate_candidates(const StepView<D>& s, const EdgeFacts<D>& facts, int k,
                                            std::vector<Candidate<D>>& out, Feasibility<D>& kept,
-                                           bool skip_known);
+                                           bool skip_known, std::span<const std::uint8_t> moved = {});
   void vertex_degenerate(const StepView<D>& s, const PointKeyFn<D>& key, double half,
-                         Feasibility<D>& kept);
+                         Feasibility<D>& kept, std::span<const std::uint8_t> moved);
 
   std::vector<Fence<D>> prev_fences;  // this step's fences once fence_candidates ran
   // Vertex degenerate candidates per robot, and the position and heuristic they were made for.

@@ -87,8 +87,10 @@ bool Planner<D>::search(const View& s, bool record, bool may_bridge, StepPlan<D>
   candidates_.fence_candidates(s, facts_, cands_, plan.num_fences);
   lap(PlanPhase::Fences);
   // A recorded plan lists every candidate with its reason: no known-blocked one is passed over.
+  const std::span<const std::uint8_t> moved =
+      later_ != nullptr ? std::span<const std::uint8_t>(later_->moved) : std::span<const std::uint8_t>();
   const auto degenerate = [&](int k) {
-    return candidates_.degenerate_candidates(s, facts_, k, cands_, kept_, !record);
+    return candidates_.degenerate_candidates(s, facts_, k, cands_, kept_, !record, moved);
   };
   may_bridge = may_bridge && pdef_.bridge_components && pdef_.tail == TailRule::Deepest &&
                tails_.comp_best.size() > 1;
