@@ -77,10 +77,10 @@ fs::path make_run(int dim) {
   std::ofstream traj(dir / "trajectory.csv"), steps(dir / "steps.csv"), paths(dir / "paths.csv");
   traj << (dim == 2 ? "step,robot,x,y,state\n" : "step,robot,x,y,z,state\n");
   steps << "step,frontier_kind,frontier_x,frontier_y" << (dim == 3 ? ",frontier_z" : "")
-        << ",tail,path_length,moved,duration_s,compute_ms,certify_ms,comm_components,"
+        << ",tail,path_length,moved,pushes,duration_s,compute_ms,certify_ms,comm_components,"
            "sensing_components,min_separation,min_clearance,fence,viewers,path\n";
-  paths << "step,order,robot,from_x,from_y" << (dim == 3 ? ",from_z" : "") << ",to_x,to_y"
-        << (dim == 3 ? ",to_z" : "") << "\n";
+  paths << "step,push,order,robot,from_x,from_y" << (dim == 3 ? ",from_z" : "") << ",to_x,to_y"
+        << (dim == 3 ? ",to_z" : "") << ",t_start,t_end\n";
   auto pt = [&](const std::array<double, 3>& p) {
     char b[96];
     if (dim == 2) {
@@ -98,7 +98,7 @@ fs::path make_run(int dim) {
       std::array<double, 3> head = pos[std::size_t(row * side + side - 1)];
       head[0] += s;
       steps << st << ",fence," << pt(head) << "," << row * side + side - n << "," << n << "," << n
-            << ",1,1,1,1,1,1,1," << row * side + side - 2 << ";" << row * side + side - 1 << ","
+            << ",1,1,1,1,1,1,1,1," << row * side + side - 2 << ";" << row * side + side - 1 << ","
             << row * side + side - 1 << ",";
       for (int k = 0; k < n; ++k)
         path += (k ? ";" : "") + std::to_string(row * side + side - n + k);
@@ -107,8 +107,9 @@ fs::path make_run(int dim) {
         auto& p = pos[std::size_t(row * side + side - n + k)];
         const auto from = p;
         p[0] += s;
-        paths << st << "," << order << "," << row * side + side - n + k << "," << pt(from) << ","
-              << pt(p) << "\n";
+        // Sequential, one spacing per second.
+        paths << st << ",0," << order << "," << row * side + side - n + k << "," << pt(from) << ","
+              << pt(p) << "," << order * s << "," << (order + 1) * s << "\n";
       }
     }
     for (int i = 0; i < kRobots; ++i)

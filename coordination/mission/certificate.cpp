@@ -350,6 +350,9 @@ std::optional<CertificateResult> Certifier<D>::Impl::check_match(int step,
                           " starts at " + point<D>(m.from) + " but the robot is at " +
                           point<D>(before[i]));
     }
+  }
+  for (const Move<D>& m : moves) {
+    const auto i = static_cast<std::size_t>(m.robot);
     if (m.to != after[i]) {
       return violated(ViolationKind::MoveMismatch, step, {m.robot},
                       "robot " + std::to_string(m.robot) + " is at " + point<D>(after[i]) +

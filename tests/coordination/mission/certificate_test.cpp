@@ -7,10 +7,14 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
 
+#include "coordination/mission/schedule.hpp"
+#include "geometry/motion.hpp"
 #include "geometry/predicates.hpp"
 #include "geometry/rng.hpp"
 
@@ -61,9 +65,24 @@ CertificateResult config(const WorldOf<D>& w, std::vector<Vec<D>> pos, const Tea
   return certify_configuration<D>(w, def, 0, pos, t);
 }
 
+// The sequential push: each move starts when the one before ended, at max_speed.
+template <int D>
+std::vector<Move<D>> sequential(std::vector<Move<D>> moves, double max_speed = kDef.max_speed) {
+  double t = 0;
+  for (Move<D>& m : moves) {
+    m.t_start = t;
+    m.t_end = t = move_end_time<D>(m.from, m.to, max_speed, t);
+  }
+  return moves;
+}
+
+// Moves without times (every t_end 0) run as the sequential push.
 template <int D>
 CertificateResult stepc(const WorldOf<D>& w, std::vector<Vec<D>> before, std::vector<Move<D>> moves,
                         std::vector<Vec<D>> after, int step = 1, const TeamFlags& t = {}) {
+  bool untimed = true;
+  for (const Move<D>& m : moves) untimed = untimed && m.t_end == 0;
+  if (untimed) moves = sequential<D>(std::move(moves));
   return certify_step<D>(w, kDef, step, before, moves, after, t);
 }
 
@@ -233,7 +252,7 @@ TEST(Certificate2, MovedRobotsStandAtTheirArrival) {
   const std::vector<Vec2> before{{0, 0}, {6, 0}}, after{{5, 3}, {6, 6}};
   const Move<2> m0{0, {0, 0}, {5, 3}}, m1{1, {6, 0}, {6, 6}};
   // Robot 1's segment x = 6 passes 1 from robot 0's arrival (5, 3), 6 from its start.
-  expect_violation(stepc<2>(w, before, {m0, m1}, after), VK::SweptCollision, {1, 0});
+  expect_violation(stepc<2>(w, before, {m0, m1}, after), VK::SweptCollision, {0, 1});
   expect_clean(stepc<2>(w, before, {m1, m0}, after));
 }
 
@@ -247,16 +266,17 @@ TEST(Certificate2, MovesMustLeadFromBeforeToAfter) {
                    {});
   expect_violation(stepc<2>(w, before, {{1, {4, 0}, {4, 2}}}, {{0, 0}, {4, 3}}), VK::MoveMismatch,
                    {1});
-  // A robot may move twice; the second move starts where the first ended.
-  expect_clean(stepc<2>(w, before, {{1, {4, 0}, {4, 2}}, {1, {4, 2}, {5, 2}}}, {{0, 0}, {5, 2}}));
+  // A robot moves at most once per step, even along a chain of segments that fits.
+  const auto twice = stepc<2>(w, before, {{1, {4, 0}, {4, 2}}, {1, {4, 2}, {5, 2}}}, {{0, 0}, {5, 2}});
+  expect_violation(twice, VK::MoveMismatch, {1});
+  EXPECT_NE(twice.violation.detail.find("second time"), std::string::npos) << twice.violation.detail;
 }
 
-TEST(Certificate2, IntermediateStopOutOfBounds) {
+TEST(Certificate2, MoveStartOutOfBounds) {
+  // `before` is not re-checked (it was the previous step's `after`), the move's start is.
   const World2 w = world2({}, Aabb2{{-10, -10}, {10, 10}});
-  const std::vector<Vec2> at{{0, 0}};
-  expect_clean(stepc<2>(w, at, {{0, {0, 0}, {0, 9}}, {0, {0, 9}, {0, 0}}}, at));
-  expect_violation(stepc<2>(w, at, {{0, {0, 0}, {0, 9.5}}, {0, {0, 9.5}, {0, 0}}}, at, 7),
-                   VK::OutOfBounds, {0}, 7);
+  expect_violation(stepc<2>(w, {{0, 9.5}}, {{0, {0, 9.5}, {0, 0}}}, {{0, 0}}, 7), VK::OutOfBounds,
+                   {0}, 7);
 }
 
 TEST(Certificate2, StaticChecksOfAfterComeBeforeTheMoves) {
@@ -368,6 +388,149 @@ TEST(Certificate, RandomCollisionsMatchBruteForce) {
   }
 }
 
+// ---- the timed schedule, 2D (issue 16) --------------------------------------------------------
+
+Move<2> timed_move(int robot, Vec2 from, Vec2 to, double t0, double t1) {
+  Move<2> m{robot, from, to};
+  m.t_start = t0;
+  m.t_end = t1;
+  return m;
+}
+
+TEST(CertificateTimed, CrossingRobotsAreCaught) {
+  // Robots 0 and 1 swap sides along perpendicular lines that cross at the origin at t = 5.
+  const World2 w = world2();
+  const std::vector<Vec2> before{{-5, 0}, {0, -5}}, after{{5, 0}, {0, 5}};
+  const auto res = certify_step<2>(w, kDef, 3, before,
+                                   std::vector<Move<2>>{timed_move(0, {-5, 0}, {5, 0}, 0, 10),
+                                                        timed_move(1, {0, -5}, {0, 5}, 0, 10)},
+                                   after);
+  expect_violation(res, VK::SweptCollision, {0, 1}, 3);
+  EXPECT_NE(res.violation.detail.find("at t = 5 s"), std::string::npos) << res.violation.detail;
+  // One after the other, they never meet: robot 0 has left the crossing when robot 1 arrives.
+  expect_clean(certify_step<2>(w, kDef, 3, before,
+                               std::vector<Move<2>>{timed_move(0, {-5, 0}, {5, 0}, 0, 10),
+                                                    timed_move(1, {0, -5}, {0, 5}, 10, 20)},
+                               after));
+}
+
+TEST(CertificateTimed, PassingAtExactly2rIsClean) {
+  // Opposite lanes 2 apart (2r = 2): closest at t = 4, exactly 2r.
+  const World2 w = world2();
+  const auto pass = [&](double lane) {
+    const std::vector<Vec2> before{{-4, 0}, {4, lane}}, after{{4, 0}, {-4, lane}};
+    return certify_step<2>(w, kDef, 1, before,
+                           std::vector<Move<2>>{timed_move(0, before[0], after[0], 0, 8),
+                                                timed_move(1, before[1], after[1], 0, 8)},
+                           after);
+  };
+  expect_clean(pass(2));
+  expect_violation(pass(down(2)), VK::SweptCollision, {0, 1});
+}
+
+// The closest approach of two motions on [0, 1] in plain doubles, the formula a naive checker
+// would use: relative position p + t v, t* = -p.v / v.v clamped, distance^2 < c^2.
+bool naive_closer(const TimedMove<2>& a, const TimedMove<2>& b, double c) {
+  const Vec2 p = b.from - a.from;
+  const Vec2 v = (b.to - b.from) - (a.to - a.from);
+  const double t = std::clamp(-p.dot(v) / v.dot(v), 0.0, 1.0);
+  return (p + t * v).squaredNorm() < c * c;
+}
+
+TEST(CertificateTimed, OneUlpInside2rIsCaughtWhereDoublesMissIt) {
+  // Robot 1 passes robot 0 side by side at an angle; its lane offset s is stepped down with
+  // nextafter to the first value whose exact closest approach is below 2r. The certificate
+  // catches every such case; the naive double formula misses some of them.
+  const World2 w = world2();
+  int naive_misses = 0;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    Rng rng(seed);
+    const double th = rng.uniform(0.0, 3.14159);
+    const Vec2 u(std::cos(th), std::sin(th)), n(-std::sin(th), std::cos(th));
+    const Vec2 a0 = -3.0 * u, a1 = 3.0 * u;
+    const auto motions = [&](double s) {
+      return std::array<TimedMove<2>, 2>{TimedMove<2>{a0, a1, 0, 1},
+                                         TimedMove<2>{s * n + 4.0 * u, s * n - 4.0 * u, 0, 1}};
+    };
+    double s = 2.0 + 1e-12;
+    while (compare_motion_separation<2>(motions(s)[0], motions(s)[1], 2.0, 0, 1) != Sign::Negative)
+      s = down(s);
+    const auto m = motions(s);
+    const std::vector<Vec2> before{m[0].from, m[1].from}, after{m[0].to, m[1].to};
+    const auto res = certify_step<2>(
+        w, CertDef{10.0, 1.0, 100.0}, 1, before,
+        std::vector<Move<2>>{timed_move(0, m[0].from, m[0].to, 0, 1),
+                             timed_move(1, m[1].from, m[1].to, 0, 1)},
+        after);
+    if (res.ok() || res.violation.kind != VK::Collision)  // ends may already collide: skip
+      expect_violation(res, VK::SweptCollision, {0, 1});
+    naive_misses += !naive_closer(m[0], m[1], 2.0);
+  }
+  EXPECT_GT(naive_misses, 0);
+}
+
+TEST(CertificateTimed, ChainUTurnNeedsTheDelayedStart) {
+  // A push around a U: tail 0 at (0,0), 1 at (0,2.5), head 2 at (2.5,2.5) goes to (2.5,0).
+  // Started together, 0 and 1 come within 1.77 < 2r; the schedule rule delays the starts.
+  const World2 w = world2();
+  const std::vector<Vec2> before{{0, 0}, {0, 2.5}, {2.5, 2.5}}, after{{0, 2.5}, {2.5, 2.5}, {2.5, 0}};
+  std::vector<Move<2>> moves{{2, before[2], after[2]}, {1, before[1], after[1]}, {0, before[0], after[0]}};
+  std::vector<Move<2>> together = moves;
+  for (Move<2>& m : together) m.t_end = move_duration<2>(m.from, m.to, 1.0);
+  expect_violation(certify_step<2>(w, kDef, 1, before, together, after), VK::SweptCollision, {2, 1});
+  const Schedule sc = schedule_moves<2>(before, moves, 1.0, 1.0);
+  ASSERT_EQ(sc.status, ScheduleStatus::Clear);
+  for (std::size_t k = 0; k < moves.size(); ++k) {
+    moves[k].t_start = sc.times[k].t_start;
+    moves[k].t_end = sc.times[k].t_end;
+  }
+  EXPECT_GT(moves[1].t_start, 0.0);
+  expect_clean(certify_step<2>(w, kDef, 1, before, moves, after));
+}
+
+TEST(CertificateTimed, LaterPushEntersASpotStillBeingLeft) {
+  // Push 0 moves robot 0 from (0,0) to (5,0); push 1 moves robot 1 from (-2.5,0) into (0,0).
+  // If robot 0 leaves slowly (over 10 s) while robot 1 arrives in 2.5 s, they meet: caught. The
+  // schedule lets robot 1 follow at full speed, 2.5 behind: clean.
+  const World2 w = world2();
+  const std::vector<Vec2> before{{0, 0}, {-2.5, 0}}, after{{5, 0}, {0, 0}};
+  std::vector<Move<2>> slow{timed_move(0, before[0], after[0], 0, 10),
+                            timed_move(1, before[1], after[1], 0, 2.5)};
+  slow[1].push = 1;
+  const auto res = certify_step<2>(w, kDef, 4, before, slow, after);
+  expect_violation(res, VK::SweptCollision, {0, 1}, 4);
+  std::vector<Move<2>> moves{{0, before[0], after[0]}, {1, before[1], after[1], 1}};
+  const Schedule sc = schedule_moves<2>(before, moves, 1.0, 1.0);
+  ASSERT_EQ(sc.status, ScheduleStatus::Clear);
+  EXPECT_EQ(sc.times[1].t_start, 0.0);
+  for (std::size_t k = 0; k < moves.size(); ++k) {
+    moves[k].t_start = sc.times[k].t_start;
+    moves[k].t_end = sc.times[k].t_end;
+  }
+  expect_clean(certify_step<2>(w, kDef, 4, before, moves, after));
+}
+
+TEST(CertificateTimed, SpeedAndTimesAreChecked) {
+  const World2 w = world2();
+  const std::vector<Vec2> before{{0, 0}}, after{{3, 4}};
+  const double t = move_duration<2>(before[0], after[0], 1.0);  // 5, the exact bound
+  expect_clean(certify_step<2>(w, kDef, 1, before,
+                               std::vector<Move<2>>{timed_move(0, before[0], after[0], 2, 2 + t)},
+                               after));
+  expect_violation(certify_step<2>(w, kDef, 1, before,
+                                   std::vector<Move<2>>{timed_move(0, before[0], after[0], 0, down(5))},
+                                   after),
+                   VK::SpeedExceeded, {0});
+  for (const auto& [t0, t1] : std::vector<std::pair<double, double>>{
+           {-1, 5}, {6, 5}, {0, std::numeric_limits<double>::infinity()}, {std::nan(""), 5}})
+    expect_violation(certify_step<2>(w, kDef, 1, before,
+                                     std::vector<Move<2>>{timed_move(0, before[0], after[0], t0, t1)},
+                                     after),
+                     VK::BadTiming, {0});
+  EXPECT_STREQ(to_string(VK::SpeedExceeded), "SpeedExceeded");
+  EXPECT_STREQ(to_string(VK::BadTiming), "BadTiming");
+}
+
 TEST(Certificate, RandomSweptMovesMatchBruteForce) {
   const World2 w = world2();
   std::vector<Vec2> lattice;
@@ -392,7 +555,7 @@ TEST(Certificate, RandomSweptMovesMatchBruteForce) {
       if (j != k &&
           compare_point_segment_distance<2>(lattice[j], lattice[k], to, 2.0) == Sign::Negative)
         hit = j;
-    const std::vector<Move<2>> moves{{k, lattice[k], to}};
+    const auto moves = sequential<2>({{k, lattice[k], to}});
     const auto res = cert.step(1, lattice, moves, after);
     ++checked;
     if (hit >= 0) {

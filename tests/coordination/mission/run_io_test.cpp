@@ -133,24 +133,32 @@ TEST_F(RunIo, WritersFlushEveryStep) {
 TEST_F(RunIo, PathsRoundTrip) {
   {
     PathsWriter<2> w(path("p.csv"));
-    const std::vector<Move<2>> s1{{2, {0.1, 0}, {1, 1}}, {0, {5, 5}, {0.1, 0}}};
+    // Two pushes in step 1: push 0 has two moves, push 1 one (its order restarts at 0).
+    const std::vector<Move<2>> s1{{2, {0.1, 0}, {1, 1}, 0, 0, 1.5},
+                                  {0, {5, 5}, {0.1, 0}, 0, 1.5, 0.1},
+                                  {4, {7, 7}, {8, 8}, 1, 0.25, 2}};
     const std::vector<Move<2>> s3{{1, {-0.0, 2}, {3, 1.0 / 3}}};
     w.write_step(1, s1);
     w.write_step(2, {});  // no moves: no rows
     w.write_step(3, s3);
   }
   EXPECT_EQ(slurp(path("p.csv")),
-            "step,order,robot,from_x,from_y,to_x,to_y\n"
-            "1,0,2,0.10000000000000001,0,1,1\n"
-            "1,1,0,5,5,0.10000000000000001,0\n"
-            "3,0,1,-0,2,3,0.33333333333333331\n");
+            "step,push,order,robot,from_x,from_y,to_x,to_y,t_start,t_end\n"
+            "1,0,0,2,0.10000000000000001,0,1,1,0,1.5\n"
+            "1,0,1,0,5,5,0.10000000000000001,0,1.5,0.10000000000000001\n"
+            "1,1,0,4,7,7,8,8,0.25,2\n"
+            "3,0,0,1,-0,2,3,0.33333333333333331,0,0\n");
   const auto steps = read_paths<2>(path("p.csv"));
   ASSERT_EQ(steps.size(), 2u);
   EXPECT_EQ(steps[0].step, 1);
-  ASSERT_EQ(steps[0].moves.size(), 2u);
+  ASSERT_EQ(steps[0].moves.size(), 3u);
   EXPECT_EQ(steps[0].moves[1].robot, 0);
   EXPECT_EQ(steps[0].moves[1].from, Vec2(5, 5));
-  EXPECT_EQ(steps[0].lines, (std::vector<int>{2, 3}));
+  EXPECT_EQ(steps[0].moves[1].t_start, 1.5);
+  EXPECT_TRUE(same_bits(steps[0].moves[1].t_end, 0.1));  // the reader does not judge times
+  EXPECT_EQ(steps[0].moves[2].push, 1);
+  EXPECT_EQ(steps[0].moves[2].t_start, 0.25);
+  EXPECT_EQ(steps[0].lines, (std::vector<int>{2, 3, 4}));
   EXPECT_EQ(steps[1].step, 3);
   EXPECT_TRUE(std::signbit(steps[1].moves[0].from[0]));
   EXPECT_TRUE(same_bits(steps[1].moves[0].to[1], 1.0 / 3));
@@ -162,7 +170,8 @@ TEST_F(RunIo, PathsRoundTrip) {
     w.write_step(4, m);
   }
   EXPECT_EQ(slurp(path("p3.csv")),
-            "step,order,robot,from_x,from_y,from_z,to_x,to_y,to_z\n4,0,0,1,2,3,4,5,6\n");
+            "step,push,order,robot,from_x,from_y,from_z,to_x,to_y,to_z,t_start,t_end\n"
+            "4,0,0,0,1,2,3,4,5,6,0,0\n");
   const auto s3 = read_paths<3>(path("p3.csv"));
   ASSERT_EQ(s3.size(), 1u);
   EXPECT_EQ(s3[0].moves[0].to, Vec3(4, 5, 6));
@@ -186,7 +195,7 @@ TEST_F(RunIo, ToleratesBomCrlfBlankLinesAndSpaces) {
 }
 
 TEST_F(RunIo, HeaderOnlyPathsIsEmpty) {
-  const auto p = write("p.csv", "step,order,robot,from_x,from_y,to_x,to_y\n");
+  const auto p = write("p.csv", "step,push,order,robot,from_x,from_y,to_x,to_y,t_start,t_end\n");
   EXPECT_TRUE(read_paths<2>(p).empty());
 }
 
@@ -256,24 +265,32 @@ TEST_F(RunIo, StreamingReaderStopsAtTheBadStep) {
 }
 
 TEST_F(RunIo, MalformedPathsMessages) {
-  const std::string h = "step,order,robot,from_x,from_y,to_x,to_y\n";
+  const std::string cols = "step,push,order,robot,from_x,from_y,to_x,to_y,t_start,t_end";
+  const std::string h = cols + "\n";
   struct Case {
     std::string text;
     std::string message;
   };
   const std::vector<Case> cases = {
       {"step,robot,x,y,state\n",
-       ":1: expected header 'step,order,robot,from_x,from_y,to_x,to_y' (2D), got "
-       "'step,robot,x,y,state'"},
-      {h + "0,0,0,1,2,3,4\n",
+       ":1: expected header '" + cols + "' (2D), got 'step,robot,x,y,state'"},
+      {"step,order,robot,from_x,from_y,to_x,to_y\n",  // the format before timed schedules
+       ":1: expected header '" + cols + "' (2D), got 'step,order,robot,from_x,from_y,to_x,to_y'"},
+      {h + "0,0,0,0,1,2,3,4,0,1\n",
        ":2:1: expected step >= 1 (moves of step s lead from step s-1 to s), got 0"},
-      {h + "1,1,0,1,2,3,4\n", ":2: expected order 0, got order 1"},
-      {h + "1,0,0,1,2,3,4\n1,2,0,1,2,3,4\n", ":3: expected order 1, got order 2"},
-      {h + "2,0,0,1,2,3,4\n1,0,0,1,2,3,4\n",
+      {h + "1,0,1,0,1,2,3,4,0,1\n", ":2: expected push 0 order 0, got push 0 order 1"},
+      {h + "1,1,0,0,1,2,3,4,0,1\n", ":2: expected push 0 order 0, got push 1 order 0"},
+      {h + "1,0,0,0,1,2,3,4,0,1\n1,0,2,0,1,2,3,4,0,1\n",
+       ":3: expected push 0 order 1 (or push 1 order 0), got push 0 order 2"},
+      {h + "1,0,0,0,1,2,3,4,0,1\n1,2,0,0,1,2,3,4,0,1\n",
+       ":3: expected push 0 order 1 (or push 1 order 0), got push 2 order 0"},
+      {h + "1,0,0,0,1,2,3,4,0,1\n1,1,1,0,1,2,3,4,0,1\n",
+       ":3: expected push 1 order 0, got push 1 order 1"},
+      {h + "2,0,0,0,1,2,3,4,0,1\n1,0,0,0,1,2,3,4,0,1\n",
        ":3: expected step > 2 (steps ascend, each step's rows together), got step 1"},
-      {h + "1,0,0,1,2,3\n",
-       ":2: expected 7 fields (step,order,robot,from_x,from_y,to_x,to_y), got 6"},
-      {h + "1,0,0,1,2,3,inf\n", ":2:13: expected a finite number for to_y, got 'inf'"},
+      {h + "1,0,0,0,1,2,3,4,0\n", ":2: expected 10 fields (" + cols + "), got 9"},
+      {h + "1,0,0,0,1,2,3,inf,0,1\n", ":2:15: expected a finite number for to_y, got 'inf'"},
+      {h + "1,0,0,0,1,2,3,4,0,nan\n", ":2:19: expected a finite number for t_end, got 'nan'"},
   };
   for (const auto& c : cases) {
     const auto p = write("bad.csv", c.text);

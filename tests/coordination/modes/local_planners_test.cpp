@@ -30,12 +30,15 @@ constexpr const char* kScenario =
 std::string untimed_steps(const fs::path& p) {
   std::istringstream in(slurp(p));
   std::string line, out;
+  std::vector<std::uint8_t> timing;  // per column: a wall-clock time, dropped
   while (std::getline(in, line)) {
     std::vector<std::string> cells;
     std::stringstream ls(line);
     for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    if (timing.empty())
+      for (const auto& c : cells) timing.push_back(c == "compute_ms" || c == "certify_ms");
     for (std::size_t i = 0; i < cells.size(); ++i)
-      if (i != 8 && i != 9) out += cells[i] + ",";
+      if (i >= timing.size() || !timing[i]) out += cells[i] + ",";
     out += "\n";
   }
   return out;
