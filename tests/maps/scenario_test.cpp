@@ -66,6 +66,8 @@ TEST(Scenario, DefaultsOfABuiltinMap) {
   EXPECT_EQ(s.planner.tail, TailRule::Deepest);
   EXPECT_EQ(s.planner.eta, 1e-6);
   EXPECT_EQ(s.planner.max_candidates, 64);
+  EXPECT_EQ(s.planner.pushes, 0);  // auto
+  EXPECT_EQ(s.planner.motion, MotionMode::Concurrent);
   EXPECT_TRUE(s.events.empty());
 }
 
@@ -96,7 +98,7 @@ TEST(Scenario, EveryKeyParsed) {
       "heuristic: euclidean\n"
       "mode: decentralized\n"
       "max_steps: 77\n"
-      "planner: {tail: naive, eta: 1e-9, max_candidates: 8}\n"
+      "planner: {tail: naive, eta: 1e-9, max_candidates: 8, pushes: 3, motion: sequential}\n"
       "events:\n"
       "  - fail: {step: 10, robots: [3, 4]}\n"
       "  - fail: {step: 11, count: 2}\n"
@@ -117,6 +119,9 @@ TEST(Scenario, EveryKeyParsed) {
   EXPECT_EQ(s.planner.tail, TailRule::Naive);
   EXPECT_EQ(s.planner.eta, 1e-9);
   EXPECT_EQ(s.planner.max_candidates, 8);
+  EXPECT_EQ(s.planner.pushes, 3);
+  EXPECT_EQ(s.planner.motion, MotionMode::Sequential);
+  EXPECT_EQ(parse_scenario(kMinimal + "planner: {pushes: auto}\n", "s.yaml").planner.pushes, 0);
   ASSERT_EQ(s.events.size(), 5u);
   EXPECT_EQ(std::get<FailEvent>(s.events[0]), (FailEvent{10, {3, 4}, 0}));
   EXPECT_EQ(std::get<FailEvent>(s.events[1]), (FailEvent{11, {}, 2}));
@@ -171,6 +176,11 @@ TEST(ScenarioErrors, OutOfRange) {
                "robots.density: expected a number in (0, 45.3");
   expect_error("dim: 2\nmap: {builtin: thesis-dense}\nrobots: {count: 3, seed: -1}\n", 3, 26,
                "robots.seed: expected an integer in [0, 18446744073709551615]");
+  for (const char* bad : {"0", "1.5", "many", "[2]", "\"auto\""})
+    expect_error(kMinimal + "planner: {pushes: " + bad + "}\n", 4, 19,
+                 "planner.pushes: expected auto or an integer in [1, 100000], got ");
+  expect_error(kMinimal + "planner: {motion: together}\n", 4, 19,
+               "planner.motion: expected one of concurrent sequential, got 'together'");
 }
 
 TEST(ScenarioErrors, DeltaBelowRobotRadiusOrAboveHalfR) {
@@ -333,7 +343,8 @@ TEST(Scenario, ResolvedYamlRoundTripsToAnEqualScenario) {
       "dim: 2\nmap: {builtin: thesis-sparse, seed: 12345678901234, scale: 1.7}\nradius: 10.25\n"
       "delta: 1.1\nrobots: {count: 9, radius: 0.3, start: [0.1, -0.2], seed: 4, density: 3.3, "
       "max_speed: 0.7}\ngoal: {radius: 7}\nheuristic: euclidean\nmode: decentralized\n"
-      "max_steps: 12\nplanner: {tail: naive, eta: 3e-7, max_candidates: 5}\n"
+      "max_steps: 12\nplanner: {tail: naive, eta: 3e-7, max_candidates: 5, pushes: 7, "
+      "motion: sequential}\n"
       "events: [{fail: {step: 1, robots: [0, 7]}}, {fail: {step: 2, count: 3}}, "
       "{insert: {step: 3, positions: [[0.5, 0.25]]}}, {insert: {step: 4, count: 1}}, "
       "{goal: {step: 5, position: [1e-300, 0.1]}}]\n",
@@ -361,7 +372,8 @@ TEST(Scenario, ResolvedYamlListsEveryKey) {
        {"dim: 2", "builtin: thesis-dense", "seed: 1", "scale: 1", "radius: 10", "delta: 1.5",
         "count: 35", "start: [0, 0]", "density: 8", "max_speed: 1", "position: [150, 250]",
         "radius: auto", "heuristic: geodesic", "mode: centralized", "max_steps: 5000",
-        "tail: deepest", "eta: 1e-06", "max_candidates: 64", "events: []"})
+        "tail: deepest", "eta: 1e-06", "max_candidates: 64", "pushes: auto",
+        "motion: concurrent", "events: []"})
     EXPECT_NE(yaml.find(key), std::string::npos) << key << "\n" << yaml;
 }
 

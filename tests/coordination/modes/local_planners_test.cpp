@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -52,6 +54,77 @@ class LocalPlanners : public ::testing::Test {
   }
   fs::path dir_;
 };
+
+// The default mission (`ripsnav run` without a scenario) with the given planner keys.
+Scenario default_mission(const std::string& planner_keys) {
+  return parse_scenario(
+      "dim: 2\nmap: {builtin: thesis-dense, seed: 1}\nrobots: {count: 35, seed: 1}\n"
+      "heuristic: geodesic\nmode: centralized\nmax_steps: 5000\nplanner: {" + planner_keys + "}\n",
+      "thesis-dense");
+}
+
+std::uint64_t fnv1a(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const unsigned char c : text) h = (h ^ c) * 0x100000001b3ull;
+  return h;
+}
+
+TEST_F(LocalPlanners, OnePushSequentialReproducesTheSinglePushMissions) {
+  // trajectory.csv of the default mission before timed schedules (commit f042beb, 205 steps):
+  // its FNV-1a hash and size. `pushes: 1` with `motion: sequential` is that mission.
+  SessionOptions o;
+  o.out = (dir_ / "seq").string();
+  Session session = open_session(default_mission("pushes: 1, motion: sequential"), o);
+  const MissionSummary& sum = session.run();
+  EXPECT_EQ(sum.status, MissionStatus::Reached);
+  EXPECT_EQ(sum.steps, 205);
+  EXPECT_EQ(sum.pushes_total, 205);
+  const std::string traj = slurp(dir_ / "seq" / "trajectory.csv");
+  EXPECT_EQ(traj.size(), 369149u);
+  EXPECT_EQ(fnv1a(traj), 0x723f4fef4fa4edabull);
+  // Sequential times: each move starts when the one before ended.
+  for (const auto& st : read_paths<2>((dir_ / "seq" / "paths.csv").string()))
+    for (std::size_t k = 1; k < st.moves.size(); ++k)
+      ASSERT_EQ(st.moves[k].t_start, st.moves[k - 1].t_end) << "step " << st.step;
+}
+
+TEST_F(LocalPlanners, MotionNeverChangesPositions) {
+  // With one push per step, concurrent motion gives the sequential mission's positions and
+  // paths; only the times (and so the durations) differ, and never exceed the sequential ones.
+  std::string traj[2], moves[2];
+  double makespan[2] = {0, 0};
+  const char* keys[2] = {"pushes: 1, motion: sequential", "pushes: 1, motion: concurrent"};
+  std::vector<std::vector<StepMoves<2>>> paths(2);
+  for (int m = 0; m < 2; ++m) {
+    SessionOptions o;
+    o.out = (dir_ / std::to_string(m)).string();
+    Session session = open_session(default_mission(keys[m]), o);
+    makespan[m] = session.run().makespan_s;
+    traj[m] = slurp(dir_ / std::to_string(m) / "trajectory.csv");
+    paths[m] = read_paths<2>((dir_ / std::to_string(m) / "paths.csv").string());
+  }
+  EXPECT_EQ(traj[0], traj[1]);
+  ASSERT_EQ(paths[0].size(), paths[1].size());
+  int earlier = 0;
+  for (std::size_t s = 0; s < paths[0].size(); ++s) {
+    ASSERT_EQ(paths[0][s].moves.size(), paths[1][s].moves.size());
+    double end_seq = 0, end_con = 0;
+    for (std::size_t k = 0; k < paths[0][s].moves.size(); ++k) {
+      const Move<2>& a = paths[0][s].moves[k];
+      const Move<2>& b = paths[1][s].moves[k];
+      EXPECT_EQ(a.robot, b.robot);
+      EXPECT_EQ(a.from, b.from);
+      EXPECT_EQ(a.to, b.to);
+      EXPECT_LE(b.t_start, a.t_start);
+      earlier += b.t_start < a.t_start;
+      end_seq = std::max(end_seq, a.t_end);
+      end_con = std::max(end_con, b.t_end);
+    }
+    EXPECT_LE(end_con, end_seq);
+  }
+  EXPECT_GT(earlier, 100);  // the robots of a push do move together
+  EXPECT_LT(makespan[1], makespan[0] / 5);
+}
 
 TEST_F(LocalPlanners, SessionEqualsRipsnavRun) {
 #ifndef RIPSNAV_HAVE_BINARY
