@@ -126,6 +126,28 @@ TEST_F(LocalPlanners, MotionNeverChangesPositions) {
   EXPECT_LT(makespan[1], makespan[0] / 5);
 }
 
+TEST_F(LocalPlanners, DecentralizedResolvesAutoPushesToOne) {
+  // Until the agents plan several pushes per epoch, `auto` means 1 there, and the resolved
+  // scenario says so; an explicit larger count is lowered with a warning.
+  for (const char* keys : {"pushes: auto", "pushes: 4"}) {
+    Scenario s = default_mission(keys);
+    s.mode = PlannerMode::Decentralized;
+    s.max_steps = 2;
+    SessionOptions o;
+    o.out = (dir_ / "dec").string();
+    std::vector<std::string> warnings;
+    o.on_warning = [&](const std::string& w) { warnings.push_back(w); };
+    Session session = open_session(s, o);
+    EXPECT_EQ(session.scenario().planner.pushes, 1) << keys;
+    const std::string yaml = slurp(dir_ / "dec" / "scenario.resolved.yaml");
+    EXPECT_NE(yaml.find("\n  pushes: 1\n"), std::string::npos) << yaml;
+    EXPECT_EQ(warnings.size(), std::string(keys) == "pushes: 4" ? 1u : 0u) << keys;
+    session.run();
+  }
+  Session central = open_session(default_mission("pushes: auto"), SessionOptions{});
+  EXPECT_EQ(central.scenario().planner.pushes, 0);
+}
+
 TEST_F(LocalPlanners, SessionEqualsRipsnavRun) {
 #ifndef RIPSNAV_HAVE_BINARY
   GTEST_SKIP() << "needs the ripsnav executable (the sanitizer pass builds libraries and unit tests only)";
