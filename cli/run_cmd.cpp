@@ -40,6 +40,8 @@ std::vector<std::string> world_args(const RunOptions& opt, const std::string& di
   if (opt.map_seed) a.insert(a.end(), {"--map-seed", std::to_string(*opt.map_seed)});
   if (opt.max_steps) a.insert(a.end(), {"--max-steps", std::to_string(*opt.max_steps)});
   if (!opt.heuristic.empty()) a.insert(a.end(), {"--heuristic", opt.heuristic});
+  if (!opt.pushes.empty()) a.insert(a.end(), {"--pushes", opt.pushes});
+  if (!opt.motion.empty()) a.insert(a.end(), {"--motion", opt.motion});
   if (opt.no_certify) a.push_back("--no-certify");
   if (opt.trajectory_every != 1) a.insert(a.end(), {"--trajectory-every", std::to_string(opt.trajectory_every)});
   if (opt.quiet) a.push_back("--quiet");

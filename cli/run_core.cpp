@@ -111,6 +111,9 @@ void add_run_options(CLI::App* app, RunOptions& o) {
   app->add_option("--max-steps", opt->max_steps, "Step limit (max_steps)");
   app->add_option("--heuristic", opt->heuristic, "geodesic | euclidean")
       ->check(CLI::IsMember({"geodesic", "euclidean"}));
+  app->add_option("--pushes", opt->pushes, "Pushes per step, auto | N (planner.pushes)");
+  app->add_option("--motion", opt->motion, "concurrent | sequential (planner.motion)")
+      ->check(CLI::IsMember({"concurrent", "sequential"}));
   app->add_option("--out", opt->out, "Run folder (default runs/<scenario>-s<seed>-<UTC time>/)");
   app->add_flag("--no-certify", opt->no_certify, "Skip the per-step certificate (benchmarks)");
   app->add_option("--trajectory-every", opt->trajectory_every,
@@ -159,6 +162,7 @@ void add_run_options(CLI::App* app, RunOptions& o) {
 Scenario run_scenario(const RunOptions& opt) {
   Scenario s = opt.scenario.empty() ? default_scenario() : load_scenario(opt.scenario);
   apply_overrides(s, opt.robots, opt.seed, opt.map_seed, opt.max_steps, opt.heuristic);
+  apply_planner_overrides(s, opt.pushes, opt.motion);
   if (opt.mode == "dds") require_dds("--mode");
   if (!opt.mode.empty())
     s.mode = opt.mode == "centralized" ? PlannerMode::Centralized : PlannerMode::Decentralized;

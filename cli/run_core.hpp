@@ -26,6 +26,8 @@ struct RunOptions {
   std::optional<std::uint64_t> seed, map_seed;
   std::optional<std::int64_t> max_steps;
   std::string heuristic;
+  std::string pushes;  // overrides planner.pushes: auto | N
+  std::string motion;  // overrides planner.motion
   std::string out;
   bool no_certify = false;
   int trajectory_every = 1;  // RunMeta::trajectory_every

@@ -7,6 +7,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <charconv>
 #include <vector>
 
 extern char** environ;
@@ -47,6 +48,20 @@ void apply_overrides(Scenario& s, std::optional<std::int64_t> robots,
   }
   if (heuristic == "geodesic") s.heuristic = Heuristic::Geodesic;
   if (heuristic == "euclidean") s.heuristic = Heuristic::Euclidean;
+}
+
+void apply_planner_overrides(Scenario& s, const std::string& pushes, const std::string& motion) {
+  if (pushes == "auto") {
+    s.planner.pushes = 0;
+  } else if (!pushes.empty()) {
+    std::int64_t n = 0;
+    const auto [end, ec] = std::from_chars(pushes.data(), pushes.data() + pushes.size(), n);
+    if (ec != std::errc{} || end != pushes.data() + pushes.size() || n < 1 || n > 100000)
+      throw InputError("--pushes", 0, 0, "expected auto or an integer in [1, 100000], got '" + pushes + "'");
+    s.planner.pushes = n;
+  }
+  if (motion == "concurrent") s.planner.motion = MotionMode::Concurrent;
+  if (motion == "sequential") s.planner.motion = MotionMode::Sequential;
 }
 
 void render_run(const std::string& dir, const std::string& video) {

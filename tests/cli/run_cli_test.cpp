@@ -396,7 +396,8 @@ TEST_F(RunCli, BadScenarioIsOneLineAndExitTwo) {
 // network and on a lossy, duplicating one (the link layer retransmits), at any thread count.
 TEST_F(RunCli, DecentralizedModeGivesTheCentralizedTrajectory) {
   const std::string sc = kPresets + "thesis-dense.yaml";
-  const json c = mission("cen", {sc, "--robots", "20", "--max-steps", "60"});
+  // One push per step, as the decentralized runtime plans for now.
+  const json c = mission("cen", {sc, "--robots", "20", "--max-steps", "60", "--pushes", "1"});
   const json d = mission("dec", {sc, "--robots", "20", "--max-steps", "60", "--mode", "decentralized"},
                          {"OMP_NUM_THREADS=1"});
   const json l = mission("lossy", {sc, "--robots", "20", "--max-steps", "60", "--mode", "decentralized",
@@ -445,6 +446,19 @@ TEST_F(RunCli, FloodingConsensusGivesTheSameTrajectoryWithMoreMessages) {
                                        "--out", (dir_ / "bad").string()});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--consensus"), std::string::npos) << bad.err;
+}
+
+// --pushes and --motion override the scenario's planner keys (and reach the resolved scenario).
+TEST_F(RunCli, PushesAndMotionOverrideThePlannerKeys) {
+  const std::string sc = kPresets + "thesis-free.yaml";
+  mission("over", {sc, "--robots", "8", "--max-steps", "3", "--pushes", "2", "--motion", "sequential"});
+  const std::string yaml = slurp(dir_ / "over" / "scenario.resolved.yaml");
+  EXPECT_NE(yaml.find("\n  pushes: 2\n  motion: sequential\n"), std::string::npos) << yaml;
+  for (const char* bad : {"0", "x", "2.5"}) {
+    const CliResult r = run_cli(dir_, {"run", sc, "--pushes", bad, "--out", (dir_ / "bad").string()});
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_EQ(r.err, std::string("--pushes: expected auto or an integer in [1, 100000], got '") + bad + "'\n");
+  }
 }
 
 // Scenario events in the decentralized mode: failed robots go silent (their bodies stay), new
