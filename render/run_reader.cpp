@@ -33,6 +33,12 @@ std::string quote(std::string_view s) {
   return out + "'";
 }
 
+std::string fmt_g(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
@@ -320,22 +326,60 @@ void read_trajectory(RunData& run, const StepSelection& sel) {
   run.num_robots = n;
 }
 
-// --- steps.csv ----------------------------------------------------------------------------------
+// --- steps.csv and pushes.csv ---------------------------------------------------------------
+
+// The push columns of a steps.csv or pushes.csv row.
+PushRow read_push(const CsvFile& f, const std::vector<std::string_view>& row, const Columns& cols,
+                  int dim, int n) {
+  PushRow p;
+  p.frontier_kind = std::string(field(f, row, cols["frontier_kind"], "frontier_kind"));
+  Vec3 fr = Vec3::Zero();
+  bool finite = true;
+  const char* names[] = {"frontier_x", "frontier_y", "frontier_z"};
+  for (int d = 0; d < dim; ++d) {
+    const std::string_view s = field(f, row, cols[names[d]], names[d]);
+    const ParsedNumber v = parse_number(s);
+    if (v.ok()) {
+      fr[d] = v.value;
+    } else if (s.empty() || v.status == NumberStatus::NotFinite) {
+      finite = false;  // no frontier this step
+    } else {
+      f.fail(std::string("expected a number (or empty) for ") + names[d] + ", got " + quote(s));
+    }
+  }
+  if (finite) p.frontier = fr;
+  const long long tail = integer(f, row, cols["tail"], "tail");
+  if (tail < -1 || tail >= n)
+    f.fail("expected tail in -1.." + std::to_string(n - 1) + ", got " + std::to_string(tail));
+  p.tail = int(tail);
+  p.fence = id_list(f, row, cols["fence"], "fence", n);
+  p.viewers = id_list(f, row, cols["viewers"], "viewers", n);
+  p.path = id_list(f, row, cols["path"], "path", n);
+  return p;
+}
+
+std::vector<std::string> push_columns(int dim, std::vector<std::string> cols) {
+  for (const char* c :
+       {"frontier_kind", "frontier_x", "frontier_y", "tail", "fence", "viewers", "path"})
+    cols.push_back(c);
+  if (dim == 3) cols.push_back("frontier_z");
+  return cols;
+}
 
 void read_steps(RunData& run, const std::vector<int>& wanted) {
   const std::string label = join(run.dir, "steps.csv");
   CsvFile f(label, label);
   const bool three = run.dim == 3;
-  std::vector<std::string> req = {"step", "frontier_kind", "frontier_x", "frontier_y",
-                                  "tail", "fence",         "viewers",    "path"};
-  if (three) req.push_back("frontier_z");
   const Columns cols(
-      f, req,
-      three ? "step,frontier_kind,frontier_x,frontier_y,frontier_z,tail,...,fence,viewers,path"
-            : "step,frontier_kind,frontier_x,frontier_y,tail,...,fence,viewers,path");
+      f, push_columns(run.dim, {"step", "duration_s"}),
+      three
+          ? "step,frontier_kind,frontier_x,frontier_y,frontier_z,tail,...,duration_s,...,fence,"
+            "viewers,path"
+          : "step,frontier_kind,frontier_x,frontier_y,tail,...,duration_s,...,fence,viewers,path");
   std::string line;
   long long prev = 0;
-  const int n = run.num_robots;
+  double clock = 0;  // schedule time at the start of this row's step
+  std::size_t next_frame = 0;
   while (f.next(line)) {
     const auto row = split(line, ',');
     const long long step = integer(f, row, cols["step"], "step");
@@ -343,36 +387,62 @@ void read_steps(RunData& run, const std::vector<int>& wanted) {
       f.fail("expected steps ascending from 1, got " + std::to_string(step) + " after " +
              std::to_string(prev));
     prev = step;
+    const double duration = number(f, row, cols["duration_s"], "duration_s");
+    if (!(duration >= 0))
+      f.fail("expected duration_s >= 0, got " + quote(row[std::size_t(cols["duration_s"])]));
+    // Frames of the steps before this row end at the current clock.
+    for (; next_frame < run.frames.size() && run.frames[next_frame].step < step; ++next_frame)
+      run.frames[next_frame].clock_s = clock;
+    const double start = clock;
+    clock += duration;
     if (!std::binary_search(wanted.begin(), wanted.end(), int(step))) {
       if (!wanted.empty() && step > wanted.back()) break;
       continue;
     }
     PlanRow p;
+    static_cast<PushRow&>(p) = read_push(f, row, cols, run.dim, run.num_robots);
     p.step = int(step);
-    p.frontier_kind = std::string(field(f, row, cols["frontier_kind"], "frontier_kind"));
-    Vec3 fr = Vec3::Zero();
-    bool finite = true;
-    const char* names[] = {"frontier_x", "frontier_y", "frontier_z"};
-    for (int d = 0; d < run.dim; ++d) {
-      const std::string_view s = field(f, row, cols[names[d]], names[d]);
-      const ParsedNumber v = parse_number(s);
-      if (v.ok()) {
-        fr[d] = v.value;
-      } else if (s.empty() || v.status == NumberStatus::NotFinite) {
-        finite = false;  // no frontier this step
-      } else {
-        f.fail(std::string("expected a number (or empty) for ") + names[d] + ", got " + quote(s));
-      }
-    }
-    if (finite) p.frontier = fr;
-    const long long tail = integer(f, row, cols["tail"], "tail");
-    if (tail < -1 || tail >= n)
-      f.fail("expected tail in -1.." + std::to_string(n - 1) + ", got " + std::to_string(tail));
-    p.tail = int(tail);
-    p.fence = id_list(f, row, cols["fence"], "fence", n);
-    p.viewers = id_list(f, row, cols["viewers"], "viewers", n);
-    p.path = id_list(f, row, cols["path"], "path", n);
+    p.start_s = start;
+    p.duration_s = duration;
     run.plans[p.step] = std::move(p);
+  }
+  for (; next_frame < run.frames.size(); ++next_frame) run.frames[next_frame].clock_s = clock;
+}
+
+// Pushes 1, 2, ... of the kept plans. Optional: without the file every step has push 0 only.
+void read_pushes(RunData& run, const std::vector<int>& wanted) {
+  const std::string label = join(run.dir, "pushes.csv");
+  if (!fs::exists(label)) return;
+  CsvFile f(label, label);
+  const Columns cols(f, push_columns(run.dim, {"step", "push"}),
+                     run.dim == 3 ? "step,push,frontier_kind,frontier_x,frontier_y,frontier_z,"
+                                    "tail,path_length,fence,viewers,path"
+                                  : "step,push,frontier_kind,frontier_x,frontier_y,tail,"
+                                    "path_length,fence,viewers,path");
+  std::string line;
+  long long prev_step = 0, prev_push = -1;
+  while (f.next(line)) {
+    const auto row = split(line, ',');
+    const long long step = integer(f, row, cols["step"], "step");
+    const long long push = integer(f, row, cols["push"], "push");
+    if (step < prev_step || step < 1)
+      f.fail("expected steps ascending from 1, got " + std::to_string(step));
+    if (step != prev_step) prev_push = -1;
+    if (push != prev_push + 1) {
+      f.fail("expected push " + std::to_string(prev_push + 1) + " (0,1,2,... within a step), got " +
+             std::to_string(push));
+    }
+    prev_step = step;
+    prev_push = push;
+    if (!std::binary_search(wanted.begin(), wanted.end(), int(step))) {
+      if (!wanted.empty() && step > wanted.back()) break;
+      continue;
+    }
+    const auto it = run.plans.find(int(step));
+    if (it == run.plans.end())
+      f.fail("expected a step that steps.csv has a row for, got " + std::to_string(step));
+    PushRow p = read_push(f, row, cols, run.dim, run.num_robots);
+    if (push > 0) it->second.later.push_back(std::move(p));  // push 0 is steps.csv's row
   }
 }
 
@@ -382,34 +452,48 @@ void read_paths(RunData& run, const std::vector<int>& wanted) {
   const std::string label = join(run.dir, "paths.csv");
   CsvFile f(label, label);
   const bool three = run.dim == 3;
-  std::vector<std::string> req = {"step", "order", "robot", "from_x", "from_y", "to_x", "to_y"};
+  std::vector<std::string> req = {"step",   "push", "order", "robot",   "from_x",
+                                  "from_y", "to_x", "to_y",  "t_start", "t_end"};
   if (three) {
     req.push_back("from_z");
     req.push_back("to_z");
   }
+  // Run folders from before timed schedules have no push, t_start and t_end columns.
   const Columns cols(f, req,
-                     three ? "step,order,robot,from_x,from_y,from_z,to_x,to_y,to_z"
-                           : "step,order,robot,from_x,from_y,to_x,to_y");
+                     three ? "step,push,order,robot,from_x,from_y,from_z,to_x,to_y,to_z,t_start,"
+                             "t_end"
+                           : "step,push,order,robot,from_x,from_y,to_x,to_y,t_start,t_end");
   std::string line;
-  long long prev_step = 0, prev_order = -1;
+  long long prev_step = 0, prev_push = 0, prev_order = -1;
   while (f.next(line)) {
     const auto row = split(line, ',');
     const long long step = integer(f, row, cols["step"], "step");
+    const long long push = integer(f, row, cols["push"], "push");
     const long long order = integer(f, row, cols["order"], "order");
     if (step < prev_step || step < 1)
       f.fail("expected steps ascending from 1, got " + std::to_string(step));
-    if (step != prev_step) prev_order = -1;
-    if (order != prev_order + 1) {
-      f.fail("expected order " + std::to_string(prev_order + 1) +
-             " (0,1,2,... within a step), got " + std::to_string(order));
+    if (step != prev_step) {
+      prev_push = 0;
+      prev_order = -1;
+    }
+    // Sequential order: push 0, 1, ... without gaps, order 0, 1, ... within each push.
+    const bool next_push = push == prev_push + 1 && prev_order >= 0 && order == 0;
+    if (!next_push && (push != prev_push || order != prev_order + 1)) {
+      f.fail("expected push " + std::to_string(prev_push) + " order " +
+             std::to_string(prev_order + 1) +
+             (prev_order >= 0 ? " or push " + std::to_string(prev_push + 1) + " order 0" : "") +
+             " (pushes 0,1,2,... and orders 0,1,2,... within each), got push " +
+             std::to_string(push) + " order " + std::to_string(order));
     }
     prev_step = step;
+    prev_push = push;
     prev_order = order;
     if (!std::binary_search(wanted.begin(), wanted.end(), int(step))) {
       if (!wanted.empty() && step > wanted.back()) break;
       continue;
     }
     MoveRow m;
+    m.push = int(push);
     m.order = int(order);
     const long long robot = integer(f, row, cols["robot"], "robot");
     if (robot < 0 || robot >= run.num_robots) {
@@ -422,6 +506,19 @@ void read_paths(RunData& run, const std::vector<int>& wanted) {
              three ? number(f, row, cols["from_z"], "from_z") : 0.0);
     m.to = Vec3(number(f, row, cols["to_x"], "to_x"), number(f, row, cols["to_y"], "to_y"),
                 three ? number(f, row, cols["to_z"], "to_z") : 0.0);
+    m.t_start = number(f, row, cols["t_start"], "t_start");
+    m.t_end = number(f, row, cols["t_end"], "t_end");
+    if (!(m.t_start >= 0 && m.t_end >= m.t_start)) {
+      f.fail("expected 0 <= t_start <= t_end, got t_start " +
+             quote(row[std::size_t(cols["t_start"])]) + " and t_end " +
+             quote(row[std::size_t(cols["t_end"])]));
+    }
+    // Frames sample the step over [0, duration_s]: a later move would be cut short.
+    const auto plan = run.plans.find(int(step));
+    if (plan != run.plans.end() && m.t_end > plan->second.duration_s) {
+      f.fail("expected t_end <= the step's duration_s in steps.csv (" +
+             fmt_g(plan->second.duration_s) + "), got " + quote(row[std::size_t(cols["t_end"])]));
+    }
     run.moves[int(step)].push_back(m);
   }
 }
@@ -455,6 +552,7 @@ RunData read_run(const std::string& dir, const StepSelection& sel) {
   std::vector<int> wanted;
   for (const RobotFrame& fr : run.frames) wanted.push_back(fr.step + 1);
   read_steps(run, wanted);
+  read_pushes(run, wanted);
   read_paths(run, wanted);
   return run;
 }

@@ -151,10 +151,15 @@ void add_grid(Scene& s, const Color& c) {
   }
 }
 
-std::string overlay_line1(const RunData& run, const RobotFrame& fr) {
+std::string overlay_line1(const RunData& run, const RobotFrame& fr, const FrameTime& at) {
   const int failed = int(std::count(fr.failed.begin(), fr.failed.end(), true));
   std::string s = "step " + std::to_string(fr.step);
   if (run.summary.steps) s += "/" + std::to_string(*run.summary.steps);
+  if (at.clock_s) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "   t %.2f s", *at.clock_s);
+    s += buf;
+  }
   s += "   robots " + std::to_string(fr.pos.size());
   if (failed > 0) s += " (" + std::to_string(failed) + " failed)";
   if (!run.summary.status.empty()) s += "   status " + run.summary.status;
@@ -162,11 +167,26 @@ std::string overlay_line1(const RunData& run, const RobotFrame& fr) {
   return s;
 }
 
+// One push: "next: frontier K, path of L, M moves"; several: "next: 3 pushes, frontier
+// K0/K1/K2, paths of L0/L1/L2, M moves".
 std::string overlay_line2(const PlanRow* plan, std::size_t moves) {
   if (!plan) return "final configuration";
-  std::string s = "next: frontier " + (plan->frontier_kind.empty() ? "-" : plan->frontier_kind);
-  s += ", path of " + std::to_string(plan->path.size()) + ", " + std::to_string(moves) + " moves";
-  return s;
+  const auto kind = [](const PushRow& p) {
+    return p.frontier_kind.empty() ? std::string("-") : p.frontier_kind;
+  };
+  std::string s = "next: ";
+  if (plan->num_pushes() == 1) {
+    s += "frontier " + kind(*plan) + ", path of " + std::to_string(plan->path.size());
+  } else {
+    std::string kinds, lengths;
+    for (int j = 0; j < plan->num_pushes(); ++j) {
+      kinds += (j ? "/" : "") + kind(plan->push(j));
+      lengths += (j ? "/" : "") + std::to_string(plan->push(j).path.size());
+    }
+    s +=
+        std::to_string(plan->num_pushes()) + " pushes, frontier " + kinds + ", paths of " + lengths;
+  }
+  return s + ", " + std::to_string(moves) + " moves";
 }
 
 template <int D>
@@ -283,7 +303,7 @@ void add_team(Scene& s, const RunData& run, const RobotFrame& fr, const SceneDef
 }
 
 // Fence of the plan (its ids), highlighted over the other fences.
-void add_frontier_fence(Scene& s, const RobotFrame& fr, const PlanRow& plan, const SceneDef& def) {
+void add_frontier_fence(Scene& s, const RobotFrame& fr, const PushRow& plan, const SceneDef& def) {
   const Palette& pal = def.palette;
   const auto& ids = plan.fence;
   // A plan may name robots inserted at its step, which the frame before it does not show.
@@ -325,12 +345,20 @@ const char* to_string(RobotRole r) {
 std::vector<RobotRole> robot_roles(const RunData& run, std::size_t frame) {
   const RobotFrame& fr = run.frames.at(frame);
   std::vector<RobotRole> roles(fr.pos.size(), RobotRole::Idle);
+  // Across pushes the strongest role wins: tail over head over on path (within one push the tail
+  // also wins when the path is a single robot).
+  const auto rank = [](RobotRole r) {
+    return r == RobotRole::Tail ? 3 : r == RobotRole::Head ? 2 : r == RobotRole::OnPath ? 1 : 0;
+  };
+  const auto set = [&](int id, RobotRole r) {
+    if (std::size_t(id) >= roles.size()) return;  // not yet inserted
+    RobotRole& cur = roles[std::size_t(id)];
+    if (rank(r) > rank(cur)) cur = r;
+  };
   const auto it = run.plans.find(fr.step + 1);
-  if (it != run.plans.end() && !it->second.path.empty()) {
-    const auto& path = it->second.path;
-    const auto set = [&](int id, RobotRole r) {
-      if (std::size_t(id) < roles.size()) roles[std::size_t(id)] = r;  // not yet inserted
-    };
+  for (int j = 0; it != run.plans.end() && j < it->second.num_pushes(); ++j) {
+    const auto& path = it->second.push(j).path;
+    if (path.empty()) continue;
     for (const int id : path) set(id, RobotRole::OnPath);
     set(path.back(), RobotRole::Head);
     set(path.front(), RobotRole::Tail);
@@ -342,7 +370,20 @@ std::vector<RobotRole> robot_roles(const RunData& run, std::size_t frame) {
 }
 
 Scene build_scene(const RunData& run, std::size_t frame, const SceneDef& def) {
-  const RobotFrame& fr = run.frames.at(frame);
+  FrameTime at;
+  at.frame = frame;
+  return build_scene(run, at, def);
+}
+
+Scene build_scene(const RunData& run, const FrameTime& at, const SceneDef& def) {
+  // Sampled frames show the team in mid-motion; the plan and roles stay those of the step.
+  RobotFrame moved;
+  const RobotFrame* shown = &run.frames.at(at.frame);
+  if (at.local_s) {
+    moved = positions_at(run, at);
+    shown = &moved;
+  }
+  const RobotFrame& fr = *shown;
   const Palette& pal = def.palette;
   Scene s;
   s.dim = run.dim;
@@ -373,7 +414,7 @@ Scene build_scene(const RunData& run, std::size_t frame, const SceneDef& def) {
   const auto moves_it = run.moves.find(fr.step + 1);
   const std::size_t n_moves = moves_it != run.moves.end() ? moves_it->second.size() : 0;
 
-  std::vector<RobotRole> roles = robot_roles(run, frame);
+  std::vector<RobotRole> roles = robot_roles(run, at.frame);
   if (!def.path) {
     for (RobotRole& role : roles) {
       if (role != RobotRole::Failed) role = RobotRole::Idle;
@@ -386,20 +427,25 @@ Scene build_scene(const RunData& run, std::size_t frame, const SceneDef& def) {
   }
 
   if (def.path && plan) {
-    if (def.fences) add_frontier_fence(s, fr, *plan, def);
+    if (def.fences) {
+      for (int j = 0; j < plan->num_pushes(); ++j) add_frontier_fence(s, fr, plan->push(j), def);
+    }
     if (moves_it != run.moves.end()) {
       for (const MoveRow& m : moves_it->second) {
         s.arrows.push_back({to_p3(m.from), to_p3(m.to), pal.arrow, 2.0f, 9.0f});
       }
     }
-    if (plan->frontier) {
-      s.markers.push_back(
-          {to_p3(*plan->frontier), MarkerShape::Diamond, 8.0f, pal.frontier, pal.frontier_outline});
+    for (int j = 0; j < plan->num_pushes(); ++j) {
+      const PushRow& p = plan->push(j);
+      if (p.frontier) {
+        s.markers.push_back(
+            {to_p3(*p.frontier), MarkerShape::Diamond, 8.0f, pal.frontier, pal.frontier_outline});
+      }
     }
   }
 
   if (def.text) {
-    s.overlay.push_back(overlay_line1(run, fr));
+    s.overlay.push_back(overlay_line1(run, fr, at));
     s.overlay.push_back(overlay_line2(plan, n_moves));
   }
   return s;

@@ -12,6 +12,8 @@
 #include <system_error>
 #include <vector>
 
+#include "maps/input_error.hpp"
+
 namespace ripsnav::render {
 namespace {
 
@@ -76,7 +78,15 @@ Camera frame_camera(const Scene& s, const CameraDef& def, bool three_d, int inde
 
 SequenceResult render_sequence(const SequenceDef& d) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (d.fps && d.steps.every != 1) {
+    throw InputError("--every",
+                     "expected no --every with --fps (it samples time; lower --fps for "
+                     "fewer frames), got " +
+                         std::to_string(d.steps.every));
+  }
   const RunData run = read_run(d.run_dir, d.steps);
+  const std::vector<FrameTime> times =
+      d.fps ? sample_schedule(run, *d.fps, d.max_frames) : step_frames(run);
   const bool three_d =
       d.camera.view == View::ThreeD || (d.camera.view == View::Auto && run.dim == 3);
   RenderDef rdef = d.render;
@@ -104,9 +114,10 @@ SequenceResult render_sequence(const SequenceDef& d) {
   res.out_dir = shown.string();
   res.width = rdef.width;
   res.height = rdef.height;
-  res.frames = int(run.frames.size());
+  res.frames = int(times.size());
   res.first_step = run.frames.front().step;
   res.last_step = run.frames.back().step;
+  if (d.fps) res.schedule_s = *times.back().clock_s - *times.front().clock_s;
   FirstError err;
   try {
     GlRenderer renderer(rdef);
@@ -123,13 +134,13 @@ SequenceResult render_sequence(const SequenceDef& d) {
       std::size_t base = 0, count = 0;  // first frame and size of the batch being drawn
       try {
         renderer.make_current();
-        for (std::size_t i = 0; i < run.frames.size() && !err.any(); ++i) {
-          const Scene scene = build_scene(run, i, sdef);
+        for (std::size_t i = 0; i < times.size() && !err.any(); ++i) {
+          const Scene scene = build_scene(run, times[i], sdef);
           const Camera cam =
               frame_camera(scene, d.camera, three_d, int(i), rdef.width, rdef.height);
           renderer.render(scene, cam, slots[i % slots.size()]);
           ++count;
-          if (count < batch && i + 1 < run.frames.size()) continue;
+          if (count < batch && i + 1 < times.size()) continue;
             // Bound memory: the previous batch (the other half) is encoded before this one is
             // handed out.
 #pragma omp taskwait

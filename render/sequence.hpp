@@ -1,7 +1,8 @@
 // Renders the frames of a run folder to frame_%06d.png files, numbered 0,1,2,... in the order of
-// the selected steps. Frames are drawn one after another on one GL context and encoded in
-// parallel (OpenMP tasks) while the next frames are drawn; every frame is encoded on its own, so
-// the bytes do not depend on the thread count.
+// the selected steps, or with `fps` in the order of the sampled times (timeline.hpp). Frames are
+// drawn one after another on one GL context and encoded in parallel (OpenMP tasks) while the next
+// frames are drawn; every frame is encoded on its own, so the bytes do not depend on the thread
+// count.
 //
 // Output is atomic per call: frames go to a hidden temporary folder beside the output folder and
 // are moved in only when all of them are written. Old frame_*.png files in the output folder are
@@ -15,6 +16,7 @@
 #include "render/png_writer.hpp"
 #include "render/run_reader.hpp"
 #include "render/scene_builder.hpp"
+#include "render/timeline.hpp"
 
 namespace ripsnav::render {
 
@@ -32,6 +34,11 @@ struct SequenceDef {
   std::string run_dir;
   std::string out_dir;  // "" -> RUN_DIR/frames
   StepSelection steps;
+  // Sample the schedule at fps frames per second of schedule time instead of one frame per step
+  // (needs steps.every == 1). More than max_frames frames is an InputError before anything is
+  // drawn.
+  std::optional<double> fps;
+  long long max_frames = 10000;
   RenderDef render;  // supersample 0 -> 1 for 2D views, 2 for 3D views
   SceneDef scene;
   bool auto_grid = true;  // also draw the ground grid in 3D views
@@ -44,6 +51,7 @@ struct SequenceResult {
   std::string out_dir;
   int frames = 0;
   int first_step = 0, last_step = 0;
+  double schedule_s = 0;  // with fps: the schedule time the frames span
   int width = 0, height = 0;
   double seconds = 0;
 };

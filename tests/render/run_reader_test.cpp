@@ -8,6 +8,7 @@
 namespace ripsnav::render {
 namespace {
 
+using testing::add_second_push;
 using testing::fixture_dir;
 using testing::replace_in;
 using testing::scratch_copy;
@@ -40,11 +41,23 @@ TEST(RunReader, ReadsThe2dFixture) {
   EXPECT_EQ(p1.path, (std::vector<int>{1, 3, 5}));
   EXPECT_EQ(p1.fence, (std::vector<int>{4, 5}));
   EXPECT_EQ(p1.viewers, (std::vector<int>{5}));
+  EXPECT_EQ(p1.num_pushes(), 1);  // pushes.csv has push 0 only
+  EXPECT_EQ(p1.start_s, 0);
+  EXPECT_EQ(p1.duration_s, 1.5);
+  EXPECT_EQ(run.plans.at(2).start_s, 1.5);
+  // The schedule time at the end of each trajectory step: the sum of duration_s up to it.
+  EXPECT_EQ(run.frames[0].clock_s, 0);
+  EXPECT_EQ(run.frames[1].clock_s, 1.5);
+  EXPECT_EQ(run.frames[2].clock_s, 3);
   ASSERT_EQ(run.moves.at(1).size(), 3u);
   EXPECT_EQ(run.moves.at(1)[0].robot, 5);
   EXPECT_EQ(run.moves.at(1)[0].from, Vec3(14, 5, 0));
   EXPECT_EQ(run.moves.at(1)[0].to, Vec3(17, 7, 0));
+  EXPECT_EQ(run.moves.at(1)[0].push, 0);
+  EXPECT_EQ(run.moves.at(1)[0].t_start, 0);
+  EXPECT_EQ(run.moves.at(1)[0].t_end, 1.5);
   EXPECT_EQ(run.moves.at(2)[2].robot, 0);
+  EXPECT_EQ(run.moves.at(2)[2].order, 2);
   ASSERT_TRUE(run.world.has_value());
   EXPECT_EQ(std::get<World2>(*run.world).obstacles().size(), 2u);
 }
@@ -93,6 +106,58 @@ TEST(RunReader, RejectsAnEmptySelection) {
   }
   EXPECT_THROW(read_run(dir, {0, std::nullopt, 0}), InputError);
   EXPECT_THROW(read_run(dir, {2, 1, 1}), InputError);
+}
+
+TEST(RunReader, ReadsEveryPushOfAStep) {
+  const auto run = scratch_copy("render_fixture_2d");
+  add_second_push(run);
+  const RunData d = read_run(run.string());
+  const PlanRow& p1 = d.plans.at(1);
+  ASSERT_EQ(p1.num_pushes(), 2);
+  EXPECT_EQ(&p1.push(0), static_cast<const PushRow*>(&p1));  // push 0 is the steps.csv row
+  const PushRow& q = p1.push(1);
+  EXPECT_EQ(q.frontier_kind, "degenerate-edge");
+  ASSERT_TRUE(q.frontier.has_value());
+  EXPECT_EQ(*q.frontier, Vec3(12, 9, 0));
+  EXPECT_EQ(q.tail, 0);
+  EXPECT_EQ(q.fence, (std::vector<int>{2, 3}));
+  EXPECT_EQ(q.viewers, (std::vector<int>{3}));
+  EXPECT_EQ(q.path, (std::vector<int>{0, 2}));
+  EXPECT_EQ(d.plans.at(2).num_pushes(), 1);
+  const auto& m = d.moves.at(1);
+  ASSERT_EQ(m.size(), 5u);
+  EXPECT_EQ(m[3].push, 1);
+  EXPECT_EQ(m[3].order, 0);
+  EXPECT_EQ(m[3].robot, 2);
+  EXPECT_EQ(m[3].t_start, 0.5);
+  EXPECT_EQ(m[3].t_end, 1);
+  EXPECT_EQ(m[4].push, 1);
+  EXPECT_EQ(m[4].order, 1);
+}
+
+TEST(RunReader, PushesCsvIsOptional) {
+  const auto run = scratch_copy("render_fixture_2d");
+  add_second_push(run);
+  std::filesystem::remove(run / "pushes.csv");
+  const RunData d = read_run(run.string());
+  EXPECT_EQ(d.plans.at(1).num_pushes(), 1);  // only push 0 is known
+  EXPECT_EQ(d.moves.at(1).size(), 5u);
+}
+
+TEST(RunReader, PathsWithoutTimesAreRefused) {
+  // The format of run folders from before timed schedules.
+  const auto run = scratch_copy("render_fixture_2d");
+  testing::write_text(run / "paths.csv",
+                      "step,order,robot,from_x,from_y,to_x,to_y\n1,0,5,14,5,17,7\n");
+  try {
+    read_run(run.string());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line, 1) << e.what();
+    EXPECT_NE(e.message.find("step,push,order,robot,from_x,from_y,to_x,to_y,t_start,t_end"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 class MissingFile : public ::testing::TestWithParam<const char*> {};
@@ -151,8 +216,18 @@ INSTANTIATE_TEST_SUITE_P(
         Corruption{"steps.csv", "4;5,5,1;3;5", "4;5,5,1;3;9", 2, "robot ids in 0..5"},
         Corruption{"steps.csv", "1,fence,17,7,1", "1,fence,17,x,1", 2, "frontier_y"},
         Corruption{"steps.csv", "2,fence", "1,fence", 3, "ascending"},
-        Corruption{"paths.csv", "1,1,3,10,7", "1,2,3,10,7", 3, "expected order 1"},
-        Corruption{"paths.csv", "1,0,5,14,5,17,7", "1,0,5,14,5,17", 2, "to_y"},
+        Corruption{"paths.csv", "1,0,1,3,10,7", "1,0,2,3,10,7", 3, "expected push 0 order 1"},
+        Corruption{"paths.csv", "1,0,1,3,10,7", "1,2,0,3,10,7", 3, "or push 1 order 0"},
+        Corruption{"paths.csv", "1,0,0,5,14,5,17,7,0,1.5", "1,1,0,5,14,5,17,7,0,1.5", 2,
+                   "expected push 0 order 0"},
+        Corruption{"paths.csv", "1,0,0,5,14,5,17,7,0,1.5", "1,0,0,5,14,5,17,7,0", 2, "t_end"},
+        Corruption{"paths.csv", "1,0,0,5,14,5,17,7,0,1.5", "1,0,0,5,14,5,17,7,1,0.5", 2,
+                   "expected 0 <= t_start <= t_end"},
+        Corruption{"paths.csv", "1,0,0,5,14,5,17,7,0,1.5", "1,0,0,5,14,5,17,7,0,1.75", 2,
+                   "expected t_end <= the step's duration_s in steps.csv (1.5), got '1.75'"},
+        Corruption{"steps.csv", ",1,1.5,0.2", ",1,-1.5,0.2", 2, "expected duration_s >= 0"},
+        Corruption{"pushes.csv", "2,0,fence", "2,1,fence", 3, "expected push 0"},
+        Corruption{"pushes.csv", "2,0,fence,15,13,0", "2,0,fence,15,13,7", 3, "tail in -1..5"},
         Corruption{"summary.json", "\"radius\": 6,", "\"radius\": 6", 9, "valid JSON"}));
 
 TEST(RunReader, SummaryKeysAreChecked) {

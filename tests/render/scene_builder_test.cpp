@@ -54,6 +54,37 @@ TEST(SceneBuilder, RolesFollowThePlanOfTheNextStep) {
                                         RobotRole::Idle, RobotRole::Idle, RobotRole::Idle}));
 }
 
+TEST(SceneBuilder, EveryPushOfTheNextStepIsShown) {
+  const auto dir = testing::scratch_copy("render_fixture_2d");
+  testing::add_second_push(dir);
+  const RunData run = read_run(dir.string());
+  // Push 0: path 1;3;5; push 1: path 0;2. Robot 0 is push 1's tail, robot 2 its head.
+  EXPECT_EQ(robot_roles(run, 0),
+            (std::vector<RobotRole>{RobotRole::Tail, RobotRole::Tail, RobotRole::Head,
+                                    RobotRole::OnPath, RobotRole::Idle, RobotRole::Head}));
+  const SceneDef def;
+  const Scene s = build_scene(run, 0, def);
+  ASSERT_EQ(s.markers.size(), 2u);  // both frontier nodes, in push order
+  EXPECT_EQ(s.markers[0].c, (P3{17, 7, 0}));
+  EXPECT_EQ(s.markers[1].c, (P3{12, 9, 0}));
+  EXPECT_EQ(count_color(s.lines, def.palette.frontier_fence), 2);  // fences 4;5 and 2;3
+  EXPECT_EQ(s.arrows.size(), 5u);
+  EXPECT_EQ(s.arrows[3].from, (P3{6, 7.5f, 0}));
+  EXPECT_EQ(s.arrows[3].to, (P3{8, 8, 0}));
+  EXPECT_EQ(s.overlay[1], "next: 2 pushes, frontier fence/degenerate-edge, paths of 3/2, 5 moves");
+}
+
+TEST(SceneBuilder, TailBeatsHeadBeatsOnPathAcrossPushes) {
+  const auto dir = testing::scratch_copy("render_fixture_2d");
+  // Push 1 runs 5 -> 3 -> 1: robot 5 (push 0's head) becomes a tail, robot 1 stays a tail.
+  testing::replace_in(dir / "pushes.csv", "1,0,fence,17,7,1,3,4;5,5,1;3;5\n",
+                      "1,0,fence,17,7,1,3,4;5,5,1;3;5\n1,1,fence,8,4,5,3,3;4,4,5;3;1\n");
+  const RunData run = read_run(dir.string());
+  EXPECT_EQ(robot_roles(run, 0),
+            (std::vector<RobotRole>{RobotRole::Idle, RobotRole::Tail, RobotRole::Idle,
+                                    RobotRole::OnPath, RobotRole::Idle, RobotRole::Tail}));
+}
+
 TEST(SceneBuilder, FixtureFrameContents) {
   const RunData run = read_run(fixture_dir("render_fixture_2d").string());
   const SceneDef def;

@@ -102,7 +102,7 @@ TEST(Sequence, OutputFolderWithTrailingSlash) {
 
 TEST(Sequence, BrokenRunFolderWritesNothing) {
   const auto run = scratch_copy("render_fixture_2d");
-  testing::replace_in(run / "paths.csv", "1,1,3,10,7", "1,1,3,ten,7");
+  testing::replace_in(run / "paths.csv", "1,0,1,3,10,7", "1,0,1,3,ten,7");
   EXPECT_THROW(render_sequence(small(run)), InputError);
   EXPECT_FALSE(fs::exists(run / "frames"));
   for (const auto& name : listing(run)) EXPECT_EQ(name.find(".partial"), std::string::npos) << name;
@@ -139,6 +139,66 @@ TEST(Sequence, OrbitTurnsTheCamera) {
   d.out_dir = (run / "orbit").string();
   render_sequence(d);
   EXPECT_EQ(slurp(run / "still" / "frame_000000.png"), slurp(run / "orbit" / "frame_000000.png"));
+}
+
+TEST(Sequence, FpsSamplesTheSchedule) {
+  const auto run = testing::timed_run();
+  SequenceDef d = small(run);
+  d.fps = 2;  // one step of 3 s: t 0, 0.5, ..., 2.5 and 3
+  const SequenceResult r = render_sequence(d);
+  EXPECT_EQ(r.frames, 7);
+  EXPECT_EQ(r.first_step, 0);
+  EXPECT_EQ(r.last_step, 1);
+  EXPECT_EQ(r.schedule_s, 3);
+  const auto names = listing(run / "frames");
+  ASSERT_EQ(names.size(), 7u);
+  EXPECT_EQ(names.back(), "frame_000006.png");
+  // Robots move between the frames.
+  EXPECT_NE(slurp(run / "frames" / "frame_000002.png"), slurp(run / "frames" / "frame_000003.png"));
+}
+
+TEST(Sequence, SampledFramesAtStepEndsEqualTheStepFrames) {
+  // Two steps of 1.5 s at 2 fps: frames 0, 3 and 6 fall on the ends of steps 0, 1 and 2. Without
+  // the text (which adds the time) they are the same pictures as the step frames.
+  const auto run = scratch_copy("render_fixture_2d");
+  SequenceDef d = small(run);
+  d.scene.text = false;
+  d.out_dir = (run / "steps").string();
+  ASSERT_EQ(render_sequence(d).frames, 3);
+  d.fps = 2;
+  d.out_dir = (run / "timed").string();
+  ASSERT_EQ(render_sequence(d).frames, 7);
+  const std::pair<const char*, const char*> same[] = {{"frame_000000.png", "frame_000000.png"},
+                                                      {"frame_000001.png", "frame_000003.png"},
+                                                      {"frame_000002.png", "frame_000006.png"}};
+  for (const auto& [step, timed] : same)
+    EXPECT_EQ(slurp(run / "steps" / step), slurp(run / "timed" / timed)) << step << " " << timed;
+  EXPECT_NE(slurp(run / "timed" / "frame_000000.png"), slurp(run / "timed" / "frame_000001.png"));
+}
+
+TEST(Sequence, FpsRefusesEveryAndTooManyFramesBeforeWriting) {
+  const auto run = testing::timed_run();
+  SequenceDef d = small(run);
+  d.fps = 2;
+  d.steps.every = 2;
+  try {
+    render_sequence(d);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file, "--every");
+  }
+  d.steps.every = 1;
+  d.max_frames = 6;  // 7 needed
+  try {
+    render_sequence(d);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file, "--fps");
+    EXPECT_NE(e.message.find("more than --max-frames 6"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(run / "frames"));
+  for (const auto& name : listing(run))
+    EXPECT_EQ(name.find(".partial"), std::string::npos) << name;
 }
 
 TEST(Sequence, FrameCameraFollowsTheView) {
