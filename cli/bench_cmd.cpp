@@ -4,7 +4,10 @@
 //                 mission a child `ripsnav run` with OMP_NUM_THREADS=1, --jobs at a time;
 //                 results.csv (completion order), summary.csv, slopes.csv, fig6_2.png.
 //                 --mode decentralized (with --latency/--loss/--dup for every mission) fills the
-//                 messages per robot per step; rows are keyed by mode for --resume.
+//                 messages per robot per step; rows are keyed by mode for --resume. Each run's
+//                 makespan ratio (summary.json makespan_ratio: makespan over its lower bound) is
+//                 averaged over the missions that reached the goal, as the steps are; the pushes
+//                 per step (pushes_total / steps) over every mission, as the compute time is.
 //   bench scale   one mission per robot count (and per mode of --mode) on a scaled sparse map,
 //                 uncertified, for per-step planning time, peak memory and, decentralized, the
 //                 median messages per robot per step: scale.csv.
@@ -44,10 +47,11 @@ using namespace bench;
 constexpr const char* kResultsHeader =
     "map,robots,trial,seed,mode,status,steps,compute_ms_total,compute_ms_per_step,"
     "messages_per_robot_per_step,final_mean_distance,makespan_s,min_separation,min_clearance,"
-    "violations";
+    "violations,makespan_ratio,pushes_per_step";
 constexpr const char* kSummaryHeader =
     "map,robots,trials,reached,violations,steps_mean,steps_std,compute_ms_per_step_mean,"
-    "compute_ms_per_step_std,messages_per_robot_per_step_mean,messages_per_robot_per_step_std";
+    "compute_ms_per_step_std,messages_per_robot_per_step_mean,messages_per_robot_per_step_std,"
+    "makespan_ratio_mean,makespan_ratio_std,pushes_per_step_mean,pushes_per_step_std";
 constexpr const char* kScaleHeader =
     "robots,dim,mode,steps,step_ms_median,step_ms_p90,peak_rss_mb,messages_per_robot_per_step";
 
@@ -167,14 +171,18 @@ std::string result_row(const Mission& m, const std::string& run_dir) {
   // Centralized missions exchange no messages: that column stays empty.
   const std::string messages =
       m.mode == "decentralized" ? fmt(to_double(get("messages_per_robot_per_step"))) : "";
+  // makespan_ratio is null without a lower bound; both stay empty when unknown.
+  const auto pushes = to_double(get("pushes_total")), steps = to_double(get("steps"));
+  const std::string per_step = pushes && steps && *steps > 0 ? fmt(*pushes / *steps) : "";
   return join({m.map, std::to_string(m.robots), std::to_string(m.trial), std::to_string(m.trial),
                m.mode, get("status"), get("steps"), get("compute_ms_total"),
-               get("compute_ms_per_step"), messages, get("final_mean_distance"),
-               get("makespan_s"), min_sep, min_clear, get("violations")});
+               get("compute_ms_per_step"), messages, get("final_mean_distance"), get("makespan_s"),
+               min_sep, min_clear, get("violations"), fmt(to_double(get("makespan_ratio"))),
+               per_step});
 }
 
 struct Cell {
-  std::vector<double> steps_reached, ms_per_step, messages;
+  std::vector<double> steps_reached, ms_per_step, messages, ratio_reached, pushes_per_step;
   int trials = 0, reached = 0;
   std::int64_t violations = 0;
 };
@@ -338,9 +346,11 @@ int summarize_fig62(const Fig62Options& opt, const fs::path& dir, const std::str
     if (row[5] == "reached") {
       ++c.reached;
       if (const auto s = to_double(row[6])) c.steps_reached.push_back(*s);
+      if (const auto ratio = to_double(row[15])) c.ratio_reached.push_back(*ratio);
     }
     if (const auto ms = to_double(row[8])) c.ms_per_step.push_back(*ms);
     if (const auto msg = to_double(row[9])) c.messages.push_back(*msg);
+    if (const auto p = to_double(row[16])) c.pushes_per_step.push_back(*p);
   }
   auto mean_of = [](const std::vector<double>& v) {
     return v.empty() ? std::nullopt : std::optional<double>(mean(v));
@@ -352,7 +362,8 @@ int summarize_fig62(const Fig62Options& opt, const fs::path& dir, const std::str
       Cell& c = cells[m + "-" + std::to_string(n)];
       // results.csv is in completion order; sorted values make the sums, and so summary.csv,
       // independent of it.
-      for (auto* v : {&c.steps_reached, &c.ms_per_step, &c.messages})
+      for (auto* v :
+           {&c.steps_reached, &c.ms_per_step, &c.messages, &c.ratio_reached, &c.pushes_per_step})
         std::sort(v->begin(), v->end());
       const auto steps_mean = mean_of(c.steps_reached), ms_mean = mean_of(c.ms_per_step);
       if (const auto msg_mean = mean_of(c.messages)) {
@@ -363,7 +374,9 @@ int summarize_fig62(const Fig62Options& opt, const fs::path& dir, const std::str
           join({m, std::to_string(n), std::to_string(c.trials), std::to_string(c.reached),
                 std::to_string(c.violations), fmt(steps_mean), fmt(sample_std(c.steps_reached)),
                 fmt(ms_mean), fmt(sample_std(c.ms_per_step)), fmt(mean_of(c.messages)),
-                fmt(sample_std(c.messages))}) +
+                fmt(sample_std(c.messages)), fmt(mean_of(c.ratio_reached)),
+                fmt(sample_std(c.ratio_reached)), fmt(mean_of(c.pushes_per_step)),
+                fmt(sample_std(c.pushes_per_step))}) +
           "\n";
       if (steps_mean && ms_mean) {
         xs[m].push_back(static_cast<double>(n));

@@ -15,11 +15,14 @@
 //   3 deforms              midway between panels 2 and 4
 //   4 gathers at corridor  e - 1: the team as it is when the planner first takes a degenerate
 //                          frontier
-//   5 passes corridor      d - 1, d the degenerate-* row of steps.csv in [e, l] nearest the middle
+//   5 passes corridor      d - 1, d the degenerate row of steps.csv in [e, l] nearest the middle
 //                          of that span (the earlier one on a tie)
 //   6 re-forms             l: the first step after the last corridor_left, planned on a fence
 //   7 deforms              midway between panels 6 and 8
 //   8 gathers at goal      F
+// A row is degenerate when any of its pushes took a degenerate-* frontier: pushes.csv has every
+// push of a step (steps.csv's frontier_kind is push 0's, and is all there is without pushes.csv).
+// Each panel draws every push of the plan it shows (the renderer's overlay).
 // Without corridor events the eight steps are spaced evenly over 0..F (a note on stderr says so).
 // Coinciding steps are then pushed apart (each at least one after the one before, the last at
 // most F), so the eight steps are always distinct and ascending; that needs F >= 7.
@@ -59,6 +62,7 @@ struct Fig61Options {
   std::int64_t seed = 1;
   std::string size = "480x640";
   std::string scenario;  // hidden: a scenario file instead of the built-in mission (tests)
+  std::string run;       // hidden: a finished run folder instead of running a mission (tests)
 };
 
 struct Panel {
@@ -71,7 +75,7 @@ struct RunFacts {
   int last_step = 0;
   double R = 0;
   std::vector<int> entered, left;  // corridor event rows, ascending
-  std::map<int, bool> degenerate;  // steps.csv row -> frontier_kind is degenerate-*
+  std::map<int, bool> degenerate;  // steps.csv row -> some push's frontier_kind is degenerate-*
   std::vector<double> extent;      // per trajectory step: extent along start->goal
 };
 
@@ -125,13 +129,20 @@ RunFacts read_facts(const std::string& run) {
     if (line.find("\"event\":\"corridor_left\"") != std::string::npos) f.left.push_back(*step);
   }
 
-  const auto steps = read_csv(run + "/steps.csv");
-  if (!steps || steps->col("step") < 0 || steps->col("frontier_kind") < 0)
-    throw std::runtime_error(run + "/steps.csv: no step and frontier_kind columns");
-  for (const auto& row : steps->rows)
-    if (const auto s = to_double(row[static_cast<std::size_t>(steps->col("step"))]))
-      f.degenerate[static_cast<int>(*s)] =
-          row[static_cast<std::size_t>(steps->col("frontier_kind"))].starts_with("degenerate");
+  // Every row of steps.csv, then every push of pushes.csv (when the run folder has it).
+  for (const char* name : {"/steps.csv", "/pushes.csv"}) {
+    const auto csv = read_csv(run + name);
+    if (!csv && std::string(name) == "/pushes.csv") break;
+    if (!csv || csv->col("step") < 0 || csv->col("frontier_kind") < 0)
+      throw std::runtime_error(run + name + ": no step and frontier_kind columns");
+    for (const auto& row : csv->rows) {
+      if (const auto s = to_double(row[static_cast<std::size_t>(csv->col("step"))])) {
+        bool& deg = f.degenerate[static_cast<int>(*s)];
+        deg = deg ||
+              row[static_cast<std::size_t>(csv->col("frontier_kind"))].starts_with("degenerate");
+      }
+    }
+  }
 
   // Extent of the team along the direction from its step-0 centroid to the goal.
   const auto traj = read_csv(run + "/trajectory.csv");
@@ -265,16 +276,10 @@ render::Image montage(const std::vector<render::Image>& panels, const std::vecto
   return img;
 }
 
-int run_fig61(const Fig61Options& opt) {
-  check_range("--seed", opt.seed, 0, std::numeric_limits<std::int64_t>::max());
-  const auto [width, height] = parse_size(opt.size);
-  // A bad scenario is the user's error: report it before anything runs.
-  if (!opt.scenario.empty()) (void)load_scenario(opt.scenario);
-  const fs::path dir(opt.out);
-  const std::string run = (dir / "run").string();
-  fs::create_directories(dir);
+// Runs the mission into `run`: its exit code (0, or 1 for a certificate violation: the run folder
+// is complete, so the figure is still drawn), or -1 after a message when it failed.
+int run_mission(const Fig61Options& opt, const fs::path& dir, const std::string& run) {
   fs::remove_all(run);  // a stale summary.json must not pass for this run's
-
   std::vector<std::string> args{"run"};
   if (!opt.scenario.empty()) args.push_back(opt.scenario);
   for (const std::string& a :
@@ -283,12 +288,24 @@ int run_fig61(const Fig61Options& opt) {
     args.push_back(a);
   const std::string log = (dir / "run.log").string();
   const ChildExit ex = wait_child(spawn_self(args, log, {}));
-  // Exit 1 is a certificate violation: the run folder is complete, so the figure is still drawn.
   if ((ex.exit_code != 0 && ex.exit_code != 1) || !fs::exists(run + "/summary.json")) {
     std::fprintf(stderr, "bench fig6.1: the mission failed (exit %d): %s (log: %s)\n", ex.exit_code,
                  last_line(log).c_str(), log.c_str());
-    return 1;
+    return -1;
   }
+  return ex.exit_code;
+}
+
+int run_fig61(const Fig61Options& opt) {
+  check_range("--seed", opt.seed, 0, std::numeric_limits<std::int64_t>::max());
+  const auto [width, height] = parse_size(opt.size);
+  // A bad scenario is the user's error: report it before anything runs.
+  if (!opt.scenario.empty()) (void)load_scenario(opt.scenario);
+  const fs::path dir(opt.out);
+  fs::create_directories(dir);
+  const std::string run = opt.run.empty() ? (dir / "run").string() : opt.run;
+  const int mission = opt.run.empty() ? run_mission(opt, dir, run) : 0;
+  if (mission < 0) return 1;
 
   const RunFacts facts = read_facts(run);
   if (facts.last_step < kPanels - 1) {
@@ -337,7 +354,7 @@ int run_fig61(const Fig61Options& opt) {
     if (!f) throw std::runtime_error((dir / "fig6_1_steps.csv").string() + ": cannot write file");
   }
   write_stdout(table + dir.string() + "\n");
-  if (ex.exit_code == 1) {
+  if (mission == 1) {
     std::fprintf(stderr, "bench fig6.1: the mission had a certificate violation (%s)\n",
                  (run + "/violation.json").c_str());
     return 1;
@@ -354,8 +371,10 @@ std::function<int()> add_fig61(CLI::App& bench) {
   f->add_option("--out", o->out, "Output folder")->capture_default_str();
   f->add_option("--seed", o->seed, "Robot placement seed")->capture_default_str();
   f->add_option("--size", o->size, "Panel size WIDTHxHEIGHT")->capture_default_str();
-  // Tests run a small scenario instead of the thesis mission; not part of the interface.
+  // Tests run a small scenario, or reuse a run folder, instead of the thesis mission; not part of
+  // the interface.
   f->add_option("--scenario", o->scenario)->group("");
+  f->add_option("--run", o->run)->group("");
   return [o] { return run_fig61(*o); };
 }
 

@@ -1,9 +1,16 @@
 // ripsnav render RUN_DIR [--out DIR] [--size WxH] [--every K] [--from S] [--to S]
-//   [--view 2d|3d] [--camera AZ,EL[,DIST]] [--orbit DEG] [--fit world|team]
-//   [--viewport XMIN,YMIN,XMAX,YMAX] [--show LIST] [--aa K] [--zlevel N]
-//   [--video FILE.mp4|FILE.gif] [--fps N]
+//   [--fps F [--max-frames N]] [--view 2d|3d] [--camera AZ,EL[,DIST]] [--orbit DEG]
+//   [--fit world|team] [--viewport XMIN,YMIN,XMAX,YMAX] [--show LIST] [--aa K] [--zlevel N]
+//   [--video FILE.mp4|FILE.gif] [--video-fps N]
 // Renders the frames of a run folder to PNG (frame_%06d.png, numbered in order of the selected
 // steps) and optionally a video with ffmpeg. Prints where the frames (and the video) are.
+//
+// Without --fps: one frame per selected step (--from/--to/--every). With --fps F: the schedule
+// of steps --from..--to is sampled at F frames per second of schedule time, so the team is seen
+// in mid-motion: about F x (the span's duration_s sum) + 1 frames. --every does not apply, and
+// more than --max-frames (default 10000) frames is an error before anything is drawn, so a long
+// mission never turns into an unbounded frame count. The video plays --video-fps frames per
+// second (default 10), i.e. video-fps / F times faster than the schedule.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -40,7 +47,9 @@ struct RenderOptions {
   std::string aa;
   std::string zlevel = "2";
   std::string video;
-  std::string fps = "10";
+  std::string video_fps = "10";
+  std::string fps;  // "" -> one frame per step
+  std::string max_frames;  // "" -> 10000
 };
 
 std::string q(const std::string& s) { return "'" + s + "'"; }
@@ -165,6 +174,20 @@ render::SequenceDef to_def(const RenderOptions& o) {
     parse_show(o.show, d.scene);
     d.auto_grid = false;
   }
+  if (!o.fps.empty()) {
+    const ParsedNumber f = parse_number(o.fps);
+    if (!f.ok() || !(f.value > 0)) {
+      throw InputError("--fps",
+                       "expected a finite number > 0 (frames per second of schedule "
+                       "time), got " +
+                           q(o.fps));
+    }
+    d.fps = f.value;
+  }
+  if (!o.max_frames.empty()) {
+    if (!d.fps) throw InputError("--max-frames", "expected --fps too (it limits sampled frames)");
+    d.max_frames = parse_int_in("--max-frames", o.max_frames, 1, 1000000);
+  }
   d.render.supersample = o.aa.empty() ? 0 : parse_int_in("--aa", o.aa, 1, 4);
   d.png.zlib_level = parse_int_in("--zlevel", o.zlevel, 0, 9);
   return d;
@@ -172,7 +195,7 @@ render::SequenceDef to_def(const RenderOptions& o) {
 
 int run_render(const RenderOptions& o) {
   const render::SequenceDef def = to_def(o);
-  const int fps = parse_int_in("--fps", o.fps, 1, 240);
+  const int video_fps = parse_int_in("--video-fps", o.video_fps, 1, 240);
   if (!o.video.empty() && !render::video_format(o.video)) {
     throw InputError("--video", "expected a file name ending in .mp4 or .gif, got " + q(o.video));
   }
@@ -186,17 +209,23 @@ int run_render(const RenderOptions& o) {
     return 1;
   }
   char line[512];
+  char span[128];
+  if (def.fps) {
+    std::snprintf(span, sizeof span, "steps %d..%d at %.6g fps over %.2f s of schedule",
+                  r.first_step, r.last_step, *def.fps, r.schedule_s);
+  } else {
+    std::snprintf(span, sizeof span, "steps %d..%d every %d", r.first_step, r.last_step,
+                  def.steps.every);
+  }
   std::snprintf(line, sizeof line,
-                "frames: %s/frame_%06d.png .. frame_%06d.png (%d frames, steps %d..%d every %d, "
-                "%dx%d, %.2f s)\n",
-                r.out_dir.c_str(), 0, r.frames - 1, r.frames, r.first_step, r.last_step,
-                def.steps.every, r.width, r.height, r.seconds);
+                "frames: %s/frame_%06d.png .. frame_%06d.png (%d frames, %s, %dx%d, %.2f s)\n",
+                r.out_dir.c_str(), 0, r.frames - 1, r.frames, span, r.width, r.height, r.seconds);
   std::string out = line;
   if (o.video.empty()) {
     write_stdout(out);
     return 0;
   }
-  const render::VideoResult v = render::make_video({r.out_dir, o.video, fps});
+  const render::VideoResult v = render::make_video({r.out_dir, o.video, video_fps});
   switch (v.status) {
     case render::VideoStatus::Written:
       write_stdout(out + "video: " + o.video + "\n");
@@ -223,9 +252,15 @@ Command register_render(CLI::App& parent) {
       ->required();
   app->add_option("--out", o->out, "frame folder (default RUN_DIR/frames)");
   app->add_option("--size", o->size, "image size WIDTHxHEIGHT (default 1280x720)");
-  app->add_option("--every", o->every, "render every K-th step (default 1)");
+  app->add_option("--every", o->every, "render every K-th step (default 1; not with --fps)");
   app->add_option("--from", o->from, "first step (default 0)");
   app->add_option("--to", o->to, "last step (default: the last)");
+  app->add_option("--fps", o->fps,
+                  "sample the schedule at F frames per second of schedule time (robots in "
+                  "mid-motion; about F x schedule seconds + 1 frames) instead of one frame per "
+                  "step");
+  app->add_option("--max-frames", o->max_frames,
+                  "with --fps: refuse to draw more than N frames (default 10000, at most 1000000)");
   app->add_option("--view", o->view, "2d (top-down) or 3d (orbit camera); default: the run's dim");
   app->add_option("--camera", o->camera,
                   "3D camera AZIMUTH,ELEVATION[,DISTANCE] (degrees, world units)");
@@ -239,7 +274,7 @@ Command register_render(CLI::App& parent) {
   app->add_option("--aa", o->aa, "supersampling factor 1..4 (default 1 in 2D, 2 in 3D)");
   app->add_option("--zlevel", o->zlevel, "PNG zlib level 0..9 (default 2)");
   app->add_option("--video", o->video, "also write FILE.mp4 (H.264) or FILE.gif with ffmpeg");
-  app->add_option("--fps", o->fps, "video frame rate (default 10)");
+  app->add_option("--video-fps", o->video_fps, "video frame rate 1..240 (default 10)");
   return {app, [o] { return run_render(*o); }};
 }
 

@@ -3,12 +3,13 @@
 
     /usr/bin/python3 scripts/fig6_2.py SUMMARY_CSV OUT_PNG
 
-Three panels against the number of robots N, one line per map with sample-std error bars:
+Four panels (2 x 2) against the number of robots N, one line per map with sample-std error bars:
 messages per robot per step (filled by `--mode decentralized`; a centralized summary has that
 column empty and the panel says "centralized: no messages"), computation time per step, steps to
-goal. Needs Debian's
-python3-matplotlib (Agg backend, no display). Exit 3 (after one stderr note) when matplotlib is
-missing, so that `ripsnav bench` can tell that apart from a failure.
+goal, and the makespan ratio (makespan over its lower bound, missions that reached the goal; a
+dashed line marks the bound, 1). A summary without the makespan columns leaves that panel "no
+data". Needs Debian's python3-matplotlib (Agg backend, no display). Exit 3 (after one stderr note)
+when matplotlib is missing, so that `ripsnav bench` can tell that apart from a failure.
 """
 import csv
 import sys
@@ -44,14 +45,15 @@ def main(argv):
         ("messages_per_robot_per_step", "messages per robot per step"),
         ("compute_ms_per_step", "computation time per step [ms]"),
         ("steps", "steps to goal"),
+        ("makespan_ratio", "makespan / lower bound"),
     ]
     all_n = sorted({int(r["robots"]) for rows in series.values() for r in rows})
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.5))
-    for ax, (quantity, label) in zip(axes, panels):
+    fig, axes = plt.subplots(2, 2, figsize=(12, 9))
+    for ax, (quantity, label) in zip(axes.flat, panels):
         drawn = False
         for name, rows in series.items():
-            pts = [(int(r["robots"]), number(r[quantity + "_mean"]), number(r[quantity + "_std"]))
-                   for r in rows]
+            pts = [(int(r["robots"]), number(r.get(quantity + "_mean")),
+                    number(r.get(quantity + "_std"))) for r in rows]
             pts = [(n, m, s or 0.0) for n, m, s in pts if m is not None]
             if not pts:
                 continue
@@ -63,6 +65,8 @@ def main(argv):
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
         if drawn:
+            if quantity == "makespan_ratio":
+                ax.axhline(1.0, color="gray", linestyle="--", linewidth=1)
             ax.legend()
         elif quantity.startswith("messages"):
             # Centralized missions exchange no messages: say so instead of an empty plot.

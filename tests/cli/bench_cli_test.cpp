@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <utility>
@@ -24,10 +26,31 @@ namespace fs = std::filesystem;
 const std::string kResultsHeader =
     "map,robots,trial,seed,mode,status,steps,compute_ms_total,compute_ms_per_step,"
     "messages_per_robot_per_step,final_mean_distance,makespan_s,min_separation,min_clearance,"
-    "violations";
+    "violations,makespan_ratio,pushes_per_step";
 const std::string kSummaryHeader =
     "map,robots,trials,reached,violations,steps_mean,steps_std,compute_ms_per_step_mean,"
-    "compute_ms_per_step_std,messages_per_robot_per_step_mean,messages_per_robot_per_step_std";
+    "compute_ms_per_step_std,messages_per_robot_per_step_mean,messages_per_robot_per_step_std,"
+    "makespan_ratio_mean,makespan_ratio_std,pushes_per_step_mean,pushes_per_step_std";
+
+// bench's number format (%.9g).
+std::string fmt9(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+// "mean" and "sample std" columns as bench writes them, over the values ascending; "" for none.
+std::pair<std::string, std::string> mean_std(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  if (v.empty()) return {"", ""};
+  double sum = 0;
+  for (const double x : v) sum += x;
+  const double m = sum / static_cast<double>(v.size());
+  if (v.size() < 2) return {fmt9(m), ""};
+  double sq = 0;
+  for (const double x : v) sq += (x - m) * (x - m);
+  return {fmt9(m), fmt9(std::sqrt(sq / static_cast<double>(v.size() - 1)))};
+}
 
 struct Csv {
   std::string header;
@@ -105,8 +128,9 @@ TEST_F(BenchCli, Fig62TinyGridThenResumeRunsNothingNew) {
   const std::set<std::string> statuses{"reached", "rendezvous", "stalled", "max_steps",
                                        "violation"};
   std::set<std::string> missions;
+  std::map<std::string, std::vector<double>> ratios, pushes;  // by robot count
   for (const auto& row : results.rows) {
-    ASSERT_EQ(row.size(), 15u);
+    ASSERT_EQ(row.size(), 17u);
     EXPECT_EQ(row[0], "thesis-free");
     EXPECT_EQ(row[3], row[2]);  // robots.seed = trial
     EXPECT_EQ(row[4], "centralized");
@@ -115,6 +139,16 @@ TEST_F(BenchCli, Fig62TinyGridThenResumeRunsNothingNew) {
     EXPECT_EQ(row[9], "");  // centralized: no messages
     EXPECT_EQ(row[14], "0");
     missions.insert(row[1] + "-" + row[2]);
+    // Makespan, its ratio to the lower bound and the pushes per step come from summary.json.
+    const auto sj = nlohmann::json::parse(slurp(
+        out / "runs" / ("thesis-free-" + row[1] + "-" + row[2] + "-centralized") / "summary.json"));
+    EXPECT_EQ(row[11], fmt9(sj["makespan_s"].get<double>()));
+    ASSERT_TRUE(sj["makespan_ratio"].is_number()) << sj.dump();  // no events: a bound exists
+    EXPECT_EQ(row[15], fmt9(sj["makespan_ratio"].get<double>()));
+    EXPECT_GE(std::stod(row[15]), 1.0);  // no mission beats its lower bound
+    EXPECT_EQ(row[16], fmt9(sj["pushes_total"].get<double>() / sj["steps"].get<double>()));
+    if (row[5] == "reached") ratios[row[1]].push_back(std::stod(row[15]));
+    pushes[row[1]].push_back(std::stod(row[16]));
   }
   EXPECT_EQ(missions, (std::set<std::string>{"6-1", "6-2", "8-1", "8-2"}));
 
@@ -124,9 +158,18 @@ TEST_F(BenchCli, Fig62TinyGridThenResumeRunsNothingNew) {
   EXPECT_EQ(summary.rows[0][1], "6");  // map order, then N
   EXPECT_EQ(summary.rows[1][1], "8");
   for (const auto& row : summary.rows) {
+    ASSERT_EQ(row.size(), 15u);
     EXPECT_EQ(row[2], "2");
     EXPECT_GT(std::stod(row[7]), 0.0);  // compute_ms_per_step_mean
     EXPECT_EQ(row[9], "");
+    // Makespan ratio over the missions that reached the goal, pushes per step over all.
+    const auto [ratio_mean, ratio_std] = mean_std(ratios[row[1]]);
+    EXPECT_EQ(row[11], ratio_mean) << row[1];
+    EXPECT_EQ(row[12], ratio_std) << row[1];
+    const auto [push_mean, push_std] = mean_std(pushes[row[1]]);
+    EXPECT_EQ(row[13], push_mean) << row[1];
+    EXPECT_EQ(row[14], push_std) << row[1];
+    EXPECT_NE(row[13], "");
   }
   const Csv slopes = read_csv(out / "slopes.csv");
   EXPECT_EQ(slopes.header, "map,quantity,slope");
@@ -163,7 +206,7 @@ TEST_F(BenchCli, Fig62DecentralizedFillsMessagesAndResumeKeepsModesApart) {
   const Csv results = read_csv(out / "results.csv");
   ASSERT_EQ(results.rows.size(), 2u);
   for (const auto& row : results.rows) {
-    ASSERT_EQ(row.size(), 15u);
+    ASSERT_EQ(row.size(), 17u);
     EXPECT_EQ(row[4], "decentralized");
     EXPECT_GT(std::stod(row[9]), 0.0) << row[9];  // numeric, and robots do talk
     EXPECT_EQ(row[14], "0");
@@ -350,6 +393,44 @@ TEST_F(BenchCli, Fig61PicksEightAscendingStepsAndWritesTheMontage) {
   const auto [w, h] = png_size(out / "fig6_1.png");
   EXPECT_EQ(w, 4 * 480 + 5 * 8);  // 2 x 4 panels of the default 480x640, 8 px apart
   EXPECT_EQ(h, 2 * (30 + 640) + 3 * 8);
+
+  // Every push of a step counts: the passing row d made degenerate in a second push only is
+  // still the passing row; with push 0 alone turned into a fence another row is picked.
+  const int d = std::stoi(steps.rows[4][2]) + 1;
+  const std::string run_steps = slurp(out / "run" / "steps.csv");
+  const std::string row_start = "\n" + std::to_string(d) + ",";
+  const auto at_row = run_steps.find(row_start);
+  ASSERT_NE(at_row, std::string::npos);
+  const auto kind_at = at_row + row_start.size();
+  const std::string kind = run_steps.substr(kind_at, run_steps.find(',', kind_at) - kind_at);
+  ASSERT_TRUE(kind.starts_with("degenerate")) << kind;
+  const std::string pushes = slurp(out / "run" / "pushes.csv");
+  const std::string push0 = row_start + "0," + kind + ",";
+  const auto at_push = pushes.find(push0);
+  ASSERT_NE(at_push, std::string::npos);
+  const auto rest_at = at_push + push0.size();
+  const std::string rest = pushes.substr(rest_at, pushes.find('\n', rest_at) + 1 - rest_at);
+  auto fig_of = [&](const std::string& name, bool second_push) {
+    const fs::path run = dir_ / name;
+    fs::copy(out / "run", run, fs::copy_options::recursive);
+    std::string st = run_steps, pu = pushes;
+    st.replace(kind_at, kind.size(), "fence");
+    pu.replace(at_push, push0.size() + rest.size(),
+               row_start + "0,fence," + rest +
+                   (second_push ? std::to_string(d) + ",1," + kind + "," + rest : ""));
+    std::ofstream(run / "steps.csv", std::ios::binary) << st;
+    std::ofstream(run / "pushes.csv", std::ios::binary) << pu;
+    const CliResult f = run_cli(dir_, {"bench", "fig6.1", "--run", run.string(), "--size",
+                                       "64x80", "--out", (dir_ / (name + "-fig")).string()});
+    EXPECT_EQ(f.exit_code, 0) << f.err;
+    return read_csv(dir_ / (name + "-fig") / "fig6_1_steps.csv");
+  };
+  const Csv with_push = fig_of("push1", true);
+  ASSERT_EQ(with_push.rows.size(), 8u);
+  EXPECT_EQ(with_push.rows[4][2], steps.rows[4][2]);
+  const Csv without = fig_of("push0", false);
+  ASSERT_EQ(without.rows.size(), 8u);
+  EXPECT_NE(without.rows[4][2], steps.rows[4][2]);
 }
 
 TEST_F(BenchCli, Fig61WithoutCorridorEventsSpacesTheStepsEvenly) {

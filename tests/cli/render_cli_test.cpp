@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "../render/timed_run.hpp"
 #include "cli_runner.hpp"
 
 namespace {
@@ -89,6 +90,36 @@ TEST_F(RenderCli, WritesFramesAndSaysWhere) {
   EXPECT_FALSE(fs::exists(run_ / "frames" / "frame_000003.png"));
 }
 
+// The hand-built one-step run (tests/render/timed_run.hpp): 3 s of schedule.
+TEST_F(RenderCli, FpsSamplesTheScheduleInTime) {
+  const fs::path timed = dir_ / "timed";
+  ripsnav::render::testing::write_timed_run(timed);
+  const Result r = render(timed.string() + " --size 320x240 --fps 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("frame_000006.png (7 frames, steps 0..1 at 2 fps over 3.00 s of schedule, "
+                       "320x240, "),
+            std::string::npos)
+      << r.out;
+  EXPECT_TRUE(fs::exists(timed / "frames" / "frame_000006.png"));
+  EXPECT_FALSE(fs::exists(timed / "frames" / "frame_000007.png"));
+  // A fractional rate: t 0, 0.8, 1.6, 2.4, then 3.
+  const Result f =
+      render(timed.string() + " --size 64x48 --fps 1.25 --out " + (dir_ / "slow").string());
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_NE(f.out.find("(5 frames, steps 0..1 at 1.25 fps over 3.00 s"), std::string::npos)
+      << f.out;
+  // Without --fps: one frame per step, as before.
+  const Result d = render(timed.string() + " --size 320x240 --out " + (dir_ / "steps").string());
+  ASSERT_EQ(d.code, 0) << d.err;
+  EXPECT_NE(d.out.find("frame_000001.png (2 frames, steps 0..1 every 1, 320x240, "),
+            std::string::npos)
+      << d.out;
+  EXPECT_FALSE(fs::exists(dir_ / "steps" / "frame_000002.png"));
+  // The first sampled frame is the step frame plus the time in the text, so they differ.
+  EXPECT_TRUE(read_all(timed / "frames" / "frame_000000.png") !=
+              read_all(dir_ / "steps" / "frame_000000.png"));
+}
+
 TEST_F(RenderCli, SameInputSameBytes) {
   ASSERT_EQ(render(run_.string() + " --size 200x150 --out " + (dir_ / "a").string()).code, 0);
   ASSERT_EQ(render(run_.string() + " --size 200x150 --out " + (dir_ / "b").string()).code, 0);
@@ -142,13 +173,29 @@ TEST_F(RenderCli, NotARunFolder) {
 
 TEST_F(RenderCli, BadOptionsExit2) {
   const std::pair<const char*, const char*> cases[] = {
-      {"--size 10", "--size"},        {"--size 0x100", "--size"},
-      {"--every 0", "--every"},       {"--from -1", "--from"},
-      {"--from 2 --to 1", "--to"},    {"--view 4d", "--view"},
-      {"--show edges,foo", "--show"}, {"--camera 1", "--camera"},
-      {"--fit all", "--fit"},         {"--viewport 1,1,0,2", "--viewport"},
-      {"--zlevel 10", "--zlevel"},    {"--aa 9", "--aa"},
-      {"--video out.avi", "--video"}, {"--fps 0", "--fps"},
+      {"--size 10", "--size"},
+      {"--size 0x100", "--size"},
+      {"--every 0", "--every"},
+      {"--from -1", "--from"},
+      {"--from 2 --to 1", "--to"},
+      {"--view 4d", "--view"},
+      {"--show edges,foo", "--show"},
+      {"--camera 1", "--camera"},
+      {"--fit all", "--fit"},
+      {"--viewport 1,1,0,2", "--viewport"},
+      {"--zlevel 10", "--zlevel"},
+      {"--aa 9", "--aa"},
+      {"--video out.avi", "--video"},
+      {"--fps 0", "--fps"},
+      {"--fps -1", "--fps"},
+      {"--fps abc", "--fps"},
+      {"--fps inf", "--fps"},
+      {"--fps nan", "--fps"},
+      {"--fps 2 --every 2", "--every"},
+      {"--fps 100 --max-frames 10", "--fps"},  // 301 frames
+      {"--fps 2 --max-frames 0", "--max-frames"},
+      {"--max-frames 5", "--max-frames"},  // only with --fps
+      {"--video-fps 0", "--video-fps"},
       {"--from 7", "--from"},
   };
   for (const auto& [args, opt] : cases) {
@@ -183,8 +230,10 @@ TEST_F(RenderCli, WritesMp4AndGif) {
   ASSERT_TRUE(fs::exists(dir_ / "m.mp4"));
   EXPECT_GT(fs::file_size(dir_ / "m.mp4"), 100u);
   EXPECT_EQ(read_all(dir_ / "m.mp4").substr(4, 4), "ftyp");
-  const Result g = render(run_.string() + " --size 80x60 --video " + (dir_ / "m.gif").string());
+  const Result g = render(run_.string() + " --size 80x60 --fps 4 --video-fps 8 --video " +
+                          (dir_ / "m.gif").string());
   ASSERT_EQ(g.code, 0) << g.err;
+  EXPECT_NE(g.out.find("13 frames"), std::string::npos) << g.out;  // 3 s at 4 fps
   EXPECT_EQ(read_all(dir_ / "m.gif").substr(0, 3), "GIF");
 }
 
