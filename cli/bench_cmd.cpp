@@ -172,13 +172,13 @@ std::string result_row(const Mission& m, const std::string& run_dir) {
   const std::string messages =
       m.mode == "decentralized" ? fmt(to_double(get("messages_per_robot_per_step"))) : "";
   // makespan_ratio is null without a lower bound; both stay empty when unknown.
+  const std::string ratio = to_double(get("makespan_ratio")) ? get("makespan_ratio") : "";
   const auto pushes = to_double(get("pushes_total")), steps = to_double(get("steps"));
   const std::string per_step = pushes && steps && *steps > 0 ? fmt(*pushes / *steps) : "";
   return join({m.map, std::to_string(m.robots), std::to_string(m.trial), std::to_string(m.trial),
                m.mode, get("status"), get("steps"), get("compute_ms_total"),
                get("compute_ms_per_step"), messages, get("final_mean_distance"), get("makespan_s"),
-               min_sep, min_clear, get("violations"), fmt(to_double(get("makespan_ratio"))),
-               per_step});
+               min_sep, min_clear, get("violations"), ratio, per_step});
 }
 
 struct Cell {

@@ -142,9 +142,10 @@ TEST_F(BenchCli, Fig62TinyGridThenResumeRunsNothingNew) {
     // Makespan, its ratio to the lower bound and the pushes per step come from summary.json.
     const auto sj = nlohmann::json::parse(slurp(
         out / "runs" / ("thesis-free-" + row[1] + "-" + row[2] + "-centralized") / "summary.json"));
-    EXPECT_EQ(row[11], fmt9(sj["makespan_s"].get<double>()));
+    // Copied as written (17 digits), so they read back exactly.
+    EXPECT_EQ(std::stod(row[11]), sj["makespan_s"].get<double>());
     ASSERT_TRUE(sj["makespan_ratio"].is_number()) << sj.dump();  // no events: a bound exists
-    EXPECT_EQ(row[15], fmt9(sj["makespan_ratio"].get<double>()));
+    EXPECT_EQ(std::stod(row[15]), sj["makespan_ratio"].get<double>());
     EXPECT_GE(std::stod(row[15]), 1.0);  // no mission beats its lower bound
     EXPECT_EQ(row[16], fmt9(sj["pushes_total"].get<double>() / sj["steps"].get<double>()));
     if (row[5] == "reached") ratios[row[1]].push_back(std::stod(row[15]));
