@@ -22,7 +22,7 @@ std::vector<double> clocks(const std::vector<FrameTime>& ft) {
   return out;
 }
 
-TEST(Timeline, StepFramesAreOnePerStepWithoutTimes) {
+TEST(RenderTimeline, StepFramesAreOnePerStepWithoutTimes) {
   const RunData run = read_run(fixture_dir("render_fixture_2d").string());
   const auto ft = step_frames(run);
   ASSERT_EQ(ft.size(), 3u);
@@ -34,7 +34,7 @@ TEST(Timeline, StepFramesAreOnePerStepWithoutTimes) {
 }
 
 // One step of 3 s at 2 fps: 0, 0.5, ..., 2.5, then the end 3: seven frames.
-TEST(Timeline, SamplesOneStepAndEndsOnTheFinalConfiguration) {
+TEST(RenderTimeline, SamplesOneStepAndEndsOnTheFinalConfiguration) {
   const RunData run = read_run(testing::timed_run().string());
   const auto ft = sample_schedule(run, 2, 10000);
   EXPECT_EQ(clocks(ft), (std::vector<double>{0, 0.5, 1, 1.5, 2, 2.5, 3}));
@@ -47,7 +47,7 @@ TEST(Timeline, SamplesOneStepAndEndsOnTheFinalConfiguration) {
 }
 
 // Robot 0 moves (2,2) -> (4,2) during [0,2], robot 1 (2,6) -> (2,10) during [1,3], robot 2 stands.
-TEST(Timeline, PositionsFollowTheTimedMoves) {
+TEST(RenderTimeline, PositionsFollowTheTimedMoves) {
   const RunData run = read_run(testing::timed_run().string());
   const auto ft = sample_schedule(run, 2, 10000);
   ASSERT_EQ(ft.size(), 7u);
@@ -68,7 +68,7 @@ TEST(Timeline, PositionsFollowTheTimedMoves) {
 }
 
 // Two steps of 1.5 s at 1 fps: t 1 is 1 s into step 1, t 2 is 0.5 s into step 2, then t 3.
-TEST(Timeline, CrossesStepEnds) {
+TEST(RenderTimeline, CrossesStepEnds) {
   const RunData run = read_run(fixture_dir("render_fixture_2d").string());
   const auto ft = sample_schedule(run, 1, 10000);
   EXPECT_EQ(clocks(ft), (std::vector<double>{0, 1, 2, 3}));
@@ -87,7 +87,7 @@ TEST(Timeline, CrossesStepEnds) {
   EXPECT_FALSE(f.failed[1]);
 }
 
-TEST(Timeline, FromAndToBoundTheSampledSpan) {
+TEST(RenderTimeline, FromAndToBoundTheSampledSpan) {
   const std::string dir = fixture_dir("render_fixture_2d").string();
   const RunData one = read_run(dir, {1, 1, 1});
   const auto ft = sample_schedule(one, 4, 10000);
@@ -97,7 +97,7 @@ TEST(Timeline, FromAndToBoundTheSampledSpan) {
   EXPECT_EQ(clocks(sample_schedule(tail, 1, 10000)), (std::vector<double>{1.5, 2.5, 3}));
 }
 
-TEST(Timeline, AStepWithSeveralMovesOfOneRobotFollowsTheStartedOne) {
+TEST(RenderTimeline, AStepWithSeveralMovesOfOneRobotFollowsTheStartedOne) {
   const auto dir = testing::timed_run();
   // Robot 0 moves on in push 1 during [2.5,3]: (4,2) -> (4,3).
   replace_in(dir / "paths.csv", "1,0,1,1,2,6,2,10,1,3\n",
@@ -110,7 +110,7 @@ TEST(Timeline, AStepWithSeveralMovesOfOneRobotFollowsTheStartedOne) {
   EXPECT_EQ(positions_at(run, ft[11]).pos[0], Vec3(4, 2.5, 0));  // t 2.75: half way up
 }
 
-TEST(Timeline, TooManyFramesIsAnInputError) {
+TEST(RenderTimeline, TooManyFramesIsAnInputError) {
   const RunData run = read_run(testing::timed_run().string());
   EXPECT_EQ(sample_schedule(run, 2, 7).size(), 7u);
   try {
@@ -126,7 +126,7 @@ TEST(Timeline, TooManyFramesIsAnInputError) {
   EXPECT_THROW(sample_schedule(run, 1e300, 1000), InputError);
 }
 
-TEST(Timeline, BadRatesAreInputErrors) {
+TEST(RenderTimeline, BadRatesAreInputErrors) {
   const RunData run = read_run(testing::timed_run().string());
   for (const double f : {0.0, -1.0, std::numeric_limits<double>::infinity(),
                          std::numeric_limits<double>::quiet_NaN()}) {
@@ -134,7 +134,7 @@ TEST(Timeline, BadRatesAreInputErrors) {
   }
 }
 
-TEST(Timeline, NeedsEveryTrajectoryStep) {
+TEST(RenderTimeline, NeedsEveryTrajectoryStep) {
   const auto dir = scratch_copy("render_fixture_2d");
   replace_in(dir / "summary.json", "\"steps\": 2,", "\"steps\": 2, \"trajectory_every\": 2,");
   std::string t = testing::slurp(dir / "trajectory.csv");
@@ -153,7 +153,7 @@ TEST(Timeline, NeedsEveryTrajectoryStep) {
 }
 
 // The scene of a sampled frame: the team in mid-motion, the step's plan, the time in the text.
-TEST(Timeline, SceneOfASampledFrame) {
+TEST(RenderTimeline, SceneOfASampledFrame) {
   const RunData run = read_run(testing::timed_run().string());
   const auto ft = sample_schedule(run, 2, 10000);
   const Scene s = build_scene(run, ft[3], SceneDef{});
