@@ -22,6 +22,8 @@ const char* to_string(ScheduleStatus s) {
 
 namespace {
 
+constexpr int kRefine = 8;  // bisection steps between a conflicting and a clear candidate
+
 // The first move that breaks the input contract, if any.
 template <int D>
 std::optional<std::size_t> first_malformed(std::span<const Vec<D>> start,
@@ -103,9 +105,18 @@ auto Scheduler<D>::earliest_start(const Move<D>& mv, double c, double max_speed)
   for (const double t : ends_) {
     if (t <= tried) continue;
     if (t > horizon) break;
+    const double before = tried;
     tried = t;
     last = conflict_at(t);
-    if (!last) return {t, std::nullopt};
+    if (last) continue;
+    // Clear at t, not at the candidate before: bisect the gap for an earlier clear start.
+    double lo = before, hi = t;
+    for (int k = 0; k < kRefine; ++k) {
+      const double mid = lo + 0.5 * (hi - lo);
+      if (!(mid > lo && mid < hi)) break;
+      (conflict_at(mid) ? lo : hi) = mid;
+    }
+    return {hi, std::nullopt};
   }
   return {horizon, last};
 }

@@ -6,7 +6,10 @@
 // {0} u {t_end of the moves already placed} at which its whole trajectory (standing at `from`
 // until t_start, moving, standing at `to` afterwards) is exactly clear by 2r of every placed
 // trajectory, of every robot not yet placed standing at its step-start position, and of every
-// robot that does not move in this step. It ends at move_end_time (geometry/motion.hpp): the
+// robot that does not move in this step (issue 16's rule); then, when that time t is not 0 and
+// the candidate before it, p, conflicts, eight halvings of (p, t] keep the last clear midpoint
+// (each midpoint decided exactly): a start at most (t - p)/256 after the earliest clear one of
+// that window, never later than the rule's. It ends at move_end_time (geometry/motion.hpp): the
 // smallest double with |to - from|^2 <= (max_speed (t_end - t_start))^2 exactly, which is
 // move_duration for a start at 0. Starting after every placed move ended is the sequential push,
 // so a plan that is clear when executed one move at a time always gets a clear schedule, never

@@ -64,10 +64,18 @@ double sequential_makespan(const std::vector<Move<D>>& moves, double v) {
   return t;
 }
 
+// Whether a move started at t (at full speed) stays `c` clear of a placed motion.
+template <int D>
+bool clear_at(const Move<D>& m, double t, const TimedMove<D>& other, double c, double v = 1) {
+  return compare_motion_separation<D>(TimedMove<D>{m.from, m.to, t, move_end_time<D>(m.from, m.to, v, t)},
+                                      other, c, 0, kInf) != Sign::Negative;
+}
+
 // r = 0.5: bodies must stay 1 apart. A U-shaped chain tail (2,0) -> middle (0,0) -> head
 // (0,1.2) -> frontier (2,1.2). At once, the middle robot comes within 0.85 of the head, so it
-// waits for the head (t = 2); the tail may start with the middle (their closest approach is
-// sqrt(2)), but not at 0, where it would run into the middle still standing at (0,0).
+// waits: it is clear at the head's end (t = 2), and the bisection of (0, 2] in 8 halvings finds
+// 0.21875 = 28 * 2/256 (conflict at 27 * 2/256). The middle is then gone from (0,0) early enough
+// for the tail to start at 0.
 TEST(Schedule, ChainUTurnDelaysAStart) {
   const std::vector<Vec2> start = {Vec2(0, 1.2), Vec2(0, 0), Vec2(2, 0)};
   const auto moves = moves_of<2>(start, {{0, Vec2(2, 1.2)}, {1, start[0]}, {2, start[1]}});
@@ -81,19 +89,21 @@ TEST(Schedule, ChainUTurnDelaysAStart) {
   ASSERT_EQ(s.times.size(), 3u);
   EXPECT_EQ(s.times[0].t_start, 0);
   EXPECT_EQ(s.times[0].t_end, 2);
-  EXPECT_EQ(s.times[1].t_start, 2);
-  EXPECT_EQ(s.times[1].t_end, move_end_time<2>(start[1], start[0], 1, 2));
-  EXPECT_NEAR(s.times[1].t_end, 3.2, 1e-15);
-  EXPECT_EQ(s.times[2].t_start, 2);
-  EXPECT_EQ(s.times[2].t_end, 4);
-  EXPECT_EQ(s.makespan, 4);
+  EXPECT_EQ(s.times[1].t_start, 0.21875);
+  EXPECT_TRUE(clear_at<2>(moves[1], 0.21875, at0(0), 1));
+  EXPECT_FALSE(clear_at<2>(moves[1], 0.2109375, at0(0), 1));
+  EXPECT_EQ(s.times[1].t_end, move_end_time<2>(start[1], start[0], 1, 0.21875));
+  EXPECT_NEAR(s.times[1].t_end, 1.41875, 1e-15);
+  EXPECT_EQ(s.times[2].t_start, 0);
+  EXPECT_EQ(s.times[2].t_end, 2);
+  EXPECT_EQ(s.makespan, 2);
   EXPECT_LT(s.makespan, sequential_makespan<2>(moves, 1));
   EXPECT_TRUE(all_clear<2>(start, moves, s, 1));
 }
 
 // Robot 0 leaves (0,0) upwards for 3 s; robot 1 enters it from (1.2,0). Started together they
-// come within 0.85, so robot 1 waits exactly for robot 0's t_end (not for the far, longer move
-// placed in between).
+// come within 0.85, so robot 1 waits: clear at robot 0's t_end (3, not the far, longer move's 10)
+// and bisected in (0, 3] to 0.22265625 = 19 * 3/256.
 TEST(Schedule, EnteringASpotWaitsUntilItIsLeft) {
   const std::vector<Vec2> start = {Vec2(0, 0), Vec2(1.2, 0), Vec2(100, 0)};
   const auto moves = moves_of<2>(start, {{0, Vec2(0, 3)}, {2, Vec2(100, 10)}, {1, start[0]}});
@@ -103,8 +113,9 @@ TEST(Schedule, EnteringASpotWaitsUntilItIsLeft) {
   EXPECT_EQ(s.times[0].t_end, 3);
   EXPECT_EQ(s.times[1].t_start, 0);
   EXPECT_EQ(s.times[1].t_end, 10);
-  EXPECT_EQ(s.times[2].t_start, 3);
-  EXPECT_EQ(s.times[2].t_end, move_end_time<2>(start[1], start[0], 1, 3));
+  EXPECT_EQ(s.times[2].t_start, 0.22265625);
+  EXPECT_FALSE(clear_at<2>(moves[2], 0.2109375, timed(moves[0], s.times[0]), 1));
+  EXPECT_EQ(s.times[2].t_end, move_end_time<2>(start[1], start[0], 1, 0.22265625));
   EXPECT_TRUE(all_clear<2>(start, moves, s, 1));
   // Started at 0 it would not be clear.
   EXPECT_EQ(compare_motion_separation<2>(timed(moves[0], s.times[0]),
@@ -138,11 +149,13 @@ TEST(Schedule, SequentialOrderDecidesWhoWaits) {
   const Schedule s = schedule_moves<2>(start, ab, 0.5, 1), t = schedule_moves<2>(start, ba, 0.5, 1);
   EXPECT_EQ(s.status, ScheduleStatus::Clear);
   EXPECT_EQ(t.status, ScheduleStatus::Clear);
+  // The second waits until the first has crossed: clear at its end (10), bisected in (0, 10]
+  // to 1.4453125 = 37 * 10/256, whichever goes first.
   EXPECT_EQ(s.times[0].t_start, 0);
-  EXPECT_EQ(s.times[1].t_start, 10);
+  EXPECT_EQ(s.times[1].t_start, 1.4453125);
   EXPECT_EQ(t.times[0].t_start, 0);
-  EXPECT_EQ(t.times[1].t_start, 10);
-  EXPECT_EQ(s.makespan, 20);
+  EXPECT_EQ(t.times[1].t_start, 1.4453125);
+  EXPECT_EQ(s.makespan, 11.4453125);
   // Placing a later move never changes the earlier ones.
   const Schedule first = schedule_moves<2>(start, std::span(ab).first(1), 0.5, 1);
   EXPECT_EQ(first.times[0].t_end, s.times[0].t_end);
@@ -293,18 +306,31 @@ Schedule reference_schedule(const RandomStep<D>& st, double r, double v) {
       if (!placed[i] &&
           compare_point_segment_distance<D>(st.start[i], m.from, m.to, c) == Sign::Negative)
         standing_clear = false;
-    std::optional<double> found;
-    for (const double t : cand) {
-      if (!standing_clear) break;
+    const auto clear = [&](double t) {
       const TimedMove<D> tm{m.from, m.to, t, move_end_time<D>(m.from, m.to, v, t)};
-      bool ok = true;
-      for (std::size_t j = 0; j < k && ok; ++j)
-        ok = compare_motion_separation<D>(tm, timed(st.moves[j], out.times[j]), c, 0, kInf) !=
-             Sign::Negative;
-      if (ok) {
-        found = t;
+      for (std::size_t j = 0; j < k; ++j)
+        if (compare_motion_separation<D>(tm, timed(st.moves[j], out.times[j]), c, 0, kInf) ==
+            Sign::Negative)
+          return false;
+      return true;
+    };
+    std::optional<double> found;
+    double prev = 0;  // the last distinct candidate tried (conflicting)
+    for (std::size_t i = 0; i < cand.size() && standing_clear; ++i) {
+      const double t = cand[i];
+      if (i > 0 && t <= prev) continue;
+      if (clear(t)) {
+        // Eight halvings of (prev, t]: the last clear midpoint.
+        double lo = prev, hi = t;
+        for (int h = 0; h < 8 && i > 0; ++h) {
+          const double mid = lo + 0.5 * (hi - lo);
+          if (!(mid > lo && mid < hi)) break;
+          (clear(mid) ? hi : lo) = mid;
+        }
+        found = hi;
         break;
       }
+      prev = t;
     }
     if (!found && out.status == ScheduleStatus::Clear) {
       out.status = ScheduleStatus::Blocked;
