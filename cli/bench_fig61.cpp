@@ -61,6 +61,9 @@ struct Fig61Options {
   std::string out = "bench-out/fig6.1";
   std::int64_t seed = 1;
   std::string size = "480x640";
+  // The thesis's figure is of one push per step (its corridor phases need push 0 to go
+  // degenerate); `auto` draws today's several-push mission.
+  std::string pushes = "1";
   std::string scenario;  // hidden: a scenario file instead of the built-in mission (tests)
   std::string run;       // hidden: a finished run folder instead of running a mission (tests)
 };
@@ -284,7 +287,8 @@ int run_mission(const Fig61Options& opt, const fs::path& dir, const std::string&
   if (!opt.scenario.empty()) args.push_back(opt.scenario);
   for (const std::string& a :
        {std::string("--seed"), std::to_string(opt.seed), std::string("--out"), run,
-        std::string("--quiet"), std::string("--progress"), std::string("never")})
+        std::string("--quiet"), std::string("--progress"), std::string("never"),
+        std::string("--pushes"), opt.pushes})
     args.push_back(a);
   const std::string log = (dir / "run.log").string();
   const ChildExit ex = wait_child(spawn_self(args, log, {}));
@@ -371,6 +375,8 @@ std::function<int()> add_fig61(CLI::App& bench) {
   f->add_option("--out", o->out, "Output folder")->capture_default_str();
   f->add_option("--seed", o->seed, "Robot placement seed")->capture_default_str();
   f->add_option("--size", o->size, "Panel size WIDTHxHEIGHT")->capture_default_str();
+  f->add_option("--pushes", o->pushes, "Pushes per step of the mission, auto | N")
+      ->capture_default_str();
   // Tests run a small scenario, or reuse a run folder, instead of the thesis mission; not part of
   // the interface.
   f->add_option("--scenario", o->scenario)->group("");

@@ -118,10 +118,38 @@ INSTANTIATE_TEST_SUITE_P(Grid, ThesisMaps,
                            return n;
                          });
 
+// The default: several pushes per step. pushes.csv has one row per push (steps.csv's `pushes`),
+// paths.csv's push column follows it, and the timed run folder checks clean.
+TEST_F(RunCli, SeveralPushesPerStepAreRecordedAndChecked) {
+  const json s = mission("multi", {kPresets + "thesis-dense.yaml", "--max-steps", "20"});
+  EXPECT_EQ(s["violations"], 0);
+  const Csv st = read_csv(dir_ / "multi" / "steps.csv");
+  const Csv pu = read_csv(dir_ / "multi" / "pushes.csv");
+  const Csv pa = read_csv(dir_ / "multi" / "paths.csv");
+  std::map<int, int> pushes_of, max_push_of;
+  int total = 0, several = 0;
+  for (const auto& row : st.rows) {
+    const int n = std::stoi(row[static_cast<std::size_t>(st.col("pushes"))]);
+    pushes_of[std::stoi(row[0])] = n;
+    total += n;
+    several += n >= 2;
+  }
+  EXPECT_GT(several, 5);
+  EXPECT_EQ(s["pushes_total"], total);
+  ASSERT_EQ(static_cast<int>(pu.rows.size()), total);
+  for (const auto& row : pu.rows) EXPECT_LT(std::stoi(row[1]), pushes_of[std::stoi(row[0])]);
+  for (const auto& row : pa.rows) {
+    const int step = std::stoi(row[0]), push = std::stoi(row[1]);
+    max_push_of[step] = std::max(max_push_of[step], push);
+  }
+  for (const auto& [step, p] : max_push_of) EXPECT_EQ(p + 1, pushes_of[step]) << "step " << step;
+  expect_check_clean("multi");
+}
+
 // Regression from the stress benchmark: a robot whose only motion-clear tree was itself took a
 // one-robot path (tail = head) away from the team. A one-robot path now needs the node anchored.
 TEST_F(RunCli, StressRegressionOneRobotPathStaysConnected) {
-  const json s = mission("stress", {kMissions + "stress_sparse_s7_200.yaml"});
+  const json s = mission("stress", {kMissions + "stress_sparse_s7_200.yaml", "--pushes", "1"});
   EXPECT_EQ(s["violations"], 0);
   EXPECT_NE(s["status"], "violation");
   EXPECT_GT(s["steps"].get<int>(), 487);  // past the step that used to disconnect the team
@@ -135,7 +163,8 @@ TEST_F(RunCli, StressRegressionOneRobotPathStaysConnected) {
 // team gets there one step later). The bridge step puts a robot on the
 // fence node of {18, 61}, which both see along swept-clear lines; then the team gathers.
 TEST_F(RunCli, BridgeJoinsMotionComponentsAndTheTeamGathers) {
-  const json s = mission("bridge", {kPresets + "thesis-sparse.yaml", "--robots", "100", "--seed", "1"});
+  const json s = mission("bridge", {kPresets + "thesis-sparse.yaml", "--robots", "100", "--seed", "1",
+                                    "--pushes", "1"});
   EXPECT_EQ(s["status"], "reached") << "after " << s["steps"] << " steps";
   EXPECT_EQ(s["violations"], 0);
   const std::string events = slurp(dir_ / "bridge" / "events.jsonl");
@@ -147,7 +176,7 @@ TEST_F(RunCli, BridgeJoinsMotionComponentsAndTheTeamGathers) {
 // Inside a corridor 5 wide and 30 long no fence node fits: the team passes in single file on
 // degenerate-0 frontiers and re-forms the lattice (fence frontiers) beyond it.
 TEST_F(RunCli, CorridorPassedInSingleFileThenReformed) {
-  const json s = mission("corridor", {kMissions + "corridor.yaml"});
+  const json s = mission("corridor", {kMissions + "corridor.yaml", "--pushes", "1"});
   EXPECT_EQ(s["status"], "reached");
   EXPECT_EQ(s["violations"], 0);
   const Csv st = read_csv(dir_ / "corridor" / "steps.csv");
@@ -180,7 +209,7 @@ TEST_F(RunCli, ConcaveTrapStallsWithEuclideanAndIsEscapedWithGeodesic) {
 // Tetrahedral fences in open space; the slab (z in [28, 32]) is first crossed by a 1- or
 // 0-degenerate frontier through its opening, since the lattice cannot pass in formation.
 TEST_F(RunCli, ThreeDimensionalWindow) {
-  const json s = mission("w3", {kMissions + "window3d.yaml"});
+  const json s = mission("w3", {kMissions + "window3d.yaml", "--pushes", "1"});
   EXPECT_EQ(s["status"], "reached");
   EXPECT_EQ(s["violations"], 0);
   const Csv st = read_csv(dir_ / "w3" / "steps.csv");
@@ -295,8 +324,9 @@ TEST_F(RunCli, EventsAreCertifiedCheckedAndDeterministic) {
              "goal: {position: [0, 70], radius: auto}\nheuristic: geodesic\nmax_steps: 2000\n"
              "events:\n  - fail: {step: 4, count: 2}\n  - insert: {step: 8, count: 3}\n"
              "  - goal: {step: 20, position: [40, 60]}\n");
-  const json s = mission("ev1", {(dir_ / "ev.yaml").string()}, {"OMP_NUM_THREADS=1"});
-  mission("ev3", {(dir_ / "ev.yaml").string()}, {"OMP_NUM_THREADS=3"});
+  // One push per step: the mission must still run when the goal moves at step 20.
+  const json s = mission("ev1", {(dir_ / "ev.yaml").string(), "--pushes", "1"}, {"OMP_NUM_THREADS=1"});
+  mission("ev3", {(dir_ / "ev.yaml").string(), "--pushes", "1"}, {"OMP_NUM_THREADS=3"});
   EXPECT_EQ(slurp(dir_ / "ev1" / "trajectory.csv"), slurp(dir_ / "ev3" / "trajectory.csv"));
   EXPECT_EQ(s["status"], "reached");
   EXPECT_EQ(s["violations"], 0);
@@ -470,7 +500,7 @@ TEST_F(RunCli, DecentralizedEventsMatchCentralized) {
              "goal: {position: [0, 70], radius: auto}\nheuristic: geodesic\nmax_steps: 2000\n"
              "events:\n  - fail: {step: 4, count: 2}\n  - insert: {step: 8, count: 3}\n"
              "  - goal: {step: 20, position: [40, 60]}\n");
-  const json c = mission("evc", {(dir_ / "ev.yaml").string()});
+  const json c = mission("evc", {(dir_ / "ev.yaml").string(), "--pushes", "1"});
   const json d = mission("evd", {(dir_ / "ev.yaml").string(), "--mode", "decentralized", "--loss", "0.05"});
   EXPECT_EQ(d["status"], "reached");
   EXPECT_EQ(d["robots"], 18);
