@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <map>
+#include <span>
 #include <sstream>
 #include <variant>
 
 #include "coordination/mission/run_folder.hpp"  // fmt_double
 #include "coordination/mission/run_io.hpp"
+#include "coordination/mission/schedule.hpp"
 #include "coordination/mission/session.hpp"
 #include "coordination/mission/world_env.hpp"
 #include "coordination/planner/planner.hpp"
@@ -69,11 +71,35 @@ void print_result(std::ostringstream& out, const StepPlan<D>& plan) {
     for (const int v : p.path) out << " " << v;
     out << "\n";
   }
-  out << "moves in execution order:\n";
+  // The step's schedule, from the same rule the mission uses (coordination/mission/schedule.hpp).
+  out << "moves in execution order, with their schedule (seconds from the step's start):\n";
+  double makespan = 0;
   for (std::size_t k = 0; k < plan.moves.size(); ++k) {
     const Move<D>& mv = plan.moves[k];
     if (k > 0 && mv.push != plan.moves[k - 1].push) out << "  push " << mv.push << ":\n";
-    out << "  robot " << mv.robot << " " << text_point<D>(mv.from) << " -> " << text_point<D>(mv.to) << "\n";
+    out << "  robot " << mv.robot << " " << text_point<D>(mv.from) << " -> " << text_point<D>(mv.to)
+        << "  [" << fmt_double(mv.t_start) << ", " << fmt_double(mv.t_end) << "]\n";
+    makespan = std::max(makespan, mv.t_end);
+  }
+  out << "schedule length " << fmt_double(makespan) << " s\n";
+}
+
+// The times `ripsnav run` gives the plan's moves (planner.motion).
+template <int D>
+void schedule_plan(const Scenario& s, std::span<const Vec<D>> pos, StepPlan<D>& plan) {
+  const double v = s.robots.max_speed;
+  if (s.planner.motion == MotionMode::Sequential) {
+    double t = 0;
+    for (Move<D>& mv : plan.moves) {
+      mv.t_start = t;
+      mv.t_end = t = move_end_time<D>(mv.from, mv.to, v, t);
+    }
+    return;
+  }
+  const Schedule sc = schedule_moves<D>(pos, plan.moves, s.robots.radius, v);
+  for (std::size_t k = 0; k < plan.moves.size(); ++k) {
+    plan.moves[k].t_start = sc.times[k].t_start;
+    plan.moves[k].t_end = sc.times[k].t_end;
   }
 }
 
@@ -99,7 +125,8 @@ std::string explain_dim(const std::string& dir, int step, int limit, const Scena
   auto h = scenario_heuristic<D>(s, env, scenario_point<D>(s.goal.position));
   Planner<D> planner(planner_def(s), RobotDef{s.robots.radius, s.robots.max_speed}, env);
   planner.set_heuristic(h.get());
-  const StepPlan<D> plan = planner.plan(pos, true);
+  StepPlan<D> plan = planner.plan(pos, true);
+  schedule_plan<D>(s, pos, plan);
 
   std::ostringstream out;
   out << "step " << step << ": planned on the positions after step " << step - 1 << ", "

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "coordination/mission/run_folder.hpp"
 #include "coordination/mission/run_io.hpp"
 #include "coordination/mission/session.hpp"
 #include "coordination/planner/planner.hpp"
@@ -48,9 +49,20 @@ TEST(Explain, ReplansTheRecordedStep) {
     EXPECT_NE(text.find(", tail " + std::to_string(r.tail)), std::string::npos) << text;
     ASSERT_FALSE(r.move_robot.empty());
     // The head moves first: its line is the first under "moves in execution order".
-    const std::size_t at = text.find("moves in execution order:\n  robot ");
+    const std::string head = "moves in execution order, with their schedule (seconds from the step's start):\n";
+    const std::size_t at = text.find(head + "  robot ");
     ASSERT_NE(at, std::string::npos) << text;
-    EXPECT_EQ(text.find("  robot " + std::to_string(r.move_robot.front()) + " ", at), at + 26) << text;
+    EXPECT_EQ(text.find("  robot " + std::to_string(r.move_robot.front()) + " ", at), at + head.size())
+        << text;
+    // Every move with the times the mission gave it, in order.
+    std::size_t from = at;
+    for (std::size_t m = 0; m < r.move_robot.size(); ++m) {
+      const std::string times = "  [" + fmt_double(r.move_t_start[m]) + ", " + fmt_double(r.move_t_end[m]) + "]\n";
+      from = text.find(times, from);
+      ASSERT_NE(from, std::string::npos) << "move " << m << "\n" << text;
+    }
+    EXPECT_NE(text.find("schedule length " + fmt_double(r.stats.duration_s) + " s\n"), std::string::npos)
+        << text;
   }
   EXPECT_THROW(explain_step(dir.string(), 0), InputError);
   EXPECT_THROW(explain_step(dir.string(), 10), InputError);
