@@ -14,6 +14,7 @@
 
 #include "bench/bench_team.hpp"
 #include "coordination/mission/certificate.hpp"
+#include "coordination/mission/schedule.hpp"
 #include "coordination/modes/local_planners.hpp"
 #include "coordination/planner/planner.hpp"
 
@@ -27,19 +28,23 @@ struct Mission {
   std::unique_ptr<Planner<D>> planner;
   std::unique_ptr<Certifier<D>> cert;
   std::vector<Vec<D>> pos, before;
+  Scheduler<D> scheduler;
   int steps = 0;
 };
 
+// max_pushes: PlannerDef::max_pushes (1: one push per step; 0: auto).
 template <int D>
-Mission<D>& mission(int n) {
-  static std::map<int, std::unique_ptr<Mission<D>>> cache;
-  auto& slot = cache[n];
+Mission<D>& mission(int n, int max_pushes = 1) {
+  static std::map<std::pair<int, int>, std::unique_ptr<Mission<D>>> cache;
+  auto& slot = cache[{n, max_pushes}];
   if (slot) return *slot;
   slot = std::make_unique<Mission<D>>(n);
   Mission<D>& m = *slot;
   bench_team::Team<D>& t = m.team;
   m.pos = t.pos;
-  m.planner = std::make_unique<Planner<D>>(t.pdef, t.robot, *t.env);
+  PlannerDef pdef = t.pdef;
+  pdef.max_pushes = max_pushes;
+  m.planner = std::make_unique<Planner<D>>(pdef, t.robot, *t.env);
   m.planner->set_heuristic(t.h.get());
   m.cert = std::make_unique<Certifier<D>>(t.world, CertDef{t.s.radius, t.s.robots.radius, t.s.robots.max_speed});
   return m;
@@ -54,18 +59,27 @@ void quantiles(benchmark::State& state, std::vector<double> ms) {
 }
 
 template <int D>
-void step_bench(benchmark::State& state, bool certify) {
+void step_bench(benchmark::State& state, bool certify, int max_pushes = 1) {
   const int n = static_cast<int>(state.range(0));
-  Mission<D>& m = mission<D>(n);
-  long moved = 0, fixed = 0, bad = 0;
+  Mission<D>& m = mission<D>(n, max_pushes);
+  long moved = 0, fixed = 0, bad = 0, pushes = 0;
   std::vector<double> ms;
   std::array<double, kPlanPhases> phase{};
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    const StepPlan<D> plan = m.planner->plan(m.pos);
+    StepPlan<D> plan = m.planner->plan(m.pos);
     m.before = m.pos;
     for (const Move<D>& mv : plan.moves) m.pos[static_cast<std::size_t>(mv.robot)] = mv.to;
     moved += static_cast<long>(plan.moves.size());
+    pushes += push_count(plan);
+    if (certify) {  // the mission's concurrent schedule, which the certificate replays
+      const Schedule sc = m.scheduler.schedule(m.before, plan.moves, m.team.robot.radius,
+                                               m.team.robot.max_speed);
+      for (std::size_t k = 0; k < plan.moves.size(); ++k) {
+        plan.moves[k].t_start = sc.times[k].t_start;
+        plan.moves[k].t_end = sc.times[k].t_end;
+      }
+    }
     for (std::size_t p = 0; p < kPlanPhases; ++p) phase[p] += plan.phase_ms[p];
     fixed += plan.status == PlanStatus::FixedPoint;
     if (certify) bad += !m.cert->step(m.steps, m.before, plan.moves, m.pos).ok();
@@ -83,6 +97,11 @@ void step_bench(benchmark::State& state, bool certify) {
   state.counters["moved/step"] = benchmark::Counter(static_cast<double>(moved),
                                                     benchmark::Counter::kAvgIterations);
   state.counters["fixed_points"] = static_cast<double>(fixed);
+  state.counters["pushes/step"] = benchmark::Counter(static_cast<double>(pushes),
+                                                     benchmark::Counter::kAvgIterations);
+  double total = 0;
+  for (const double v : ms) total += v;
+  state.counters["ms/push"] = total / static_cast<double>(std::max(1L, pushes));
   if (certify) state.counters["violations"] = static_cast<double>(bad);
 }
 
@@ -121,6 +140,8 @@ void BM_SessionStep2D(benchmark::State& state) {
 }
 
 void BM_PlannerStep2D(benchmark::State& s) { step_bench<2>(s, false); }
+// planner.pushes: auto (the default of a scenario): every push a step can take.
+void BM_PlannerStepPushes2D(benchmark::State& s) { step_bench<2>(s, false, 0); }
 void BM_PlannerStepCertified2D(benchmark::State& s) { step_bench<2>(s, true); }
 void BM_PlannerStep3D(benchmark::State& s) { step_bench<3>(s, false); }
 void BM_PlannerStepCertified3D(benchmark::State& s) { step_bench<3>(s, true); }
@@ -131,6 +152,8 @@ void BM_Certify3D(benchmark::State& s) { certify_bench<3>(s); }
 // the same sequence of steps (steps 1..K of the mission).
 BENCHMARK(BM_SessionStep2D)->Arg(1000)->Iterations(30)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlannerStep2D)->Arg(100)->Arg(1000)->Arg(10000)->Iterations(60)
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlannerStepPushes2D)->Arg(1000)->Arg(10000)->Iterations(6)
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlannerStepCertified2D)->Arg(100)->Arg(1000)->Arg(10000)->Iterations(30)
     ->Unit(benchmark::kMillisecond)->UseRealTime();
