@@ -119,10 +119,16 @@ INSTANTIATE_TEST_SUITE_P(Grid, ThesisMaps,
                          });
 
 // The default: several pushes per step. pushes.csv has one row per push (steps.csv's `pushes`),
-// paths.csv's push column follows it, and the timed run folder checks clean.
+// paths.csv's push column follows it, the timed run folder checks clean, and the run is the same
+// at 1 and 3 threads.
 TEST_F(RunCli, SeveralPushesPerStepAreRecordedAndChecked) {
-  const json s = mission("multi", {kPresets + "thesis-dense.yaml", "--max-steps", "20"});
+  const json s = mission("multi", {kPresets + "thesis-dense.yaml", "--max-steps", "20"},
+                         {"OMP_NUM_THREADS=1"});
+  mission("multi3", {kPresets + "thesis-dense.yaml", "--max-steps", "20"}, {"OMP_NUM_THREADS=3"});
   EXPECT_EQ(s["violations"], 0);
+  // Bit-identical at any thread count, schedule included.
+  for (const char* f : {"trajectory.csv", "paths.csv", "pushes.csv"})
+    EXPECT_EQ(slurp(dir_ / "multi" / f), slurp(dir_ / "multi3" / f)) << f;
   const Csv st = read_csv(dir_ / "multi" / "steps.csv");
   const Csv pu = read_csv(dir_ / "multi" / "pushes.csv");
   const Csv pa = read_csv(dir_ / "multi" / "paths.csv");
