@@ -72,14 +72,8 @@ void step_bench(benchmark::State& state, bool certify, int max_pushes = 1) {
     for (const Move<D>& mv : plan.moves) m.pos[static_cast<std::size_t>(mv.robot)] = mv.to;
     moved += static_cast<long>(plan.moves.size());
     pushes += push_count(plan);
-    if (certify) {  // the mission's concurrent schedule, which the certificate replays
-      const Schedule sc = m.scheduler.schedule(m.before, plan.moves, m.team.robot.radius,
-                                               m.team.robot.max_speed);
-      for (std::size_t k = 0; k < plan.moves.size(); ++k) {
-        plan.moves[k].t_start = sc.times[k].t_start;
-        plan.moves[k].t_end = sc.times[k].t_end;
-      }
-    }
+    if (certify)  // the mission's concurrent schedule, which the certificate replays
+      m.scheduler.set_times(m.before, plan.moves, m.team.robot.radius, m.team.robot.max_speed, true);
     for (std::size_t p = 0; p < kPlanPhases; ++p) phase[p] += plan.phase_ms[p];
     fixed += plan.status == PlanStatus::FixedPoint;
     if (certify) bad += !m.cert->step(m.steps, m.before, plan.moves, m.pos).ok();

@@ -91,17 +91,6 @@ void to_robot_ids(StepPlan<D>& plan, const std::vector<int>& ids) {
   }
 }
 
-// Sequential motion: each move starts when the one before ended (the thesis's push).
-template <int D>
-double sequential_times(std::span<Move<D>> moves, double max_speed) {
-  double t = 0;
-  for (Move<D>& mv : moves) {
-    mv.t_start = t;
-    mv.t_end = t = move_end_time<D>(mv.from, mv.to, max_speed, t);
-  }
-  return t;
-}
-
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -261,14 +250,8 @@ bool MissionRun<D>::State::ends_after_failure(int step) {
 // step's length.
 template <int D>
 double MissionRun<D>::State::schedule(std::span<const Vec<D>> start, std::span<Move<D>> moves) {
-  const double v = def.robot.max_speed;
-  if (def.motion == MotionMode::Sequential) return sequential_times<D>(moves, v);
-  const Schedule sc = scheduler.schedule(start, moves, def.robot.radius, v);
-  for (std::size_t k = 0; k < moves.size(); ++k) {
-    moves[k].t_start = sc.times[k].t_start;
-    moves[k].t_end = sc.times[k].t_end;
-  }
-  return sc.makespan;
+  return scheduler.set_times(start, moves, def.robot.radius, def.robot.max_speed,
+                             def.motion == MotionMode::Concurrent);
 }
 
 // One step of the loop; sets `over` where the mission ends.

@@ -161,6 +161,25 @@ Schedule Scheduler<D>::schedule(std::span<const Vec<D>> start, std::span<const M
   return out;
 }
 
+template <int D>
+double Scheduler<D>::set_times(std::span<const Vec<D>> start, std::span<Move<D>> moves, double r,
+                               double max_speed, bool concurrent) {
+  if (!concurrent) {
+    double t = 0;
+    for (Move<D>& mv : moves) {
+      mv.t_start = t;
+      mv.t_end = t = move_end_time<D>(mv.from, mv.to, max_speed, t);
+    }
+    return t;
+  }
+  const Schedule sc = schedule(start, moves, r, max_speed);
+  for (std::size_t k = 0; k < moves.size(); ++k) {
+    moves[k].t_start = sc.times[k].t_start;
+    moves[k].t_end = sc.times[k].t_end;
+  }
+  return sc.makespan;
+}
+
 template class Scheduler<2>;
 template class Scheduler<3>;
 

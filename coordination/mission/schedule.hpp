@@ -60,6 +60,10 @@ class Scheduler {
   // order, at most one per robot. r >= 0 and max_speed > 0, both finite.
   Schedule schedule(std::span<const Vec<D>> start, std::span<const Move<D>> moves, double r,
                     double max_speed);
+  // Writes the moves' t_start / t_end as the mission runs them: the rule above (concurrent) or
+  // one after another (sequential, the thesis's push). Returns the step's length.
+  double set_times(std::span<const Vec<D>> start, std::span<Move<D>> moves, double r,
+                   double max_speed, bool concurrent);
 
  private:
   struct Placed {

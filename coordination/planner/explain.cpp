@@ -84,25 +84,6 @@ void print_result(std::ostringstream& out, const StepPlan<D>& plan) {
   out << "schedule length " << fmt_double(makespan) << " s\n";
 }
 
-// The times `ripsnav run` gives the plan's moves (planner.motion).
-template <int D>
-void schedule_plan(const Scenario& s, std::span<const Vec<D>> pos, StepPlan<D>& plan) {
-  const double v = s.robots.max_speed;
-  if (s.planner.motion == MotionMode::Sequential) {
-    double t = 0;
-    for (Move<D>& mv : plan.moves) {
-      mv.t_start = t;
-      mv.t_end = t = move_end_time<D>(mv.from, mv.to, v, t);
-    }
-    return;
-  }
-  const Schedule sc = schedule_moves<D>(pos, plan.moves, s.robots.radius, v);
-  for (std::size_t k = 0; k < plan.moves.size(); ++k) {
-    plan.moves[k].t_start = sc.times[k].t_start;
-    plan.moves[k].t_end = sc.times[k].t_end;
-  }
-}
-
 template <int D>
 std::string explain_dim(const std::string& dir, int step, int limit, const Scenario& s,
                         const WorldOf<D>& world) {
@@ -126,7 +107,9 @@ std::string explain_dim(const std::string& dir, int step, int limit, const Scena
   Planner<D> planner(planner_def(s), RobotDef{s.robots.radius, s.robots.max_speed}, env);
   planner.set_heuristic(h.get());
   StepPlan<D> plan = planner.plan(pos, true);
-  schedule_plan<D>(s, pos, plan);
+  // The times `ripsnav run` gives the plan's moves (planner.motion).
+  Scheduler<D>().set_times(pos, plan.moves, s.robots.radius, s.robots.max_speed,
+                           s.planner.motion == MotionMode::Concurrent);
 
   std::ostringstream out;
   out << "step " << step << ": planned on the positions after step " << step - 1 << ", "
