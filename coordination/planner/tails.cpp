@@ -32,7 +32,10 @@ void Tails<D>::prepare(const StepView<D>& s, const EdgeFacts<D>& facts, int comp
     const auto k = static_cast<std::size_t>(i);
     if (s.def.tail == TailRule::Deepest && !maybe_tail[k]) continue;
     double& b = comp_best[static_cast<std::size_t>(facts.motion_label[k])];
-    b = std::max(b, hk[k]);
+    // A later push's bound is exact (its link test, memoized per step, only where it could
+    // raise the bound): the earlier paths cut the unmoved robots into many small components,
+    // and a candidate seen only from one of them must not count against the candidate cap.
+    if (hk[k] > b && (later == nullptr || link_ok(i))) b = hk[k];
   }
   push_label_ok = false;
 }

@@ -59,8 +59,7 @@ struct Tails {
   std::vector<double> comp_best;  // per motion component: best possible tail heuristic
   HopTree tree;
   std::vector<std::uint8_t> wanted;  // possible tails of the candidate being searched
-  // [robot] possible_tail() but for the link test (an upper bound for comp_best and a cheap
-  // first filter): computed by prepare().
+  // [robot] possible_tail() but for the link test (a cheap first filter): computed by prepare().
   std::vector<std::uint8_t> maybe_tail;
   std::vector<int> push_label;       // components of facts.push, computed once a step needs them
   bool push_label_ok = false;
