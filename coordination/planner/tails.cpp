@@ -125,6 +125,7 @@ Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFact
   bool any_progress = false;
   int tried = 0;
   std::vector<int> path;
+  push.begin_tree(static_cast<std::size_t>(n));
   for (const int leaf : leaves) {
     if (!bridging && !(hk[static_cast<std::size_t>(leaf)] > hf + pdef.eta)) continue;
     if (pdef.tail == TailRule::Deepest && !possible_tail(leaf)) continue;
@@ -139,7 +140,8 @@ Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFact
                      later != nullptr ? std::span<const std::uint8_t>(later->moved) : std::span<const std::uint8_t>());
       if (a == kNoAnchor) continue;
     }
-    if (!push.push_clear(s, bodies, path, c.p, plan.moves)) continue;
+    if (!push.tree_path_clear(s, bodies, tree.parent, leaf, c.p)) continue;
+    PushCheck<D>::path_moves(s, path, c.p, plan.moves);
     plan.status = PlanStatus::Moved;
     plan.kind = c.kind;
     plan.key = c.key;

@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "topology/graph.hpp"
 
 #include "tests/coordination/test_env.hpp"
 
@@ -64,6 +68,61 @@ TEST(PlannerPushCheck, ArrivedBodiesCount) {
   EXPECT_FALSE(s.clear({0, 1}, Vec<2>(1.5, 3), moves));
   EXPECT_TRUE(s.clear({0, 1}, Vec<2>(2.5, 3), moves));
   EXPECT_EQ(moves.size(), 2u);
+}
+
+// The memoized tree check decides every path of a tree exactly as the sequential push does, on
+// crowded random scenes where many pushes are blocked by bodies, by each other and by the box.
+TEST(PlannerPushCheck, TreePathsDecideLikeTheSequentialPush) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> coord(-20.0, 20.0);
+  int clear = 0, blocked = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    std::vector<Vec<2>> pos;
+    while (pos.size() < 40) {
+      const Vec<2> p(std::round(coord(rng) * 4) / 4, std::round(coord(rng) * 4) / 4);
+      bool apart = true;
+      for (const Vec<2>& q : pos) apart = apart && (p - q).norm() >= 2.0;
+      if (apart) pos.push_back(p);
+    }
+    Scene s(pos);
+    std::vector<std::array<int, 2>> edges;
+    for (int i = 0; i < 40; ++i)
+      for (int j = i + 1; j < 40; ++j)
+        if ((pos[i] - pos[j]).norm() <= 9.0) edges.push_back({i, j});
+    CsrGraph g;
+    g.assign(40, edges);
+    std::vector<double> key(40);
+    for (int i = 0; i < 40; ++i) key[i] = pos[i].y();
+    const std::vector<int> roots{trial % 40, (trial * 7 + 3) % 40};
+    HopTree tree;
+    bfs_hop_tree(g, roots, key, tree);
+    const Vec<2> f(std::round(coord(rng) * 4) / 4, 19.0);
+    s.push.begin_tree(pos.size());
+    for (int leaf = 0; leaf < 40; ++leaf) {
+      if (tree.depth[leaf] <= 0) continue;
+      std::vector<int> path;
+      for (int u = leaf; u >= 0; u = tree.parent[u]) path.push_back(u);
+      std::vector<Move<2>> moves, built;
+      const bool want = s.clear(path, f, moves);
+      const bool got = s.push.tree_path_clear({s.def, s.robot, s.env, *s.h, s.pos}, s.bodies, tree.parent, leaf, f);
+      ASSERT_EQ(got, want) << "trial " << trial << " leaf " << leaf;
+      if (!got) {
+        ++blocked;
+        continue;
+      }
+      ++clear;
+      PushCheck<2>::path_moves({s.def, s.robot, s.env, *s.h, s.pos}, path, f, built);
+      ASSERT_EQ(built.size(), moves.size());
+      for (std::size_t k = 0; k < moves.size(); ++k) {
+        EXPECT_EQ(built[k].robot, moves[k].robot);
+        EXPECT_EQ(built[k].from, moves[k].from);
+        EXPECT_EQ(built[k].to, moves[k].to);
+      }
+    }
+  }
+  // Both outcomes occur often, so the comparison is not vacuous.
+  EXPECT_GT(clear, 100);
+  EXPECT_GT(blocked, 100);
 }
 
 }  // namespace
