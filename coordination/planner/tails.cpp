@@ -1,6 +1,7 @@
 #include "coordination/planner/tails.hpp"
 
 #include <algorithm>
+#include <array>
 #include <limits>
 
 #include "geometry/predicates.hpp"
@@ -27,15 +28,20 @@ void Tails<D>::prepare(const StepView<D>& s, const EdgeFacts<D>& facts, int comp
   for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k)
     maybe_tail[k] = later == nullptr ? !facts.is_cut[k]
                                      : !(later->moved[k] || later->linked[k] || later->near_tail[k]);
-  comp_best.assign(static_cast<std::size_t>(components), -std::numeric_limits<double>::infinity());
+  // tail_hk: the heuristic value of each robot that may be the tail (the whole rule, a later
+  // push's link test included: memoized per step), else -inf, so that a candidate's possible
+  // tails are one comparison each.
+  constexpr double kNone = -std::numeric_limits<double>::infinity();
+  tail_hk.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    if (s.def.tail == TailRule::Deepest && !maybe_tail[k]) continue;
+    tail_hk[k] = maybe_tail[k] && (later == nullptr || link_ok(i)) ? hk[k] : kNone;
+  }
+  comp_best.assign(static_cast<std::size_t>(components), kNone);
+  for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k) {
+    const double v = s.def.tail == TailRule::Deepest ? tail_hk[k] : hk[k];
     double& b = comp_best[static_cast<std::size_t>(facts.motion_label[k])];
-    // A later push's bound is exact (its link test, memoized per step, only where it could
-    // raise the bound): the earlier paths cut the unmoved robots into many small components,
-    // and a candidate seen only from one of them must not count against the candidate cap.
-    if (hk[k] > b && (later == nullptr || link_ok(i))) b = hk[k];
+    if (v > b) b = v;
   }
   push_label_ok = false;
 }
@@ -95,18 +101,35 @@ Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFact
       push_label_ok = true;
     }
     const std::vector<int>& label = &g == &facts.push ? push_label : facts.motion_label;
+    // The viewers' components (at most a few distinct labels).
+    std::array<int, 4> vl{};
+    std::size_t nvl = 0;
+    bool many = false;
+    for (const int v : viewers) {
+      const int l = label[static_cast<std::size_t>(v)];
+      if (std::find(vl.begin(), vl.begin() + static_cast<std::ptrdiff_t>(nvl), l) !=
+          vl.begin() + static_cast<std::ptrdiff_t>(nvl))
+        continue;
+      if (nvl == vl.size()) many = true;
+      else vl[nvl++] = l;
+    }
     const auto seen = [&](int i) {
-      for (const int v : viewers)
-        if (label[static_cast<std::size_t>(v)] == label[static_cast<std::size_t>(i)]) return true;
+      const int l = label[static_cast<std::size_t>(i)];
+      if (many) {
+        for (const int v : viewers)
+          if (label[static_cast<std::size_t>(v)] == l) return true;
+        return false;
+      }
+      for (std::size_t q = 0; q < nvl; ++q)
+        if (vl[q] == l) return true;
       return false;
     };
     wanted.resize(static_cast<std::size_t>(n));
     int num = 0;
+    const double beat = c.key.key + pdef.eta;
     for (int i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
-      // A later push's link test last: it is memoized, but costs a search of the neighbourhood.
-      const bool tail = maybe_tail[k] && hk[k] > c.key.key + pdef.eta && seen(i) &&
-                        (later == nullptr || link_ok(i));
+      const bool tail = tail_hk[k] > beat && seen(i);
       wanted[k] = tail ? 1 : 0;
       num += tail;
     }

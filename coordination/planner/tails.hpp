@@ -57,6 +57,7 @@ struct Tails {
   std::vector<double> hk;                   // [robot] heuristic value
   const GoalHeuristic<D>* hk_of = nullptr;  // the heuristic hk was computed with
   std::vector<double> comp_best;  // per motion component: best possible tail heuristic
+  std::vector<double> tail_hk;    // [robot] hk if it may be the tail (possible_tail), else -inf
   HopTree tree;
   std::vector<std::uint8_t> wanted;  // possible tails of the candidate being searched
   // [robot] possible_tail() but for the link test (a cheap first filter): computed by prepare().
