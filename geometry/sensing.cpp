@@ -138,6 +138,11 @@ struct SensingScene<D>::Impl {
   RTCScene robots = nullptr;
   RTCGeometry robot_geom = nullptr;
   std::size_t robot_capacity = 0;
+  // The robot scene is not rebuilt after an update that moved few robots: the queries that
+  // follow are few (the edges near the movers), and each decides the bodies with the exact grid
+  // test that the robot scene only accelerates (same answers). Rebuilt when many moved, or on
+  // demand (ensure_robot_scene).
+  bool robots_stale = false;
   std::vector<Vec<D>> centres;
   PointGrid<D> bodies;  // over `centres`
   std::vector<std::uint8_t> flags;
@@ -377,8 +382,10 @@ struct SensingScene<D>::Impl {
     }
     centres.assign(positions.begin(), positions.end());
     bodies.build(centres);
-    update_robot_scene();
-    refresh.assign(n, incremental && changed.size() * 4 < n ? 0 : 1);
+    const bool few = incremental && changed.size() * 4 < n;
+    if (few) robots_stale = true;
+    else ensure_robot_scene(true);
+    refresh.assign(n, few ? 0 : 1);
     if (!refresh.empty() && refresh[0] == 0) {
       for (const Vec<D>& q : changed) {
         bodies.candidates(q, q, r + 6 * m, near);
@@ -403,6 +410,12 @@ struct SensingScene<D>::Impl {
     if (!point_clear_of_obstacles(*world, p, 4 * m)) f |= kNearObstacle;
     if (!bodies.segment_clear(p, p, exclude, r + 6 * m)) f |= kNearBody;
     return f;
+  }
+
+  void ensure_robot_scene(bool force) {
+    if (!force && !robots_stale) return;
+    update_robot_scene();
+    robots_stale = false;
   }
 
   void update_robot_scene() {
@@ -487,6 +500,7 @@ struct SensingScene<D>::Impl {
     if ((endpoint_flag_bits & kNearObstacle) && segment_touches_obstacle(*world, a, b))
       return false;
     if (centres.empty()) return true;
+    if (robots_stale) return !bodies.segment_touches(a, b, exclude, r);
     if (occluded(robots, ray, q)) return false;
     if ((endpoint_flag_bits & kNearBody) && bodies.segment_touches(a, b, exclude, r)) return false;
     return true;
@@ -620,6 +634,7 @@ std::vector<Edge> SensingScene<D>::motion_clear_edges(std::span<const Edge> edge
 
 template <int D>
 std::size_t SensingScene<D>::baseline_occluded_count(std::span<const Edge> edges) const {
+  impl_->ensure_robot_scene(false);  // the baseline traces robots in Embree only
   const Impl& s = *impl_;
   std::vector<std::uint8_t> slot;
   decide_edges(

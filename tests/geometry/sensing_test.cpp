@@ -340,8 +340,11 @@ TEST(SensingGraph, IncrementalUpdatesMatchBruteForce) {
       for (const Edge& e : comm)
         if (reference_los(rc.world, rc.robots, e[0], e[1], 0.5)) want.push_back(e);
       ASSERT_EQ(scene.sensing_edges(comm), want) << "seed " << seed << " step " << step;
+      // After a few moves the bodies are decided by the exact grid test, after a fresh build
+      // by the robot scene in Embree: the same answers.
       SensingScene2 fresh(rc.world, 0.5);
       fresh.update_robots(rc.robots);
+      ASSERT_EQ(fresh.sensing_edges(comm), want) << "seed " << seed << " step " << step;
       const auto a = scene.endpoint_flags(), b = fresh.endpoint_flags();
       ASSERT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end())) << "step " << step;
       near_body += std::count_if(b.begin(), b.end(), [](std::uint8_t f) { return f & 2; });
