@@ -1,7 +1,9 @@
 #include "geometry/point_grid.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 
 #include "geometry/assert.hpp"
@@ -50,10 +52,55 @@ std::uint64_t PointGrid<D>::key_of(const Cell& c) {
 }
 
 template <int D>
+bool PointGrid<D>::rebuild_changed(double cell) {
+  const std::size_t n = pos_.size();
+  if (cell != cell_ || key_of_id_.size() != n || n < 64) return false;
+  auto& kv = kv_;  // the changed entries, new keys
+  kv.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint64_t k = key_of(cell_of(pos_[i]));
+    if (k == key_of_id_[i]) continue;
+    kv.emplace_back(k, static_cast<int>(i));
+    if (kv.size() * 8 > n) return false;
+  }
+  std::sort(kv.begin(), kv.end());
+  changed_flag_.assign(n, 0);
+  for (const auto& [k, i] : kv) {
+    changed_flag_[static_cast<std::size_t>(i)] = 1;
+    key_of_id_[static_cast<std::size_t>(i)] = k;
+  }
+  merged_keys_.clear();
+  merged_ids_.clear();
+  std::size_t q = 0;
+  const auto emit_new_before = [&](std::uint64_t key, int id) {
+    for (; q < kv.size() && kv[q] < std::pair<std::uint64_t, int>(key, id); ++q) {
+      merged_keys_.push_back(kv[q].first);
+      merged_ids_.push_back(kv[q].second);
+    }
+  };
+  for (std::size_t t = 0; t < n; ++t) {
+    if (changed_flag_[static_cast<std::size_t>(ids_[t])]) continue;
+    emit_new_before(keys_[t], ids_[t]);
+    merged_keys_.push_back(keys_[t]);
+    merged_ids_.push_back(ids_[t]);
+  }
+  emit_new_before(UINT64_MAX, INT32_MAX);
+  keys_.swap(merged_keys_);
+  ids_.swap(merged_ids_);
+  return true;
+}
+
+template <int D>
 void PointGrid<D>::build(std::span<const Vec<D>> pos, double cell) {
-  cell_ = cell;
   pos_ = pos;
   const std::size_t n = pos.size();
+  if (rebuild_changed(cell)) {
+    lo_ = hi_ = pos[0];
+    for (const Vec<D>& p : pos) lo_ = lo_.cwiseMin(p), hi_ = hi_.cwiseMax(p);
+    return;
+  }
+  cell_ = cell;
+  key_of_id_.resize(n);
   std::vector<std::pair<std::uint64_t, int>>& kv = kv_;  // reused: no allocation per step
   kv.resize(n);
   for (std::size_t i = 0; i < n; ++i) kv[i] = {key_of(cell_of(pos[i])), static_cast<int>(i)};
@@ -63,6 +110,7 @@ void PointGrid<D>::build(std::span<const Vec<D>> pos, double cell) {
   for (std::size_t i = 0; i < n; ++i) {
     keys_[i] = kv[i].first;
     ids_[i] = kv[i].second;
+    key_of_id_[static_cast<std::size_t>(kv[i].second)] = kv[i].first;
   }
   if (n == 0) return;
   lo_ = hi_ = pos[0];

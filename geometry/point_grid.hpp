@@ -76,6 +76,13 @@ class PointGrid {
   std::vector<std::uint64_t> keys_;  // sorted cell keys, one per body
   std::vector<int> ids_;             // body ids in key order (ascending within a cell)
   std::vector<std::pair<std::uint64_t, int>> kv_;
+  // Rebuilding with the same cell after few points changed cell (a push moves one path) merges
+  // the changed entries into the sorted arrays instead of sorting them all: the same arrays.
+  bool rebuild_changed(double cell);
+  std::vector<std::uint64_t> key_of_id_;  // [id] its cell key at the last build
+  std::vector<std::uint8_t> changed_flag_;
+  std::vector<std::uint64_t> merged_keys_;
+  std::vector<int> merged_ids_;
 };
 
 template <int D>

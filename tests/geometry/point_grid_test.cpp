@@ -60,6 +60,37 @@ TEST(PointGrid, BoxIterationVisitsCellsInOrder) {
   EXPECT_TRUE(visited<2>(g, {3, 3}, {4.9, 4.9}).empty());
 }
 
+// Rebuilding after a few points moved (the merge path) gives the grid a fresh build gives: the
+// same bodies in the same order for every box, also when points move within their cell, to a
+// new cell or out of the previous bounding box, and when too many move for the merge.
+TEST(PointGrid, RebuildAfterFewMovesEqualsFreshBuild) {
+  Rng rng(3);
+  std::vector<Vec2> p(300);
+  for (Vec2& q : p) q = Vec2(rng.uniform(0, 60), rng.uniform(0, 60));
+  PointGrid<2> g;
+  g.build(p, 4.0);
+  for (int round = 0; round < 40; ++round) {
+    const int movers = round == 39 ? 200 : 1 + static_cast<int>(rng.below(12));
+    for (int k = 0; k < movers; ++k) {
+      Vec2& q = p[rng.below(p.size())];
+      q = round % 3 == 0 ? Vec2(q.x() + 0.01, q.y()) : Vec2(rng.uniform(-5, 65), rng.uniform(-5, 65));
+    }
+    g.build(p, 4.0);
+    PointGrid<2> fresh;
+    fresh.build(p, 4.0);
+    for (int b = 0; b < 20; ++b) {
+      const Vec2 lo(rng.uniform(-6, 60), rng.uniform(-6, 60));
+      const Vec2 hi = lo + Vec2(rng.uniform(0, 20), rng.uniform(0, 20));
+      ASSERT_EQ(visited<2>(g, lo, hi), visited<2>(fresh, lo, hi)) << "round " << round;
+    }
+    ASSERT_EQ(visited<2>(g, {-100, -100}, {100, 100}), in_grid_order<2>(p, 4.0, [] {
+                std::vector<int> ids(300);
+                for (int i = 0; i < 300; ++i) ids[i] = i;
+                return ids;
+              }()));
+  }
+}
+
 TEST(PointGrid, CloserThanIsStrictAndSkips) {
   // 3-4-5: body 1 at distance exactly 5 from p, body 2 at exactly 2.
   const std::vector<Vec2> c{{0, 0}, {3, 4}, {-2, 0}, {10, 10}};
