@@ -4,13 +4,16 @@
 
 namespace ripsnav::planner_detail {
 
-// Incremental edge facts. Only the robots on last step's path moved, so most edges keep their
-// line of sight, swept clearance and 2r body clearance. An edge's facts are reused when neither
-// endpoint moved and no moved robot (old or new centre) lies within kNearChanged * r of it: line
-// of sight depends only on bodies within r of the segment (exact rule in geometry/sensing.hpp),
-// the push rule only on bodies within 2r, swept clearance only on the endpoints. The nearness
-// test is plain double arithmetic with a whole r of slack, so it can only recompute too much.
-// Decisions are therefore identical to recomputing everything (tested).
+// Incremental edge facts. Facts belong to places: an edge's line of sight, swept clearance and 2r
+// body clearance are functions of its two end positions and of the bodies near it. A push moves
+// each robot of its path into the place its parent left, so the occupied places change only
+// where tails left (vacated) and at frontier nodes (new). An edge's facts are reused from the
+// edge between the same two places last time (the robots standing there then) when no vacated
+// or new place lies within kNearChanged * r of it: line of sight depends only on bodies within r
+// of the segment (exact rule in geometry/sensing.hpp), the push rule only on bodies within 2r,
+// swept clearance only on the endpoints. The nearness test is plain double arithmetic with a
+// whole r of slack, so it can only recompute too much. Decisions are therefore identical to
+// recomputing everything (tested).
 namespace {
 constexpr double kNearChanged = 3.0;
 constexpr std::uint8_t kLos = 1, kClear = 2, kPush = 4;
@@ -30,16 +33,49 @@ void EdgeFacts<D>::detect_moves(std::span<const Vec<D>> pos) {
   const std::size_t n = pos.size();
   have_prev = prev_pos.size() == n && cx.num_vertices() == static_cast<int>(n);
   moved_now.assign(n, have_prev ? 0 : 1);
+  origin.assign(n, -1);
   changed_pts.clear();
   num_moved = have_prev ? 0 : n;
   if (!have_prev) return;
+  old_places.clear();
   for (std::size_t i = 0; i < n; ++i) {
-    if (pos[i] == prev_pos[i]) continue;
+    if (pos[i] == prev_pos[i]) {
+      origin[i] = static_cast<int>(i);
+      continue;
+    }
     moved_now[i] = 1;
     ++num_moved;
-    changed_pts.push_back(prev_pos[i]);
-    changed_pts.push_back(pos[i]);
+    old_places.push_back(static_cast<int>(i));
   }
+  // Who stood where each mover now stands (exact coordinates: a path robot takes its parent's
+  // place); the places nobody took were vacated.
+  const auto before = [&](int a, int b) {
+    const Vec<D>& p = prev_pos[static_cast<std::size_t>(a)];
+    const Vec<D>& q = prev_pos[static_cast<std::size_t>(b)];
+    for (int d = 0; d < D; ++d)
+      if (p[d] != q[d]) return p[d] < q[d];
+    return false;
+  };
+  std::sort(old_places.begin(), old_places.end(), before);
+  place_taken.assign(old_places.size(), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!moved_now[i]) continue;
+    const Vec<D>& p = pos[i];
+    const auto it = std::lower_bound(old_places.begin(), old_places.end(), p, [&](int a, const Vec<D>& q) {
+      const Vec<D>& o = prev_pos[static_cast<std::size_t>(a)];
+      for (int d = 0; d < D; ++d)
+        if (o[d] != q[d]) return o[d] < q[d];
+      return false;
+    });
+    if (it != old_places.end() && prev_pos[static_cast<std::size_t>(*it)] == p) {
+      origin[i] = *it;
+      place_taken[static_cast<std::size_t>(it - old_places.begin())] = 1;
+    } else {
+      changed_pts.push_back(p);
+    }
+  }
+  for (std::size_t k = 0; k < old_places.size(); ++k)
+    if (!place_taken[k]) changed_pts.push_back(prev_pos[static_cast<std::size_t>(old_places[k])]);
 }
 
 template <int D>
@@ -77,14 +113,21 @@ void EdgeFacts<D>::classify_edges(const StepView<D>& s) {
   // dirty endpoint need no geometric test.
   const bool dirty_filter = near < 0.8 * s.def.R;
   changed.build(changed_pts, std::max(near, s.def.R));
-  // prev_index[e]: the same edge last step (both endpoints fixed), else -1.
+  // prev_index[e]: the edge between the same two places last time, else -1 (a new place).
   prev_index.assign(m, -1);
   std::size_t q = 0;
   for (std::size_t e = 0; e < m && have_prev; ++e) {
     const auto& ed = edges[e];
-    if (moved_now[static_cast<std::size_t>(ed[0])] || moved_now[static_cast<std::size_t>(ed[1])]) continue;
-    while (q < prev_edges.size() && prev_edges[q] < ed) ++q;
-    if (q < prev_edges.size() && prev_edges[q] == ed) prev_index[e] = static_cast<std::int64_t>(q);
+    const int a = origin[static_cast<std::size_t>(ed[0])], b = origin[static_cast<std::size_t>(ed[1])];
+    if (a < 0 || b < 0) continue;
+    if (!moved_now[static_cast<std::size_t>(ed[0])] && !moved_now[static_cast<std::size_t>(ed[1])]) {
+      while (q < prev_edges.size() && prev_edges[q] < ed) ++q;
+      if (q < prev_edges.size() && prev_edges[q] == ed) prev_index[e] = static_cast<std::int64_t>(q);
+      continue;
+    }
+    const std::array<int, 2> was{std::min(a, b), std::max(a, b)};
+    const auto it = std::lower_bound(prev_edges.begin(), prev_edges.end(), was);
+    if (it != prev_edges.end() && *it == was) prev_index[e] = it - prev_edges.begin();
   }
   // reuse[e]: 2 = every fact, 1 = swept clearance only, 0 = nothing.
   reuse.assign(m, 0);

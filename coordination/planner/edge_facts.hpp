@@ -52,7 +52,10 @@ struct EdgeFacts {
 
   // Last step's edges and their facts (bit 0 sight, 1 swept-clear, 2 push-clear), reused for
   // edges that nothing moved near (sense_edges()).
-  std::vector<Vec<D>> prev_pos, changed_pts;
+  std::vector<Vec<D>> prev_pos, changed_pts;  // changed_pts: vacated and new places
+  std::vector<int> origin;  // [robot] who stood at its place last time (itself if unmoved), or -1
+  std::vector<int> old_places;  // scratch of detect_moves: movers by their old place
+  std::vector<std::uint8_t> place_taken;
   std::vector<std::array<int, 2>> prev_edges, todo_edges;
   std::vector<std::uint8_t> prev_flags, flags, reuse, los;
   std::vector<std::int64_t> prev_index, todo;

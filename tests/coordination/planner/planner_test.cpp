@@ -220,7 +220,7 @@ TEST(Planner, BridgeJoinsMotionComponentsAtAFixedPoint) {
 template <int D>
 // Returns the steps planned on a degenerate frontier (their candidates are kept across steps too).
 int expect_incremental_equals_fresh(const char* map, std::uint64_t seed, int robots, int steps,
-                                    std::uint64_t placement = 0) {
+                                    std::uint64_t placement = 0, int pushes = 1) {
   const Generated<D> g = [&] {
     if constexpr (D == 2) return generate2(GeneratorDef{map, seed, 1.0});
     else return generate3(GeneratorDef{map, seed, 1.0});
@@ -234,6 +234,7 @@ int expect_incremental_equals_fresh(const char* map, std::uint64_t seed, int rob
   PlannerDef def;
   def.R = g.R;
   def.delta = std::max(g.r, 0.15 * g.R);
+  def.max_pushes = pushes;
   const auto h = make_geodesic<D>(env, g.goal, {}, g.r);
   Planner<D> kept(def, robot, env);
   kept.set_heuristic(h.get());
@@ -281,10 +282,13 @@ TEST(Planner, IncrementalSenseEqualsFresh2D) {
   // Found by the decentralized differential test: an edge that regains sight (a body moved off
   // it) once reused a swept clearance that had never been computed.
   expect_incremental_equals_fresh<2>("thesis-sparse", 3, 60, 20, 283);
+  // Several pushes per step: facts kept across steps follow the places of whole chains.
+  expect_incremental_equals_fresh<2>("thesis-sparse", 3, 100, 40, 0, 0);
 }
 
 TEST(Planner, IncrementalSenseEqualsFresh3D) {
   EXPECT_GE(expect_incremental_equals_fresh<3>("3d-window", 1, 30, 60), 0);
+  expect_incremental_equals_fresh<3>("3d-window", 1, 40, 30, 0, 0);
 }
 
 }  // namespace
