@@ -18,6 +18,14 @@ namespace {
 constexpr double kNearChanged = 3.0;
 constexpr std::uint8_t kLos = 1, kClear = 2, kPush = 4;
 
+// Lexicographic order of coordinates (exact), to find a place again.
+template <int D>
+bool coords_less(const Vec<D>& p, const Vec<D>& q) {
+  for (int d = 0; d < D; ++d)
+    if (p[d] != q[d]) return p[d] < q[d];
+  return false;
+}
+
 template <int D>
 double segment_distance2(const Vec<D>& p, const Vec<D>& a, const Vec<D>& b) {
   const Vec<D> e = b - a;
@@ -49,24 +57,15 @@ void EdgeFacts<D>::detect_moves(std::span<const Vec<D>> pos) {
   }
   // Who stood where each mover now stands (exact coordinates: a path robot takes its parent's
   // place); the places nobody took were vacated.
-  const auto before = [&](int a, int b) {
-    const Vec<D>& p = prev_pos[static_cast<std::size_t>(a)];
-    const Vec<D>& q = prev_pos[static_cast<std::size_t>(b)];
-    for (int d = 0; d < D; ++d)
-      if (p[d] != q[d]) return p[d] < q[d];
-    return false;
-  };
-  std::sort(old_places.begin(), old_places.end(), before);
+  const auto was_at = [&](int a) -> const Vec<D>& { return prev_pos[static_cast<std::size_t>(a)]; };
+  std::sort(old_places.begin(), old_places.end(),
+            [&](int a, int b) { return coords_less<D>(was_at(a), was_at(b)); });
   place_taken.assign(old_places.size(), 0);
   for (std::size_t i = 0; i < n; ++i) {
     if (!moved_now[i]) continue;
     const Vec<D>& p = pos[i];
-    const auto it = std::lower_bound(old_places.begin(), old_places.end(), p, [&](int a, const Vec<D>& q) {
-      const Vec<D>& o = prev_pos[static_cast<std::size_t>(a)];
-      for (int d = 0; d < D; ++d)
-        if (o[d] != q[d]) return o[d] < q[d];
-      return false;
-    });
+    const auto it = std::lower_bound(old_places.begin(), old_places.end(), p,
+                                     [&](int a, const Vec<D>& q) { return coords_less<D>(was_at(a), q); });
     if (it != old_places.end() && prev_pos[static_cast<std::size_t>(*it)] == p) {
       origin[i] = *it;
       place_taken[static_cast<std::size_t>(it - old_places.begin())] = 1;

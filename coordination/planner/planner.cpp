@@ -34,7 +34,6 @@ void Planner<D>::sense(const View& s) {
   const int components = later_ != nullptr ? facts_.build_later_graphs(n, *later_) : facts_.build_graphs(n);
   tails_.later = later_;
   tails_.prepare(s, facts_, components);
-  push_.reset(static_cast<std::size_t>(n));
 }
 
 template <int D>

@@ -13,15 +13,10 @@ namespace ripsnav::planner_detail {
 
 template <int D>
 struct PushCheck {
-  void reset(std::size_t n) { moved.assign(n, 0); }
-  // The moves of pushing path[k] to path[k + 1]'s place and the head to f, from the tail, when
-  // every one is clear (bodies: the robots at s.pos); else false and no moves.
-  bool push_clear(const StepView<D>& s, const PointGrid<D>& bodies, const std::vector<int>& path,
-                  const Vec<D>& f, std::vector<Move<D>>& moves);
-
-  // push_clear() for the path from v up a tree (parent[v] .. a root with parent -1, whose move
-  // goes to f), memoized per tree: call begin_tree() whenever the tree, f or s.pos change. In
-  // the sequential push, v's move meets every robot at s.pos but v and its parent p, and f: its
+  // Whether pushing the path from v up a tree (parent[v] .. a root with parent -1, whose move
+  // goes to f) one move after another, head first, keeps every moving body clear of obstacles
+  // (swept_clear) and 2r from every other body; memoized per tree: call begin_tree() whenever
+  // the tree, f or s.pos change. In the sequential push, v's move meets every robot at s.pos but v and its parent p, and f: its
   // ancestors left their places, and the robots behind them took those places again (the ones
   // that p's ancestors left, all of them but p's). So each move's check depends only on v, p
   // and f, and the tree's paths share their answers: a path is clear iff each of its moves is.
@@ -31,8 +26,6 @@ struct PushCheck {
   // The moves of pushing `path` (tail first) to f, unchecked.
   static void path_moves(const StepView<D>& s, const std::vector<int>& path, const Vec<D>& f,
                          std::vector<Move<D>>& moves);
-
-  std::vector<std::uint8_t> moved;  // robots of the push being checked that already moved (scratch)
 
  private:
   bool move_clear(const StepView<D>& s, const PointGrid<D>& bodies, int v, int p, const Vec<D>& f) const;

@@ -6,12 +6,36 @@
 #include <cmath>
 #include <random>
 
+#include "geometry/predicates.hpp"
 #include "topology/graph.hpp"
 
 #include "tests/coordination/test_env.hpp"
 
 namespace ripsnav::planner_detail {
 namespace {
+
+// The sequential push written out move by move (the reference the memoized tree check must
+// equal): the head moves to f first, then each robot into the place of the one ahead of it;
+// each move must clear obstacles, the bodies still in place and the ones that already arrived.
+template <int D>
+bool sequential_push_clear(const StepView<D>& s, const PointGrid<D>& bodies,
+                           const std::vector<int>& path, const Vec<D>& f) {
+  const double r2 = 2 * s.robot.radius;
+  std::vector<std::uint8_t> moved(s.pos.size(), 0);
+  std::vector<Vec<D>> arrived;
+  for (std::size_t k = path.size(); k-- > 0;) {
+    const int v = path[k];
+    const Vec<D>& from = s.pos[v];
+    const Vec<D> to = k + 1 == path.size() ? f : s.pos[path[k + 1]];
+    if (!s.env.swept_clear(from, to)) return false;
+    if (bodies.segment_near_body(from, to, r2, true, v, -1, moved)) return false;
+    for (const Vec<D>& q : arrived)
+      if (compare_point_segment_distance<D>(q, from, to, r2) == Sign::Negative) return false;
+    arrived.push_back(to);
+    moved[static_cast<std::size_t>(v)] = 1;
+  }
+  return true;
+}
 
 struct Scene {
   PlannerDef def;
@@ -21,13 +45,17 @@ struct Scene {
   std::vector<Vec<2>> pos;
   PointGrid<2> bodies;
   PushCheck<2> push;
-  explicit Scene(std::vector<Vec<2>> p) : pos(std::move(p)) {
-    bodies.build(pos, def.R);
-    push.reset(pos.size());
-  }
+  explicit Scene(std::vector<Vec<2>> p) : pos(std::move(p)) { bodies.build(pos, def.R); }
+  StepView<2> view() { return {def, robot, env, *h, pos}; }
+  // A path as a tree (each robot's parent is the one ahead of it), checked the planner's way.
   bool clear(const std::vector<int>& path, const Vec<2>& f, std::vector<Move<2>>& moves) {
-    const bool ok = push.push_clear({def, robot, env, *h, pos}, bodies, path, f, moves);
-    EXPECT_TRUE(std::all_of(push.moved.begin(), push.moved.end(), [](auto m) { return m == 0; }));
+    std::vector<int> parent(pos.size(), -1);
+    for (std::size_t k = 0; k + 1 < path.size(); ++k) parent[path[k]] = path[k + 1];
+    push.begin_tree(pos.size());
+    const bool ok = push.tree_path_clear(view(), bodies, parent, path.front(), f);
+    EXPECT_EQ(ok, sequential_push_clear<2>(view(), bodies, path, f));
+    moves.clear();
+    if (ok) PushCheck<2>::path_moves(view(), path, f, moves);
     return ok;
   }
 };
@@ -102,22 +130,10 @@ TEST(PlannerPushCheck, TreePathsDecideLikeTheSequentialPush) {
       if (tree.depth[leaf] <= 0) continue;
       std::vector<int> path;
       for (int u = leaf; u >= 0; u = tree.parent[u]) path.push_back(u);
-      std::vector<Move<2>> moves, built;
-      const bool want = s.clear(path, f, moves);
-      const bool got = s.push.tree_path_clear({s.def, s.robot, s.env, *s.h, s.pos}, s.bodies, tree.parent, leaf, f);
+      const bool want = sequential_push_clear<2>(s.view(), s.bodies, path, f);
+      const bool got = s.push.tree_path_clear(s.view(), s.bodies, tree.parent, leaf, f);
       ASSERT_EQ(got, want) << "trial " << trial << " leaf " << leaf;
-      if (!got) {
-        ++blocked;
-        continue;
-      }
-      ++clear;
-      PushCheck<2>::path_moves({s.def, s.robot, s.env, *s.h, s.pos}, path, f, built);
-      ASSERT_EQ(built.size(), moves.size());
-      for (std::size_t k = 0; k < moves.size(); ++k) {
-        EXPECT_EQ(built[k].robot, moves[k].robot);
-        EXPECT_EQ(built[k].from, moves[k].from);
-        EXPECT_EQ(built[k].to, moves[k].to);
-      }
+      ++(got ? clear : blocked);
     }
   }
   // Both outcomes occur often, so the comparison is not vacuous.

@@ -26,7 +26,6 @@ struct Chain {
     bodies.build(pos, def.R);
     facts.sense_edges(s, bodies);
     tails.prepare(s, facts, facts.build_graphs(3));
-    push.reset(3);
   }
   StepView<2> view() { return {def, robot, env, *h, pos}; }
 };
