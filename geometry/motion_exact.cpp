@@ -9,6 +9,8 @@
 #include <cmath>
 #include <optional>
 
+#include <CGAL/Mpzf.h>
+
 #include "geometry/assert.hpp"
 #include "geometry/motion.hpp"
 
@@ -240,7 +242,10 @@ Sign compare_move_speed(const TimedMove<D>& m, double max_speed) {
     CGAL::Protect_FPU_rounding<true> upward;
     if (const auto s = certain_sign(expr(Interval(0)))) return *s;
   }
-  return to_sign(CGAL::sign(expr(Rational(0))));
+  // move_end_time asks exactly at the boundary, where the filter never decides. The expression
+  // has no division: binary floating point with a GMP mantissa (no gcd, small values on the
+  // stack) is exact and many times cheaper than rationals.
+  return to_sign(CGAL::sign(expr(CGAL::Mpzf(0))));
 }
 
 template <int D>
