@@ -57,9 +57,12 @@ class Geodesic final : public GoalHeuristic<D> {
     double best = std::numeric_limits<double>::infinity();
     Cell c0;
     for (int d = 0; d < D; ++d) c0[d] = static_cast<std::int64_t>(std::floor((p[d] - min_[d]) / h_)) - 1;
-    visit_block(c0, 4, [&](std::size_t i) {
+    // The node's position from its cell, not node_pos(i): the same doubles without the divisions.
+    visit_block_cells(c0, 4, [&](std::size_t i, const Cell& c) {
       if (!std::isfinite(field_[i])) return;
-      best = std::min(best, field_[i] + (p - node_pos(i)).norm());
+      Vec<D> q;
+      for (int d = 0; d < D; ++d) q[d] = min_[d] + static_cast<double>(c[d]) * h_;
+      best = std::min(best, field_[i] + (p - q).norm());
     });
     return std::isfinite(best) ? best : kUnreachable + (p - goal_).norm();
   }
@@ -98,6 +101,11 @@ class Geodesic final : public GoalHeuristic<D> {
   // Calls f(index) for the in-range nodes of the w^D block starting at cell c0.
   template <class F>
   void visit_block(const Cell& c0, int w, F&& f) const {
+    visit_block_cells(c0, w, [&](std::size_t i, const Cell&) { f(i); });
+  }
+  // The same, with each node's cell: f(index, cell).
+  template <class F>
+  void visit_block_cells(const Cell& c0, int w, F&& f) const {
     Cell o = Cell::Zero();
     while (true) {
       bool in = true;
@@ -111,7 +119,7 @@ class Geodesic final : public GoalHeuristic<D> {
         idx += static_cast<std::size_t>(c) * mul;
         mul *= static_cast<std::size_t>(dims_[d]);
       }
-      if (in) f(idx);
+      if (in) f(idx, Cell(c0 + o));
       int d = 0;
       for (; d < D; ++d) {
         if (++o[d] < w) break;
