@@ -1,12 +1,17 @@
 #include "coordination/planner/candidates.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "coordination/planner/feasibility.hpp"
 #include "geometry/virtual_node.hpp"
 
 namespace ripsnav::planner_detail {
+
+namespace {
+constexpr double kNoKey = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
 
 template <int D>
 void Candidates<D>::fence_candidates(const StepView<D>& s, const EdgeFacts<D>& facts,
@@ -15,25 +20,44 @@ void Candidates<D>::fence_candidates(const StepView<D>& s, const EdgeFacts<D>& f
   std::vector<Fence<D>> fences =
       facts.have_prev ? find_fences<D>(facts.cx, s.pos, R, delta, facts.dirty, prev_fences)
                       : find_fences<D>(facts.cx, s.pos, R, delta);
-  prev_fences.swap(fences);
-  const auto& fences_now = prev_fences;
-  nf = static_cast<int>(fences_now.size());
+  // Both lists are in the lexicographic order of their simplices: merge them for known keys.
+  keys_scratch.assign(fences.size(), {kNoKey, kNoKey});
+  std::size_t j = 0;
+  const bool reuse = facts.have_prev && prev_keys.size() == prev_fences.size();
   out.clear();
-  for (const auto& f : fences_now) {
+  for (std::size_t i = 0; i < fences.size(); ++i) {
+    const Fence<D>& f = fences[i];
+    if (reuse)
+      while (j < prev_fences.size() && prev_fences[j].simplex < f.simplex) ++j;
+    const Fence<D>* old = reuse && j < prev_fences.size() && prev_fences[j].simplex == f.simplex
+                              ? &prev_fences[j]
+                              : nullptr;
     for (const Side side : {Side::Positive, Side::Negative}) {
-      const bool outer = side == Side::Positive ? f.outer_positive : f.outer_negative;
-      const VirtualNode<D>& vn = side == Side::Positive ? f.node_positive : f.node_negative;
+      const bool pos_side = side == Side::Positive;
+      const bool outer = pos_side ? f.outer_positive : f.outer_negative;
+      const VirtualNode<D>& vn = pos_side ? f.node_positive : f.node_negative;
       if (!outer || !vn.ok()) continue;
+      double key = kNoKey;
+      if (old != nullptr) {
+        const VirtualNode<D>& ovn = pos_side ? old->node_positive : old->node_negative;
+        const double ok = prev_keys[j][pos_side ? 0 : 1];
+        if (!std::isnan(ok) && ovn.ok() && ovn.p == vn.p) key = ok;
+      }
+      if (std::isnan(key)) key = s.h.value(vn.p);
+      keys_scratch[i][pos_side ? 0 : 1] = key;
       Candidate<D> c;
       c.kind = FrontierKind::Fence;
       c.p = vn.p;
-      c.key.key = s.h.value(vn.p);
+      c.key.key = key;
       c.key.kind = 0;
       for (int d = 0; d < D; ++d) c.key.simplex[static_cast<std::size_t>(d)] = f.simplex[static_cast<std::size_t>(d)];
       c.key.side = static_cast<std::int8_t>(to_int(side));
       out.push_back(c);
     }
   }
+  prev_fences.swap(fences);
+  prev_keys.swap(keys_scratch);
+  nf = static_cast<int>(prev_fences.size());
   std::sort(out.begin(), out.end(),
             [](const Candidate<D>& a, const Candidate<D>& b) { return a.key < b.key; });
 }

@@ -78,6 +78,10 @@ struct Candidates {
                          Feasibility<D>& kept, std::span<const std::uint8_t> moved);
 
   std::vector<Fence<D>> prev_fences;  // this step's fences once fence_candidates ran
+  // Heuristic values of prev_fences' nodes (positive, negative side), NaN where none: a fence
+  // whose node did not move keeps its key without evaluating the heuristic again.
+  std::vector<std::array<double, 2>> prev_keys;
+  std::vector<std::array<double, 2>> keys_scratch;
   // Vertex degenerate candidates per robot, and the position and heuristic they were made for.
   std::vector<std::vector<DegenerateFrontierCandidate<D>>> deg_cache;
   std::vector<Vec<D>> deg_pos;

@@ -46,6 +46,7 @@ class Planner final : public StepPlanner<D> {
     h_ = h;
     tails_.hk_of = nullptr;  // recompute every robot's value next step
     candidates_.deg_of = nullptr;
+    candidates_.prev_keys.clear();  // fence keys too
   }
 
   // Plans one step on `pos`. With record, every examined candidate is kept with its reason
