@@ -19,16 +19,12 @@
 
 #include "cli/commands.hpp"
 #include "cli/json_out.hpp"
-#include "geometry/sensing.hpp"
 #include "geometry/world.hpp"
-#include "maps/generators.hpp"
+#include "maps/named_world.hpp"
 #include "maps/input_error.hpp"
 #include "maps/points_csv.hpp"
 #include "maps/scenario.hpp"
-#include "maps/world_json.hpp"
-#include "topology/fences.hpp"
-#include "topology/order.hpp"
-#include "topology/rips.hpp"
+#include "topology/complex_report.hpp"
 
 namespace ripsnav::cli {
 namespace {
@@ -82,48 +78,13 @@ std::string short_double(double v) {
   return std::string(buf, r.ptr);
 }
 
-// The world of --map: a built-in generator name (seed --map-seed, default 1; a name wins over a
-// file of that name), else a map file read by the scenario's loaders (maps/scenario.hpp) with
-// every option at its default. `dim` is the points file's dimension; the map must have it.
+// The world of --map (maps/named_world.hpp); it must have the points file's dimension.
 ScenarioWorld load_map(const ComplexOptions& o, int dim) {
-  auto mismatch = [&](int map_dim, const std::string& what) {
-    return InputError("--map", what + " is a " + std::to_string(map_dim) + "D map, but " +
-                                   o.points + " holds " + std::to_string(dim) + "D points");
-  };
-  Scenario s;
-  s.file = "--map";
-  s.dim = dim;
-  if (const auto info = find_builtin(o.map)) {
-    if (info->dim != dim) throw mismatch(info->dim, "built-in " + quote_arg(o.map));
-    s.map.source = MapSource::Builtin;
-    s.map.builtin = o.map;
-    s.map.seed = o.map_seed.value_or(1);
-    return load_world(s);
-  }
-  const std::optional<MapSource> source = map_source_of_file(o.map);
-  if (!source) {
-    std::string names;
-    for (const auto& b : builtin_maps()) (names += names.empty() ? "" : ", ") += b.name;
-    throw InputError("--map", "expected a built-in map (" + names +
-                                  ") or a map file (.map, .yaml, .yml, .off, .obj, .stl, .json, "
-                                  ".bt), got " +
-                                  quote_arg(o.map));
-  }
-  if (o.map_seed)
-    throw InputError("--map-seed",
-                     "only built-in maps have a seed; " + quote_arg(o.map) + " is a map file");
-  if (*source == MapSource::WorldJson) {
-    AnyWorld w = read_world_json(o.map);
-    const int d = std::holds_alternative<World2>(w) ? 2 : 3;
-    if (d != dim) throw mismatch(d, quote_arg(o.map));
-    if (auto* w2 = std::get_if<World2>(&w)) return {std::move(*w2), {}, 0};
-    return {std::move(std::get<World3>(w)), {}, 0};
-  }
-  const int file_dim = *source == MapSource::Mesh || *source == MapSource::OctoMap ? 3 : 2;
-  if (file_dim != dim) throw mismatch(file_dim, quote_arg(o.map) + " (" + to_string(*source) + ")");
-  s.map.source = *source;
-  s.map.file = o.map;
-  return load_world(s);
+  NamedWorldDef def;
+  def.seed = o.map_seed;
+  def.dim = dim;
+  def.wanted_by = o.points;
+  return load_named_world(o.map, def);
 }
 
 // Parses "X,Y" or "X,Y,Z"; the count must match the points file's dimension.
@@ -155,47 +116,6 @@ Vec<D> parse_goal(const std::string& text, const std::string& points_file) {
   return g;
 }
 
-// Euclidean distance, summed in coordinate order so that it is reproducible bit for bit.
-template <int D>
-double distance(const Vec<D>& a, const Vec<D>& b) {
-  double s = 0.0;
-  for (int k = 0; k < D; ++k) {
-    const double d = a[k] - b[k];
-    s += d * d;
-  }
-  return std::sqrt(s);
-}
-
-template <int D>
-struct Frontier {
-  CandidateKey key;
-  std::array<int, D> simplex;
-  Vec<D> node;
-};
-
-template <int D>
-void consider(std::optional<Frontier<D>>& best, const Fence<D>& f, Side side,
-              const VirtualNode<D>& vn, const Vec<D>& goal) {
-  CandidateKey k;
-  k.key = distance<D>(vn.p, goal);
-  k.kind = 0;
-  for (int i = 0; i < D; ++i) k.simplex[i] = f.simplex[i];
-  k.side = static_cast<std::int8_t>(to_int(side));
-  if (!best || k < best->key) best = Frontier<D>{k, f.simplex, vn.p};
-}
-
-template <int D>
-void write_simplices(JsonWriter& w, const RipsComplex<D>& cx) {
-  w.key("simplices").begin_array();
-  for (int i = 0; i < cx.num_vertices(); ++i) w.begin_array().value(i).end_array();
-  for (const auto& s : cx.edges()) w.ints(s);
-  for (const auto& s : cx.triangles()) w.ints(s);
-  if constexpr (D == 3) {
-    for (const auto& s : cx.tetrahedra()) w.ints(s);
-  }
-  w.end_array();
-}
-
 // The sensing part of the output: a world and the robots' body radius.
 template <int D>
 struct SensingInput {
@@ -206,56 +126,43 @@ struct SensingInput {
 template <int D>
 std::string complex_json(std::span<const Vec<D>> pts, double R, double delta,
                          const std::optional<Vec<D>>& goal, const SensingInput<D>& sensing) {
-  const RipsComplex<D> cx = RipsComplex<D>::build(pts, R);
-  const std::vector<Fence<D>> fences = find_fences<D>(cx, pts, R, delta);
-
+  const ComplexReport<D> rep =
+      complex_report<D>(pts, R, delta, goal, sensing.world, sensing.body_radius);
   JsonWriter w;
   w.begin_object();
   w.key("dim").value(D);
   w.key("radius").value(R);
   w.key("delta").value(delta);
-  write_simplices<D>(w, cx);
-
-  std::optional<Frontier<D>> best;
+  w.key("simplices").begin_array();
+  for (int i = 0; i < rep.vertices; ++i) w.begin_array().value(i).end_array();
+  for (const auto& s : rep.edges) w.ints(s);
+  for (const auto& s : rep.triangles) w.ints(s);
+  for (const auto& s : rep.tetrahedra) w.ints(s);
+  w.end_array();
   w.key("fences").begin_array();
-  for (const Fence<D>& f : fences) {
+  for (const auto& f : rep.fences) {
     w.begin_object().key("simplex").ints(f.simplex);
     w.key("virtual_nodes").begin_array();
-    // Positive side first, then negative (documented output order).
-    const std::pair<Side, const VirtualNode<D>*> sides[] = {
-        {Side::Positive, f.outer_positive ? &f.node_positive : nullptr},
-        {Side::Negative, f.outer_negative ? &f.node_negative : nullptr}};
-    for (const auto& [side, vn] : sides) {
-      if (vn == nullptr || !vn->ok()) continue;
-      w.point(vn->p);
-      if (goal) consider<D>(best, f, side, *vn, *goal);
-    }
+    for (const Vec<D>& p : f.nodes) w.point(p);  // positive side first (documented order)
     w.end_array().end_object();
   }
   w.end_array();
-
   if (goal) {
     w.key("frontier");
-    if (best) {
-      w.begin_object().key("simplex").ints(best->simplex).key("node").point(best->node);
+    if (rep.frontier) {
+      w.begin_object().key("simplex").ints(rep.frontier->simplex).key("node").point(rep.frontier->node);
       w.end_object();
     } else {
       w.null();
     }
   }
   if (sensing.world != nullptr) {
-    // Rips edges are exactly the pairs within R (exact `within`), i < j, lexicographic.
-    const auto& comm = cx.edges();
-    SensingScene<D> scene(*sensing.world, sensing.body_radius);
-    scene.update_robots(pts);
-    std::vector<Edge> seen = scene.sensing_edges(comm);
-    std::sort(seen.begin(), seen.end());  // already in input order; the output promises sorted
     w.key("body_radius").value(sensing.body_radius);
     w.key("communication_edges").begin_array();
-    for (const auto& e : comm) w.ints(e);
+    for (const auto& e : rep.edges) w.ints(e);
     w.end_array();
     w.key("sensing_edges").begin_array();
-    for (const auto& e : seen) w.ints(e);
+    for (const auto& e : rep.sensing_edges) w.ints(e);
     w.end_array();
   }
   w.end_object();

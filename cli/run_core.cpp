@@ -166,9 +166,7 @@ Scenario run_scenario(const RunOptions& opt) {
   if (opt.mode == "dds") require_dds("--mode");
   if (!opt.mode.empty())
     s.mode = opt.mode == "centralized" ? PlannerMode::Centralized : PlannerMode::Decentralized;
-  if (s.mode == PlannerMode::Decentralized && s.planner.tail == TailRule::Naive)
-    throw scenario_error(s, "planner.tail",
-                         "tail: naive (the Fig. 4.4 counterexample) exists only in mode: centralized");
+  check_mode(s);
   return s;
 }
 

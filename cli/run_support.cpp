@@ -14,17 +14,6 @@ extern char** environ;
 
 namespace ripsnav::cli {
 
-Scenario default_scenario() {
-  static constexpr const char* kText =
-      "dim: 2\n"
-      "map: {builtin: thesis-dense, seed: 1}\n"
-      "robots: {count: 35, seed: 1}\n"
-      "heuristic: geodesic\n"
-      "mode: centralized\n"
-      "max_steps: 5000\n";
-  return parse_scenario(kText, "thesis-dense");
-}
-
 void apply_overrides(Scenario& s, std::optional<std::int64_t> robots,
                      std::optional<std::uint64_t> seed, std::optional<std::uint64_t> map_seed,
                      std::optional<std::int64_t> max_steps, const std::string& heuristic) {

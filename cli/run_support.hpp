@@ -1,5 +1,5 @@
-// Helpers shared by the mission commands (run, agent): the built-in default scenario, command
-// line overrides, and rendering a finished run.
+// Helpers shared by the mission commands (run, agent): command line overrides, and rendering a
+// finished run.
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -11,8 +11,6 @@
 
 namespace ripsnav::cli {
 
-// The built-in thesis-dense preset with 35 robots (what `ripsnav run` runs without a scenario).
-Scenario default_scenario();
 // Applies --robots/--seed/--map-seed/--max-steps/--heuristic; InputError naming the option.
 void apply_overrides(Scenario& s, std::optional<std::int64_t> robots,
                      std::optional<std::uint64_t> seed, std::optional<std::uint64_t> map_seed,

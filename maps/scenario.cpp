@@ -63,6 +63,23 @@ double goal_radius(const Scenario& s, std::int64_t n) {
   return s.goal.radius ? *s.goal.radius : auto_goal_radius(s.dim, n, s.radius, s.delta);
 }
 
+Scenario default_scenario() {
+  static constexpr const char* kText =
+      "dim: 2\n"
+      "map: {builtin: thesis-dense, seed: 1}\n"
+      "robots: {count: 35, seed: 1}\n"
+      "heuristic: geodesic\n"
+      "mode: centralized\n"
+      "max_steps: 5000\n";
+  return parse_scenario(kText, "thesis-dense");
+}
+
+void check_mode(const Scenario& s) {
+  if (s.mode == PlannerMode::Decentralized && s.planner.tail == TailRule::Naive)
+    throw scenario_error(s, "planner.tail",
+                         "tail: naive (the Fig. 4.4 counterexample) exists only in mode: centralized");
+}
+
 InputError scenario_error(const Scenario& s, std::string_view key, const std::string& message) {
   // The key itself, else its closest written parent ("robots.start" -> "robots").
   for (std::string_view k = key; !k.empty();) {

@@ -163,6 +163,13 @@ Scenario load_scenario(const std::string& path);
 // the folder of `name` (the current folder when it has none).
 Scenario parse_scenario(std::string_view text, const std::string& name);
 
+// The built-in thesis-dense preset with 35 robots (what `ripsnav run` runs without a scenario).
+Scenario default_scenario();
+// The rules between the mode and the other keys, for the scenario's mode or one set over it
+// (--mode, the bindings' mode=): tail: naive (the Fig. 4.4 counterexample) exists only in mode
+// centralized. InputError at planner.tail.
+void check_mode(const Scenario& s);
+
 // The scenario as YAML with every default filled in; parse_scenario() of it gives back an equal
 // Scenario (given the same name).
 std::string resolved_yaml(const Scenario& s);

@@ -177,13 +177,8 @@ void RunFolderSink<D>::violation(int step, const CertifyResult<D>& v,
   std::fclose(f);
 }
 
-template <int D>
-void RunFolderSink<D>::finish(const MissionSummary& s) {
-  if (last_step_ > written_step_) {
-    traj_->write_step(last_step_, last_pos_, last_state_);
-    written_step_ = last_step_;
-  }
-  const std::vector<double>& g = s.goal.empty() ? meta_.goal : s.goal;
+std::string summary_json(const RunMeta& meta, const MissionSummary& s, int dim) {
+  const std::vector<double>& g = s.goal.empty() ? meta.goal : s.goal;
   std::string goal = "[";
   for (std::size_t i = 0; i < g.size(); ++i) goal += (i ? "," : "") + fmt_double(g[i]);
   goal += "]";
@@ -196,19 +191,19 @@ void RunFolderSink<D>::finish(const MissionSummary& s) {
   kv("status", std::string("\"") + to_string(s.status) + "\"");
   kv("steps", std::to_string(s.steps));
   kv("robots", std::to_string(s.robots));
-  kv("dim", std::to_string(D));
-  kv("mode", "\"" + meta_.mode + "\"");
-  kv("scenario", "\"" + meta_.scenario + "\"");
-  kv("version", "\"" + meta_.version + "\"");
-  kv("seed", std::to_string(meta_.seed));
-  kv("map_seed", std::to_string(meta_.map_seed));
-  kv("heuristic", "\"" + meta_.heuristic + "\"");
-  kv("radius", fmt_double(meta_.R));
-  kv("robot_radius", fmt_double(meta_.r));
-  kv("max_speed", fmt_double(meta_.max_speed));
-  kv("delta", fmt_double(meta_.delta));
+  kv("dim", std::to_string(dim));
+  kv("mode", "\"" + meta.mode + "\"");
+  kv("scenario", "\"" + meta.scenario + "\"");
+  kv("version", "\"" + meta.version + "\"");
+  kv("seed", std::to_string(meta.seed));
+  kv("map_seed", std::to_string(meta.map_seed));
+  kv("heuristic", "\"" + meta.heuristic + "\"");
+  kv("radius", fmt_double(meta.R));
+  kv("robot_radius", fmt_double(meta.r));
+  kv("max_speed", fmt_double(meta.max_speed));
+  kv("delta", fmt_double(meta.delta));
   kv("goal", goal);
-  kv("goal_radius", fmt_double(meta_.goal_radius));
+  kv("goal_radius", fmt_double(meta.goal_radius));
   kv("final_mean_distance", fmt_double(s.final_mean_distance));
   kv("final_max_distance", fmt_double(s.final_max_distance));
   kv("makespan_s", fmt_double(s.makespan_s));
@@ -222,15 +217,24 @@ void RunFolderSink<D>::finish(const MissionSummary& s) {
   kv("min_separation", fmt_double(s.min_separation));
   kv("min_clearance", fmt_double(s.min_clearance));
   kv("messages_per_robot_per_step", fmt_double(s.messages_per_robot_per_step));
-  if (meta_.trajectory_every != 1) kv("trajectory_every", std::to_string(meta_.trajectory_every));
-  if (decentralized()) {
+  if (meta.trajectory_every != 1) kv("trajectory_every", std::to_string(meta.trajectory_every));
+  if (meta.mode != "centralized") {
     kv("messages_total", std::to_string(s.messages_total));
     kv("cancelled_steps", std::to_string(s.cancelled_steps));
-    kv("network", "\"" + meta_.network + "\"");
+    kv("network", "\"" + meta.network + "\"");
   }
   kv("violations", std::to_string(s.violations), true);
   j += "}\n";
-  write_atomic(dir_ + "/summary.json", j);
+  return j;
+}
+
+template <int D>
+void RunFolderSink<D>::finish(const MissionSummary& s) {
+  if (last_step_ > written_step_) {
+    traj_->write_step(last_step_, last_pos_, last_state_);
+    written_step_ = last_step_;
+  }
+  write_atomic(dir_ + "/summary.json", summary_json(meta_, s, D));
 }
 
 template class RunFolderSink<2>;

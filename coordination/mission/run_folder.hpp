@@ -71,6 +71,10 @@ class RunFolderSink final : public MissionSink<D> {
   bool decentralized() const { return meta_.mode != "centralized"; }
 };
 
+// The text of summary.json for a mission's metadata and summary (what RunFolderSink::finish
+// writes; the bindings' Summary reads it without a run folder).
+std::string summary_json(const RunMeta& meta, const MissionSummary& s, int dim);
+
 // Formats a double so that it reads back bit-identical (%.17g).
 std::string fmt_double(double v);
 // Round-trip text of a finite double that always looks like floating point (JSON output):

@@ -217,6 +217,7 @@ struct SessionDim {
   MissionDef<D> def;
   std::unique_ptr<GoalHeuristic<D>> h;
   Certifier<D> cert;
+  RunMeta meta;  // summary.json's header fields, with or without a run folder
   std::unique_ptr<SessionSink<D>> sink;
   std::unique_ptr<MissionRun<D>> run;
 };
@@ -248,26 +249,25 @@ SessionDim<D>::SessionDim(const Scenario& s, const WorldOf<D>& world, const Sess
   def.make_planner = [this, make](Environment<D>& e) { return make(def.planner, def.robot, e); };
   h = scenario_heuristic<D>(s, env, def.goal);
 
+  meta.scenario = scenario_name(s);
+  meta.version = o.version;
+  meta.seed = s.robots.seed;
+  meta.map_seed = s.map.seed;
+  meta.R = s.radius;
+  meta.r = s.robots.radius;
+  meta.max_speed = s.robots.max_speed;
+  meta.delta = s.delta;
+  meta.goal_radius = def.goal_radius;
+  meta.goal = s.goal.position;
+  meta.heuristic = to_string(s.heuristic);
+  meta.mode = src.mode;
+  meta.network = src.network;
+  meta.trajectory_every = o.trajectory_every;
   std::unique_ptr<RunFolderSink<D>> folder;
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
     write_resolved_scenario(o.out + "/scenario.resolved.yaml", s, o.version);
     write_world_json(o.out + "/world.json", world);
-    RunMeta meta;
-    meta.scenario = scenario_name(s);
-    meta.version = o.version;
-    meta.seed = s.robots.seed;
-    meta.map_seed = s.map.seed;
-    meta.R = s.radius;
-    meta.r = s.robots.radius;
-    meta.max_speed = s.robots.max_speed;
-    meta.delta = s.delta;
-    meta.goal_radius = def.goal_radius;
-    meta.goal = s.goal.position;
-    meta.heuristic = to_string(s.heuristic);
-    meta.mode = src.mode;
-    meta.network = src.network;
-    meta.trajectory_every = o.trajectory_every;
     folder = std::make_unique<RunFolderSink<D>>(o.out, meta);
   }
   sink = std::make_unique<SessionSink<D>>(std::move(folder), o.on_warning);
@@ -382,11 +382,20 @@ const MissionSummary& Session::run(int max_steps, const std::function<bool(const
   for (int k = 0; (max_steps < 0 || k < max_steps) && !done(); ++k) {
     const StepResult& r = step();
     if (callback && !callback(r)) {
-      impl_->visit([](auto& d) { d.run->stop(); });
+      stop();
       break;
     }
   }
   return finish();
+}
+
+void Session::stop() {
+  impl_->visit([](auto& d) { d.run->stop(); });
+}
+
+std::string Session::summary_json() const {
+  const int dim = impl_->scenario.dim;
+  return impl_->visit([dim](auto& d) { return ripsnav::summary_json(d.meta, d.run->summary(), dim); });
 }
 
 const MissionSummary& Session::finish() {

@@ -108,8 +108,13 @@ class Session {
   // (the mission then ends `interrupted`), then finish(). The callback sees every step.
   const MissionSummary& run(int max_steps = -1,
                             const std::function<bool(const StepResult&)>& callback = {});
+  // Ends the mission `interrupted` before its next step (no-op once done()).
+  void stop();
   // Ends the mission: termination event, summary.json. Runs once; later calls return it.
   const MissionSummary& finish();
+  // The text of summary.json for the summary so far (final after finish()), also without a
+  // run folder.
+  std::string summary_json() const;
 
  private:
   struct Impl;
