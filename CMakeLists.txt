@@ -15,6 +15,34 @@ option(RIPSNAV_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(RIPSNAV_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(RIPSNAV_UNIT_TESTS_ONLY "Build only libraries and unit tests (sanitizer pass)" OFF)
 
+# Python bindings (python/, `import ripsnav`): on by default when /usr/bin/python3 has its
+# headers, pybind11, numpy and pytest (scripts/setup.sh installs them); CI forces it ON.
+set(ripsnav_python_default OFF)
+if(NOT RIPSNAV_UNIT_TESTS_ONLY AND NOT RIPSNAV_BUILD_FUZZ)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)  # Debian's, not a pyenv one on PATH
+  endif()
+  find_package(Python 3 QUIET COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(Python_FOUND AND pybind11_FOUND)
+    execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy, pytest"
+                    RESULT_VARIABLE ripsnav_py_mods OUTPUT_QUIET ERROR_QUIET)
+    if(ripsnav_py_mods EQUAL 0)
+      set(ripsnav_python_default ON)
+    endif()
+  endif()
+endif()
+option(RIPSNAV_WITH_PYTHON "Build the Python bindings (python/, import ripsnav)" ${ripsnav_python_default})
+if(RIPSNAV_WITH_PYTHON)
+  if(NOT ripsnav_python_default)
+    message(FATAL_ERROR "RIPSNAV_WITH_PYTHON=ON needs /usr/bin/python3 with python3-dev, "
+                        "pybind11-dev, python3-numpy and python3-pytest: run scripts/setup.sh")
+  endif()
+  # The module libraries are linked into a shared extension.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
@@ -80,6 +108,9 @@ endforeach()
 
 if(NOT RIPSNAV_UNIT_TESTS_ONLY AND NOT RIPSNAV_BUILD_FUZZ)
   add_subdirectory(cli)
+endif()
+if(RIPSNAV_WITH_PYTHON)
+  add_subdirectory(python)
 endif()
 if(RIPSNAV_BUILD_TESTS AND NOT RIPSNAV_BUILD_FUZZ)
   enable_testing()

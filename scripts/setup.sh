@@ -13,8 +13,9 @@ required=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev liboctomap-dev
   cyclonedds-dev cyclonedds-tools
+  python3-dev pybind11-dev python3-numpy python3-pytest
 )
-extras=(ffmpeg python3-matplotlib python3-yaml python3-numpy)
+extras=(ffmpeg python3-matplotlib python3-yaml)
 
 want=("${required[@]}")
 [[ ${1:-} == --extras ]] && want+=("${extras[@]}")

@@ -76,3 +76,16 @@ if(TARGET ripsnav)
       PROPERTIES LABELS unit TIMEOUT 120)
   endif()
 endif()
+# The Python package (python/): pytest over the built package, one ctest entry per file. They
+# compare with the built `ripsnav`, so they need it; the install test runs cmake --install.
+if(RIPSNAV_WITH_PYTHON AND TARGET ripsnav AND TARGET ripsnav_python)
+  file(GLOB py_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(t ${py_tests})
+    get_filename_component(n ${t} NAME_WE)
+    add_test(NAME python.${n}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${n} PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RIPSNAV_BINARY=${CMAKE_BINARY_DIR}/bin/ripsnav;RIPSNAV_BUILD_DIR=${CMAKE_BINARY_DIR};RIPSNAV_CMAKE=${CMAKE_COMMAND};OMP_NUM_THREADS=2")
+  endforeach()
+endif()
