@@ -1,5 +1,6 @@
 """load_world / World, complex(), certify(), certify_step(), read_run(), render()."""
 import json
+import os
 
 import numpy as np
 import pytest
@@ -70,13 +71,16 @@ def test_complex_hand_built():
     assert c["edges"].tolist() == [[0, 1]] and c["edges"].dtype == np.int64
     assert c["triangles"].shape == (0, 3) and c["vertices"] == 3
     assert "frontier" not in c
-    # Three points within R of each other: one triangle, no fence has an outer side... the
-    # edges of a single triangle are all fences on its outside.
+    # One triangle: its three edges are fences, each with one virtual node outside; the goal
+    # above picks one of the two upper edges, and its node is that fence's.
     t = ripsnav.complex([[0, 0], [4, 0], [2, 3]], 5.0, delta=0.5, goal=[2, 100])
     assert t["triangles"].tolist() == [[0, 1, 2]]
     assert [f["simplex"] for f in t["fences"]] == [[0, 1], [0, 2], [1, 2]]
     assert all(f["virtual_nodes"].shape == (1, 2) for f in t["fences"])
-    assert t["frontier"]["node"][1] > 3
+    assert t["fences"][0]["virtual_nodes"][0][1] < 0  # below the lower edge
+    fr = t["frontier"]
+    assert fr["simplex"] in ([0, 2], [1, 2])
+    assert fr["node"].tolist() == t["fences"][1 if fr["simplex"] == [0, 2] else 2]["virtual_nodes"][0].tolist()
 
 
 def test_complex_equals_cli(cli, tmp_path):
@@ -145,6 +149,15 @@ def test_certify_and_read_run(cli, tmp_path):
     assert run["paths"]["robot"].dtype == np.int64
     with pytest.raises(ripsnav.InputError):
         ripsnav.certify(str(tmp_path / "missing"))
+
+
+def test_render_frames(tmp_path):
+    d = {"dim": 2, "map": {"builtin": "thesis-free"}, "robots": {"count": 6}, "max_steps": 3}
+    s = ripsnav.Mission(ripsnav.Scenario.from_dict(d), out=str(tmp_path / "r")).run()
+    lines = ripsnav.render(tmp_path / "r")
+    frames = sorted(os.listdir(tmp_path / "r" / "frames"))
+    assert frames == ["frame_%06d.png" % k for k in range(s.steps + 1)]
+    assert len(lines) == 1 and lines[0].startswith("frames: ")
 
 
 def test_render_failure_is_runtime_error(tmp_path):
