@@ -41,6 +41,9 @@ if(RIPSNAV_WITH_PYTHON)
   endif()
   # The module libraries are linked into a shared extension.
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+elseif(NOT RIPSNAV_UNIT_TESTS_ONLY AND NOT RIPSNAV_BUILD_FUZZ)
+  message(STATUS "ripsnav: Python bindings off (they need /usr/bin/python3 with python3-dev, "
+                 "pybind11-dev, python3-numpy, python3-pytest: scripts/setup.sh)")
 endif()
 
 find_program(CCACHE_PROGRAM ccache)

@@ -229,8 +229,10 @@ void bind_mission(py::module_& m) {
       .def(py::init([](const Scenario& s, std::optional<std::string> mode, std::optional<std::string> out,
                        bool certify, int trajectory_every, std::string latency, double loss, double dup,
                        std::string consensus) {
-             return std::make_unique<PyMission>(s, mode, out, certify, trajectory_every,
-                                                NetworkOptions{latency, loss, dup, consensus});
+             auto m = std::make_unique<PyMission>(s, mode, out, certify, trajectory_every,
+                                                  NetworkOptions{latency, loss, dup, consensus});
+             m->flush_warnings();  // the scenario's (placement, map notes)
+             return m;
            }),
            py::arg("scenario"), py::arg("mode"), py::arg("out"), py::arg("certify"),
            py::arg("trajectory_every"), py::arg("latency"), py::arg("loss"), py::arg("dup"),

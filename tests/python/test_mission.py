@@ -222,3 +222,17 @@ def test_events_fail_and_trajectory_every(cli, tmp_path):
     m, summary, _ = compare_with_cli(cli, write_scenario(tmp_path, d), tmp_path,
                                      extra=("--trajectory-every", "4"), trajectory_every=4)
     assert not m.active[5] and m.active.sum() == 11
+
+
+def test_trajectory_every_must_be_non_negative():
+    with pytest.raises(ripsnav.InputError) as e:
+        ripsnav.Mission(ripsnav.Scenario.from_dict(SMALL), trajectory_every=-1)
+    assert str(e.value) == "trajectory_every: expected an integer >= 0"
+
+
+def test_warnings_are_python_warnings():
+    d = dict(SMALL, planner={"pushes": 5})
+    with pytest.warns(RuntimeWarning) as w:
+        m = ripsnav.Mission(ripsnav.Scenario.from_dict(d), mode="decentralized")
+    expected = "planner.pushes: 5 resolved to 1 (the decentralized runtime plans at most 1 per step)"
+    assert [str(x.message) for x in w] == [expected] and m.warnings == [expected]

@@ -163,3 +163,32 @@ def test_render_frames(tmp_path):
 def test_render_failure_is_runtime_error(tmp_path):
     with pytest.raises(RuntimeError):
         ripsnav.render(tmp_path / "missing")
+
+
+def test_shape_errors(square):
+    before = np.zeros((2, 2))
+    moves = {"robot": [0, 1], "from": [[0, 0]], "to": [[0, 0]], "t_start": [0], "t_end": [0]}
+    with pytest.raises(ripsnav.InputError) as e:
+        ripsnav.certify_step(square, before, moves, before, 10, 0.5)
+    assert e.value.file == "moves" and "the same k" in e.value.message
+    with pytest.raises(ripsnav.InputError) as e:
+        ripsnav.certify_step(square, before, dict(moves, robot=[0]), np.zeros((3, 2)), 10, 0.5)
+    assert str(e.value) == "after: expected as many robots as before"
+    with pytest.raises(ripsnav.InputError) as e:
+        ripsnav.certify_step(square, np.zeros((2, 3)), moves, before, 10, 0.5)
+    assert str(e.value) == "before: expected an array of shape (N, 2)"
+    with pytest.raises(ripsnav.InputError) as e:
+        ripsnav.certify_step(square, before, dict(moves, robot=[0]), before, 0, 0.5)
+    assert str(e.value) == "R: expected a finite number > 0"
+    with pytest.raises(ripsnav.InputError) as e:
+        square.clear([0, 0], [1, 1, 1], 0.5)
+    assert str(e.value) == "b: expected 2 coordinates"
+    with pytest.raises(ripsnav.InputError) as e:
+        ripsnav.complex([[0, 0]], 2.0, world=square)
+    assert str(e.value) == "body_radius: world and body_radius go together"
+    with pytest.raises(ripsnav.InputError) as e:
+        ripsnav.complex([[5, 5]], 2.0, world=square, body_radius=0.5)
+    assert str(e.value) == "points: robot 0 is not in the free space of world"
+    with pytest.raises(ripsnav.InputError) as e:
+        ripsnav.complex([[0, 0, 0]], 2.0, world=square, body_radius=0.5)
+    assert str(e.value) == "world: is a 2D world, but points are 3D"
