@@ -54,7 +54,9 @@ def compare_with_cli(cli, scenario_file, tmp_path, mode=None, extra=(), **missio
     assert {k: v for k, v in ps.items() if k not in TIMED_KEYS} == \
            {k: v for k, v in cs.items() if k not in TIMED_KEYS}
     assert summary.fields == ps
-    assert read_bytes(pdir / "scenario.resolved.yaml") == read_bytes(cdir / "scenario.resolved.yaml")
+    # Under its version line (test_package checks the versions agree).
+    resolved = [read_bytes(d / "scenario.resolved.yaml").split(b"\n", 1) for d in (pdir, cdir)]
+    assert resolved[0][1] == resolved[1][1] and resolved[0][0].startswith(b"# ripsnav ")
     return m, summary, cs
 
 
