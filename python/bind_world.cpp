@@ -1,5 +1,6 @@
 // ripsnav.World and ripsnav.load_world(): a world's bounds and obstacles as numpy arrays, and the
 // exact body / motion / sight tests the planner and the certificate use.
+#include "maps/generators.hpp"
 #include "maps/named_world.hpp"
 #include "python/bind_common.hpp"
 #include "python/world_handle.hpp"
@@ -121,7 +122,15 @@ void bind_world(py::module_& m) {
       });
 
   m.def(
-      "load_world",
+      "builtin_maps",
+      [] {
+        std::vector<std::pair<std::string, int>> out;
+        for (const BuiltinInfo& b : builtin_maps()) out.emplace_back(std::string(b.name), b.dim);
+        return out;
+      },
+      "The built-in map generators as (name, dim) pairs.");
+  m.def(
+      "_load_world",
       [](const std::string& map, std::optional<std::uint64_t> seed) {
         NamedWorldDef def;
         def.seed = seed;

@@ -4,6 +4,9 @@ import math
 import numbers
 import re
 
+import os
+
+from . import _ripsnav
 from ._ripsnav import Scenario
 
 # Strings that YAML reads back as the same plain string (no number, null or flow syntax).
@@ -54,3 +57,33 @@ def scenario_from_dict(d, name="<dict>"):
     if not isinstance(d, dict):
         raise TypeError("Scenario.from_dict: expected a dict, got " + type(d).__name__)
     return Scenario._from_text(_yaml(d) + "\n", name, False)
+
+
+# The dimension of a map file by its extension (maps/scenario.hpp); world.json takes no options.
+_FILE_DIM = {".map": 2, ".yaml": 2, ".yml": 2, ".off": 3, ".obj": 3, ".stl": 3, ".bt": 3, ".json": 2}
+
+
+def load_world(map, seed=None, **options):
+    """A World by name: a built-in map (builtin_maps(); `seed` defaults to 1) or a map file
+    (.map .yaml .yml .off .obj .stl .json .bt). options are the keys of a scenario's map section
+    for that format, with its checks: scale (built-in, ros), resolution and origin (movingai),
+    unknown ("occupied" | "free": ros, octomap), bounds ({"min": [x, y, z], "max": [...]}: mesh,
+    octomap). InputError names load_world and the key (map.resolution, ...)."""
+    if not options:
+        return _ripsnav._load_world(os.fspath(map), seed)
+    map = os.fspath(map)
+    dims = dict(_ripsnav.builtin_maps())
+    if map in dims:
+        section = {"builtin": map, **({} if seed is None else {"seed": seed}), **options}
+        d = {"dim": dims[map], "map": section, "robots": {"count": 1}}
+    else:
+        if seed is not None:
+            _ripsnav._load_world(map, seed)  # a file has no seed: InputError naming `seed`
+        dim = _FILE_DIM.get(os.path.splitext(map)[1].lower())
+        if dim is None:
+            return _ripsnav._load_world(map, None)  # names the expected formats
+        # A file map's scenario needs these keys; they do not touch the world.
+        d = {"dim": dim, "map": {"file": os.path.abspath(map), **options}, "radius": 10,
+             "robots": {"count": 1, "radius": 1, "start": [0] * dim},
+             "goal": {"position": [0] * dim}}
+    return scenario_from_dict(d, "load_world").world()

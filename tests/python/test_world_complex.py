@@ -192,3 +192,29 @@ def test_shape_errors(square):
     with pytest.raises(ripsnav.InputError) as e:
         ripsnav.complex([[0, 0, 0]], 2.0, world=square, body_radius=0.5)
     assert str(e.value) == "world: is a 2D world, but points are 3D"
+
+
+def test_load_world_options():
+    f = data("movingai", "random-32-32-10.map")
+    a = ripsnav.load_world(f)
+    b = ripsnav.load_world(f, resolution=2, origin=[10, 20])
+    assert a.bounds.tolist() == [[0, 0], [32, 32]] and b.bounds.tolist() == [[10, 20], [74, 84]]
+    assert len(a.obstacles) == len(b.obstacles)
+    # Every vertex maps by origin + resolution * (x, y).
+    assert all(np.array_equal(q, [10, 20] + 2 * p) for p, q in zip(a.obstacles, b.obstacles))
+    free = ripsnav.load_world("thesis-free")
+    big = ripsnav.load_world("thesis-free", scale=2)
+    assert np.array_equal(big.bounds, 2 * free.bounds)
+    assert ("thesis-free", 2) in ripsnav.builtin_maps() and ("3d-window", 3) in ripsnav.builtin_maps()
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"resolution": -1}, "load_world: map.resolution: expected a number > 0, got '-1'"),
+    ({"scale": 2}, "load_world: map.scale: not an option of a movingai map (allowed: file format "
+                   "resolution origin)"),
+    ({"origin": [1, 2, 3]}, "load_world: map.origin: expected a list of 2 numbers, got a list of 3"),
+])
+def test_load_world_option_errors(options, message):
+    with pytest.raises(ripsnav.InputError) as e:
+        ripsnav.load_world(data("movingai", "random-32-32-10.map"), **options)
+    assert str(e.value) == message
