@@ -62,14 +62,22 @@ def read_run(run_dir):
     return out
 
 
-def render(run_dir, video=None, binary=None):
+def render(run_dir, video=None, binary=None, **options):
     """Renders a run folder's frames (and with video, FILE.mp4 or FILE.gif) by running
-    `ripsnav render` (the executable of this build, or `binary`). Returns its stdout lines.
-    Raises RuntimeError with the renderer's message when it fails."""
+    `ripsnav render` (the executable of this build, or `binary`) outside the GIL. options are
+    its options with underscores: size="640x360", every=2, fps=10, view="3d", show="path,goal",
+    ... (a value True passes the bare flag). Returns its stdout lines. Raises RuntimeError with
+    the renderer's message when it fails."""
     exe = binary or os.path.join(_ripsnav._binary_dir, "ripsnav")
     args = [exe, "render", os.fspath(run_dir)]
     if video is not None:
         args += ["--video", os.fspath(video)]
+    for key, value in options.items():
+        flag = "--" + key.replace("_", "-")
+        if value is True:
+            args.append(flag)
+        elif value is not None and value is not False:
+            args += [flag, os.fspath(value) if hasattr(value, "__fspath__") else str(value)]
     p = subprocess.run(args, capture_output=True, text=True)
     if p.returncode != 0:
         raise RuntimeError("ripsnav render failed: " + p.stderr.strip())

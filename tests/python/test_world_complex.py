@@ -158,6 +158,12 @@ def test_render_frames(tmp_path):
     frames = sorted(os.listdir(tmp_path / "r" / "frames"))
     assert frames == ["frame_%06d.png" % k for k in range(s.steps + 1)]
     assert len(lines) == 1 and lines[0].startswith("frames: ")
+    lines = ripsnav.render(tmp_path / "r", out=tmp_path / "f2", every=2, size="320x180")
+    assert sorted(os.listdir(tmp_path / "f2")) == ["frame_000000.png", "frame_000001.png"]
+    assert "(2 frames, steps 0..2 every 2, 320x180" in lines[0]  # steps 0 and 2
+    with pytest.raises(RuntimeError) as e:
+        ripsnav.render(tmp_path / "r", size="huge")
+    assert "--size" in str(e.value)
 
 
 def test_render_failure_is_runtime_error(tmp_path):
