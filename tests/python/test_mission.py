@@ -238,3 +238,44 @@ def test_warnings_are_python_warnings():
         m = ripsnav.Mission(ripsnav.Scenario.from_dict(d), mode="decentralized")
     expected = "planner.pushes: 5 resolved to 1 (the decentralized runtime plans at most 1 per step)"
     assert [str(x.message) for x in w] == [expected] and m.warnings == [expected]
+
+
+def _sparse(seed):
+    return ripsnav.Scenario.from_dict({"dim": 2, "map": {"builtin": "thesis-sparse", "seed": 1},
+                                       "robots": {"count": 30, "seed": seed}, "max_steps": 40})
+
+
+def test_missions_in_threads_equal_sequential_ones():
+    # Planning releases the GIL: missions in threads run at once and give the same results.
+    seq = {}
+    for sd in (1, 2, 3):
+        m = ripsnav.Mission(_sparse(sd))
+        m.run()
+        seq[sd] = m.positions
+    par = {}
+
+    def work(sd):
+        m = ripsnav.Mission(_sparse(sd))
+        m.run()
+        par[sd] = m.positions
+
+    ts = [threading.Thread(target=work, args=(sd,)) for sd in (1, 2, 3)]
+    for t in ts:
+        t.start()
+    for t in ts:
+        t.join()
+    assert all(np.array_equal(seq[k], par[k]) for k in seq)
+
+
+def test_one_openmp_thread_gives_the_same_mission():
+    import subprocess
+    import sys
+    code = ("import ripsnav, sys; s = ripsnav.Scenario.from_dict({'dim': 2, 'map': {'builtin': "
+            "'thesis-sparse', 'seed': 1}, 'robots': {'count': 30, 'seed': 2}, 'max_steps': 40}); "
+            "m = ripsnav.Mission(s); m.run(); sys.stdout.buffer.write(m.positions.tobytes())")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True,
+                       env=dict(os.environ, OMP_NUM_THREADS="1"))
+    assert p.returncode == 0, p.stderr
+    m = ripsnav.Mission(_sparse(2))
+    m.run()
+    assert p.stdout == m.positions.tobytes()
