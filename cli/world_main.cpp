@@ -138,6 +138,9 @@ Command register_world_run(CLI::App& parent) {
               // Started by `ripsnav run`: die with it (the agents die with us in turn).
               prctl(PR_SET_PDEATHSIG, SIGKILL);
               if (getppid() != static_cast<pid_t>(opt->parent_pid)) return 1;
+              // A terminal's Ctrl-C reaches us twice, from the group and forwarded by `ripsnav
+              // run`. The mission acts on the first; a late second must not kill us after it.
+              std::signal(SIGINT, SIG_IGN);
             }
             RunOptions run = opt->run;
             run.mode = "dds";

@@ -300,7 +300,7 @@ TEST_F(DdsRunCli, SigintStopsTheTeam) {
     const auto kids = agents_of(run.pid());
     ASSERT_EQ(kids.size(), 2u);
     ASSERT_EQ(run.signal(SIGINT, group), 0);
-    EXPECT_EQ(finish(run), 0) << name;
+    EXPECT_EQ(finish(run), 0) << name << ": " << slurp(dir_ / (name + ".stderr"));
     EXPECT_EQ(slurp(dir_ / (name + ".stderr")).find("agent process"), std::string::npos) << name;
     for (const auto& [pid, cmd] : kids) EXPECT_FALSE(alive_agent(pid)) << cmd;
     const json s = json::parse(slurp(dir_ / name / "summary.json"));
