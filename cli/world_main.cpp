@@ -4,6 +4,7 @@
 // (ripsnav::mission and ripsnav::dds_world only; tests/cli/dds_run_cli_test.cpp checks the symbols).
 #include <CLI/CLI.hpp>
 #include <signal.h>
+#include <csignal>
 #include <sys/prctl.h>
 #include <unistd.h>
 
