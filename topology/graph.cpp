@@ -90,7 +90,22 @@ namespace {
 int grow_levels(const CsrGraph& g, std::span<const int> root_links,
                 std::span<const std::uint8_t> wanted, int num_wanted, HopTree& out) {
   const int n = g.num_vertices();
-  out.depth.assign(static_cast<std::size_t>(n), -1);
+  const auto un = static_cast<std::size_t>(n);
+  if (out.depth.size() == un && out.parent.size() == un && out.is_leaf.size() == un) {
+    for (const int v : out.touched) {
+      const auto k = static_cast<std::size_t>(v);
+      out.depth[k] = -1;
+      out.parent[k] = -1;
+      out.is_leaf[k] = 0;
+      if (out.has_child.size() == un) out.has_child[k] = 0;
+    }
+  } else {
+    out.depth.assign(un, -1);
+    out.parent.assign(un, -1);
+    out.is_leaf.assign(un, 0);
+    out.has_child.assign(un, 0);
+  }
+  out.touched.clear();
   auto& queue = out.order;
   queue.clear();
   const bool truncate = !wanted.empty();
@@ -131,8 +146,7 @@ void bfs_hop_tree_until(const CsrGraph& g, std::span<const int> root_links,
   RIPSNAV_ASSERT(static_cast<int>(key.size()) == n, "one key per vertex");
   RIPSNAV_ASSERT(wanted.empty() || static_cast<int>(wanted.size()) == n, "one wanted flag per vertex");
   const int known = grow_levels(g, root_links, wanted, num_wanted, out);
-  out.parent.assign(static_cast<std::size_t>(n), -1);
-  out.is_leaf.assign(static_cast<std::size_t>(n), 0);
+  out.touched.assign(out.order.begin(), out.order.end());  // every write below is to one of them
   const auto& depth = out.depth;
   // Parents are chosen after all depths are known, so the choice cannot depend on visiting order.
   const auto parent_of = [&](int v) {
@@ -162,7 +176,7 @@ void bfs_hop_tree_until(const CsrGraph& g, std::span<const int> root_links,
     }
     return;
   }
-  out.has_child.assign(static_cast<std::size_t>(n), 0);
+  if (out.has_child.size() != static_cast<std::size_t>(n)) out.has_child.assign(static_cast<std::size_t>(n), 0);
   for (int v : out.order) {
     if (depth[static_cast<std::size_t>(v)] < 2) continue;
     const int best = parent_of(v);

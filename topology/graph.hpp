@@ -40,6 +40,9 @@ struct HopTree {
   std::vector<std::uint8_t> is_leaf;  // reachable and no child
   std::vector<int> order;             // reached vertices in BFS order (also scratch)
   std::vector<std::uint8_t> has_child;  // scratch
+  // Vertices the last build wrote to: the next build on a graph of the same size resets only
+  // those, so a BFS that stops early costs what it visits, not the whole team.
+  std::vector<int> touched;
 };
 void bfs_hop_tree(const CsrGraph& g, std::span<const int> root_links, std::span<const double> key,
                   HopTree& out);

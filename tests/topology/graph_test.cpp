@@ -214,6 +214,44 @@ TEST(Graph, TruncatedHopTreeAgreesWithFullTree) {
   EXPECT_EQ(t.is_leaf[2], 0);
 }
 
+// A tree object reused across builds (it resets only what its last build wrote) reads exactly
+// like a fresh one: same graph size with other roots, wanted sets and edges, and size changes.
+TEST(Graph, ReusedHopTreeEqualsFreshOne) {
+  std::mt19937_64 rng(31);
+  HopTree kept;
+  int early_stops = 0;
+  for (int rep = 0; rep < 400; ++rep) {
+    const int n = rep % 50 == 49 ? 30 : 60;  // now and then another size
+    const auto g = CsrGraph::from_edges(n, random_graph(rng, n, (rep % 2 ? 1.5 : 3.0) / n));
+    std::vector<double> key(n);
+    for (auto& k : key) k = static_cast<double>(rng() % 3);
+    const std::vector<int> roots{static_cast<int>(rng() % n)};
+    std::vector<std::uint8_t> wanted(n, 0);
+    int num = 0;
+    if (rep % 4 != 0)
+      for (int v = 0; v < n; ++v)
+        if (rng() % (rep % 3 == 0 ? 40 : 6) == 0) {
+          wanted[v] = 1;
+          ++num;
+        }
+    HopTree fresh;
+    if (num == 0) {
+      bfs_hop_tree(g, roots, key, fresh);
+      bfs_hop_tree(g, roots, key, kept);
+    } else {
+      bfs_hop_tree_until(g, roots, key, wanted, num, fresh);
+      bfs_hop_tree_until(g, roots, key, wanted, num, kept);
+    }
+    ASSERT_EQ(kept.depth, fresh.depth) << rep;
+    ASSERT_EQ(kept.parent, fresh.parent) << rep;
+    ASSERT_EQ(kept.is_leaf, fresh.is_leaf) << rep;
+    ASSERT_EQ(kept.order, fresh.order) << rep;
+    early_stops += static_cast<int>(fresh.order.size()) < n &&
+                   std::count(fresh.depth.begin(), fresh.depth.end(), -1) > 0 && num > 0;
+  }
+  EXPECT_GT(early_stops, 50);  // the reuse does meet partly built trees
+}
+
 TEST(Graph, HopTreeMatchesDefinitionOnRandomGraphs) {
   std::mt19937_64 rng(17);
   for (int rep = 0; rep < 40; ++rep) {
