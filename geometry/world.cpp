@@ -301,53 +301,6 @@ bool on_segment3(const Vec3& a, const Vec3& b, const Vec3& p) {
   return !affinely_independent<3>(std::span<const Vec3>(pts.data(), 3));
 }
 
-// Direction k of the ray sequence: leading axis and sign cycle, the other two components follow
-// two irrational rotations in [-1, 1), so no two directions are parallel.
-Vec3 ray_direction(int k) {
-  const double g1 = 0.6180339887498949, g2 = 0.7548776662466927;
-  const double u = std::fmod(0.2331 + k * g1, 1.0) * 2.0 - 1.0;
-  const double v = std::fmod(0.4127 + k * g2, 1.0) * 2.0 - 1.0;
-  const int axis = k % 3;
-  const double s = (k / 3) % 2 == 0 ? 1.0 : -1.0;
-  Vec3 d;
-  d[axis] = s;
-  d[(axis + 1) % 3] = u;
-  d[(axis + 2) % 3] = v;
-  return d;
-}
-
-enum class Crossing : std::uint8_t { None, Proper, OnTriangle, Degenerate };
-
-// Segment pq (q outside the triangle's box) against triangle t.
-Crossing cross(const Triangle3& t, const Vec3& p, const Vec3& q) {
-  const Sign sp = orientation(t[0], t[1], t[2], p);
-  const Sign sq = orientation(t[0], t[1], t[2], q);
-  if (sp == Sign::Zero) {
-    if (on_triangle(t, p)) return Crossing::OnTriangle;
-    return sq == Sign::Zero ? Crossing::Degenerate : Crossing::None;
-  }
-  if (sq == Sign::Zero || sp == sq) return Crossing::None;  // q is outside the triangle
-  const Sign e1 = orientation(p, q, t[0], t[1]);
-  const Sign e2 = orientation(p, q, t[1], t[2]);
-  const Sign e3 = orientation(p, q, t[2], t[0]);
-  const bool has_pos = e1 == Sign::Positive || e2 == Sign::Positive || e3 == Sign::Positive;
-  const bool has_neg = e1 == Sign::Negative || e2 == Sign::Negative || e3 == Sign::Negative;
-  if (has_pos && has_neg) return Crossing::None;
-  if (e1 == Sign::Zero || e2 == Sign::Zero || e3 == Sign::Zero) return Crossing::Degenerate;
-  return Crossing::Proper;
-}
-
-// A point outside `box` along direction d from p (checked by exact coordinate comparison).
-Vec3 far_point(const Aabb3& box, const Vec3& p, const Vec3& d) {
-  double len = (box.max - box.min).sum() + (p - box.min).cwiseAbs().sum() + 1.0;
-  for (int attempt = 0; attempt < 64; ++attempt, len *= 2) {
-    const Vec3 q = p + len * d;
-    if (!box.contains(q)) return q;
-  }
-  RIPSNAV_ASSERT(false, "could not leave the component box");
-  return p;
-}
-
 }  // namespace
 
 bool on_triangle(const Triangle3& t, const Vec3& p) {
@@ -478,51 +431,13 @@ World3 World3::create(const Aabb3& bounds, std::vector<Triangle3> triangles, std
   Aabb3 all = bounds;
   for (const MeshComponent& c : w.components_) all = merge(all, c.box);
   w.triangle_grid_ = UniformGrid<3>(all, w.triangle_boxes_);
+  w.build_solid_index();
   return w;
 }
 
 bool World3::all_closed() const {
   return std::all_of(components_.begin(), components_.end(),
                      [](const MeshComponent& c) { return c.closed; });
-}
-
-PointLocation World3::locate(const Vec3& p) const {
-  thread_local std::vector<std::uint32_t> ids;
-  triangle_grid_.query(p, ids);
-  for (std::uint32_t t : ids)
-    if (triangle_boxes_[t].contains(p) && on_triangle(triangles_[t], p))
-      return PointLocation::Boundary;
-
-  for (const MeshComponent& c : components_) {
-    if (!c.closed || !c.box.contains(p)) continue;
-    constexpr int kMaxDirections = 64;
-    int k = 0;
-    for (; k < kMaxDirections; ++k) {
-      const Vec3 q = far_point(c.box, p, ray_direction(k));
-      const Aabb3 seg{p.cwiseMin(q), p.cwiseMax(q)};
-      bool odd = false, degenerate = false;
-      for (std::uint32_t t = c.first; t < c.first + c.count && !degenerate; ++t) {
-        if (!triangle_boxes_[t].overlaps(seg)) continue;
-        switch (cross(triangles_[t], p, q)) {
-          case Crossing::Proper:
-            odd = !odd;
-            break;
-          case Crossing::Degenerate:
-            degenerate = true;
-            break;
-          case Crossing::OnTriangle:
-            return PointLocation::Boundary;  // excluded above
-          case Crossing::None:
-            break;
-        }
-      }
-      if (degenerate) continue;
-      if (odd) return PointLocation::Inside;
-      break;
-    }
-    RIPSNAV_ASSERT(k < kMaxDirections, "no non-degenerate ray direction found");
-  }
-  return PointLocation::Outside;
 }
 
 void World3::triangles_near(const Aabb3& box, std::vector<std::uint32_t>& out) const {

@@ -91,9 +91,26 @@ class UniformGrid {
   void query(const Aabb<D>& box, std::vector<std::uint32_t>& out) const;
   void query(const Vec<D>& p, std::vector<std::uint32_t>& out) const;
   const std::array<int, D>& cells() const { return n_; }
+  const Aabb<D>& box() const { return box_; }
+
+  // Cell addressing for walks over cells (World3's solid index). cell_of is monotone in x and
+  // clamps to the grid, so every item whose box contains a point is listed in that point's cell.
+  int cell_of(int axis, double x) const;
+  std::size_t flat(const std::array<int, D>& c) const {
+    std::size_t idx = 0;
+    for (int i = D - 1; i >= 0; --i) idx = idx * static_cast<std::size_t>(n_[i]) + c[i];
+    return idx;
+  }
+  std::size_t cell_count() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  bool cell_empty(std::size_t flat_index) const {
+    return offsets_[flat_index] == offsets_[flat_index + 1];
+  }
+  // A coordinate whose cell along `axis` is i (its middle; checked by the caller).
+  double cell_middle(int axis, int i) const {
+    return box_.min[axis] + (i + 0.5) / inv_size_[axis];
+  }
 
  private:
-  int cell_of(int axis, double x) const;
   Aabb<D> box_;
   std::array<int, D> n_{};
   Vec<D> inv_size_ = Vec<D>::Zero();
@@ -191,12 +208,26 @@ class World3 {
 
  private:
   World3() = default;
+  // Cells of the triangle grid that list no triangle hold no surface point, and the points of a
+  // cell form a box, so a whole empty cell is in or out; face-adjacent empty cells agree.
+  enum class CellState : std::uint8_t { Surface, Outside, Inside };
+  enum class Ray : std::uint8_t { Outside, Inside, Boundary, Degenerate };
+  void build_solid_index();
+  // Parity along the axis ray from p (sign s) to the first cell known to be outside every
+  // closed component, or beyond the grid; Degenerate when the ray meets an edge or a plane.
+  Ray axis_ray(const Vec3& p, int axis, int s, bool stop_at_outside) const;
+  PointLocation locate_exact(const Vec3& p, bool use_cells) const;
+  PointLocation locate_generic(const Vec3& p) const;
+
   Aabb3 bounds_;
   std::vector<Triangle3> triangles_;
   std::vector<MeshComponent> components_;
   std::string source_;
   std::vector<Aabb3> triangle_boxes_;
+  std::vector<std::uint32_t> component_of_;  // [triangle]
   UniformGrid<3> triangle_grid_;
+  std::vector<CellState> cell_state_;  // [triangle grid cell]
+  bool any_closed_ = false;
 };
 
 // The world type of a dimension: World2 or World3.
