@@ -105,6 +105,10 @@ class UniformGrid {
   bool cell_empty(std::size_t flat_index) const {
     return offsets_[flat_index] == offsets_[flat_index + 1];
   }
+  // The ids listed in one cell (each once).
+  std::span<const std::uint32_t> items(std::size_t flat_index) const {
+    return {ids_.data() + offsets_[flat_index], ids_.data() + offsets_[flat_index + 1]};
+  }
   // A coordinate whose cell along `axis` is i (its middle; checked by the caller).
   double cell_middle(int axis, int i) const {
     return box_.min[axis] + (i + 0.5) / inv_size_[axis];
@@ -208,16 +212,31 @@ class World3 {
 
  private:
   World3() = default;
-  // Cells of the triangle grid that list no triangle hold no surface point, and the points of a
-  // cell form a box, so a whole empty cell is in or out; face-adjacent empty cells agree.
-  enum class CellState : std::uint8_t { Surface, Outside, Inside };
+  // Solid index: the middle of every triangle-grid cell is located once (the closed components
+  // containing it). The points of a cell form a box, so a segment from p to its cell's middle
+  // meets only triangles listed in that cell: parity against one cell's triangles locates p.
+  // Cells listing no triangle hold no surface point and are wholly in or out.
   enum class Ray : std::uint8_t { Outside, Inside, Boundary, Degenerate };
+  static constexpr std::uint32_t kNoOwner = 0xffffffffu;     // outside every closed component
+  static constexpr std::uint32_t kManyOwners = 0xfffffffeu;  // inside two or more
+  static constexpr std::uint32_t kNoReference = 0xfffffffdu;  // middle on a triangle or unknown
+  // The closed components containing the point are known: none, or exactly one.
+  static bool known_owner(std::uint32_t o) { return o < kNoReference || o == kNoOwner; }
   void build_solid_index();
-  // Parity along the axis ray from p (sign s) to the first cell known to be outside every
-  // closed component, or beyond the grid; Degenerate when the ray meets an edge or a plane.
-  Ray axis_ray(const Vec3& p, int axis, int s, bool stop_at_outside) const;
+  // Parity of [p, q] against the closed components; q lies on no triangle and in no closed
+  // component but q_owner. `candidates` must hold every triangle meeting [p, q]. `inside`
+  // receives the closed components containing p (ascending) unless Degenerate (the segment
+  // meets an edge or lies in a triangle's plane).
+  Ray segment_parity(const Vec3& p, const Vec3& q, std::uint32_t q_owner,
+                     std::span<const std::uint32_t> candidates,
+                     std::vector<std::uint32_t>& inside) const;
+  // The ray from p along the axis (sign s) to beyond the grid, or with use_cells to the first
+  // empty cell whose components are known.
+  Ray axis_ray(const Vec3& p, int axis, int s, bool use_cells,
+               std::vector<std::uint32_t>& inside) const;
   PointLocation locate_exact(const Vec3& p, bool use_cells) const;
   PointLocation locate_generic(const Vec3& p) const;
+  std::uint32_t locate_middle(std::size_t cell, const Vec3& m, std::uint32_t prev_owner) const;
 
   Aabb3 bounds_;
   std::vector<Triangle3> triangles_;
@@ -226,7 +245,7 @@ class World3 {
   std::vector<Aabb3> triangle_boxes_;
   std::vector<std::uint32_t> component_of_;  // [triangle]
   UniformGrid<3> triangle_grid_;
-  std::vector<CellState> cell_state_;  // [triangle grid cell]
+  std::vector<std::uint32_t> cell_owner_;  // [triangle grid cell] components of its middle
   bool any_closed_ = false;
 };
 

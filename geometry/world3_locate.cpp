@@ -61,16 +61,16 @@ Vec3 far_point(const Aabb3& box, const Vec3& p, const Vec3& d) {
   return p;
 }
 
-// Some component id occurs an odd number of times (sorts `ids`).
-bool some_odd(std::vector<std::uint32_t>& ids) {
+// The ids occurring an odd number of times, ascending (sorts `ids`).
+void odd_ids(std::vector<std::uint32_t>& ids, std::vector<std::uint32_t>& out) {
   std::sort(ids.begin(), ids.end());
+  out.clear();
   for (std::size_t i = 0; i < ids.size();) {
     std::size_t j = i;
     while (j < ids.size() && ids[j] == ids[i]) ++j;
-    if ((j - i) % 2 == 1) return true;
+    if ((j - i) % 2 == 1) out.push_back(ids[i]);
     i = j;
   }
-  return false;
 }
 
 std::array<int, 3> cell_of_point(const UniformGrid<3>& g, const Vec3& p) {
@@ -79,37 +79,19 @@ std::array<int, 3> cell_of_point(const UniformGrid<3>& g, const Vec3& p) {
 
 }  // namespace
 
-World3::Ray World3::axis_ray(const Vec3& p, int axis, int s, bool stop_at_outside) const {
-  const UniformGrid<3>& g = triangle_grid_;
-  const std::array<int, 3> c = cell_of_point(g, p);
-  Vec3 q = p;
-  bool found = false;
-  if (stop_at_outside) {
-    std::array<int, 3> cc = c;
-    for (int i = c[axis] + s; i >= 0 && i < g.cells()[axis]; i += s) {
-      cc[axis] = i;
-      if (cell_state_[g.flat(cc)] != CellState::Outside) continue;
-      q[axis] = g.cell_middle(axis, i);
-      found = g.cell_of(axis, q[axis]) == i;  // then q lies in that cell: outside, on no triangle
-      break;
-    }
-  }
-  if (!found) {  // beyond the grid box, which holds every triangle
-    const Aabb3& box = g.box();
-    const double span = box.max[axis] - box.min[axis] + 1.0;
-    q[axis] = s > 0 ? box.max[axis] + span : box.min[axis] - span;
-    RIPSNAV_ASSERT(q[axis] > box.max[axis] || q[axis] < box.min[axis], "ray end inside the grid");
-  }
-  // Every triangle meeting [p, q] is listed in a cell of the row between p's cell and q's.
-  thread_local std::vector<std::uint32_t> ids, crossed;
+World3::Ray World3::segment_parity(const Vec3& p, const Vec3& q, std::uint32_t q_owner,
+                                   std::span<const std::uint32_t> candidates,
+                                   std::vector<std::uint32_t>& inside) const {
+  thread_local std::vector<std::uint32_t> crossed;
   const Aabb3 seg{p.cwiseMin(q), p.cwiseMax(q)};
-  g.query(seg, ids);
   crossed.clear();
-  for (std::uint32_t t : ids) {
+  for (std::uint32_t t : candidates) {
     const std::uint32_t k = component_of_[t];
     const MeshComponent& comp = components_[k];
-    // p outside a component's box is outside the component.
-    if (!comp.closed || !comp.box.contains(p) || !triangle_boxes_[t].overlaps(seg)) continue;
+    // Outside a component's box is outside the component: then p and q (outside every
+    // component but its owner) are both outside it and cross it an even number of times.
+    if (!comp.closed || (k != q_owner && !comp.box.contains(p)) || !triangle_boxes_[t].overlaps(seg))
+      continue;
     switch (cross(triangles_[t], p, q)) {
       case Crossing::Proper:
         crossed.push_back(k);
@@ -122,8 +104,41 @@ World3::Ray World3::axis_ray(const Vec3& p, int axis, int s, bool stop_at_outsid
         break;
     }
   }
-  // q is outside every closed component, so an odd count means p is inside that component.
-  return some_odd(crossed) ? Ray::Inside : Ray::Outside;
+  // p is in a component iff q is in it xor [p, q] crosses it an odd number of times.
+  if (q_owner < kNoReference) crossed.push_back(q_owner);
+  odd_ids(crossed, inside);
+  return inside.empty() ? Ray::Outside : Ray::Inside;
+}
+
+World3::Ray World3::axis_ray(const Vec3& p, int axis, int s, bool use_cells,
+                             std::vector<std::uint32_t>& inside) const {
+  const UniformGrid<3>& g = triangle_grid_;
+  Vec3 q = p;
+  bool found = false;
+  std::uint32_t owner = kNoOwner;
+  if (use_cells) {
+    std::array<int, 3> cc = cell_of_point(g, p);
+    for (int i = cc[axis] + s; i >= 0 && i < g.cells()[axis]; i += s) {
+      cc[axis] = i;
+      const std::size_t f = g.flat(cc);
+      if (!g.cell_empty(f) || !known_owner(cell_owner_[f])) continue;
+      q[axis] = g.cell_middle(axis, i);
+      found = g.cell_of(axis, q[axis]) == i;  // then q lies in that empty cell
+      owner = cell_owner_[f];
+      break;
+    }
+  }
+  if (!found) {  // beyond the grid box, which holds every triangle
+    const Aabb3& box = g.box();
+    const double span = box.max[axis] - box.min[axis] + 1.0;
+    q[axis] = s > 0 ? box.max[axis] + span : box.min[axis] - span;
+    RIPSNAV_ASSERT(q[axis] > box.max[axis] || q[axis] < box.min[axis], "ray end inside the grid");
+    owner = kNoOwner;
+  }
+  // Every triangle meeting [p, q] is listed in a cell of the row between p's cell and q's.
+  thread_local std::vector<std::uint32_t> ids;
+  g.query(Aabb3{p.cwiseMin(q), p.cwiseMax(q)}, ids);
+  return segment_parity(p, q, owner, ids, inside);
 }
 
 PointLocation World3::locate_generic(const Vec3& p) const {
@@ -166,8 +181,9 @@ PointLocation World3::locate_exact(const Vec3& p, bool use_cells) const {
     if (triangle_boxes_[t].contains(p) && on_triangle(triangles_[t], p))
       return PointLocation::Boundary;
   if (!any_closed_) return PointLocation::Outside;
+  thread_local std::vector<std::uint32_t> inside;
   for (int k = 0; k < 6; ++k) {
-    switch (axis_ray(p, k % 3, k < 3 ? 1 : -1, use_cells)) {
+    switch (axis_ray(p, k % 3, k < 3 ? 1 : -1, use_cells, inside)) {
       case Ray::Inside:
         return PointLocation::Inside;
       case Ray::Outside:
@@ -182,16 +198,53 @@ PointLocation World3::locate_exact(const Vec3& p, bool use_cells) const {
 }
 
 PointLocation World3::locate(const Vec3& p) const {
-  if (!triangle_grid_.box().contains(p)) return PointLocation::Outside;
-  switch (cell_state_[triangle_grid_.flat(cell_of_point(triangle_grid_, p))]) {
-    case CellState::Outside:
-      return PointLocation::Outside;
-    case CellState::Inside:
-      return PointLocation::Inside;
-    case CellState::Surface:
-      break;
+  const UniformGrid<3>& g = triangle_grid_;
+  if (!g.box().contains(p)) return PointLocation::Outside;
+  const std::array<int, 3> c = cell_of_point(g, p);
+  const std::size_t f = g.flat(c);
+  const std::uint32_t owner = cell_owner_[f];
+  if (g.cell_empty(f)) return owner == kNoOwner ? PointLocation::Outside : PointLocation::Inside;
+  for (std::uint32_t t : g.items(f))
+    if (triangle_boxes_[t].contains(p) && on_triangle(triangles_[t], p))
+      return PointLocation::Boundary;
+  if (!any_closed_) return PointLocation::Outside;
+  if (known_owner(owner)) {
+    thread_local std::vector<std::uint32_t> inside;
+    const Vec3 m(g.cell_middle(0, c[0]), g.cell_middle(1, c[1]), g.cell_middle(2, c[2]));
+    switch (segment_parity(p, m, owner, g.items(f), inside)) {
+      case Ray::Inside:
+        return PointLocation::Inside;
+      case Ray::Outside:
+        return PointLocation::Outside;
+      case Ray::Boundary:
+        return PointLocation::Boundary;
+      case Ray::Degenerate:
+        break;
+    }
   }
   return locate_exact(p, true);
+}
+
+std::uint32_t World3::locate_middle(std::size_t f, const Vec3& m, std::uint32_t prev) const {
+  const UniformGrid<3>& g = triangle_grid_;
+  for (std::uint32_t t : g.items(f))
+    if (triangle_boxes_[t].contains(m) && on_triangle(triangles_[t], m)) return kNoReference;
+  thread_local std::vector<std::uint32_t> ids, inside;
+  Ray r = Ray::Degenerate;
+  if (known_owner(prev)) {
+    // The previous middle of the x row shares y and z: [m, m_prev] meets only the two cells.
+    if (g.cell_empty(f) && g.cell_empty(f - 1)) return prev;
+    Vec3 mp = m;
+    mp[0] = g.cell_middle(0, g.cell_of(0, m[0]) - 1);
+    g.query(Aabb3{mp.cwiseMin(m), mp.cwiseMax(m)}, ids);
+    r = segment_parity(m, mp, prev, ids, inside);
+  }
+  for (int k = 0; k < 6 && r == Ray::Degenerate; ++k)
+    r = axis_ray(m, k % 3, k < 3 ? 1 : -1, false, inside);
+  if (r == Ray::Degenerate)  // every axis ray degenerate: in or out without the component list
+    return locate_generic(m) == PointLocation::Inside ? kManyOwners : kNoOwner;
+  RIPSNAV_ASSERT(r != Ray::Boundary, "a cell middle on a triangle");
+  return inside.empty() ? kNoOwner : inside.size() == 1 ? inside[0] : kManyOwners;
 }
 
 void World3::build_solid_index() {
@@ -202,49 +255,21 @@ void World3::build_solid_index() {
     any_closed_ |= c.closed;
   }
   const UniformGrid<3>& g = triangle_grid_;
-  const std::size_t n = g.cell_count();
   const std::array<int, 3> dims = g.cells();
-  cell_state_.assign(n, CellState::Surface);
-  // Regions of face-adjacent empty cells, found in cell order; one exact location each. The
-  // first cell of a region comes after every other cell of its x row below it, so a -x ray
-  // stops at the first cell already known to be outside.
-  std::vector<std::uint8_t> seen(n, 0);
-  std::vector<std::size_t> stack;
-  for (std::size_t start = 0; start < n; ++start) {
-    if (seen[start] || !g.cell_empty(start)) continue;
-    std::array<int, 3> c{};
-    std::size_t rem = start;
-    for (int a = 0; a < 3; ++a) c[a] = static_cast<int>(rem % dims[a]), rem /= dims[a];
-    Vec3 r;
-    for (int a = 0; a < 3; ++a) {
-      r[a] = g.cell_middle(a, c[a]);
-      RIPSNAV_ASSERT(g.cell_of(a, r[a]) == c[a], "cell middle outside its cell");
-    }
-    CellState state = CellState::Outside;
-    if (any_closed_) {
-      Ray ray = axis_ray(r, 0, -1, true);
-      if (ray == Ray::Degenerate)
-        ray = locate_exact(r, false) == PointLocation::Inside ? Ray::Inside : Ray::Outside;
-      RIPSNAV_ASSERT(ray != Ray::Boundary, "an empty cell meets a triangle");
-      state = ray == Ray::Inside ? CellState::Inside : CellState::Outside;
-    }
-    seen[start] = 1;
-    stack.assign(1, start);
-    while (!stack.empty()) {
-      const std::size_t i = stack.back();
-      stack.pop_back();
-      cell_state_[i] = state;
-      std::size_t stride = 1;
-      rem = i;
-      for (int a = 0; a < 3; ++a) {
-        const int ca = static_cast<int>(rem % dims[a]);
-        rem /= dims[a];
-        if (ca > 0 && !seen[i - stride] && g.cell_empty(i - stride))
-          seen[i - stride] = 1, stack.push_back(i - stride);
-        if (ca + 1 < dims[a] && !seen[i + stride] && g.cell_empty(i + stride))
-          seen[i + stride] = 1, stack.push_back(i + stride);
-        stride *= static_cast<std::size_t>(dims[a]);
-      }
+  cell_owner_.assign(g.cell_count(), kNoOwner);
+  if (!any_closed_) return;
+  // Rows along x are independent: each middle is located from the previous one of its row.
+  const std::int64_t rows = std::int64_t{dims[1]} * dims[2];
+#pragma omp parallel for schedule(dynamic, 8)
+  for (std::int64_t row = 0; row < rows; ++row) {
+    const int y = static_cast<int>(row % dims[1]), z = static_cast<int>(row / dims[1]);
+    Vec3 m(0.0, g.cell_middle(1, y), g.cell_middle(2, z));
+    RIPSNAV_ASSERT(g.cell_of(1, m[1]) == y && g.cell_of(2, m[2]) == z, "middle outside its cell");
+    for (int x = 0; x < dims[0]; ++x) {
+      m[0] = g.cell_middle(0, x);
+      RIPSNAV_ASSERT(g.cell_of(0, m[0]) == x, "middle outside its cell");
+      const std::size_t f = g.flat({x, y, z});
+      cell_owner_[f] = locate_middle(f, m, x > 0 ? cell_owner_[f - 1] : kNoReference);
     }
   }
 }
