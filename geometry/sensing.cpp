@@ -31,7 +31,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
-#include <map>
 
 #include "geometry/assert.hpp"
 #include "geometry/predicates.hpp"
@@ -113,15 +112,6 @@ struct Csr {
     return {items.data() + offsets[k], items.data() + offsets[k + 1]};
   }
 };
-
-Csr to_csr(const std::vector<std::vector<std::uint32_t>>& lists) {
-  Csr c;
-  for (const auto& l : lists) {
-    c.items.insert(c.items.end(), l.begin(), l.end());
-    c.offsets.push_back(static_cast<std::uint32_t>(c.items.size()));
-  }
-  return c;
-}
 
 enum Flag : std::uint8_t { kNearObstacle = 1, kNearBody = 2 };
 
@@ -271,31 +261,63 @@ struct SensingScene<D>::Impl {
     attach(corners, &filter_triangle<3>);
   }
 
-  // Distinct vertices (bit-identical coordinates) and undirected edges, with their triangles.
+  // Distinct vertices (equal coordinates) and undirected edges, with their triangles; both
+  // numbered in order of first occurrence. Sorting, not maps: a million triangles in a second.
   void index_mesh(const std::vector<Triangle3>& tris) {
-    std::map<std::array<double, 3>, std::uint32_t> vid;
-    std::map<std::array<std::uint32_t, 2>, std::uint32_t> eid;
-    std::vector<std::vector<std::uint32_t>> vt, et;
-    for (std::uint32_t t = 0; t < tris.size(); ++t) {
-      std::array<std::uint32_t, 3> ids;
-      for (int k = 0; k < 3; ++k) {
-        const Vec3& p = tris[t][k];
-        auto [it, fresh] = vid.emplace(std::array<double, 3>{p[0], p[1], p[2]},
-                                       static_cast<std::uint32_t>(vertices3.size()));
-        if (fresh) vertices3.push_back(p), vt.emplace_back();
-        ids[k] = it->second;
-        vt[ids[k]].push_back(t);
-      }
-      for (int k = 0; k < 3; ++k) {
-        std::array<std::uint32_t, 2> key{ids[k], ids[(k + 1) % 3]};
-        if (key[0] > key[1]) std::swap(key[0], key[1]);
-        auto [it, fresh] = eid.emplace(key, static_cast<std::uint32_t>(edges3.size()));
-        if (fresh) edges3.push_back(key), et.emplace_back();
-        et[it->second].push_back(t);
-      }
+    const std::size_t n = 3 * tris.size();
+    auto at = [&](std::size_t i) -> const Vec3& { return tris[i / 3][i % 3]; };
+    const std::vector<std::uint32_t> vid = first_occurrence_ids(n, [&](std::uint32_t a,
+                                                                       std::uint32_t b) {
+      const Vec3 &u = at(a), &v = at(b);
+      return std::lexicographical_compare(u.data(), u.data() + 3, v.data(), v.data() + 3);
+    });
+    std::vector<std::array<std::uint32_t, 2>> keys(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t a = vid[i], b = vid[i - i % 3 + (i % 3 + 1) % 3];
+      keys[i] = {std::min(a, b), std::max(a, b)};
     }
-    vertex_tris = to_csr(vt);
-    edge_tris = to_csr(et);
+    const std::vector<std::uint32_t> eid =
+        first_occurrence_ids(n, [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
+    const std::uint32_t nv = n == 0 ? 0 : *std::max_element(vid.begin(), vid.end()) + 1;
+    const std::uint32_t ne = n == 0 ? 0 : *std::max_element(eid.begin(), eid.end()) + 1;
+    vertices3.assign(nv, Vec3::Zero());
+    edges3.assign(ne, {0, 0});
+    for (std::size_t i = n; i-- > 0;) vertices3[vid[i]] = at(i), edges3[eid[i]] = keys[i];
+    vertex_tris = group_by(vid, nv);
+    edge_tris = group_by(eid, ne);
+  }
+
+  // id[i] for n keys: equal keys share an id, ids ranked by the first index of their key.
+  template <class Less>
+  static std::vector<std::uint32_t> first_occurrence_ids(std::size_t n, Less less) {
+    std::vector<std::uint32_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+    std::stable_sort(order.begin(), order.end(), less);
+    std::vector<std::uint32_t> first;  // [group] its smallest index (the first of the run)
+    std::vector<std::uint32_t> group(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k == 0 || less(order[k - 1], order[k])) first.push_back(order[k]);
+      group[order[k]] = static_cast<std::uint32_t>(first.size() - 1);
+    }
+    std::vector<std::uint32_t> by_first(first.size()), rank(first.size());
+    for (std::size_t g = 0; g < first.size(); ++g) by_first[g] = static_cast<std::uint32_t>(g);
+    std::sort(by_first.begin(), by_first.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return first[a] < first[b]; });
+    for (std::size_t r = 0; r < by_first.size(); ++r) rank[by_first[r]] = static_cast<std::uint32_t>(r);
+    for (std::uint32_t& g : group) g = rank[g];
+    return group;
+  }
+
+  // Lists of triangles (index i / 3, ascending) per id.
+  static Csr group_by(const std::vector<std::uint32_t>& id, std::uint32_t count) {
+    Csr c;
+    c.offsets.assign(count + 1, 0);
+    for (std::uint32_t k : id) ++c.offsets[k + 1];
+    for (std::uint32_t k = 0; k < count; ++k) c.offsets[k + 1] += c.offsets[k];
+    c.items.resize(id.size());
+    std::vector<std::uint32_t> next(c.offsets.begin(), c.offsets.end() - 1);
+    for (std::size_t i = 0; i < id.size(); ++i) c.items[next[id[i]]++] = static_cast<std::uint32_t>(i / 3);
+    return c;
   }
 
   // ---- filters ----
