@@ -43,4 +43,9 @@ std::pair<int, int> line_col(std::string_view text, std::size_t pos);
 
 bool iequals_suffix(std::string_view s, std::string_view suffix);
 
+// `text` without a leading UTF-8 byte-order mark (EF BB BF), which some exporters write.
+inline std::string_view skip_bom(std::string_view text) {
+  return text.substr(0, 3) == "\xEF\xBB\xBF" ? text.substr(3) : text;
+}
+
 }  // namespace ripsnav::maptext

@@ -96,6 +96,7 @@ std::string lower(std::string_view s) {
 // OFF
 
 MeshSoup parse_off(std::string_view text, const std::string& file) {
+  text = maptext::skip_bom(text);
   const Ctx c{file};
   MeshSoup soup;
   soup.format = MeshFormat::Off;
@@ -108,11 +109,20 @@ MeshSoup parse_off(std::string_view text, const std::string& file) {
   if (lines.empty()) c.fail(1, 0, "empty file: expected the 'OFF' header");
   std::size_t li = 0;
   auto& head = lines[0].second;
-  if (!is_off_keyword(head[0].text)) {
-    c.fail(lines[0].first, head[0].col, "expected the 'OFF' header, got " + quote(head[0].text));
-  }
-  // Counts follow the keyword on the same line or on the next content line.
+  // Counts follow the keyword on the same line or on the next content line; some exporters
+  // glue the first count to the keyword ("OFF8 6 12").
   std::vector<Token> counts(head.begin() + 1, head.end());
+  if (!is_off_keyword(head[0].text)) {
+    const std::string_view k = head[0].text;
+    const std::size_t end = k.find("OFF") == std::string_view::npos ? 0 : k.find("OFF") + 3;
+    if (end == 0 || end == k.size() || !is_off_keyword(k.substr(0, end)) ||
+        !std::isdigit(static_cast<unsigned char>(k[end])))
+      c.fail(lines[0].first, head[0].col,
+             "expected the 'OFF' header (OFF, COFF, NOFF, STOFF, ..., optionally followed by "
+             "the counts 'nv nf ne'), got " +
+                 quote(k));
+    counts.insert(counts.begin(), Token{k.substr(end), head[0].col + static_cast<int>(end)});
+  }
   int counts_line = lines[0].first;
   li = 1;
   if (counts.empty()) {
@@ -167,6 +177,7 @@ MeshSoup parse_off(std::string_view text, const std::string& file) {
 // OBJ
 
 MeshSoup parse_obj(std::string_view text, const std::string& file) {
+  text = maptext::skip_bom(text);
   const Ctx c{file};
   MeshSoup soup;
   soup.format = MeshFormat::Obj;
@@ -327,9 +338,10 @@ MeshSoup parse_stl(std::string_view bytes, const std::string& file) {
     const std::uint64_t n = le32(reinterpret_cast<const unsigned char*>(bytes.data()) + 80);
     if (84 + 50 * n == bytes.size()) return parse_stl_binary(bytes, file);
   }
+  const std::string_view text = maptext::skip_bom(bytes);
   std::size_t i = 0;
-  while (i < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[i]))) ++i;
-  if (lower(bytes.substr(i, 5)) == "solid") return parse_stl_ascii(bytes, file);
+  while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+  if (lower(text.substr(i, 5)) == "solid") return parse_stl_ascii(text, file);
   if (bytes.size() < 84) {
     throw InputError(file, "not an STL file: too short for binary STL (" +
                                std::to_string(bytes.size()) + " bytes) and no 'solid' header");

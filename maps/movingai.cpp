@@ -107,6 +107,7 @@ Header parse_header(const std::string& file, const std::vector<Line>& lines) {
 
 MovingAiGrid parse_movingai_grid(std::string_view text, const std::string& file) {
   if (text.size() > maptext::kMaxInputBytes) throw InputError(file, "file too large");
+  text = maptext::skip_bom(text);
   const std::vector<Line> lines = maptext::split_lines(text);
   const Header h = parse_header(file, lines);
   MovingAiGrid g;

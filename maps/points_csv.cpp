@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "maps/input_error.hpp"
+#include "maps/map_text.hpp"
 
 namespace ripsnav {
 namespace {
@@ -138,7 +139,7 @@ ParsedNumber parse_number(std::string_view field) {
 
 PointSet parse_points_csv(std::string_view text, const std::string& file,
                           const PointsCsvLimits& limits) {
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 BOM
+  text = maptext::skip_bom(text);
   if (text.size() > limits.max_bytes) throw InputError(file, too_large(limits.max_bytes));
   PointSet ps;
   int line_no = 0;

@@ -70,6 +70,7 @@ std::string format_double(double v) {
 
 RosMapMeta parse_ros_map_yaml(std::string_view text, const std::string& file,
                               const std::string& base_dir, std::vector<std::string>* warnings) {
+  text = maptext::skip_bom(text);
   YAML::Node doc;
   try {
     doc = YAML::Load(std::string(text));

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "maps/input_error.hpp"
+#include "maps/map_text.hpp"
 #include "maps/points_csv.hpp"
 
 namespace ripsnav {
@@ -186,6 +187,7 @@ YAML::Node load_root(std::string_view text, const std::string& name) {
   if (text.size() > kMaxScenarioBytes)
     throw InputError(name, "scenario is larger than the limit of " +
                                std::to_string(kMaxScenarioBytes) + " bytes");
+  text = maptext::skip_bom(text);
   YAML::Node root;
   try {
     check_single_document(text, name);

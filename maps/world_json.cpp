@@ -362,6 +362,7 @@ void write_world_json(const std::string& path, const World3& w) {
 }
 
 AnyWorld parse_world_json(std::string_view text, const std::string& file) {
+  text = maptext::skip_bom(text);
   json root;
   try {
     root = json::parse(text.begin(), text.end());
