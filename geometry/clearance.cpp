@@ -61,7 +61,7 @@ const std::vector<std::uint32_t>& triangles_near(const World3& w, const Vec3& a,
                                                  double c) {
   thread_local std::vector<std::uint32_t> ids;
   const auto& boxes = w.triangle_boxes();
-  gather<3>([&](const Aabb3& box, auto& out) { w.triangles_near(box, out); },
+  gather<3>([&](const Aabb3& box, auto& out) { w.triangles_near_unsorted(box, out); },
             [&](std::uint32_t id, const Aabb3& box) { return boxes[id].overlaps(box); }, a, b, c,
             ids);
   return ids;

@@ -166,6 +166,13 @@ int UniformGrid<D>::cell_of(int axis, double x) const {
 template <int D>
 void UniformGrid<D>::query(const Aabb<D>& box, std::vector<std::uint32_t>& out) const {
   out.clear();
+  query_unsorted(box, out);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
+template <int D>
+void UniformGrid<D>::query_unsorted(const Aabb<D>& box, std::vector<std::uint32_t>& out) const {
   if (offsets_.empty()) return;
   std::array<int, D> lo, hi, c;
   for (int i = 0; i < D; ++i) lo[i] = cell_of(i, box.min[i]), hi[i] = cell_of(i, box.max[i]);
@@ -179,8 +186,6 @@ void UniformGrid<D>::query(const Aabb<D>& box, std::vector<std::uint32_t>& out) 
     if (i == D) break;
     ++c[i];
   }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 
 template <int D>

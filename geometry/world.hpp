@@ -90,6 +90,9 @@ class UniformGrid {
   UniformGrid(const Aabb<D>& box, std::span<const Aabb<D>> items, double target_per_cell = 2.0);
   void query(const Aabb<D>& box, std::vector<std::uint32_t>& out) const;
   void query(const Vec<D>& p, std::vector<std::uint32_t>& out) const;
+  // The same candidates appended to `out` cell by cell, with repeats (callers that filter
+  // first sort far fewer ids).
+  void query_unsorted(const Aabb<D>& box, std::vector<std::uint32_t>& out) const;
   const std::array<int, D>& cells() const { return n_; }
   const Aabb<D>& box() const { return box_; }
 
@@ -209,6 +212,10 @@ class World3 {
   bool in_free_space(const Vec3& p) const { return bounds_.contains(p) && !in_obstacle(p); }
 
   void triangles_near(const Aabb3& box, std::vector<std::uint32_t>& out) const;
+  // The same, appended to `out` with repeats and unsorted.
+  void triangles_near_unsorted(const Aabb3& box, std::vector<std::uint32_t>& out) const {
+    triangle_grid_.query_unsorted(box, out);
+  }
 
  private:
   World3() = default;
