@@ -258,16 +258,28 @@ std::vector<VoxelBox> merge_voxels(const std::array<std::int64_t, 3>& dims,
   return out;
 }
 
-OctoMapWorld octomap_to_world(std::string_view bytes, const std::string& file,
-                              const OctoMapOptions& options) {
-  OctoMapHeader h = parse_octomap_header(bytes, file);
-  const std::string_view data = bytes.substr(h.data_offset);
+namespace {
+
+// Leaves as voxel index ranges, with the boxes of the known and of the occupied leaves.
+struct Leaf {
+  std::array<std::int64_t, 3> lo;
+  std::int64_t span;
+  bool occupied;
+};
+struct Leaves {
+  std::vector<Leaf> all;
+  std::int64_t occupied = 0, free = 0;
+  std::array<std::int64_t, 3> known_lo{}, known_hi{}, occ_lo{}, occ_hi{};
+};
+
+// Checks the node stream, lets OctoMap read it and lists the leaves.
+Leaves read_leaves(std::string_view data, const OctoMapHeader& h, const std::string& file,
+                   std::vector<std::string>& warnings) {
   NodeChecker check(data, file, h.size);
   check.node(0);
   if (check.count() != h.size)
     throw InputError(file, "octree data hold " + std::to_string(check.count()) +
                                " nodes, the header says size " + std::to_string(h.size));
-  std::vector<std::string> warnings = std::move(h.warnings);
   if (check.end() < data.size())
     warnings.push_back(InputError::format(
         file, 0, 0,
@@ -280,75 +292,70 @@ OctoMapWorld octomap_to_world(std::string_view bytes, const std::string& file,
   tree.readBinaryData(in);
   if (!in || tree.size() != h.size) throw InputError(file, "OctoMap could not read the octree");
 
-  // Leaves as voxel index ranges.
-  struct Leaf {
-    std::array<std::int64_t, 3> lo;
-    std::int64_t span;
-    bool occupied;
-  };
-  std::vector<Leaf> leaves;
-  std::int64_t occupied_leaves = 0, free_leaves = 0;
-  std::array<std::int64_t, 3> known_lo{}, known_hi{}, occ_lo{}, occ_hi{};
-  known_lo.fill(std::numeric_limits<std::int64_t>::max());
-  known_hi.fill(std::numeric_limits<std::int64_t>::min());
-  occ_lo = known_lo;
-  occ_hi = known_hi;
+  Leaves out;
+  out.known_lo.fill(std::numeric_limits<std::int64_t>::max());
+  out.known_hi.fill(std::numeric_limits<std::int64_t>::min());
+  out.occ_lo = out.known_lo;
+  out.occ_hi = out.known_hi;
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     const octomap::OcTreeKey key = it.getIndexKey();
     Leaf l{{key[0] - kKeyOffset, key[1] - kKeyOffset, key[2] - kKeyOffset},
            std::int64_t{1} << (kOctoMapDepth - static_cast<int>(it.getDepth())),
            tree.isNodeOccupied(*it)};
     for (int k = 0; k < 3; ++k) {
-      known_lo[k] = std::min(known_lo[k], l.lo[k]);
-      known_hi[k] = std::max(known_hi[k], l.lo[k] + l.span);
+      out.known_lo[k] = std::min(out.known_lo[k], l.lo[k]);
+      out.known_hi[k] = std::max(out.known_hi[k], l.lo[k] + l.span);
       if (l.occupied) {
-        occ_lo[k] = std::min(occ_lo[k], l.lo[k]);
-        occ_hi[k] = std::max(occ_hi[k], l.lo[k] + l.span);
+        out.occ_lo[k] = std::min(out.occ_lo[k], l.lo[k]);
+        out.occ_hi[k] = std::max(out.occ_hi[k], l.lo[k] + l.span);
       }
     }
-    (l.occupied ? occupied_leaves : free_leaves) += 1;
-    leaves.push_back(l);
+    (l.occupied ? out.occupied : out.free) += 1;
+    out.all.push_back(l);
   }
-  if (leaves.empty()) throw InputError(file, "the octree has no leaves (no known voxel)");
+  if (out.all.empty()) throw InputError(file, "the octree has no leaves (no known voxel)");
+  return out;
+}
 
-  const double res = h.resolution;
+// The options' bounds (checked), else the box of the known leaves.
+Aabb3 world_bounds(const OctoMapOptions& options, const Leaves& leaves, double res,
+                   const std::string& file) {
   Aabb3 bounds;
-  if (options.bounds) {
-    bounds = *options.bounds;
-    // Index arithmetic in doubles must stay exact (and finite) over the bounds.
-    const double far = std::ldexp(res, 50);
-    for (int k = 0; k < 3; ++k)
-      if (!(bounds.min[k] < bounds.max[k]) || !(std::abs(bounds.min[k]) <= far) ||
-          !(std::abs(bounds.max[k]) <= far))
-        throw InputError(file, "bounds: expected finite min < max on every axis within " +
-                                   fmt(far) + " of the origin (2^50 voxels of " + fmt(res) +
-                                   "), got [" + fmt(bounds.min[k]) + ", " + fmt(bounds.max[k]) +
-                                   "] on axis " + "xyz"[k]);
-  } else {
+  if (!options.bounds) {
     for (int k = 0; k < 3; ++k) {
-      bounds.min[k] = static_cast<double>(known_lo[k]) * res;
-      bounds.max[k] = static_cast<double>(known_hi[k]) * res;
+      bounds.min[k] = static_cast<double>(leaves.known_lo[k]) * res;
+      bounds.max[k] = static_cast<double>(leaves.known_hi[k]) * res;
     }
+    return bounds;
   }
+  bounds = *options.bounds;
+  // Index arithmetic in doubles must stay exact (and finite) over the bounds.
+  const double far = std::ldexp(res, 50);
+  for (int k = 0; k < 3; ++k)
+    if (!(bounds.min[k] < bounds.max[k]) || !(std::abs(bounds.min[k]) <= far) ||
+        !(std::abs(bounds.max[k]) <= far))
+      throw InputError(file, "bounds: expected finite min < max on every axis within " +
+                                 fmt(far) + " of the origin (2^50 voxels of " + fmt(res) +
+                                 "), got [" + fmt(bounds.min[k]) + ", " + fmt(bounds.max[k]) +
+                                 "] on axis " + "xyz"[k]);
+  return bounds;
+}
 
-  // The grid, sized in doubles first: huge bounds must not overflow the index arithmetic.
+// The grid's voxel index range [lo, hi), sized in doubles first: huge bounds must not overflow
+// the index arithmetic. Empty (lo = hi = 0) when unknown_is_free and nothing is occupied there.
+std::pair<std::array<std::int64_t, 3>, std::array<std::int64_t, 3>> grid_range(
+    const Aabb3& bounds, const Leaves& leaves, double res, const OctoMapOptions& options,
+    const std::string& file) {
   std::array<std::int64_t, 3> lo{}, hi{};
   double voxels = 1.0;
-  bool empty_grid = false;
   for (int k = 0; k < 3; ++k) {
     const auto [a, b] = cover_range(bounds.min[k], bounds.max[k], res);
     double ga = a, gb = b;
     if (options.unknown_is_free) {
-      if (occ_lo[k] > occ_hi[k]) {
-        empty_grid = true;
-        break;
-      }
-      ga = std::max(ga, static_cast<double>(occ_lo[k]));
-      gb = std::min(gb, static_cast<double>(occ_hi[k]));
-      if (gb <= ga) {
-        empty_grid = true;
-        break;
-      }
+      if (leaves.occ_lo[k] > leaves.occ_hi[k]) return {};
+      ga = std::max(ga, static_cast<double>(leaves.occ_lo[k]));
+      gb = std::min(gb, static_cast<double>(leaves.occ_hi[k]));
+      if (gb <= ga) return {};
     }
     voxels *= gb - ga;
     if (voxels > static_cast<double>(options.max_voxels)) {
@@ -363,13 +370,17 @@ OctoMapWorld octomap_to_world(std::string_view bytes, const std::string& file,
     lo[k] = static_cast<std::int64_t>(ga);
     hi[k] = static_cast<std::int64_t>(gb);
   }
-  if (empty_grid) lo = hi = {0, 0, 0};
-  const std::array<std::int64_t, 3> dims{hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
-  const std::int64_t n = dims[0] * dims[1] * dims[2];
+  return {lo, hi};
+}
 
-  // 0 unknown, 1 free, 2 occupied; then 1 blocked.
-  std::vector<std::uint8_t> cells(static_cast<std::size_t>(n), 0);
-  for (const Leaf& l : leaves) {
+// Grid voxels by leaf state (0 unknown, 1 free, 2 occupied), then 1 blocked / 0 free.
+std::vector<std::uint8_t> blocked_cells(const Leaves& leaves, const std::array<std::int64_t, 3>& lo,
+                                        const std::array<std::int64_t, 3>& hi,
+                                        bool unknown_is_free,
+                                        std::array<std::int64_t, 3>& by_state) {
+  const std::array<std::int64_t, 3> dims{hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+  std::vector<std::uint8_t> cells(static_cast<std::size_t>(dims[0] * dims[1] * dims[2]), 0);
+  for (const Leaf& l : leaves.all) {
     std::array<std::int64_t, 3> a{}, b{};
     bool meets = true;
     for (int k = 0; k < 3; ++k) {
@@ -385,19 +396,17 @@ OctoMapWorld octomap_to_world(std::string_view bytes, const std::string& file,
         std::fill(row + a[0], row + b[0], v);
       }
   }
-  std::array<std::int64_t, 3> by_state{};  // unknown, free, occupied
+  by_state = {};
   for (std::uint8_t& c : cells) {
     ++by_state[c];
-    c = c == 2 || (c == 0 && !options.unknown_is_free) ? 1 : 0;
+    c = c == 2 || (c == 0 && !unknown_is_free) ? 1 : 0;
   }
-  if (!options.unknown_is_free && 2 * by_state[0] > n)
-    warnings.push_back(InputError::format(
-        file, 0, 0,
-        std::to_string(by_state[0]) + " of the " + std::to_string(n) +
-            " voxels within the world bounds are unknown and count as obstacles (unknown: free "
-            "treats them as free space)"));
+  return cells;
+}
 
-  std::vector<VoxelBox> boxes = merge_voxels(dims, cells);
+// The boxes (shifted to absolute voxel indices) as closed meshes grown by res / 2^20.
+std::vector<Triangle3> box_meshes(std::vector<VoxelBox>& boxes,
+                                  const std::array<std::int64_t, 3>& lo, double res) {
   std::vector<Triangle3> tris;
   tris.reserve(boxes.size() * 12);
   const double grow = std::ldexp(res, -20);
@@ -411,6 +420,31 @@ OctoMapWorld octomap_to_world(std::string_view bytes, const std::string& file,
     }
     box_triangles(tris, pmin, pmax);
   }
+  return tris;
+}
+
+}  // namespace
+
+OctoMapWorld octomap_to_world(std::string_view bytes, const std::string& file,
+                              const OctoMapOptions& options) {
+  OctoMapHeader h = parse_octomap_header(bytes, file);
+  std::vector<std::string> warnings = std::move(h.warnings);
+  const Leaves leaves = read_leaves(bytes.substr(h.data_offset), h, file, warnings);
+  const double res = h.resolution;
+  const Aabb3 bounds = world_bounds(options, leaves, res, file);
+  const auto [lo, hi] = grid_range(bounds, leaves, res, options, file);
+  const std::array<std::int64_t, 3> dims{hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+  const std::int64_t n = dims[0] * dims[1] * dims[2];
+  std::array<std::int64_t, 3> by_state{};  // unknown, free, occupied
+  std::vector<std::uint8_t> cells = blocked_cells(leaves, lo, hi, options.unknown_is_free, by_state);
+  if (!options.unknown_is_free && 2 * by_state[0] > n)
+    warnings.push_back(InputError::format(
+        file, 0, 0,
+        std::to_string(by_state[0]) + " of the " + std::to_string(n) +
+            " voxels within the world bounds are unknown and count as obstacles (unknown: free "
+            "treats them as free space)"));
+  std::vector<VoxelBox> boxes = merge_voxels(dims, cells);
+  std::vector<Triangle3> tris = box_meshes(boxes, lo, res);
   return OctoMapWorld{[&] {
                         try {
                           return World3::create(bounds, std::move(tris), file);
@@ -421,8 +455,8 @@ OctoMapWorld octomap_to_world(std::string_view bytes, const std::string& file,
                       }(),
                       res,
                       h.size,
-                      occupied_leaves,
-                      free_leaves,
+                      leaves.occupied,
+                      leaves.free,
                       lo,
                       hi,
                       by_state[2],
