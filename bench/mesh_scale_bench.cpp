@@ -73,8 +73,9 @@ std::string sphere_off(int k) {
 Scenario sphere_scenario(int k) {
   const std::string text = "dim: 3\nmap: {file: " + sphere_off(k) +
                            ", bounds: {min: [-60, -30, -30], max: [60, 50, 30]}}\n"
-                           "robots: {count: 35, seed: 1, start: [-40, 20, 0]}\n"
-                           "goal: {position: [40, 20, 0]}\nheuristic: euclidean\n";
+                           "radius: 10\ndelta: 1.5\n"
+                           "robots: {count: 35, radius: 1.0, seed: 1, start: [-5, 24, 0]}\n"
+                           "goal: {position: [40, 24, 0]}\nheuristic: euclidean\n";
   return parse_scenario(text, "mesh_scale_bench");
 }
 
