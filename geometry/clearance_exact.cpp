@@ -2,6 +2,7 @@
 // interval arithmetic first, CGAL::Exact_rational when the interval contains 0.
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "geometry/assert.hpp"
 #include "geometry/clearance.hpp"
@@ -49,6 +50,11 @@ void require_bound(double c) {
 }  // namespace
 
 Sign compare_offset(double x, double lo, double r) {
+  // Double filter: the two roundings move (x - lo) - r by less than 3 u (|x| + |lo| + |r|).
+  const double d = (x - lo) - r;
+  const double err = 4 * std::numeric_limits<double>::epsilon() * (std::fabs(x) + std::fabs(lo) + std::fabs(r));
+  if (d > err) return Sign::Positive;
+  if (d < -err) return Sign::Negative;
   return exact_sign([&](auto zero) -> decltype(zero) {
     using NT = decltype(zero);
     return (NT(x) - NT(lo)) - NT(r);

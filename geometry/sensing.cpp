@@ -266,18 +266,36 @@ struct SensingScene<D>::Impl {
   void index_mesh(const std::vector<Triangle3>& tris) {
     const std::size_t n = 3 * tris.size();
     auto at = [&](std::size_t i) -> const Vec3& { return tris[i / 3][i % 3]; };
-    const std::vector<std::uint32_t> vid = first_occurrence_ids(n, [&](std::uint32_t a,
-                                                                       std::uint32_t b) {
-      const Vec3 &u = at(a), &v = at(b);
-      return std::lexicographical_compare(u.data(), u.data() + 3, v.data(), v.data() + 3);
+    // Sorting values (not indices into the soup) keeps the sort in cache.
+    struct VertexKey {
+      double x, y, z;
+      std::uint32_t i;
+    };
+    std::vector<VertexKey> vk(n);
+    for (std::size_t i = 0; i < n; ++i)
+      vk[i] = {at(i).x(), at(i).y(), at(i).z(), static_cast<std::uint32_t>(i)};
+    std::sort(vk.begin(), vk.end(), [](const VertexKey& a, const VertexKey& b) {
+      if (a.x != b.x) return a.x < b.x;
+      if (a.y != b.y) return a.y < b.y;
+      if (a.z != b.z) return a.z < b.z;
+      return a.i < b.i;
+    });
+    std::vector<std::uint32_t> order(n);
+    for (std::size_t k = 0; k < n; ++k) order[k] = vk[k].i;
+    const std::vector<std::uint32_t> vid = first_occurrence_ids(order, [&](std::size_t k) {
+      return vk[k].x == vk[k - 1].x && vk[k].y == vk[k - 1].y && vk[k].z == vk[k - 1].z;
     });
     std::vector<std::array<std::uint32_t, 2>> keys(n);
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> ek(n);
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint32_t a = vid[i], b = vid[i - i % 3 + (i % 3 + 1) % 3];
       keys[i] = {std::min(a, b), std::max(a, b)};
+      ek[i] = {std::uint64_t{keys[i][0]} << 32 | keys[i][1], static_cast<std::uint32_t>(i)};
     }
+    std::sort(ek.begin(), ek.end());
+    for (std::size_t k = 0; k < n; ++k) order[k] = ek[k].second;
     const std::vector<std::uint32_t> eid =
-        first_occurrence_ids(n, [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
+        first_occurrence_ids(order, [&](std::size_t k) { return ek[k].first == ek[k - 1].first; });
     const std::uint32_t nv = n == 0 ? 0 : *std::max_element(vid.begin(), vid.end()) + 1;
     const std::uint32_t ne = n == 0 ? 0 : *std::max_element(eid.begin(), eid.end()) + 1;
     vertices3.assign(nv, Vec3::Zero());
@@ -287,23 +305,25 @@ struct SensingScene<D>::Impl {
     edge_tris = group_by(eid, ne);
   }
 
-  // id[i] for n keys: equal keys share an id, ids ranked by the first index of their key.
-  template <class Less>
-  static std::vector<std::uint32_t> first_occurrence_ids(std::size_t n, Less less) {
-    std::vector<std::uint32_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
-    std::stable_sort(order.begin(), order.end(), less);
+  // id[i] from `order` (indices sorted by key, ascending index among equal keys; same_as_prev(k):
+  // order[k] has the key of order[k - 1]): equal keys share an id, ids ranked by the first index
+  // of their key.
+  template <class Same>
+  static std::vector<std::uint32_t> first_occurrence_ids(const std::vector<std::uint32_t>& order,
+                                                         Same same_as_prev) {
+    const std::size_t n = order.size();
     std::vector<std::uint32_t> first;  // [group] its smallest index (the first of the run)
     std::vector<std::uint32_t> group(n);
     for (std::size_t k = 0; k < n; ++k) {
-      if (k == 0 || less(order[k - 1], order[k])) first.push_back(order[k]);
+      if (k == 0 || !same_as_prev(k)) first.push_back(order[k]);
       group[order[k]] = static_cast<std::uint32_t>(first.size() - 1);
     }
     std::vector<std::uint32_t> by_first(first.size()), rank(first.size());
     for (std::size_t g = 0; g < first.size(); ++g) by_first[g] = static_cast<std::uint32_t>(g);
     std::sort(by_first.begin(), by_first.end(),
               [&](std::uint32_t a, std::uint32_t b) { return first[a] < first[b]; });
-    for (std::size_t r = 0; r < by_first.size(); ++r) rank[by_first[r]] = static_cast<std::uint32_t>(r);
+    for (std::size_t r = 0; r < by_first.size(); ++r)
+      rank[by_first[r]] = static_cast<std::uint32_t>(r);
     for (std::uint32_t& g : group) g = rank[g];
     return group;
   }
