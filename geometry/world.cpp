@@ -336,26 +336,33 @@ struct Dsu {
   }
 };
 
-// Vertex ids: equal coordinates share an id.
+// Vertex ids: equal coordinates share an id, numbered in coordinate order. The keys are sorted
+// by value (not as indices into the soup) to keep the sort in cache.
 std::vector<std::uint32_t> vertex_ids(const std::vector<Triangle3>& tris) {
   const std::size_t n = tris.size() * 3;
   if (n == 0) return {};
-  std::vector<std::uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  auto at = [&](std::uint32_t i) -> const Vec3& { return tris[i / 3][i % 3]; };
-  auto less = [&](std::uint32_t a, std::uint32_t b) {
-    const Vec3 &u = at(a), &v = at(b);
-    if (u.x() != v.x()) return u.x() < v.x();
-    if (u.y() != v.y()) return u.y() < v.y();
-    if (u.z() != v.z()) return u.z() < v.z();
-    return a < b;
+  struct Key {
+    double x, y, z;
+    std::uint32_t i;
   };
-  std::sort(order.begin(), order.end(), less);
+  std::vector<Key> keys(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& v = tris[i / 3][i % 3];
+    keys[i] = {v.x(), v.y(), v.z(), static_cast<std::uint32_t>(i)};
+  }
+  std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+    if (a.x != b.x) return a.x < b.x;
+    if (a.y != b.y) return a.y < b.y;
+    if (a.z != b.z) return a.z < b.z;
+    return a.i < b.i;
+  });
   std::vector<std::uint32_t> id(n);
   std::uint32_t next = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    if (k > 0 && at(order[k]) != at(order[k - 1])) ++next;
-    id[order[k]] = next;
+    if (k > 0 && (keys[k].x != keys[k - 1].x || keys[k].y != keys[k - 1].y ||
+                  keys[k].z != keys[k - 1].z))
+      ++next;
+    id[keys[k].i] = next;
   }
   return id;
 }
