@@ -90,10 +90,34 @@ class UniformGrid {
   UniformGrid(const Aabb<D>& box, std::span<const Aabb<D>> items, double target_per_cell = 2.0);
   void query(const Aabb<D>& box, std::vector<std::uint32_t>& out) const;
   void query(const Vec<D>& p, std::vector<std::uint32_t>& out) const;
+  // The same candidates appended to `out` cell by cell, with repeats (callers that filter
+  // first sort far fewer ids).
+  void query_unsorted(const Aabb<D>& box, std::vector<std::uint32_t>& out) const;
   const std::array<int, D>& cells() const { return n_; }
+  const Aabb<D>& box() const { return box_; }
+
+  // Cell addressing for walks over cells (World3's solid index). cell_of is monotone in x and
+  // clamps to the grid, so every item whose box contains a point is listed in that point's cell.
+  int cell_of(int axis, double x) const;
+  std::size_t flat(const std::array<int, D>& c) const {
+    std::size_t idx = 0;
+    for (int i = D - 1; i >= 0; --i) idx = idx * static_cast<std::size_t>(n_[i]) + c[i];
+    return idx;
+  }
+  std::size_t cell_count() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  bool cell_empty(std::size_t flat_index) const {
+    return offsets_[flat_index] == offsets_[flat_index + 1];
+  }
+  // The ids listed in one cell (each once).
+  std::span<const std::uint32_t> items(std::size_t flat_index) const {
+    return {ids_.data() + offsets_[flat_index], ids_.data() + offsets_[flat_index + 1]};
+  }
+  // A coordinate whose cell along `axis` is i (its middle; checked by the caller).
+  double cell_middle(int axis, int i) const {
+    return box_.min[axis] + (i + 0.5) / inv_size_[axis];
+  }
 
  private:
-  int cell_of(int axis, double x) const;
   Aabb<D> box_;
   std::array<int, D> n_{};
   Vec<D> inv_size_ = Vec<D>::Zero();
@@ -188,15 +212,48 @@ class World3 {
   bool in_free_space(const Vec3& p) const { return bounds_.contains(p) && !in_obstacle(p); }
 
   void triangles_near(const Aabb3& box, std::vector<std::uint32_t>& out) const;
+  // The same, appended to `out` with repeats and unsorted.
+  void triangles_near_unsorted(const Aabb3& box, std::vector<std::uint32_t>& out) const {
+    triangle_grid_.query_unsorted(box, out);
+  }
 
  private:
   World3() = default;
+  // Solid index: the middle of every triangle-grid cell is located once (the closed components
+  // containing it). The points of a cell form a box, so a segment from p to its cell's middle
+  // meets only triangles listed in that cell: parity against one cell's triangles locates p.
+  // Cells listing no triangle hold no surface point and are wholly in or out.
+  enum class Ray : std::uint8_t { Outside, Inside, Boundary, Degenerate };
+  static constexpr std::uint32_t kNoOwner = 0xffffffffu;     // outside every closed component
+  static constexpr std::uint32_t kManyOwners = 0xfffffffeu;  // inside two or more
+  static constexpr std::uint32_t kNoReference = 0xfffffffdu;  // middle on a triangle or unknown
+  // The closed components containing the point are known: none, or exactly one.
+  static bool known_owner(std::uint32_t o) { return o < kNoReference || o == kNoOwner; }
+  void build_solid_index();
+  // Parity of [p, q] against the closed components; q lies on no triangle and in no closed
+  // component but q_owner. `candidates` must hold every triangle meeting [p, q]. `inside`
+  // receives the closed components containing p (ascending) unless Degenerate (the segment
+  // meets an edge or lies in a triangle's plane).
+  Ray segment_parity(const Vec3& p, const Vec3& q, std::uint32_t q_owner,
+                     std::span<const std::uint32_t> candidates,
+                     std::vector<std::uint32_t>& inside) const;
+  // The ray from p along the axis (sign s) to beyond the grid, or with use_cells to the first
+  // empty cell whose components are known.
+  Ray axis_ray(const Vec3& p, int axis, int s, bool use_cells,
+               std::vector<std::uint32_t>& inside) const;
+  PointLocation locate_exact(const Vec3& p, bool use_cells) const;
+  PointLocation locate_generic(const Vec3& p) const;
+  std::uint32_t locate_middle(std::size_t cell, const Vec3& m, std::uint32_t prev_owner) const;
+
   Aabb3 bounds_;
   std::vector<Triangle3> triangles_;
   std::vector<MeshComponent> components_;
   std::string source_;
   std::vector<Aabb3> triangle_boxes_;
+  std::vector<std::uint32_t> component_of_;  // [triangle]
   UniformGrid<3> triangle_grid_;
+  std::vector<std::uint32_t> cell_owner_;  // [triangle grid cell] components of its middle
+  bool any_closed_ = false;
 };
 
 // The world type of a dimension: World2 or World3.
