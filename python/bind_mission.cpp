@@ -1,12 +1,14 @@
 // ripsnav._Mission and ripsnav.StepResult: a mission (coordination/mission/session.hpp) stepped
 // from Python. Planning runs without the GIL; warnings are collected and handed to Python after
 // each call; Ctrl-C ends the mission `interrupted` (a valid run folder) and raises
-// KeyboardInterrupt.
+// KeyboardInterrupt. After an internal error (geometry/assert.hpp) the session is left
+// mid-step, so the mission refuses every further step and finish.
 #include <atomic>
 #include <mutex>
 
 #include "cli/version.hpp"
 #include "coordination/modes/local_planners.hpp"
+#include "geometry/assert.hpp"
 #include "maps/map_text.hpp"
 #include "python/bind_common.hpp"
 
@@ -170,18 +172,36 @@ class PyMission {
 
   PyStep step() {
     StepResult r;
-    {
+    guarded([&] {
       py::gil_scoped_release nogil;
       r = session_->step();
-    }
+    });
     flush_warnings();
     return PyStep{std::move(r), dim()};
+  }
+
+  // Runs f on the session; an InternalError marks the mission unusable, then propagates.
+  template <class F>
+  void guarded(F&& f) {
+    check_usable();
+    try {
+      f();
+    } catch (const InternalError& e) {
+      broken_ = e.what();
+      throw;
+    }
+  }
+  void check_usable() const {
+    if (!broken_.empty())
+      throw std::runtime_error("this Mission is unusable after an internal error (" + broken_ +
+                               "); start a new one");
   }
 
   // Steps to the end (or max_steps more, or until callback returns False), then finish(). Any
   // exception (Ctrl-C's KeyboardInterrupt, the callback's own) ends the mission `interrupted`
   // first, so that its run folder is complete.
   void run(std::optional<long long> max_steps, const py::object& callback) {
+    check_usable();
     try {
       for (long long k = 0; (!max_steps || k < *max_steps) && !session_->done(); ++k) {
         PyStep s = step();
@@ -194,17 +214,17 @@ class PyMission {
         }
       }
     } catch (...) {
-      end_interrupted();
+      if (broken_.empty()) end_interrupted();  // a broken session is not finished
       throw;
     }
     finish();
   }
 
   void finish() {
-    {
+    guarded([&] {
       py::gil_scoped_release nogil;
       session_->finish();
-    }
+    });
     flush_warnings();
   }
 
@@ -219,6 +239,7 @@ class PyMission {
   std::mutex mu_;
   std::vector<std::string> pending_, warnings_;
   std::unique_ptr<Session> session_;
+  std::string broken_;  // the internal error's what(), once one happened
 };
 
 }  // namespace
@@ -240,11 +261,19 @@ void bind_mission(py::module_& m) {
       .def("step", &PyMission::step)
       .def("_step_native",
            [](PyMission& m) {
-             py::gil_scoped_release nogil;
-             return m.session().step().recorded;
+             bool recorded = false;
+             m.guarded([&] {
+               py::gil_scoped_release nogil;
+               recorded = m.session().step().recorded;
+             });
+             return recorded;
            },
            "One step with no Python result (the overhead benchmark's reference).")
       .def("run", &PyMission::run, py::arg("max_steps"), py::arg("callback"))
+      .def("_internal_error_for_tests",
+           [](PyMission& m) { m.guarded([] { RIPSNAV_ASSERT(false, "mission test hook"); }); },
+           "Test hook, not API: fails RIPSNAV_ASSERT inside the mission's guard, as a step that "
+           "breaks an invariant would, so the tests can check the mission refuses to go on.")
       .def("finish", &PyMission::finish)
       .def("summary_json", [](PyMission& m) { return m.session().summary_json(); })
       .def_property_readonly("warnings", &PyMission::warnings)

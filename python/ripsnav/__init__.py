@@ -10,15 +10,16 @@ parts that need no C++: Scenario.from_dict, Mission, Summary, read_run and rende
     summary = m.run()
     print(summary.status, summary.steps, m.positions.shape)
 """
-from ._ripsnav import (InputError, Scenario, StepResult, World, __version__, builtin_maps,
+from ._ripsnav import (InputError, InternalError, Scenario, StepResult, World, __version__, builtin_maps,
                        certify, certify_step, complex)
 from ._scenario import load_world, scenario_from_dict as _from_dict
 from ._mission import Mission, Summary
 from ._run import read_run, render
 
 __all__ = [
-    "InputError", "Scenario", "Mission", "StepResult", "Summary", "World", "load_world",
-    "builtin_maps", "complex", "certify", "certify_step", "read_run", "render", "__version__",
+    "InputError", "InternalError", "Scenario", "Mission", "StepResult", "Summary", "World",
+    "load_world", "builtin_maps", "complex", "certify", "certify_step", "read_run", "render",
+    "__version__",
 ]
 
 Scenario.from_dict = staticmethod(_from_dict)
