@@ -231,8 +231,10 @@ class PyMission {
  private:
   void end_interrupted() {
     session_->stop();
-    py::gil_scoped_release nogil;
-    session_->finish();
+    guarded([&] {
+      py::gil_scoped_release nogil;
+      session_->finish();
+    });
   }
 
   std::atomic<bool> interrupt_{false};

@@ -36,6 +36,8 @@ class Mission:
     trajectory_every: as --trajectory-every. The network keywords of the decentralized mode:
     latency ("uniform:0.1:1.0"), loss, dup, consensus ("tree" | "flood").
     Scenario and mission warnings are issued as RuntimeWarning and kept in .warnings.
+    A broken internal invariant (a bug) raises InternalError, a RuntimeError; the mission is then
+    unusable: step(), run() and finish() raise RuntimeError and it writes no summary.json.
     """
 
     def __init__(self, scenario, *, mode=None, out=None, certify=True, trajectory_every=1,
