@@ -224,6 +224,7 @@ class World3 {
   // meets only triangles listed in that cell: parity against one cell's triangles locates p.
   // Cells listing no triangle hold no surface point and are wholly in or out.
   enum class Ray : std::uint8_t { Outside, Inside, Boundary, Degenerate };
+  static std::optional<PointLocation> decided(Ray r);
   static constexpr std::uint32_t kNoOwner = 0xffffffffu;     // outside every closed component
   static constexpr std::uint32_t kManyOwners = 0xfffffffeu;  // inside two or more
   static constexpr std::uint32_t kNoReference = 0xfffffffdu;  // middle on a triangle or unknown

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "geometry/assert.hpp"
@@ -174,6 +175,21 @@ PointLocation World3::locate_generic(const Vec3& p) const {
   return PointLocation::Outside;
 }
 
+// A ray's verdict as a location; a degenerate ray decides nothing.
+std::optional<PointLocation> World3::decided(Ray r) {
+  switch (r) {
+    case Ray::Inside:
+      return PointLocation::Inside;
+    case Ray::Outside:
+      return PointLocation::Outside;
+    case Ray::Boundary:
+      return PointLocation::Boundary;
+    case Ray::Degenerate:
+      break;
+  }
+  return std::nullopt;
+}
+
 PointLocation World3::locate_exact(const Vec3& p, bool use_cells) const {
   thread_local std::vector<std::uint32_t> ids;
   triangle_grid_.query(p, ids);
@@ -183,16 +199,7 @@ PointLocation World3::locate_exact(const Vec3& p, bool use_cells) const {
   if (!any_closed_) return PointLocation::Outside;
   thread_local std::vector<std::uint32_t> inside;
   for (int k = 0; k < 6; ++k) {
-    switch (axis_ray(p, k % 3, k < 3 ? 1 : -1, use_cells, inside)) {
-      case Ray::Inside:
-        return PointLocation::Inside;
-      case Ray::Outside:
-        return PointLocation::Outside;
-      case Ray::Boundary:
-        return PointLocation::Boundary;
-      case Ray::Degenerate:
-        break;
-    }
+    if (const auto l = decided(axis_ray(p, k % 3, k < 3 ? 1 : -1, use_cells, inside))) return *l;
   }
   return locate_generic(p);
 }
@@ -211,16 +218,7 @@ PointLocation World3::locate(const Vec3& p) const {
   if (known_owner(owner)) {
     thread_local std::vector<std::uint32_t> inside;
     const Vec3 m(g.cell_middle(0, c[0]), g.cell_middle(1, c[1]), g.cell_middle(2, c[2]));
-    switch (segment_parity(p, m, owner, g.items(f), inside)) {
-      case Ray::Inside:
-        return PointLocation::Inside;
-      case Ray::Outside:
-        return PointLocation::Outside;
-      case Ray::Boundary:
-        return PointLocation::Boundary;
-      case Ray::Degenerate:
-        break;
-    }
+    if (const auto l = decided(segment_parity(p, m, owner, g.items(f), inside))) return *l;
   }
   return locate_exact(p, true);
 }
