@@ -88,13 +88,21 @@ class PointGrid {
 template <int D>
 template <class F>
 bool PointGrid<D>::walk(const Cell& c0, const Cell& c1, F&& stop) const {
+  // The first axis is the key's lowest field, so a row of cells c0[0]..c1[0] is one run of
+  // consecutive keys: one binary search per row (from where the last row ended), not per cell.
+  // The visiting order is that of the cells one by one.
   Cell c = c0;
+  auto from = keys_.begin();
   while (true) {
-    const std::uint64_t k = key_of(c);
-    auto it = std::lower_bound(keys_.begin(), keys_.end(), k);
-    for (; it != keys_.end() && *it == k; ++it)
+    c[0] = c0[0];
+    const std::uint64_t k0 = key_of(c);
+    c[0] = c1[0];
+    const std::uint64_t k1 = key_of(c);
+    auto it = std::lower_bound(from, keys_.end(), k0);
+    for (; it != keys_.end() && *it <= k1; ++it)
       if (stop(ids_[static_cast<std::size_t>(it - keys_.begin())])) return true;
-    int d = 0;
+    from = it;
+    int d = 1;
     for (; d < D; ++d) {
       if (c[d] < c1[d]) {
         ++c[d];

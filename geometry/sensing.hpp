@@ -36,6 +36,12 @@ struct SensingDef {
   // [1e-6, 1e-2]. Only speed depends on it (more exact re-checks when larger); it must dwarf
   // float round-off (~6e-8 relative).
   double margin_rel = 1e-5;
+  // The longest segment the scene is asked about (the sensing radius R), or 0 if unknown. Only
+  // speed depends on it: the body grid's cell is then max(4r, range/4), so a packed crowd puts a
+  // few bodies in a cell wherever the team is spread (without it, about two bodies per cell over
+  // the team's bounding box: a dense cluster at one end of a long stream fills a few cells with
+  // hundreds of bodies, and every sight line near it visits them all).
+  double range = 0;
 };
 
 // Edges as pairs of robot ids; sensing_edges / motion_clear_edges keep the input order and the

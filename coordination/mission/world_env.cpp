@@ -59,7 +59,7 @@ double nearest_obstacle(const World3& w, const Vec3& p, double cap, std::vector<
 
 template <int D>
 WorldEnvironment<D>::WorldEnvironment(const WorldOf<D>& world, double robot_radius, double R)
-    : world_(world), r_(robot_radius), R_(R), scene_(world, robot_radius) {}
+    : world_(world), r_(robot_radius), R_(R), scene_(world, robot_radius, SensingDef{.range = R}) {}
 
 template <int D>
 bool WorldEnvironment<D>::body_fits(const Vec<D>& p) const {

@@ -318,12 +318,14 @@ TEST(SensingGraph, RandomDegenerateWorldsMatchBruteForce) {
 // update_robots re-flags only the movers and the robots near them; a scene carried through many
 // small moves (robots stepping next to, onto and away from others on the half-integer grid) must
 // answer like the brute-force reference at every step.
+// With SensingDef::range the body grid has a fixed cell (max(4r, range/4)) instead of the
+// bounding-box one: only speed may differ, so both must give the brute-force answers.
 TEST(SensingGraph, IncrementalUpdatesMatchBruteForce) {
   long near_body = 0;
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    RandomCase2 rc = random_case2(seed + 40, 25, 120);
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    RandomCase2 rc = random_case2(seed % 3 + 41, 25, 120);
     Rng rng(seed);
-    SensingScene2 scene(rc.world, 0.5);
+    SensingScene2 scene(rc.world, 0.5, SensingDef{.range = seed > 3 ? 4.0 : 0.0});
     scene.update_robots(rc.robots);
     for (int step = 0; step < 25; ++step) {
       const int movers = 1 + static_cast<int>(rng.below(3));
