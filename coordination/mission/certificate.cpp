@@ -12,6 +12,7 @@
 
 #include "geometry/assert.hpp"
 #include "geometry/motion.hpp"
+#include "geometry/point_grid.hpp"
 #include "geometry/predicates.hpp"
 #include "geometry/sensing.hpp"
 
@@ -77,64 +78,6 @@ bool is_active(const TeamFlags& team, int i) {
 
 // Dynamic hash grid over robot centres; only proposes candidates, never decides. Cells are
 // chosen >= 1.5x the query distance, so float round-off in the cell index cannot lose a point.
-template <int D>
-class CellGrid {
- public:
-  using Key = std::array<std::int64_t, D>;
-  explicit CellGrid(double cell) : inv_(1.0 / cell) {
-    RIPSNAV_ASSERT(cell > 0 && std::isfinite(inv_), "grid cell must be positive");
-  }
-  Key key(const Vec<D>& p) const {
-    constexpr double kLim = 1152921504606846976.0;  // 2^60; clamping only merges far cells
-    Key k;
-    for (int i = 0; i < D; ++i) {
-      k[i] = static_cast<std::int64_t>(std::clamp(std::floor(p[i] * inv_), -kLim, kLim));
-    }
-    return k;
-  }
-  void insert(int id, const Vec<D>& p) { cells_[key(p)].push_back(id); }
-  void erase(int id, const Vec<D>& p) {
-    auto it = cells_.find(key(p));
-    RIPSNAV_ASSERT(it != cells_.end(), "erasing a robot from the cell it was inserted in");
-    auto& v = it->second;
-    const auto pos = std::find(v.begin(), v.end(), id);
-    RIPSNAV_ASSERT(pos != v.end(), "erasing a robot that is in the grid");
-    v.erase(pos);
-  }
-  // Calls f(id) for every id in the 3^D cells around cell c.
-  template <class F>
-  void for_each_near(const Key& c, F&& f) const {
-    Key k;
-    visit<0>(c, k, f);
-  }
-
- private:
-  template <int A, class F>
-  void visit(const Key& c, Key& k, F& f) const {
-    if constexpr (A == D) {
-      const auto it = cells_.find(k);
-      if (it != cells_.end())
-        for (const int id : it->second) f(id);
-    } else {
-      for (std::int64_t o = -1; o <= 1; ++o) {
-        k[A] = c[A] + o;
-        visit<A + 1>(c, k, f);
-      }
-    }
-  }
-  struct Hash {
-    std::size_t operator()(const Key& k) const {
-      std::uint64_t h = 0x9E3779B97F4A7C15ull;
-      for (const std::int64_t v : k) {
-        h ^= static_cast<std::uint64_t>(v) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-      }
-      return static_cast<std::size_t>(h);
-    }
-  };
-  double inv_;
-  std::unordered_map<Key, std::vector<int>, Hash> cells_;
-};
-
 struct UnionFind {
   explicit UnionFind(int n) : parent(static_cast<std::size_t>(n)) {
     for (int i = 0; i < n; ++i) parent[static_cast<std::size_t>(i)] = i;
@@ -155,21 +98,23 @@ struct UnionFind {
   std::vector<int> parent;
 };
 
-// Communication edges (i < j, both active, within R exactly), sorted lexicographically.
+// Communication edges (i < j, both active, within R exactly), sorted lexicographically. `grid`
+// is the caller's, reused between calls (its cell R/2: a box of side 2R covers about 6R^2 of cells).
 template <int D>
-std::vector<Edge> comm_edges(std::span<const Vec<D>> pos, double R, const TeamFlags& team) {
+std::vector<Edge> comm_edges(std::span<const Vec<D>> pos, double R, const TeamFlags& team,
+                             PointGrid<D>& grid) {
   const int n = static_cast<int>(pos.size());
-  CellGrid<D> grid(1.5 * R);
-  for (int i = 0; i < n; ++i)
-    if (is_active(team, i)) grid.insert(i, pos[static_cast<std::size_t>(i)]);
+  grid.build(pos, R / 2);
   std::vector<std::vector<int>> nbr(static_cast<std::size_t>(n));
+  const Vec<D> m = Vec<D>::Constant(R);
 #pragma omp parallel for schedule(dynamic, 64) if (n > kParallelMin)
   for (int i = 0; i < n; ++i) {
     if (!is_active(team, i)) continue;
     const Vec<D>& p = pos[static_cast<std::size_t>(i)];
     auto& out = nbr[static_cast<std::size_t>(i)];
-    grid.for_each_near(grid.key(p), [&](int j) {
-      if (j > i && within<D>(p, pos[static_cast<std::size_t>(j)], R)) out.push_back(j);
+    grid.for_each_in_box(p - m, p + m, [&](int j) {
+      if (j > i && is_active(team, j) && within<D>(p, pos[static_cast<std::size_t>(j)], R))
+        out.push_back(j);
     });
     std::sort(out.begin(), out.end());
   }
@@ -251,6 +196,9 @@ struct Certifier<D>::Impl {
 
   std::vector<std::uint8_t> moving;  // per robot: it has a move this step
   std::vector<int> cand, order;
+  std::vector<std::uint32_t> near;
+  // Its own indexes (never the planner's), kept between steps: few bodies change cell.
+  PointGrid<D> after_grid, before_grid, comm_grid;
 };
 
 template <int D>
@@ -288,13 +236,14 @@ std::optional<CertificateResult> Certifier<D>::Impl::check_static(int step,
                         " is closer than r = " + num(r) + " to an obstacle");
   }
   if (r > 0) {
-    CellGrid<D> grid(3.0 * r);
-    for (int i = 0; i < n; ++i) grid.insert(i, at(i));
+    PointGrid<D>& grid = after_grid;
+    grid.build(pos, 2 * r);
     std::vector<int> partner(static_cast<std::size_t>(n), INT_MAX);
+    const Vec<D> m = Vec<D>::Constant(2 * r);
 #pragma omp parallel for schedule(dynamic, 64) if (n > kParallelMin)
     for (int i = 0; i < n; ++i) {
       int& best = partner[static_cast<std::size_t>(i)];
-      grid.for_each_near(grid.key(at(i)), [&](int j) {
+      grid.for_each_in_box(at(i) - m, at(i) + m, [&](int j) {
         if (j > i && j < best && compare_distance<D>(at(i), at(j), 2 * r) == Sign::Negative)
           best = j;
       });
@@ -309,7 +258,7 @@ std::optional<CertificateResult> Certifier<D>::Impl::check_static(int step,
     }
   }
   const bool grouped = !team.partition.empty();
-  const std::vector<Edge> comm = comm_edges<D>(pos, def.R, team);
+  const std::vector<Edge> comm = comm_edges<D>(pos, def.R, team, comm_grid);
   if (const auto d = find_disconnection(n, comm, team)) {
     return violated(ViolationKind::CommDisconnected, step, {d->a, d->b},
                     disconnection_detail(*d, "communication", grouped));
@@ -407,34 +356,16 @@ template <int D>
 std::optional<CertificateResult> Certifier<D>::Impl::check_standing(int step,
                                                                     std::span<const Vec<D>> before,
                                                                     std::span<const Move<D>> moves) {
-  const int n = static_cast<int>(before.size());
   const double r = def.r;
   if (r <= 0 || moves.empty()) return std::nullopt;
-  // Candidate cells: samples every 2r along the segment; a centre closer than 2r to the
-  // segment is within 3r of some sample, well inside the 4r cell neighbourhood.
-  CellGrid<D> grid(4.0 * r);
-  for (int i = 0; i < n; ++i)
-    if (!moving[static_cast<std::size_t>(i)]) grid.insert(i, before[static_cast<std::size_t>(i)]);
+  // A centre closer than 2r to the segment lies in the capsule's cover boxes.
+  before_grid.build(before, 2 * r);
   for (std::size_t k = 0; k < moves.size(); ++k) {
     const Move<D>& m = moves[k];
+    before_grid.candidates(m.from, m.to, 2 * r, near);
     cand.clear();
-    const double samples = std::ceil((m.to - m.from).norm() / (2 * r));
-    if (!(samples * std::pow(3.0, D) < n)) {
-      for (int j = 0; j < n; ++j)
-        if (!moving[static_cast<std::size_t>(j)]) cand.push_back(j);
-    } else {
-      const int ns = static_cast<int>(samples);
-      typename CellGrid<D>::Key last{};
-      for (int q = 0; q <= ns; ++q) {
-        const double t = ns == 0 ? 0.0 : static_cast<double>(q) / ns;
-        const auto key = grid.key(m.from + t * (m.to - m.from));
-        if (q > 0 && key == last) continue;
-        last = key;
-        grid.for_each_near(key, [&](int j) { cand.push_back(j); });
-      }
-      std::sort(cand.begin(), cand.end());
-      cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
-    }
+    for (const std::uint32_t j : near)
+      if (!moving[j]) cand.push_back(static_cast<int>(j));
     for (const int j : cand) {
       const Vec<D>& q = before[static_cast<std::size_t>(j)];
       if (compare_point_segment_distance<D>(q, m.from, m.to, 2 * r) == Sign::Negative) {
@@ -555,7 +486,8 @@ std::vector<int> communication_components(std::span<const Vec<D>> pos, double R,
   const int n = static_cast<int>(pos.size());
   const TeamFlags team{active, {}};
   UnionFind uf(n);
-  for (const auto& [i, j] : comm_edges<D>(pos, R, team)) uf.unite(i, j);
+  PointGrid<D> grid;
+  for (const auto& [i, j] : comm_edges<D>(pos, R, team, grid)) uf.unite(i, j);
   std::vector<int> label(static_cast<std::size_t>(n), -1);
   std::unordered_map<int, int> root_label;
   for (int i = 0; i < n; ++i) {
