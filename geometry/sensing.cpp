@@ -122,6 +122,7 @@ struct SensingScene<D>::Impl {
   const WorldOf<D>* world = nullptr;
   double r = 0, m = 0;
   double body_cell = 0;  // SensingDef::range's cell, or 0: PointGrid's bounding-box cell
+  bool rebuild_every = false;
   // Largest |coordinate| of the world (and r): float round-off is ~ulp(2 scale) for anything a
   // segment between points within the scale box can touch.
   double scale = 1;
@@ -151,6 +152,7 @@ struct SensingScene<D>::Impl {
     RIPSNAV_ASSERT(def.margin_rel >= 1e-6 && def.margin_rel <= 1e-2, "margin_rel out of range");
     RIPSNAV_ASSERT(std::isfinite(def.range) && def.range >= 0, "range must be finite and >= 0");
     body_cell = def.range > 0 ? std::max(4 * radius, def.range / 4) : 0;
+    rebuild_every = def.rebuild_every_update;
     scale = std::max(world_scale(w), radius);
     m = def.margin_rel * scale;
     RTCDevice dev = embree_device();
@@ -428,7 +430,7 @@ struct SensingScene<D>::Impl {
     centres.assign(positions.begin(), positions.end());
     if (body_cell > 0) bodies.build(centres, body_cell);
     else bodies.build(centres);
-    const bool few = incremental && changed.size() * 4 < n;
+    const bool few = !rebuild_every && incremental && changed.size() * 4 < n;
     if (few) robots_stale = true;
     else ensure_robot_scene(true);
     refresh.assign(n, few ? 0 : 1);

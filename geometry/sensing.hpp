@@ -42,6 +42,11 @@ struct SensingDef {
   // the team's bounding box: a dense cluster at one end of a long stream fills a few cells with
   // hundreds of bodies, and every sight line near it visits them all).
   double range = 0;
+  // After an update that moved few robots, bodies are decided by the exact grid test instead of
+  // rebuilding the robots' Embree scene: cheaper for a caller that then asks about the few
+  // segments near the movers (the planner). A caller that asks about every edge after every
+  // update (the certificate) sets this, and the scene is always rebuilt. Same answers.
+  bool rebuild_every_update = false;
 };
 
 // Edges as pairs of robot ids; sensing_edges / motion_clear_edges keep the input order and the

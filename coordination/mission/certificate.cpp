@@ -179,7 +179,7 @@ int first_index(int n, F&& bad) {
 
 template <int D>
 struct Certifier<D>::Impl {
-  Impl(const WorldOf<D>& w, const CertDef& d) : world(w), def(d), scene(w, d.r, SensingDef{.range = d.R}) {}
+  Impl(const WorldOf<D>& w, const CertDef& d) : world(w), def(d), scene(w, d.r, SensingDef{.range = d.R, .rebuild_every_update = true}) {}
   const WorldOf<D>& world;
   CertDef def;
   SensingScene<D> scene;
