@@ -67,6 +67,8 @@ void Agent<D>::Impl::begin(std::uint64_t e, int roster_min) {
     cands.built[k] = false;
   }
   cur = Current{};
+  batch = Batch{};
+  query.list.clear();
   for (Bfs& b : bfs) b = Bfs{};
   for (Tree& t : tail.tree) t = Tree{};
   for (auto& pp : tail.pending_parent) pp.clear();
@@ -80,6 +82,8 @@ void Agent<D>::Impl::begin(std::uint64_t e, int roster_min) {
   rnd.up_sent = false;
   rnd.own_ready = false;
   ctl.ki = ctl.searched = ctl.examined = 0;
+  ctl.k = 1;
+  ctl.next = 0;
   ctl.has_last = false;
   path.child = -1;
   discover_start();

@@ -106,6 +106,7 @@ void Agent<D>::Impl::count_done() {
   ctl.ki = 0;  // the bridge pass: every kind again, its own candidate cap
   ctl.has_last = false;
   ctl.searched = 0;
+  ctl.k = 1;
   next_query();
 }
 

@@ -1,9 +1,9 @@
 // Candidates and fences (stage 1's end, stage 3's CHECK). The robot decides which fences it owns
 // (ridges whose lowest vertex is itself) and their virtual nodes, from its own position and the
 // neighbour positions of the HELLOs; it drops the candidates it alone can rule out (its own
-// sensing of the node, the bodies it knows, its sensing edges). In a CHECK it witnesses for its
-// own body, its own sensing edges and, as a vertex, its sight to the node (CHECK's DOWN carries
-// the candidate and its vertices; the witness bits go up with UP).
+// sensing of the node, the bodies it knows, its sensing edges). In a CHECK it witnesses, for each
+// candidate of the batch, for its own body, its own sensing edges and, as a vertex, its sight to
+// the node (CHECK's DOWN carries the candidates and their vertices; the bits go up with UP).
 #include <algorithm>
 
 #include "coordination/decentralized/agent_impl.hpp"
@@ -31,6 +31,7 @@ void Agent<D>::Impl::build_owned(int k) {
     cands.memo_fences = cands.owned[0];
     cands.memo_owned_fences = cands.owned_fences;
     cands.memo_sens = view.sens;
+    cands.memo_nbr_edges = view.nbr_edges;
     cands.memo_h_gen = cands.h_gen;
     cands.memo_valid = true;
   }
@@ -41,7 +42,7 @@ void Agent<D>::Impl::build_owned(int k) {
 template <int D>
 bool Agent<D>::Impl::fences_memo_valid() const {
   return cands.memo_valid && memo.same_neighbourhood && cands.memo_h_gen == cands.h_gen &&
-         cands.memo_sens == view.sens;
+         cands.memo_sens == view.sens && cands.memo_nbr_edges == view.nbr_edges;
 }
 
 // Some known body other than skip_a, skip_b within c of segment [a,b] (strict: < c).
@@ -61,7 +62,8 @@ bool Agent<D>::Impl::known_body_near(const Vec<D>& a, const Vec<D>& b, double c,
 }
 
 // What the owner can rule out alone, so that such a candidate never costs a round: the body
-// does not fit, a body it hears is within 2r, one of its own sensing edges passes within r, or
+// does not fit, a body it hears is within 2r, one of its own sensing edges or one between two
+// of its neighbours (their FLAGS) passes within r, or
 // (a one-vertex simplex: the owner is the only possible viewer) it cannot see the node. Each is
 // one of the CHECK round's rejections, decided on a subset of the same facts, so the round
 // would reject it too; the centralized planner skips infeasible candidates without counting.
@@ -78,6 +80,9 @@ bool Agent<D>::Impl::surely_infeasible(const Vec<D>& p, bool sole_viewer) const 
         compare_point_segment_distance<D>(p, pos, q, r) != Sign::Positive)
       return true;
   }
+  for (const auto& [a, b] : view.nbr_edge_pos)
+    if (!surely_far_from_segment<D>(p, a, b, r) && compare_point_segment_distance<D>(p, a, b, r) != Sign::Positive)
+      return true;
   if (sole_viewer && (!sensor.swept_clear(pos, p) || known_body_near(pos, p, r, false, id, -1)))
     return true;
   return false;
@@ -150,11 +155,11 @@ Vec<D> Agent<D>::Impl::vertex_pos(int v) const {
 // What this robot witnesses about the candidate: its own body, its own sensing edges, its own
 // sight to the node when it is a vertex, and whether it anchors the node.
 template <int D>
-int Agent<D>::Impl::witness() const {
+int Agent<D>::Impl::witness(const Current& c) const {
   const double r = def.robot.radius, R = def.planner.R;
-  const Vec<D>& p = cur.p;
+  const Vec<D>& p = c.p;
   int bits = 0;
-  const int slot = my_slot();
+  const int slot = slot_in(c);
   if (slot == 0 && !sensor.body_fits(p)) bits |= kObstacle;
   if (compare_distance<D>(pos, p, 2 * r) == Sign::Negative) bits |= kOverlap;
   for (const int w : view.sens) {
@@ -166,10 +171,10 @@ int Agent<D>::Impl::witness() const {
   }
   if (slot >= 0 && sensor.swept_clear(pos, p) && !known_body_near(pos, p, r, false, id, -1))
     bits |= 1 << (kViewerShift + slot);
-  for (int s = 0; s < cur.nv; ++s) {
-    const int v = cur.key.simplex[static_cast<std::size_t>(s)];
+  for (int s = 0; s < c.nv; ++s) {
+    const int v = c.key.simplex[static_cast<std::size_t>(s)];
     if (v == id) continue;
-    if (compare_point_segment_distance<D>(pos, cur.verts[static_cast<std::size_t>(s)], p, 2 * r) == Sign::Negative)
+    if (compare_point_segment_distance<D>(pos, c.verts[static_cast<std::size_t>(s)], p, 2 * r) == Sign::Negative)
       bits |= 1 << (kHeadShift + s);
     if (within<D>(p, pos, R - r) && sensor.sight_clear(p, pos) && !known_body_near(p, pos, r, false, id, v))
       bits |= 1 << (kAnchorShift + s);
@@ -185,7 +190,7 @@ int Agent<D>::Impl::witness() const {
   template bool Agent<D>::Impl::surely_infeasible(const Vec<D>&, bool) const;                         \
   template void Agent<D>::Impl::build_fences();                                                       \
   template Vec<D> Agent<D>::Impl::vertex_pos(int) const;                                              \
-  template int Agent<D>::Impl::witness() const;
+  template int Agent<D>::Impl::witness(const Current&) const;
 RIPSNAV_AGENT_CANDIDATES(2)
 RIPSNAV_AGENT_CANDIDATES(3)
 #undef RIPSNAV_AGENT_CANDIDATES

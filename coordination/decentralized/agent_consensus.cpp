@@ -16,8 +16,8 @@ using namespace agent_detail;
 template <int D>
 void Agent<D>::Impl::cons_start() {
   cons.now = Cons{};
-  cons.now.has = query.best.has_value();
-  if (query.best) cons.now.key = query.best->key;
+  cons.now.has = !query.list.empty();
+  if (cons.now.has) cons.now.key = query.list.front().key;
   rnd.ups_pending = 0;  // no convergecast: the root learns the end from the acknowledgments
   if (id != root) rnd.up_sent = true;
   if (id == root) {
@@ -104,7 +104,7 @@ void Agent<D>::Impl::cons_done() {
   Message m = down_msg(kQuery);
   m.ids[0] = ctl.ki;
   m.ids[1] = 1;
-  m.ids[2] = 1;
+  m.ids[2] = 1 | (1 << 1);  // exact, a batch of one
   put_key(m, cons.now.key);
   root_round(kQuery, {m});
 }

@@ -1,8 +1,10 @@
 // The root's controller (the lowest id of the roster). It decides the step from the rounds'
-// results (the UPs of its DFS children, agent_rounds.cpp): which candidate to check next (QUERY),
-// whether it passed (CHECK's witness bits), when the hop-depth flood has ended (WAVE), which
+// results (the UPs of its DFS children, agent_rounds.cpp): which candidates to check next (QUERY:
+// a batch of the next k), which of them passed (CHECK's witness bits, taken in order), when the hop-depth flood has ended (WAVE), which
 // graph's tree to search and whether a tail was found (TREE, CAP), and finally the tail or a
 // fixed point (DECIDE, reported to the Actuator).
+#include <algorithm>
+
 #include "coordination/decentralized/agent_impl.hpp"
 
 namespace ripsnav {
@@ -28,6 +30,10 @@ void Agent<D>::Impl::next_query() {
   Message m = down_msg(kQuery);
   m.ids[0] = ctl.ki;
   m.ids[1] = ctl.has_last ? 1 : 0;
+  // The flooding consensus agrees on one key at a time, and a bridge CHECK reports one
+  // candidate's viewer labels: batches of one.
+  const bool single = def.consensus == Consensus::Flood || bridge.active;
+  m.ids[2] = (single ? 1 : ctl.k) << 1;
   put_key(m, ctl.last);
   root_round(def.consensus == Consensus::Flood ? kFlood : kQuery, {m});
 }
@@ -37,13 +43,37 @@ void Agent<D>::Impl::next_kind() {
   ++ctl.ki;
   ctl.has_last = false;
   ctl.searched = 0;
+  ctl.k = 1;
   next_query();
 }
 
+// The current candidate failed (CHECK, progress or tail): the batch's next one.
 template <int D>
 void Agent<D>::Impl::reject_current() {
+  scan_batch();
+}
+
+// Takes the batch's candidates in the total order, as the centralized planner takes its
+// stream: the cap first (a candidate after max_candidates tail searches is never examined),
+// then CHECK's verdict, then the tail search. A batch used up asks for the next, twice as large
+// (the first of a kind is 1: a fence step whose first candidate wins costs what it did).
+template <int D>
+void Agent<D>::Impl::scan_batch() {
+  while (ctl.next < batch.c.size()) {
+    if (ctl.searched >= def.planner.max_candidates) {
+      next_kind();
+      return;
+    }
+    const int i = static_cast<int>(ctl.next++);
+    ++ctl.examined;
+    if (check_passes(i)) {
+      bfs_round(kMotion, i);
+      return;
+    }
+  }
   ctl.has_last = true;
-  ctl.last = cur.key;
+  ctl.last = batch.c.back().key;
+  ctl.k = std::min(2 * ctl.k, kMaxBatch);
   next_query();
 }
 
@@ -56,17 +86,17 @@ void Agent<D>::Impl::round_done() {
     case kCount: count_done(); return;
     case kFlood: cons_done(); return;
     case kQuery: {
-      if (!query.best) {
+      if (query.list.empty()) {
         next_kind();
         return;
       }
-      ++ctl.examined;
-      std::vector<Message> parts = cand_messages(cand_stage(), kDown, kCheck, true, query.best->key,
-                                                 query.best->p, query.nv, query.verts);
-      root_round(kCheck, parts);
+      root_round(kCheck, list_messages(cand_stage(), kDown, kCheck, query.list));
       return;
     }
-    case kCheck: check_done(); return;
+    case kCheck:
+      ctl.next = 0;
+      scan_batch();
+      return;
     case kBfs:
     case kWave:
       add_own_wave();
@@ -101,28 +131,24 @@ void Agent<D>::Impl::round_done() {
   }
 }
 
-// CHECK's verdict: rejected when some robot witnessed an obstacle, an overlap or a cut sensing
-// edge, or no vertex sees the node; otherwise the viewers start the hop-depth flood.
+// CHECK's verdict on the batch's i-th candidate: rejected when some robot witnessed an obstacle,
+// an overlap or a cut sensing edge, or no vertex sees the node; otherwise the viewers start the
+// hop-depth flood (true).
 template <int D>
-void Agent<D>::Impl::check_done() {
-  const int vmask = (check.bits >> kViewerShift) & 7;
-  if ((check.bits & (kObstacle | kOverlap | kCuts)) != 0 || vmask == 0) {
-    reject_current();
-    return;
-  }
+bool Agent<D>::Impl::check_passes(int i) {
+  const int bits = batch.bits[static_cast<std::size_t>(i)];
+  const int vmask = (bits >> kViewerShift) & 7;
+  if ((bits & (kObstacle | kOverlap | kCuts)) != 0 || vmask == 0) return false;
   check.viewers = vmask;
-  check.head_block = (check.bits >> kHeadShift) & 7;
-  check.anchors = (check.bits >> kAnchorShift) & 7;
+  check.head_block = (bits >> kHeadShift) & 7;
+  check.anchors = (bits >> kAnchorShift) & 7;
   if (bridge.active) {
     // Only candidates whose viewers lie in two or more motion components, and only those
-    // count against the cap.
-    if (!viewers_span_components()) {
-      reject_current();
-      return;
-    }
+    // count against the cap (a bridge batch has one candidate: its labels).
+    if (!viewers_span_components()) return false;
     ++ctl.searched;
   }
-  bfs_round(kMotion);
+  return true;
 }
 
 // One flood gave both graphs' depths (push-clear edges are motion-clear).
@@ -144,11 +170,11 @@ void Agent<D>::Impl::flood_done() {
 }
 
 template <int D>
-void Agent<D>::Impl::bfs_round(int g) {
+void Agent<D>::Impl::bfs_round(int g, int idx) {
   Message m = down_msg(kBfs);
   m.ids[0] = g;
   m.ids[1] = check.viewers;
-  m.ids[2] = check.head_block | (check.anchors << 4);
+  m.ids[2] = check.head_block | (check.anchors << 4) | (idx << 8);
   root_round(kBfs, {m});
 }
 
@@ -200,10 +226,11 @@ void Agent<D>::Impl::decide_fixed() {
   template void Agent<D>::Impl::next_query();            \
   template void Agent<D>::Impl::next_kind();             \
   template void Agent<D>::Impl::reject_current();        \
+  template void Agent<D>::Impl::scan_batch();            \
+  template bool Agent<D>::Impl::check_passes(int);       \
   template void Agent<D>::Impl::round_done();            \
-  template void Agent<D>::Impl::check_done();            \
   template void Agent<D>::Impl::flood_done();            \
-  template void Agent<D>::Impl::bfs_round(int);          \
+  template void Agent<D>::Impl::bfs_round(int, int);     \
   template void Agent<D>::Impl::tree_round(int);         \
   template void Agent<D>::Impl::tree_result(bool);       \
   template void Agent<D>::Impl::decide_tail(int, int);   \

@@ -159,8 +159,10 @@ void Agent<D>::Impl::on_flags(const Message& m) {
     return;
   }
   const bool was_complete = w->chunks_total >= 0 && std::popcount(w->chunks_got) >= w->chunks_total;
+  const std::uint64_t bit = std::uint64_t{1} << (m.ids[1] & 63);
+  const bool new_chunk = (w->chunks_got & bit) == 0;
   w->chunks_total = m.ids[2];
-  w->chunks_got |= std::uint64_t{1} << (m.ids[1] & 63);
+  w->chunks_got |= bit;
   if (!was_complete && std::popcount(w->chunks_got) >= w->chunks_total) ++view.nbrs_complete;
   // The listed ids ascend (the sender's neighbours in id order): bisect for mine.
   const auto listed = [&m](int k) {
@@ -168,6 +170,9 @@ void Agent<D>::Impl::on_flags(const Message& m) {
     const double hi = std::floor(v * (1.0 / kIdShift));
     return static_cast<int>(k % 2 == 0 ? hi : v - hi * kIdShift);
   };
+  const auto bits_of = [&m](int k) { return static_cast<std::uint8_t>((m.ids[k / 8 == 0 ? 0 : 4] >> (3 * (k % 8))) & 7); };
+  if (new_chunk)
+    for (int k = 0; k < m.ids[3]; ++k) w->listed.emplace_back(listed(k), bits_of(k));
   int lo = 0, hi = m.ids[3];
   while (lo < hi) {
     const int mid = (lo + hi) / 2;
@@ -176,7 +181,7 @@ void Agent<D>::Impl::on_flags(const Message& m) {
   }
   if (lo < m.ids[3] && listed(lo) == id) {
     w->lists_me = true;
-    w->theirs = static_cast<std::uint8_t>((m.ids[lo / 8 == 0 ? 0 : 4] >> (3 * (lo % 8))) & 7);
+    w->theirs = bits_of(lo);
   }
   check_flags_ready();
 }
@@ -207,12 +212,34 @@ void Agent<D>::Impl::check_flags_ready() {
   dfs.agg[0] = 1;
   dfs.sens_disc.assign(view.sens.size(), -1);
   dfs.sens_child.assign(view.sens.size(), 0);
+  build_nbr_edges();
   build_owned(0);
   dfs.agg[3] = cands.owned_fences;
   std::vector<Message> later;
   later.swap(view.deferred);
   if (id == root) dfs_start();
   for (const Message& m : later) receive(m);
+}
+
+// The sensing edges between two of my neighbours: each one's FLAGS gave its half of the edge.
+// An edge passing near a candidate's node makes its lower end witness a cut in CHECK, so the
+// owner drops that candidate (surely_infeasible) without a round.
+template <int D>
+void Agent<D>::Impl::build_nbr_edges() {
+  view.nbr_edges.clear();
+  view.nbr_edge_pos.clear();
+  const auto by_id = [](const std::pair<int, std::uint8_t>& a, const std::pair<int, std::uint8_t>& b) { return a.first < b.first; };
+  for (Nbr& w : view.nbrs) std::sort(w.listed.begin(), w.listed.end(), by_id);
+  for (const Nbr& a : view.nbrs)
+    for (const auto& [b, ha] : a.listed) {
+      if (b <= a.id || b == id || (ha & kLos) == 0) continue;
+      const Nbr* nb = nbr(b);
+      if (nb == nullptr) continue;
+      const auto it = std::lower_bound(nb->listed.begin(), nb->listed.end(), std::pair<int, std::uint8_t>{a.id, 0}, by_id);
+      if (it == nb->listed.end() || it->first != a.id || (it->second & kLos) == 0) continue;
+      view.nbr_edges.emplace_back(a.id, b);
+      view.nbr_edge_pos.emplace_back(a.p, nb->p);
+    }
 }
 
 template <int D>
@@ -230,6 +257,7 @@ void Agent<D>::Impl::poison() {
   template std::vector<int> Agent<D>::Impl::ids_of_nbrs() const;                               \
   template void Agent<D>::Impl::on_flags(const Message&);                                      \
   template void Agent<D>::Impl::check_flags_ready();                                           \
+  template void Agent<D>::Impl::build_nbr_edges();                                             \
   template void Agent<D>::Impl::poison();
 RIPSNAV_AGENT_DISCOVER(2)
 RIPSNAV_AGENT_DISCOVER(3)

@@ -15,6 +15,7 @@ using namespace agent_detail;
 template <int D>
 void Agent<D>::Impl::start_bfs(const Message& m) {
   const int g = m.ids[0];
+  select(m.ids[2] >> 8);
   tail.graph = g;
   check.viewers = m.ids[1];
   check.head_block = m.ids[2] & 7;
@@ -95,8 +96,14 @@ bool Agent<D>::Impl::offer_depth(Bfs& b, std::size_t k, int offer) {
 
 template <int D>
 void Agent<D>::Impl::on_depth(const Message& m) {
-  if (m.ids[4] != cur.serial) return;
   const int g = m.ids[3];
+  const int s = m.ids[4];
+  if (s != cur.serial) {
+    // A neighbour started this batch's next tail search before my BFS round did: select it
+    // now. Anything else is an earlier candidate's.
+    if (g == kLabels || s < cur.serial || s / kSerialStride != batch.round || s % kSerialStride == 0) return;
+    select(s % kSerialStride - 1);
+  }
   const int k = index_of(flood_nbrs(g), m.sender);
   if (k < 0) return;  // not an edge of this graph
   if (g == kLabels) {

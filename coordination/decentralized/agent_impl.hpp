@@ -63,6 +63,7 @@ struct Agent<D>::Impl {
     std::uint64_t chunks_got = 0;  // bit per FLAGS chunk received
     int chunks_total = -1;
     bool lists_me = false;
+    std::vector<std::pair<int, std::uint8_t>> listed;  // its halves of its edges (its FLAGS), by id
   };
   struct View {
     std::vector<Nbr> nbrs;  // sorted by id
@@ -71,6 +72,9 @@ struct Agent<D>::Impl {
     std::size_t nbrs_complete = 0;  // neighbours whose FLAGS chunks all arrived
     std::vector<int> comm_ids, sens, graph_nbrs[2];  // ids ascending; graph 0 motion, 1 push
     std::vector<Message> deferred;                   // tree-stage messages before flags_ready
+    // Sensing edges between two of my neighbours (both halves from their FLAGS), lower id first.
+    std::vector<std::pair<int, int>> nbr_edges;
+    std::vector<std::pair<Vec<D>, Vec<D>>> nbr_edge_pos;
   };
   View view;
 
@@ -112,12 +116,21 @@ struct Agent<D>::Impl {
   std::vector<int> ids_of_nbrs() const;
   void on_flags(const Message& m);
   void check_flags_ready();
+  void build_nbr_edges();
   void poison();
 
   // ---------------------------------------------------------------- candidates (agent_candidates.cpp)
   struct Cand {
     CandidateKey key;
     Vec<D> p;
+  };
+  // A candidate as QUERY and CHECK carry it: key, node and the simplex's vertices.
+  struct Current {
+    CandidateKey key;
+    Vec<D> p = Vec<D>::Zero();
+    int nv = 0;
+    std::array<Vec<D>, 3> verts{};
+    int serial = -1;  // tags the tail stage's messages (serial_of: its CHECK's round, its index)
   };
   struct Candidates {
     // Candidates owned (lowest vertex of the simplex), per kind index, sorted; built lazily.
@@ -128,6 +141,7 @@ struct Agent<D>::Impl {
     std::vector<Cand> memo_fences;
     int memo_owned_fences = 0;
     std::vector<int> memo_sens;
+    std::vector<std::pair<int, int>> memo_nbr_edges;
     std::uint64_t h_gen = 0, memo_h_gen = 0;
     bool memo_valid = false;
   };
@@ -140,7 +154,7 @@ struct Agent<D>::Impl {
   bool surely_infeasible(const Vec<D>& p, bool sole_viewer) const;
   void build_fences();
   Vec<D> vertex_pos(int v) const;
-  int witness() const;
+  int witness(const Current& c) const;
   // Degenerate kinds (agent_degenerate.cpp).
   void build_degenerate(int k);
 
@@ -176,38 +190,35 @@ struct Agent<D>::Impl {
     bool own_ready = false, up_sent = false;
   };
   Rounds rnd;
-  struct Query {  // the QUERY accumulator: the subtree's least candidate
-    std::optional<Cand> best;
-    std::array<Vec<D>, 3> verts{};
-    int nv = 0;
+  // The candidate of the current tail rounds, as every robot selected it from the batch.
+  Current cur;
+  struct Query {  // the QUERY accumulator: the subtree's k least candidates, ascending
+    std::vector<Current> list;
+    int k = 1;
   };
   Query query;
-  // The candidate of the current CHECK / tail rounds, as every robot received it.
-  struct Current {
-    CandidateKey key;
-    Vec<D> p = Vec<D>::Zero();
-    int nv = 0;
-    std::array<Vec<D>, 3> verts{};
-    int serial = -1;  // round number of its CHECK
+  // The candidates of the last CHECK (the next k in the total order), as every robot received
+  // them, and the witness bits per candidate: this robot's subtree's OR; the root's, the team's.
+  struct Batch {
+    std::vector<Current> c;
+    std::vector<int> bits;
+    int round = -1;  // its CHECK's round
   };
-  Current cur;
-  struct Check {  // the CHECK accumulator, and the root's verdict sent down with BFS
-    int bits = 0;
+  Batch batch;
+  struct Check {  // the bridge pass's viewer labels (max), and the root's verdict sent down with BFS
     int slot_labels[3] = {-1, -1, -1};
     int viewers = 0, head_block = 0, anchors = 0;
   };
   Check check;
 
   Stage cand_stage() const { return ctl.ki == 0 ? Stage::Frontier : Stage::Degenerate; }
-  static std::vector<double> cand_doubles(const CandidateKey& k, const Vec<D>& p, int nv,
-                                          const std::array<Vec<D>, 3>& verts);
+  static int serial_of(int round, int idx) { return round * agent_detail::kSerialStride + 1 + idx; }
   static int simplex_size(const CandidateKey& k);
-  static int parts_for(const CandidateKey& k, bool has);
-  static int parts_for_msg(const Message& m);
-  std::vector<Message> cand_messages(Stage st, Mt t, int rk, bool has, const CandidateKey& k,
-                                     const Vec<D>& p, int nv, const std::array<Vec<D>, 3>& verts) const;
-  static void parse_cand(std::span<const Message> parts, CandidateKey& k, Vec<D>& p, int& nv,
-                         std::array<Vec<D>, 3>& verts);
+  static void put_cand(const Current& c, std::vector<double>& out);
+  static std::size_t get_cand(std::span<const double> in, std::size_t at, Current& c);
+  std::vector<Message> list_messages(Stage st, Mt t, int rk, std::span<const Current> list) const;
+  static void parse_list(std::span<const Message> parts, std::vector<Current>& out);
+  Current owned_current(const Cand& c) const;
   Stage round_stage(int rk) const;
   void root_round(int rk, std::vector<Message> parts);
   Message down_msg(int rk) const;
@@ -215,7 +226,10 @@ struct Agent<D>::Impl {
   void start_round();
   void start_query(const Message& m);
   void start_check();
-  int my_slot() const;
+  void reset_tail_state();
+  void select(int idx);
+  int slot_in(const Current& c) const;
+  int my_slot() const { return slot_in(cur); }
   bool progress_noncut() const;
   bool tail_candidate() const;
   void on_up(const Message& m);
@@ -226,6 +240,8 @@ struct Agent<D>::Impl {
   struct Controller {
     int ki = 0;  // every robot: the kind index of the current QUERY
     int searched = 0, examined = 0;
+    int k = 1;             // the next QUERY's batch size (adaptive: doubles with each batch of a kind)
+    std::size_t next = 0;  // the batch's next candidate in the total order
     bool has_last = false;
     CandidateKey last;
     std::vector<int> graphs_left;
@@ -236,10 +252,11 @@ struct Agent<D>::Impl {
   void next_query();
   void next_kind();
   void reject_current();
+  void scan_batch();
+  bool check_passes(int i);
   void round_done();
-  void check_done();
   void flood_done();
-  void bfs_round(int g);
+  void bfs_round(int g, int idx);
   void tree_round(int g);
   void tree_result(bool found);
   void decide_tail(int tail_id, int g);

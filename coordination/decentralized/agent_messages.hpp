@@ -13,31 +13,40 @@
 //   BOUNCE   (to the sender)   ids[0] my discovery number (already visited).
 //   RETURN   (to DFS parent)   ids[0] the counter, ids[1] my low, values[0..3] my subtree's sums
 //                              (robots, motion edges, push edges, fences).
-//   DOWN     (to DFS children) a round: ids[4] its number, ids[3] its kind (Rk, packed with the
-//                              candidate for QUERY/CHECK), then per kind
+//   DOWN     (to DFS children, one multicast) a round: ids[4] its number, ids[3] its kind (Rk,
+//                              and for CHECK the part << 4), then per kind
 //                              QUERY/FLOOD ids[0] kind index, ids[1] has a last key, ids[2] exact
-//                                    (fetch the flood's winner), values[0..6] the key (put_key);
-//                              CHECK the candidate (key, node, vertices) in ceil(len/8) parts:
-//                                    ids[0..2] simplex, ids[3] pack(), values the part's doubles;
-//                              BFS   ids[0] graph, ids[1] viewer mask, ids[2] head block | anchors<<4;
+//                                    (fetch the flood's winner) | batch size k << 1, values[0..6]
+//                                    the key (put_key);
+//                              CHECK the batch: the next k candidates in the total order, as a
+//                                    candidate list (below);
+//                              BFS   ids[0] graph, ids[1] viewer mask, ids[2] head block |
+//                                    anchors << 4 | the candidate's index in the batch << 8;
 //                              TREE  ids[0] graph, ids[1] bridge pass;
 //                              CAP   ids[0] graph, ids[1] depth, ids[2] id, values[0] h of the best
 //                                    leaf, values[1] bridge pass;
 //                              DECIDE ids[0] 1 = a tail (ids[1] tail, ids[2] graph), 0 = fixed point;
 //                              WAVE, LABEL, COUNT nothing.
 //   UP       (to DFS parent)   a round's subtree result: ids[4] round, ids[3] kind, then
-//                              QUERY the subtree's least candidate (parts as CHECK's DOWN);
-//                              CHECK ids[0] witness bits (OR), ids[1..3] slot labels (max);
+//                              QUERY the subtree's k least candidates (a candidate list);
+//                              CHECK per candidate of the batch its witness bits (OR), four per
+//                                    double in values (12 bits each), ids[0..2] slot labels (max;
+//                                    the bridge pass, one candidate per batch);
 //                              BFS/WAVE ids[0] capable, ids[1] pending sends, values[1] DEPTH
 //                                    sent, values[2] DEPTH received;
 //                              TREE  ids[0] best leaf's depth (0 none), ids[1] its id, values[0]
 //                                    its h, ids[2] leaves examined;
 //                              CAP   ids[0] leaves before the cap key; COUNT ids[0] components.
+//   Candidate list (QUERY's UP, CHECK's DOWN): the candidates' doubles in one stream, 8 per part:
+//                              ids[3] kind | part << 4, ids[0] parts, ids[1] candidates; per
+//                              candidate (put_cand) kind + 4 (side + 1) + 16 nv + 64 sample, the
+//                              simplex ids two per double, the key, the node, the vertices.
 //   DEPTH    (to graph nbrs)   ids[0] my motion depth (or label), ids[1] my push depth, ids[3]
-//                              graph (motion or labels), ids[4] the CHECK's round.
-//   DSACK    (to one)          label flood acknowledgment: ids[0] capable, ids[3] graph, ids[4] round.
-//   PARENT   (one level up)    ids[0] my parent, ids[1] my depth, ids[3] graph, ids[4] round.
-//   PATHOK   (to children)     ids[0] the path is clear down to me, ids[3] graph, ids[4] round.
+//                              graph (motion or labels), ids[4] the candidate's serial (its
+//                              CHECK's round and its index in the batch).
+//   DSACK    (to one)          label flood acknowledgment: ids[0] capable, ids[3] graph, ids[4] serial.
+//   PARENT   (one level up)    ids[0] my parent, ids[1] my depth, ids[3] graph, ids[4] serial.
+//   PATHOK   (to children)     ids[0] the path is clear down to me, ids[3] graph, ids[4] serial.
 //   PREPARE, COMMIT, READY     ids[0] graph.
 //   CONS     (to sensing)      ids[0] has a key, ids[3] FLOOD, ids[4] round, values[0..6] the key.
 //   CONSACK  (to one)          ids[4] round.
@@ -84,19 +93,14 @@ constexpr double kIdShift = 67108864.0;  // 2^26: two robot ids per FLAGS double
 constexpr int kObstacle = 1, kOverlap = 2, kCuts = 4;
 constexpr int kViewerShift = 3, kHeadShift = 6, kAnchorShift = 9;
 
-// Packs round kind, part, candidate kind/side/sample and "has" into ids[3].
-inline std::int32_t pack(int rk, int part, const CandidateKey& k, bool has) {
-  return rk | (part << 4) | (int(k.kind) << 6) | ((int(k.side) + 1) << 8) | (int(has) << 10) |
-         (k.sample << 11);
-}
+// A CHECK carries at most kMaxBatch candidates (four witness sets per double of its UP).
+constexpr int kMaxBatch = 32;
+constexpr int kWitnessBits = 12;
+// A tail-stage serial is round * kSerialStride + 1 + the candidate's index (the CHECK itself: + 0).
+constexpr int kSerialStride = kMaxBatch + 1;
+
 inline int rk_of(std::int32_t v) { return v & 15; }
-inline int part_of(std::int32_t v) { return (v >> 4) & 3; }
-inline bool has_of(std::int32_t v) { return ((v >> 10) & 1) != 0; }
-inline void unpack_key(std::int32_t v, CandidateKey& k) {
-  k.kind = static_cast<std::int8_t>((v >> 6) & 3);
-  k.side = static_cast<std::int8_t>(((v >> 8) & 3) - 1);
-  k.sample = v >> 11;
-}
+inline int part_of(std::int32_t v) { return v >> 4; }
 
 // A whole candidate key in values[0..6] (QUERY's last key, CONS).
 inline void put_key(Message& m, const CandidateKey& k) {

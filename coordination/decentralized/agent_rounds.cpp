@@ -1,28 +1,101 @@
 // Stage 3, rounds on the aggregation tree (the DFS tree of stage 2). A round's DOWN travels from
 // the root to the leaves and its UP (the subtree's result) back. The robot decides its own part
 // of each round from the DOWN and its own state, and combines its children's UPs: QUERY, its
-// least untried owned candidate of the current kind (above the last key the root sent); CHECK,
-// its witness bits for the candidate the DOWN carries. The other kinds' own parts live with their
+// k least untried owned candidates of the current kind (above the last key the root sent);
+// CHECK, its witness bits for each candidate of the batch the DOWN carries (the next k in the
+// total order; the root then takes them in order). The other kinds' own parts live with their
 // stages (hop depths, hop trees, bridge, path); the root decides from the results
 // (agent_controller.cpp).
 #include <algorithm>
+#include <cmath>
+#include <iterator>
 
 #include "coordination/decentralized/agent_impl.hpp"
+#include "geometry/assert.hpp"
 
 namespace ripsnav {
 
 using namespace agent_detail;
 
-// Candidate payload: doubles (key, p, vertices) over ceil(len / 8) parts; ints = simplex.
+// One candidate into the list's stream of doubles (every integer exact below 2^53).
 template <int D>
-std::vector<double> Agent<D>::Impl::cand_doubles(const CandidateKey& k, const Vec<D>& p, int nv,
-                                                 const std::array<Vec<D>, 3>& verts) {
+void Agent<D>::Impl::put_cand(const Current& c, std::vector<double>& out) {
+  const CandidateKey& k = c.key;
+  RIPSNAV_ASSERT(k.sample >= 0 && k.kind >= 0 && k.kind < 4, "candidate key fits the list");
+  out.push_back(k.kind + 4.0 * (k.side + 1) + 16.0 * c.nv + 64.0 * k.sample);
+  for (int s = 0; s < c.nv; s += 2) {
+    const int a = k.simplex[static_cast<std::size_t>(s)];
+    const int b = s + 1 < c.nv ? k.simplex[static_cast<std::size_t>(s + 1)] : 0;
+    RIPSNAV_ASSERT(a >= 0 && a < kIdShift && b >= 0 && b < kIdShift, "robot ids below 2^26");
+    out.push_back(a * kIdShift + b);
+  }
+  out.push_back(k.key);
+  for (int d = 0; d < D; ++d) out.push_back(c.p[d]);
+  for (int q = 0; q < c.nv; ++q)
+    for (int d = 0; d < D; ++d) out.push_back(c.verts[static_cast<std::size_t>(q)][d]);
+}
+
+// The candidate at in[at]; returns the index past it.
+template <int D>
+std::size_t Agent<D>::Impl::get_cand(std::span<const double> in, std::size_t at, Current& c) {
+  c = Current{};
+  const auto meta = static_cast<std::int64_t>(in[at++]);
+  c.key.kind = static_cast<std::int8_t>(meta & 3);
+  c.key.side = static_cast<std::int8_t>(((meta >> 2) & 3) - 1);
+  c.nv = static_cast<int>((meta >> 4) & 3);
+  c.key.sample = static_cast<int>(meta >> 6);
+  for (int s = 0; s < c.nv; s += 2) {
+    const double v = in[at++];
+    const double hi = std::floor(v * (1.0 / kIdShift));
+    c.key.simplex[static_cast<std::size_t>(s)] = static_cast<int>(hi);
+    if (s + 1 < c.nv) c.key.simplex[static_cast<std::size_t>(s + 1)] = static_cast<int>(v - hi * kIdShift);
+  }
+  c.key.key = in[at++];
+  for (int d = 0; d < D; ++d) c.p[d] = in[at++];
+  for (int q = 0; q < c.nv; ++q)
+    for (int d = 0; d < D; ++d) c.verts[static_cast<std::size_t>(q)][d] = in[at++];
+  return at;
+}
+
+// A candidate list in ceil(len / 8) parts (one part when empty).
+template <int D>
+std::vector<Message> Agent<D>::Impl::list_messages(Stage st, Mt t, int rk, std::span<const Current> list) const {
   std::vector<double> v;
-  v.push_back(k.key);
-  for (int d = 0; d < D; ++d) v.push_back(p[d]);
-  for (int q = 0; q < nv; ++q)
-    for (int d = 0; d < D; ++d) v.push_back(verts[static_cast<std::size_t>(q)][d]);
-  return v;
+  for (const Current& c : list) put_cand(c, v);
+  const int parts = std::max<int>(1, static_cast<int>((v.size() + 7) / 8));
+  std::vector<Message> out;
+  for (int q = 0; q < parts; ++q) {
+    Message m = msg(st, t);
+    m.ids[4] = rnd.round;
+    m.ids[3] = rk | (q << 4);
+    m.ids[0] = parts;
+    m.ids[1] = static_cast<int>(list.size());
+    for (std::size_t i = 0; i < 8 && q * 8 + i < v.size(); ++i) m.values[i] = v[q * 8 + i];
+    out.push_back(m);
+  }
+  return out;
+}
+
+// The list of parts sorted by part.
+template <int D>
+void Agent<D>::Impl::parse_list(std::span<const Message> parts, std::vector<Current>& out) {
+  out.clear();
+  std::vector<double> v;
+  v.reserve(parts.size() * 8);
+  for (const Message& m : parts) v.insert(v.end(), m.values.begin(), m.values.end());
+  std::size_t at = 0;
+  out.resize(static_cast<std::size_t>(parts[0].ids[1]));
+  for (Current& c : out) at = get_cand(v, at, c);
+}
+
+template <int D>
+auto Agent<D>::Impl::owned_current(const Cand& c) const -> Current {
+  Current x;
+  x.key = c.key;
+  x.p = c.p;
+  x.nv = simplex_size(c.key);
+  for (int v = 0; v < x.nv; ++v) x.verts[static_cast<std::size_t>(v)] = vertex_pos(c.key.simplex[static_cast<std::size_t>(v)]);
+  return x;
 }
 
 template <int D>
@@ -30,54 +103,6 @@ int Agent<D>::Impl::simplex_size(const CandidateKey& k) {
   int c = 0;
   for (const int s : k.simplex) c += s >= 0;
   return c;
-}
-
-template <int D>
-int Agent<D>::Impl::parts_for(const CandidateKey& k, bool has) {
-  if (!has) return 1;
-  const int len = 1 + D + D * simplex_size(k);
-  return (len + 7) / 8;
-}
-
-template <int D>
-int Agent<D>::Impl::parts_for_msg(const Message& m) {
-  CandidateKey k;
-  for (int s = 0; s < 3; ++s) k.simplex[static_cast<std::size_t>(s)] = m.ids[static_cast<std::size_t>(s)];
-  return parts_for(k, has_of(m.ids[3]));
-}
-
-template <int D>
-std::vector<Message> Agent<D>::Impl::cand_messages(Stage st, Mt t, int rk, bool has, const CandidateKey& k,
-                                                   const Vec<D>& p, int nv,
-                                                   const std::array<Vec<D>, 3>& verts) const {
-  std::vector<Message> out;
-  const std::vector<double> v = has ? cand_doubles(k, p, nv, verts) : std::vector<double>{};
-  const int parts = parts_for(k, has);
-  for (int q = 0; q < parts; ++q) {
-    Message m = msg(st, t);
-    m.ids[4] = rnd.round;
-    m.ids[3] = pack(rk, q, k, has);
-    for (int s = 0; s < 3; ++s) m.ids[static_cast<std::size_t>(s)] = k.simplex[static_cast<std::size_t>(s)];
-    for (std::size_t i = 0; i < 8 && q * 8 + i < v.size(); ++i) m.values[i] = v[q * 8 + i];
-    out.push_back(m);
-  }
-  return out;
-}
-
-template <int D>
-void Agent<D>::Impl::parse_cand(std::span<const Message> parts, CandidateKey& k, Vec<D>& p, int& nv,
-                                std::array<Vec<D>, 3>& verts) {
-  const Message& m0 = parts[0];
-  for (int s = 0; s < 3; ++s) k.simplex[static_cast<std::size_t>(s)] = m0.ids[static_cast<std::size_t>(s)];
-  unpack_key(m0.ids[3], k);
-  std::vector<double> v(parts.size() * 8);
-  for (const Message& m : parts)
-    for (std::size_t i = 0; i < 8; ++i) v[static_cast<std::size_t>(part_of(m.ids[3])) * 8 + i] = m.values[i];
-  k.key = v[0];
-  for (int d = 0; d < D; ++d) p[d] = v[static_cast<std::size_t>(1 + d)];
-  nv = simplex_size(k);
-  for (int q = 0; q < nv; ++q)
-    for (int d = 0; d < D; ++d) verts[static_cast<std::size_t>(q)][d] = v[static_cast<std::size_t>(1 + D + q * D + d)];
 }
 
 template <int D>
@@ -115,14 +140,15 @@ void Agent<D>::Impl::on_down(const Message& m) {
     rnd.round = r;
     rnd.kind = rk_of(m.ids[3]);
     rnd.down_parts.clear();
-    rnd.down_expected = rnd.kind == kCheck ? parts_for_msg(m) : 1;
+    rnd.down_expected = rnd.kind == kCheck ? m.ids[0] : 1;
     rnd.started = false;
   }
   if (rnd.started) return;
   for (const Message& q : rnd.down_parts)
     if (part_of(q.ids[3]) == part_of(m.ids[3])) return;
   rnd.down_parts.push_back(m);
-  for (const int c : dfs.children) net.send(c, m);
+  // One multicast to the children (robots in range that are not children ignore it).
+  if (!dfs.children.empty()) net.broadcast_to(m, dfs.children);
   if (static_cast<int>(rnd.down_parts.size()) < rnd.down_expected) return;
   std::sort(rnd.down_parts.begin(), rnd.down_parts.end(),
             [](const Message& a, const Message& b) { return part_of(a.ids[3]) < part_of(b.ids[3]); });
@@ -162,25 +188,21 @@ void Agent<D>::Impl::start_round() {
   maybe_up();
 }
 
+// My k least untried owned candidates of the kind (above the last key), or the flood's winner.
 template <int D>
 void Agent<D>::Impl::start_query(const Message& m) {
-  query.best.reset();
+  query.list.clear();
   const int k = m.ids[0];
   ctl.ki = k;
   build_owned(k);
   const bool hl = m.ids[1] != 0;
   const CandidateKey lk = get_key(m);
-  const bool exact = m.ids[2] != 0;  // fetch the flood's winner from its owner
-  for (const Cand& c : cands.owned[k])
-    if (exact ? c.key == lk : (!hl || lk < c.key)) {
-      query.best = c;
-      break;
-    }
-  query.nv = 0;
-  if (query.best) {
-    query.nv = simplex_size(query.best->key);
-    for (int v = 0; v < query.nv; ++v)
-      query.verts[static_cast<std::size_t>(v)] = vertex_pos(query.best->key.simplex[static_cast<std::size_t>(v)]);
+  const bool exact = (m.ids[2] & 1) != 0;  // fetch the flood's winner from its owner
+  query.k = std::clamp(m.ids[2] >> 1, 1, kMaxBatch);
+  for (const Cand& c : cands.owned[k]) {
+    if (static_cast<int>(query.list.size()) >= query.k) break;
+    if (exact ? c.key == lk : (!hl || lk < c.key)) query.list.push_back(owned_current(c));
+    if (exact && !query.list.empty()) break;
   }
   if (rk_of(m.ids[3]) == kFlood) {
     cons_start();
@@ -189,26 +211,49 @@ void Agent<D>::Impl::start_query(const Message& m) {
   rnd.own_ready = true;
 }
 
+// The batch: every robot witnesses for each candidate. The tail stage's state is reset here and
+// again when the root selects a candidate of the batch for the tail search (select).
 template <int D>
 void Agent<D>::Impl::start_check() {
+  parse_list(rnd.down_parts, batch.c);
+  batch.round = rnd.round;
+  reset_tail_state();
   cur = Current{};
-  parse_cand(rnd.down_parts, cur.key, cur.p, cur.nv, cur.verts);
-  cur.serial = rnd.round;
+  cur.serial = serial_of(rnd.round, -1);
+  for (int& l : check.slot_labels) l = -1;
+  batch.bits.assign(batch.c.size(), 0);
+  for (std::size_t i = 0; i < batch.c.size(); ++i) batch.bits[i] = witness(batch.c[i]);
+  if (bridge.active && batch.c.size() == 1 && slot_in(batch.c[0]) >= 0)
+    check.slot_labels[slot_in(batch.c[0])] = bridge.mlabel;
+  rnd.own_ready = true;
+}
+
+template <int D>
+void Agent<D>::Impl::reset_tail_state() {
   for (Bfs& b : bfs) b = Bfs{};
   for (Tree& t : tail.tree) t = Tree{};
   for (auto& pp : tail.pending_parent) pp.clear();
   for (int g = 0; g < 2; ++g) bfs[g].nd.assign(view.graph_nbrs[g].size(), kInf);
   wave.flood_sent = wave.flood_recv = 0;
-  for (int& l : check.slot_labels) l = -1;
-  check.bits = witness();
-  if (bridge.active && my_slot() >= 0) check.slot_labels[my_slot()] = bridge.mlabel;
-  rnd.own_ready = true;
+}
+
+// The tail search's candidate: the batch's idx-th (from the BFS round, or from a neighbour's
+// DEPTH that arrived first). Idempotent.
+template <int D>
+void Agent<D>::Impl::select(int idx) {
+  const int serial = serial_of(batch.round, idx);
+  if (cur.serial == serial) return;
+  RIPSNAV_ASSERT(idx >= 0 && idx < static_cast<int>(batch.c.size()) && serial > cur.serial,
+                 "the tail search's candidate is a later one of the batch");
+  reset_tail_state();
+  cur = batch.c[static_cast<std::size_t>(idx)];
+  cur.serial = serial;
 }
 
 template <int D>
-int Agent<D>::Impl::my_slot() const {
-  for (int s = 0; s < cur.nv; ++s)
-    if (cur.key.simplex[static_cast<std::size_t>(s)] == id) return s;
+int Agent<D>::Impl::slot_in(const Current& c) const {
+  for (int s = 0; s < c.nv; ++s)
+    if (c.key.simplex[static_cast<std::size_t>(s)] == id) return s;
   return -1;
 }
 
@@ -233,7 +278,7 @@ void Agent<D>::Impl::on_up(const Message& m) {
   for (const Message& q : parts)
     if (part_of(q.ids[3]) == part_of(m.ids[3])) return;
   parts.push_back(m);
-  const int need = rnd.kind == kQuery ? parts_for_msg(m) : 1;
+  const int need = rnd.kind == kQuery ? m.ids[0] : 1;
   if (static_cast<int>(parts.size()) < need) return;
   std::sort(parts.begin(), parts.end(), [](const Message& a, const Message& b) { return part_of(a.ids[3]) < part_of(b.ids[3]); });
   combine(parts);
@@ -245,22 +290,21 @@ template <int D>
 void Agent<D>::Impl::combine(std::span<const Message> parts) {
   const Message& m = parts[0];
   switch (rnd.kind) {
-    case kQuery:
-      if (has_of(m.ids[3])) {
-        Cand c;
-        int nv = 0;
-        std::array<Vec<D>, 3> verts{};
-        parse_cand(parts, c.key, c.p, nv, verts);
-        if (!query.best || c.key < query.best->key) {
-          query.best = c;
-          query.nv = nv;
-          query.verts = verts;
-        }
-      }
+    case kQuery: {
+      // Merge the child's k least into mine (both ascending), keep the k least.
+      std::vector<Current> theirs, merged;
+      parse_list(parts, theirs);
+      std::merge(query.list.begin(), query.list.end(), theirs.begin(), theirs.end(), std::back_inserter(merged),
+                 [](const Current& a, const Current& b) { return a.key < b.key; });
+      if (static_cast<int>(merged.size()) > query.k) merged.resize(static_cast<std::size_t>(query.k));
+      query.list.swap(merged);
       break;
+    }
     case kCheck:
-      check.bits |= m.ids[0];
-      for (int q = 0; q < 3; ++q) check.slot_labels[q] = std::max(check.slot_labels[q], m.ids[static_cast<std::size_t>(1 + q)]);
+      for (std::size_t i = 0; i < batch.bits.size(); ++i)
+        batch.bits[i] |= static_cast<int>(static_cast<std::int64_t>(m.values[i / 4]) >> (kWitnessBits * (i % 4)) &
+                                          ((1 << kWitnessBits) - 1));
+      for (int q = 0; q < 3; ++q) check.slot_labels[q] = std::max(check.slot_labels[q], m.ids[static_cast<std::size_t>(q)]);
       break;
     case kCount: bridge.count += m.ids[0]; break;
     case kBfs:
@@ -292,18 +336,20 @@ void Agent<D>::Impl::maybe_up() {
   }
   std::vector<Message> out;
   if (rnd.kind == kQuery) {
-    const CandidateKey k = query.best ? query.best->key : CandidateKey{};
-    out = cand_messages(round_stage(kQuery), kUp, kQuery, query.best.has_value(), k,
-                        query.best ? query.best->p : Vec<D>::Zero(), query.nv, query.verts);
+    out = list_messages(round_stage(kQuery), kUp, kQuery, query.list);
   } else {
     Message m = msg(round_stage(rnd.kind), kUp);
     m.ids[4] = rnd.round;
     m.ids[3] = rnd.kind;
     switch (rnd.kind) {
-      case kCheck:
-        m.ids[0] = check.bits;
-        for (int q = 0; q < 3; ++q) m.ids[static_cast<std::size_t>(1 + q)] = check.slot_labels[q];
+      case kCheck: {
+        std::int64_t w[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+        for (std::size_t i = 0; i < batch.bits.size(); ++i)
+          w[i / 4] |= static_cast<std::int64_t>(batch.bits[i]) << (kWitnessBits * (i % 4));
+        for (std::size_t j = 0; j < 8; ++j) m.values[j] = static_cast<double>(w[j]);  // below 2^48: exact
+        for (int q = 0; q < 3; ++q) m.ids[static_cast<std::size_t>(q)] = check.slot_labels[q];
         break;
+      }
       case kCount: m.ids[0] = bridge.count; break;
       case kBfs:
       case kWave:
@@ -330,16 +376,13 @@ void Agent<D>::Impl::maybe_up() {
 }
 
 #define RIPSNAV_AGENT_ROUNDS(D)                                                                     \
-  template std::vector<double> Agent<D>::Impl::cand_doubles(const CandidateKey&, const Vec<D>&, int, \
-                                                            const std::array<Vec<D>, 3>&);          \
   template int Agent<D>::Impl::simplex_size(const CandidateKey&);                                   \
-  template int Agent<D>::Impl::parts_for(const CandidateKey&, bool);                                \
-  template int Agent<D>::Impl::parts_for_msg(const Message&);                                       \
-  template std::vector<Message> Agent<D>::Impl::cand_messages(                                      \
-      Stage, Mt, int, bool, const CandidateKey&, const Vec<D>&, int, const std::array<Vec<D>, 3>&)  \
+  template void Agent<D>::Impl::put_cand(const Current&, std::vector<double>&);                     \
+  template std::size_t Agent<D>::Impl::get_cand(std::span<const double>, std::size_t, Current&);    \
+  template std::vector<Message> Agent<D>::Impl::list_messages(Stage, Mt, int, std::span<const Current>) \
       const;                                                                                        \
-  template void Agent<D>::Impl::parse_cand(std::span<const Message>, CandidateKey&, Vec<D>&, int&,  \
-                                           std::array<Vec<D>, 3>&);                                 \
+  template void Agent<D>::Impl::parse_list(std::span<const Message>, std::vector<Current>&);        \
+  template auto Agent<D>::Impl::owned_current(const Cand&) const -> Current;                        \
   template Stage Agent<D>::Impl::round_stage(int) const;                                            \
   template void Agent<D>::Impl::root_round(int, std::vector<Message>);                              \
   template Message Agent<D>::Impl::down_msg(int) const;                                             \
@@ -347,7 +390,9 @@ void Agent<D>::Impl::maybe_up() {
   template void Agent<D>::Impl::start_round();                                                      \
   template void Agent<D>::Impl::start_query(const Message&);                                        \
   template void Agent<D>::Impl::start_check();                                                      \
-  template int Agent<D>::Impl::my_slot() const;                                                     \
+  template void Agent<D>::Impl::reset_tail_state();                                                 \
+  template void Agent<D>::Impl::select(int);                                                        \
+  template int Agent<D>::Impl::slot_in(const Current&) const;                                       \
   template bool Agent<D>::Impl::progress_noncut() const;                                            \
   template bool Agent<D>::Impl::tail_candidate() const;                                             \
   template void Agent<D>::Impl::on_up(const Message&);                                              \
