@@ -61,6 +61,7 @@ void Agent<D>::Impl::begin(std::uint64_t e, int roster_min) {
   dfs.trying = -1;
   dfs.is_cut = false;
   std::fill(std::begin(dfs.agg), std::end(dfs.agg), 0.0);
+  dfs.max_h = std::numeric_limits<double>::lowest();
   rnd.round = -1;
   for (int k = 0; k < 3; ++k) {
     cands.owned[k].clear();

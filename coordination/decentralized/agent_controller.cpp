@@ -66,6 +66,10 @@ void Agent<D>::Impl::scan_batch() {
     }
     const int i = static_cast<int>(ctl.next++);
     ++ctl.examined;
+    // No robot of the team progresses past this node (the DFS's largest h of a non-cut robot):
+    // the flood would find no capable robot. Not in the bridge pass (no progress test).
+    const double key = batch.c[static_cast<std::size_t>(i)].key.key;
+    if (!bridge.active && !(dfs.max_h > key + def.planner.eta)) continue;
     if (check_passes(i)) {
       bfs_round(kMotion, i);
       return;

@@ -51,6 +51,7 @@ void Agent<D>::Impl::dfs_advance() {
       return;
     }
     dfs.is_cut = dfs.children.size() >= 2;
+    if (!dfs.is_cut) dfs.max_h = std::max(dfs.max_h, hv);
     ctl.motion_edges = static_cast<std::uint64_t>(dfs.agg[1]);
     ctl.push_edges = static_cast<std::uint64_t>(dfs.agg[2]);
     rnd.up_parts.assign(dfs.children.size(), {});
@@ -62,6 +63,8 @@ void Agent<D>::Impl::dfs_advance() {
   m.ids[0] = dfs.counter;
   m.ids[1] = dfs.low;
   for (int k = 0; k < 4; ++k) m.values[static_cast<std::size_t>(k)] = dfs.agg[k];
+  if (!dfs.is_cut) dfs.max_h = std::max(dfs.max_h, hv);
+  m.values[4] = dfs.max_h;
   net.send(dfs.parent, m);
   rnd.up_parts.assign(dfs.children.size(), {});
 }
@@ -115,6 +118,7 @@ void Agent<D>::Impl::on_return(const Message& m) {
   dfs.low = std::min(dfs.low, lc);
   if (id != root && lc >= dfs.disc) dfs.is_cut = true;
   for (int q = 0; q < 4; ++q) dfs.agg[q] += m.values[static_cast<std::size_t>(q)];
+  dfs.max_h = std::max(dfs.max_h, m.values[4]);
   dfs.trying = -1;
   dfs_advance();
 }

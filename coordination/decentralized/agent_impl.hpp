@@ -168,6 +168,7 @@ struct Agent<D>::Impl {
     int trying = -1, trying_disc = -1;
     bool is_cut = false;
     double agg[4] = {0, 0, 0, 0};  // subtree: robots, motion edges, push edges, fences
+    double max_h = std::numeric_limits<double>::lowest();  // subtree: the largest h of a non-cut robot
   };
   Dfs dfs;
 
@@ -215,9 +216,9 @@ struct Agent<D>::Impl {
   static int serial_of(int round, int idx) { return round * agent_detail::kSerialStride + 1 + idx; }
   static int simplex_size(const CandidateKey& k);
   static void put_cand(const Current& c, std::vector<double>& out);
-  static std::size_t get_cand(std::span<const double> in, std::size_t at, Current& c);
+  std::size_t get_cand(std::span<const double> in, std::size_t at, Current& c) const;
   std::vector<Message> list_messages(Stage st, Mt t, int rk, std::span<const Current> list) const;
-  static void parse_list(std::span<const Message> parts, std::vector<Current>& out);
+  void parse_list(std::span<const Message> parts, std::vector<Current>& out) const;
   Current owned_current(const Cand& c) const;
   Stage round_stage(int rk) const;
   void root_round(int rk, std::vector<Message> parts);

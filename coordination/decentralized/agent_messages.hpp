@@ -12,7 +12,8 @@
 //   TOKEN    (to one)          ids[0] the receiver's discovery number, ids[1] mine.
 //   BOUNCE   (to the sender)   ids[0] my discovery number (already visited).
 //   RETURN   (to DFS parent)   ids[0] the counter, ids[1] my low, values[0..3] my subtree's sums
-//                              (robots, motion edges, push edges, fences).
+//                              (robots, motion edges, push edges, fences), values[4] its largest
+//                              h of a robot that is not a cut vertex.
 //   DOWN     (to DFS children, one multicast) a round: ids[4] its number, ids[3] its kind (Rk,
 //                              and for CHECK the part << 4), then per kind
 //                              QUERY/FLOOD ids[0] kind index, ids[1] has a last key, ids[2] exact
@@ -39,8 +40,10 @@
 //                              CAP   ids[0] leaves before the cap key; COUNT ids[0] components.
 //   Candidate list (QUERY's UP, CHECK's DOWN): the candidates' doubles in one stream, 8 per part:
 //                              ids[3] kind | part << 4, ids[0] parts, ids[1] candidates; per
-//                              candidate (put_cand) kind + 4 (side + 1) + 16 nv + 64 sample, the
-//                              simplex ids two per double, the key, the node, the vertices.
+//                              candidate (put_cand) kind + 4 (side + 1) + 16 nv + 64 sample +
+//                              2^22 simplex[0], the other simplex ids two per double, the key, the
+//                              node (degenerate only: a fence's follows from its vertices), the
+//                              vertices.
 //   DEPTH    (to graph nbrs)   ids[0] my motion depth (or label), ids[1] my push depth, ids[3]
 //                              graph (motion or labels), ids[4] the candidate's serial (its
 //                              CHECK's round and its index in the batch).
@@ -89,6 +92,7 @@ constexpr std::uint8_t kLos = 1, kClear = 2, kPushOk = 4;
 constexpr int kInf = INT_MAX;
 constexpr int kFlagsPerChunk = 16;
 constexpr double kIdShift = 67108864.0;  // 2^26: two robot ids per FLAGS double
+constexpr double kMetaShift = 4194304.0;  // 2^22: a candidate's kind/side/nv/sample below it, an id above
 // CHECK witness bits.
 constexpr int kObstacle = 1, kOverlap = 2, kCuts = 4;
 constexpr int kViewerShift = 3, kHeadShift = 6, kAnchorShift = 9;

@@ -12,48 +12,66 @@
 
 #include "coordination/decentralized/agent_impl.hpp"
 #include "geometry/assert.hpp"
+#include "geometry/virtual_node.hpp"
 
 namespace ripsnav {
 
 using namespace agent_detail;
 
-// One candidate into the list's stream of doubles (every integer exact below 2^53).
+// One candidate into the list's stream of doubles (every integer exact below 2^53): the key's
+// integers and the simplex's first id in one double, the other ids two per double, the key, the
+// node (not for a fence: every robot gets it from the vertices, as its owner did) and the
+// vertices. A 2D fence or degenerate candidate fits one message.
 template <int D>
 void Agent<D>::Impl::put_cand(const Current& c, std::vector<double>& out) {
   const CandidateKey& k = c.key;
-  RIPSNAV_ASSERT(k.sample >= 0 && k.kind >= 0 && k.kind < 4, "candidate key fits the list");
-  out.push_back(k.kind + 4.0 * (k.side + 1) + 16.0 * c.nv + 64.0 * k.sample);
-  for (int s = 0; s < c.nv; s += 2) {
-    const int a = k.simplex[static_cast<std::size_t>(s)];
-    const int b = s + 1 < c.nv ? k.simplex[static_cast<std::size_t>(s + 1)] : 0;
-    RIPSNAV_ASSERT(a >= 0 && a < kIdShift && b >= 0 && b < kIdShift, "robot ids below 2^26");
-    out.push_back(a * kIdShift + b);
-  }
+  RIPSNAV_ASSERT(k.sample >= 0 && k.sample < (1 << 16) && k.kind >= 0 && k.kind < 4 && c.nv >= 1,
+                 "candidate key fits the list");
+  const auto id_at = [&k](int s) {
+    const int v = k.simplex[static_cast<std::size_t>(s)];
+    RIPSNAV_ASSERT(v >= 0 && v < kIdShift, "robot ids below 2^26");
+    return static_cast<double>(v);
+  };
+  out.push_back(k.kind + 4.0 * (k.side + 1) + 16.0 * c.nv + 64.0 * k.sample + kMetaShift * id_at(0));
+  for (int s = 1; s < c.nv; s += 2) out.push_back(id_at(s) * kIdShift + (s + 1 < c.nv ? id_at(s + 1) : 0.0));
   out.push_back(k.key);
-  for (int d = 0; d < D; ++d) out.push_back(c.p[d]);
+  if (k.kind != 0)
+    for (int d = 0; d < D; ++d) out.push_back(c.p[d]);
   for (int q = 0; q < c.nv; ++q)
     for (int d = 0; d < D; ++d) out.push_back(c.verts[static_cast<std::size_t>(q)][d]);
 }
 
 // The candidate at in[at]; returns the index past it.
 template <int D>
-std::size_t Agent<D>::Impl::get_cand(std::span<const double> in, std::size_t at, Current& c) {
+std::size_t Agent<D>::Impl::get_cand(std::span<const double> in, std::size_t at, Current& c) const {
   c = Current{};
-  const auto meta = static_cast<std::int64_t>(in[at++]);
+  const double d0 = in[at++];
+  const double id0 = std::floor(d0 * (1.0 / kMetaShift));
+  const auto meta = static_cast<std::int64_t>(d0 - id0 * kMetaShift);
   c.key.kind = static_cast<std::int8_t>(meta & 3);
   c.key.side = static_cast<std::int8_t>(((meta >> 2) & 3) - 1);
   c.nv = static_cast<int>((meta >> 4) & 3);
   c.key.sample = static_cast<int>(meta >> 6);
-  for (int s = 0; s < c.nv; s += 2) {
+  c.key.simplex[0] = static_cast<int>(id0);
+  for (int s = 1; s < c.nv; s += 2) {
     const double v = in[at++];
     const double hi = std::floor(v * (1.0 / kIdShift));
     c.key.simplex[static_cast<std::size_t>(s)] = static_cast<int>(hi);
     if (s + 1 < c.nv) c.key.simplex[static_cast<std::size_t>(s + 1)] = static_cast<int>(v - hi * kIdShift);
   }
   c.key.key = in[at++];
-  for (int d = 0; d < D; ++d) c.p[d] = in[at++];
+  if (c.key.kind != 0)
+    for (int d = 0; d < D; ++d) c.p[d] = in[at++];
   for (int q = 0; q < c.nv; ++q)
     for (int d = 0; d < D; ++d) c.verts[static_cast<std::size_t>(q)][d] = in[at++];
+  if (c.key.kind == 0) {  // the fence's virtual node, as build_fences computed it
+    std::array<Vec<D>, D> fence;
+    for (int q = 0; q < D; ++q) fence[static_cast<std::size_t>(q)] = c.verts[static_cast<std::size_t>(q)];
+    const VirtualNode<D> vn = virtual_node<D>(std::span<const Vec<D>>(fence), static_cast<Side>(c.key.side),
+                                              def.planner.R, def.planner.delta);
+    RIPSNAV_ASSERT(vn.ok(), "a fence candidate's node exists");
+    c.p = vn.p;
+  }
   return at;
 }
 
@@ -78,7 +96,7 @@ std::vector<Message> Agent<D>::Impl::list_messages(Stage st, Mt t, int rk, std::
 
 // The list of parts sorted by part.
 template <int D>
-void Agent<D>::Impl::parse_list(std::span<const Message> parts, std::vector<Current>& out) {
+void Agent<D>::Impl::parse_list(std::span<const Message> parts, std::vector<Current>& out) const {
   out.clear();
   std::vector<double> v;
   v.reserve(parts.size() * 8);
@@ -378,10 +396,10 @@ void Agent<D>::Impl::maybe_up() {
 #define RIPSNAV_AGENT_ROUNDS(D)                                                                     \
   template int Agent<D>::Impl::simplex_size(const CandidateKey&);                                   \
   template void Agent<D>::Impl::put_cand(const Current&, std::vector<double>&);                     \
-  template std::size_t Agent<D>::Impl::get_cand(std::span<const double>, std::size_t, Current&);    \
+  template std::size_t Agent<D>::Impl::get_cand(std::span<const double>, std::size_t, Current&) const; \
   template std::vector<Message> Agent<D>::Impl::list_messages(Stage, Mt, int, std::span<const Current>) \
       const;                                                                                        \
-  template void Agent<D>::Impl::parse_list(std::span<const Message>, std::vector<Current>&);        \
+  template void Agent<D>::Impl::parse_list(std::span<const Message>, std::vector<Current>&) const;  \
   template auto Agent<D>::Impl::owned_current(const Cand&) const -> Current;                        \
   template Stage Agent<D>::Impl::round_stage(int) const;                                            \
   template void Agent<D>::Impl::root_round(int, std::vector<Message>);                              \
