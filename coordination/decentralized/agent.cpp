@@ -85,6 +85,7 @@ void Agent<D>::Impl::begin(std::uint64_t e, int roster_min) {
   ctl.ki = ctl.searched = ctl.examined = 0;
   ctl.k = 1;
   ctl.next = 0;
+  ctl.stats = BatchStats{};
   ctl.has_last = false;
   path.child = -1;
   discover_start();
@@ -186,6 +187,11 @@ std::span<const int> Agent<D>::motion_neighbours() const {
 template <int D>
 int Agent<D>::owned_fences() const {
   return impl_->cands.owned_fences;
+}
+
+template <int D>
+BatchStats Agent<D>::batch_stats() const {
+  return impl_->ctl.stats;
 }
 
 // Also instantiates the Impl members defined above (the stage files instantiate their own).

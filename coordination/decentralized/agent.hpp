@@ -92,6 +92,15 @@ class Actuator {
 // every improvement; messages grow with the team's diameter). Same decisions.
 enum class Consensus : std::uint8_t { Tree, Flood };
 
+// The root's batched candidate checks in one epoch (reporting and tests; not used by decisions).
+struct BatchStats {
+  int batches = 0;            // CHECK rounds
+  int largest = 0;            // most candidates in one CHECK
+  int winner_index = -1;      // the winner's index in its batch (-1: none)
+  int winner_batch_size = 0;  // the size of the winner's batch
+  bool cap_in_batch = false;  // the candidate cap ended a kind with candidates of a batch left
+};
+
 struct AgentDef {
   PlannerDef planner;
   RobotDef robot;
@@ -139,6 +148,7 @@ class Agent {
   std::span<const int> sensing_neighbours() const;
   std::span<const int> motion_neighbours() const;
   int owned_fences() const;
+  BatchStats batch_stats() const;  // the root's; zeros at other robots
 
  private:
   struct Impl;

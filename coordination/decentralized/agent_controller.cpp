@@ -61,6 +61,7 @@ template <int D>
 void Agent<D>::Impl::scan_batch() {
   while (ctl.next < batch.c.size()) {
     if (ctl.searched >= def.planner.max_candidates) {
+      ctl.stats.cap_in_batch = true;
       next_kind();
       return;
     }
@@ -98,6 +99,8 @@ void Agent<D>::Impl::round_done() {
       return;
     }
     case kCheck:
+      ++ctl.stats.batches;
+      ctl.stats.largest = std::max(ctl.stats.largest, static_cast<int>(batch.c.size()));
       ctl.next = 0;
       scan_batch();
       return;
@@ -210,6 +213,8 @@ void Agent<D>::Impl::decide_tail(int tail_id, int g) {
   std::vector<int> vs;
   for (int s = 0; s < cur.nv; ++s)
     if (check.viewers >> s & 1) vs.push_back(cur.key.simplex[static_cast<std::size_t>(s)]);
+  ctl.stats.winner_index = cur.serial % kSerialStride - 1;
+  ctl.stats.winner_batch_size = static_cast<int>(batch.c.size());
   act.decided(epoch, tail_id, cur.key, cur.p, vs, ctl.examined, bridge.active);
   Message m = down_msg(kDecide);
   m.ids[0] = 1;

@@ -247,6 +247,7 @@ struct Agent<D>::Impl {
     CandidateKey last;
     std::vector<int> graphs_left;
     std::uint64_t push_edges = 0, motion_edges = 0;
+    BatchStats stats;
   };
   Controller ctl;
 

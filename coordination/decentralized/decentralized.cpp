@@ -269,6 +269,10 @@ std::string DecentralizedPlanner<D>::agent_debug(int robot) const {
   return impl_->agents[static_cast<std::size_t>(robot)]->debug_state();
 }
 template <int D>
+BatchStats DecentralizedPlanner<D>::batch_stats() const {
+  return impl_->agents.empty() ? BatchStats{} : impl_->agents.front()->batch_stats();
+}
+template <int D>
 const SimNetwork& DecentralizedPlanner<D>::network() const {
   return *impl_->net;
 }

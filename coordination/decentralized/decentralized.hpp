@@ -64,6 +64,7 @@ class DecentralizedPlanner final : public StepPlanner<D> {
   std::uint64_t sensor_out_of_range() const;
   const SimNetwork& network() const;
   std::string agent_debug(int robot) const;
+  BatchStats batch_stats() const;  // the last step's root (robot 0)
 
  private:
   struct Impl;

@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
 
 #include "coordination/mission/placement.hpp"
 #include "coordination/planner/planner.hpp"
@@ -391,6 +392,99 @@ TEST(Decentralized, BridgePassEqualsCentralized) {
     EXPECT_EQ(b.path, a.path);
     EXPECT_GT(b.net.by_stage[static_cast<std::size_t>(Stage::Tail)], 0u);
   }
+}
+
+// Batched candidate checks: one seeded mission stepped with both planners (same PlannerDef),
+// equal decisions at every step the runtime finishes; returns the root's batch statistics of
+// the steps that moved and counts the cancelled ones.
+struct BatchedRun {
+  std::vector<BatchStats> stats;
+  int cancelled = 0;
+};
+BatchedRun batched_mission(const char* map, int robots, std::uint64_t seed, int steps, int max_candidates,
+                           double loss, double dup) {
+  Site<2>& st = site<2>(map, 1);
+  const RobotDef robot{st.g.r, 1.0};
+  PlacementDef pd;
+  pd.count = robots;
+  pd.seed = seed;
+  std::vector<Vec<2>> pos = place_robots<2>(pd, st.g.start, st.g.R, robot, *st.env);
+  PlannerDef def;
+  def.R = st.g.R;
+  def.delta = std::max(st.g.r, 0.15 * st.g.R);
+  def.max_candidates = max_candidates;
+  Planner<2> central(def, robot, *st.env);
+  central.set_heuristic(st.h.get());
+  DecentralizedDef dd;
+  dd.net.loss = loss;
+  dd.net.dup = dup;
+  dd.net.seed = seed;
+  DecentralizedPlanner<2> dec(def, robot, *st.env, dd);
+  dec.set_heuristic(st.h.get());
+  BatchedRun out;
+  for (int s = 0; s < steps; ++s) {
+    SCOPED_TRACE(testing::Message() << map << " N " << robots << " seed " << seed << " cap "
+                                    << max_candidates << " loss " << loss << " step " << s);
+    const StepPlan<2> a = central.plan(pos);
+    const StepPlan<2> b = dec.plan(pos);
+    if (b.status == PlanStatus::Cancelled) {
+      EXPECT_TRUE(b.moves.empty());
+      ++out.cancelled;
+      continue;
+    }
+    EXPECT_EQ(a.status, b.status);
+    if (a.status != PlanStatus::Moved || b.status != PlanStatus::Moved) break;
+    EXPECT_EQ(a.key, b.key);
+    EXPECT_EQ(a.tail, b.tail);
+    EXPECT_EQ(a.path, b.path);
+    if (a.key != b.key || a.path != b.path) break;
+    out.stats.push_back(dec.batch_stats());
+    pos = apply(pos, a);
+  }
+  EXPECT_EQ(dec.sensor_out_of_range(), 0u);
+  return out;
+}
+
+// Steps whose winner is not its batch's first candidate: the earlier ones in the batch were
+// rejected by CHECK or failed the tail search, and the least feasible one won.
+TEST(Decentralized, BatchWinnerNeedNotBeItsFirstCandidate) {
+  const BatchedRun run = batched_mission("thesis-dense", 100, 1, 40, PlannerDef{}.max_candidates, 0, 0);
+  EXPECT_EQ(run.cancelled, 0);
+  int later_winner = 0, batches = 0;
+  for (const BatchStats& s : run.stats) {
+    EXPECT_GE(s.batches, 1);
+    EXPECT_LE(s.largest, 32);
+    EXPECT_GE(s.winner_index, 0);
+    EXPECT_LT(s.winner_index, s.winner_batch_size);
+    later_winner += s.winner_index > 0 && s.winner_batch_size > 1;
+    batches += s.batches;
+  }
+  EXPECT_GT(later_winner, 0);
+  EXPECT_GT(batches, static_cast<int>(run.stats.size()));  // some steps needed several batches
+}
+
+// A small candidate cap ends a kind in the middle of a batch: the candidates after the cap are
+// never examined, whatever CHECK said of them, as in the centralized planner's try_kind.
+TEST(Decentralized, CandidateCapCutsABatch) {
+  // Two seeded missions where it happens (caps 1 and 2).
+  for (const auto& [robots, seed, cap] : {std::tuple{40, 1, 1}, std::tuple{100, 2, 2}}) {
+    const BatchedRun run = batched_mission("thesis-dense", robots, static_cast<std::uint64_t>(seed), 60, cap, 0, 0);
+    EXPECT_EQ(run.cancelled, 0);
+    EXPECT_EQ(run.stats.size(), 60u);
+    int cut = 0;
+    for (const BatchStats& s : run.stats) cut += s.cap_in_batch;
+    EXPECT_GT(cut, 0);
+  }
+}
+
+// Loss and duplication during batched rounds (multi-part CHECK DOWNs and QUERY UPs): no step
+// is cancelled and every decision equals the centralized one.
+TEST(Decentralized, LossDuringBatchedRounds) {
+  const BatchedRun run = batched_mission("thesis-dense", 100, 1, 40, PlannerDef{}.max_candidates, 0.1, 0.05);
+  EXPECT_EQ(run.cancelled, 0);
+  int largest = 0;
+  for (const BatchStats& s : run.stats) largest = std::max(largest, s.largest);
+  EXPECT_GE(largest, 4);  // a CHECK of several messages (a 2D candidate fills most of one)
 }
 
 }  // namespace
