@@ -83,7 +83,7 @@ void Agent<D>::Impl::begin(std::uint64_t e, int roster_min) {
   rnd.up_sent = false;
   rnd.own_ready = false;
   ctl.ki = ctl.searched = ctl.examined = 0;
-  ctl.k = 1;
+  ctl.k = 1;  // ctl.hint stays: last epoch's
   ctl.next = 0;
   ctl.stats = BatchStats{};
   ctl.has_last = false;

@@ -103,10 +103,7 @@ void Agent<D>::Impl::count_done() {
     decide_fixed();
     return;
   }
-  ctl.ki = 0;  // the bridge pass: every kind again, its own candidate cap
-  ctl.has_last = false;
-  ctl.searched = 0;
-  ctl.k = 1;
+  start_kind(0);  // the bridge pass: every kind again, its own candidate cap (batches of one)
   next_query();
 }
 

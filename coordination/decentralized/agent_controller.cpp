@@ -39,11 +39,18 @@ void Agent<D>::Impl::next_query() {
 }
 
 template <int D>
-void Agent<D>::Impl::next_kind() {
-  ++ctl.ki;
+void Agent<D>::Impl::start_kind(int ki) {
+  ctl.ki = ki;
   ctl.has_last = false;
   ctl.searched = 0;
-  ctl.k = 1;
+  ctl.kind_start = ctl.examined;
+  ctl.k = ki < 3 ? std::clamp(ctl.hint[ki], 1, kMaxBatch) : 1;
+}
+
+template <int D>
+void Agent<D>::Impl::next_kind() {
+  if (!bridge.active && ctl.ki < 3) ctl.hint[ctl.ki] = std::max(1, ctl.examined - ctl.kind_start);
+  start_kind(ctl.ki + 1);
   next_query();
 }
 
@@ -55,8 +62,9 @@ void Agent<D>::Impl::reject_current() {
 
 // Takes the batch's candidates in the total order, as the centralized planner takes its
 // stream: the cap first (a candidate after max_candidates tail searches is never examined),
-// then CHECK's verdict, then the tail search. A batch used up asks for the next, twice as large
-// (the first of a kind is 1: a fence step whose first candidate wins costs what it did).
+// then CHECK's verdict, then the tail search. A batch used up asks for the next, twice as large;
+// a kind's first batch is as many as it examined when last searched (at least 1: a fence step
+// whose first candidate wins costs what it did).
 template <int D>
 void Agent<D>::Impl::scan_batch() {
   while (ctl.next < batch.c.size()) {
@@ -213,6 +221,7 @@ void Agent<D>::Impl::decide_tail(int tail_id, int g) {
   std::vector<int> vs;
   for (int s = 0; s < cur.nv; ++s)
     if (check.viewers >> s & 1) vs.push_back(cur.key.simplex[static_cast<std::size_t>(s)]);
+  if (!bridge.active && ctl.ki < 3) ctl.hint[ctl.ki] = std::max(1, ctl.examined - ctl.kind_start);
   ctl.stats.winner_index = cur.serial % kSerialStride - 1;
   ctl.stats.winner_batch_size = static_cast<int>(batch.c.size());
   act.decided(epoch, tail_id, cur.key, cur.p, vs, ctl.examined, bridge.active);
@@ -234,6 +243,7 @@ void Agent<D>::Impl::decide_fixed() {
 #define RIPSNAV_AGENT_CONTROLLER(D)                      \
   template void Agent<D>::Impl::next_query();            \
   template void Agent<D>::Impl::next_kind();             \
+  template void Agent<D>::Impl::start_kind(int);         \
   template void Agent<D>::Impl::reject_current();        \
   template void Agent<D>::Impl::scan_batch();            \
   template bool Agent<D>::Impl::check_passes(int);       \

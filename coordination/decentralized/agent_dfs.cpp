@@ -55,7 +55,7 @@ void Agent<D>::Impl::dfs_advance() {
     ctl.motion_edges = static_cast<std::uint64_t>(dfs.agg[1]);
     ctl.push_edges = static_cast<std::uint64_t>(dfs.agg[2]);
     rnd.up_parts.assign(dfs.children.size(), {});
-    ctl.ki = 0;
+    start_kind(0);
     next_query();
     return;
   }

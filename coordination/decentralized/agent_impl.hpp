@@ -243,6 +243,10 @@ struct Agent<D>::Impl {
     int searched = 0, examined = 0;
     int k = 1;             // the next QUERY's batch size (adaptive: doubles with each batch of a kind)
     std::size_t next = 0;  // the batch's next candidate in the total order
+    // Kept across epochs: how many candidates each kind examined when it was last searched; a
+    // kind's first batch is that many (consecutive steps of a degenerate phase examine alike).
+    int hint[3] = {1, 1, 1};
+    int kind_start = 0;    // examined when the current kind began
     bool has_last = false;
     CandidateKey last;
     std::vector<int> graphs_left;
@@ -253,6 +257,7 @@ struct Agent<D>::Impl {
 
   void next_query();
   void next_kind();
+  void start_kind(int ki);
   void reject_current();
   void scan_batch();
   bool check_passes(int i);
