@@ -87,9 +87,10 @@ class Actuator {
                        std::span<const int> viewers, int candidates_examined, bool bridge) = 0;
 };
 
-// How the team agrees on the least candidate (stage 3): a convergecast on the aggregation tree
-// (two messages per robot per candidate), or the thesis's flooding (every robot re-sends on
-// every improvement; messages grow with the team's diameter). Same decisions.
+// How the team agrees on the least candidates (stage 3): a convergecast on the aggregation tree
+// (batches of k candidates, about two messages per robot per batch plus one per 8 doubles of
+// payload), or the thesis's flooding (one candidate at a time; every robot re-sends on every
+// improvement; messages grow with the team's diameter). Same decisions.
 enum class Consensus : std::uint8_t { Tree, Flood };
 
 // The root's batched candidate checks in one epoch (reporting and tests; not used by decisions).
