@@ -1,8 +1,8 @@
 // The root's controller (the lowest id of the roster). It decides the step from the rounds'
 // results (the UPs of its DFS children, agent_rounds.cpp): which candidates to check next (QUERY:
-// a batch of the next k), which of them passed (CHECK's witness bits, taken in order), when the hop-depth flood has ended (WAVE), which
-// graph's tree to search and whether a tail was found (TREE, CAP), and finally the tail or a
-// fixed point (DECIDE, reported to the Actuator).
+// a batch of the next k), which of them passed (CHECK's witness bits, taken in order), when the
+// hop-depth flood has ended (WAVE), which graph's tree to search and whether a tail was found
+// (TREE, CAP), and finally the tail or a fixed point (DECIDE, reported to the Actuator).
 #include <algorithm>
 
 #include "coordination/decentralized/agent_impl.hpp"

@@ -170,7 +170,9 @@ void Agent<D>::Impl::on_flags(const Message& m) {
     const double hi = std::floor(v * (1.0 / kIdShift));
     return static_cast<int>(k % 2 == 0 ? hi : v - hi * kIdShift);
   };
-  const auto bits_of = [&m](int k) { return static_cast<std::uint8_t>((m.ids[k / 8 == 0 ? 0 : 4] >> (3 * (k % 8))) & 7); };
+  const auto bits_of = [&m](int k) {
+    return static_cast<std::uint8_t>((m.ids[k / 8 == 0 ? 0 : 4] >> (3 * (k % 8))) & 7);
+  };
   if (new_chunk)
     for (int k = 0; k < m.ids[3]; ++k) w->listed.emplace_back(listed(k), bits_of(k));
   int lo = 0, hi = m.ids[3];
@@ -228,14 +230,15 @@ template <int D>
 void Agent<D>::Impl::build_nbr_edges() {
   view.nbr_edges.clear();
   view.nbr_edge_pos.clear();
-  const auto by_id = [](const std::pair<int, std::uint8_t>& a, const std::pair<int, std::uint8_t>& b) { return a.first < b.first; };
+  using Entry = std::pair<int, std::uint8_t>;
+  const auto by_id = [](const Entry& a, const Entry& b) { return a.first < b.first; };
   for (Nbr& w : view.nbrs) std::sort(w.listed.begin(), w.listed.end(), by_id);
   for (const Nbr& a : view.nbrs)
     for (const auto& [b, ha] : a.listed) {
       if (b <= a.id || b == id || (ha & kLos) == 0) continue;
       const Nbr* nb = nbr(b);
       if (nb == nullptr) continue;
-      const auto it = std::lower_bound(nb->listed.begin(), nb->listed.end(), std::pair<int, std::uint8_t>{a.id, 0}, by_id);
+      const auto it = std::lower_bound(nb->listed.begin(), nb->listed.end(), Entry{a.id, 0}, by_id);
       if (it == nb->listed.end() || it->first != a.id || (it->second & kLos) == 0) continue;
       view.nbr_edges.emplace_back(a.id, b);
       view.nbr_edge_pos.emplace_back(a.p, nb->p);

@@ -112,7 +112,8 @@ auto Agent<D>::Impl::owned_current(const Cand& c) const -> Current {
   x.key = c.key;
   x.p = c.p;
   x.nv = simplex_size(c.key);
-  for (int v = 0; v < x.nv; ++v) x.verts[static_cast<std::size_t>(v)] = vertex_pos(c.key.simplex[static_cast<std::size_t>(v)]);
+  for (int v = 0; v < x.nv; ++v)
+    x.verts[static_cast<std::size_t>(v)] = vertex_pos(c.key.simplex[static_cast<std::size_t>(v)]);
   return x;
 }
 
