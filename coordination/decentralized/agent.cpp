@@ -61,12 +61,15 @@ void Agent<D>::Impl::begin(std::uint64_t e, int roster_min) {
   dfs.trying = -1;
   dfs.is_cut = false;
   std::fill(std::begin(dfs.agg), std::end(dfs.agg), 0.0);
+  dfs.max_h = std::numeric_limits<double>::lowest();
   rnd.round = -1;
   for (int k = 0; k < 3; ++k) {
     cands.owned[k].clear();
     cands.built[k] = false;
   }
   cur = Current{};
+  batch = Batch{};
+  query.list.clear();
   for (Bfs& b : bfs) b = Bfs{};
   for (Tree& t : tail.tree) t = Tree{};
   for (auto& pp : tail.pending_parent) pp.clear();
@@ -80,6 +83,9 @@ void Agent<D>::Impl::begin(std::uint64_t e, int roster_min) {
   rnd.up_sent = false;
   rnd.own_ready = false;
   ctl.ki = ctl.searched = ctl.examined = 0;
+  ctl.k = 1;  // ctl.hint stays: last epoch's
+  ctl.next = 0;
+  ctl.stats = BatchStats{};
   ctl.has_last = false;
   path.child = -1;
   discover_start();
@@ -181,6 +187,11 @@ std::span<const int> Agent<D>::motion_neighbours() const {
 template <int D>
 int Agent<D>::owned_fences() const {
   return impl_->cands.owned_fences;
+}
+
+template <int D>
+BatchStats Agent<D>::batch_stats() const {
+  return impl_->ctl.stats;
 }
 
 // Also instantiates the Impl members defined above (the stage files instantiate their own).

@@ -87,10 +87,20 @@ class Actuator {
                        std::span<const int> viewers, int candidates_examined, bool bridge) = 0;
 };
 
-// How the team agrees on the least candidate (stage 3): a convergecast on the aggregation tree
-// (two messages per robot per candidate), or the thesis's flooding (every robot re-sends on
-// every improvement; messages grow with the team's diameter). Same decisions.
+// How the team agrees on the least candidates (stage 3): a convergecast on the aggregation tree
+// (batches of k candidates, about two messages per robot per batch plus one per 8 doubles of
+// payload), or the thesis's flooding (one candidate at a time; every robot re-sends on every
+// improvement; messages grow with the team's diameter). Same decisions.
 enum class Consensus : std::uint8_t { Tree, Flood };
+
+// The root's batched candidate checks in one epoch (reporting and tests; not used by decisions).
+struct BatchStats {
+  int batches = 0;            // CHECK rounds
+  int largest = 0;            // most candidates in one CHECK
+  int winner_index = -1;      // the winner's index in its batch (-1: none)
+  int winner_batch_size = 0;  // the size of the winner's batch
+  bool cap_in_batch = false;  // the candidate cap ended a kind with candidates of a batch left
+};
 
 struct AgentDef {
   PlannerDef planner;
@@ -139,6 +149,7 @@ class Agent {
   std::span<const int> sensing_neighbours() const;
   std::span<const int> motion_neighbours() const;
   int owned_fences() const;
+  BatchStats batch_stats() const;  // the root's; zeros at other robots
 
  private:
   struct Impl;
