@@ -99,6 +99,9 @@ struct StepPlan {
   std::vector<double> component_best;
   int num_fences = 0;
   int candidates_examined = 0;  // (vertex candidates known to be infeasible count when skipped)
+  // Of those, rejected without a tree: every viewer's move to the node was blocked (unrecorded
+  // plans only; a recorded plan grows the trees to name the reason).
+  int trees_skipped = 0;
   std::array<double, kPlanPhases> phase_ms{};  // wall-clock per PlanPhase
   std::vector<CandidateRecord<D>> records;  // filled only when recording
   bool decentralized = false;               // net below is meaningful

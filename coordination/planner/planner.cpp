@@ -83,6 +83,7 @@ bool Planner<D>::try_kind(const View& s, CandidateStream cands, bool record, Ste
 
 template <int D>
 bool Planner<D>::search(const View& s, bool record, bool may_bridge, StepPlan<D>& plan) {
+  tails_.want_reason = record;
   candidates_.fence_candidates(s, facts_, cands_, plan.num_fences);
   lap(PlanPhase::Fences);
   // A recorded plan lists every candidate with its reason: no known-blocked one is passed over.
@@ -176,9 +177,11 @@ void Planner<D>::later_pushes(std::span<const Vec<D>> pos, bool record, StepPlan
     q.moves.clear();
     q.records.clear();
     q.candidates_examined = 0;
+    q.trees_skipped = 0;
     const View s{pdef_, rdef_, env_, *h_, cur_};
     const bool found = later_push(s, ctx_, record, q);
     plan.candidates_examined += q.candidates_examined;
+    plan.trees_skipped += q.trees_skipped;
     for (CandidateRecord<D>& rec : q.records) {
       rec.push = ctx_.push;
       plan.records.push_back(rec);

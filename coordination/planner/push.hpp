@@ -26,6 +26,10 @@ struct PushCheck {
   // The moves of pushing `path` (tail first) to f, unchecked.
   static void path_moves(const StepView<D>& s, const std::vector<int>& path, const Vec<D>& f,
                          std::vector<Move<D>>& moves);
+  // The head's move, v (a root of the tree) to f: the first move of every path through v.
+  bool head_clear(const StepView<D>& s, const PointGrid<D>& bodies, int v, const Vec<D>& f) const {
+    return move_clear(s, bodies, v, -1, f);
+  }
 
  private:
   bool move_clear(const StepView<D>& s, const PointGrid<D>& bodies, int v, int p, const Vec<D>& f) const;

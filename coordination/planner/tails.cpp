@@ -53,6 +53,18 @@ Reject Tails<D>::find_tail(const StepView<D>& s, const EdgeFacts<D>& facts,
   const auto in = [&](const CsrGraph& g) {
     return tail_in(g, s, facts, bodies, push, c, viewers, bridging, plan);
   };
+  // Every path of a tree rooted at the viewers begins with a viewer's move to the node. When all
+  // of those are blocked, so is every push: the candidate is rejected as the trees would reject
+  // it (PushBlocked or NoProgress; only the recorded reason would differ, so a recorded plan
+  // still grows them). In a packed crowd this spares a tree of the whole team per candidate.
+  if (!want_reason) {
+    bool any_head = false;
+    for (const int v : viewers) any_head = any_head || push.head_clear(s, bodies, v, c.p);
+    if (!any_head) {
+      ++plan.trees_skipped;
+      return Reject::PushBlocked;
+    }
+  }
   // A bridge needs a tree of the motion-clear graph: a leaf of a spanning tree is no cut vertex
   // of it, so removing the tail cannot split what the node joins.
   if (bridging) return in(facts.motion);

@@ -66,6 +66,9 @@ struct Tails {
   bool push_label_ok = false;
   std::vector<int> leaves;
   int anchor = kNoAnchorNeeded;  // of the last tail found (a one-robot path's anchor)
+  // Whether a rejected candidate's reason is wanted (a recorded plan: explain). Without it a
+  // candidate whose every viewer's move to the node is blocked is rejected without a tree.
+  bool want_reason = true;
   // Set while a later push is planned (README, "Several pushes per step").
   const LaterPushContext* later = nullptr;
   std::vector<std::uint8_t> link_memo;  // [robot] 0 unknown, 1 link connected in C0, 2 not

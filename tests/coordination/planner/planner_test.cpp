@@ -286,6 +286,45 @@ TEST(Planner, IncrementalSenseEqualsFresh2D) {
   expect_incremental_equals_fresh<2>("thesis-sparse", 3, 100, 40, 0, 0);
 }
 
+// An unrecorded plan rejects a candidate whose viewers all have a blocked move to the node
+// without growing its trees; a recorded plan grows them to name the reason. Both must choose the
+// same pushes. A packed team with several pushes per step makes such candidates common.
+TEST(Planner, UnrecordedPlanEqualsRecordedPlan) {
+  const Generated<2> g = generate2(GeneratorDef{"thesis-dense", 1, 1.0});
+  WorldEnvironment<2> env(g.world, g.r, g.R);
+  const RobotDef robot{g.r, 1.0};
+  PlacementDef pd;
+  pd.count = 60;
+  pd.seed = 1;
+  std::vector<Vec2> pos = place_robots<2>(pd, g.start, g.R, robot, env);
+  PlannerDef def;
+  def.R = g.R;
+  def.delta = std::max(g.r, 0.15 * g.R);
+  def.max_pushes = 0;
+  const auto h = make_geodesic<2>(env, g.goal, {}, g.r);
+  Planner<2> quiet(def, robot, env), recorded(def, robot, env);
+  quiet.set_heuristic(h.get());
+  recorded.set_heuristic(h.get());
+  long skipped = 0;
+  for (int s = 0; s < 60; ++s) {
+    SCOPED_TRACE(s);
+    const StepPlan<2> a = quiet.plan(pos, false);
+    const StepPlan<2> b = recorded.plan(pos, true);
+    ASSERT_EQ(a.status, b.status);
+    EXPECT_EQ(b.trees_skipped, 0);
+    skipped += a.trees_skipped;
+    ASSERT_EQ(a.moves.size(), b.moves.size());
+    for (std::size_t k = 0; k < a.moves.size(); ++k) {
+      EXPECT_EQ(a.moves[k].robot, b.moves[k].robot);
+      EXPECT_EQ(a.moves[k].to, b.moves[k].to);
+      EXPECT_EQ(a.moves[k].push, b.moves[k].push);
+    }
+    if (a.status != PlanStatus::Moved) break;
+    pos = apply(pos, a);
+  }
+  EXPECT_GT(skipped, 0);
+}
+
 TEST(Planner, IncrementalSenseEqualsFresh3D) {
   EXPECT_GE(expect_incremental_equals_fresh<3>("3d-window", 1, 30, 60), 0);
   expect_incremental_equals_fresh<3>("3d-window", 1, 40, 30, 0, 0);
