@@ -110,28 +110,34 @@ void certify_bench(benchmark::State& state) {
 }
 
 // A whole certified mission step through the mission API (Session: events, plan, execute,
-// certify, statistics), as `ripsnav run` takes it, without a run folder.
-void BM_SessionStep2D(benchmark::State& state) {
-  static std::map<int, std::unique_ptr<Session>> cache;
+// certify, statistics), as `ripsnav run` takes it, without a run folder: wall time per step, and
+// the medians of its planning and certificate parts.
+void session_step_bench(benchmark::State& state, int dim) {
+  static std::map<std::pair<int, int>, std::unique_ptr<Session>> cache;
   const int n = static_cast<int>(state.range(0));
-  auto& slot = cache[n];
+  auto& slot = cache[{dim, n}];
   if (!slot) {
-    Scenario sc = bench_team::scenario(2, n);
+    Scenario sc = bench_team::scenario(dim, n);
     sc.max_steps = 100000;
     slot = std::make_unique<Session>(open_session(sc, SessionOptions{}));
   }
   std::vector<double> plan_ms, cert_ms;
+  long pushes = 0;
   for (auto _ : state) {
     const StepResult& r = slot->step();
     plan_ms.push_back(r.stats.compute_ms);
     cert_ms.push_back(r.stats.certify_ms);
+    pushes += r.stats.pushes;
   }
   std::sort(plan_ms.begin(), plan_ms.end());
   std::sort(cert_ms.begin(), cert_ms.end());
   state.counters["plan_median_ms"] = plan_ms[plan_ms.size() / 2];
   state.counters["certify_median_ms"] = cert_ms[cert_ms.size() / 2];
+  state.counters["pushes_per_step"] = static_cast<double>(pushes) / static_cast<double>(plan_ms.size());
   state.counters["robots"] = n;
 }
+void BM_SessionStep2D(benchmark::State& s) { session_step_bench(s, 2); }
+void BM_SessionStep3D(benchmark::State& s) { session_step_bench(s, 3); }
 
 void BM_PlannerStep2D(benchmark::State& s) { step_bench<2>(s, false); }
 // planner.pushes: auto (the default of a scenario): every push a step can take.
@@ -144,7 +150,8 @@ void BM_Certify3D(benchmark::State& s) { certify_bench<3>(s); }
 
 // Fixed iteration counts: a step changes the configuration, so every run of the binary measures
 // the same sequence of steps (steps 1..K of the mission).
-BENCHMARK(BM_SessionStep2D)->Arg(1000)->Iterations(30)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SessionStep2D)->Arg(1000)->Arg(10000)->Iterations(30)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SessionStep3D)->Arg(1000)->Iterations(30)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlannerStep2D)->Arg(100)->Arg(1000)->Arg(10000)->Iterations(60)
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlannerStepPushes2D)->Arg(1000)->Arg(10000)->Iterations(6)
