@@ -7,6 +7,8 @@
 #include <cmath>
 #include <type_traits>
 
+#include <CGAL/Mpzf.h>
+
 #include "geometry/assert.hpp"
 #include "geometry/predicates.hpp"
 #include "geometry/virtual_node.hpp"
@@ -15,19 +17,21 @@ namespace ripsnav {
 namespace {
 
 using Interval = CGAL::Interval_nt<false>;  // needs an enclosing Protect_FPU_rounding
-using Rational = CGAL::Exact_rational;
+// The expressions here are sums and products of doubles: Mpzf (a binary float with an exact,
+// growing mantissa, limbs kept inline) computes them exactly without Gmpq's allocations and gcds.
+using Exact = CGAL::Mpzf;
 
-// Interval filter, then exact rationals (same scheme as predicates_exact.cpp; expr must return
-// NT explicitly, gmpxx expression templates would dangle).
+// Interval filter, then exact (same scheme as predicates_exact.cpp; expr must return NT
+// explicitly, expression templates would dangle).
 template <class Expr>
 int filtered_sign(const Expr& expr) {
   {
-    static_assert(std::is_same_v<decltype(expr(Rational(0))), Rational>);
+    static_assert(std::is_same_v<decltype(expr(Exact(0))), Exact>);
     CGAL::Protect_FPU_rounding<true> upward;
     const CGAL::Uncertain<CGAL::Sign> s = CGAL::sign(expr(Interval(0)));
     if (s.is_certain()) return static_cast<int>(s.make_certain());
   }
-  return static_cast<int>(CGAL::sign(expr(Rational(0))));
+  return static_cast<int>(CGAL::sign(expr(Exact(0))));
 }
 
 template <class NT, int D>
@@ -139,17 +143,51 @@ Vec3 construct(const Vec3& a, const Vec3& b, const Vec3& c, Side side, double L)
   return along<3>(along<3>(a, 1.0, off), s, nhat);
 }
 
+// |p - t|^2 in doubles. Five roundings (the differences, the squares, two sums) of non-negative
+// terms: within 5u/(1-5u) of the exact value, relative, while no term underflows.
+template <int D>
+double dist2(const Vec<D>& p, const Vec<D>& t) {
+  double s = 0;
+  for (int i = 0; i < D; ++i) {
+    const double d = p[i] - t[i];
+    s += d * d;
+  }
+  return s;
+}
+
+// Ascending exact distance to target, then sample: a strict order, so the result is unique. The
+// double keys decide when they differ by more than their error (8u of their sum; sums below
+// 1e-270 or not finite go exact); the rest, the mirrored fan samples mostly, exactly.
 template <int D>
 void sort_by_target(std::vector<DegenerateCandidate<D>>* cands, const Vec<D>& target) {
-  std::sort(cands->begin(), cands->end(), [&](const auto& x, const auto& y) {
+  constexpr std::size_t kMax = D == 2 ? 11 : 41;  // the most samples a fan keeps
+  RIPSNAV_ASSERT(cands->size() <= kMax, "more degenerate samples than a fan has");
+  struct Keyed {
+    double d2;
+    DegenerateCandidate<D> c;
+  };
+  std::array<Keyed, kMax> k;
+  const std::size_t n = std::min(cands->size(), kMax);  // the bound made visible to the compiler
+  for (std::size_t i = 0; i < n; ++i) k[i] = {dist2<D>((*cands)[i].p, target), (*cands)[i]};
+  const auto less = [&](const Keyed& x, const Keyed& y) {
+    const double sum = x.d2 + y.d2, diff = x.d2 - y.d2;
+    if (sum >= 1e-270 && sum <= 1e300 && std::fabs(diff) > 0x1p-50 * sum) return diff < 0;
     const int s = filtered_sign([&](auto zero) -> decltype(zero) {
       using NT = decltype(zero);
-      const auto dx = diff_nt<NT, D>(x.p, target);
-      const auto dy = diff_nt<NT, D>(y.p, target);
+      const auto dx = diff_nt<NT, D>(x.c.p, target);
+      const auto dy = diff_nt<NT, D>(y.c.p, target);
       return dot_nt(dx, dx) - dot_nt(dy, dy);
     });
-    return s < 0 || (s == 0 && x.sample < y.sample);
-  });
+    return s < 0 || (s == 0 && x.c.sample < y.c.sample);
+  };
+  // Insertion sort: at most 41 entries, cheap comparisons.
+  for (std::size_t i = 1; i < n; ++i) {
+    const Keyed x = k[i];
+    std::size_t j = i;
+    for (; j > 0 && less(x, k[j - 1]); --j) k[j] = k[j - 1];
+    k[j] = x;
+  }
+  for (std::size_t i = 0; i < n; ++i) (*cands)[i] = k[i].c;
 }
 
 // Sample order shared by the 2D vertex and 3D edge fans: 0, +15, -15, ..., +75, -75 degrees.

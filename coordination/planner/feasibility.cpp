@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "geometry/assert.hpp"
 #include "geometry/predicates.hpp"
 
 namespace ripsnav::planner_detail {
@@ -28,25 +29,23 @@ Reject Feasibility<D>::feasible(const StepView<D>& s, const CsrGraph& sensing,
     if (by) by->a = k;
     return Reject::BodyOverlap;
   }
-  // Theorem 1 needs the tree's edges to survive: no sensing segment may touch the new body.
-  // A segment of length <= R within r of p has an endpoint within R/2 + r of p: scan the sensing
-  // edges of the robots in that box (each edge may be seen from both ends; the answer is an "any").
-  bool cuts = false;
-  const Vec<D> m = Vec<D>::Constant(0.5 * s.def.R + r);
-  bodies.for_each_in_box(c.p - m, c.p + m, [&](int v) {
-    for (const int w : sensing.neighbors(v)) {
-      if (cuts) return;
-      if (surely_far_from_segment<D>(c.p, pos[v], pos[w], r)) continue;
-      if (compare_point_segment_distance<D>(c.p, pos[v], pos[w], r) != Sign::Positive) {
-        cuts = true;
-        if (by) {
-          by->a = v;
-          by->b = w;
-        }
+  // Theorem 1 needs the tree's edges to survive: no sensing segment may touch the new body. The
+  // segments whose grown box holds p's cell (Feasibility::segments) include every such one; any
+  // of them decides the Reject, and a kept verdict reuses only an edge that still cuts p.
+  RIPSNAV_ASSERT(segments.positions() == pos.data() && segments.segments() * 2 == sensing.adj.size(),
+                 "the sensing segments are indexed for this configuration");
+  for (const auto& e : segments.near(c.p)) {
+    const Vec<D>& a = pos[static_cast<std::size_t>(e[0])];
+    const Vec<D>& b = pos[static_cast<std::size_t>(e[1])];
+    if (surely_far_from_segment<D>(c.p, a, b, r)) continue;
+    if (compare_point_segment_distance<D>(c.p, a, b, r) != Sign::Positive) {
+      if (by) {
+        by->a = e[0];
+        by->b = e[1];
       }
+      return Reject::CutsSensingEdge;
     }
-  });
-  if (cuts) return Reject::CutsSensingEdge;
+  }
   viewers.clear();
   for (const int v : c.key.simplex) {
     if (v < 0 || (!moved.empty() && moved[static_cast<std::size_t>(v)])) continue;

@@ -9,6 +9,7 @@
 
 #include "coordination/mission/step_plan.hpp"
 #include "coordination/planner/candidates.hpp"
+#include "coordination/planner/segment_cells.hpp"
 #include "coordination/planner/step_view.hpp"
 #include "geometry/point_grid.hpp"
 #include "topology/graph.hpp"
@@ -42,7 +43,8 @@ struct Feasibility {
     return m.reason == Reject::Obstacle || (m.reason == Reject::BodyOverlap && unmoved_since(m.a, m.made));
   }
 
-  // bodies must hold s.pos; sensing is the step's sensing graph (a later push's counted one).
+  // bodies must hold s.pos; sensing is the step's sensing graph (a later push's counted one),
+  // indexed by index_sensing() at s.pos.
   // Robots flagged in `moved` (a later push: moved earlier in the step) are never viewers.
   Reject feasible(const StepView<D>& s, const CsrGraph& sensing, const Candidate<D>& c,
                   std::vector<int>& viewers, Blocked* by = nullptr,
@@ -55,6 +57,11 @@ struct Feasibility {
   std::vector<std::uint32_t> last_moved;          // [robot] plan number it was last seen moved
   std::uint32_t plan_no = 0;
   PointGrid<D> bodies;  // the robots at this step's positions
+  // The sensing graph's segments at those positions, grown by r; built with it (index_sensing).
+  SegmentCells<D> segments;
+  void index_sensing(std::span<const Vec<D>> pos, const CsrGraph& sensing, double r, double R) {
+    segments.build(pos, sensing, r, 0.5 * R);
+  }
 };
 
 }  // namespace ripsnav::planner_detail

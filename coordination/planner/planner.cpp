@@ -32,6 +32,7 @@ void Planner<D>::sense(const View& s) {
   facts_.sense_edges(s, kept_.bodies);
   lap(PlanPhase::Edges);
   const int components = later_ != nullptr ? facts_.build_later_graphs(n, *later_) : facts_.build_graphs(n);
+  kept_.index_sensing(s.pos, facts_.sensing, s.robot.radius, pdef_.R);
   tails_.later = later_;
   tails_.prepare(s, facts_, components);
 }

@@ -22,7 +22,10 @@ struct Scene {
   Scene() {
     kept.note_moves(std::vector<std::uint8_t>(3, 1), false);
     kept.bodies.build(pos, def.R);
+    index(sensing);
   }
+  // feasible() takes the sensing segments from the index of the graph it is given.
+  void index(const CsrGraph& g) { kept.index_sensing(pos, g, robot.radius, def.R); }
   StepView<2> view() { return {def, robot, env, *h, pos}; }
   // Robot k's position changes; flagged: the next plan number sees it moved.
   void move(int k, const Vec<2>& to, bool flagged) {
@@ -31,6 +34,7 @@ struct Scene {
     moved[static_cast<std::size_t>(k)] = flagged ? 1 : 0;
     kept.note_moves(moved, true);
     kept.bodies.build(pos, def.R);
+    index(sensing);
   }
 };
 
@@ -78,9 +82,11 @@ TEST(PlannerFeasibility, KeptBodyVerdictStandsUntilTheBodyMoves) {
   // Robot 1 leaves unflagged: the kept verdict is reused, not recomputed.
   const CsrGraph only_02 = CsrGraph::from_edges(3, std::vector<std::array<int, 2>>{{0, 2}});
   s.move(1, Vec<2>(20, 0), false);
+  s.index(only_02);
   EXPECT_EQ(s.kept.feasible_vertex(s.view(), only_02, c, 0, 0, viewers), Reject::BodyOverlap);
   // Flagged as moved: recomputed, and the node is fine now.
   s.move(1, Vec<2>(20, 0), true);
+  s.index(only_02);
   EXPECT_FALSE(s.kept.known_blocked(0, 0));
   EXPECT_EQ(s.kept.feasible_vertex(s.view(), only_02, c, 0, 0, viewers), Reject::None);
   EXPECT_EQ(viewers, (std::vector<int>{1}));
@@ -102,6 +108,7 @@ TEST(PlannerFeasibility, KeptEdgeVerdictNeedsUnmovedEndsAndTheEdge) {
   EXPECT_EQ(s.kept.feasible(s.view(), s.sensing, c, viewers), Reject::None);
   // No longer a sensing edge: recomputed.
   const CsrGraph only_02 = CsrGraph::from_edges(3, std::vector<std::array<int, 2>>{{0, 2}});
+  s.index(only_02);
   EXPECT_EQ(s.kept.feasible_vertex(s.view(), only_02, c, 0, 0, viewers), Reject::None);
   EXPECT_EQ(viewers, (std::vector<int>{0}));
 }
