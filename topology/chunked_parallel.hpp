@@ -27,10 +27,12 @@ inline bool run_serial(int n) {
 // capacity across calls (one set per call site, as Body is a distinct lambda type), so repeated
 // calls touch no fresh memory for them (they hold the largest chunk seen, per thread); each
 // thread then copies its part into place.
+// `work` is how many of the n items need real work (the rest are copies): a team is started
+// only for enough of them. Same outputs either way.
 template <class Body, class... T>
-void collect_chunks(int n, Body&& body, std::vector<T>&... outs) {
+void collect_chunks_work(int n, int work, Body&& body, std::vector<T>&... outs) {
   (outs.clear(), ...);
-  if (run_serial(n)) {
+  if (run_serial(work)) {
     body(0, n, outs...);
     return;
   }
@@ -66,6 +68,11 @@ void collect_chunks(int n, Body&& body, std::vector<T>&... outs) {
         },
         bufs);
   }
+}
+
+template <class Body, class... T>
+void collect_chunks(int n, Body&& body, std::vector<T>&... outs) {
+  collect_chunks_work(n, n, std::forward<Body>(body), outs...);
 }
 
 }  // namespace ripsnav::detail

@@ -79,9 +79,16 @@ std::vector<Fence<D>> find_fences(const RipsComplex<D>& cx, std::span<const Vec<
     return true;
   };
   const auto by_simplex = [](const Fence<D>& f, const std::array<int, D>& r) { return f.simplex < r; };
+  // A step that moved few robots has few dirty ridges: the clean ones are copies, too little
+  // work for a thread team (on a shared machine its spinning costs more than the copies).
+  int work = static_cast<int>(ridges.size());
+  if (!dirty.empty()) {
+    work = 0;
+    for (const auto& r : ridges) work += clean(r) ? 0 : 1;
+  }
   std::vector<Fence<D>> fences;
-  detail::collect_chunks(
-      static_cast<int>(ridges.size()),
+  detail::collect_chunks_work(
+      static_cast<int>(ridges.size()), work,
       [&](int lo, int hi, std::vector<Fence<D>>& out) {
         static thread_local std::vector<int> mark, mark2;
         ApexFinder<D> finder(cx, mark, mark2);

@@ -263,5 +263,25 @@ TEST(Fences, ThreadCountIndependent) {
   expect_thread_independent<3>(testing::mixed_points<3>(22, 5000, 9.0, 1.0), 1.0);
 }
 
+// An incremental call runs serially when few ridges are dirty and in parallel when many are:
+// both give the 1-thread bits, and a clean ridge keeps its previous fence.
+TEST(Fences, IncrementalThreadCountIndependent) {
+  const auto pts = testing::mixed_points<3>(23, 3000, 8.0, 1.0);
+  const auto cx = RipsComplex<3>::build(pts, 1.0);
+  const auto previous = find_fences<3>(cx, pts, 1.0, kDelta);
+  ASSERT_GT(cx.ridges().size(), 2000u);
+  const int saved = omp_get_max_threads();
+  for (const std::size_t every : {1000u, 2u}) {  // 3 dirty points (serial), half of them
+    std::vector<std::uint8_t> dirty(pts.size(), 0);
+    for (std::size_t i = 0; i < pts.size(); i += every) dirty[i] = 1;
+    omp_set_num_threads(1);
+    const auto ref = find_fences<3>(cx, pts, 1.0, kDelta, dirty, previous);
+    EXPECT_TRUE(same_bits<3>(ref, previous));  // same points: the same fences
+    omp_set_num_threads(2);
+    EXPECT_TRUE(same_bits<3>(find_fences<3>(cx, pts, 1.0, kDelta, dirty, previous), ref)) << every;
+  }
+  omp_set_num_threads(saved);
+}
+
 }  // namespace
 }  // namespace ripsnav
