@@ -6,10 +6,23 @@ namespace ripsnav::render {
 
 using gl_detail::set_mat;
 
-void GlRenderer::Impl::draw_mesh(const Scene& s, const Camera& cam) {
-  if (s.obstacle_triangles.empty()) return;
+// A sequence's frames share one static mesh (a million triangles for a large world): it is
+// tessellated and uploaded once, and kept while the scene's triangles are the same ones. Comparing
+// the vertices costs a fraction of building and copying the vertex buffer.
+bool GlRenderer::Impl::mesh_uploaded(const std::vector<Triangle>& tris) const {
+  if (tris.size() != mesh_key.size()) return false;
+  for (std::size_t i = 0; i < tris.size(); ++i)
+    if (tris[i].v != mesh_key[i]) return false;
+  return true;
+}
+
+void GlRenderer::Impl::upload_mesh(const std::vector<Triangle>& tris) {
   mesh_v.clear();
-  for (const Triangle& t : s.obstacle_triangles) {
+  mesh_v.reserve(3 * tris.size());
+  mesh_key.resize(tris.size());
+  for (std::size_t i = 0; i < tris.size(); ++i) {
+    const Triangle& t = tris[i];
+    mesh_key[i] = t.v;
     const Eigen::Vector3f a(t.v[0][0], t.v[0][1], t.v[0][2]);
     const Eigen::Vector3f b(t.v[1][0], t.v[1][1], t.v[1][2]);
     const Eigen::Vector3f c(t.v[2][0], t.v[2][1], t.v[2][2]);
@@ -18,6 +31,17 @@ void GlRenderer::Impl::draw_mesh(const Scene& s, const Camera& cam) {
     n = len > 0 ? Eigen::Vector3f(n / len) : Eigen::Vector3f(0, 0, 1);
     for (const P3& p : t.v) mesh_v.push_back({{p[0], p[1], p[2]}, {n[0], n[1], n[2]}});
   }
+  glBindVertexArray(mesh.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, mesh.vbo);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh_v.size() * sizeof(MeshVert)), mesh_v.data(),
+               GL_STATIC_DRAW);
+  mesh_vertices = mesh_v.size();
+  std::vector<MeshVert>().swap(mesh_v);  // the GL buffer holds them now
+}
+
+void GlRenderer::Impl::draw_mesh(const Scene& s, const Camera& cam) {
+  if (s.obstacle_triangles.empty()) return;
+  if (!mesh_uploaded(s.obstacle_triangles)) upload_mesh(s.obstacle_triangles);
   glUseProgram(p_mesh);
   set_mat(p_mesh, "u_view", cam.view);
   set_mat(p_mesh, "u_proj", cam.proj);
@@ -26,8 +50,7 @@ void GlRenderer::Impl::draw_mesh(const Scene& s, const Camera& cam) {
   glUniform4f(glGetUniformLocation(p_mesh, "u_color"), c.r / 255.0f, c.g / 255.0f, c.b / 255.0f,
               c.a / 255.0f);
   glBindVertexArray(mesh.vao);
-  mesh.upload(mesh_v);
-  glDrawArrays(GL_TRIANGLES, 0, GLsizei(mesh_v.size()));
+  glDrawArrays(GL_TRIANGLES, 0, GLsizei(mesh_vertices));
 }
 
 void GlRenderer::Impl::draw_spheres(const Camera& cam) {

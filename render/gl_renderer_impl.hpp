@@ -7,6 +7,7 @@
 #include <GL/osmesa.h>
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <initializer_list>
 #include <memory>
@@ -104,7 +105,9 @@ struct GlRenderer::Impl {
   std::vector<LineInst> line_v;
   std::vector<DiskInst> disk_v;
   std::vector<SphereInst> sphere_v;
-  std::vector<MeshVert> mesh_v;
+  std::vector<MeshVert> mesh_v;             // scratch of upload_mesh()
+  std::vector<std::array<P3, 3>> mesh_key;   // the triangles in the mesh buffer
+  std::size_t mesh_vertices = 0;
   std::vector<TextVert> text_v;
   std::vector<GlyphQuad> quads;
 
@@ -129,6 +132,8 @@ struct GlRenderer::Impl {
   void fill_markers(const Scene& s);
   // gl_renderer_3d.cpp
   void draw_mesh(const Scene& s, const Camera& cam);
+  bool mesh_uploaded(const std::vector<Triangle>& tris) const;
+  void upload_mesh(const std::vector<Triangle>& tris);
   void draw_spheres(const Camera& cam);
   // gl_renderer_overlay.cpp
   void draw_overlay(const Scene& s);

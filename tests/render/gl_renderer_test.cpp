@@ -227,6 +227,35 @@ TEST_F(GlRendererTest, ThreeDSceneSeenFromAbove) {
   EXPECT_TRUE(pixel_is(img, cam, {18, 3, 0}, pal_.background));
 }
 
+// The renderer keeps the mesh it uploaded while the scene's triangles stay the same: a scene with
+// another mesh (here: the box moved by 4 along y, then none) draws that mesh, the same bytes as a
+// fresh renderer, and going back gives the first bytes again.
+TEST_F(GlRendererTest, KeptMeshFollowsTheScenesTriangles) {
+  const Scene s = build_scene(*run3_, 0);
+  ASSERT_FALSE(s.obstacle_triangles.empty());
+  Scene moved = s, none = s;
+  for (Triangle& t : moved.obstacle_triangles)
+    for (P3& v : t.v) v[1] += 4;
+  none.obstacle_triangles.clear();
+  const Camera cam = orbit_camera(s, Orbit{}, 400, 300);
+  const auto a = encode_png(renderer_->render(s, cam));
+  const auto b = encode_png(renderer_->render(moved, cam));
+  const auto c = encode_png(renderer_->render(none, cam));
+  const auto a2 = encode_png(renderer_->render(s, cam));
+  RenderDef def;
+  def.width = 400;
+  def.height = 300;
+  GlRenderer fresh(def);
+  const auto b_fresh = encode_png(fresh.render(moved, cam));
+  const auto c_fresh = encode_png(fresh.render(none, cam));
+  renderer_->make_current();
+  EXPECT_NE(a, b);
+  EXPECT_NE(a, c);
+  EXPECT_EQ(b, b_fresh);
+  EXPECT_EQ(c, c_fresh);
+  EXPECT_EQ(a, a2);
+}
+
 TEST(GlRenderer, RejectsBadSizes) {
   RenderDef def;
   def.width = 0;
