@@ -65,6 +65,29 @@ std::vector<DegenerateFrontierCandidate<D>> degenerate_candidates(
   return all;
 }
 
+void edge_degenerate_candidates(const RipsComplex<3>& cx, std::span<const Vec3> pts,
+                                std::span<const int> edge_ids, double R, double delta,
+                                const PointKeyFn<3>& key, const DescentDirectionFn<3>& dir,
+                                int sample_offset, std::vector<DegenerateFrontierCandidate<3>>& out) {
+  static thread_local std::vector<DegenerateFrontierCandidate<3>> part;
+  detail::collect_chunks(
+      static_cast<int>(edge_ids.size()),
+      [&](int lo, int hi, std::vector<DegenerateFrontierCandidate<3>>& o) {
+        for (int i = lo; i < hi; ++i) {
+          const std::array<int, 2>& e = cx.edges()[static_cast<std::size_t>(edge_ids[static_cast<std::size_t>(i)])];
+          const Vec3 g = dir(e);
+          const Vec3& a = pts[static_cast<std::size_t>(e[0])];
+          const Vec3& b = pts[static_cast<std::size_t>(e[1])];
+          const std::size_t first = o.size();
+          append_keyed<3>(degenerate_edge_candidates(a, b, g, Vec3(0.5 * (a + b) + g), R, delta), e,
+                          static_cast<std::int8_t>(1 + (3 - 2 - 1)), key, o);
+          for (std::size_t j = first; j < o.size(); ++j) o[j].key.sample += sample_offset;
+        }
+      },
+      part);
+  out.insert(out.end(), part.begin(), part.end());
+}
+
 template <int D>
 void vertex_degenerate_candidates(int v, const Vec<D>& p, const Vec<D>& g, double R, double delta,
                                   const PointKeyFn<D>& key, int sample_offset,

@@ -43,6 +43,15 @@ std::vector<DegenerateFrontierCandidate<D>> degenerate_candidates(const RipsComp
                                                                   const PointKeyFn<D>& key,
                                                                   const DescentDirectionFn<D>& dir);
 
+// The degenerate-1 candidates (3D) of the edges cx.edges()[i], i in edge_ids, keyed, with
+// `sample_offset` added to their sample ids, appended to out in edge_ids order (not sorted): what
+// degenerate_candidates(cx, pts, 1, ...) yields for those edges. For callers that keep the
+// candidates of edges whose ends did not move. Parallel like degenerate_candidates.
+void edge_degenerate_candidates(const RipsComplex<3>& cx, std::span<const Vec3> pts,
+                                std::span<const int> edge_ids, double R, double delta,
+                                const PointKeyFn<3>& key, const DescentDirectionFn<3>& dir,
+                                int sample_offset, std::vector<DegenerateFrontierCandidate<3>>& out);
+
 // Euclidean descent towards goal: goal - p for a vertex, goal - midpoint for an edge. Keeps a
 // view of pts, which must outlive the returned function.
 // The degenerate-(d-2) candidates of one vertex v at p (k = 0), keyed, in generation order, with

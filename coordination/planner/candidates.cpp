@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "coordination/planner/feasibility.hpp"
@@ -141,33 +142,71 @@ CandidateStream<D> Candidates<D>::degenerate_candidates(const StepView<D>& s,
   };
   // Rings: R - delta (the thesis's distance) and, with degenerate_short_ring, half of it; each ring
   // ahead along g and (degenerate_both_ways) along -g. Sample ids: +100 behind, +200 short ring.
-  std::vector<DegenerateFrontierCandidate<D>> found;
   const double half = 0.5 * (s.def.R + s.def.delta);  // distance (R - delta) / 2 from the simplex
   if (k == 0) {
     vertex_degenerate(s, key, half, kept, moved);
     return CandidateStream<D>(deg_cache, FrontierKind::Degenerate0, skip_known ? &kept : nullptr, moved);
-  } else {
-    const auto add = [&](double delta, const DescentDirectionFn<D>& d, int offset) {
-      auto more = ripsnav::degenerate_candidates<D>(facts.cx, pos, k, s.def.R, delta, key, d);
-      for (auto& dc : more) dc.key.sample += offset;
-      const std::size_t mid = found.size();
-      found.insert(found.end(), more.begin(), more.end());
-      std::inplace_merge(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(mid), found.end(),
-                         [](const auto& a, const auto& b) { return a.key < b.key; });
+  }
+  edge_degenerate(s, facts, key, dir, half, moved);
+  const std::vector<DegenerateFrontierCandidate<D>>& found = edge_found;
+  out.clear();
+  out.reserve(found.size());
+  const FrontierKind kind = FrontierKind::Degenerate1;
+  for (const auto& dc : found) out.push_back({dc.key, kind, dc.p});
+  return CandidateStream<D>(out);
+}
+
+// An edge's candidates depend only on its ends' positions, on whether both moved earlier in the
+// step (then it proposes nothing), and on the heuristic; an edge with unchanged ends is still an
+// edge (the complex is the R-graph of the positions). So the kept candidates of such edges plus
+// the regenerated ones of the others, merged, are exactly the sorted union made from scratch.
+template <int D>
+void Candidates<D>::edge_degenerate(const StepView<D>& s, const EdgeFacts<D>& facts,
+                                    const PointKeyFn<D>& key, const DescentDirectionFn<D>& dir,
+                                    double half, std::span<const std::uint8_t> moved) {
+  if constexpr (D == 3) {
+    const std::span<const Vec<D>> pos = s.pos;
+    const std::size_t n = pos.size();
+    if (edge_of != &s.h || edge_pos.size() != n) {
+      edge_found.clear();
+      edge_pos.assign(n, Vec<D>::Constant(std::numeric_limits<double>::quiet_NaN()));
+      edge_moved.assign(n, 0);
+      edge_of = &s.h;
+    }
+    edge_stale.resize(n);
+    for (std::size_t v = 0; v < n; ++v) {
+      const std::uint8_t m = moved.empty() ? 0 : moved[v];
+      edge_stale[v] = !(edge_pos[v] == pos[v]) || edge_moved[v] != m;  // NaN: never equal
+      edge_pos[v] = pos[v];
+      edge_moved[v] = m;
+    }
+    const auto stale = [&](const auto& e) {
+      return edge_stale[static_cast<std::size_t>(e[0])] || edge_stale[static_cast<std::size_t>(e[1])];
     };
+    edge_todo.clear();
+    const auto& edges = facts.cx.edges();
+    for (std::size_t i = 0; i < edges.size(); ++i)
+      if (stale(edges[i])) edge_todo.push_back(static_cast<int>(i));
+    edge_fresh.clear();
     const DescentDirectionFn<D> back = [&dir](std::span<const int> ids) { return Vec<D>(-dir(ids)); };
+    const auto add = [&](double delta, const DescentDirectionFn<D>& d, int offset) {
+      edge_degenerate_candidates(facts.cx, pos, edge_todo, s.def.R, delta, key, d, offset, edge_fresh);
+    };
     add(s.def.delta, dir, 0);
     if (s.def.degenerate_both_ways) add(s.def.delta, back, 100);
     if (s.def.degenerate_short_ring) {
       add(half, dir, 200);
       if (s.def.degenerate_both_ways) add(half, back, 300);
     }
+    const auto less = [](const auto& a, const auto& b) { return a.key < b.key; };
+    std::sort(edge_fresh.begin(), edge_fresh.end(), less);
+    edge_merged.clear();
+    auto kept_end = std::remove_if(edge_found.begin(), edge_found.end(),
+                                   [&](const auto& c) { return stale(c.key.simplex); });
+    std::merge(edge_found.begin(), kept_end, edge_fresh.begin(), edge_fresh.end(),
+               std::back_inserter(edge_merged), less);
+    edge_found.swap(edge_merged);
   }
-  out.clear();
-  out.reserve(found.size());
-  const FrontierKind kind = FrontierKind::Degenerate1;
-  for (const auto& dc : found) out.push_back({dc.key, kind, dc.p});
-  return CandidateStream<D>(out);
 }
 
 // Vertex candidates depend only on the vertex's position and the heuristic (its value and its

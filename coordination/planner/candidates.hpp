@@ -76,6 +76,11 @@ struct Candidates {
                                            bool skip_known, std::span<const std::uint8_t> moved = {});
   void vertex_degenerate(const StepView<D>& s, const PointKeyFn<D>& key, double half,
                          Feasibility<D>& kept, std::span<const std::uint8_t> moved);
+  // 3D: edge_found := every edge's degenerate-1 candidates, sorted, regenerating only the edges
+  // with an end that moved or changed its moved flag since they were made.
+  void edge_degenerate(const StepView<D>& s, const EdgeFacts<D>& facts, const PointKeyFn<D>& key,
+                       const DescentDirectionFn<D>& dir, double half,
+                       std::span<const std::uint8_t> moved);
 
   std::vector<Fence<D>> prev_fences;  // this step's fences once fence_candidates ran
   // Heuristic values of prev_fences' nodes (positive, negative side), NaN where none: a fence
@@ -86,6 +91,13 @@ struct Candidates {
   std::vector<std::vector<DegenerateFrontierCandidate<D>>> deg_cache;
   std::vector<Vec<D>> deg_pos;
   const GoalHeuristic<D>* deg_of = nullptr;
+  // Edge degenerate candidates (3D), sorted, and the ends' positions and moved flags they were
+  // made for (a later push's candidates of an edge whose ends all moved are none).
+  std::vector<DegenerateFrontierCandidate<D>> edge_found, edge_fresh, edge_merged;
+  std::vector<Vec<D>> edge_pos;
+  std::vector<std::uint8_t> edge_moved, edge_stale;
+  std::vector<int> edge_todo;
+  const GoalHeuristic<D>* edge_of = nullptr;
 };
 
 }  // namespace ripsnav::planner_detail

@@ -6,6 +6,7 @@
 
 #include "coordination/planner/feasibility.hpp"
 #include "geometry/rng.hpp"
+#include "tests/coordination/test_env.hpp"
 
 namespace ripsnav::planner_detail {
 namespace {
@@ -118,6 +119,60 @@ TEST(PlannerCandidateStream, SkipsKnownBlockedEntries) {
   // Without a verdict table nothing is skipped.
   EXPECT_EQ(drain(CandidateStream<2>(lists, FrontierKind::Degenerate0), lists).size(),
             open.size() + static_cast<std::size_t>(blocked));
+}
+
+}  // namespace
+}  // namespace ripsnav::planner_detail
+
+namespace ripsnav::planner_detail {
+namespace {
+
+// The edge degenerate candidates (3D) kept across calls equal those of a fresh Candidates on the
+// same positions and moved flags: seeded random teams where some robots move between calls
+// (a step) and some are flagged as moved (a later push), both rings and both ways.
+TEST(PlannerCandidates, KeptEdgeCandidatesEqualFreshOnes) {
+  PlannerDef def;
+  def.degenerate_both_ways = true;
+  def.degenerate_short_ring = true;
+  const RobotDef robot{0.5, 1.0};
+  test::FreeBox<3> env{100, 0.5};
+  const auto h = make_euclidean<3>(Vec3(60, 10, -20));
+  Rng rng(5);
+  std::vector<Vec3> pos(60);
+  for (Vec3& p : pos) p = Vec3(rng.uniform(-12, 12), rng.uniform(-12, 12), rng.uniform(-12, 12));
+  Candidates<3> kept_c;
+  Feasibility<3> kept_f;
+  int compared = 0;
+  for (int round = 0; round < 6; ++round) {
+    std::vector<std::uint8_t> moved;
+    if (round % 2 == 1) {  // a later push: some flagged, positions as they are
+      moved.assign(pos.size(), 0);
+      for (std::size_t v = 0; v < pos.size(); v += 3 + static_cast<std::size_t>(round)) moved[v] = 1;
+    } else if (round > 0) {  // a step: a few robots move
+      for (std::size_t v = 0; v < pos.size(); v += 7) pos[v] += Vec3(rng.uniform(-2, 2), 1, 0);
+    }
+    EdgeFacts<3> facts;
+    facts.cx = RipsComplex<3>::build(pos, def.R);
+    const StepView<3> s{def, robot, env, *h, pos};
+    std::vector<Candidate<3>> a, b;
+    CandidateStream<3> sa = kept_c.degenerate_candidates(s, facts, 1, a, kept_f, false, moved);
+    Candidates<3> fresh_c;
+    Feasibility<3> fresh_f;
+    CandidateStream<3> sb = fresh_c.degenerate_candidates(s, facts, 1, b, fresh_f, false, moved);
+    ASSERT_EQ(a.size(), b.size()) << round;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a[i].key <=> b[i].key, std::weak_ordering::equivalent) << round << " " << i;
+      ASSERT_EQ(a[i].p, b[i].p);
+    }
+    compared += static_cast<int>(a.size());
+    Candidate<3> ca, cb;
+    while (sa.next(ca)) {
+      ASSERT_TRUE(sb.next(cb));
+      ASSERT_EQ(ca.p, cb.p);
+    }
+    EXPECT_FALSE(sb.next(cb));
+  }
+  EXPECT_GT(compared, 1000);
 }
 
 }  // namespace
