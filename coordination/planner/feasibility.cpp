@@ -29,23 +29,8 @@ Reject Feasibility<D>::feasible(const StepView<D>& s, const CsrGraph& sensing,
     if (by) by->a = k;
     return Reject::BodyOverlap;
   }
-  // Theorem 1 needs the tree's edges to survive: no sensing segment may touch the new body. The
-  // segments whose grown box holds p's cell (Feasibility::segments) include every such one; any
-  // of them decides the Reject, and a kept verdict reuses only an edge that still cuts p.
-  RIPSNAV_ASSERT(segments.positions() == pos.data() && segments.segments() * 2 == sensing.adj.size(),
-                 "the sensing segments are indexed for this configuration");
-  for (const auto& e : segments.near(c.p)) {
-    const Vec<D>& a = pos[static_cast<std::size_t>(e[0])];
-    const Vec<D>& b = pos[static_cast<std::size_t>(e[1])];
-    if (surely_far_from_segment<D>(c.p, a, b, r)) continue;
-    if (compare_point_segment_distance<D>(c.p, a, b, r) != Sign::Positive) {
-      if (by) {
-        by->a = e[0];
-        by->b = e[1];
-      }
-      return Reject::CutsSensingEdge;
-    }
-  }
+  // Theorem 1 needs the tree's edges to survive: no sensing segment may touch the new body.
+  if (cuts_sensing(pos, sensing, c.p, by)) return Reject::CutsSensingEdge;
   viewers.clear();
   for (const int v : c.key.simplex) {
     if (v < 0 || (!moved.empty() && moved[static_cast<std::size_t>(v)])) continue;
@@ -54,6 +39,48 @@ Reject Feasibility<D>::feasible(const StepView<D>& s, const CsrGraph& sensing,
     viewers.push_back(v);
   }
   return viewers.empty() ? Reject::NotVisible : Reject::None;
+}
+
+// Any cutting segment decides the Reject; which one is recorded may differ between the scan and
+// the index, and a kept verdict only reuses an edge that still cuts p (feasible_vertex).
+template <int D>
+bool Feasibility<D>::cuts_sensing(std::span<const Vec<D>> pos, const CsrGraph& sensing,
+                                  const Vec<D>& p, Blocked* by) const {
+  RIPSNAV_ASSERT(seg_graph_ == &sensing && seg_pos_ == pos.data(),
+                 "index_sensing() was called for this graph and these positions");
+  const double r = seg_r_;
+  const auto cuts = [&](int v, int w) {
+    const Vec<D>& a = pos[static_cast<std::size_t>(v)];
+    const Vec<D>& b = pos[static_cast<std::size_t>(w)];
+    if (surely_far_from_segment<D>(p, a, b, r)) return false;
+    if (compare_point_segment_distance<D>(p, a, b, r) == Sign::Positive) return false;
+    if (by) {
+      by->a = v;
+      by->b = w;
+    }
+    return true;
+  };
+  if (!seg_indexed_ && scan_budget_ > 0) {
+    // A segment of length <= R within r of p has an end within R/2 + r of p: scan the sensing
+    // edges of the robots in that box (each edge may be seen from both ends).
+    bool found = false;
+    const Vec<D> m = Vec<D>::Constant(0.5 * seg_R_ + r);
+    bodies.for_each_in_box(p - m, p + m, [&](int v) {
+      if (found) return;
+      const auto nb = sensing.neighbors(v);
+      scan_budget_ -= static_cast<std::int64_t>(nb.size()) + 1;
+      for (const int w : nb)
+        if (!found && cuts(v, w)) found = true;
+    });
+    return found;
+  }
+  if (!seg_indexed_) {
+    segments_.build(pos, sensing, r, 0.5 * seg_R_);
+    seg_indexed_ = true;
+  }
+  for (const auto& e : segments_.near(p))
+    if (cuts(e[0], e[1])) return true;
+  return false;
 }
 
 // feasible() for a kept vertex candidate, reusing an earlier verdict while what decided it stands:

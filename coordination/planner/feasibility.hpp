@@ -57,11 +57,29 @@ struct Feasibility {
   std::vector<std::uint32_t> last_moved;          // [robot] plan number it was last seen moved
   std::uint32_t plan_no = 0;
   PointGrid<D> bodies;  // the robots at this step's positions
-  // The sensing graph's segments at those positions, grown by r; built with it (index_sensing).
-  SegmentCells<D> segments;
+  // feasible()'s "does the new body cut a sensing segment" test for the sensing graph at pos,
+  // which must outlive the calls. The first tests after this scan the edges of the robots near p;
+  // once they have looked at about as many edges as indexing writes, the segments are indexed by cell
+  // (SegmentCells). Same answers either way (a push that tests few candidates builds nothing).
   void index_sensing(std::span<const Vec<D>> pos, const CsrGraph& sensing, double r, double R) {
-    segments.build(pos, sensing, r, 0.5 * R);
+    seg_pos_ = pos.data();
+    seg_graph_ = &sensing;
+    seg_r_ = r;
+    seg_R_ = R;
+    seg_indexed_ = false;
+    scan_budget_ = 2 * static_cast<std::int64_t>(sensing.adj.size());  // ~ the index's cell entries
   }
+
+ private:
+  bool cuts_sensing(std::span<const Vec<D>> pos, const CsrGraph& sensing, const Vec<D>& p,
+                    Blocked* by) const;
+  // Lazily built by the sequential search (feasible() is not called concurrently).
+  mutable SegmentCells<D> segments_;
+  mutable bool seg_indexed_ = false;
+  mutable std::int64_t scan_budget_ = 0;  // edges the scans may still look at
+  const Vec<D>* seg_pos_ = nullptr;
+  const CsrGraph* seg_graph_ = nullptr;
+  double seg_r_ = 0, seg_R_ = 0;
 };
 
 }  // namespace ripsnav::planner_detail

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "geometry/rng.hpp"
+
 #include "tests/coordination/test_env.hpp"
 
 namespace ripsnav::planner_detail {
@@ -123,6 +125,48 @@ TEST(PlannerFeasibility, KeptEdgeVerdictYieldsToACloseBody) {
   s.move(2, Vec<2>(3, -2), true);  // within 2r of the node; the edge's ends did not move
   EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::BodyOverlap);
   EXPECT_EQ(s.kept.deg_blocked[0][0].a, 2);
+}
+
+// The first tests after index_sensing() scan the robots' edges, later ones use the segment index:
+// the same Reject for every candidate of a seeded random team (clustered, so most cut an edge).
+TEST(PlannerFeasibility, ScanAndSegmentIndexAgree) {
+  PlannerDef def;
+  const RobotDef robot{0.5, 1.0};
+  test::FreeBox<2> env{60, 0.5};
+  const auto h = make_euclidean<2>(Vec<2>(0, 100));
+  Rng rng(11);
+  std::vector<Vec<2>> pos;
+  while (pos.size() < 40) {
+    const Vec<2> p(rng.uniform(-15, 15), rng.uniform(-15, 15));
+    bool apart = true;
+    for (const auto& q : pos) apart = apart && (p - q).norm() > 1.2;
+    if (apart) pos.push_back(p);
+  }
+  std::vector<std::array<int, 2>> edges;
+  for (int v = 0; v < 40; ++v)
+    for (int w = v + 1; w < 40; ++w)
+      if ((pos[v] - pos[w]).norm() <= def.R) edges.push_back({v, w});
+  const CsrGraph sensing = CsrGraph::from_edges(40, edges);
+  Feasibility<2> scan, indexed;
+  for (Feasibility<2>* f : {&scan, &indexed}) {
+    f->note_moves(std::vector<std::uint8_t>(40, 1), false);
+    f->bodies.build(pos, def.R);
+  }
+  const StepView<2> view{def, robot, env, *h, pos};
+  indexed.index_sensing(pos, sensing, robot.radius, def.R);
+  std::vector<int> va, vb;
+  int cut = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Candidate<2> c = at(Vec<2>(rng.uniform(-17, 17), rng.uniform(-17, 17)),
+                              {static_cast<int>(rng.below(40)), -1, -1});
+    scan.index_sensing(pos, sensing, robot.radius, def.R);  // fresh: a scan
+    const Reject a = scan.feasible(view, sensing, c, va);
+    const Reject b = indexed.feasible(view, sensing, c, vb);  // the index after the first few
+    ASSERT_EQ(a, b) << k;
+    if (a == Reject::None) ASSERT_EQ(va, vb);
+    cut += a == Reject::CutsSensingEdge;
+  }
+  EXPECT_GT(cut, 500);
 }
 
 }  // namespace
