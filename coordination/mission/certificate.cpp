@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <charconv>
 #include <climits>
 #include <cmath>
@@ -194,11 +195,32 @@ struct Certifier<D>::Impl {
                                                   std::span<const Move<D>> moves);
   std::optional<CertificateResult> check_movers(int step, std::span<const Move<D>> moves);
 
+  // Sight flags of `comm` into `los`: from the scene for every edge, or only for the edges a
+  // change since the last sight check may have flipped (the others keep their verdict).
+  void sight_flags(std::span<const Vec<D>> pos, const TeamFlags& team, std::span<const Edge> comm);
+  bool sight_from_scratch(std::span<const Vec<D>> pos, const TeamFlags& team);
+  void mark_near_movers(std::span<const Vec<D>> pos, std::span<const Edge> comm);
+
   std::vector<std::uint8_t> moving;  // per robot: it has a move this step
   std::vector<int> cand, order;
   std::vector<std::uint32_t> near;
   // Its own indexes (never the planner's), kept between steps: few bodies change cell.
   PointGrid<D> after_grid, before_grid, comm_grid;
+
+  // Its own record of the last check that decided sight (positions, team, sorted communication
+  // edges and their verdicts), never planner data.
+  bool seen_valid = false;
+  int since_full = 0;  // sight checks since the last one from scratch
+  std::vector<Vec<D>> seen_pos;
+  std::vector<std::uint8_t> seen_active;
+  std::vector<int> seen_partition;
+  std::vector<Edge> seen_edges;
+  std::vector<std::uint8_t> seen_los;
+  // Per-check scratch, reused.
+  std::vector<std::uint8_t> los, moved, suspect, sub_los;
+  std::vector<Vec<D>> mover_pts;  // old and new centres of the robots that moved
+  std::vector<int> first_edge, ask;
+  std::vector<Edge> sub;
 };
 
 template <int D>
@@ -258,18 +280,118 @@ std::optional<CertificateResult> Certifier<D>::Impl::check_static(int step,
     }
   }
   const bool grouped = !team.partition.empty();
-  const std::vector<Edge> comm = comm_edges<D>(pos, def.R, team, comm_grid);
+  std::vector<Edge> comm = comm_edges<D>(pos, def.R, team, comm_grid);
   if (const auto d = find_disconnection(n, comm, team)) {
     return violated(ViolationKind::CommDisconnected, step, {d->a, d->b},
                     disconnection_detail(*d, "communication", grouped));
   }
-  scene.update_robots(pos);
-  const std::vector<Edge> sensing = scene.sensing_edges(comm);
+  sight_flags(pos, team, comm);
+  std::vector<Edge> sensing;
+  for (std::size_t k = 0; k < comm.size(); ++k)
+    if (los[k]) sensing.push_back(comm[k]);
+  seen_valid = true;
+  seen_pos.assign(pos.begin(), pos.end());
+  seen_active.assign(team.active.begin(), team.active.end());
+  seen_partition.assign(team.partition.begin(), team.partition.end());
+  seen_edges = std::move(comm);
+  seen_los.swap(los);
   if (const auto d = find_disconnection(n, sensing, team)) {
     return violated(ViolationKind::SensingDisconnected, step, {d->a, d->b},
                     disconnection_detail(*d, "sensing", grouped));
   }
   return std::nullopt;
+}
+
+namespace {
+template <int D>
+bool same_bits(const Vec<D>& a, const Vec<D>& b) {
+  for (int k = 0; k < D; ++k)
+    if (std::bit_cast<std::uint64_t>(a[k]) != std::bit_cast<std::uint64_t>(b[k])) return false;
+  return true;
+}
+}  // namespace
+
+// Whether this sight check must ask the scene about every edge; otherwise fills `moved` and
+// `mover_pts` against the last check.
+template <int D>
+bool Certifier<D>::Impl::sight_from_scratch(std::span<const Vec<D>> pos, const TeamFlags& team) {
+  const std::size_t n = pos.size();
+  if (def.from_scratch || !seen_valid || since_full + 1 >= def.full_every ||
+      seen_pos.size() != n || !std::ranges::equal(seen_active, team.active) ||
+      !std::ranges::equal(seen_partition, team.partition))
+    return true;
+  moved.assign(n, 0);
+  mover_pts.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (same_bits<D>(pos[i], seen_pos[i])) continue;
+    moved[i] = 1;
+    mover_pts.push_back(seen_pos[i]);
+    mover_pts.push_back(pos[i]);
+  }
+  return mover_pts.size() / 2 > n / 4;
+}
+
+// suspect[k] = 1 for the edges k of `comm` between two robots that did not move whose closed
+// segment lies within r of a mover's old or new centre (its verdict may have changed). Such an
+// edge has both end points within R + r of that centre, so a box of half-width R + r (padded far
+// above the rounding of its corners) around it holds its first end point; decided exactly.
+template <int D>
+void Certifier<D>::Impl::mark_near_movers(std::span<const Vec<D>> pos,
+                                          std::span<const Edge> comm) {
+  const std::size_t n = pos.size();
+  first_edge.assign(n + 1, 0);
+  for (const Edge& e : comm) ++first_edge[static_cast<std::size_t>(e[0]) + 1];
+  for (std::size_t i = 0; i < n; ++i) first_edge[i + 1] += first_edge[i];
+  suspect.assign(comm.size(), 0);
+  const double r = def.r, h0 = def.R + def.r;
+  for (const Vec<D>& c : mover_pts) {
+    const double h = h0 + 1e-9 * (h0 + c.cwiseAbs().maxCoeff());
+    const Vec<D> m = Vec<D>::Constant(h);
+    comm_grid.for_each_in_box(c - m, c + m, [&](int i) {
+      const auto u = static_cast<std::size_t>(i);
+      if (moved[u]) return;
+      for (int k = first_edge[u]; k < first_edge[u + 1]; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        const auto j = static_cast<std::size_t>(comm[kk][1]);
+        if (suspect[kk] || moved[j] || surely_far_from_segment<D>(c, pos[u], pos[j], r)) continue;
+        if (compare_point_segment_distance<D>(c, pos[u], pos[j], r) != Sign::Positive)
+          suspect[kk] = 1;
+      }
+    });
+  }
+}
+
+template <int D>
+void Certifier<D>::Impl::sight_flags(std::span<const Vec<D>> pos, const TeamFlags& team,
+                                     std::span<const Edge> comm) {
+  if (sight_from_scratch(pos, team)) {
+    scene.update_robots(pos);
+    scene.sensing_flags(comm, los);
+    since_full = 0;
+    return;
+  }
+  ++since_full;
+  mark_near_movers(pos, comm);
+  // Both edge lists are sorted: walk the old one alongside. An edge keeps its verdict when it
+  // existed, no end point moved and no mover came or left near it; obstacles are static.
+  los.assign(comm.size(), 0);
+  ask.clear();
+  std::size_t o = 0;
+  for (std::size_t k = 0; k < comm.size(); ++k) {
+    const Edge& e = comm[k];
+    while (o < seen_edges.size() && seen_edges[o] < e) ++o;
+    const bool kept = o < seen_edges.size() && seen_edges[o] == e && !suspect[k] &&
+                      !moved[static_cast<std::size_t>(e[0])] &&
+                      !moved[static_cast<std::size_t>(e[1])];
+    if (kept) los[k] = seen_los[o];
+    else ask.push_back(static_cast<int>(k));
+  }
+  if (ask.empty()) return;
+  sub.clear();
+  for (const int k : ask) sub.push_back(comm[static_cast<std::size_t>(k)]);
+  scene.update_robots(pos);
+  scene.sensing_flags(sub, sub_los);
+  for (std::size_t a = 0; a < ask.size(); ++a) los[static_cast<std::size_t>(ask[a])] = sub_los[a];
 }
 
 template <int D>
@@ -425,6 +547,7 @@ Certifier<D>::Certifier(const WorldOf<D>& world, const CertDef& def) {
   RIPSNAV_ASSERT(std::isfinite(def.R) && def.R > 0, "communication radius R > 0");
   RIPSNAV_ASSERT(std::isfinite(def.r) && def.r >= 0, "robot radius r >= 0");
   RIPSNAV_ASSERT(std::isfinite(def.max_speed) && def.max_speed > 0, "max_speed > 0");
+  RIPSNAV_ASSERT(def.full_every >= 1 && def.full_every <= 1000, "full_every in [1, 1000]");
   impl_ = std::make_unique<Impl>(world, def);
 }
 

@@ -141,7 +141,9 @@ RunCheck check_run(const WorldOf<D>& world, const Radii& radii, const std::strin
   const std::string ppath = dir + "/paths.csv";
   TrajectoryReader<D> traj(tpath);
   PathsReader<D> paths(ppath);
-  Certifier<D> cert(world, CertDef{radii.R, radii.r, radii.max_speed});
+  // The independent re-check of a finished run decides every sight line at every step.
+  Certifier<D> cert(world, CertDef{.R = radii.R, .r = radii.r, .max_speed = radii.max_speed,
+                                   .from_scratch = true});
 
   TrajectoryStep<D> prev, cur;
   traj.next(prev);  // at least one step, or InputError
