@@ -163,7 +163,9 @@ TEST(PlannerFeasibility, ScanAndSegmentIndexAgree) {
     const Reject a = scan.feasible(view, sensing, c, va);
     const Reject b = indexed.feasible(view, sensing, c, vb);  // the index after the first few
     ASSERT_EQ(a, b) << k;
-    if (a == Reject::None) ASSERT_EQ(va, vb);
+    if (a == Reject::None) {
+      ASSERT_EQ(va, vb);
+    }
     cut += a == Reject::CutsSensingEdge;
   }
   EXPECT_GT(cut, 500);
