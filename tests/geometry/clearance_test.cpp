@@ -13,6 +13,7 @@
 
 #include "geometry/predicates.hpp"
 #include "geometry/rng.hpp"
+#include "tests/geometry/box_triangles.hpp"
 
 namespace ripsnav {
 namespace {
@@ -31,19 +32,7 @@ World2 square_world() {
 }
 
 // Closed unit-ish box [x0,x1]^3 as 12 outward triangles.
-std::vector<Triangle3> cube(const Vec3& lo, const Vec3& hi) {
-  auto v = [&](int i) {
-    return Vec3((i & 1) ? hi[0] : lo[0], (i & 2) ? hi[1] : lo[1], (i & 4) ? hi[2] : lo[2]);
-  };
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  std::vector<Triangle3> t;
-  for (const auto& q : quads) {
-    t.push_back({v(q[0]), v(q[1]), v(q[2])});
-    t.push_back({v(q[0]), v(q[2]), v(q[3])});
-  }
-  return t;
-}
+std::vector<Triangle3> cube(const Vec3& lo, const Vec3& hi) { return test::box_triangles(lo, hi); }
 
 World3 cube_world() {
   return World3::create(Aabb3{{-5, -5, -5}, {5, 5, 5}}, cube({0, 0, 0}, {1, 1, 1}), "test");

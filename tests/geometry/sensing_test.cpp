@@ -15,6 +15,7 @@
 
 #include "geometry/predicates.hpp"
 #include "geometry/rng.hpp"
+#include "tests/geometry/box_triangles.hpp"
 
 namespace ripsnav {
 namespace {
@@ -28,19 +29,7 @@ Polygon box_polygon(double x0, double y0, double x1, double y1) {
 
 World2 empty_world() { return World2::create(Aabb2{{-20, -20}, {20, 20}}, {}, "empty"); }
 
-std::vector<Triangle3> cube(const Vec3& lo, const Vec3& hi) {
-  auto v = [&](int i) {
-    return Vec3((i & 1) ? hi[0] : lo[0], (i & 2) ? hi[1] : lo[1], (i & 4) ? hi[2] : lo[2]);
-  };
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  std::vector<Triangle3> t;
-  for (const auto& q : quads) {
-    t.push_back({v(q[0]), v(q[1]), v(q[2])});
-    t.push_back({v(q[0]), v(q[2]), v(q[3])});
-  }
-  return t;
-}
+std::vector<Triangle3> cube(const Vec3& lo, const Vec3& hi) { return test::box_triangles(lo, hi); }
 
 // Brute-force exact reference: every obstacle element and every other robot, no grids.
 bool reference_los(const World2& w, const std::vector<Vec2>& c, int i, int j, double r) {

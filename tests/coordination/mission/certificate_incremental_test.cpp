@@ -16,6 +16,7 @@
 #include "geometry/predicates.hpp"
 #include "geometry/rng.hpp"
 #include "geometry/sensing.hpp"
+#include "tests/geometry/box_triangles.hpp"
 
 namespace ripsnav {
 namespace {
@@ -36,17 +37,7 @@ World2 make_world(Vec2 /*tag*/) {
 World3 make_world(Vec3 /*tag*/) {
   const double x0 = (kSide3 - 1) * kSpacing + 5;
   const double y1 = (kSide3 - 1) * kSpacing + 2;
-  const Vec3 lo(x0, -2, -2), hi(x0 + 0.5, y1, y1);
-  auto v = [&](int i) {
-    return Vec3((i & 1) ? hi[0] : lo[0], (i & 2) ? hi[1] : lo[1], (i & 4) ? hi[2] : lo[2]);
-  };
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  std::vector<Triangle3> t;
-  for (const auto& q : quads) {
-    t.push_back({v(q[0]), v(q[1]), v(q[2])});
-    t.push_back({v(q[0]), v(q[2]), v(q[3])});
-  }
+  std::vector<Triangle3> t = test::box_triangles(Vec3(x0, -2, -2), Vec3(x0 + 0.5, y1, y1));
   return World3::create(Aabb3{{-15, -15, -15}, {x0 + 25, y1 + 13, y1 + 13}}, std::move(t),
                         "incremental");
 }

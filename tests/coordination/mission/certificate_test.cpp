@@ -17,6 +17,7 @@
 #include "geometry/motion.hpp"
 #include "geometry/predicates.hpp"
 #include "geometry/rng.hpp"
+#include "tests/geometry/box_triangles.hpp"
 
 namespace ripsnav {
 namespace {
@@ -40,19 +41,7 @@ World3 world3(std::vector<Triangle3> tris = {},
 }
 
 // Closed box [lo, hi] as 12 triangles.
-std::vector<Triangle3> cube(const Vec3& lo, const Vec3& hi) {
-  auto v = [&](int i) {
-    return Vec3((i & 1) ? hi[0] : lo[0], (i & 2) ? hi[1] : lo[1], (i & 4) ? hi[2] : lo[2]);
-  };
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  std::vector<Triangle3> t;
-  for (const auto& q : quads) {
-    t.push_back({v(q[0]), v(q[1]), v(q[2])});
-    t.push_back({v(q[0]), v(q[2]), v(q[3])});
-  }
-  return t;
-}
+std::vector<Triangle3> cube(const Vec3& lo, const Vec3& hi) { return test::box_triangles(lo, hi); }
 
 // A large open triangle in the plane z = 2 containing the disc of radius 2.5 around the z axis.
 Triangle3 roof() { return {Vec3{-5, -5, 2}, Vec3{5, -5, 2}, Vec3{0, 5, 2}}; }
