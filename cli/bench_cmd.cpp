@@ -13,6 +13,7 @@
 //                 median messages per robot per step: scale.csv.
 //   bench fig6.1  (cli/bench_fig61.cpp) eight snapshots of the thesis-dense mission, one montage.
 //   bench stress  (cli/bench_stress.cpp) seeded random certified missions: stress.csv.
+//   bench doors   (cli/bench_doors.cpp) issue 18's sweep over the grid maps: results.csv.
 //
 // Missions run as child processes rather than in-process so that one mission's crash or memory
 // growth cannot spoil the others and peak RSS is measured per mission (wait4's ru_maxrss).
@@ -69,6 +70,7 @@ struct Fig62Options {
   std::string maps = "thesis-free,thesis-sparse,thesis-dense";
   std::string mode = "centralized";
   std::string heuristic = "geodesic";
+  std::string region = "auto";  // goal.region
   std::int64_t jobs = 2;
   std::string out = "bench-out/fig6.2";
   bool resume = false;
@@ -147,12 +149,11 @@ std::string row_key(const std::vector<std::string>& row) {
   return row[0] + "-" + row[1] + "-" + row[2] + "-" + row[4];
 }
 
-std::string fig_scenario(const Mission& m, int dim, const std::string& heuristic,
-                         std::int64_t max_steps) {
+std::string fig_scenario(const Mission& m, int dim, const Fig62Options& opt) {
   return "dim: " + std::to_string(dim) + "\nmap: {builtin: " + m.map + ", seed: 1}\n" +
          "robots: {count: " + std::to_string(m.robots) + ", seed: " + std::to_string(m.trial) +
-         "}\nheuristic: " + heuristic + "\nmode: " + m.mode +
-         "\nmax_steps: " + std::to_string(max_steps) + "\n";
+         "}\ngoal: {region: " + opt.region + "}\nheuristic: " + opt.heuristic + "\nmode: " + m.mode +
+         "\nmax_steps: " + std::to_string(opt.max_steps) + "\n";
 }
 
 // The results.csv row of a finished mission, or "" when its run folder has no summary.
@@ -249,7 +250,7 @@ Fig62Plan plan_fig62(const Fig62Options& opt, const fs::path& dir, const std::st
   for (const auto& m : plan.grid) {
     if (done.count(m.key())) continue;
     write_scenario((dir / "runs" / (m.key() + ".yaml")).string(),
-                   fig_scenario(m, dim_of[m.map], opt.heuristic, opt.max_steps));
+                   fig_scenario(m, dim_of[m.map], opt));
     plan.todo.push_back(m);
   }
   return plan;
@@ -625,6 +626,10 @@ Command register_bench(CLI::App& parent) {
   f->add_option("--heuristic", fig->heuristic, "geodesic | euclidean")
       ->check(CLI::IsMember({"geodesic", "euclidean"}))
       ->capture_default_str();
+  f->add_option("--region", fig->region,
+                "goal.region: auto (geodesic with the geodesic heuristic) | geodesic | ball")
+      ->check(CLI::IsMember({"auto", "geodesic", "ball"}))
+      ->capture_default_str();
   f->add_option("--jobs", fig->jobs, "Missions at a time")->capture_default_str();
   f->add_option("--out", fig->out, "Output folder")->capture_default_str();
   f->add_flag("--resume", fig->resume, "Skip missions that already have a row in results.csv");
@@ -644,13 +649,16 @@ Command register_bench(CLI::App& parent) {
   s->add_option("--out", sc->out, "Output folder")->capture_default_str();
 
   const auto stress = add_stress(*app);
+  const auto doors = add_doors(*app);
   CLI::App* f61 = app->get_subcommand("fig6.1");
   CLI::App* st = app->get_subcommand("stress");
-  return {app, [fig, sc, f, s, f61, st, fig61, stress]() {
+  CLI::App* dr = app->get_subcommand("doors");
+  return {app, [fig, sc, f, s, f61, st, dr, fig61, stress, doors]() {
             if (f->parsed()) return run_fig62(*fig);
             if (s->parsed()) return run_scale(*sc);
             if (f61->parsed()) return fig61();
             if (st->parsed()) return stress();
+            if (dr->parsed()) return doors();
             return 2;  // require_subcommand(1) makes this unreachable
           }};
 }

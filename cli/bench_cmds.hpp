@@ -14,5 +14,7 @@ namespace ripsnav::cli::bench {
 std::function<int()> add_fig61(CLI::App& bench);
 // bench stress: seeded random certified missions (cli/bench_stress.cpp).
 std::function<int()> add_stress(CLI::App& bench);
+// bench doors: issue 18's sweep over the grid maps rooms and maze (cli/bench_doors.cpp).
+std::function<int()> add_doors(CLI::App& bench);
 
 }  // namespace ripsnav::cli::bench

@@ -90,9 +90,10 @@ int drive_session(Session& session, const RunOptions& opt, const RunHooks& hooks
   std::signal(SIGINT, prev);
   const std::string side_error = hooks.finish ? hooks.finish() : "";
   if (!opt.quiet)
-    std::fprintf(stderr, "%s after %d steps, %d robots, mean distance to goal %.2f (goal radius %.2f)\n",
-                 to_string(sum.status), sum.steps, sum.robots, sum.final_mean_distance,
-                 session.goal_radius());
+    std::fprintf(stderr, "%s after %d steps, %d robots, mean %s distance to goal %.2f (goal radius %.2f)\n",
+                 to_string(sum.status), sum.steps, sum.robots,
+                 sum.goal_region == GoalRegion::Geodesic ? "geodesic" : "straight",
+                 sum.final_mean_goal_distance, session.goal_radius());
   if (opt.render) render_run(session.dir(), opt.video);
   write_stdout(session.dir() + "\n");
   if (!side_error.empty()) {

@@ -9,15 +9,23 @@
 #include "geometry/assert.hpp"
 #include "geometry/rng.hpp"
 #include "maps/free_space.hpp"
+#include "maps/generators_grid.hpp"
 
 namespace ripsnav {
 namespace {
 
+constexpr double kS2 = kMaxGeneratorScale2, kS3 = kMaxGeneratorScale3;
+// rooms / maze: nominal fractions at the defaults and scale 1 (not controlled).
 constexpr BuiltinInfo kBuiltins[] = {
-    {"thesis-free", 2, 0.0, false, true},  {"thesis-sparse", 2, 0.10, false, true},
-    {"thesis-dense", 2, 0.30, true, true}, {"3d-free", 3, 0.0, false, true},
-    {"3d-sparse", 3, 0.10, false, true},   {"3d-window", 3, 0.04, true, false},
-    {"3d-dense", 3, 0.30, true, true},
+    {"thesis-free", 2, 0.0, false, true, kS2},
+    {"thesis-sparse", 2, 0.10, false, true, kS2},
+    {"thesis-dense", 2, 0.30, true, true, kS2},
+    {"rooms", 2, 0.035, false, false, kMaxGridScale},
+    {"maze", 2, 0.215, false, false, kMaxGridScale},
+    {"3d-free", 3, 0.0, false, true, kS3},
+    {"3d-sparse", 3, 0.10, false, true, kS3},
+    {"3d-window", 3, 0.04, true, false, kS3},
+    {"3d-dense", 3, 0.30, true, true, kS3},
 };
 
 constexpr double kFractionTolerance = 0.02;  // accepted |fraction - target|
@@ -420,7 +428,7 @@ const BuiltinInfo& lookup(const GeneratorDef& def, int dim) {
       if (dim == 0 || b.dim == dim) msg << " " << b.name;
     throw GeneratorError(GeneratorIssue::UnknownName, msg.str());
   }
-  const double max_scale = info->dim == 2 ? kMaxGeneratorScale2 : kMaxGeneratorScale3;
+  const double max_scale = info->max_scale;
   if (!(def.scale >= kMinGeneratorScale && def.scale <= max_scale)) {
     std::ostringstream os;
     os << "scale of '" << def.name << "' must be in [" << kMinGeneratorScale << ", " << max_scale
@@ -447,6 +455,12 @@ std::optional<BuiltinInfo> find_builtin(std::string_view name) {
 }
 
 BuiltinFrame builtin_frame(const BuiltinInfo& info, double scale) {
+  if (is_grid_map(info.name)) {
+    GeneratorDef def;
+    def.name = std::string(info.name);
+    def.scale = scale;
+    return grid_frame(def);
+  }
   BuiltinFrame f;
   f.R = kCommRadius;
   f.r = kRobotRadius;
@@ -454,16 +468,24 @@ BuiltinFrame builtin_frame(const BuiltinInfo& info, double scale) {
     const Layout<2> L = layout2(scale);
     f.start = {L.start.x(), L.start.y()};
     f.goal = {L.goal.x(), L.goal.y()};
+    f.start_clear = L.start_clear;
   } else {
     const Layout<3> L = layout3(scale);
     f.start = {L.start.x(), L.start.y(), L.start.z()};
     f.goal = {L.goal.x(), L.goal.y(), L.goal.z()};
+    f.start_clear = L.start_clear;
   }
   return f;
 }
 
+BuiltinFrame builtin_frame(const GeneratorDef& def) {
+  if (is_grid_map(def.name)) return grid_frame(def);
+  return builtin_frame(lookup(def, 0), def.scale);
+}
+
 Generated<2> generate2(const GeneratorDef& def) {
   const BuiltinInfo& info = lookup(def, 2);
+  if (is_grid_map(info.name)) return generate_grid(def);
   const Layout<2> L = layout2(def.scale);
   const Aabb2 bounds = to_aabb(L.bounds);
   const double area = (bounds.max - bounds.min).prod();

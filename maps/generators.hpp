@@ -16,6 +16,10 @@
 //                  (3 robot diameters); nothing else (about 4% of the volume at s = 1, less
 //                  at larger s since the slab keeps its thickness).
 //   3d-dense       the 3d-window slab plus random boxes (sides 3..10), 30% of the volume.
+//   rooms, maze    grid maps with walls one cell thick (maps/generators_grid.hpp): a grid of
+//                  square rooms with one door per wall, and a perfect maze with start and goal
+//                  halls; their own frame (start in the lower-left room, goal in the upper-right
+//                  one), not controlled by the fraction checks below.
 // All obstacle corners are integers (the bounds are s times the above, rounded), so the
 // occupied fraction is measured exactly (union of boxes within the bounds).
 //
@@ -51,6 +55,11 @@ struct GeneratorDef {
   std::string name = "thesis-free";
   std::uint64_t seed = 1;
   double scale = 1.0;
+  // Grid maps only (maps/generators_grid.hpp), in cells = world units:
+  int door = 3;      // rooms: door width (3r)
+  int room = 40;     // rooms: room pitch, free cells + one wall
+  int corridor = 3;  // maze: corridor width (3r)
+  int hall = 40;     // maze: least side of the start/goal halls (rounded up to whole cells)
 };
 
 // Static facts of a built-in map (no generation needed).
@@ -60,6 +69,7 @@ struct BuiltinInfo {
   double target_fraction = 0.0;     // occupied fraction aimed at (nominal when not controlled)
   bool narrow_passage = false;      // has a passage cut at erosion 4r
   bool controlled_fraction = true;  // random fill holds target_fraction +-2pp at every scale
+  double max_scale = kMaxGeneratorScale2;
 };
 
 // Every built-in map in a fixed order.
@@ -72,12 +82,18 @@ struct BuiltinFrame {
   std::vector<double> goal;
   double R = 10.0;
   double r = 1.0;
+  double start_clear = 0.0;  // no obstacle (nor, for grid maps, the bounds) this close to start
 };
+// (Grid maps: at the default door/room/corridor/hall.)
 BuiltinFrame builtin_frame(const BuiltinInfo& info, double scale);
+// The frame of a definition: differs from the above only for grid maps, whose start and goal
+// depend on the room or hall size.
+BuiltinFrame builtin_frame(const GeneratorDef& def);
 
 enum class GeneratorIssue : std::uint8_t {
   UnknownName,
-  BadScale,      // not finite or outside [kMinGeneratorScale, kMaxGeneratorScale2/3]
+  BadScale,      // not finite or outside [kMinGeneratorScale, max_scale of the map]
+  BadOption,     // a grid map's door/room/corridor/hall out of range
   ChecksFailed,  // no attempt passed the checks
 };
 

@@ -39,6 +39,7 @@ const char* to_string(TailRule v) { return v == TailRule::Naive ? "naive" : "dee
 const char* to_string(MotionMode v) {
   return v == MotionMode::Sequential ? "sequential" : "concurrent";
 }
+const char* to_string(GoalRegion v) { return v == GoalRegion::Ball ? "ball" : "geodesic"; }
 
 std::optional<MapSource> map_source_of_file(std::string_view file) {
   using maptext::iequals_suffix;
@@ -59,6 +60,11 @@ double auto_goal_radius(int dim, std::int64_t n, double R, double delta) {
   return a * std::cbrt(count / std::sqrt(2.0) * 3.0 / (4.0 * std::numbers::pi)) + a;
 }
 
+GoalRegion goal_region(const Scenario& s) {
+  if (s.goal.region) return *s.goal.region;
+  return s.heuristic == Heuristic::Geodesic ? GoalRegion::Geodesic : GoalRegion::Ball;
+}
+
 double goal_radius(const Scenario& s, std::int64_t n) {
   return s.goal.radius ? *s.goal.radius : auto_goal_radius(s.dim, n, s.radius, s.delta);
 }
@@ -75,6 +81,10 @@ Scenario default_scenario() {
 }
 
 void check_mode(const Scenario& s) {
+  if (s.goal.region == GoalRegion::Geodesic && s.heuristic != Heuristic::Geodesic)
+    throw scenario_error(s, "goal.region",
+                         "region: geodesic measures the geodesic distance field: it needs "
+                         "heuristic: geodesic (use region: ball with heuristic: euclidean)");
   if (s.mode == PlannerMode::Decentralized && s.planner.tail == TailRule::Naive)
     throw scenario_error(s, "planner.tail",
                          "tail: naive (the Fig. 4.4 counterexample) exists only in mode: centralized");

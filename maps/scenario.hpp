@@ -3,7 +3,10 @@
 //
 //   dim: 2                              - 2 or 3; must match the map
 //   map:                                - exactly one of builtin / file
-//     builtin: thesis-dense             a generator name; with seed (1) and scale (1)
+//     builtin: thesis-dense             a generator name; with seed (1) and scale (1); the grid
+//                                       maps (maps/generators_grid.hpp) take integer widths:
+//       rooms: door (3: 3..room-1), room (40: 4..200, pitch of a room incl. one wall)
+//       maze:  corridor (3: 3..100), hall (40: 1..200, least side of the start/goal halls)
 //     file: den520d.map                 relative to the scenario file's folder; the format comes
 //                                       from `format` or the extension:
 //       movingai (.map):  resolution (1), origin ([0, 0]: the map's lower-left corner)
@@ -27,6 +30,11 @@
 //   goal:
 //     position: [150, 250]              B
 //     radius: auto                      > 0, or auto (auto_goal_radius below)
+//     region: auto                      geodesic | ball | auto: "inside the goal" means a
+//                                       geodesic distance (for a body of radius r) or a straight
+//                                       distance to the goal of at most `radius`; auto is
+//                                       geodesic with the geodesic heuristic and ball with the
+//                                       euclidean one (geodesic needs the geodesic heuristic)
 //   heuristic: geodesic                 geodesic | euclidean
 //   mode: centralized                   centralized | decentralized
 //   max_steps: 5000                     1..1e8
@@ -34,6 +42,9 @@
 //     tail: deepest                     deepest | naive
 //     eta: 1e-6                         in (0, 1)
 //     max_candidates: 64                1..1e5
+//     retry_candidates: 2048            0..1e5: a step that would be a fixed point while a
+//                                       candidate kind stopped at max_candidates searches it
+//                                       again with this cap (<= max_candidates: never)
 //     pushes: auto                      auto | 1..1e5: pushes per step (auto: no cap beyond the
 //                                       candidate cap; resolved to 1 in decentralized and DDS mode)
 //     motion: concurrent                concurrent | sequential: the robots of a step move
@@ -59,6 +70,7 @@
 #include <vector>
 
 #include "geometry/world.hpp"
+#include "maps/generators.hpp"
 #include "maps/input_error.hpp"
 
 namespace ripsnav {
@@ -69,6 +81,7 @@ enum class Heuristic : std::uint8_t { Geodesic, Euclidean };
 enum class PlannerMode : std::uint8_t { Centralized, Decentralized };
 enum class TailRule : std::uint8_t { Deepest, Naive };
 enum class MotionMode : std::uint8_t { Concurrent, Sequential };
+enum class GoalRegion : std::uint8_t { Geodesic, Ball };
 
 inline constexpr std::int64_t kMaxScenarioRobots = 1'000'000;
 inline constexpr std::int64_t kMaxScenarioSteps = 100'000'000;
@@ -79,6 +92,10 @@ struct MapSpec {
   std::string builtin;                   // Builtin: generator name
   std::uint64_t seed = 1;                // Builtin
   double scale = 1.0;                    // Builtin: world scale; Ros: coordinate factor
+  std::int64_t door = 3;                 // Builtin rooms
+  std::int64_t room = 40;                // Builtin rooms
+  std::int64_t corridor = 3;             // Builtin maze
+  std::int64_t hall = 40;                // Builtin maze
   std::string file;                      // files: resolved path
   double resolution = 1.0;               // MovingAi
   std::vector<double> origin{0.0, 0.0};  // MovingAi
@@ -102,6 +119,7 @@ struct RobotsSpec {
 struct GoalSpec {
   std::vector<double> position;  // dim coordinates
   std::optional<double> radius;  // nullopt = auto
+  std::optional<GoalRegion> region;  // nullopt = auto (by the heuristic: goal_region())
   bool operator==(const GoalSpec&) const = default;
 };
 
@@ -109,6 +127,7 @@ struct PlannerSpec {
   TailRule tail = TailRule::Deepest;
   double eta = 1e-6;
   std::int64_t max_candidates = 64;
+  std::int64_t retry_candidates = 2048;
   std::int64_t pushes = 0;  // 0 = auto
   MotionMode motion = MotionMode::Concurrent;
   bool operator==(const PlannerSpec&) const = default;
@@ -178,6 +197,11 @@ std::string resolved_yaml(const Scenario& s);
 // at lattice spacing R - delta (hexagonal in 2D, tetrahedral/fcc in 3D) plus one spacing.
 double auto_goal_radius(int dim, std::int64_t n, double R, double delta);
 double goal_radius(const Scenario& s, std::int64_t n);
+// The goal region in effect: the explicit one, else geodesic with the geodesic heuristic.
+GoalRegion goal_region(const Scenario& s);
+
+// The generator definition of a built-in map spec.
+GeneratorDef generator_def(const MapSpec& m);
 
 // The world of the scenario's map: a built-in generator, or the file through maps/movingai.hpp,
 // maps/ros_map.hpp, maps/mesh.hpp, maps/world_json.hpp, maps/octomap.hpp. Errors in a map file
@@ -211,5 +235,6 @@ const char* to_string(Heuristic v);
 const char* to_string(PlannerMode v);
 const char* to_string(TailRule v);
 const char* to_string(MotionMode v);
+const char* to_string(GoalRegion v);
 
 }  // namespace ripsnav

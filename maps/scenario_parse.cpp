@@ -219,7 +219,7 @@ Scenario parse(std::string_view text, const std::string& name) {
   parse_map(p, p.require(top, "map"), s.dim, dim_node, s.map);
   std::optional<BuiltinFrame> frame;
   if (s.map.source == MapSource::Builtin)
-    frame = builtin_frame(*find_builtin(s.map.builtin), s.map.scale);
+    frame = builtin_frame(generator_def(s.map));
   if (const auto* e = top.find("radius")) {
     s.radius = p.number(
         e->second, "radius", [](double v) { return v > 0.0 && v <= 1e9; }, "in (0, 1e9]");
@@ -243,6 +243,8 @@ Scenario parse(std::string_view text, const std::string& name) {
     s.max_steps = p.integer(e->second, "max_steps", 1, kMaxScenarioSteps);
   if (const auto* e = top.find("planner")) parse_planner(p, e->second, s.planner);
   if (const auto* e = top.find("events")) parse_events(p, e->second, s);
+  if (s.goal.region == GoalRegion::Geodesic && s.heuristic != Heuristic::Geodesic)
+    check_mode(s);  // its goal.region rule, at the key
   return s;
 }
 

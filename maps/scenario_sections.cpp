@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <set>
 
+#include "maps/generators_grid.hpp"
 #include "maps/input_error.hpp"
 #include "maps/points_csv.hpp"
 #include "maps/scenario_parse.hpp"
@@ -30,11 +31,29 @@ void only_options(const Parser& p, const Fields& f, std::initializer_list<std::s
     }
 }
 
+// door/room (rooms) and corridor/hall (maze), after the keys were checked.
+void parse_grid_options(const Parser& p, const Fields& f, MapSpec& m) {
+  if (const auto* e = f.find("room"))
+    m.room = p.integer(e->second, "map.room", kMinDoor + 1, kMaxRoom);
+  // A door lies within one wall: at most room - 1 wide.
+  if (const auto* e = f.find("door"))
+    m.door = p.integer(e->second, "map.door", kMinDoor, m.room - 1);
+  if (const auto* e = f.find("corridor"))
+    m.corridor = p.integer(e->second, "map.corridor", kMinDoor, kMaxCorridor);
+  if (const auto* e = f.find("hall")) m.hall = p.integer(e->second, "map.hall", 1, kMaxHall);
+}
+
 void parse_builtin_map(const Parser& p, const Fields& f, int dim, MapSpec& m) {
-  only_options(p, f, {"builtin", "seed", "scale"}, "a built-in map");
   const YAML::Node& b = f.find("builtin")->second;
   m.source = MapSource::Builtin;
   m.builtin = p.text(b, "map.builtin");
+  if (m.builtin == "rooms") {
+    only_options(p, f, {"builtin", "seed", "scale", "door", "room"}, "a rooms map");
+  } else if (m.builtin == "maze") {
+    only_options(p, f, {"builtin", "seed", "scale", "corridor", "hall"}, "a maze map");
+  } else {
+    only_options(p, f, {"builtin", "seed", "scale"}, "a built-in map");
+  }
   const auto info = find_builtin(m.builtin);
   if (!info || info->dim != dim) {
     std::string msg = "map.builtin: expected a " + std::to_string(dim) + "D built-in map (";
@@ -50,11 +69,12 @@ void parse_builtin_map(const Parser& p, const Fields& f, int dim, MapSpec& m) {
   }
   if (const auto* e = f.find("seed")) m.seed = p.seed(e->second, "map.seed");
   if (const auto* e = f.find("scale")) {
-    const double hi = dim == 2 ? kMaxGeneratorScale2 : kMaxGeneratorScale3;
+    const double hi = info->max_scale;
     m.scale = p.number(
         e->second, "map.scale", [&](double v) { return v >= kMinGeneratorScale && v <= hi; },
         "in [" + fmt(kMinGeneratorScale) + ", " + fmt(hi) + "]");
   }
+  parse_grid_options(p, f, m);
 }
 
 void parse_unknown(const Parser& p, const Fields& f, MapSpec& m) {
@@ -210,7 +230,8 @@ void parse_map(const Parser& p, const YAML::Node& n, int dim, const YAML::Node& 
                MapSpec& m) {
   const Fields f = p.fields(
       n, "map",
-      {"builtin", "file", "format", "seed", "scale", "resolution", "origin", "bounds", "unknown"});
+      {"builtin", "file", "format", "seed", "scale", "resolution", "origin", "bounds", "unknown",
+       "door", "room", "corridor", "hall"});
   if (f.has("builtin") == f.has("file"))
     p.fail(n, std::string("map: expected exactly one of 'builtin' or 'file', got ") +
                   (f.has("file") ? "both" : "neither"));
@@ -290,7 +311,7 @@ void parse_goal(const Parser& p, const Fields& top, Scenario& s,
     s.goal.position = frame->goal;
     return;
   }
-  const Fields f = p.fields(g->second, "goal", {"position", "radius"});
+  const Fields f = p.fields(g->second, "goal", {"position", "radius", "region"});
   if (const auto* e = f.find("position")) {
     s.goal.position = p.point(e->second, "goal.position", s.dim);
   } else if (frame) {
@@ -308,11 +329,16 @@ void parse_goal(const Parser& p, const Fields& top, Scenario& s,
       s.goal.radius = p.positive(v, "goal.radius");
     }
   }
+  if (const auto* e = f.find("region")) {
+    const auto r = p.choice<int>(e->second, "goal.region", {{"auto", 0}, {"geodesic", 1}, {"ball", 2}});
+    if (r == 1) s.goal.region = GoalRegion::Geodesic;
+    if (r == 2) s.goal.region = GoalRegion::Ball;
+  }
 }
 
 void parse_planner(const Parser& p, const YAML::Node& n, PlannerSpec& pl) {
   const Fields f =
-      p.fields(n, "planner", {"tail", "eta", "max_candidates", "pushes", "motion"});
+      p.fields(n, "planner", {"tail", "eta", "max_candidates", "retry_candidates", "pushes", "motion"});
   if (const auto* e = f.find("tail"))
     pl.tail = p.choice<TailRule>(e->second, "planner.tail",
                                  {{"deepest", TailRule::Deepest}, {"naive", TailRule::Naive}});
@@ -321,6 +347,8 @@ void parse_planner(const Parser& p, const YAML::Node& n, PlannerSpec& pl) {
         e->second, "planner.eta", [](double v) { return v > 0.0 && v < 1.0; }, "in (0, 1)");
   if (const auto* e = f.find("max_candidates"))
     pl.max_candidates = p.integer(e->second, "planner.max_candidates", 1, 100000);
+  if (const auto* e = f.find("retry_candidates"))
+    pl.retry_candidates = p.integer(e->second, "planner.retry_candidates", 0, 100000);
   if (const auto* e = f.find("pushes")) {
     const YAML::Node& v = e->second;
     if (!(v.IsScalar() && v.Tag() != "!" && v.Scalar() == "auto")) {

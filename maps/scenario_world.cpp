@@ -43,11 +43,20 @@ bool free_at(const ScenarioWorld& w, const std::vector<double>& p) {
 
 }  // namespace
 
+GeneratorDef generator_def(const MapSpec& m) {
+  GeneratorDef def{m.builtin, m.seed, m.scale};
+  def.door = static_cast<int>(m.door);
+  def.room = static_cast<int>(m.room);
+  def.corridor = static_cast<int>(m.corridor);
+  def.hall = static_cast<int>(m.hall);
+  return def;
+}
+
 ScenarioWorld load_world(const Scenario& s) {
   const MapSpec& m = s.map;
   switch (m.source) {
     case MapSource::Builtin: {
-      GeneratorDef def{m.builtin, m.seed, m.scale};
+      const GeneratorDef def = generator_def(m);
       try {
         GeneratedMap g = generate(def);
         if (auto* g2 = std::get_if<Generated<2>>(&g))

@@ -39,6 +39,8 @@ std::string emit_map(const MapSpec& m) {
   if (m.source == MapSource::Builtin) {
     o << "  builtin: " << m.builtin << "\n  seed: " << m.seed << "\n  scale: " << fmt(m.scale)
       << "\n";
+    if (m.builtin == "rooms") o << "  door: " << m.door << "\n  room: " << m.room << "\n";
+    if (m.builtin == "maze") o << "  corridor: " << m.corridor << "\n  hall: " << m.hall << "\n";
     return o.str();
   }
   o << "  file: " << quoted(m.file) << "\n  format: " << to_string(m.source) << "\n";
@@ -107,11 +109,13 @@ std::string resolved_yaml(const Scenario& s) {
   }
   o << "  max_speed: " << fmt(r.max_speed) << "\n";
   o << "goal:\n  position: " << list(s.goal.position)
-    << "\n  radius: " << (s.goal.radius ? fmt(*s.goal.radius) : "auto") << "\n";
+    << "\n  radius: " << (s.goal.radius ? fmt(*s.goal.radius) : "auto")
+    << "\n  region: " << (s.goal.region ? to_string(*s.goal.region) : "auto") << "\n";
   o << "heuristic: " << to_string(s.heuristic) << "\nmode: " << to_string(s.mode)
     << "\nmax_steps: " << s.max_steps << "\n";
   o << "planner:\n  tail: " << to_string(s.planner.tail) << "\n  eta: " << fmt(s.planner.eta)
     << "\n  max_candidates: " << s.planner.max_candidates
+    << "\n  retry_candidates: " << s.planner.retry_candidates
     << "\n  pushes: " << (s.planner.pushes == 0 ? std::string("auto") : std::to_string(s.planner.pushes))
     << "\n  motion: " << to_string(s.planner.motion) << "\n";
   if (s.events.empty()) {

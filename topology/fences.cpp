@@ -92,15 +92,23 @@ std::vector<Fence<D>> find_fences(const RipsComplex<D>& cx, std::span<const Vec<
       [&](int lo, int hi, std::vector<Fence<D>>& out) {
         static thread_local std::vector<int> mark, mark2;
         ApexFinder<D> finder(cx, mark, mark2);
+        // A clean ridge is a fence now iff it was one before (its vertices, their edges and its
+        // apexes are unchanged), so the clean fences of this chunk's ridge range are the previous
+        // ones with clean simplices there: copied in order between the recomputed dirty ridges,
+        // without looking each clean ridge up.
         auto prev = lo < hi ? std::lower_bound(previous.begin(), previous.end(), ridges[lo], by_simplex)
                             : previous.end();
+        const auto stop = hi < static_cast<int>(ridges.size())
+                              ? std::lower_bound(prev, previous.end(), ridges[hi], by_simplex)
+                              : previous.end();
+        const auto copy_before = [&](const std::array<int, D>* upto) {
+          for (; prev != stop && (upto == nullptr || prev->simplex < *upto); ++prev)
+            if (clean(prev->simplex)) out.push_back(*prev);
+        };
         for (int r = lo; r < hi; ++r) {
           const std::array<int, D>& ridge = ridges[r];
-          if (clean(ridge)) {
-            prev = std::lower_bound(prev, previous.end(), ridge, by_simplex);
-            if (prev != previous.end() && prev->simplex == ridge) out.push_back(*prev);
-            continue;
-          }
+          if (clean(ridge)) continue;
+          copy_before(&ridge);
           std::array<Vec<D>, D> v;
           for (int m = 0; m < D; ++m) v[m] = pts[ridge[m]];
           const std::span<const Vec<D>> fence(v);
@@ -120,6 +128,7 @@ std::vector<Fence<D>> find_fences(const RipsComplex<D>& cx, std::span<const Vec<
           if (f.outer_positive) f.node_positive = virtual_node<D>(fence, Side::Positive, R, delta);
           if (f.outer_negative) f.node_negative = virtual_node<D>(fence, Side::Negative, R, delta);
         }
+        copy_before(nullptr);
       },
       fences);
   return fences;

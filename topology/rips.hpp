@@ -25,6 +25,13 @@ class RipsComplex {
   // with a moved vertex recomputed. Equal to rebuild(pts, radius()); O(E + T) plus the moved
   // vertices' neighbourhoods, sequential.
   void update(std::span<const Vec<D>> pts, std::span<const std::uint8_t> moved);
+  // 3D: whether later builds and updates list the tetrahedra (default on). Off, tetrahedra() is
+  // empty (the planner reads only edges and triangles, and at 10,000 robots enumerating the
+  // tetrahedra at every push was most of update()).
+  void set_tetrahedra(bool on) {
+    tets_ = on;
+    if (!on) tetrahedra_.clear();
+  }
 
   int num_vertices() const { return static_cast<int>(adj_start_.size()) - 1; }
   double radius() const { return R_; }
@@ -46,6 +53,7 @@ class RipsComplex {
 
  private:
   double R_ = 0.0;
+  bool tets_ = true;
   std::vector<int> adj_start_{0};
   std::vector<int> adj_;
   std::vector<std::array<int, 2>> edges_;

@@ -90,9 +90,11 @@ class RemoteSensor final : public LocalSensor<D> {
   bool body_fits(const Vec<D>& p) const override;
   bool swept_clear(const Vec<D>& a, const Vec<D>& b) const override;
   bool sight_clear(const Vec<D>& a, const Vec<D>& b) const override;
+  void sense(std::span<const SenseQuery<D>> qs, std::vector<std::uint8_t>& out) const override;
   Vec<D> self_ = Vec<D>::Zero();
 
  private:
+  bool ask(const SenseQuery<D>& q) const;
   Host<D>& host_;
   int id_;
 };
@@ -232,7 +234,8 @@ class Host {
   }
 
   // ---- used by RemoteSensor and Port
-  bool query(int robot, ddsrun::QueryKind kind, const Vec<D>& a, const Vec<D>& b) {
+  // One sensing batch: its QUERY parts, then one wait for its ANSWER chunks.
+  void query(int robot, std::span<const SenseQuery<D>> qs, std::vector<std::uint8_t>& out) {
     const auto t0 = Clock::now();
     ++prof_.queries;
     struct Done {  // the round trip, however query() leaves
@@ -240,24 +243,47 @@ class Host {
       Clock::time_point t0;
       ~Done() { p.sense_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
     } done{prof_, t0};
-    Message q = world_msg(ddsrun::kQuery, robot_of(robot).epoch);
-    q.ids[0] = kind;
-    q.ids[1] = ++query_seq_;
-    for (int d = 0; d < D; ++d) {
-      q.values[static_cast<std::size_t>(d)] = a[d];
-      q.values[static_cast<std::size_t>(3 + d)] = b[d];
+    const std::int32_t seq = ++query_seq_;
+    const int per = ddsrun::queries_per_part(D);
+    for (std::size_t at = 0; at < qs.size(); at += static_cast<std::size_t>(per)) {
+      Message q = world_msg(ddsrun::kQuery, robot_of(robot).epoch);
+      q.ids[1] = seq;
+      q.ids[4] = static_cast<std::int32_t>(qs.size());
+      const int cnt = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(per), qs.size() - at));
+      q.ids[3] = cnt;
+      for (int j = 0; j < cnt; ++j) {
+        const SenseQuery<D>& s = qs[at + static_cast<std::size_t>(j)];
+        const std::int32_t kind = s.kind == SenseKind::BodyFits     ? ddsrun::kBodyFits
+                                  : s.kind == SenseKind::SweptClear ? ddsrun::kSweptClear
+                                                                    : ddsrun::kSightClear;
+        q.ids[j == 0 ? 0 : 2] = kind | (s.if_prev ? ddsrun::kIfPrev : 0);
+        const Vec<D>& b = s.kind == SenseKind::BodyFits ? s.a : s.b;
+        for (int d = 0; d < D; ++d) {
+          q.values[static_cast<std::size_t>(2 * D * j + d)] = s.a[d];
+          q.values[static_cast<std::size_t>(2 * D * j + D + d)] = b[d];
+        }
+      }
+      world_->send(robot, world_id_, q);  // inside the round trip's time
     }
-    world_->send(robot, world_id_, q);
+    out.assign(qs.size(), 0);
+    std::size_t got = 0;
     const auto deadline = Clock::now() + std::chrono::duration<double, std::milli>(def_.query_timeout_ms);
     for (;;) {
       // Other world messages (a START, END, QUIT) stay queued for the main loop, in order.
-      for (auto it = world_inbox_.begin(); it != world_inbox_.end(); ++it) {
-        if (it->ids[5] == ddsrun::kAnswer && it->ids[1] == query_seq_ && it->receiver == robot) {
-          const bool ok = it->ids[0] != 0;
-          world_inbox_.erase(it);
-          return ok;
+      for (auto it = world_inbox_.begin(); it != world_inbox_.end();) {
+        if (it->ids[5] != ddsrun::kAnswer || it->ids[1] != seq || it->receiver != robot) {
+          ++it;
+          continue;
         }
+        const std::size_t base = static_cast<std::size_t>(it->ids[2]) * ddsrun::kAnswersPerChunk;
+        for (int i = 0; i < it->ids[3] && base + static_cast<std::size_t>(i) < out.size(); ++i) {
+          const auto word = static_cast<std::uint64_t>(it->values[static_cast<std::size_t>(i / 32)]);
+          out[base + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>((word >> (i % 32)) & 1);
+        }
+        got += static_cast<std::size_t>(it->ids[3]);
+        it = world_inbox_.erase(it);
       }
+      if (got >= qs.size()) return;
       if (def_.stop && def_.stop()) throw std::runtime_error("stopped while sensing");
       // World messages only: a team message would reach an Agent in the middle of its query.
       if (world_delay_)
@@ -526,16 +552,26 @@ class Host {
 };
 
 template <int D>
+void RemoteSensor<D>::sense(std::span<const SenseQuery<D>> qs, std::vector<std::uint8_t>& out) const {
+  host_.query(id_, qs, out);
+}
+template <int D>
 bool RemoteSensor<D>::body_fits(const Vec<D>& p) const {
-  return host_.query(id_, ddsrun::kBodyFits, p, p);
+  return ask(SenseQuery<D>{SenseKind::BodyFits, p, p, false});
 }
 template <int D>
 bool RemoteSensor<D>::swept_clear(const Vec<D>& a, const Vec<D>& b) const {
-  return host_.query(id_, ddsrun::kSweptClear, a, b);
+  return ask(SenseQuery<D>{SenseKind::SweptClear, a, b, false});
 }
 template <int D>
 bool RemoteSensor<D>::sight_clear(const Vec<D>& a, const Vec<D>& b) const {
-  return host_.query(id_, ddsrun::kSightClear, a, b);
+  return ask(SenseQuery<D>{SenseKind::SightClear, a, b, false});
+}
+template <int D>
+bool RemoteSensor<D>::ask(const SenseQuery<D>& q) const {
+  std::vector<std::uint8_t> out;
+  host_.query(id_, std::span<const SenseQuery<D>>(&q, 1), out);
+  return out[0] != 0;
 }
 
 template <int D>

@@ -4,8 +4,8 @@
 //    pose on rt/ripsnav/robot_state (published by its own process when the world starts a step:
 //    the robot's localization);
 //  * the world channel (partition P.world, dds_world_protocol.hpp): START per step, sensing
-//    queries (the LocalSensor: synchronous request/response, the only way an Agent learns about
-//    obstacles) and the Actuator reports.
+//    batches (the LocalSensor: a synchronous request/response per batch, the only way an Agent
+//    learns about obstacles) and the Actuator reports.
 // Timers (AgentNet::call_at) run from the poll loop in the team transport's clock.
 //
 // Range: as SimNetwork, a message reaches robot r only if its sender was within R of r when it

@@ -132,35 +132,74 @@ struct DdsPlanner<D>::Impl {
     }
   }
 
-  void answer(const Message& m) {
-    const auto t0 = Clock::now();
-    const int r = m.sender;
-    const Vec<D> a = vec_at<D>(m, 0), b = vec_at<D>(m, 3);
+  // One robot's sensing batch as its QUERY parts arrive (its process writes them in order).
+  struct Batch {
+    std::int32_t seq = -1;
+    int total = 0;
+    std::vector<std::int32_t> kinds;
+    std::vector<Vec<D>> a, b;
+  };
+  std::vector<Batch> batches;  // [robot]
+  std::vector<std::uint8_t> answers;
+
+  bool sense_one(int r, std::int32_t kind, const Vec<D>& a, const Vec<D>& b) {
     const Vec<D>& self = pos[static_cast<std::size_t>(r)];  // this step's (range counts only)
     // The agent's LocalSensor contract: points within R of the robot (counted, as WorldSensor).
-    bool ok = false;
-    switch (m.ids[0]) {
+    switch (kind) {
       case ddsrun::kBodyFits:
         queries += 1;
         out_of_range += within<D>(a, self, pdef.R) ? 0 : 1;
-        ok = env.body_fits(a);
-        break;
+        return env.body_fits(a);
       case ddsrun::kSweptClear:
       case ddsrun::kSightClear:
         queries += 2;
         out_of_range += (within<D>(a, self, pdef.R) ? 0 : 1) + (within<D>(b, self, pdef.R) ? 0 : 1);
-        ok = m.ids[0] == ddsrun::kSweptClear ? env.swept_clear(a, b) : env.sight_clear(a, b);
-        break;
+        return kind == ddsrun::kSweptClear ? env.swept_clear(a, b) : env.sight_clear(a, b);
       default: RIPSNAV_ASSERT(false, "unknown sensing query kind");
     }
-    Message out;
-    out.stage = ddsrun::kWorldStage;
-    out.epoch = m.epoch;
-    out.ids[5] = ddsrun::kAnswer;
-    out.ids[0] = ok ? 1 : 0;
-    out.ids[1] = m.ids[1];
+    return false;
+  }
+
+  void answer(const Message& m) {
+    const auto t0 = Clock::now();
+    const int r = m.sender;
+    if (batches.size() < static_cast<std::size_t>(n)) batches.resize(static_cast<std::size_t>(n));
+    Batch& bt = batches[static_cast<std::size_t>(r)];
+    if (bt.seq != m.ids[1]) {  // a new batch (one at a time per robot: its agent waits)
+      bt.seq = m.ids[1];
+      bt.total = m.ids[4];
+      bt.kinds.clear();
+      bt.a.clear();
+      bt.b.clear();
+    }
+    for (int j = 0; j < m.ids[3]; ++j) {
+      bt.kinds.push_back(m.ids[j == 0 ? 0 : 2]);
+      bt.a.push_back(vec_at<D>(m, static_cast<std::size_t>(2 * D * j)));
+      bt.b.push_back(vec_at<D>(m, static_cast<std::size_t>(2 * D * j + D)));
+    }
+    if (static_cast<int>(bt.kinds.size()) < bt.total) return;
+    answers.assign(bt.kinds.size(), 0);
+    for (std::size_t i = 0; i < bt.kinds.size(); ++i) {
+      const std::int32_t k = bt.kinds[i];
+      if ((k & ddsrun::kIfPrev) != 0 && (i == 0 || answers[i - 1] == 0)) continue;
+      answers[i] = sense_one(r, k & ~ddsrun::kIfPrev, bt.a[i], bt.b[i]) ? 1 : 0;
+    }
     answer_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    tr->send(world, r, out);
+    const std::size_t per = ddsrun::kAnswersPerChunk;
+    for (std::size_t at = 0, c = 0; at < answers.size() || c == 0; at += per, ++c) {
+      Message out;
+      out.stage = ddsrun::kWorldStage;
+      out.epoch = m.epoch;
+      out.ids[5] = ddsrun::kAnswer;
+      out.ids[1] = bt.seq;
+      out.ids[2] = static_cast<std::int32_t>(c);
+      const std::size_t cnt = std::min(per, answers.size() - std::min(at, answers.size()));
+      out.ids[3] = static_cast<std::int32_t>(cnt);
+      for (std::size_t i = 0; i < cnt; ++i)
+        if (answers[at + i] != 0) out.values[i / 32] += static_cast<double>(std::uint64_t{1} << (i % 32));
+      tr->send(world, r, out);
+    }
+    bt.seq = -1;
   }
 
   void on_message(const Message& m) {

@@ -24,6 +24,8 @@ HostExit run_dim(const Scenario& s, const WorldOf<D>& world, const AgentHostDef&
 HostExit run_scenario_agents(const Scenario& s, AgentHostDef def) {
   def.agent.planner = planner_def(s);
   def.agent.robot = RobotDef{s.robots.radius, s.robots.max_speed};
+  // Every hop of a round is a wall-clock DDS delivery: the shallow echo tree (agent.hpp).
+  def.agent.echo_tree = true;
   def.delay_seed = s.robots.seed;
   const ScenarioWorld sw = load_world(s);
   if (s.dim == 2) return run_dim<2>(s, std::get<World2>(sw.world), def);

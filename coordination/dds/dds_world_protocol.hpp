@@ -8,8 +8,15 @@
 // Every message has stage kWorldStage and its kind in ids[5] (as the Agent's own messages); the
 // epoch field is the step. Per step:
 //   world -> each robot   START   values[0..2] = its position, ids[0] = roster minimum
-//   robot -> world        QUERY   ids[0] = QueryKind, ids[1] = sequence, values[0..2] a, [3..5] b
-//   world -> robot        ANSWER  ids[0] = result (0/1), ids[1] = the query's sequence
+//   robot -> world        QUERY   a part of one sensing batch (LocalSensor::sense): ids[1] =
+//                                 the batch's sequence, ids[4] = queries in the batch, ids[3] =
+//                                 queries in this part (queries_per_part); query j of the part:
+//                                 kind | if_prev << 4 in ids[0] (j = 0) or ids[2] (j = 1),
+//                                 values[2Dj ..] a then b (a body query: b = a)
+//   world -> robot        ANSWER  the batch's answers once its last part arrived: ids[1] = its
+//                                 sequence, ids[2] = chunk, ids[3] = answers in the chunk (up to
+//                                 kAnswersPerChunk); answer 32w + b of the chunk is bit b of
+//                                 values[w] (an integer below 2^32, exact in a double)
 //   robot -> world        COMMIT  values[0..2] from, values[3..5] to (Actuator::commit_move)
 //   robot -> world        PUSH    (Actuator::start_push)
 //   robot -> world        VIEWERS values[0..7] viewer ids, ids[0] = chunk, ids[1] = count
@@ -60,6 +67,10 @@ enum Kind : std::int32_t {
 };
 
 enum QueryKind : std::int32_t { kBodyFits = 0, kSweptClear = 1, kSightClear = 2 };
+inline constexpr std::int32_t kIfPrev = 16;  // QUERY: asked only when the previous one held
+inline constexpr int kAnswersPerChunk = 256;
+// Two D-dimensional points per query, in the 8 values of a part: 2D 2, 3D 1.
+inline constexpr int queries_per_part(int dim) { return 8 / (2 * dim); }
 
 inline std::string world_partition(const std::string& team_partition) {
   return team_partition + ".world";

@@ -57,6 +57,7 @@ void Agent<D>::Impl::begin(std::uint64_t e, int roster_min) {
   dfs.sens_disc.clear();
   dfs.sens_child.clear();
   dfs.children.clear();
+  atree = AggTree{};
   dfs.next_try = 0;
   dfs.trying = -1;
   dfs.is_cut = false;
@@ -83,6 +84,8 @@ void Agent<D>::Impl::begin(std::uint64_t e, int roster_min) {
   rnd.up_sent = false;
   rnd.own_ready = false;
   ctl.ki = ctl.searched = ctl.examined = 0;
+  ctl.cap = def.planner.max_candidates;
+  ctl.cap_hit = ctl.retried = false;
   ctl.k = 1;  // ctl.hint stays: last epoch's
   ctl.next = 0;
   ctl.stats = BatchStats{};
@@ -112,8 +115,10 @@ void Agent<D>::Impl::receive(const Message& m) {
     case kToken: on_token(m); break;
     case kBounce: on_bounce(m); break;
     case kReturn: on_return(m); break;
+    case kJoin: on_join(m); break;
+    case kEcho: on_echo(m); break;
     case kDown:
-      if (m.sender != dfs.parent) return;
+      if (m.sender != atree.parent) return;
       on_down(m);
       break;
     case kUp: on_up(m); break;

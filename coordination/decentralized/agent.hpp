@@ -14,7 +14,10 @@
 //     within R of one endpoint. Fences and degenerate candidates follow from neighbour positions.
 //   2 Tree: a depth-first token over the sensing graph from the lowest id gives every robot its
 //     cut-vertex status (Tarjan's low values, returned with the token) and the team's
-//     aggregation tree (the DFS tree) for the rounds below.
+//     aggregation tree (the DFS tree) for the rounds below; or (AgentDef::echo_tree) an echo
+//     flood beside the token gives a shallower tree and the rounds start before the token is back.
+//   Sensing: one LocalSensor::sense batch per robot and stage (discovery edges, a kind's
+//   candidates, a CHECK's witnesses), the tests without sensing first.
 //   3 Frontier (Alg. 2): rounds on the aggregation tree. QUERY: the least untried candidate of the
 //     current kind (owners = lowest vertex of the simplex); CHECK: the candidate and its vertices
 //     are broadcast down and every robot witnesses for its own body and edges (body overlap,
@@ -45,6 +48,15 @@
 
 namespace ripsnav {
 
+// One query of a sensing batch (LocalSensor::sense).
+enum class SenseKind : std::uint8_t { BodyFits, SweptClear, SightClear };
+template <int D>
+struct SenseQuery {
+  SenseKind kind = SenseKind::BodyFits;
+  Vec<D> a = Vec<D>::Zero(), b = Vec<D>::Zero();  // BodyFits: a (b unused)
+  bool if_prev = false;  // asked only when the previous query of the batch held (else false)
+};
+
 // What one robot can sense. Every query's points must lie within R of the robot's own centre
 // (capsule and body queries then reach R + r: a robot senses obstacles up to its body's width
 // beyond R). The simulation answers from the world; a recording proxy checks the ranges (test).
@@ -59,6 +71,18 @@ class LocalSensor {
   virtual bool swept_clear(const Vec<D>& a, const Vec<D>& b) const = 0;
   // The segment a-b touches no obstacle.
   virtual bool sight_clear(const Vec<D>& a, const Vec<D>& b) const = 0;
+  // A batch: out[i] = query i's answer (0/1), asked in order exactly as the calls above (a
+  // skipped if_prev query is 0). One sensing pass of a real robot; one round trip in DDS mode.
+  virtual void sense(std::span<const SenseQuery<D>> qs, std::vector<std::uint8_t>& out) const {
+    out.assign(qs.size(), 0);
+    for (std::size_t i = 0; i < qs.size(); ++i) {
+      const SenseQuery<D>& q = qs[i];
+      if (q.if_prev && (i == 0 || out[i - 1] == 0)) continue;
+      out[i] = q.kind == SenseKind::BodyFits     ? body_fits(q.a)
+               : q.kind == SenseKind::SweptClear ? swept_clear(q.a, q.b)
+                                                 : sight_clear(q.a, q.b);
+    }
+  }
 };
 
 // A robot's network port: its own id is stamped by the transport, it cannot send as another.
@@ -100,6 +124,7 @@ struct BatchStats {
   int winner_index = -1;      // the winner's index in its batch (-1: none)
   int winner_batch_size = 0;  // the size of the winner's batch
   bool cap_in_batch = false;  // the candidate cap ended a kind with candidates of a batch left
+  bool retried = false;       // the retry pass ran (PlannerDef::retry_candidates)
 };
 
 struct AgentDef {
@@ -112,6 +137,13 @@ struct AgentDef {
   int hello_repeats = 1;  // HELLO copies (for lossy links), spaced latency_bound_ms apart
   double flood_hold_ms = 0.0;
   Consensus consensus = Consensus::Tree;  // hop-tree floods: delay that coalesces a robot's improvements
+  // The rounds' aggregation tree: false, the DFS tree (deep: about one level per robot); true,
+  // the tree of an echo flood over the sensing edges that runs beside the token (as shallow as
+  // its first arrivals; 2 more messages per sensing edge), and the first QUERY and CHECK rounds
+  // run while the token still travels (the root waits for it before it takes a batch's verdicts
+  // or decides). Same decisions; a round costs two hops per level, so this shortens every step
+  // on a wall-clock network (DDS).
+  bool echo_tree = false;
 };
 
 enum class Stage : std::uint8_t {

@@ -24,8 +24,10 @@ void Agent<D>::Impl::build_owned(int k) {
     cands.owned_fences = cands.memo_owned_fences;
     return;
   }
+  cands.pending.clear();
   if (k == 0) build_fences();
   else build_degenerate(D - 1 - k);
+  sense_pending(k);
   std::sort(cands.owned[k].begin(), cands.owned[k].end(), [](const Cand& a, const Cand& b) { return a.key < b.key; });
   if (k == 0) {
     cands.memo_fences = cands.owned[0];
@@ -67,10 +69,11 @@ bool Agent<D>::Impl::known_body_near(const Vec<D>& a, const Vec<D>& b, double c,
 // (a one-vertex simplex: the owner is the only possible viewer) it cannot see the node. Each is
 // one of the CHECK round's rejections, decided on a subset of the same facts, so the round
 // would reject it too; the centralized planner skips infeasible candidates without counting.
+// The tests without sensing come first (here); the sensed ones for all the survivors of a kind
+// go in one batch (sense_pending).
 template <int D>
-bool Agent<D>::Impl::surely_infeasible(const Vec<D>& p, bool sole_viewer) const {
+bool Agent<D>::Impl::locally_infeasible(const Vec<D>& p, bool sole_viewer) const {
   const double r = def.robot.radius;
-  if (!sensor.body_fits(p)) return true;
   if (compare_distance<D>(pos, p, 2 * r) == Sign::Negative) return true;
   for (const Nbr& w : view.nbrs)
     if (compare_distance<D>(w.p, p, 2 * r) == Sign::Negative) return true;
@@ -83,9 +86,26 @@ bool Agent<D>::Impl::surely_infeasible(const Vec<D>& p, bool sole_viewer) const 
   for (const auto& [a, b] : view.nbr_edge_pos)
     if (!surely_far_from_segment<D>(p, a, b, r) && compare_point_segment_distance<D>(p, a, b, r) != Sign::Positive)
       return true;
-  if (sole_viewer && (!sensor.swept_clear(pos, p) || known_body_near(pos, p, r, false, id, -1)))
-    return true;
-  return false;
+  return sole_viewer && known_body_near(pos, p, r, false, id, -1);
+}
+
+// The pending candidates' sensing in one batch: the body fits at the node and, for a sole
+// viewer, its own move there is swept clear (asked only when the body fits).
+template <int D>
+void Agent<D>::Impl::sense_pending(int k) {
+  sense_q.clear();
+  for (const auto& [c, sole] : cands.pending) {
+    sense_q.push_back({SenseKind::BodyFits, c.p, c.p, false});
+    if (sole) sense_q.push_back({SenseKind::SweptClear, pos, c.p, true});
+  }
+  sense_batch();
+  std::size_t at = 0;
+  for (const auto& [c, sole] : cands.pending) {
+    bool ok = sense_a[at++] != 0;
+    if (sole) ok = sense_a[at++] != 0;  // 0 when the body did not fit (if_prev)
+    if (ok) cands.owned[k].push_back(c);
+  }
+  cands.pending.clear();
 }
 
 // Fences whose lowest vertex is me: ridges (me, ...) of my neighbours, apexes = their common
@@ -125,14 +145,14 @@ void Agent<D>::Impl::build_fences() {
       if ((side == Side::Positive && ps) || (side == Side::Negative && ng)) continue;
       const VirtualNode<D> vn = virtual_node<D>(fence, side, R, delta);
       if (!vn.ok()) continue;
-      if (surely_infeasible(vn.p, false)) continue;
+      if (locally_infeasible(vn.p, false)) continue;
       Cand c;
       c.p = vn.p;
       c.key.key = h->value(vn.p);
       c.key.kind = 0;
       for (int d = 0; d < D; ++d) c.key.simplex[static_cast<std::size_t>(d)] = sim[static_cast<std::size_t>(d)];
       c.key.side = static_cast<std::int8_t>(to_int(side));
-      cands.owned[0].push_back(c);
+      cands.pending.emplace_back(c, false);
     }
   };
   if constexpr (D == 2) {
@@ -153,14 +173,23 @@ Vec<D> Agent<D>::Impl::vertex_pos(int v) const {
 }
 
 // What this robot witnesses about the candidate: its own body, its own sensing edges, its own
-// sight to the node when it is a vertex, and whether it anchors the node.
+// sight to the node when it is a vertex, and whether it anchors the node. Two passes over a
+// CHECK's batch: ask (append the sensing queries to sense_q; bits meaningless), then answer (read
+// them from sense_a at `at`, in the same order: every test before a query is local).
 template <int D>
-int Agent<D>::Impl::witness(const Current& c) const {
+int Agent<D>::Impl::witness(const Current& c, bool ask, std::size_t& at) {
   const double r = def.robot.radius, R = def.planner.R;
   const Vec<D>& p = c.p;
+  const auto sensed = [&](SenseKind k, const Vec<D>& a, const Vec<D>& b) {
+    if (ask) {
+      sense_q.push_back({k, a, b, false});
+      return false;
+    }
+    return sense_a[at++] != 0;
+  };
   int bits = 0;
   const int slot = slot_in(c);
-  if (slot == 0 && !sensor.body_fits(p)) bits |= kObstacle;
+  if (slot == 0 && !sensed(SenseKind::BodyFits, p, p)) bits |= kObstacle;
   if (compare_distance<D>(pos, p, 2 * r) == Sign::Negative) bits |= kOverlap;
   for (const int w : view.sens) {
     if (w < id) continue;
@@ -169,14 +198,14 @@ int Agent<D>::Impl::witness(const Current& c) const {
         compare_point_segment_distance<D>(p, pos, q, r) != Sign::Positive)
       bits |= kCuts;
   }
-  if (slot >= 0 && sensor.swept_clear(pos, p) && !known_body_near(pos, p, r, false, id, -1))
+  if (slot >= 0 && !known_body_near(pos, p, r, false, id, -1) && sensed(SenseKind::SweptClear, pos, p))
     bits |= 1 << (kViewerShift + slot);
   for (int s = 0; s < c.nv; ++s) {
     const int v = c.key.simplex[static_cast<std::size_t>(s)];
     if (v == id) continue;
     if (compare_point_segment_distance<D>(pos, c.verts[static_cast<std::size_t>(s)], p, 2 * r) == Sign::Negative)
       bits |= 1 << (kHeadShift + s);
-    if (within<D>(p, pos, R - r) && sensor.sight_clear(p, pos) && !known_body_near(p, pos, r, false, id, v))
+    if (within<D>(p, pos, R - r) && !known_body_near(p, pos, r, false, id, v) && sensed(SenseKind::SightClear, p, pos))
       bits |= 1 << (kAnchorShift + s);
   }
   return bits;
@@ -187,10 +216,11 @@ int Agent<D>::Impl::witness(const Current& c) const {
   template bool Agent<D>::Impl::fences_memo_valid() const;                                            \
   template bool Agent<D>::Impl::known_body_near(const Vec<D>&, const Vec<D>&, double, bool, int, int) \
       const;                                                                                          \
-  template bool Agent<D>::Impl::surely_infeasible(const Vec<D>&, bool) const;                         \
+  template bool Agent<D>::Impl::locally_infeasible(const Vec<D>&, bool) const;                        \
+  template void Agent<D>::Impl::sense_pending(int);                                                   \
   template void Agent<D>::Impl::build_fences();                                                       \
   template Vec<D> Agent<D>::Impl::vertex_pos(int) const;                                              \
-  template int Agent<D>::Impl::witness(const Current&) const;
+  template int Agent<D>::Impl::witness(const Current&, bool, std::size_t&);
 RIPSNAV_AGENT_CANDIDATES(2)
 RIPSNAV_AGENT_CANDIDATES(3)
 #undef RIPSNAV_AGENT_CANDIDATES

@@ -14,6 +14,18 @@ using namespace agent_detail;
 template <int D>
 void Agent<D>::Impl::next_query() {
   if (ctl.ki >= D) {
+    if (await_dfs(&Impl::next_query)) return;
+    // Would-be fixed point after a pass that stopped at the cap: the planner's retry pass with
+    // retry_candidates (it skips the kinds searched to their end, which find nothing again).
+    if (!bridge.active && !ctl.retried && ctl.cap_hit &&
+        def.planner.retry_candidates > def.planner.max_candidates) {
+      ctl.retried = ctl.stats.retried = true;
+      ctl.cap = def.planner.retry_candidates;
+      start_kind(0);
+      next_query();
+      return;
+    }
+    ctl.cap = def.planner.max_candidates;  // the bridge pass has the base cap
     // Would-be fixed point: the bridge pass (planner.cpp) when the motion-clear graph has
     // several components; first label them (least id), then count them.
     if (!bridge.active && def.planner.bridge_components && def.planner.tail == TailRule::Deepest) {
@@ -23,7 +35,8 @@ void Agent<D>::Impl::next_query() {
     decide_fixed();
     return;
   }
-  if (ctl.searched >= def.planner.max_candidates) {
+  if (ctl.searched >= ctl.cap) {
+    ctl.cap_hit = true;  // perhaps with no candidate left: the retry then finds nothing again
     next_kind();
     return;
   }
@@ -67,9 +80,11 @@ void Agent<D>::Impl::reject_current() {
 // whose first candidate wins costs what it did).
 template <int D>
 void Agent<D>::Impl::scan_batch() {
+  if (await_dfs(&Impl::scan_batch)) return;
   while (ctl.next < batch.c.size()) {
-    if (ctl.searched >= def.planner.max_candidates) {
+    if (ctl.searched >= ctl.cap) {
       ctl.stats.cap_in_batch = true;
+      ctl.cap_hit = true;
       next_kind();
       return;
     }

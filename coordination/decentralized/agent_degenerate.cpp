@@ -2,7 +2,7 @@
 // .. degenerate-0 candidates (stage 3's rounds again, kind by kind). The robot decides the
 // candidates of the simplices it owns (itself; in 3D also its edges to higher ids) from its own
 // position, its neighbours' (HELLO) and the goal heuristic's descent at their centre, and drops
-// those it alone can rule out (surely_infeasible).
+// those it alone can rule out (locally_infeasible, then one sensing batch: sense_pending).
 #include "coordination/decentralized/agent_impl.hpp"
 #include "geometry/virtual_node.hpp"
 
@@ -34,7 +34,8 @@ void Agent<D>::Impl::build_degenerate(int k) {
         found = degenerate_edge_candidates(pts[0], pts[1], gd, Vec3(0.5 * (pts[0] + pts[1]) + gd), R, dl);
       }
       for (const auto& dc : found) {
-        if (surely_infeasible(dc.p, simplex.size() == 1)) continue;
+        const bool sole = simplex.size() == 1;
+        if (locally_infeasible(dc.p, sole)) continue;
         Cand cd;
         cd.p = dc.p;
         cd.key.key = h->value(dc.p);
@@ -42,7 +43,7 @@ void Agent<D>::Impl::build_degenerate(int k) {
         for (std::size_t m = 0; m < simplex.size(); ++m) cd.key.simplex[m] = simplex[m];
         cd.key.side = 0;
         cd.key.sample = dc.sample + 100 * ring;
-        cands.owned[kidx].push_back(cd);
+        cands.pending.emplace_back(cd, sole);
       }
     }
   };

@@ -54,9 +54,15 @@ void Agent<D>::Impl::dfs_advance() {
     if (!dfs.is_cut) dfs.max_h = std::max(dfs.max_h, hv);
     ctl.motion_edges = static_cast<std::uint64_t>(dfs.agg[1]);
     ctl.push_edges = static_cast<std::uint64_t>(dfs.agg[2]);
-    rnd.up_parts.assign(dfs.children.size(), {});
-    start_kind(0);
-    next_query();
+    atree.dfs_done = true;
+    if (!def.echo_tree) {
+      tree_done();
+      root_start();
+    } else if (atree.resume != nullptr) {
+      const auto fn = atree.resume;
+      atree.resume = nullptr;
+      (this->*fn)();
+    }
     return;
   }
   Message m = msg(Stage::Tree, kReturn);
@@ -66,7 +72,81 @@ void Agent<D>::Impl::dfs_advance() {
   if (!dfs.is_cut) dfs.max_h = std::max(dfs.max_h, hv);
   m.values[4] = dfs.max_h;
   net.send(dfs.parent, m);
-  rnd.up_parts.assign(dfs.children.size(), {});
+  if (!def.echo_tree) tree_done();
+}
+
+// This robot's place in the aggregation tree is final (its children are known).
+template <int D>
+void Agent<D>::Impl::tree_done() {
+  if (!def.echo_tree) {
+    atree.parent = dfs.parent;
+    atree.children = dfs.children;
+    std::sort(atree.children.begin(), atree.children.end());
+  }
+  atree.done = true;
+  rnd.up_parts.assign(atree.children.size(), {});
+}
+
+// Root: the rounds start once the aggregation tree is complete, and (DFS tree) the token is
+// back. On the echo tree they start before: QUERY and CHECK need no token result.
+template <int D>
+void Agent<D>::Impl::root_start() {
+  if ((!def.echo_tree && !atree.dfs_done) || !atree.done || poisoned) return;
+  start_kind(0);
+  next_query();
+}
+
+// Root: `fn` needs the token's results (the cut vertices' largest h, the roster check, the edge
+// counts): true when it must wait for them (it runs when the token is back).
+template <int D>
+bool Agent<D>::Impl::await_dfs(void (Impl::*fn)()) {
+  if (atree.dfs_done) return false;
+  atree.resume = fn;
+  return true;
+}
+
+// The echo flood (Chang's echo algorithm over the sensing edges): a robot joins the tree under
+// the first JOIN it hears and forwards JOIN to its other sensing neighbours; each neighbour
+// answers with exactly one message (its own JOIN, or an ECHO when it joined under us), and once
+// all have, the robot's children are known and it echoes to its parent. The root's echo ends
+// only when every robot of its component has its children: no DOWN can precede them.
+template <int D>
+void Agent<D>::Impl::echo_start() {
+  atree.joined = true;
+  Message m = msg(Stage::Tree, kJoin);
+  m.ids[0] = -1;
+  if (!view.sens.empty()) net.broadcast_to(m, view.sens);
+  echo_check();
+}
+
+template <int D>
+void Agent<D>::Impl::on_join(const Message& m) {
+  if (index_of(view.sens, m.sender) < 0 || m.ids[0] == id) return;  // not an edge, or my child's
+  if (!atree.joined) {
+    atree.joined = true;
+    atree.parent = m.sender;
+    Message j = msg(Stage::Tree, kJoin);
+    j.ids[0] = m.sender;
+    net.broadcast_to(j, view.sens);
+  }
+  ++atree.heard;
+  echo_check();
+}
+
+template <int D>
+void Agent<D>::Impl::on_echo(const Message& m) {
+  if (index_of(view.sens, m.sender) < 0) return;
+  atree.children.insert(std::upper_bound(atree.children.begin(), atree.children.end(), m.sender), m.sender);
+  ++atree.heard;
+  echo_check();
+}
+
+template <int D>
+void Agent<D>::Impl::echo_check() {
+  if (atree.done || !atree.joined || atree.heard < view.sens.size()) return;
+  tree_done();
+  if (id == root) root_start();
+  else net.send(atree.parent, msg(Stage::Tree, kEcho));
 }
 
 template <int D>
@@ -130,7 +210,14 @@ void Agent<D>::Impl::on_return(const Message& m) {
   template void Agent<D>::Impl::on_token(const Message&);    \
   template void Agent<D>::Impl::on_visited(const Message&);  \
   template void Agent<D>::Impl::on_bounce(const Message&);   \
-  template void Agent<D>::Impl::on_return(const Message&);
+  template void Agent<D>::Impl::on_return(const Message&); \
+  template void Agent<D>::Impl::tree_done();                \
+  template void Agent<D>::Impl::root_start();               \
+  template bool Agent<D>::Impl::await_dfs(void (Impl::*)());  \
+  template void Agent<D>::Impl::echo_start();               \
+  template void Agent<D>::Impl::on_join(const Message&);    \
+  template void Agent<D>::Impl::on_echo(const Message&);    \
+  template void Agent<D>::Impl::echo_check();
 RIPSNAV_AGENT_DFS(2)
 RIPSNAV_AGENT_DFS(3)
 #undef RIPSNAV_AGENT_DFS

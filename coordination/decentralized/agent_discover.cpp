@@ -86,12 +86,23 @@ void Agent<D>::Impl::my_halves(std::vector<int>& ids, std::vector<std::uint8_t>&
     }
   }
   memo.edges_next.clear();
+  // One sensing batch for the edges not recalled: sight, and swept clearance where sight holds.
+  sense_q.clear();
+  if (!memo.same_neighbourhood)
+    for (const Nbr& w : view.nbrs)
+      if (recall(w.id, w.p) == nullptr) {
+        sense_q.push_back({SenseKind::SightClear, pos, w.p, false});
+        sense_q.push_back({SenseKind::SweptClear, pos, w.p, true});
+      }
+  sense_batch();
+  std::size_t at = 0;
   for (Nbr& w : view.nbrs) {
     if (memo.same_neighbourhood) break;
     std::uint8_t f = 0;
     const EdgeMemo* m = recall(w.id, w.p);
-    const bool sight = m ? m->sight : sensor.sight_clear(pos, w.p);
-    const bool swept = m ? m->swept : sight && sensor.swept_clear(pos, w.p);
+    const bool sight = m ? m->sight : sense_a[at] != 0;
+    const bool swept = m ? m->swept : sense_a[at + 1] != 0;
+    if (m == nullptr) at += 2;
     if (sight) memo.edges_next.push_back({w.id, pos, w.p, sight, swept});
     if (sight) {
       const auto [los, push] = bodies_clear_of_edge(w.p, w.id);
@@ -219,13 +230,16 @@ void Agent<D>::Impl::check_flags_ready() {
   dfs.agg[3] = cands.owned_fences;
   std::vector<Message> later;
   later.swap(view.deferred);
-  if (id == root) dfs_start();
+  if (id == root) {
+    if (def.echo_tree) echo_start();
+    dfs_start();
+  }
   for (const Message& m : later) receive(m);
 }
 
 // The sensing edges between two of my neighbours: each one's FLAGS gave its half of the edge.
 // An edge passing near a candidate's node makes its lower end witness a cut in CHECK, so the
-// owner drops that candidate (surely_infeasible) without a round.
+// owner drops that candidate (locally_infeasible) without a round.
 template <int D>
 void Agent<D>::Impl::build_nbr_edges() {
   view.nbr_edges.clear();

@@ -35,6 +35,14 @@ struct Agent<D>::Impl {
   Vec<D> pos;
   double hv = 0;
 
+  // One sensing batch per robot and stage (reused): the queries, then their answers.
+  std::vector<SenseQuery<D>> sense_q;
+  std::vector<std::uint8_t> sense_a;
+  void sense_batch() {
+    if (sense_q.empty()) sense_a.clear();
+    else sensor.sense(sense_q, sense_a);
+  }
+
   Impl(int id_, int n_, const AgentDef& d, const LocalSensor<D>& s, const GoalHeuristic<D>& h_,
        AgentNet& net_, Actuator<D>& a);
   void begin(std::uint64_t e, int roster_min);
@@ -136,6 +144,9 @@ struct Agent<D>::Impl {
     // Candidates owned (lowest vertex of the simplex), per kind index, sorted; built lazily.
     std::vector<Cand> owned[3];
     bool built[3] = {false, false, false};
+    // Candidates that passed the owner's local tests, waiting for its one sensing batch
+    // (sense_pending); sole: the owner is the only possible viewer (its swept move is asked too).
+    std::vector<std::pair<Cand, bool>> pending;
     int owned_fences = 0;
     // Last epoch's fences (kept across epochs, see fences_memo_valid).
     std::vector<Cand> memo_fences;
@@ -151,10 +162,11 @@ struct Agent<D>::Impl {
   bool fences_memo_valid() const;
   bool known_body_near(const Vec<D>& a, const Vec<D>& b, double c, bool strict, int skip_a,
                        int skip_b) const;
-  bool surely_infeasible(const Vec<D>& p, bool sole_viewer) const;
+  bool locally_infeasible(const Vec<D>& p, bool sole_viewer) const;
+  void sense_pending(int k);
   void build_fences();
   Vec<D> vertex_pos(int v) const;
-  int witness(const Current& c) const;
+  int witness(const Current& c, bool ask, std::size_t& at);
   // Degenerate kinds (agent_degenerate.cpp).
   void build_degenerate(int k);
 
@@ -171,6 +183,16 @@ struct Agent<D>::Impl {
     double max_h = std::numeric_limits<double>::lowest();  // subtree: the largest h of a non-cut robot
   };
   Dfs dfs;
+  // The rounds' aggregation tree: the DFS tree, or the echo flood's (AgentDef::echo_tree).
+  struct AggTree {
+    int parent = -1;
+    std::vector<int> children;  // ascending
+    std::size_t heard = 0;      // echo: sensing neighbours heard (a JOIN or an ECHO each)
+    bool joined = false, done = false;
+    bool dfs_done = false;      // root: the token came back
+    void (Impl::*resume)() = nullptr;  // root: the controller's step that waits for it
+  };
+  AggTree atree;
 
   void dfs_start();
   void dfs_visited_broadcast();
@@ -179,6 +201,13 @@ struct Agent<D>::Impl {
   void on_visited(const Message& m);
   void on_bounce(const Message& m);
   void on_return(const Message& m);
+  void tree_done();
+  void root_start();
+  bool await_dfs(void (Impl::*fn)());
+  void echo_start();
+  void on_join(const Message& m);
+  void on_echo(const Message& m);
+  void echo_check();
 
   // ---------------------------------------------------------------- stage 3 rounds (agent_rounds.cpp)
   struct Rounds {
@@ -241,6 +270,10 @@ struct Agent<D>::Impl {
   struct Controller {
     int ki = 0;  // every robot: the kind index of the current QUERY
     int searched = 0, examined = 0;
+    // The pass's tree-search cap (max_candidates; retry_candidates in the retry pass) and whether
+    // a kind of the pass stopped at it.
+    int cap = 0;
+    bool cap_hit = false, retried = false;
     int k = 1;             // the next QUERY's batch size (adaptive: doubles with each batch of a kind)
     std::size_t next = 0;  // the batch's next candidate in the total order
     // Kept across epochs: how many candidates each kind examined when it was last searched; a

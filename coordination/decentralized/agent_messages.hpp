@@ -53,6 +53,8 @@
 //   PREPARE, COMMIT, READY     ids[0] graph.
 //   CONS     (to sensing)      ids[0] has a key, ids[3] FLOOD, ids[4] round, values[0..6] the key.
 //   CONSACK  (to one)          ids[4] round.
+//   JOIN     (to sensing)      ids[0] my echo parent (-1 at the root); its receiver ignores it.
+//   ECHO     (to echo parent)  nothing: the sender is a child of the receiver's.
 #pragma once
 #include <climits>
 #include <cstdint>
@@ -81,6 +83,8 @@ enum Mt : std::int32_t {
   kReady,
   kCons,     // flooding consensus (Consensus::Flood): a robot's best candidate key
   kConsAck,  // its Dijkstra-Scholten acknowledgment
+  kJoin,     // echo flood (AgentDef::echo_tree): ids[0] the sender's parent (-1: the root)
+  kEcho,     // to the echo parent once every sensing neighbour was heard: I am your child
 };
 // Rounds on the aggregation tree.
 enum Rk : int { kQuery = 1, kCheck, kBfs, kTreeRound, kCap, kDecide, kLabel, kCount, kWave, kFlood };

@@ -167,7 +167,7 @@ void Agent<D>::Impl::on_down(const Message& m) {
     if (part_of(q.ids[3]) == part_of(m.ids[3])) return;
   rnd.down_parts.push_back(m);
   // One multicast to the children (robots in range that are not children ignore it).
-  if (!dfs.children.empty()) net.broadcast_to(m, dfs.children);
+  if (!atree.children.empty()) net.broadcast_to(m, atree.children);
   if (static_cast<int>(rnd.down_parts.size()) < rnd.down_expected) return;
   std::sort(rnd.down_parts.begin(), rnd.down_parts.end(),
             [](const Message& a, const Message& b) { return part_of(a.ids[3]) < part_of(b.ids[3]); });
@@ -177,7 +177,7 @@ void Agent<D>::Impl::on_down(const Message& m) {
 
 template <int D>
 void Agent<D>::Impl::start_round() {
-  rnd.ups_pending = static_cast<int>(dfs.children.size());
+  rnd.ups_pending = static_cast<int>(atree.children.size());
   for (auto& p : rnd.up_parts) p.clear();
   rnd.own_ready = false;
   rnd.up_sent = false;
@@ -241,7 +241,12 @@ void Agent<D>::Impl::start_check() {
   cur.serial = serial_of(rnd.round, -1);
   for (int& l : check.slot_labels) l = -1;
   batch.bits.assign(batch.c.size(), 0);
-  for (std::size_t i = 0; i < batch.c.size(); ++i) batch.bits[i] = witness(batch.c[i]);
+  // One sensing batch for the whole CHECK: the queries of every candidate, then the bits.
+  std::size_t at = 0;
+  sense_q.clear();
+  for (const Current& c : batch.c) witness(c, true, at);
+  sense_batch();
+  for (std::size_t i = 0; i < batch.c.size(); ++i) batch.bits[i] = witness(batch.c[i], false, at);
   if (bridge.active && batch.c.size() == 1 && slot_in(batch.c[0]) >= 0)
     check.slot_labels[slot_in(batch.c[0])] = bridge.mlabel;
   rnd.own_ready = true;
@@ -291,9 +296,9 @@ bool Agent<D>::Impl::tail_candidate() const {
 template <int D>
 void Agent<D>::Impl::on_up(const Message& m) {
   if (m.ids[4] != rnd.round || rnd.up_sent) return;
-  auto it = std::find(dfs.children.begin(), dfs.children.end(), m.sender);
-  if (it == dfs.children.end()) return;
-  auto& parts = rnd.up_parts[static_cast<std::size_t>(it - dfs.children.begin())];
+  auto it = std::find(atree.children.begin(), atree.children.end(), m.sender);
+  if (it == atree.children.end()) return;
+  auto& parts = rnd.up_parts[static_cast<std::size_t>(it - atree.children.begin())];
   for (const Message& q : parts)
     if (part_of(q.ids[3]) == part_of(m.ids[3])) return;
   parts.push_back(m);
@@ -391,7 +396,7 @@ void Agent<D>::Impl::maybe_up() {
     }
     out.push_back(m);
   }
-  for (const Message& m : out) net.send(dfs.parent, m);
+  for (const Message& m : out) net.send(atree.parent, m);
 }
 
 #define RIPSNAV_AGENT_ROUNDS(D)                                                                     \

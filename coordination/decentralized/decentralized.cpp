@@ -152,6 +152,7 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
     ad.hello_repeats = hello_repeats(def.net.loss);
     ad.flood_hold_ms = def.flood_hold * ad.latency_bound_ms;
     ad.consensus = def.consensus;
+    ad.echo_tree = def.echo_tree;
     for (int i = 0; i < n; ++i) {
       sensors.push_back(std::make_unique<WorldSensor<D>>(env, pdef.R));
       ports.push_back(std::make_unique<Port>(*link, *net, i));

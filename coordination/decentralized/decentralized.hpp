@@ -25,6 +25,7 @@ struct DecentralizedDef {
   // sending them (0: send each at once). Changes message counts and simulated time only.
   double flood_hold = 1.0;
   Consensus consensus = Consensus::Tree;  // frontier agreement (agent.hpp)
+  bool echo_tree = false;                 // the rounds' aggregation tree (AgentDef::echo_tree)
 };
 
 // A LocalSensor over the world that also checks every query's range (the test's recording

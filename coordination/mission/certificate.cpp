@@ -6,11 +6,10 @@
 #include <charconv>
 #include <climits>
 #include <cmath>
-#include <map>
 #include <optional>
-#include <unordered_map>
 #include <utility>
 
+#include "coordination/mission/cert_graph.hpp"
 #include "geometry/assert.hpp"
 #include "geometry/motion.hpp"
 #include "geometry/point_grid.hpp"
@@ -18,32 +17,6 @@
 #include "geometry/sensing.hpp"
 
 namespace ripsnav {
-
-const char* to_string(ViolationKind k) {
-  switch (k) {
-    case ViolationKind::CommDisconnected:
-      return "CommDisconnected";
-    case ViolationKind::SensingDisconnected:
-      return "SensingDisconnected";
-    case ViolationKind::Collision:
-      return "Collision";
-    case ViolationKind::ObstacleClearance:
-      return "ObstacleClearance";
-    case ViolationKind::OutOfBounds:
-      return "OutOfBounds";
-    case ViolationKind::SweptObstacle:
-      return "SweptObstacle";
-    case ViolationKind::SweptCollision:
-      return "SweptCollision";
-    case ViolationKind::MoveMismatch:
-      return "MoveMismatch";
-    case ViolationKind::BadTiming:
-      return "BadTiming";
-    case ViolationKind::SpeedExceeded:
-      return "SpeedExceeded";
-  }
-  return "Unknown";
-}
 
 namespace {
 
@@ -73,95 +46,7 @@ CertificateResult violated(ViolationKind kind, int step, std::vector<int> robots
   return res;
 }
 
-bool is_active(const TeamFlags& team, int i) {
-  return team.active.empty() || team.active[static_cast<std::size_t>(i)] != 0;
-}
-
-// Dynamic hash grid over robot centres; only proposes candidates, never decides. Cells are
-// chosen >= 1.5x the query distance, so float round-off in the cell index cannot lose a point.
-struct UnionFind {
-  explicit UnionFind(int n) : parent(static_cast<std::size_t>(n)) {
-    for (int i = 0; i < n; ++i) parent[static_cast<std::size_t>(i)] = i;
-  }
-  int find(int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) {
-      auto& p = parent[static_cast<std::size_t>(x)];
-      p = parent[static_cast<std::size_t>(p)];
-      x = p;
-    }
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-  }
-  std::vector<int> parent;
-};
-
-// Communication edges (i < j, both active, within R exactly), sorted lexicographically. `grid`
-// is the caller's, reused between calls (its cell R/2: a box of side 2R covers about 6R^2 of cells).
-template <int D>
-std::vector<Edge> comm_edges(std::span<const Vec<D>> pos, double R, const TeamFlags& team,
-                             PointGrid<D>& grid) {
-  const int n = static_cast<int>(pos.size());
-  grid.build(pos, R / 2);
-  std::vector<std::vector<int>> nbr(static_cast<std::size_t>(n));
-  const Vec<D> m = Vec<D>::Constant(R);
-#pragma omp parallel for schedule(dynamic, 64) if (n > kParallelMin)
-  for (int i = 0; i < n; ++i) {
-    if (!is_active(team, i)) continue;
-    const Vec<D>& p = pos[static_cast<std::size_t>(i)];
-    auto& out = nbr[static_cast<std::size_t>(i)];
-    grid.for_each_in_box(p - m, p + m, [&](int j) {
-      if (j > i && is_active(team, j) && within<D>(p, pos[static_cast<std::size_t>(j)], R))
-        out.push_back(j);
-    });
-    std::sort(out.begin(), out.end());
-  }
-  std::vector<Edge> edges;
-  for (int i = 0; i < n; ++i)
-    for (const int j : nbr[static_cast<std::size_t>(i)]) edges.push_back({i, j});
-  return edges;
-}
-
-struct Disconnection {
-  int a = -1, b = -1;  // a: smallest member of the group, b: smallest member not reached from a
-  int group = 0;
-  int components = 0;  // within that group
-};
-
-// Connectivity of the active robots (per declared group) under `edges`.
-std::optional<Disconnection> find_disconnection(int n, std::span<const Edge> edges,
-                                                const TeamFlags& team) {
-  const bool grouped = !team.partition.empty();
-  auto group = [&](int i) { return grouped ? team.partition[static_cast<std::size_t>(i)] : 0; };
-  UnionFind uf(n);
-  for (const auto& [i, j] : edges)
-    if (group(i) == group(j)) uf.unite(i, j);
-  std::map<int, int> first;  // group -> smallest active member
-  std::optional<Disconnection> bad;
-  for (int i = 0; i < n && !bad; ++i) {
-    if (!is_active(team, i)) continue;
-    const auto [it, fresh] = first.emplace(group(i), i);
-    if (!fresh && uf.find(i) != uf.find(it->second)) bad = Disconnection{it->second, i, group(i)};
-  }
-  if (!bad) return bad;
-  std::vector<int> roots;
-  for (int i = 0; i < n; ++i)
-    if (is_active(team, i) && group(i) == bad->group) roots.push_back(uf.find(i));
-  std::sort(roots.begin(), roots.end());
-  bad->components = static_cast<int>(std::unique(roots.begin(), roots.end()) - roots.begin());
-  return bad;
-}
-
-std::string disconnection_detail(const Disconnection& d, const char* graph, bool grouped) {
-  std::string s = std::string(graph) + " graph: robots " + std::to_string(d.a) + " and " +
-                  std::to_string(d.b) + " are not connected (" + std::to_string(d.components) +
-                  " components";
-  if (grouped) s += " in group " + std::to_string(d.group);
-  return s + ")";
-}
+using cert::is_active;
 
 // Smallest index i in [0, n) with bad(i), or -1. Parallel, thread-count independent.
 template <class F>
@@ -180,12 +65,20 @@ int first_index(int n, F&& bad) {
 
 template <int D>
 struct Certifier<D>::Impl {
-  Impl(const WorldOf<D>& w, const CertDef& d) : world(w), def(d), scene(w, d.r, SensingDef{.range = d.R, .rebuild_every_update = true}) {}
+  Impl(const WorldOf<D>& w, const CertDef& d)
+      : world(w),
+        def(d),
+        scene(w, d.r, SensingDef{.range = d.R, .rebuild_every_update = true}),
+        few_scene(w, d.r, SensingDef{.range = d.R}) {}
   const WorldOf<D>& world;
   CertDef def;
-  SensingScene<D> scene;
+  // Asked about every edge (rebuilds its Embree bodies), and about the few edges near movers
+  // (decides bodies with its exact grid after a small update): same answers.
+  SensingScene<D> scene, few_scene;
 
   std::optional<CertificateResult> check_static(int step, std::span<const Vec<D>> pos,
+                                                const TeamFlags& team);
+  std::optional<CertificateResult> check_graphs(int step, std::span<const Vec<D>> pos,
                                                 const TeamFlags& team);
   std::optional<CertificateResult> check_match(int step, std::span<const Vec<D>> before,
                                                std::span<const Move<D>> moves,
@@ -195,11 +88,23 @@ struct Certifier<D>::Impl {
                                                   std::span<const Move<D>> moves);
   std::optional<CertificateResult> check_movers(int step, std::span<const Move<D>> moves);
 
+  // First robot closer than r to an obstacle, or -1; first colliding pair (smallest i, then j).
+  int first_unclear(std::span<const Vec<D>> pos, bool full);
+  std::optional<Edge> first_collision(std::span<const Vec<D>> pos, bool full);
+  void all_collisions(std::span<const Vec<D>> pos);
+  // Communication edges into `comm`: all from the grid, or the last check's edges between robots
+  // that did not move and the edges of the movers.
+  void build_comm(std::span<const Vec<D>> pos, const TeamFlags& team, bool incremental);
   // Sight flags of `comm` into `los`: from the scene for every edge, or only for the edges a
   // change since the last sight check may have flipped (the others keep their verdict).
-  void sight_flags(std::span<const Vec<D>> pos, const TeamFlags& team, std::span<const Edge> comm);
-  bool sight_from_scratch(std::span<const Vec<D>> pos, const TeamFlags& team);
-  void mark_near_movers(std::span<const Vec<D>> pos, std::span<const Edge> comm);
+  // Incremental: also adds to sensing_removed the edges that lost sight.
+  void sight_flags(std::span<const Vec<D>> pos, const TeamFlags& team, bool incremental);
+  bool graphs_from_scratch(std::span<const Vec<D>> pos, const TeamFlags& team);
+  void mark_near_movers(std::span<const Vec<D>> pos);
+  // Whether the graph `comm` (flags `keep`, or all) is connected in every group, decided locally
+  // around the edges `lost` since the last check (whose graph was connected), if that is cheap.
+  bool still_connected(std::span<const Vec<D>> pos, const TeamFlags& team,
+                       std::span<const Edge> lost, std::span<const std::uint8_t> keep);
 
   std::vector<std::uint8_t> moving;  // per robot: it has a move this step
   std::vector<int> cand, order;
@@ -207,21 +112,43 @@ struct Certifier<D>::Impl {
   // Its own indexes (never the planner's), kept between steps: few bodies change cell.
   PointGrid<D> after_grid, before_grid, comm_grid;
 
-  // Its own record of the last check that decided sight (positions, team, sorted communication
-  // edges and their verdicts), never planner data.
-  bool seen_valid = false;
-  int since_full = 0;  // sight checks since the last one from scratch
+  // Its own record of earlier checks, never planner data. Each part holds the positions it was
+  // decided at; a part is re-derived only around the robots whose position bits changed since.
+  int static_since_full = 0;  // static checks since the last one from scratch
+  // Per robot: its position at its last clearance test, and the verdict.
+  std::vector<Vec<D>> clear_pos;
+  std::vector<std::uint8_t> clear_ok;
+  // Every pair closer than 2r at coll_pos (sorted).
+  bool coll_valid = false;
+  std::vector<Vec<D>> coll_pos;
+  std::vector<Edge> coll_pairs, coll_fresh;
+  std::vector<int> coll_movers;
+  std::vector<std::uint8_t> coll_moved;
+  // The last check whose communication graph was connected: positions, team, sorted
+  // communication edges, their sight verdicts, and whether its sensing graph was connected.
+  bool seen_valid = false, seen_sensing_ok = false;
+  int since_full = 0;  // graph checks since the last one from scratch
   std::vector<Vec<D>> seen_pos;
   std::vector<std::uint8_t> seen_active;
   std::vector<int> seen_partition;
   std::vector<Edge> seen_edges;
   std::vector<std::uint8_t> seen_los;
   // Per-check scratch, reused.
+  std::vector<Edge> comm, fresh, comm_removed, sensing_removed, sub;
   std::vector<std::uint8_t> los, moved, suspect, sub_los;
+  std::vector<int> movers, first_edge, ask, ask_seen, comm_seen, fresh_seen;
   std::vector<Vec<D>> mover_pts;  // old and new centres of the robots that moved
-  std::vector<int> first_edge, ask;
-  std::vector<Edge> sub;
+  cert::LocalReach<D> reach;
 };
+
+namespace {
+template <int D>
+bool same_bits(const Vec<D>& a, const Vec<D>& b) {
+  for (int k = 0; k < D; ++k)
+    if (std::bit_cast<std::uint64_t>(a[k]) != std::bit_cast<std::uint64_t>(b[k])) return false;
+  return true;
+}
+}  // namespace
 
 template <int D>
 TimedMove<D> timed(const Move<D>& m) {
@@ -234,6 +161,7 @@ std::string move_text(std::size_t k, const Move<D>& m) {
          point<D>(m.from) + " to " + point<D>(m.to) + " during [" + num(m.t_start) + ", " +
          num(m.t_end) + "] s";
 }
+
 
 template <int D>
 std::optional<CertificateResult> Certifier<D>::Impl::check_static(int step,
@@ -250,85 +178,236 @@ std::optional<CertificateResult> Certifier<D>::Impl::check_static(int step,
                     "robot " + std::to_string(i) + " at " + point<D>(at(i)) +
                         " is not inside the bounds shrunk by r = " + num(r));
   }
-  if (const int i =
-          first_index(n, [&](int k) { return !point_clear_of_obstacles(world, at(k), r); });
-      i >= 0) {
+  const bool full = def.from_scratch || ++static_since_full >= def.full_every;
+  if (full) static_since_full = 0;
+  if (const int i = first_unclear(pos, full); i >= 0) {
     return violated(ViolationKind::ObstacleClearance, step, {i},
                     "robot " + std::to_string(i) + " at " + point<D>(at(i)) +
                         " is closer than r = " + num(r) + " to an obstacle");
   }
   if (r > 0) {
-    PointGrid<D>& grid = after_grid;
-    grid.build(pos, 2 * r);
-    std::vector<int> partner(static_cast<std::size_t>(n), INT_MAX);
-    const Vec<D> m = Vec<D>::Constant(2 * r);
-#pragma omp parallel for schedule(dynamic, 64) if (n > kParallelMin)
-    for (int i = 0; i < n; ++i) {
-      int& best = partner[static_cast<std::size_t>(i)];
-      grid.for_each_in_box(at(i) - m, at(i) + m, [&](int j) {
-        if (j > i && j < best && compare_distance<D>(at(i), at(j), 2 * r) == Sign::Negative)
-          best = j;
-      });
-    }
-    for (int i = 0; i < n; ++i) {
-      const int j = partner[static_cast<std::size_t>(i)];
-      if (j == INT_MAX) continue;
+    if (const auto p = first_collision(pos, full)) {
+      const auto [i, j] = *p;
       return violated(ViolationKind::Collision, step, {i, j},
                       "robots " + std::to_string(i) + " at " + point<D>(at(i)) + " and " +
                           std::to_string(j) + " at " + point<D>(at(j)) +
                           " are closer than 2r = " + num(2 * r));
     }
   }
-  const bool grouped = !team.partition.empty();
-  std::vector<Edge> comm = comm_edges<D>(pos, def.R, team, comm_grid);
-  if (const auto d = find_disconnection(n, comm, team)) {
-    return violated(ViolationKind::CommDisconnected, step, {d->a, d->b},
-                    disconnection_detail(*d, "communication", grouped));
-  }
-  sight_flags(pos, team, comm);
-  std::vector<Edge> sensing;
-  for (std::size_t k = 0; k < comm.size(); ++k)
-    if (los[k]) sensing.push_back(comm[k]);
-  seen_valid = true;
-  seen_pos.assign(pos.begin(), pos.end());
-  seen_active.assign(team.active.begin(), team.active.end());
-  seen_partition.assign(team.partition.begin(), team.partition.end());
-  seen_edges = std::move(comm);
-  seen_los.swap(los);
-  if (const auto d = find_disconnection(n, sensing, team)) {
-    return violated(ViolationKind::SensingDisconnected, step, {d->a, d->b},
-                    disconnection_detail(*d, "sensing", grouped));
-  }
-  return std::nullopt;
+  return check_graphs(step, pos, team);
 }
 
-namespace {
+// Clearance verdicts are kept per robot with the position they were decided at.
 template <int D>
-bool same_bits(const Vec<D>& a, const Vec<D>& b) {
-  for (int k = 0; k < D; ++k)
-    if (std::bit_cast<std::uint64_t>(a[k]) != std::bit_cast<std::uint64_t>(b[k])) return false;
-  return true;
+int Certifier<D>::Impl::first_unclear(std::span<const Vec<D>> pos, bool full) {
+  const int n = static_cast<int>(pos.size());
+  if (full || clear_pos.size() != pos.size()) {
+    clear_pos.assign(pos.begin(), pos.end());
+    clear_ok.assign(pos.size(), 0);
+    full = true;
+  }
+#pragma omp parallel for schedule(dynamic, 64) if (full && n > kParallelMin)
+  for (int i = 0; i < n; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    if (!full && same_bits<D>(clear_pos[u], pos[u])) continue;
+    clear_pos[u] = pos[u];
+    clear_ok[u] = point_clear_of_obstacles(world, pos[u], def.r) ? 1 : 0;
+  }
+  const auto it = std::find(clear_ok.begin(), clear_ok.end(), std::uint8_t{0});
+  return it == clear_ok.end() ? -1 : static_cast<int>(it - clear_ok.begin());
 }
-}  // namespace
 
-// Whether this sight check must ask the scene about every edge; otherwise fills `moved` and
+// Every pair closer than 2r, into coll_pairs (sorted).
+template <int D>
+void Certifier<D>::Impl::all_collisions(std::span<const Vec<D>> pos) {
+  const int n = static_cast<int>(pos.size());
+  const double c = 2 * def.r;
+  const Vec<D> m = Vec<D>::Constant(c);
+  coll_pairs.clear();
+#pragma omp parallel if (n > kParallelMin)
+  {
+    std::vector<Edge> mine;
+#pragma omp for schedule(dynamic, 64) nowait
+    for (int i = 0; i < n; ++i) {
+      const Vec<D>& p = pos[static_cast<std::size_t>(i)];
+      after_grid.for_each_in_box(p - m, p + m, [&](int j) {
+        if (j > i && compare_distance<D>(p, pos[static_cast<std::size_t>(j)], c) == Sign::Negative)
+          mine.push_back({i, j});
+      });
+    }
+#pragma omp critical
+    coll_pairs.insert(coll_pairs.end(), mine.begin(), mine.end());
+  }
+  std::sort(coll_pairs.begin(), coll_pairs.end());
+}
+
+// A pair's distance changes only when one of its robots moved: the kept pairs without a mover,
+// and the movers' pairs asked again.
+template <int D>
+std::optional<Edge> Certifier<D>::Impl::first_collision(std::span<const Vec<D>> pos, bool full) {
+  const std::size_t n = pos.size();
+  const double c = 2 * def.r;
+  after_grid.build(pos, c);
+  coll_movers.clear();
+  if (!full && coll_valid && coll_pos.size() == n) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (!same_bits<D>(coll_pos[i], pos[i])) coll_movers.push_back(static_cast<int>(i));
+    full = coll_movers.size() > n / 4;
+  } else {
+    full = true;
+  }
+  if (full) {
+    all_collisions(pos);
+    coll_pos.assign(pos.begin(), pos.end());
+  } else if (!coll_movers.empty()) {
+    coll_moved.assign(n, 0);
+    for (const int i : coll_movers) coll_moved[static_cast<std::size_t>(i)] = 1;
+    std::erase_if(coll_pairs, [&](const Edge& e) {
+      return coll_moved[static_cast<std::size_t>(e[0])] || coll_moved[static_cast<std::size_t>(e[1])];
+    });
+    coll_fresh.clear();
+    const Vec<D> m = Vec<D>::Constant(c);
+    for (const int i : coll_movers) {
+      const Vec<D>& p = pos[static_cast<std::size_t>(i)];
+      after_grid.for_each_in_box(p - m, p + m, [&](int j) {
+        if (j != i && compare_distance<D>(p, pos[static_cast<std::size_t>(j)], c) == Sign::Negative)
+          coll_fresh.push_back({std::min(i, j), std::max(i, j)});
+      });
+      coll_pos[static_cast<std::size_t>(i)] = pos[static_cast<std::size_t>(i)];
+    }
+    std::sort(coll_fresh.begin(), coll_fresh.end());
+    coll_fresh.erase(std::unique(coll_fresh.begin(), coll_fresh.end()), coll_fresh.end());
+    const std::size_t kept = coll_pairs.size();
+    coll_pairs.insert(coll_pairs.end(), coll_fresh.begin(), coll_fresh.end());
+    std::inplace_merge(coll_pairs.begin(), coll_pairs.begin() + static_cast<std::ptrdiff_t>(kept),
+                       coll_pairs.end());
+  }
+  coll_valid = true;
+  if (coll_pairs.empty()) return std::nullopt;
+  return coll_pairs.front();
+}
+
+// Whether this graph check must be from scratch; otherwise fills `moved`, `movers` and
 // `mover_pts` against the last check.
 template <int D>
-bool Certifier<D>::Impl::sight_from_scratch(std::span<const Vec<D>> pos, const TeamFlags& team) {
+bool Certifier<D>::Impl::graphs_from_scratch(std::span<const Vec<D>> pos, const TeamFlags& team) {
   const std::size_t n = pos.size();
+  // No active flags means all active: the mission's first check has none, its steps have them.
+  const auto same_active = [&] {
+    if (seen_active.empty() || team.active.empty()) {
+      const auto flags = seen_active.empty() ? team.active : std::span<const std::uint8_t>(seen_active);
+      return std::ranges::all_of(flags, [](std::uint8_t a) { return a != 0; });
+    }
+    return std::ranges::equal(seen_active, team.active);
+  };
   if (def.from_scratch || !seen_valid || since_full + 1 >= def.full_every ||
-      seen_pos.size() != n || !std::ranges::equal(seen_active, team.active) ||
-      !std::ranges::equal(seen_partition, team.partition))
+      seen_pos.size() != n || !same_active() || !std::ranges::equal(seen_partition, team.partition))
     return true;
   moved.assign(n, 0);
+  movers.clear();
   mover_pts.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (same_bits<D>(pos[i], seen_pos[i])) continue;
     moved[i] = 1;
+    movers.push_back(static_cast<int>(i));
     mover_pts.push_back(seen_pos[i]);
     mover_pts.push_back(pos[i]);
   }
-  return mover_pts.size() / 2 > n / 4;
+  return movers.size() > n / 4;
+}
+
+template <int D>
+void Certifier<D>::Impl::build_comm(std::span<const Vec<D>> pos, const TeamFlags& team,
+                                    bool incremental) {
+  if (!incremental) {
+    cert::comm_edges<D>(pos, def.R, team, comm_grid, comm);
+  } else {
+    comm_grid.build(pos, def.R / 2);
+    fresh.clear();
+    for (const int i : movers) cert::mover_edges<D>(pos, def.R, team, comm_grid, i, fresh);
+    std::sort(fresh.begin(), fresh.end(), cert::edge_less);
+    fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
+    // The last check's edges without a mover stay; a mover's edge that is not among its edges
+    // now is lost (and lost to the sensing graph too if it had sight). comm_seen[k]: the index of
+    // edge k among the last check's edges, or -1 if it is new.
+    fresh_seen.assign(fresh.size(), -1);
+    comm.clear();
+    comm_seen.clear();
+    comm_removed.clear();
+    sensing_removed.clear();
+    std::size_t f = 0;
+    const auto emit_fresh_before = [&](std::uint64_t key) {
+      for (; f < fresh.size() && cert::edge_key(fresh[f]) < key; ++f) {
+        comm.push_back(fresh[f]);
+        comm_seen.push_back(fresh_seen[f]);
+      }
+    };
+    for (std::size_t o = 0; o < seen_edges.size(); ++o) {
+      const Edge& e = seen_edges[o];
+      if (!moved[static_cast<std::size_t>(e[0])] && !moved[static_cast<std::size_t>(e[1])]) {
+        emit_fresh_before(cert::edge_key(e));
+        comm.push_back(e);
+        comm_seen.push_back(static_cast<int>(o));
+        continue;
+      }
+      const auto it = std::lower_bound(fresh.begin(), fresh.end(), e, cert::edge_less);
+      if (it != fresh.end() && cert::edge_key(*it) == cert::edge_key(e)) {
+        fresh_seen[static_cast<std::size_t>(it - fresh.begin())] = static_cast<int>(o);
+        continue;
+      }
+      if (cert::group_of(team, e[0]) != cert::group_of(team, e[1])) continue;
+      comm_removed.push_back(e);
+      if (seen_los[o]) sensing_removed.push_back(e);
+    }
+    emit_fresh_before(~std::uint64_t{0});  // above every key (ids are below 2^31)
+  }
+  const std::size_t n = pos.size();
+  first_edge.assign(n + 1, 0);
+  for (const Edge& e : comm) ++first_edge[static_cast<std::size_t>(e[0]) + 1];
+  for (std::size_t i = 0; i < n; ++i) first_edge[i + 1] += first_edge[i];
+}
+
+template <int D>
+bool Certifier<D>::Impl::still_connected(std::span<const Vec<D>> pos, const TeamFlags& team,
+                                         std::span<const Edge> lost,
+                                         std::span<const std::uint8_t> keep) {
+  const int budget = 2048 + static_cast<int>(pos.size()) / 8;
+  return reach.reconnected(pos, def.R, team, comm_grid, comm, first_edge, keep, lost, budget);
+}
+
+// Communication and sensing connectivity. The last check's graphs were connected (when it is
+// kept), so only the edges they lost can disconnect them.
+template <int D>
+std::optional<CertificateResult> Certifier<D>::Impl::check_graphs(int step,
+                                                                  std::span<const Vec<D>> pos,
+                                                                  const TeamFlags& team) {
+  const int n = static_cast<int>(pos.size());
+  const bool grouped = !team.partition.empty();
+  const bool incremental = !graphs_from_scratch(pos, team);
+  if (incremental) ++since_full;
+  else since_full = 0;
+  build_comm(pos, team, incremental);
+  if (!incremental || !still_connected(pos, team, comm_removed, {})) {
+    if (const auto d = cert::find_disconnection(n, comm, {}, team)) {
+      return violated(ViolationKind::CommDisconnected, step, {d->a, d->b},
+                      cert::disconnection_detail(*d, "communication", grouped));
+    }
+  }
+  sight_flags(pos, team, incremental);
+  const bool sensing_ok =
+      (incremental && seen_sensing_ok && still_connected(pos, team, sensing_removed, los)) ||
+      !cert::find_disconnection(n, comm, los, team);
+  seen_valid = true;
+  seen_sensing_ok = sensing_ok;
+  seen_pos.assign(pos.begin(), pos.end());
+  seen_active.assign(team.active.begin(), team.active.end());
+  seen_partition.assign(team.partition.begin(), team.partition.end());
+  seen_edges.swap(comm);
+  seen_los.swap(los);
+  if (sensing_ok) return std::nullopt;
+  const auto d = cert::find_disconnection(n, seen_edges, seen_los, team);
+  return violated(ViolationKind::SensingDisconnected, step, {d->a, d->b},
+                  cert::disconnection_detail(*d, "sensing", grouped));
 }
 
 // suspect[k] = 1 for the edges k of `comm` between two robots that did not move whose closed
@@ -336,20 +415,23 @@ bool Certifier<D>::Impl::sight_from_scratch(std::span<const Vec<D>> pos, const T
 // edge has both end points within R + r of that centre, so a box of half-width R + r (padded far
 // above the rounding of its corners) around it holds its first end point; decided exactly.
 template <int D>
-void Certifier<D>::Impl::mark_near_movers(std::span<const Vec<D>> pos,
-                                          std::span<const Edge> comm) {
-  const std::size_t n = pos.size();
-  first_edge.assign(n + 1, 0);
-  for (const Edge& e : comm) ++first_edge[static_cast<std::size_t>(e[0]) + 1];
-  for (std::size_t i = 0; i < n; ++i) first_edge[i + 1] += first_edge[i];
+void Certifier<D>::Impl::mark_near_movers(std::span<const Vec<D>> pos) {
   suspect.assign(comm.size(), 0);
+  // A push moves robots into places others left: many old centres are new ones.
+  std::sort(mover_pts.begin(), mover_pts.end(), [](const Vec<D>& a, const Vec<D>& b) {
+    return std::lexicographical_compare(a.data(), a.data() + D, b.data(), b.data() + D);
+  });
+  mover_pts.erase(std::unique(mover_pts.begin(), mover_pts.end(),
+                              [](const Vec<D>& a, const Vec<D>& b) { return same_bits<D>(a, b); }),
+                  mover_pts.end());
   const double r = def.r, h0 = def.R + def.r;
   for (const Vec<D>& c : mover_pts) {
     const double h = h0 + 1e-9 * (h0 + c.cwiseAbs().maxCoeff());
     const Vec<D> m = Vec<D>::Constant(h);
     comm_grid.for_each_in_box(c - m, c + m, [&](int i) {
       const auto u = static_cast<std::size_t>(i);
-      if (moved[u]) return;
+      // The segment's end point u is within R + r of c (the padding dwarfs the rounding).
+      if (moved[u] || (pos[u] - c).squaredNorm() > h * h) return;
       for (int k = first_edge[u]; k < first_edge[u + 1]; ++k) {
         const auto kk = static_cast<std::size_t>(k);
         const auto j = static_cast<std::size_t>(comm[kk][1]);
@@ -363,34 +445,41 @@ void Certifier<D>::Impl::mark_near_movers(std::span<const Vec<D>> pos,
 
 template <int D>
 void Certifier<D>::Impl::sight_flags(std::span<const Vec<D>> pos, const TeamFlags& team,
-                                     std::span<const Edge> comm) {
-  if (sight_from_scratch(pos, team)) {
+                                     bool incremental) {
+  if (!incremental) {
     scene.update_robots(pos);
     scene.sensing_flags(comm, los);
-    since_full = 0;
     return;
   }
-  ++since_full;
-  mark_near_movers(pos, comm);
-  // Both edge lists are sorted: walk the old one alongside. An edge keeps its verdict when it
-  // existed, no end point moved and no mover came or left near it; obstacles are static.
+  mark_near_movers(pos);
+  // An edge keeps its verdict when no end point moved (so it existed: build_comm) and no mover
+  // came or left near it; obstacles are static.
   los.assign(comm.size(), 0);
   ask.clear();
-  std::size_t o = 0;
+  ask_seen.clear();
   for (std::size_t k = 0; k < comm.size(); ++k) {
     const Edge& e = comm[k];
-    while (o < seen_edges.size() && seen_edges[o] < e) ++o;
-    const bool kept = o < seen_edges.size() && seen_edges[o] == e && !suspect[k] &&
-                      !moved[static_cast<std::size_t>(e[0])] &&
+    const bool kept = !suspect[k] && !moved[static_cast<std::size_t>(e[0])] &&
                       !moved[static_cast<std::size_t>(e[1])];
-    if (kept) los[k] = seen_los[o];
-    else ask.push_back(static_cast<int>(k));
+    if (kept) {
+      los[k] = seen_los[static_cast<std::size_t>(comm_seen[k])];
+    } else {
+      ask.push_back(static_cast<int>(k));
+      ask_seen.push_back(comm_seen[k]);
+    }
   }
   if (ask.empty()) return;
   sub.clear();
   for (const int k : ask) sub.push_back(comm[static_cast<std::size_t>(k)]);
-  scene.update_robots(pos);
-  scene.sensing_flags(sub, sub_los);
+  few_scene.update_robots(pos);
+  few_scene.sensing_flags(sub, sub_los);
+  // An edge that kept its verdict kept its sight; an asked one that had sight may have lost it.
+  for (std::size_t a = 0; a < ask.size(); ++a) {
+    const Edge& e = sub[a];
+    if (!sub_los[a] && ask_seen[a] >= 0 && seen_los[static_cast<std::size_t>(ask_seen[a])] &&
+        cert::group_of(team, e[0]) == cert::group_of(team, e[1]))
+      sensing_removed.push_back(e);
+  }
   for (std::size_t a = 0; a < ask.size(); ++a) los[static_cast<std::size_t>(ask[a])] = sub_los[a];
 }
 
@@ -603,24 +692,6 @@ CertificateResult certify_step(const WorldOf<D>& world, const CertDef& def, int 
   return c.step(step, before, moves, after, team);
 }
 
-template <int D>
-std::vector<int> communication_components(std::span<const Vec<D>> pos, double R,
-                                          std::span<const std::uint8_t> active) {
-  const int n = static_cast<int>(pos.size());
-  const TeamFlags team{active, {}};
-  UnionFind uf(n);
-  PointGrid<D> grid;
-  for (const auto& [i, j] : comm_edges<D>(pos, R, team, grid)) uf.unite(i, j);
-  std::vector<int> label(static_cast<std::size_t>(n), -1);
-  std::unordered_map<int, int> root_label;
-  for (int i = 0; i < n; ++i) {
-    if (!is_active(team, i)) continue;
-    const auto [it, fresh] = root_label.emplace(uf.find(i), static_cast<int>(root_label.size()));
-    label[static_cast<std::size_t>(i)] = it->second;
-  }
-  return label;
-}
-
 template class Certifier<2>;
 template class Certifier<3>;
 template CertificateResult certify_configuration<2>(const World2&, const CertDef&, int,
@@ -633,9 +704,4 @@ template CertificateResult certify_step<2>(const World2&, const CertDef&, int,
 template CertificateResult certify_step<3>(const World3&, const CertDef&, int,
                                            std::span<const Vec3>, std::span<const Move<3>>,
                                            std::span<const Vec3>, const TeamFlags&);
-template std::vector<int> communication_components<2>(std::span<const Vec2>, double,
-                                                      std::span<const std::uint8_t>);
-template std::vector<int> communication_components<3>(std::span<const Vec3>, double,
-                                                      std::span<const std::uint8_t>);
-
 }  // namespace ripsnav

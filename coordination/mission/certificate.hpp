@@ -74,10 +74,10 @@ struct CertDef {
   double R = 10.0;  // communication radius, > 0
   double r = 0.5;   // robot radius, >= 0
   double max_speed = 1.0;  // > 0
-  // Sight verdicts are kept between checks (see Certifier); true asks the sensing scene about
-  // every communication edge at every check (`ripsnav check` does). Same results either way.
+  // Verdicts, edges and connectivity are kept between checks (see Certifier); true derives all of
+  // them from scratch at every check (`ripsnav check` does). Same results either way.
   bool from_scratch = false;
-  // K: at least one sight check in every K consecutive ones is from scratch, 1 <= K <= 1000.
+  // K: at least one check in every K consecutive ones is from scratch, 1 <= K <= 1000.
   int full_every = 100;
 };
 
@@ -89,14 +89,22 @@ struct TeamFlags {
 
 // Reusable checker: keeps the world's sensing scene between steps. Not thread-safe (one step at a
 // time); internally OpenMP-parallel with thread-count independent results.
-// Incremental sight: it keeps its own record of the last check that reached the sight test (the
-// positions, team flags, sorted communication edges and their sight verdicts; nothing from the
-// planner). The next check re-asks the scene only about edges that are new, have an end point
-// that moved (any bit of its position changed), or lie within r (closed, decided exactly) of the
-// old or the new centre of a robot that moved; the others keep their verdict (obstacles are
-// static, so nothing else can change it). A change of team size, active flags or partition, more
-// than n/4 movers, def.from_scratch, or the K-th (def.full_every) sight check since the last full
-// one asks about every edge. The result equals the from-scratch one in every case.
+// Incremental: it keeps its own record of earlier checks (nothing from the planner) and re-derives
+// only what the robots that moved (any bit of their position changed) can have changed:
+//  * clearance verdicts per robot, kept with the position they were decided at;
+//  * every pair closer than 2r: the pairs without a mover stay, the movers' pairs are asked again;
+//  * communication edges: the last check's edges between robots that did not move, plus the
+//    movers' edges from its own grid;
+//  * sight: edges that are new, have an end point that moved, or lie within r (closed, decided
+//    exactly) of a mover's old or new centre are asked again; the others keep their verdict
+//    (obstacles are static);
+//  * connectivity: when the last check's graph was connected, the new one is connected exactly
+//    when the two end points of every edge it lost are still connected; each pair is decided by a
+//    bounded bidirectional search, and a full pass decides it (and words the violation) when the
+//    search fails or gives up.
+// A change of team size, active flags or partition, more than n/4 movers, def.from_scratch, or
+// the K-th (def.full_every) check since the last full one re-derives everything. The result
+// equals the from-scratch one in every case.
 template <int D>
 class Certifier {
  public:

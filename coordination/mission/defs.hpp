@@ -20,6 +20,10 @@ struct PlannerDef {
   double eta = 1e-6;      // progress threshold: a tail must be farther from the goal than f by eta
   TailRule tail = TailRule::Deepest;
   int max_candidates = 48;  // frontier candidates tried per kind and step (speed cap)
+  // A step's first push that finds no tail while some kind stopped at max_candidates searches
+  // those kinds again with this cap before it is a fixed point (or a bridge); <= max_candidates:
+  // no retry. Only would-be fixed points pay for it.
+  int retry_candidates = 2048;
   int max_leaves = 256;     // leaves tried per candidate (speed cap)
   // Degenerate candidates from both half-spaces: the samples ahead along g and those ahead along
   // -g (sample index + 100). g is only a local descent direction; in a pocket the way out can

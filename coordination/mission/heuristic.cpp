@@ -1,8 +1,11 @@
 #include "coordination/mission/heuristic.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <array>
 #include <queue>
+#include <unordered_map>
 
 #include "geometry/assert.hpp"
 
@@ -81,6 +84,49 @@ class Geodesic final : public GoalHeuristic<D> {
   }
   const Vec<D>& goal() const override { return goal_; }
   std::size_t memory_bytes() const override { return total() * (sizeof(double) + 1); }
+  std::optional<double> value_holding(std::int64_t n, double spacing) const override {
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < field_.size(); ++i)
+      if (std::isfinite(field_[i])) order.push_back(i);
+    if (order.empty() || n < 1) return std::nullopt;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return field_[a] != field_[b] ? field_[a] < field_[b] : a < b;
+    });
+    // Kept centres hashed by their cell of side `spacing`: a new one checks the 3^D around it.
+    std::unordered_map<std::int64_t, std::vector<Vec<D>>> kept;
+    const auto cell_of = [&](const Vec<D>& q, int d) {
+      return static_cast<std::int64_t>(std::floor((q[d] - min_[d]) / spacing));
+    };
+    const auto key = [](const std::array<std::int64_t, 3>& c) {
+      return (c[0] * 1'000'003 + c[1]) * 1'000'003 + c[2];
+    };
+    std::int64_t count = 0;
+    double last = 0;
+    for (const std::size_t i : order) {
+      const Vec<D> q = node_pos(i);
+      std::array<std::int64_t, 3> c{0, 0, 0};
+      for (int d = 0; d < D; ++d) c[static_cast<std::size_t>(d)] = cell_of(q, d);
+      bool near = false;
+      std::array<std::int64_t, 3> o{-1, -1, D == 3 ? -1 : 0};
+      while (!near) {
+        std::array<std::int64_t, 3> m = c;
+        for (std::size_t d = 0; d < 3; ++d) m[d] += o[d];
+        if (const auto it = kept.find(key(m)); it != kept.end())
+          for (const Vec<D>& k : it->second) near = near || (k - q).squaredNorm() < spacing * spacing;
+        std::size_t d = 0;
+        for (; d < static_cast<std::size_t>(D); ++d) {
+          if (++o[d] <= 1) break;
+          o[d] = -1;
+        }
+        if (d == static_cast<std::size_t>(D)) break;
+      }
+      if (near) continue;
+      kept[key(c)].push_back(q);
+      last = field_[i];
+      if (++count == n) break;
+    }
+    return last;
+  }
 
  private:
   using Cell = Eigen::Matrix<std::int64_t, D, 1>;

@@ -7,6 +7,7 @@
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "coordination/mission/defs.hpp"
@@ -23,6 +24,15 @@ class GoalHeuristic {
   virtual Vec<D> descent(const Vec<D>& p) const = 0;
   virtual const Vec<D>& goal() const = 0;
   virtual std::size_t memory_bytes() const { return 0; }
+  // The smallest value v whose sublevel set {value <= v} holds n bodies' centres pairwise at
+  // least `spacing` apart: the field's body-fitting nodes are taken in ascending value (ties: grid
+  // order) and each is kept when no kept one lies within `spacing`; v is the n-th kept node's
+  // value (the last kept one's when the reachable space holds fewer). Counting centres, not
+  // area, gives a corridor one per `spacing` of its length. nullopt without a field (euclidean:
+  // the sublevel sets are balls, auto_goal_radius).
+  virtual std::optional<double> value_holding(std::int64_t /*n*/, double /*spacing*/) const {
+    return std::nullopt;
+  }
 };
 
 struct GeodesicDef {

@@ -70,6 +70,13 @@ struct MissionDef {
   RobotDef robot;
   Vec<D> goal = Vec<D>::Zero();
   double goal_radius = 30.0;  // resolved (auto is resolved by goal_radius_auto)
+  // Inside the goal: a straight distance (ball) or a heuristic value (geodesic) <= the radius.
+  GoalRegion goal_region = GoalRegion::Ball;
+  // > 0 with a geodesic region: the radius is auto, the heuristic's
+  // value_holding(goal_region_team, goal_region_spacing) plus the spacing, for the initial goal
+  // and again for every goal event (goal_radius is the fallback of a heuristic without a field).
+  std::int64_t goal_region_team = 0;
+  double goal_region_spacing = 0.0;
   int max_steps = 5000;
   bool certify = true;
   // Concurrent: every move gets its times from the schedule rule (schedule.hpp); sequential: one
@@ -112,6 +119,11 @@ struct MissionSummary {
   int robots = 0;                    // every robot that took part (inserted ones included)
   std::vector<double> goal;          // the goal at the end (goal events move it)
   double final_mean_distance = 0.0;  // active robots
+  // The goal region at the end (goal events move it; an auto geodesic radius follows the goal)
+  // and the active robots' mean distance in its metric (the heuristic's value for geodesic).
+  GoalRegion goal_region = GoalRegion::Ball;
+  double goal_radius = 0.0;
+  double final_mean_goal_distance = 0.0;
   double final_max_distance = 0.0;
   double makespan_s = 0.0;  // the sum of the step durations
   // max over robots of max(0, |s_i - g| - max(goal_radius, |f_i - g|)) / max_speed (start s,
@@ -198,6 +210,8 @@ class MissionRun {
   const StepPlan<D>& last_plan() const;
   const StepStats& last_stats() const;
   const Vec<D>& goal() const;
+  // The goal region's radius for the current goal (an auto geodesic one follows goal events).
+  double goal_radius() const;
 
  private:
   struct State;

@@ -70,6 +70,14 @@ int count_within(std::span<const Vec<D>> pos, const Vec<D>& goal, double radius)
   return n;
 }
 
+// The goal region's radius for heuristic h: auto geodesic regions hold the team's measure.
+template <int D>
+double region_radius(const MissionDef<D>& def, const GoalHeuristic<D>& h) {
+  if (def.goal_region != GoalRegion::Geodesic || def.goal_region_team < 1) return def.goal_radius;
+  const std::optional<double> v = h.value_holding(def.goal_region_team, def.goal_region_spacing);
+  return v ? *v + def.goal_region_spacing : def.goal_radius;
+}
+
 // The plan speaks planner indices; the sink and the certificate speak robot ids.
 template <int D>
 void to_robot_ids(StepPlan<D>& plan, const std::vector<int>& ids) {
@@ -137,6 +145,17 @@ struct MissionRun<D>::State {
   bool over = false, finished = false;
   StepPlan<D> last_plan;
   StepStats last_stats;
+  double radius = region_radius(def, *hc);  // the goal region's, for the current goal
+
+  // The robots' distances to the goal in the region's metric (active robots, planner order).
+  std::span<const double> goal_distances() {
+    if (def.goal_region == GoalRegion::Geodesic)
+      return h_of.values(team.apos, 1 + h_changes, [&](const Vec<D>& p) { return hc->value(p); });
+    dist_scratch.resize(team.apos.size());
+    for (std::size_t i = 0; i < team.apos.size(); ++i) dist_scratch[i] = (team.apos[i] - goal).norm();
+    return dist_scratch;
+  }
+  std::vector<double> dist_scratch;
 
   EventEffects<D> apply(int step);
   void fill_stats(StepStats& st);
@@ -163,6 +182,7 @@ EventEffects<D> MissionRun<D>::State::apply(int step) {
     owned_h = heuristic_for(goal);
     hc = owned_h.get();
     ++h_changes;
+    radius = region_radius(def, *hc);
     if (planner) planner->set_heuristic(hc);
   }
   if (eff.team) {
@@ -182,7 +202,12 @@ void MissionRun<D>::State::fill_stats(StepStats& st) {
   for (const double c : clearance_of.values(team.pos, 1, [&](const Vec<D>& p) { return env.clearance(p); }))
     st.min_clearance = std::min(st.min_clearance, c);
   st.active = team.num_active();
-  st.near_goal = count_within<D>(team.apos, goal, def.goal_radius);
+  if (def.goal_region == GoalRegion::Geodesic) {
+    st.near_goal = 0;
+    for (const double v : goal_distances()) st.near_goal += v <= radius;
+  } else {
+    st.near_goal = count_within<D>(team.apos, goal, radius);
+  }
   sum.min_separation = std::min(sum.min_separation, st.min_separation);
   sum.min_clearance = std::min(sum.min_clearance, st.min_clearance);
 }
@@ -291,10 +316,14 @@ void MissionRun<D>::State::run_step(int step) {
     sink.event(R"({"event":"cancelled","step":)" + std::to_string(step) + "}");
   }
   if (plan.status == PlanStatus::FixedPoint) {
-    const double mean = mean_distance<D>(team.apos, goal);
+    double mean = 0;
     bool any_in = false;
-    for (const auto& p : team.apos) any_in = any_in || (p - goal).norm() <= def.goal_radius;
-    sum.status = mean <= def.goal_radius ? MissionStatus::Reached
+    for (const double v : goal_distances()) {
+      mean += v;
+      any_in = any_in || v <= radius;
+    }
+    mean /= static_cast<double>(std::max<std::size_t>(1, team.apos.size()));
+    sum.status = mean <= radius ? MissionStatus::Reached
                  : any_in               ? MissionStatus::Rendezvous
                                         : MissionStatus::Stalled;
     sink.event(R"({"event":"fixed_point","step":)" + std::to_string(step) + "}");
@@ -407,15 +436,25 @@ const MissionSummary& MissionRun<D>::finish() {
   State& s = *s_;
   if (s.finished) return s.sum;
   s.finished = s.over = true;
+  // The planner ends with the mission: DDS's sends QUIT now, so that its agent processes exit
+  // (and print their profile) within the caller's grace period instead of being killed.
+  s.planner.reset();
   Team<D>& team = s.team;
   s.sum.robots = static_cast<int>(team.pos.size());
   s.sum.goal.assign(s.goal.data(), s.goal.data() + D);
   s.sum.final_mean_distance =
       mean_distance<D>(team.apos.empty() ? team.pos : team.apos, s.goal, &s.sum.final_max_distance);
+  s.sum.goal_region = s.def.goal_region;
+  s.sum.goal_radius = s.radius;
+  double region_sum = 0;
+  for (const double v : s.goal_distances()) region_sum += v;
+  s.sum.final_mean_goal_distance = team.apos.empty() ? 0.0 : region_sum / static_cast<double>(team.apos.size());
   if (s.def.events.empty()) {
     double lb = 0;
     for (std::size_t i = 0; i < team.pos.size(); ++i) {
-      const double left = std::max(s.def.goal_radius, (team.pos[i] - s.goal).norm());
+      // A geodesic region lies inside the ball of its radius (a path is never shorter than the
+      // straight line), so the ball's bound holds for both.
+      const double left = std::max(s.radius, (team.pos[i] - s.goal).norm());
       lb = std::max(lb, ((s.start[i] - s.goal).norm() - left) / s.def.robot.max_speed);
     }
     s.sum.makespan_lower_bound_s = lb;
@@ -442,6 +481,9 @@ template <int D>
 const StepStats& MissionRun<D>::last_stats() const { return s_->last_stats; }
 template <int D>
 const Vec<D>& MissionRun<D>::goal() const { return s_->goal; }
+
+template <int D>
+double MissionRun<D>::goal_radius() const { return s_->radius; }
 
 template <int D>
 MissionSummary run_mission(const MissionDef<D>& def, Environment<D>& env, const GoalHeuristic<D>& h,

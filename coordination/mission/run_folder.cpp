@@ -203,8 +203,10 @@ std::string summary_json(const RunMeta& meta, const MissionSummary& s, int dim) 
   kv("max_speed", fmt_double(meta.max_speed));
   kv("delta", fmt_double(meta.delta));
   kv("goal", goal);
-  kv("goal_radius", fmt_double(meta.goal_radius));
+  kv("goal_region", std::string("\"") + to_string(s.goal_region) + "\"");
+  kv("goal_radius", fmt_double(s.goal_radius));
   kv("final_mean_distance", fmt_double(s.final_mean_distance));
+  kv("final_mean_goal_distance", fmt_double(s.final_mean_goal_distance));
   kv("final_max_distance", fmt_double(s.final_max_distance));
   kv("makespan_s", fmt_double(s.makespan_s));
   const std::optional<double>& lb = s.makespan_lower_bound_s;

@@ -23,6 +23,7 @@ PlannerDef planner_def(const Scenario& s) {
   pd.eta = s.planner.eta;
   pd.tail = s.planner.tail;
   pd.max_candidates = static_cast<int>(s.planner.max_candidates);
+  pd.retry_candidates = static_cast<int>(s.planner.retry_candidates);
   pd.max_pushes = static_cast<int>(s.planner.pushes);
   return pd;
 }
@@ -238,6 +239,11 @@ SessionDim<D>::SessionDim(const Scenario& s, const WorldOf<D>& world, const Sess
     if (e.kind == MissionEventKind::Insert)
       team_max += e.positions.empty() ? e.count : static_cast<std::int64_t>(e.positions.size());
   def.goal_radius = goal_radius(s, team_max);
+  def.goal_region = goal_region(s);
+  if (def.goal_region == GoalRegion::Geodesic && !s.goal.radius) {
+    def.goal_region_team = team_max;
+    def.goal_region_spacing = s.radius - s.delta;
+  }
   def.max_steps = static_cast<int>(s.max_steps);
   def.certify = o.certify;
   def.motion = s.planner.motion;
@@ -361,7 +367,7 @@ std::vector<double> Session::goal() const {
     return std::vector<double>(g.data(), g.data() + g.size());
   });
 }
-double Session::goal_radius() const { return impl_->visit([](auto& d) { return d.def.goal_radius; }); }
+double Session::goal_radius() const { return impl_->visit([](auto& d) { return d.run->goal_radius(); }); }
 const std::string& Session::dir() const { return impl_->options.out; }
 const Scenario& Session::scenario() const { return impl_->scenario; }
 

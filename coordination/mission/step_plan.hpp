@@ -102,6 +102,7 @@ struct StepPlan {
   // Of those, rejected without a tree: every viewer's move to the node was blocked (unrecorded
   // plans only; a recorded plan grows the trees to name the reason).
   int trees_skipped = 0;
+  bool retried = false;  // the first push needed the retry pass (PlannerDef::retry_candidates)
   std::array<double, kPlanPhases> phase_ms{};  // wall-clock per PlanPhase
   std::vector<CandidateRecord<D>> records;  // filled only when recording
   bool decentralized = false;               // net below is meaningful

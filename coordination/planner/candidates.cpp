@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <limits>
 
 #include "coordination/planner/feasibility.hpp"
@@ -96,6 +95,16 @@ int CandidateStream<D>::first_open(int list, int from) {
   return from;
 }
 
+template <int D>
+std::int64_t CandidateStream<D>::remaining() const {
+  if (list_ != nullptr) return static_cast<std::int64_t>(list_->size() - at_);
+  if (flat_ != nullptr) return static_cast<std::int64_t>(flat_->size() - at_);
+  std::int64_t n = 0;
+  for (const Head& h : heap_)
+    n += static_cast<std::int64_t>((*lists_)[static_cast<std::size_t>(h.list)].size()) - h.index;
+  return n;
+}
+
 // Keys are a total order (CandidateKey ends in simplex and sample ids), so the merge yields
 // exactly the order of sorting everything.
 template <int D>
@@ -103,6 +112,17 @@ bool CandidateStream<D>::next(Candidate<D>& c) {
   if (list_ != nullptr) {
     if (at_ == list_->size()) return false;
     c = (*list_)[at_++];
+    return true;
+  }
+  if (flat_ != nullptr) {
+    while (skip_ != nullptr && at_ < flat_->size() && skip_->edge_known_blocked(at_)) {
+      ++at_;
+      ++skipped_;
+    }
+    if (at_ == flat_->size()) return false;
+    const auto& dc = (*flat_)[at_];
+    c = {dc.key, kind_, dc.p};
+    last_index_ = static_cast<int>(at_++);
     return true;
   }
   if (heap_.empty()) return false;
@@ -126,7 +146,6 @@ bool CandidateStream<D>::next(Candidate<D>& c) {
 template <int D>
 CandidateStream<D> Candidates<D>::degenerate_candidates(const StepView<D>& s,
                                                         const EdgeFacts<D>& facts, int k,
-                                                        std::vector<Candidate<D>>& out,
                                                         Feasibility<D>& kept, bool skip_known,
                                                         std::span<const std::uint8_t> moved) {
   const std::span<const Vec<D>> pos = s.pos;
@@ -147,13 +166,8 @@ CandidateStream<D> Candidates<D>::degenerate_candidates(const StepView<D>& s,
     vertex_degenerate(s, key, half, kept, moved);
     return CandidateStream<D>(deg_cache, FrontierKind::Degenerate0, skip_known ? &kept : nullptr, moved);
   }
-  edge_degenerate(s, facts, key, dir, half, moved);
-  const std::vector<DegenerateFrontierCandidate<D>>& found = edge_found;
-  out.clear();
-  out.reserve(found.size());
-  const FrontierKind kind = FrontierKind::Degenerate1;
-  for (const auto& dc : found) out.push_back({dc.key, kind, dc.p});
-  return CandidateStream<D>(out);
+  edge_degenerate(s, facts, key, dir, half, kept, moved);
+  return CandidateStream<D>(edge_found, FrontierKind::Degenerate1, skip_known ? &kept : nullptr);
 }
 
 // An edge's candidates depend only on its ends' positions, on whether both moved earlier in the
@@ -163,23 +177,29 @@ CandidateStream<D> Candidates<D>::degenerate_candidates(const StepView<D>& s,
 template <int D>
 void Candidates<D>::edge_degenerate(const StepView<D>& s, const EdgeFacts<D>& facts,
                                     const PointKeyFn<D>& key, const DescentDirectionFn<D>& dir,
-                                    double half, std::span<const std::uint8_t> moved) {
+                                    double half, Feasibility<D>& kept,
+                                    std::span<const std::uint8_t> moved) {
   if constexpr (D == 3) {
     const std::span<const Vec<D>> pos = s.pos;
     const std::size_t n = pos.size();
-    if (edge_of != &s.h || edge_pos.size() != n) {
+    std::vector<Blocked>& verdicts = kept.edge_blocked;
+    if (edge_of != &s.h || edge_pos.size() != n || verdicts.size() != edge_found.size()) {
       edge_found.clear();
+      verdicts.clear();
       edge_pos.assign(n, Vec<D>::Constant(std::numeric_limits<double>::quiet_NaN()));
       edge_moved.assign(n, 0);
       edge_of = &s.h;
     }
     edge_stale.resize(n);
+    bool any_stale = false;
     for (std::size_t v = 0; v < n; ++v) {
       const std::uint8_t m = moved.empty() ? 0 : moved[v];
       edge_stale[v] = !(edge_pos[v] == pos[v]) || edge_moved[v] != m;  // NaN: never equal
+      any_stale = any_stale || edge_stale[v];
       edge_pos[v] = pos[v];
       edge_moved[v] = m;
     }
+    if (!any_stale) return;  // the bridge pass's second look, or a step where nothing moved
     const auto stale = [&](const auto& e) {
       return edge_stale[static_cast<std::size_t>(e[0])] || edge_stale[static_cast<std::size_t>(e[1])];
     };
@@ -198,14 +218,30 @@ void Candidates<D>::edge_degenerate(const StepView<D>& s, const EdgeFacts<D>& fa
       add(half, dir, 200);
       if (s.def.degenerate_both_ways) add(half, back, 300);
     }
-    const auto less = [](const auto& a, const auto& b) { return a.key < b.key; };
-    std::sort(edge_fresh.begin(), edge_fresh.end(), less);
+    std::sort(edge_fresh.begin(), edge_fresh.end(),
+              [](const auto& a, const auto& b) { return a.key < b.key; });
+    // The kept entries of unchanged edges (with their verdicts) and the fresh ones (no verdict),
+    // merged; keys are distinct (a total order), so the merge is the sorted union.
     edge_merged.clear();
-    auto kept_end = std::remove_if(edge_found.begin(), edge_found.end(),
-                                   [&](const auto& c) { return stale(c.key.simplex); });
-    std::merge(edge_found.begin(), kept_end, edge_fresh.begin(), edge_fresh.end(),
-               std::back_inserter(edge_merged), less);
+    std::vector<Blocked>& merged_verdicts = kept.edge_scratch;
+    merged_verdicts.clear();
+    std::size_t f = 0;
+    for (std::size_t i = 0; i < edge_found.size(); ++i) {
+      const auto& c = edge_found[i];
+      if (stale(c.key.simplex)) continue;
+      for (; f < edge_fresh.size() && edge_fresh[f].key < c.key; ++f) {
+        edge_merged.push_back(edge_fresh[f]);
+        merged_verdicts.push_back(Blocked{});
+      }
+      edge_merged.push_back(c);
+      merged_verdicts.push_back(verdicts[i]);
+    }
+    for (; f < edge_fresh.size(); ++f) {
+      edge_merged.push_back(edge_fresh[f]);
+      merged_verdicts.push_back(Blocked{});
+    }
     edge_found.swap(edge_merged);
+    verdicts.swap(merged_verdicts);
   }
 }
 

@@ -32,6 +32,11 @@ template <int D>
 class CandidateStream {
  public:
   explicit CandidateStream(const std::vector<Candidate<D>>& list) : list_(&list) {}
+  // One sorted list of kept candidates (3D edges: Candidates::edge_found, verdicts in
+  // skip_known->edge_blocked), passing over the known-blocked ones like the merge below.
+  CandidateStream(const std::vector<DegenerateFrontierCandidate<D>>& flat, FrontierKind kind,
+                  const Feasibility<D>* skip_known)
+      : flat_(&flat), kind_(kind), skip_(skip_known) {}
   // With `skip_known`, entries whose kept verdict is an obstacle or an unmoved body are passed
   // over without a heap visit (counted in skipped()): they would be rejected in their turn.
   // Lists flagged in `skip_lists` (a later push: robots that moved in the step, never viewers)
@@ -42,9 +47,13 @@ class CandidateStream {
   bool next(Candidate<D>& c);
   // The robot and index in its list of the candidate next() gave (merged streams only).
   bool merged() const { return lists_ != nullptr; }
+  // A kept flat list: last_index() is the index in it of the candidate next() gave.
+  bool flat() const { return flat_ != nullptr; }
   int last_list() const { return last_list_; }
   int last_index() const { return last_index_; }
   int skipped() const { return skipped_; }
+  // Entries not yet given by next() nor counted in skipped().
+  std::int64_t remaining() const;
 
  private:
   struct Head {
@@ -52,6 +61,7 @@ class CandidateStream {
     int list, index;
   };
   const std::vector<Candidate<D>>* list_ = nullptr;
+  const std::vector<DegenerateFrontierCandidate<D>>* flat_ = nullptr;
   std::size_t at_ = 0;
   const std::vector<std::vector<DegenerateFrontierCandidate<D>>>* lists_ = nullptr;
   FrontierKind kind_ = FrontierKind::Degenerate0;
@@ -67,19 +77,19 @@ struct Candidates {
   // This step's fence candidates, sorted; nf: the number of fences.
   void fence_candidates(const StepView<D>& s, const EdgeFacts<D>& facts,
                         std::vector<Candidate<D>>& out, int& nf);
-  // k >= 1: fills out and streams it; k == 0: streams the per-robot vertex candidates, passing
-  // over kept's known-blocked ones with skip_known (kept's verdicts of regenerated lists reset).
+  // k == 1 (3D): streams edge_found in place; k == 0: the per-robot vertex candidates. Both pass
+  // over kept's known-blocked ones with skip_known (verdicts of regenerated entries reset).
   // A later push passes `moved`: simplices of moved robots only propose nothing (they have no
   // viewer), and their vertex lists are neither regenerated nor streamed.
   CandidateStream<D> degenerate_candidates(const StepView<D>& s, const EdgeFacts<D>& facts, int k,
-                                           std::vector<Candidate<D>>& out, Feasibility<D>& kept,
-                                           bool skip_known, std::span<const std::uint8_t> moved = {});
+                                           Feasibility<D>& kept, bool skip_known,
+                                           std::span<const std::uint8_t> moved = {});
   void vertex_degenerate(const StepView<D>& s, const PointKeyFn<D>& key, double half,
                          Feasibility<D>& kept, std::span<const std::uint8_t> moved);
   // 3D: edge_found := every edge's degenerate-1 candidates, sorted, regenerating only the edges
   // with an end that moved or changed its moved flag since they were made.
   void edge_degenerate(const StepView<D>& s, const EdgeFacts<D>& facts, const PointKeyFn<D>& key,
-                       const DescentDirectionFn<D>& dir, double half,
+                       const DescentDirectionFn<D>& dir, double half, Feasibility<D>& kept,
                        std::span<const std::uint8_t> moved);
 
   std::vector<Fence<D>> prev_fences;  // this step's fences once fence_candidates ran
@@ -92,7 +102,8 @@ struct Candidates {
   std::vector<Vec<D>> deg_pos;
   const GoalHeuristic<D>* deg_of = nullptr;
   // Edge degenerate candidates (3D), sorted, and the ends' positions and moved flags they were
-  // made for (a later push's candidates of an edge whose ends all moved are none).
+  // made for (a later push's candidates of an edge whose ends all moved are none). Their kept
+  // verdicts (Feasibility::edge_blocked) follow them through every update.
   std::vector<DegenerateFrontierCandidate<D>> edge_found, edge_fresh, edge_merged;
   std::vector<Vec<D>> edge_pos;
   std::vector<std::uint8_t> edge_moved, edge_stale;

@@ -80,6 +80,7 @@ void EdgeFacts<D>::detect_moves(std::span<const Vec<D>> pos) {
 template <int D>
 void EdgeFacts<D>::update_complex(const StepView<D>& s) {
   // Incremental while few moved (a push moves one path); rebuilding is cheaper past that.
+  cx.set_tetrahedra(false);  // nothing here reads them
   if (have_prev && num_moved * 8 < s.pos.size()) cx.update(s.pos, moved_now);
   else cx.rebuild(s.pos, s.def.R);
   mark_dirty();

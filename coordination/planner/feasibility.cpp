@@ -83,17 +83,15 @@ bool Feasibility<D>::cuts_sensing(std::span<const Vec<D>> pos, const CsrGraph& s
   return false;
 }
 
-// feasible() for a kept vertex candidate, reusing an earlier verdict while what decided it stands:
-// an obstacle always; a body while it has not moved; a sensing edge while neither end moved and
+// feasible() for a kept vertex or edge candidate, reusing an earlier verdict while what decided
+// it stands: an obstacle always; a body while it has not moved; a sensing edge while neither end moved and
 // it is still an edge, once no body has come within 2r (that test comes first in feasible()).
 // The same Reject as feasible() every time.
 template <int D>
-Reject Feasibility<D>::feasible_vertex(const StepView<D>& s, const CsrGraph& sensing,
-                                       const Candidate<D>& c, int list, int index,
-                                       std::vector<int>& viewers,
-                                       std::span<const std::uint8_t> moved) {
-  Blocked& m = deg_blocked[static_cast<std::size_t>(list)][static_cast<std::size_t>(index)];
-  if (known_blocked(list, index)) return m.reason;
+Reject Feasibility<D>::feasible_kept(const StepView<D>& s, const CsrGraph& sensing,
+                                     const Candidate<D>& c, Blocked& m, std::vector<int>& viewers,
+                                     std::span<const std::uint8_t> moved) {
+  if (known_blocked(m)) return m.reason;
   if (m.reason == Reject::CutsSensingEdge && unmoved_since(m.a, m.made) && unmoved_since(m.b, m.made) &&
       !bodies.any_closer_than(c.p, 2 * s.robot.radius)) {
     const auto nb = sensing.neighbors(m.a);

@@ -38,10 +38,13 @@ struct Feasibility {
     return last_moved[static_cast<std::size_t>(v)] <= made;
   }
   // A kept verdict that stands without any test: an obstacle, or a body that has not moved.
-  bool known_blocked(int list, int index) const {
-    const Blocked& m = deg_blocked[static_cast<std::size_t>(list)][static_cast<std::size_t>(index)];
+  bool known_blocked(const Blocked& m) const {
     return m.reason == Reject::Obstacle || (m.reason == Reject::BodyOverlap && unmoved_since(m.a, m.made));
   }
+  bool known_blocked(int list, int index) const {
+    return known_blocked(deg_blocked[static_cast<std::size_t>(list)][static_cast<std::size_t>(index)]);
+  }
+  bool edge_known_blocked(std::size_t i) const { return known_blocked(edge_blocked[i]); }
 
   // bodies must hold s.pos; sensing is the step's sensing graph (a later push's counted one),
   // indexed by index_sensing() at s.pos.
@@ -51,9 +54,24 @@ struct Feasibility {
                   std::span<const std::uint8_t> moved = {}) const;
   Reject feasible_vertex(const StepView<D>& s, const CsrGraph& sensing, const Candidate<D>& c,
                          int list, int index, std::vector<int>& viewers,
-                         std::span<const std::uint8_t> moved = {});
+                         std::span<const std::uint8_t> moved = {}) {
+    return feasible_kept(s, sensing, c,
+                         deg_blocked[static_cast<std::size_t>(list)][static_cast<std::size_t>(index)],
+                         viewers, moved);
+  }
+  // The same for the kept edge candidate Candidates::edge_found[i] (3D).
+  Reject feasible_edge(const StepView<D>& s, const CsrGraph& sensing, const Candidate<D>& c,
+                       std::size_t i, std::vector<int>& viewers,
+                       std::span<const std::uint8_t> moved = {}) {
+    return feasible_kept(s, sensing, c, edge_blocked[i], viewers, moved);
+  }
+  // feasible() reusing and updating the kept verdict m of c.
+  Reject feasible_kept(const StepView<D>& s, const CsrGraph& sensing, const Candidate<D>& c,
+                       Blocked& m, std::vector<int>& viewers, std::span<const std::uint8_t> moved);
 
   std::vector<std::vector<Blocked>> deg_blocked;  // per cached candidate (Candidates::deg_cache)
+  std::vector<Blocked> edge_blocked;              // per Candidates::edge_found entry
+  std::vector<Blocked> edge_scratch;              // Candidates::edge_degenerate's merge
   std::vector<std::uint32_t> last_moved;          // [robot] plan number it was last seen moved
   std::uint32_t plan_no = 0;
   PointGrid<D> bodies;  // the robots at this step's positions

@@ -53,16 +53,30 @@ bool Planner<D>::try_kind(const View& s, CandidateStream cands, bool record, Ste
       if (v >= 0 && !moved[static_cast<std::size_t>(v)]) return false;
     return true;
   };
+  // Without records only the chosen candidate matters: a candidate that cannot progress is
+  // rejected before feasible() (whose verdict would not change that), and once the stream's keys
+  // reach the best tail of every component, all the rest are (counted as examined, as before).
+  const bool prune = !record && !bridging_;
   for (Candidate c; cands.next(c);) {
     Reject why;
-    if (searched >= pdef_.max_candidates) {
+    if (searched >= cap_) {
       why = Reject::CapReached;
+      cap_hit_ = true;
     } else {
       ++plan.candidates_examined;
+      if (prune && !(tails_.best_any > c.key.key + pdef_.eta)) {
+        plan.candidates_examined += static_cast<int>(cands.remaining());
+        return finish(false);
+      }
       if (!moved.empty() && all_moved(c)) why = Reject::NotVisible;
-      else why = cands.merged() ? kept_.feasible_vertex(s, facts_.sensing, c, cands.last_list(),
-                                                        cands.last_index(), viewers, moved)
-                                : kept_.feasible(s, facts_.sensing, c, viewers, nullptr, moved);
+      else if (prune && !tails_.simplex_may_progress(pdef_, facts_, c, moved)) why = Reject::NoProgress;
+      else if (cands.merged())
+        why = kept_.feasible_vertex(s, facts_.sensing, c, cands.last_list(), cands.last_index(),
+                                    viewers, moved);
+      else if (cands.flat())
+        why = kept_.feasible_edge(s, facts_.sensing, c, static_cast<std::size_t>(cands.last_index()),
+                                  viewers, moved);
+      else why = kept_.feasible(s, facts_.sensing, c, viewers, nullptr, moved);
       // The bridge pass looks only at candidates whose viewers lie in several motion components.
       if (bridging_ && (why != Reject::None || !tails_.spans_components(facts_, viewers))) {
         --plan.candidates_examined;
@@ -91,14 +105,37 @@ bool Planner<D>::search(const View& s, bool record, bool may_bridge, StepPlan<D>
   const std::span<const std::uint8_t> moved =
       later_ != nullptr ? std::span<const std::uint8_t>(later_->moved) : std::span<const std::uint8_t>();
   const auto degenerate = [&](int k) {
-    return candidates_.degenerate_candidates(s, facts_, k, cands_, kept_, !record, moved);
+    return candidates_.degenerate_candidates(s, facts_, k, kept_, !record, moved);
   };
+  // The first push of a step may retry and bridge; a later push ends the step when it finds none.
+  const bool first = may_bridge;
   may_bridge = may_bridge && pdef_.bridge_components && pdef_.tail == TailRule::Deepest &&
                tails_.comp_best.size() > 1;
-  if (may_bridge) fence_cands_ = cands_;
-  if (try_kind(s, CandidateStream(cands_), record, plan)) return true;
+  const bool may_retry = first && pdef_.retry_candidates > pdef_.max_candidates;
+  cap_ = pdef_.max_candidates;
+  // Kinds that stopped at the cap (bit 0 fence, bit 1 + (D-2-k) degenerate-k).
+  unsigned capped = 0;
+  const auto pass_kind = [&](CandidateStream cands, int bit) {
+    cap_hit_ = false;
+    const bool found = try_kind(s, std::move(cands), record, plan);
+    if (cap_hit_) capped |= 1u << bit;
+    return found;
+  };
+  if (pass_kind(CandidateStream(cands_), 0)) return true;
   for (int k = D - 2; k >= 0; --k)
-    if (try_kind(s, degenerate(k), record, plan)) return true;
+    if (pass_kind(degenerate(k), 1 + (D - 2 - k))) return true;
+  // Retry (README, "Candidate cap"): the pass would end the mission at a fixed point, but some
+  // kind stopped at the cap with candidates left (in a crowd in front of a door every near one
+  // can be push-blocked). The kinds that stopped are searched again with retry_candidates; a kind
+  // that was searched to its end would reject the same candidates again.
+  if (may_retry && capped != 0) {
+    cap_ = pdef_.retry_candidates;
+    plan.retried = true;
+    if ((capped & 1u) != 0 && try_kind(s, CandidateStream(cands_), record, plan)) return true;
+    for (int k = D - 2; k >= 0; --k)
+      if ((capped & (1u << (1 + (D - 2 - k)))) != 0 && try_kind(s, degenerate(k), record, plan)) return true;
+    cap_ = pdef_.max_candidates;
+  }
   // Bridge (README, "Bridge"): no candidate makes progress, but the motion-clear graph has several
   // components, so some robots can never be reached by a push. A candidate whose viewers lie in
   // two or more of them joins them: its node keeps swept-clear, body-free lines to those viewers.
@@ -106,7 +143,7 @@ bool Planner<D>::search(const View& s, bool record, bool may_bridge, StepPlan<D>
   // and needs no progress; afterwards those components are one and pushes can reach their robots.
   if (!may_bridge) return false;
   bridging_ = true;
-  bool found = try_kind(s, CandidateStream(fence_cands_), record, plan);
+  bool found = try_kind(s, CandidateStream(cands_), record, plan);
   for (int k = D - 2; k >= 0 && !found; --k) found = try_kind(s, degenerate(k), record, plan);
   bridging_ = false;
   return found;

@@ -97,12 +97,15 @@ class Planner final : public StepPlanner<D> {
   planner_detail::Tails<D> tails_;
   planner_detail::PushCheck<D> push_;
   bool bridging_ = false;  // the bridge pass of plan(): no progress test, motion-clear trees only
+  // The current pass's tree-search cap, and whether a kind stopped at it with candidates left.
+  int cap_ = 0;
+  bool cap_hit_ = false;
   const LaterPushContext* later_ = nullptr;  // while a later push is planned
   LaterPushContext ctx_;    // plan()'s later pushes
   std::vector<Vec<D>> cur_;  // C_{j-1}: the step's positions after the earlier pushes
   StepPlan<D> scratch_;      // a later push, before it joins the step's plan
   std::vector<int> anchors_;
-  std::vector<Candidate> cands_, fence_cands_;
+  std::vector<Candidate> cands_;  // this search's fence candidates (every pass streams them)
   StepPlan<D>* lap_plan_ = nullptr;
   std::chrono::steady_clock::time_point lap_t_;
 };

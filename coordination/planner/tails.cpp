@@ -43,6 +43,8 @@ void Tails<D>::prepare(const StepView<D>& s, const EdgeFacts<D>& facts, int comp
     double& b = comp_best[static_cast<std::size_t>(facts.motion_label[k])];
     if (v > b) b = v;
   }
+  best_any = kNone;
+  for (const double b : comp_best) best_any = std::max(best_any, b);
   push_label_ok = false;
 }
 
@@ -200,6 +202,18 @@ bool Tails<D>::spans_components(const EdgeFacts<D>& facts, const std::vector<int
   for (const int v : viewers)
     if (label[static_cast<std::size_t>(v)] != label[static_cast<std::size_t>(viewers.front())])
       return true;
+  return false;
+}
+
+template <int D>
+bool Tails<D>::simplex_may_progress(const PlannerDef& def, const EdgeFacts<D>& facts,
+                                    const Candidate<D>& c, std::span<const std::uint8_t> moved) const {
+  for (const int v : c.key.simplex) {
+    if (v < 0 || (!moved.empty() && moved[static_cast<std::size_t>(v)])) continue;
+    if (comp_best[static_cast<std::size_t>(facts.motion_label[static_cast<std::size_t>(v)])] >
+        c.key.key + def.eta)
+      return true;
+  }
   return false;
 }
 

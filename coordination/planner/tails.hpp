@@ -3,6 +3,7 @@
 // tail; the per-step heuristic values and the per-component bound that skips hopeless candidates.
 #pragma once
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "coordination/mission/step_plan.hpp"
@@ -52,11 +53,16 @@ struct Tails {
   bool link_ok(int k);
   bool may_progress(const PlannerDef& def, const EdgeFacts<D>& facts, const Candidate<D>& c,
                     const std::vector<int>& viewers) const;
+  // may_progress() for every possible viewer set of c (its simplex's robots not flagged in
+  // `moved`): false means c makes no progress whatever feasible() finds.
+  bool simplex_may_progress(const PlannerDef& def, const EdgeFacts<D>& facts, const Candidate<D>& c,
+                            std::span<const std::uint8_t> moved) const;
   static bool spans_components(const EdgeFacts<D>& facts, const std::vector<int>& viewers);
 
   std::vector<double> hk;                   // [robot] heuristic value
   const GoalHeuristic<D>* hk_of = nullptr;  // the heuristic hk was computed with
   std::vector<double> comp_best;  // per motion component: best possible tail heuristic
+  double best_any = 0;            // the largest of comp_best (-inf without components)
   std::vector<double> tail_hk;    // [robot] hk if it may be the tail (possible_tail), else -inf
   HopTree tree;
   std::vector<std::uint8_t> wanted;  // possible tails of the candidate being searched

@@ -76,7 +76,7 @@ class Mission:
     dim = property(lambda self: self._m.dim, doc="2 or 3.")
     robots = property(lambda self: self._m.robots, doc="Robots by id, failed and inserted ones.")
     goal = property(lambda self: self._m.goal, doc="The current goal (goal events move it).")
-    goal_radius = property(lambda self: self._m.goal_radius, doc="The goal ball's radius (auto resolved).")
+    goal_radius = property(lambda self: self._m.goal_radius, doc="The goal region's radius in effect (auto resolved; see goal.region).")
     dir = property(lambda self: self._m.dir, doc="The run folder, or None.")
     scenario = property(lambda self: self._m.scenario, doc="The scenario as the mission runs it.")
     warnings = property(lambda self: list(self._m.warnings), doc="Every warning so far, one line each.")

@@ -574,5 +574,65 @@ TEST_F(BenchCli, Fig61AndStressBadOptionsExitTwoWithOneLine) {
   EXPECT_NE(help.out.find("message loss"), std::string::npos) << help.out;
 }
 
+// bench doors (issue 18): both grid maps, both modes with one push per step; the decentralized
+// trajectories are compared with the centralized ones, reached runs are deleted, the others kept.
+TEST_F(BenchCli, DoorsBothModesCompareTrajectories) {
+  const fs::path out = dir_ / "doors";
+  const CliResult r = run_cli(dir_, {"bench", "doors", "--seeds", "1", "--robots", "6",
+                                     "--mode", "centralized,decentralized", "--pushes", "1",
+                                     "--max-steps", "40", "--out", out.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("bench doors: 4 of 4 missions"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("same trajectory 1/1"), std::string::npos) << r.out;
+  const Csv csv = read_csv(out / "results.csv");
+  EXPECT_EQ(csv.header,
+            "map,seed,robots,robot_seed,mode,status,steps,violations,wall_s,final_mean_distance,"
+            "frontier_x,frontier_y,frontier_cell,same_trajectory");
+  ASSERT_EQ(csv.rows.size(), 4u);
+  const std::vector<std::string> maps{"rooms", "rooms", "maze", "maze"};
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto& row = csv.rows[i];
+    ASSERT_EQ(row.size(), 14u);
+    EXPECT_EQ(row[0], maps[i]);
+    EXPECT_EQ(row[1], "1");
+    EXPECT_EQ(row[2], "6");
+    EXPECT_EQ(row[4], i % 2 ? "decentralized" : "centralized");
+    EXPECT_EQ(row[7], "0");
+    EXPECT_EQ(row[13], i % 2 ? "yes" : "");
+    // frontier_cell: the room (pitch 40) or maze cell (pitch 4) of the last frontier.
+    const int pitch = i < 2 ? 40 : 4;
+    EXPECT_EQ(row[12], std::to_string(int(std::floor(std::stod(row[10]) / pitch))) + ";" +
+                           std::to_string(int(std::floor(std::stod(row[11]) / pitch))));
+    // Only missions that did not reach the goal keep their run folder.
+    const std::string name = row[0] + "-s1-n6-" + row[4];
+    EXPECT_EQ(fs::exists(out / "runs" / name), row[5] != "reached") << name;
+  }
+  for (const std::size_t i : {0u, 2u}) {
+    EXPECT_EQ(csv.rows[i][5], csv.rows[i + 1][5]);
+    EXPECT_EQ(csv.rows[i][6], csv.rows[i + 1][6]);
+  }
+  if (fs::exists(out / "runs" / "maze-s1-n6-centralized.yaml")) {
+    const std::string sc = slurp(out / "runs" / "maze-s1-n6-centralized.yaml");
+    EXPECT_NE(sc.find("map: {builtin: maze, seed: 1, corridor: 3}"), std::string::npos) << sc;
+  }
+}
+
+TEST_F(BenchCli, DoorsBadOptionsExitTwoWithOneLine) {
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"--maps", "thesis-dense"}, {"--seeds", "5-2"},    {"--seeds", "x"},
+      {"--robots", "0"},          {"--mode", "dds"},     {"--door", "2"},
+      {"--corridor", "101"},      {"--pushes", "0"},     {"--pushes", "1,2"},
+      {"--jobs", "0"},            {"--max-steps", "0"},
+  };
+  for (const auto& [opt, value] : cases) {
+    const fs::path out = dir_ / "bad";
+    const CliResult r = run_cli(dir_, {"bench", "doors", "--out", out.string(), opt, value});
+    EXPECT_EQ(r.exit_code, 2) << opt << " " << value << ": " << r.err;
+    EXPECT_EQ(line_count(r.err), 1) << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_FALSE(fs::exists(out)) << opt;
+  }
+}
+
 }  // namespace
 }  // namespace ripsnav::test

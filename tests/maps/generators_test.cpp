@@ -144,8 +144,9 @@ TEST(UnionMeasure, HandBuiltAreasAndVolumes) {
 TEST(Generators, CatalogueAndFrames) {
   std::set<std::string> names;
   for (const auto& b : builtin_maps()) names.insert(std::string(b.name));
-  EXPECT_EQ(names, (std::set<std::string>{"thesis-free", "thesis-sparse", "thesis-dense", "3d-free",
-                                          "3d-sparse", "3d-window", "3d-dense"}));
+  EXPECT_EQ(names,
+            (std::set<std::string>{"thesis-free", "thesis-sparse", "thesis-dense", "rooms", "maze",
+                                   "3d-free", "3d-sparse", "3d-window", "3d-dense"}));
   const BuiltinFrame f = builtin_frame(*find_builtin("thesis-dense"), 2.0);
   EXPECT_EQ(f.start, (std::vector<double>{0, 0}));
   EXPECT_EQ(f.goal, (std::vector<double>{300, 500}));

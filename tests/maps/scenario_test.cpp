@@ -94,11 +94,11 @@ TEST(Scenario, EveryKeyParsed) {
       "delta: 2\n"
       "robots: {count: 35, radius: 1.0, start: [1, 2], seed: 18446744073709551615, "
       "max_speed: 0.5, density: 6}\n"
-      "goal: {position: [140, 240], radius: 12.5}\n"
+      "goal: {position: [140, 240], radius: 12.5, region: ball}\n"
       "heuristic: euclidean\n"
       "mode: decentralized\n"
       "max_steps: 77\n"
-      "planner: {tail: naive, eta: 1e-9, max_candidates: 8, pushes: 3, motion: sequential}\n"
+      "planner: {tail: naive, eta: 1e-9, max_candidates: 8, retry_candidates: 0, pushes: 3, motion: sequential}\n"
       "events:\n"
       "  - fail: {step: 10, robots: [3, 4]}\n"
       "  - fail: {step: 11, count: 2}\n"
@@ -113,12 +113,14 @@ TEST(Scenario, EveryKeyParsed) {
   EXPECT_EQ(s.robots.max_speed, 0.5);
   EXPECT_EQ(s.robots.density, 6.0);
   EXPECT_EQ(s.goal.radius, 12.5);
+  EXPECT_EQ(s.goal.region, GoalRegion::Ball);
   EXPECT_EQ(s.heuristic, Heuristic::Euclidean);
   EXPECT_EQ(s.mode, PlannerMode::Decentralized);
   EXPECT_EQ(s.max_steps, 77);
   EXPECT_EQ(s.planner.tail, TailRule::Naive);
   EXPECT_EQ(s.planner.eta, 1e-9);
   EXPECT_EQ(s.planner.max_candidates, 8);
+  EXPECT_EQ(s.planner.retry_candidates, 0);
   EXPECT_EQ(s.planner.pushes, 3);
   EXPECT_EQ(s.planner.motion, MotionMode::Sequential);
   EXPECT_EQ(parse_scenario(kMinimal + "planner: {pushes: auto}\n", "s.yaml").planner.pushes, 0);
@@ -218,7 +220,7 @@ TEST(ScenarioErrors, MissingRequiredKeys) {
 TEST(ScenarioErrors, MapChoicesAndDimensions) {
   expect_error("dim: 2\nmap: {builtin: thesis-medium}\nrobots: {count: 3}\n", 2, 16,
                "map.builtin: expected a 2D built-in map (thesis-free, thesis-sparse, "
-               "thesis-dense), got 'thesis-medium'");
+               "thesis-dense, rooms, maze), got 'thesis-medium'");
   expect_error("dim: 2\nmap: {builtin: 3d-window}\nrobots: {count: 3}\n", 2, 16, "a 3D map");
   expect_error("dim: 2\nmap: {builtin: a, file: b.map}\nrobots: {count: 3}\n", 2, 6,
                "exactly one of 'builtin' or 'file', got both");
@@ -342,14 +344,14 @@ TEST(Scenario, ResolvedYamlRoundTripsToAnEqualScenario) {
       kMinimal,
       "dim: 2\nmap: {builtin: thesis-sparse, seed: 12345678901234, scale: 1.7}\nradius: 10.25\n"
       "delta: 1.1\nrobots: {count: 9, radius: 0.3, start: [0.1, -0.2], seed: 4, density: 3.3, "
-      "max_speed: 0.7}\ngoal: {radius: 7}\nheuristic: euclidean\nmode: decentralized\n"
+      "max_speed: 0.7}\ngoal: {radius: 7, region: ball}\nheuristic: euclidean\nmode: decentralized\n"
       "max_steps: 12\nplanner: {tail: naive, eta: 3e-7, max_candidates: 5, pushes: 7, "
       "motion: sequential}\n"
       "events: [{fail: {step: 1, robots: [0, 7]}}, {fail: {step: 2, count: 3}}, "
       "{insert: {step: 3, positions: [[0.5, 0.25]]}}, {insert: {step: 4, count: 1}}, "
       "{goal: {step: 5, position: [1e-300, 0.1]}}]\n",
       "dim: 2\nmap: {file: \"dir with space/x \\\"q\\\".map\", resolution: 0.1, origin: [1, 2]}\n"
-      "radius: 1\nrobots: {positions: pts.csv, radius: 0.1}\ngoal: {position: [3, 4]}\n",
+      "radius: 1\nrobots: {positions: pts.csv, radius: 0.1}\ngoal: {position: [3, 4], region: geodesic}\n",
       "dim: 2\nmap: {file: ros.yml, scale: 2.5, unknown: free}\nradius: 1\n"
       "robots: {count: 1, radius: 0.1, start: [0, 0]}\ngoal: {position: [1, 1]}\n",
       "dim: 3\nmap: {file: w.stl, bounds: {min: [-1, -2, -3], max: [1, 2, 3]}}\nradius: 1\n"
@@ -371,8 +373,8 @@ TEST(Scenario, ResolvedYamlListsEveryKey) {
   for (const char* key :
        {"dim: 2", "builtin: thesis-dense", "seed: 1", "scale: 1", "radius: 10", "delta: 1.5",
         "count: 35", "start: [0, 0]", "density: 8", "max_speed: 1", "position: [150, 250]",
-        "radius: auto", "heuristic: geodesic", "mode: centralized", "max_steps: 5000",
-        "tail: deepest", "eta: 1e-06", "max_candidates: 64", "pushes: auto",
+        "radius: auto", "region: auto", "heuristic: geodesic", "mode: centralized", "max_steps: 5000",
+        "tail: deepest", "eta: 1e-06", "max_candidates: 64", "retry_candidates: 2048", "pushes: auto",
         "motion: concurrent", "events: []"})
     EXPECT_NE(yaml.find(key), std::string::npos) << key << "\n" << yaml;
 }
@@ -387,6 +389,22 @@ TEST(Scenario, GoalRadius) {
   EXPECT_EQ(goal_radius(s, 35), 4.0);
   s.goal.radius.reset();
   EXPECT_EQ(goal_radius(s, 35), auto_goal_radius(2, 35, 10, 1.5));
+}
+
+TEST(Scenario, GoalRegionFollowsTheHeuristicUnlessGiven) {
+  Scenario s = parse_scenario(kMinimal, "s.yaml");
+  EXPECT_FALSE(s.goal.region.has_value());
+  EXPECT_EQ(goal_region(s), GoalRegion::Geodesic);
+  s.heuristic = Heuristic::Euclidean;  // --heuristic euclidean over a region: auto scenario
+  EXPECT_EQ(goal_region(s), GoalRegion::Ball);
+  EXPECT_NO_THROW(check_mode(s));
+  s.goal.region = GoalRegion::Geodesic;
+  EXPECT_THROW(check_mode(s), InputError);
+  EXPECT_EQ(parse_scenario(kMinimal + "goal: {region: ball}\n", "s.yaml").goal.region, GoalRegion::Ball);
+  EXPECT_FALSE(parse_scenario(kMinimal + "goal: {region: auto}\n", "s.yaml").goal.region.has_value());
+  expect_error(kMinimal + "goal: {region: box}\n", 4, 16, "goal.region: expected one of auto geodesic ball");
+  expect_error(kMinimal + "heuristic: euclidean\ngoal: {region: geodesic}\n", 5, 16,
+               "it needs heuristic: geodesic");
 }
 
 // ---- worlds ----
@@ -502,6 +520,72 @@ TEST(ScenarioWorld, RosScaleMultipliesCoordinates) {
   const World2& w2 = std::get<World2>(w.world);
   EXPECT_EQ(w2.bounds().min, Vec2(-20, -20));
   EXPECT_NO_THROW(check_against_world(s, w));
+}
+
+}  // namespace
+}  // namespace ripsnav
+
+namespace ripsnav {
+namespace {
+
+// Issue 18: the grid maps' widths are scenario keys; start and goal come from the map.
+TEST(ScenarioGridMaps, KeysDefaultsFrameAndRoundTrip) {
+  const Scenario r = parse_scenario(
+      "dim: 2\nmap: {builtin: rooms, seed: 4, door: 5, room: 30}\nrobots: {count: 35}\n", "s.yaml");
+  EXPECT_EQ(r.map.door, 5);
+  EXPECT_EQ(r.map.room, 30);
+  EXPECT_EQ(r.map.corridor, 3);  // default, unused by rooms
+  // round(160 / 30) = 5 rooms of pitch 30: bounds [0, 149]; start and goal: corner room centres.
+  EXPECT_EQ(r.robots.start, (std::vector<double>{14.5, 14.5}));
+  EXPECT_EQ(r.goal.position, (std::vector<double>{134.5, 134.5}));
+  EXPECT_NE(resolved_yaml(r).find("  door: 5\n  room: 30\n"), std::string::npos);
+  EXPECT_EQ(parse_scenario(resolved_yaml(r), "s.yaml"), r);
+  const GeneratorDef d = generator_def(r.map);
+  EXPECT_EQ(d.name, "rooms");
+  EXPECT_EQ(d.seed, 4u);
+  EXPECT_EQ(d.door, 5);
+  EXPECT_EQ(d.room, 30);
+
+  const Scenario m = parse_scenario(
+      "dim: 2\nmap: {builtin: maze, corridor: 4, hall: 12}\nrobots: {count: 10}\n", "s.yaml");
+  EXPECT_EQ(m.map.corridor, 4);
+  EXPECT_EQ(m.map.hall, 12);
+  // Pitch 5, halls of ceil(12 / 5) = 3 cells (14 free), 32 cells per side: bounds [0, 159].
+  EXPECT_EQ(m.robots.start, (std::vector<double>{7, 7}));
+  EXPECT_EQ(m.goal.position, (std::vector<double>{152, 152}));
+  EXPECT_NE(resolved_yaml(m).find("  corridor: 4\n  hall: 12\n"), std::string::npos);
+  EXPECT_EQ(parse_scenario(resolved_yaml(m), "s.yaml"), m);
+  const ScenarioWorld w = load_world(m);
+  EXPECT_NO_THROW(check_against_world(m, w));
+  EXPECT_EQ(std::get<World2>(w.world).bounds().max, Vec2(159, 159));
+  // Other built-ins write no grid keys.
+  EXPECT_EQ(resolved_yaml(parse_scenario(kMinimal, "s.yaml")).find("door:"), std::string::npos);
+}
+
+TEST(ScenarioGridMaps, ErrorsNameTheKey) {
+  expect_error("dim: 2\nmap: {builtin: rooms, door: 2}\nrobots: {count: 3}\n", 2, 29,
+               "map.door: expected an integer in [3, 39], got '2'");
+  expect_error("dim: 2\nmap: {builtin: rooms, room: 20, door: 20}\nrobots: {count: 3}\n", 2, 39,
+               "map.door: expected an integer in [3, 19], got '20'");
+  expect_error("dim: 2\nmap: {builtin: rooms, room: 3}\nrobots: {count: 3}\n", 2, 29,
+               "map.room: expected an integer in [4, 200]");
+  expect_error("dim: 2\nmap: {builtin: rooms, door: 3.5}\nrobots: {count: 3}\n", 2, 29,
+               "map.door: expected an integer in [3, 39], got '3.5'");
+  expect_error("dim: 2\nmap: {builtin: rooms, corridor: 3}\nrobots: {count: 3}\n", 2, 23,
+               "map.corridor: not an option of a rooms map (allowed: builtin seed scale door "
+               "room)");
+  expect_error("dim: 2\nmap: {builtin: maze, door: 3}\nrobots: {count: 3}\n", 2, 22,
+               "map.door: not an option of a maze map (allowed: builtin seed scale corridor hall)");
+  expect_error("dim: 2\nmap: {builtin: maze, corridor: 101}\nrobots: {count: 3}\n", 2, 32,
+               "map.corridor: expected an integer in [3, 100]");
+  expect_error("dim: 2\nmap: {builtin: maze, hall: 0}\nrobots: {count: 3}\n", 2, 28,
+               "map.hall: expected an integer in [1, 200]");
+  expect_error("dim: 2\nmap: {builtin: maze, scale: 5}\nrobots: {count: 3}\n", 2, 29,
+               "map.scale: expected a number in [0.5, 4]");
+  expect_error("dim: 2\nmap: {builtin: thesis-dense, door: 3}\nrobots: {count: 3}\n", 2, 30,
+               "map.door: not an option of a built-in map (allowed: builtin seed scale)");
+  expect_error("dim: 2\nmap: {file: x.map, hall: 3}\nrobots: {count: 3, radius: 1}\n", 2, 20,
+               "map.hall: not an option of a movingai map");
 }
 
 }  // namespace

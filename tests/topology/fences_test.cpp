@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "geometry/predicates.hpp"
+#include "geometry/rng.hpp"
 #include "point_sets.hpp"
 
 namespace ripsnav {
@@ -281,6 +282,45 @@ TEST(Fences, IncrementalThreadCountIndependent) {
     EXPECT_TRUE(same_bits<3>(find_fences<3>(cx, pts, 1.0, kDelta, dirty, previous), ref)) << every;
   }
   omp_set_num_threads(saved);
+}
+
+// Rounds of moves: some points move, dirty = moved points and their neighbours before and after
+// (as the planner marks them); the incremental fences on the new points, from the last round's,
+// equal a fresh computation bit for bit.
+template <int D>
+void expect_incremental_equals_fresh(std::uint64_t seed, double box) {
+  std::vector<Vec<D>> pts = testing::mixed_points<D>(seed, 2500, box, 1.0);
+  RipsComplex<D> before = RipsComplex<D>::build(pts, 1.0);
+  std::vector<Fence<D>> previous = find_fences<D>(before, pts, 1.0, kDelta);
+  Rng rng(seed);
+  std::size_t compared = 0;
+  for (int round = 0; round < 5; ++round) {
+    std::vector<Vec<D>> next = pts;
+    std::vector<std::uint8_t> dirty(pts.size(), 0);
+    for (std::size_t i = rng.below(30); i < pts.size(); i += 40 + static_cast<std::size_t>(round)) {
+      dirty[i] = 1;
+      for (int d = 0; d < D; ++d) next[i][d] += rng.uniform(-0.4, 0.4);
+    }
+    const RipsComplex<D> cx = RipsComplex<D>::build(next, 1.0);
+    const std::vector<std::uint8_t> moved = dirty;
+    for (const auto* edges : {&before.edges(), &cx.edges()})
+      for (const auto& e : *edges) {
+        if (moved[static_cast<std::size_t>(e[0])]) dirty[static_cast<std::size_t>(e[1])] = 1;
+        if (moved[static_cast<std::size_t>(e[1])]) dirty[static_cast<std::size_t>(e[0])] = 1;
+      }
+    std::vector<Fence<D>> got = find_fences<D>(cx, next, 1.0, kDelta, dirty, previous);
+    ASSERT_TRUE(same_bits<D>(got, find_fences<D>(cx, next, 1.0, kDelta))) << round;
+    compared += got.size();
+    pts = next;
+    before = cx;
+    previous = std::move(got);
+  }
+  EXPECT_GT(compared, 1000u);
+}
+
+TEST(Fences, IncrementalEqualsFreshAfterMoves) {
+  expect_incremental_equals_fresh<2>(31, 40.0);
+  expect_incremental_equals_fresh<3>(32, 9.0);
 }
 
 }  // namespace

@@ -161,10 +161,13 @@ TEST(Rips, ThreadCountIndependent) {
 
 // update() after moving a random subset (including moves onto other points, onto exact-R
 // distances, and sets where every vertex moved) equals a fresh build, several steps in a row.
+// Without tetrahedra (set_tetrahedra(false)): the same edges and triangles, no tetrahedra.
 template <int D>
-void expect_update_equals_build(std::uint64_t seed, int n, double extent) {
+void expect_update_equals_build(std::uint64_t seed, int n, double extent, bool tets = true) {
   std::vector<Vec<D>> pts = testing::mixed_points<D>(seed, n, extent, 1.0);
-  RipsComplex<D> cx = RipsComplex<D>::build(pts, 1.0);
+  RipsComplex<D> cx;
+  cx.set_tetrahedra(tets);
+  cx.rebuild(pts, 1.0);
   Rng rng(seed * 7 + 1);
   for (int step = 0; step < 12; ++step) {
     SCOPED_TRACE(step);
@@ -188,7 +191,11 @@ void expect_update_equals_build(std::uint64_t seed, int n, double extent) {
     const auto ref = RipsComplex<D>::build(pts, 1.0);
     ASSERT_EQ(cx.edges(), ref.edges());
     ASSERT_EQ(cx.triangles(), ref.triangles());
-    ASSERT_EQ(cx.tetrahedra(), ref.tetrahedra());
+    if (tets) {
+      ASSERT_EQ(cx.tetrahedra(), ref.tetrahedra());
+    } else {
+      ASSERT_TRUE(cx.tetrahedra().empty());
+    }
     for (int i = 0; i < cx.num_vertices(); ++i) ASSERT_EQ(nbrs(cx, i), nbrs(ref, i));
   }
 }
@@ -199,6 +206,11 @@ TEST(Rips, UpdateEqualsBuild2D) {
 
 TEST(Rips, UpdateEqualsBuild3D) {
   for (std::uint64_t seed = 1; seed <= 3; ++seed) expect_update_equals_build<3>(seed, 300, 3.0);
+}
+
+TEST(Rips, UpdateWithoutTetrahedraEqualsBuild3D) {
+  expect_update_equals_build<3>(4, 300, 3.0, false);
+  expect_update_equals_build<3>(5, 300, 3.0, false);
 }
 
 TEST(Rips, UpdateWithNothingMovedKeepsTheComplex) {

@@ -137,7 +137,7 @@ Site<D>& site(const std::string& map, std::uint64_t seed) {
 // latency distribution), each compared step by step for `steps` steps from its placement.
 template <int D>
 void random_configurations(int count, std::uint64_t seed, int steps, int& compared,
-                           Consensus consensus = Consensus::Tree) {
+                           Consensus consensus = Consensus::Tree, bool echo_tree = false) {
   static const char* maps2[] = {"thesis-free", "thesis-sparse", "thesis-dense"};
   static const char* lat[] = {"const:0", "const:1", "uniform:0.1:1.0", "uniform:0:5", "exp:0.5"};
   Rng rng(seed);
@@ -162,6 +162,7 @@ void random_configurations(int count, std::uint64_t seed, int steps, int& compar
     dd.net.latency = parse_latency(latency);
     dd.net.seed = place;
     dd.consensus = consensus;
+    dd.echo_tree = echo_tree;
     DecentralizedPlanner<D> dec(def, robot, *st.env, dd);
     dec.set_heuristic(st.h.get());
     for (int s = 0; s < steps; ++s) {
@@ -204,7 +205,7 @@ TEST(Decentralized, DifferentialTwoHundredRandomConfigurations) {
 // the centralized planner decides, and a cancelled step moves nobody. With the default retries
 // the lossy run finishes every step; with two attempts per message many steps are cancelled.
 void expect_lossy_steps_safe(double loss, double dup, int attempts, int& moved, int& cancelled,
-                             Consensus consensus = Consensus::Tree) {
+                             Consensus consensus = Consensus::Tree, bool echo_tree = false) {
   Site<2>& st = site<2>("thesis-dense", 1);
   const RobotDef robot{st.g.r, 1.0};
   PlacementDef pd;
@@ -222,6 +223,7 @@ void expect_lossy_steps_safe(double loss, double dup, int attempts, int& moved, 
   dd.net.seed = 9;
   dd.max_attempts = attempts;
   dd.consensus = consensus;
+  dd.echo_tree = echo_tree;
   DecentralizedPlanner<2> dec(def, robot, *st.env, dd);
   dec.set_heuristic(st.h.get());
   moved = cancelled = 0;
@@ -252,6 +254,57 @@ TEST(Decentralized, LossAndDuplicationOnlyDelayOrCancel) {
   expect_lossy_steps_safe(0.5, 0.2, 2, moved, cancelled);
   EXPECT_GT(cancelled, 5);
   EXPECT_GT(moved + cancelled, 0);
+}
+
+// The echo flood's aggregation tree (the DDS agents'), with QUERY and CHECK before the token is
+// back, decides what the DFS tree decides, on reliable networks of every latency kind and on
+// lossy ones.
+TEST(Decentralized, EchoTreeEqualsCentralized) {
+  int compared = 0;
+  random_configurations<2>(60 / kConfigDivisor, 31, 12, compared, Consensus::Tree, true);
+  random_configurations<3>(16 / kConfigDivisor, 32, 12, compared, Consensus::Tree, true);
+  EXPECT_GT(compared, 76 / kConfigDivisor * 6);
+  int moved = 0, cancelled = 0;
+  expect_lossy_steps_safe(0.2, 0.1, 40, moved, cancelled, Consensus::Tree, true);
+  EXPECT_EQ(cancelled, 0);
+  EXPECT_EQ(moved, 30);
+}
+
+// Its rounds cost two hops per level of a shallow tree instead of the DFS tree's: on 20 robots
+// of thesis-dense at a constant 1 ms latency, the same 20 steps take fewer simulated ms (the
+// critical path in hops), for 2 more messages per sensing edge.
+TEST(Decentralized, EchoTreeShortensTheSimulatedStep) {
+  Site<2>& st = site<2>("thesis-dense", 1);
+  const RobotDef robot{st.g.r, 1.0};
+  PlacementDef pd;
+  pd.count = 20;
+  pd.seed = 1;
+  const std::vector<Vec<2>> start = place_robots<2>(pd, st.g.start, st.g.R, robot, *st.env);
+  PlannerDef def;
+  def.R = st.g.R;
+  def.delta = std::max(st.g.r, 0.15 * st.g.R);
+  double sim_ms[2] = {0, 0};
+  std::uint64_t messages[2] = {0, 0};
+  std::vector<std::vector<int>> paths[2];
+  for (int e = 0; e < 2; ++e) {
+    DecentralizedDef dd;
+    dd.net.latency = parse_latency("const:1");
+    dd.echo_tree = e == 1;
+    DecentralizedPlanner<2> dec(def, robot, *st.env, dd);
+    dec.set_heuristic(st.h.get());
+    std::vector<Vec<2>> pos = start;
+    for (int s = 0; s < 20; ++s) {
+      const StepPlan<2> b = dec.plan(pos);
+      ASSERT_EQ(b.status, PlanStatus::Moved);
+      sim_ms[e] += b.net.converge_sim_ms;
+      messages[e] += b.net.messages;
+      paths[e].push_back(b.path);
+      pos = apply(pos, b);
+    }
+  }
+  EXPECT_EQ(paths[0], paths[1]);
+  EXPECT_LT(sim_ms[1], 0.75 * sim_ms[0]);
+  EXPECT_GT(messages[1], messages[0]);
 }
 
 // The thesis's flooding consensus (kept for reproduction) decides what the tree convergecast
@@ -400,9 +453,10 @@ TEST(Decentralized, BridgePassEqualsCentralized) {
 struct BatchedRun {
   std::vector<BatchStats> stats;
   int cancelled = 0;
+  int retried = 0, retried_moved = 0;  // steps that needed the retry pass; of them, moved
 };
 BatchedRun batched_mission(const char* map, int robots, std::uint64_t seed, int steps, int max_candidates,
-                           double loss, double dup) {
+                           double loss, double dup, int retry_candidates = PlannerDef{}.retry_candidates) {
   Site<2>& st = site<2>(map, 1);
   const RobotDef robot{st.g.r, 1.0};
   PlacementDef pd;
@@ -413,7 +467,15 @@ BatchedRun batched_mission(const char* map, int robots, std::uint64_t seed, int 
   def.R = st.g.R;
   def.delta = std::max(st.g.r, 0.15 * st.g.R);
   def.max_candidates = max_candidates;
+  def.retry_candidates = retry_candidates;
   Planner<2> central(def, robot, *st.env);
+  // The retry pass decides as one pass with the larger cap would (the kinds it skips were
+  // searched to their end): a planner with that cap and no retry, fed the same positions.
+  PlannerDef big = def;
+  big.max_candidates = std::max(def.max_candidates, def.retry_candidates);
+  big.retry_candidates = 0;
+  Planner<2> single(big, robot, *st.env);
+  single.set_heuristic(st.h.get());
   central.set_heuristic(st.h.get());
   DecentralizedDef dd;
   dd.net.loss = loss;
@@ -427,6 +489,14 @@ BatchedRun batched_mission(const char* map, int robots, std::uint64_t seed, int 
                                     << max_candidates << " loss " << loss << " step " << s);
     const StepPlan<2> a = central.plan(pos);
     const StepPlan<2> b = dec.plan(pos);
+    const StepPlan<2> c = single.plan(pos);
+    if (a.retried) {
+      ++out.retried;
+      out.retried_moved += a.status == PlanStatus::Moved;
+      EXPECT_EQ(a.status, c.status);
+      EXPECT_EQ(a.key, c.key);
+      EXPECT_EQ(a.path, c.path);
+    }
     if (b.status == PlanStatus::Cancelled) {
       EXPECT_TRUE(b.moves.empty());
       ++out.cancelled;
@@ -439,6 +509,7 @@ BatchedRun batched_mission(const char* map, int robots, std::uint64_t seed, int 
     EXPECT_EQ(a.path, b.path);
     if (a.key != b.key || a.path != b.path) break;
     out.stats.push_back(dec.batch_stats());
+    EXPECT_EQ(dec.batch_stats().retried, a.retried);
     pos = apply(pos, a);
   }
   EXPECT_EQ(dec.sensor_out_of_range(), 0u);
@@ -485,6 +556,19 @@ TEST(Decentralized, LossDuringBatchedRounds) {
   int largest = 0;
   for (const BatchStats& s : run.stats) largest = std::max(largest, s.largest);
   EXPECT_GE(largest, 4);  // a CHECK of several messages (a 2D candidate fills most of one)
+}
+
+// The retry pass: with a cap of 1 tree search per kind, a step whose one search is
+// push-blocked would be a fixed point; the retry (cap 48) finds its tail, and the agents decide
+// the same (40 robots on `rooms`: the mission without retry stops at step 8).
+TEST(Decentralized, RetryPassEqualsCentralized) {
+  const BatchedRun run = batched_mission("rooms", 40, 1, 40, 1, 0, 0, 48);
+  EXPECT_EQ(run.cancelled, 0);
+  EXPECT_EQ(run.stats.size(), 40u);  // no fixed point: every step moved
+  EXPECT_GT(run.retried_moved, 0);
+  const BatchedRun none = batched_mission("rooms", 40, 1, 40, 1, 0, 0, 0);
+  EXPECT_LT(none.stats.size(), 40u);
+  EXPECT_EQ(none.retried, 0);
 }
 
 }  // namespace

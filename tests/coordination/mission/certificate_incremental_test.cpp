@@ -1,9 +1,12 @@
-// Incremental sight of a long-lived Certifier: over seeded random sequences in 2D and 3D (a
-// jittered lattice whose robots move a few at a time, onto sight lines and away from them), every
-// check equals a fresh from-scratch certificate (verdict, kind, robots, detail). Each sequence
-// injects every kind of violation the static check reports, and holds sight flips that only a
-// mover's old centre explains (and flips only its new centre explains): a certifier that skipped
-// either would be caught.
+// The incremental certificate (kept clearance verdicts, collision pairs, communication edges,
+// sight verdicts and connectivity) of a long-lived Certifier: over seeded random sequences in 2D
+// and 3D (a jittered lattice whose robots move a few at a time, onto sight lines and away from
+// them; a failure event; a declared partition in the last quarter), every check equals a fresh
+// from-scratch certificate (verdict, kind, robots, detail). Each sequence injects every kind of
+// violation the static check reports, cuts a satellite's only sight line for three steps, and
+// holds sight flips that only a mover's old centre explains (and flips only its new centre
+// explains). Certifiers that skip the re-check of a lost edge or sight line, keep a stale
+// collision pair or clearance verdict, or skip either centre fail these tests.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -55,6 +58,11 @@ void expect_same(const CertificateResult& got, const CertificateResult& want, in
 }
 
 template <int D>
+double mid_x() {
+  return (D == 2 ? kSide2 - 1 : kSide3 - 1) * kSpacing / 2;
+}
+
+template <int D>
 struct Sequence {
   WorldOf<D> world = make_world(Vec<D>(Vec<D>::Zero()));
   std::vector<Vec<D>> home, pos;
@@ -95,10 +103,12 @@ struct Sequence {
     return true;
   }
   bool walker(int k) const { return k != a && k != b && k != f; }
+  int half(int k) const { return home[static_cast<std::size_t>(k)][0] < mid_x<D>() ? 0 : 1; }
 
   // A random lattice robot steps near its home, or onto the sight line of a random pair of
   // lattice neighbours (within r of it), if that keeps it 2r clear of every body.
-  void random_move(Rng& rng, std::vector<int>& movers) {
+  // With `halves`, only onto sight lines within the walker's own half (see the partition below).
+  void random_move(Rng& rng, std::vector<int>& movers, bool halves) {
     const int lattice = a;
     int k = 0;
     do k = static_cast<int>(rng.below(static_cast<std::uint64_t>(lattice)));
@@ -110,6 +120,8 @@ struct Sequence {
         const auto j = rng.below(static_cast<std::uint64_t>(lattice));
         if (i == j || static_cast<int>(i) == k || static_cast<int>(j) == k) continue;
         if ((pos[i] - pos[j]).norm() > kR) continue;
+        if (halves && (half(static_cast<int>(i)) != half(k) || half(static_cast<int>(j)) != half(k)))
+          continue;
         q = pos[i] + rng.uniform(0.2, 0.8) * (pos[j] - pos[i]);
         for (int d = 0; d < D; ++d) q[d] += rng.uniform(-0.55, 0.55) * kr;
       } else {
@@ -236,7 +248,7 @@ void run_sequence(std::uint64_t seed, int steps) {
   }
   int injected = -1;
   Vec<D> injected_from;
-  int checked_old_only_case = 0;
+  int checked_old_only_case = 0, sensing_cut = 0;
   for (int t = 1; t <= steps; ++t) {
     const std::vector<Vec<D>> before = s.pos;
     std::vector<int> movers;
@@ -246,16 +258,25 @@ void run_sequence(std::uint64_t seed, int steps) {
       movers.push_back(injected);
       injected = -1;
     }
-    if (phase == 15) {  // F onto A's only sight line
+    if (phase == 15) {  // F onto A's only sight line, for three steps
       s.pos[static_cast<std::size_t>(s.f)] =
           (s.pos[static_cast<std::size_t>(s.a)] + s.pos[static_cast<std::size_t>(s.b)]) / 2;
       movers.push_back(s.f);
-    } else if (phase == 16) {
+    } else if (phase == 18) {
       s.pos[static_cast<std::size_t>(s.f)] = s.park;
       movers.push_back(s.f);
     }
-    const int extra = 1 + static_cast<int>(rng.below(3));
-    for (int m = 0; m < extra; ++m) s.random_move(rng, movers);
+    int extra = 1 + static_cast<int>(rng.below(3));
+    const bool grouped = t > 3 * steps / 4;
+    if (t == 3 * steps / 4 + 1) {
+      extra = 0;  // everyone home: the partition's groups start connected
+      for (int k = 0; k < s.n(); ++k)
+        if (s.pos[static_cast<std::size_t>(k)] != s.home[static_cast<std::size_t>(k)]) {
+          s.pos[static_cast<std::size_t>(k)] = s.home[static_cast<std::size_t>(k)];
+          movers.push_back(k);
+        }
+    }
+    for (int m = 0; m < extra; ++m) s.random_move(rng, movers, grouped);
     if (phase == 5 || phase == 7 || phase == 9 || phase == 11 || phase == 13) {
       int k = 0;
       do k = static_cast<int>(rng.below(static_cast<std::uint64_t>(s.a)));
@@ -270,7 +291,12 @@ void run_sequence(std::uint64_t seed, int steps) {
       while (!s.walker(k) || std::count(movers.begin(), movers.end(), k));
       s.active[static_cast<std::size_t>(k)] = 0;
     }
-    const TeamFlags team{s.active, {}};
+    // The last quarter declares a partition (the lattice's halves in x by home site): the groups'
+    // own graphs. Walkers that left their half may disconnect their group.
+    std::vector<int> groups;
+    if (grouped)
+      for (int k = 0; k < s.n(); ++k) groups.push_back(s.half(k));
+    const TeamFlags team{s.active, groups};
     std::vector<Move<D>> moves;
     double at = 0;
     for (const int k : movers) {
@@ -289,19 +315,21 @@ void run_sequence(std::uint64_t seed, int steps) {
     expect_same(by_step.step(t, before, moves, s.pos, team),
                 certify_step<D>(s.world, def, t, before, moves, s.pos, team), t, "step");
     s.tally(want);
-    if (phase == 15) {
+    if (phase >= 15 && phase <= 17 && groups.empty()) {
       ASSERT_FALSE(want.ok());
-      EXPECT_EQ(want.violation.kind, VK::SensingDisconnected);
+      EXPECT_EQ(want.violation.kind, VK::SensingDisconnected) << t << ": " << want.violation.detail;
     }
     // F left A's sight line: only its old centre was near it, A and B did not move. A check
     // that kept edges near an old centre unchecked would still report SensingDisconnected.
-    if (phase == 16 && want.ok()) ++checked_old_only_case;
+    if (phase == 18 && want.ok()) ++checked_old_only_case;
+    sensing_cut += want.violation.kind == VK::SensingDisconnected && !want.ok() && !groups.empty();
   }
   EXPECT_GT(s.clean, steps / 4);
   for (int k = 0; k < 5; ++k) EXPECT_GT(s.kinds[k], 0) << "static violation kind " << k;
   EXPECT_GT(s.old_only_flips, 0);
   EXPECT_GT(s.new_only_flips, 0);
   EXPECT_GT(checked_old_only_case, 0);
+  EXPECT_GT(sensing_cut, 0) << "a sensing cut within a declared group";
 }
 
 TEST(CertificateIncremental, RandomSequence2D) {
@@ -327,6 +355,26 @@ TEST(CertificateIncremental, TouchingBodyComesAndGoes) {
     expect_same(res, certify_configuration<2>(w, def, t, pos, team), t, "touch");
     EXPECT_EQ(res.ok(), t % 2 == 0) << t;
     EXPECT_EQ(c.configuration(t, pos, team).ok(), t % 2 == 0) << "unchanged repeat " << t;
+  }
+}
+
+// A robot that moves keeps its only communication edge but loses (and regains) its sight: the
+// edge is a mover's edge that existed before, and its lost sight must disconnect the graph.
+TEST(CertificateIncremental, MoverKeepsItsEdgeButLosesSight) {
+  const World2 w = World2::create(Aabb2{{-20, -20}, {20, 20}}, {}, "mover-sight");
+  const CertDef def{.R = 10, .r = 1};
+  Certifier<2> c(w, def);
+  // 2 is a failed robot; so are 3-7, far away (one mover of 8 robots is checked incrementally)
+  std::vector<Vec2> pos{{0, 0}, {8, 0}, {4, -3}, {-15, 15}, {-10, 15}, {-5, 15}, {0, 15}, {5, 15}};
+  const std::vector<std::uint8_t> active{1, 1, 0, 0, 0, 0, 0, 0};
+  const TeamFlags team{active, {}};
+  for (int t = 0; t < 6; ++t) {
+    // odd t: 1 at (8, -6), the segment 0-1 (length 10 = R) passes through 2's centre (4, -3)
+    pos[1] = (t % 2) ? Vec2(8, -6) : Vec2(8, 0);
+    const CertificateResult res = c.configuration(t, pos, team);
+    expect_same(res, certify_configuration<2>(w, def, t, pos, team), t, "mover sight");
+    EXPECT_EQ(res.ok(), t % 2 == 0) << t;
+    if (t % 2) EXPECT_EQ(res.violation.kind, VK::SensingDisconnected) << t;
   }
 }
 

@@ -154,25 +154,111 @@ TEST(PlannerCandidates, KeptEdgeCandidatesEqualFreshOnes) {
     EdgeFacts<3> facts;
     facts.cx = RipsComplex<3>::build(pos, def.R);
     const StepView<3> s{def, robot, env, *h, pos};
-    std::vector<Candidate<3>> a, b;
-    CandidateStream<3> sa = kept_c.degenerate_candidates(s, facts, 1, a, kept_f, false, moved);
+    CandidateStream<3> sa = kept_c.degenerate_candidates(s, facts, 1, kept_f, false, moved);
     Candidates<3> fresh_c;
     Feasibility<3> fresh_f;
-    CandidateStream<3> sb = fresh_c.degenerate_candidates(s, facts, 1, b, fresh_f, false, moved);
+    CandidateStream<3> sb = fresh_c.degenerate_candidates(s, facts, 1, fresh_f, false, moved);
+    const auto& a = kept_c.edge_found;
+    const auto& b = fresh_c.edge_found;
     ASSERT_EQ(a.size(), b.size()) << round;
+    ASSERT_EQ(kept_f.edge_blocked.size(), a.size());  // a verdict slot per kept candidate
     for (std::size_t i = 0; i < a.size(); ++i) {
       ASSERT_EQ(a[i].key <=> b[i].key, std::weak_ordering::equivalent) << round << " " << i;
       ASSERT_EQ(a[i].p, b[i].p);
     }
     compared += static_cast<int>(a.size());
     Candidate<3> ca, cb;
+    std::size_t streamed = 0;
     while (sa.next(ca)) {
       ASSERT_TRUE(sb.next(cb));
+      ASSERT_TRUE(sa.flat());
+      ASSERT_EQ(static_cast<std::size_t>(sa.last_index()), streamed++);
+      ASSERT_EQ(ca.key <=> cb.key, std::weak_ordering::equivalent);
       ASSERT_EQ(ca.p, cb.p);
+      ASSERT_EQ(ca.kind, FrontierKind::Degenerate1);
     }
     EXPECT_FALSE(sb.next(cb));
+    EXPECT_EQ(streamed, a.size());
   }
   EXPECT_GT(compared, 1000);
+}
+
+// The kept verdicts of edge candidates (3D), carried through the candidates' updates across
+// steps (robots move) and later pushes (robots flagged), give the Reject a fresh feasible() gives
+// on the same positions, for every candidate; those the stream passes over are rejected afresh
+// for the same reason. A cramped box, so that obstacles, bodies and sensing edges all block.
+TEST(PlannerCandidates, KeptEdgeVerdictsEqualFreshOnes) {
+  PlannerDef def;
+  def.degenerate_both_ways = true;
+  const RobotDef robot{0.5, 1.0};
+  test::FreeBox<3> env{9, 0.5};
+  const auto h = make_euclidean<3>(Vec3(60, 10, -20));
+  Rng rng(17);
+  std::vector<Vec3> pos;
+  while (pos.size() < 50) {
+    const Vec3 p(rng.uniform(-8, 8), rng.uniform(-8, 8), rng.uniform(-8, 8));
+    bool apart = true;
+    for (const Vec3& q : pos) apart = apart && (p - q).norm() > 1.1;
+    if (apart) pos.push_back(p);
+  }
+  Candidates<3> cands;
+  Feasibility<3> kept;
+  std::vector<Vec3> prev;
+  std::array<int, 8> reasons{};
+  int skipped = 0;
+  for (int round = 0; round < 8; ++round) {
+    std::vector<std::uint8_t> moved;
+    if (round % 2 == 1) {  // a later push: some robots flagged as moved in the step
+      moved.assign(pos.size(), 0);
+      for (std::size_t v = 0; v < pos.size(); v += 4 + static_cast<std::size_t>(round)) moved[v] = 1;
+    } else if (round > 0) {  // a step: a few robots move (kept apart from the others)
+      for (std::size_t v = 0; v < pos.size(); v += 5) {
+        const Vec3 to = pos[v] + Vec3(rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5), 0.5);
+        bool apart = true;
+        for (std::size_t w = 0; w < pos.size(); ++w) apart = apart && (w == v || (to - pos[w]).norm() > 1.1);
+        if (apart) pos[v] = to;
+      }
+    }
+    std::vector<std::uint8_t> moved_now(pos.size(), 0);
+    for (std::size_t v = 0; v < pos.size() && !prev.empty(); ++v) moved_now[v] = !(prev[v] == pos[v]);
+    kept.note_moves(moved_now, !prev.empty());
+    prev = pos;
+    EdgeFacts<3> facts;
+    facts.cx = RipsComplex<3>::build(pos, def.R);
+    const CsrGraph sensing = CsrGraph::from_edges(static_cast<int>(pos.size()), facts.cx.edges());
+    kept.bodies.build(pos, def.R);
+    kept.index_sensing(pos, sensing, robot.radius, def.R);
+    Feasibility<3> fresh;
+    fresh.note_moves(std::vector<std::uint8_t>(pos.size(), 1), false);
+    fresh.bodies.build(pos, def.R);
+    fresh.index_sensing(pos, sensing, robot.radius, def.R);
+    const StepView<3> s{def, robot, env, *h, pos};
+    CandidateStream<3> stream = cands.degenerate_candidates(s, facts, 1, kept, true, moved);
+    std::vector<std::uint8_t> streamed(cands.edge_found.size(), 0);
+    std::vector<int> va, vb;
+    for (Candidate<3> c; stream.next(c);) {
+      const auto i = static_cast<std::size_t>(stream.last_index());
+      streamed[i] = 1;
+      const Reject want = fresh.feasible(s, sensing, c, vb, nullptr, moved);
+      ASSERT_EQ(kept.feasible_edge(s, sensing, c, i, va, moved), want) << round << " " << i;
+      if (want == Reject::None) {
+        ASSERT_EQ(va, vb);
+      }
+      ++reasons[static_cast<std::size_t>(want)];
+    }
+    for (std::size_t i = 0; i < streamed.size(); ++i) {
+      if (streamed[i]) continue;
+      const auto& dc = cands.edge_found[i];
+      const Candidate<3> c{dc.key, FrontierKind::Degenerate1, dc.p};
+      ASSERT_EQ(fresh.feasible(s, sensing, c, vb, nullptr, moved), kept.edge_blocked[i].reason);
+      ++skipped;
+    }
+    EXPECT_EQ(stream.skipped(), static_cast<int>(streamed.size()) -
+                                    static_cast<int>(std::count(streamed.begin(), streamed.end(), 1)));
+  }
+  EXPECT_GT(skipped, 100);
+  for (const Reject r : {Reject::Obstacle, Reject::BodyOverlap, Reject::CutsSensingEdge, Reject::None})
+    EXPECT_GT(reasons[static_cast<std::size_t>(r)], 0) << to_string(r);
 }
 
 }  // namespace
