@@ -97,6 +97,10 @@ struct StepPlan {
   // possible tail (non-cut robot); a candidate can progress only below that value.
   std::vector<int> component_size;
   std::vector<double> component_best;
+  // Recorded plans only: each robot's motion component and the sensing edges between two of
+  // them (sight clear, capsule not), for explain's stranded-robot report.
+  std::vector<int> motion_label;
+  std::vector<std::array<int, 2>> split_edges;
   int num_fences = 0;
   int candidates_examined = 0;  // (vertex candidates known to be infeasible count when skipped)
   // Of those, rejected without a tree: every viewer's move to the node was blocked (unrecorded

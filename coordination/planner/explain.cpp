@@ -1,6 +1,7 @@
 #include "coordination/planner/explain.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <map>
 #include <span>
@@ -40,6 +41,62 @@ void print_candidates(std::ostringstream& out, const StepPlan<D>& plan, int push
                   fmt_double(rec.key.key).c_str());
     out << line << ids(rec.key.simplex) << " " << int(rec.key.side) << " " << rec.key.sample << " "
         << text_point<D>(rec.p) << " -> " << to_string(rec.reason) << "\n";
+  }
+}
+
+// The point of segment a-b nearest an obstacle or the bounds, by sampling clearance() (a report:
+// the verdict that the capsule is not clear came from the exact swept_clear test).
+template <int D>
+std::pair<Vec<D>, double> grazing_point(const Environment<D>& env, const Vec<D>& a, const Vec<D>& b,
+                                        double r) {
+  const double len = (b - a).norm();
+  const int n = std::max(8, static_cast<int>(std::ceil(len / (r / 16))));
+  Vec<D> best = a;
+  double dmin = env.clearance(a);
+  for (int i = 1; i <= n; ++i) {
+    const Vec<D> p = a + (static_cast<double>(i) / n) * (b - a);
+    const double d = env.clearance(p);
+    if (d < dmin) dmin = d, best = p;
+  }
+  return {best, dmin};
+}
+
+// Why the motion-clear graph is split: for every component but the largest (up to `limit`), its
+// robots and the sight lines that join it to other components, each with the place where its
+// capsule passes closer than r to an obstacle.
+template <int D>
+void print_stranded(std::ostringstream& out, const StepPlan<D>& plan, std::span<const Vec<D>> pos,
+                    const Environment<D>& env, double r, int limit) {
+  const std::vector<int>& label = plan.motion_label;
+  const auto& size = plan.component_size;
+  // The largest component (lowest label on ties) is the team; the others are stranded.
+  const int team = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+  int shown = 0;
+  for (int c = 0; c < static_cast<int>(size.size()) && shown < limit; ++c) {
+    if (c == team) continue;
+    ++shown;
+    std::vector<int> members;
+    for (int v = 0; v < static_cast<int>(label.size()); ++v)
+      if (label[static_cast<std::size_t>(v)] == c) members.push_back(v);
+    out << "stranded: robot" << (members.size() > 1 ? "s" : "");
+    for (std::size_t k = 0; k < std::min<std::size_t>(members.size(), 8); ++k) out << " " << members[k];
+    if (members.size() > 8) out << " ... (" << members.size() << " robots)";
+    int lines = 0;
+    for (const auto& e : plan.split_edges) {
+      const bool in_a = label[static_cast<std::size_t>(e[0])] == c;
+      if (!in_a && label[static_cast<std::size_t>(e[1])] != c) continue;
+      const int u = in_a ? e[0] : e[1], v = in_a ? e[1] : e[0];
+      if (lines++ >= 4) continue;
+      const auto [p, d] = grazing_point<D>(env, pos[static_cast<std::size_t>(u)], pos[static_cast<std::size_t>(v)], r);
+      char buf[96];
+      std::snprintf(buf, sizeof buf, d < r ? "(clearance %.3g < r = %.3g)" : "(clearance about r = %.3g)",
+                    d < r ? d : r, r);
+      out << (lines == 1 ? " is reachable only along" : ",") << " the line " << u << "-" << v
+          << ", which grazes an obstacle at " << text_point<D>(p) << " " << buf;
+    }
+    if (lines > 4) out << " and " << lines - 4 << " more such lines";
+    if (lines == 0) out << " sees no robot of another motion-clear component";
+    out << "\n";
   }
 }
 
@@ -137,6 +194,7 @@ std::string explain_dim(const std::string& dir, int step, int limit, const Scena
     print_candidates<D>(out, plan, j, limit);
   }
   print_result<D>(out, plan);
+  if (plan.motion_components > 1) print_stranded<D>(out, plan, pos, env, s.robots.radius, 8);
   return out.str();
 }
 

@@ -167,6 +167,10 @@ StepPlan<D> Planner<D>::plan(std::span<const Vec<D>> pos, bool record) {
     plan.component_best = tails_.comp_best;
     plan.component_size.assign(tails_.comp_best.size(), 0);
     for (const int l : facts_.motion_label) ++plan.component_size[static_cast<std::size_t>(l)];
+    plan.motion_label = facts_.motion_label;
+    for (const auto& e : facts_.sens_edges)
+      if (plan.motion_label[static_cast<std::size_t>(e[0])] != plan.motion_label[static_cast<std::size_t>(e[1])])
+        plan.split_edges.push_back(e);
   }
   lap(PlanPhase::Graphs);
   if (!search(s, record, true, plan)) {

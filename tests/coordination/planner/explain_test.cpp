@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "coordination/mission/run_folder.hpp"
@@ -66,6 +67,41 @@ TEST(Explain, ReplansTheRecordedStep) {
   }
   EXPECT_THROW(explain_step(dir.string(), 0), InputError);
   EXPECT_THROW(explain_step(dir.string(), 10), InputError);
+  fs::remove_all(dir);
+}
+
+// A robot whose only sight line to the team passes 0.5 from a box (r = 1): sight is clear, the
+// capsule is not, so it is a motion-clear component of its own and explain names the line and
+// the place where it grazes the box.
+TEST(Explain, NamesTheGrazingLineOfAStrandedRobot) {
+  const fs::path dir = fs::temp_directory_path() / ("ripsnav_explain_strand_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "world.json")
+      << R"({"schema": 1, "dim": 2, "bounds": {"min": [-10, -10], "max": [80, 10]},
+             "obstacles": [{"polygon": [[14, 0.5], [16, 0.5], [16, 2], [14, 2]]}]})";
+  std::ofstream(dir / "team.csv") << "x,y\n0,0\n6,0\n12,0\n18,0\n";
+  const Scenario s = parse_scenario(
+      "dim: 2\nmap: {file: " + (dir / "world.json").string() +
+          "}\nradius: 10\ndelta: 1.5\nrobots: {positions: " + (dir / "team.csv").string() + ", radius: 1}\n"
+          "goal: {position: [70, 0], radius: 3}\nheuristic: euclidean\nmax_steps: 1\n",
+      "explain");
+  PlannerSource src;
+  src.make2 = [](const PlannerDef& p, const RobotDef& r, Environment<2>& e) -> std::unique_ptr<StepPlanner<2>> {
+    return std::make_unique<Planner<2>>(p, r, e);
+  };
+  SessionOptions o;
+  o.out = (dir / "run").string();
+  Session session(s, o, src);
+  session.run(-1, [](const StepResult&) { return true; });
+  const std::string text = explain_step((dir / "run").string(), 1, 5);
+  EXPECT_NE(text.find("motion-clear components 2"), std::string::npos) << text;
+  EXPECT_NE(text.find("stranded: robot 3 is reachable only along the line 3-2, which grazes an obstacle at ("),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("(clearance 0.5 < r = 1)\n"), std::string::npos) << text;
+  // The team's own robots are not listed as stranded.
+  EXPECT_EQ(text.find("stranded: robots"), std::string::npos) << text;
   fs::remove_all(dir);
 }
 
