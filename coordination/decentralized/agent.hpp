@@ -125,6 +125,7 @@ struct BatchStats {
   int winner_batch_size = 0;  // the size of the winner's batch
   bool cap_in_batch = false;  // the candidate cap ended a kind with candidates of a batch left
   bool retried = false;       // the retry pass ran (PlannerDef::retry_candidates)
+  bool token = false;         // the DFS token ran (echo tree: some robot may be a cut vertex)
 };
 
 struct AgentDef {
@@ -144,6 +145,11 @@ struct AgentDef {
   // or decides). Same decisions; a round costs two hops per level, so this shortens every step
   // on a wall-clock network (DDS).
   bool echo_tree = false;
+  // With the echo tree: every robot whose sensing neighbours are connected among themselves
+  // (both halves of those edges came with their FLAGS) knows alone that it is no cut vertex; the
+  // echo counts the others, and the token runs only when there is one (it starts when the echo
+  // is back). False: the token always runs beside the echo, as before.
+  bool token_when_needed = true;
 };
 
 enum class Stage : std::uint8_t {

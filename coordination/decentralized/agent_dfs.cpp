@@ -13,6 +13,7 @@ using namespace agent_detail;
 
 template <int D>
 void Agent<D>::Impl::dfs_start() {
+  if (!skip_token()) ctl.stats.token = true;
   dfs.disc = 0;
   dfs.low = 0;
   dfs.counter = 1;
@@ -137,6 +138,9 @@ template <int D>
 void Agent<D>::Impl::on_echo(const Message& m) {
   if (index_of(view.sens, m.sender) < 0) return;
   atree.children.insert(std::upper_bound(atree.children.begin(), atree.children.end(), m.sender), m.sender);
+  for (int q = 0; q < 3; ++q) atree.sum[q] += m.values[static_cast<std::size_t>(q)];
+  atree.max_h = std::max(atree.max_h, m.values[3]);
+  atree.unsure += m.ids[0];
   ++atree.heard;
   echo_check();
 }
@@ -145,8 +149,80 @@ template <int D>
 void Agent<D>::Impl::echo_check() {
   if (atree.done || !atree.joined || atree.heard < view.sens.size()) return;
   tree_done();
-  if (id == root) root_start();
-  else net.send(atree.parent, msg(Stage::Tree, kEcho));
+  // My own part (dfs.agg may hold the token's subtree sums by now): me, my edges to higher ids.
+  atree.sum[0] += 1;
+  for (int g = 0; g < 2; ++g)
+    for (int j : view.graph_nbrs[g]) atree.sum[1 + g] += j > id ? 1 : 0;
+  const int cut = skip_token() ? local_cut() : -1;
+  if (cut < 0) ++atree.unsure;
+  if (cut == 1) dfs.is_cut = true;  // the token, if it runs, finds the same
+  if (cut == 0) atree.max_h = std::max(atree.max_h, hv);
+  if (id == root) {
+    echo_root_done();
+    root_start();
+    return;
+  }
+  Message e = msg(Stage::Tree, kEcho);
+  for (int q = 0; q < 3; ++q) e.values[static_cast<std::size_t>(q)] = atree.sum[q];
+  e.values[3] = atree.max_h;
+  e.ids[0] = atree.unsure;
+  net.send(atree.parent, e);
+}
+
+template <int D>
+bool Agent<D>::Impl::skip_token() const {
+  return def.echo_tree && def.token_when_needed;
+}
+
+// My cut-vertex status from what discovery told me (0 no, 1 yes, -1 cannot tell): the graph of
+// the robots I hear, without me, with the sensing edges between them (both halves came with
+// their FLAGS: view.nbr_edges). One component holding all my sensing neighbours: every path
+// through me has a way around me. Otherwise, a component none of whose robots lists a sight
+// half to a robot I do not hear is a whole component of the team without me: I am a cut vertex.
+// Else a longer way around me may exist, and the token decides.
+template <int D>
+int Agent<D>::Impl::local_cut() const {
+  const std::vector<Nbr>& nb = view.nbrs;
+  std::vector<int> up(nb.size());
+  for (std::size_t k = 0; k < nb.size(); ++k) up[k] = static_cast<int>(k);
+  const auto find = [&up](int k) {
+    while (up[static_cast<std::size_t>(k)] != k) k = up[static_cast<std::size_t>(k)] = up[static_cast<std::size_t>(up[static_cast<std::size_t>(k)])];
+    return k;
+  };
+  const auto at = [this](int j) { return static_cast<int>(nbr(j) - view.nbrs.data()); };
+  for (const auto& [a, b] : view.nbr_edges) up[static_cast<std::size_t>(find(at(a)))] = find(at(b));
+  std::vector<std::uint8_t> open(nb.size(), 0);
+  for (std::size_t k = 0; k < nb.size(); ++k)
+    for (const auto& [x, half] : nb[k].listed)
+      if (x != id && (half & kLos) && nbr(x) == nullptr) open[static_cast<std::size_t>(find(static_cast<int>(k)))] = 1;
+  std::vector<int> roots;
+  for (int s : view.sens) roots.push_back(find(at(s)));
+  std::sort(roots.begin(), roots.end());
+  roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
+  if (roots.size() <= 1) return 0;
+  for (int r : roots)
+    if (!open[static_cast<std::size_t>(r)]) return 1;
+  return -1;
+}
+
+// Root, the echo is back: the roster check, and (token_when_needed) when every robot knows it is
+// no cut vertex, the token's results without the token: the largest h of the team, the edge
+// counts. Otherwise the token starts now and the controller waits for it.
+template <int D>
+void Agent<D>::Impl::echo_root_done() {
+  if (!skip_token()) return;
+  if (static_cast<int>(atree.sum[0]) != n) {
+    poison();
+    return;
+  }
+  if (atree.unsure > 0) {
+    ctl.stats.token = true;  // the controller waits for the token
+    return;
+  }
+  dfs.max_h = atree.max_h;
+  ctl.motion_edges = static_cast<std::uint64_t>(atree.sum[1]);
+  ctl.push_edges = static_cast<std::uint64_t>(atree.sum[2]);
+  atree.dfs_done = true;
 }
 
 template <int D>
@@ -217,7 +293,10 @@ void Agent<D>::Impl::on_return(const Message& m) {
   template void Agent<D>::Impl::echo_start();               \
   template void Agent<D>::Impl::on_join(const Message&);    \
   template void Agent<D>::Impl::on_echo(const Message&);    \
-  template void Agent<D>::Impl::echo_check();
+  template void Agent<D>::Impl::echo_check();             \
+  template bool Agent<D>::Impl::skip_token() const;       \
+  template int Agent<D>::Impl::local_cut() const;        \
+  template void Agent<D>::Impl::echo_root_done();
 RIPSNAV_AGENT_DFS(2)
 RIPSNAV_AGENT_DFS(3)
 #undef RIPSNAV_AGENT_DFS

@@ -189,7 +189,12 @@ struct Agent<D>::Impl {
     std::vector<int> children;  // ascending
     std::size_t heard = 0;      // echo: sensing neighbours heard (a JOIN or an ECHO each)
     bool joined = false, done = false;
-    bool dfs_done = false;      // root: the token came back
+    bool dfs_done = false;      // root: the token came back (or is not needed)
+    // Echo convergecast (token_when_needed): the subtree's robots, motion edges, push edges; the
+    // largest h of a robot that knows alone it is no cut vertex; how many do not know.
+    double sum[3] = {0, 0, 0};
+    double max_h = std::numeric_limits<double>::lowest();
+    int unsure = 0;
     void (Impl::*resume)() = nullptr;  // root: the controller's step that waits for it
   };
   AggTree atree;
@@ -208,6 +213,9 @@ struct Agent<D>::Impl {
   void on_join(const Message& m);
   void on_echo(const Message& m);
   void echo_check();
+  bool skip_token() const;
+  int local_cut() const;
+  void echo_root_done();
 
   // ---------------------------------------------------------------- stage 3 rounds (agent_rounds.cpp)
   struct Rounds {

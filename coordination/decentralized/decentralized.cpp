@@ -106,6 +106,8 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
   std::map<int, Move<D>> committed_;
   std::vector<int> viewers_;
   bool bridge_ = false;
+  double done_ms_ = -1;  // simulated time of the push's start or of the fixed point
+  double push_sim_ms = 0;
 
   Impl(const PlannerDef& p, const RobotDef& r, Environment<D>& e, const DecentralizedDef& d)
       : pdef(p), rdef(r), env(e), def(d) {
@@ -116,7 +118,9 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
     if (e == epoch) committed_[robot] = mv;
   }
   void start_push(int head, std::uint64_t e) override {
-    if (e == epoch) head_ = head;
+    if (e != epoch) return;
+    head_ = head;
+    done_ms_ = net->now();
   }
   void decided(std::uint64_t e, int tail, const CandidateKey& key, const Vec<D>& f,
                std::span<const int> viewers, int examined, bool bridge) override {
@@ -128,6 +132,7 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
     key_ = key;
     f_ = f;
     examined_ = examined;
+    if (tail < 0) done_ms_ = net->now();
   }
 
   void build(int n) {
@@ -153,6 +158,7 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
     ad.flood_hold_ms = def.flood_hold * ad.latency_bound_ms;
     ad.consensus = def.consensus;
     ad.echo_tree = def.echo_tree;
+    ad.token_when_needed = def.token_when_needed;
     for (int i = 0; i < n; ++i) {
       sensors.push_back(std::make_unique<WorldSensor<D>>(env, pdef.R));
       ports.push_back(std::make_unique<Port>(*link, *net, i));
@@ -172,6 +178,7 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
     for (int i = 0; i < n; ++i) sensors[static_cast<std::size_t>(i)]->place(pos[static_cast<std::size_t>(i)]);
     ++epoch;
     decided_ = false;
+    done_ms_ = -1;
     tail_ = head_ = -1;
     committed_.clear();
     net->reset_counters();
@@ -182,6 +189,8 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
     StepPlan<D> plan;
     plan.decentralized = true;
     fill_traffic(plan.net, n);
+    const double first = net->counters().first_send_ms;
+    push_sim_ms = first < 0 || done_ms_ < 0 ? 0.0 : done_ms_ - first;
     fill_components(plan, n);
     plan.candidates_examined = examined_;
     if (!decided_) {
@@ -252,6 +261,10 @@ void DecentralizedPlanner<D>::set_heuristic(const GoalHeuristic<D>* h) {
 template <int D>
 StepPlan<D> DecentralizedPlanner<D>::plan(std::span<const Vec<D>> pos, bool) {
   return impl_->plan(pos);
+}
+template <int D>
+double DecentralizedPlanner<D>::push_sim_ms() const {
+  return impl_->push_sim_ms;
 }
 template <int D>
 std::uint64_t DecentralizedPlanner<D>::sensor_queries() const {

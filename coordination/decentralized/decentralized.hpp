@@ -26,6 +26,7 @@ struct DecentralizedDef {
   double flood_hold = 1.0;
   Consensus consensus = Consensus::Tree;  // frontier agreement (agent.hpp)
   bool echo_tree = false;                 // the rounds' aggregation tree (AgentDef::echo_tree)
+  bool token_when_needed = true;          // AgentDef::token_when_needed
 };
 
 // A LocalSensor over the world that also checks every query's range (the test's recording
@@ -66,6 +67,9 @@ class DecentralizedPlanner final : public StepPlanner<D> {
   const SimNetwork& network() const;
   std::string agent_debug(int robot) const;
   BatchStats batch_stats() const;  // the last step's root (robot 0)
+  // The last step's critical path: simulated ms from its first send to the push's start (the
+  // head's READY) or the fixed point; converge_sim_ms also counts messages still in flight.
+  double push_sim_ms() const;
 
  private:
   struct Impl;
