@@ -145,10 +145,11 @@ struct AgentDef {
   // or decides). Same decisions; a round costs two hops per level, so this shortens every step
   // on a wall-clock network (DDS).
   bool echo_tree = false;
-  // With the echo tree: every robot whose sensing neighbours are connected among themselves
-  // (both halves of those edges came with their FLAGS) knows alone that it is no cut vertex; the
-  // echo counts the others, and the token runs only when there is one (it starts when the echo
-  // is back). False: the token always runs beside the echo, as before.
+  // With the echo tree: a robot tells from its FLAGS alone whether it is a cut vertex when it can
+  // (its sensing neighbours joined by edges among the robots it hears: no; a group of them whose
+  // robots see nobody it does not hear: yes); the echo brings up the sums, the largest h of a
+  // non-cut robot and how many could not tell, and the root waits for the token only when one
+  // could not. The token still runs (its results are the same). False: the root always waits.
   bool token_when_needed = true;
 };
 

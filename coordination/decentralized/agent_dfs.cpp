@@ -205,9 +205,10 @@ int Agent<D>::Impl::local_cut() const {
   return -1;
 }
 
-// Root, the echo is back: the roster check, and (token_when_needed) when every robot knows it is
-// no cut vertex, the token's results without the token: the largest h of the team, the edge
-// counts. Otherwise the token starts now and the controller waits for it.
+// Root, the echo is back (token_when_needed): the roster check, and when every robot knows alone
+// whether it is a cut vertex, the token's results without waiting for it (the largest h of a
+// non-cut robot, the edge counts). The token still runs beside the rounds (started with the
+// echo, so a step that needs it waits no longer than before); its results are the same.
 template <int D>
 void Agent<D>::Impl::echo_root_done() {
   if (!skip_token()) return;

@@ -54,7 +54,10 @@
 //   CONS     (to sensing)      ids[0] has a key, ids[3] FLOOD, ids[4] round, values[0..6] the key.
 //   CONSACK  (to one)          ids[4] round.
 //   JOIN     (to sensing)      ids[0] my echo parent (-1 at the root); its receiver ignores it.
-//   ECHO     (to echo parent)  nothing: the sender is a child of the receiver's.
+//   ECHO     (to echo parent)  the sender is a child of the receiver's; values[0..2] its subtree's
+//                              robots, motion edges, push edges, values[3] the largest h of a
+//                              robot that knows alone it is no cut vertex, ids[0] how many robots
+//                              could not tell (AgentDef::token_when_needed).
 #pragma once
 #include <climits>
 #include <cstdint>
