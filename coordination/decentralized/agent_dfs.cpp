@@ -183,25 +183,25 @@ bool Agent<D>::Impl::skip_token() const {
 template <int D>
 int Agent<D>::Impl::local_cut() const {
   const std::vector<Nbr>& nb = view.nbrs;
-  std::vector<int> up(nb.size());
-  for (std::size_t k = 0; k < nb.size(); ++k) up[k] = static_cast<int>(k);
-  const auto find = [&up](int k) {
-    while (up[static_cast<std::size_t>(k)] != k) k = up[static_cast<std::size_t>(k)] = up[static_cast<std::size_t>(up[static_cast<std::size_t>(k)])];
+  std::vector<std::size_t> up(nb.size());
+  for (std::size_t k = 0; k < nb.size(); ++k) up[k] = k;
+  const auto find = [&up](std::size_t k) {
+    while (up[k] != k) k = up[k] = up[up[k]];
     return k;
   };
-  const auto at = [this](int j) { return static_cast<int>(nbr(j) - view.nbrs.data()); };
-  for (const auto& [a, b] : view.nbr_edges) up[static_cast<std::size_t>(find(at(a)))] = find(at(b));
-  std::vector<std::uint8_t> open(nb.size(), 0);
+  const auto at = [this](int j) { return static_cast<std::size_t>(nbr(j) - view.nbrs.data()); };
+  for (const auto& [a, b] : view.nbr_edges) up[find(at(a))] = find(at(b));
+  std::vector<std::uint8_t> open(nb.size(), 0);  // by component: may reach a robot I do not hear
   for (std::size_t k = 0; k < nb.size(); ++k)
     for (const auto& [x, half] : nb[k].listed)
-      if (x != id && (half & kLos) && nbr(x) == nullptr) open[static_cast<std::size_t>(find(static_cast<int>(k)))] = 1;
-  std::vector<int> roots;
+      if (x != id && (half & kLos) && nbr(x) == nullptr) open[find(k)] = 1;
+  std::vector<std::size_t> roots;
   for (int s : view.sens) roots.push_back(find(at(s)));
   std::sort(roots.begin(), roots.end());
   roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
   if (roots.size() <= 1) return 0;
-  for (int r : roots)
-    if (!open[static_cast<std::size_t>(r)]) return 1;
+  for (std::size_t r : roots)
+    if (!open[r]) return 1;
   return -1;
 }
 

@@ -25,7 +25,8 @@ std::vector<Vec<D>> apply(std::vector<Vec<D>> pos, const StepPlan<D>& plan) {
   return pos;
 }
 
-DecentralizedDef echo_def(bool when_needed, const char* latency = "const:1", double loss = 0, double dup = 0) {
+DecentralizedDef echo_def(bool when_needed, const char* latency = "const:1", double loss = 0,
+                          double dup = 0) {
   DecentralizedDef dd;
   dd.net.latency = parse_latency(latency);
   dd.net.loss = loss;
@@ -198,9 +199,10 @@ TEST(Token, WhenNeededShortensTheSimulatedStep) {
   std::printf("saved %.1f simulated ms over the steps without the token\n", saved);
   EXPECT_GT(saved, 0);
   const double steps = static_cast<double>(paths[0].size());
-  std::printf("%zu steps: median simulated ms %.1f -> %.1f, messages per robot and step %.2f -> %.2f, token in %d\n",
-              paths[0].size(), median(sim[0]), median(sim[1]), messages[0] / steps / 20, messages[1] / steps / 20,
-              tokens);
+  std::printf("%zu steps: median simulated ms %.1f -> %.1f, messages per robot and step %.2f -> "
+              "%.2f, token waited for in %d\n",
+              paths[0].size(), median(sim[0]), median(sim[1]), messages[0] / steps / 20,
+              messages[1] / steps / 20, tokens);
   EXPECT_LE(median(sim[1]), median(sim[0]));
   EXPECT_LT(tokens, 60);
 }
