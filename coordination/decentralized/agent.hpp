@@ -125,6 +125,7 @@ struct BatchStats {
   int winner_batch_size = 0;  // the size of the winner's batch
   bool cap_in_batch = false;  // the candidate cap ended a kind with candidates of a batch left
   bool retried = false;       // the retry pass ran (PlannerDef::retry_candidates)
+  bool token = false;         // the DFS token ran (echo tree: some robot may be a cut vertex)
 };
 
 struct AgentDef {
@@ -144,6 +145,12 @@ struct AgentDef {
   // or decides). Same decisions; a round costs two hops per level, so this shortens every step
   // on a wall-clock network (DDS).
   bool echo_tree = false;
+  // With the echo tree: a robot tells from its FLAGS alone whether it is a cut vertex when it can
+  // (its sensing neighbours joined by edges among the robots it hears: no; a group of them whose
+  // robots see nobody it does not hear: yes); the echo brings up the sums, the largest h of a
+  // non-cut robot and how many could not tell, and the root waits for the token only when one
+  // could not. The token still runs (its results are the same). False: the root always waits.
+  bool token_when_needed = true;
 };
 
 enum class Stage : std::uint8_t {
