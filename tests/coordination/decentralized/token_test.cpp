@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "coordination/decentralized/decentralized.hpp"
@@ -100,6 +102,12 @@ TEST(Token, RunsOnlyWhenSomeRobotCannotDecideAlone) {
 TEST(Token, WhenNeededDecidesWhatTheTokenDecides) {
   static const char* maps[] = {"thesis-free", "thesis-sparse", "thesis-dense"};
   static const char* lat[] = {"const:0", "const:1", "uniform:0.1:1.0", "uniform:0:5", "exp:0.5"};
+  struct MapOf {
+    Generated<2> g;
+    std::unique_ptr<WorldEnvironment<2>> env;
+    std::unique_ptr<GoalHeuristic<2>> h;
+  };
+  std::map<std::string, std::unique_ptr<MapOf>> worlds;
   Rng rng(1717);
   int compared = 0, with_token = 0, without = 0;
   for (int k = 0; k < 30; ++k) {
@@ -109,9 +117,16 @@ TEST(Token, WhenNeededDecidesWhatTheTokenDecides) {
     const std::uint64_t place = 1 + rng.below(1000);
     const char* latency = lat[rng.below(5)];
     const bool lossy = k % 5 == 4;
-    const Generated<2> g = generate2(GeneratorDef{map, map_seed, 1.0});
-    WorldEnvironment<2> env(g.world, g.r, g.R);
-    const auto h = make_geodesic<2>(env, g.goal, {}, g.r);
+    // Each map's world and geodesic field are built once (most of the test's time otherwise).
+    auto& w = worlds[std::string(map) + "/" + std::to_string(map_seed)];
+    if (!w) {
+      w = std::make_unique<MapOf>(MapOf{generate2(GeneratorDef{map, map_seed, 1.0}), nullptr, nullptr});
+      w->env = std::make_unique<WorldEnvironment<2>>(w->g.world, w->g.r, w->g.R);
+      w->h = make_geodesic<2>(*w->env, w->g.goal, {}, w->g.r);
+    }
+    const Generated<2>& g = w->g;
+    WorldEnvironment<2>& env = *w->env;
+    const auto& h = w->h;
     const RobotDef robot{g.r, 1.0};
     PlacementDef pd;
     pd.count = robots;
