@@ -45,6 +45,8 @@
 //     retry_candidates: 2048            0..1e5: a step that would be a fixed point while a
 //                                       candidate kind stopped at max_candidates searches it
 //                                       again with this cap (<= max_candidates: never)
+//     passage: true                     true | false: a would-be fixed point also tries points
+//                                       on each robot's geodesic descent path within R - delta
 //     pushes: auto                      auto | 1..1e5: pushes per step (auto: no cap beyond the
 //                                       candidate cap; resolved to 1 in decentralized and DDS mode)
 //     motion: concurrent                concurrent | sequential: the robots of a step move
@@ -128,6 +130,7 @@ struct PlannerSpec {
   double eta = 1e-6;
   std::int64_t max_candidates = 64;
   std::int64_t retry_candidates = 2048;
+  bool passage = true;
   std::int64_t pushes = 0;  // 0 = auto
   MotionMode motion = MotionMode::Concurrent;
   bool operator==(const PlannerSpec&) const = default;

@@ -338,7 +338,7 @@ void parse_goal(const Parser& p, const Fields& top, Scenario& s,
 
 void parse_planner(const Parser& p, const YAML::Node& n, PlannerSpec& pl) {
   const Fields f =
-      p.fields(n, "planner", {"tail", "eta", "max_candidates", "retry_candidates", "pushes", "motion"});
+      p.fields(n, "planner", {"tail", "eta", "max_candidates", "retry_candidates", "passage", "pushes", "motion"});
   if (const auto* e = f.find("tail"))
     pl.tail = p.choice<TailRule>(e->second, "planner.tail",
                                  {{"deepest", TailRule::Deepest}, {"naive", TailRule::Naive}});
@@ -349,6 +349,8 @@ void parse_planner(const Parser& p, const YAML::Node& n, PlannerSpec& pl) {
     pl.max_candidates = p.integer(e->second, "planner.max_candidates", 1, 100000);
   if (const auto* e = f.find("retry_candidates"))
     pl.retry_candidates = p.integer(e->second, "planner.retry_candidates", 0, 100000);
+  if (const auto* e = f.find("passage"))
+    pl.passage = p.choice<bool>(e->second, "planner.passage", {{"true", true}, {"false", false}});
   if (const auto* e = f.find("pushes")) {
     const YAML::Node& v = e->second;
     if (!(v.IsScalar() && v.Tag() != "!" && v.Scalar() == "auto")) {

@@ -64,7 +64,7 @@ void Agent<D>::Impl::begin(std::uint64_t e, int roster_min) {
   std::fill(std::begin(dfs.agg), std::end(dfs.agg), 0.0);
   dfs.max_h = std::numeric_limits<double>::lowest();
   rnd.round = -1;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 4; ++k) {
     cands.owned[k].clear();
     cands.built[k] = false;
   }
@@ -85,7 +85,7 @@ void Agent<D>::Impl::begin(std::uint64_t e, int roster_min) {
   rnd.own_ready = false;
   ctl.ki = ctl.searched = ctl.examined = 0;
   ctl.cap = def.planner.max_candidates;
-  ctl.cap_hit = ctl.retried = false;
+  ctl.cap_hit = ctl.retried = ctl.passage = ctl.in_passage = false;
   ctl.k = 1;  // ctl.hint stays: last epoch's
   ctl.next = 0;
   ctl.stats = BatchStats{};

@@ -125,6 +125,7 @@ struct BatchStats {
   int winner_batch_size = 0;  // the size of the winner's batch
   bool cap_in_batch = false;  // the candidate cap ended a kind with candidates of a batch left
   bool retried = false;       // the retry pass ran (PlannerDef::retry_candidates)
+  bool passage = false;       // the passage pass ran (PlannerDef::passage_candidates)
 };
 
 struct AgentDef {

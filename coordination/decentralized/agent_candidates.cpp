@@ -26,6 +26,7 @@ void Agent<D>::Impl::build_owned(int k) {
   }
   cands.pending.clear();
   if (k == 0) build_fences();
+  else if (k == D) build_passage();
   else build_degenerate(D - 1 - k);
   sense_pending(k);
   std::sort(cands.owned[k].begin(), cands.owned[k].end(), [](const Cand& a, const Cand& b) { return a.key < b.key; });

@@ -13,11 +13,11 @@ using namespace agent_detail;
 
 template <int D>
 void Agent<D>::Impl::next_query() {
-  if (ctl.ki >= D) {
+  if (ctl.ki >= (ctl.in_passage ? D + 1 : D)) {
     if (await_dfs(&Impl::next_query)) return;
     // Would-be fixed point after a pass that stopped at the cap: the planner's retry pass with
     // retry_candidates (it skips the kinds searched to their end, which find nothing again).
-    if (!bridge.active && !ctl.retried && ctl.cap_hit &&
+    if (!bridge.active && !ctl.retried && !ctl.passage && ctl.cap_hit &&
         def.planner.retry_candidates > def.planner.max_candidates) {
       ctl.retried = ctl.stats.retried = true;
       ctl.cap = def.planner.retry_candidates;
@@ -25,6 +25,15 @@ void Agent<D>::Impl::next_query() {
       next_query();
       return;
     }
+    // Still a fixed point: the planner's passage pass (kind index D, the larger cap).
+    if (!bridge.active && !ctl.passage && def.planner.passage_candidates) {
+      ctl.passage = ctl.in_passage = ctl.stats.passage = true;
+      ctl.cap = std::max(def.planner.max_candidates, def.planner.retry_candidates);
+      start_kind(D);
+      next_query();
+      return;
+    }
+    ctl.in_passage = false;
     ctl.cap = def.planner.max_candidates;  // the bridge pass has the base cap
     // Would-be fixed point: the bridge pass (planner.cpp) when the motion-clear graph has
     // several components; first label them (least id), then count them.

@@ -61,6 +61,27 @@ void Agent<D>::Impl::build_degenerate(int k) {
   }
 }
 
+// The passage kind (planner: Candidates::passage_candidates): the points of my geodesic descent
+// path within R - delta, one per r/2 of arc, sample = index along the path; I am the only viewer.
+template <int D>
+void Agent<D>::Impl::build_passage() {
+  const double L = def.planner.R - def.planner.delta;
+  const std::vector<Vec<D>> pts = h->descent_path(pos, L, 0.5 * def.robot.radius);
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    if (locally_infeasible(pts[k], true)) continue;
+    Cand cd;
+    cd.p = pts[k];
+    cd.key.key = h->value(pts[k]);
+    cd.key.kind = static_cast<std::int8_t>(D);
+    cd.key.simplex[0] = id;
+    cd.key.side = 0;
+    cd.key.sample = static_cast<int>(k);
+    cands.pending.emplace_back(cd, true);
+  }
+}
+
+template void Agent<2>::Impl::build_passage();
+template void Agent<3>::Impl::build_passage();
 template void Agent<2>::Impl::build_degenerate(int);
 template void Agent<3>::Impl::build_degenerate(int);
 

@@ -142,8 +142,9 @@ struct Agent<D>::Impl {
   };
   struct Candidates {
     // Candidates owned (lowest vertex of the simplex), per kind index, sorted; built lazily.
-    std::vector<Cand> owned[3];
-    bool built[3] = {false, false, false};
+    // Index D: the passage kind (agent_degenerate.cpp, build_passage).
+    std::vector<Cand> owned[4];
+    bool built[4] = {false, false, false, false};
     // Candidates that passed the owner's local tests, waiting for its one sensing batch
     // (sense_pending); sole: the owner is the only possible viewer (its swept move is asked too).
     std::vector<std::pair<Cand, bool>> pending;
@@ -167,7 +168,8 @@ struct Agent<D>::Impl {
   void build_fences();
   Vec<D> vertex_pos(int v) const;
   int witness(const Current& c, bool ask, std::size_t& at);
-  // Degenerate kinds (agent_degenerate.cpp).
+  // Degenerate kinds and the passage kind (agent_degenerate.cpp).
+  void build_passage();
   void build_degenerate(int k);
 
   // ---------------------------------------------------------------- stage 2 (agent_dfs.cpp)
@@ -274,6 +276,8 @@ struct Agent<D>::Impl {
     // a kind of the pass stopped at it.
     int cap = 0;
     bool cap_hit = false, retried = false;
+    // The passage pass (kind index D) ran / is running: after the retry, before the bridge.
+    bool passage = false, in_passage = false;
     int k = 1;             // the next QUERY's batch size (adaptive: doubles with each batch of a kind)
     std::size_t next = 0;  // the batch's next candidate in the total order
     // Kept across epochs: how many candidates each kind examined when it was last searched; a

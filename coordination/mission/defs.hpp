@@ -24,6 +24,10 @@ struct PlannerDef {
   // those kinds again with this cap before it is a fixed point (or a bridge); <= max_candidates:
   // no retry. Only would-be fixed points pay for it.
   int retry_candidates = 2048;
+  // A step's first push that would still be a fixed point after the retry tries every robot's
+  // points on its geodesic descent path within R - delta (kind index D, README "Passage"): in a
+  // corridor 3r wide no point at exactly R - delta is in sight, a nearer one on the path is.
+  bool passage_candidates = true;
   int max_leaves = 256;     // leaves tried per candidate (speed cap)
   // Degenerate candidates from both half-spaces: the samples ahead along g and those ahead along
   // -g (sample index + 100). g is only a local descent direction; in a pocket the way out can

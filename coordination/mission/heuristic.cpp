@@ -84,6 +84,7 @@ class Geodesic final : public GoalHeuristic<D> {
   }
   const Vec<D>& goal() const override { return goal_; }
   std::size_t memory_bytes() const override { return total() * (sizeof(double) + 1); }
+  std::vector<Vec<D>> descent_path(const Vec<D>& p, double length, double step) const override;
   std::optional<double> value_holding(std::int64_t n, double spacing) const override {
     std::vector<std::size_t> order;
     for (std::size_t i = 0; i < field_.size(); ++i)
@@ -232,6 +233,30 @@ class Geodesic final : public GoalHeuristic<D> {
       }
     }
   }
+  // The free, in-range neighbour of node i (cell c) one Dijkstra step nearer the goal: least
+  // field + step cost (its parent), ties by index; npos at the goal or an unreachable node.
+  std::size_t steepest(std::size_t i, const Cell& c, const std::vector<Cell>& offs) const {
+    std::size_t best = static_cast<std::size_t>(-1);
+    double bv = std::numeric_limits<double>::infinity();
+    for (const Cell& off : offs) {
+      const Cell n = c + off;
+      std::size_t idx = 0, mul = 1;
+      bool in = true;
+      for (int d = 0; d < D && in; ++d) {
+        in = n[d] >= 0 && n[d] < dims_[d];
+        idx += static_cast<std::size_t>(n[d]) * mul;
+        mul *= static_cast<std::size_t>(dims_[d]);
+      }
+      if (!in || !free_[idx] || !(field_[idx] < field_[i]) || !corner_free(c, off)) continue;
+      const double v = field_[idx] + h_ * off.template cast<double>().norm();
+      if (v < bv || (v == bv && idx < best)) {
+        bv = v;
+        best = idx;
+      }
+    }
+    return best;
+  }
+
   // A diagonal step needs every axis-aligned intermediate node free (no corner cutting).
   bool corner_free(const Cell& c, const Cell& off) const {
     for (int d = 0; d < D; ++d) {
@@ -255,6 +280,66 @@ class Geodesic final : public GoalHeuristic<D> {
   std::vector<std::uint8_t> free_;
   std::vector<double> field_;
 };
+
+// The walk starts at the node that gives value(p) (ties: the first in block order) and follows
+// steepest(); its nodes are exact grid positions, so every caller gets the same doubles.
+template <int D>
+std::vector<Vec<D>> Geodesic<D>::descent_path(const Vec<D>& p, double length, double step) const {
+  std::vector<Vec<D>> out;
+  const auto at_cell = [&](const Cell& c) {
+    Vec<D> q;
+    for (int d = 0; d < D; ++d) q[d] = min_[d] + static_cast<double>(c[d]) * h_;
+    return q;
+  };
+  Cell c0;
+  for (int d = 0; d < D; ++d) c0[d] = static_cast<std::int64_t>(std::floor((p[d] - min_[d]) / h_)) - 1;
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t i = static_cast<std::size_t>(-1);
+  Cell c = c0;
+  visit_block_cells(c0, 4, [&](std::size_t j, const Cell& cj) {
+    if (!std::isfinite(field_[j])) return;
+    const double v = field_[j] + (p - at_cell(cj)).norm();
+    if (v < best) {
+      best = v;
+      i = j;
+      c = cj;
+    }
+  });
+  if (i == static_cast<std::size_t>(-1)) return out;
+  std::vector<Cell> offs;
+  Cell o = Cell::Constant(-1);
+  while (true) {
+    if (!o.isZero()) offs.push_back(o);
+    int d = 0;
+    for (; d < D; ++d) {
+      if (++o[d] <= 1) break;
+      o[d] = -1;
+    }
+    if (d == D) break;
+  }
+  Vec<D> q = at_cell(c);
+  double arc = (q - p).norm(), next = step;
+  while (arc <= 1.5 * length) {
+    if (arc >= next) {
+      if ((q - p).norm() <= length) out.push_back(q);
+      while (next <= arc) next += step;
+    }
+    const std::size_t n = steepest(i, c, offs);
+    if (n == static_cast<std::size_t>(-1)) break;
+    Cell cn;
+    std::size_t rem = n;
+    for (int d = 0; d < D; ++d) {
+      cn[d] = static_cast<std::int64_t>(rem % static_cast<std::size_t>(dims_[d]));
+      rem /= static_cast<std::size_t>(dims_[d]);
+    }
+    const Vec<D> qn = at_cell(cn);
+    arc += (qn - q).norm();
+    i = n;
+    c = cn;
+    q = qn;
+  }
+  return out;
+}
 
 }  // namespace
 

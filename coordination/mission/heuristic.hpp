@@ -24,6 +24,12 @@ class GoalHeuristic {
   virtual Vec<D> descent(const Vec<D>& p) const = 0;
   virtual const Vec<D>& goal() const = 0;
   virtual std::size_t memory_bytes() const { return 0; }
+  // Points of the descent path from p towards the goal, in path order, one per `step` of arc
+  // length (p itself excluded), while the arc is at most 1.5 * length, keeping those within
+  // Euclidean `length` of p. Geodesic: the field's steepest grid walk (Dijkstra parents) from
+  // the node that gives value(p), so every point is a grid node where a body fits. Default: steps
+  // of `step` along descent(), stopping where value() no longer falls (euclidean: the segment).
+  virtual std::vector<Vec<D>> descent_path(const Vec<D>& p, double length, double step) const;
   // The smallest value v whose sublevel set {value <= v} holds n bodies' centres pairwise at
   // least `spacing` apart: the field's body-fitting nodes are taken in ascending value (ties: grid
   // order) and each is kept when no kept one lies within `spacing`; v is the n-th kept node's
@@ -34,6 +40,22 @@ class GoalHeuristic {
     return std::nullopt;
   }
 };
+
+template <int D>
+std::vector<Vec<D>> GoalHeuristic<D>::descent_path(const Vec<D>& p, double length, double step) const {
+  std::vector<Vec<D>> out;
+  Vec<D> q = p;
+  double v = value(q);
+  for (double arc = step; arc <= 1.5 * length; arc += step) {
+    const Vec<D> next = q + step * descent(q);
+    const double w = value(next);
+    if (!(w < v)) break;
+    q = next;
+    v = w;
+    if ((q - p).norm() <= length) out.push_back(q);
+  }
+  return out;
+}
 
 struct GeodesicDef {
   double spacing = 0.0;              // grid spacing; 0 = auto (r/2, grown to fit max_nodes)

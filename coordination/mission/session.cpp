@@ -24,6 +24,7 @@ PlannerDef planner_def(const Scenario& s) {
   pd.tail = s.planner.tail;
   pd.max_candidates = static_cast<int>(s.planner.max_candidates);
   pd.retry_candidates = static_cast<int>(s.planner.retry_candidates);
+  pd.passage_candidates = s.planner.passage;
   pd.max_pushes = static_cast<int>(s.planner.pushes);
   return pd;
 }

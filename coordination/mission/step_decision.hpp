@@ -37,6 +37,7 @@ void fill_moved_plan(StepPlan<D>& plan, const CandidateKey& key, const Vec<D>& f
                      std::span<const int> viewers, bool bridge, std::vector<Move<D>> moves) {
   plan.status = PlanStatus::Moved;
   plan.kind = key.kind == 0                 ? FrontierKind::Fence
+              : key.kind == D               ? FrontierKind::Passage
               : (D == 3 && key.kind == 1) ? FrontierKind::Degenerate1
                                           : FrontierKind::Degenerate0;
   plan.key = key;

@@ -9,6 +9,7 @@ const char* to_string(FrontierKind k) {
     case FrontierKind::Fence: return "fence";
     case FrontierKind::Degenerate1: return "degenerate-1";
     case FrontierKind::Degenerate0: return "degenerate-0";
+    case FrontierKind::Passage: return "passage";
   }
   return "?";
 }

@@ -13,8 +13,9 @@
 
 namespace ripsnav {
 
-enum class FrontierKind : std::uint8_t { Fence, Degenerate1, Degenerate0 };
-const char* to_string(FrontierKind k);  // "fence", "degenerate-1", "degenerate-0"
+// Passage: a point on a robot's geodesic descent path within R - delta (README, "Passage").
+enum class FrontierKind : std::uint8_t { Fence, Degenerate1, Degenerate0, Passage };
+const char* to_string(FrontierKind k);  // "fence", "degenerate-1", "degenerate-0", "passage"
 
 // Why a candidate was not used. Feasibility reasons first, then tail reasons.
 enum class Reject : std::uint8_t {
@@ -103,6 +104,7 @@ struct StepPlan {
   // plans only; a recorded plan grows the trees to name the reason).
   int trees_skipped = 0;
   bool retried = false;  // the first push needed the retry pass (PlannerDef::retry_candidates)
+  bool passage = false;  // ... and the passage pass (PlannerDef::passage_candidates)
   std::array<double, kPlanPhases> phase_ms{};  // wall-clock per PlanPhase
   std::vector<CandidateRecord<D>> records;  // filled only when recording
   bool decentralized = false;               // net below is meaningful

@@ -283,6 +283,27 @@ void Candidates<D>::vertex_degenerate(const StepView<D>& s, const PointKeyFn<D>&
   }
 }
 
+template <int D>
+void Candidates<D>::passage_candidates(const StepView<D>& s, std::vector<Candidate<D>>& out) const {
+  out.clear();
+  const double L = s.def.R - s.def.delta;
+  for (std::size_t v = 0; v < s.pos.size(); ++v) {
+    const std::vector<Vec<D>> pts = s.h.descent_path(s.pos[v], L, 0.5 * s.robot.radius);
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      Candidate<D> c;
+      c.kind = FrontierKind::Passage;
+      c.p = pts[k];
+      c.key.key = s.h.value(pts[k]);
+      c.key.kind = static_cast<std::int8_t>(D);
+      c.key.simplex = {static_cast<int>(v), -1, -1};
+      c.key.side = 0;
+      c.key.sample = static_cast<int>(k);
+      out.push_back(c);
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const Candidate<D>& a, const Candidate<D>& b) { return a.key < b.key; });
+}
+
 template class CandidateStream<2>;
 template class CandidateStream<3>;
 template struct Candidates<2>;

@@ -84,6 +84,10 @@ struct Candidates {
   CandidateStream<D> degenerate_candidates(const StepView<D>& s, const EdgeFacts<D>& facts, int k,
                                            Feasibility<D>& kept, bool skip_known,
                                            std::span<const std::uint8_t> moved = {});
+  // The passage kind (README, "Passage"): every robot's points on its geodesic descent path
+  // within R - delta (GoalHeuristic::descent_path, one per r/2 of arc), key kind D, simplex the
+  // robot, sample the index along its path; sorted.
+  void passage_candidates(const StepView<D>& s, std::vector<Candidate<D>>& out) const;
   void vertex_degenerate(const StepView<D>& s, const PointKeyFn<D>& key, double half,
                          Feasibility<D>& kept, std::span<const std::uint8_t> moved);
   // 3D: edge_found := every edge's degenerate-1 candidates, sorted, regenerating only the edges

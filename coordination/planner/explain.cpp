@@ -47,6 +47,8 @@ void print_candidates(std::ostringstream& out, const StepPlan<D>& plan, int push
 // in paths.csv, from 0).
 template <int D>
 void print_result(std::ostringstream& out, const StepPlan<D>& plan) {
+  if (plan.retried) out << "retry pass: kinds stopped at the candidate cap were searched again\n";
+  if (plan.passage) out << "passage pass: each robot's geodesic descent path within R - delta\n";
   if (plan.status == PlanStatus::FixedPoint) {
     out << "result: fixed point (no candidate of any kind yields a tail): the mission terminates\n";
     return;

@@ -1,5 +1,6 @@
 #include "coordination/planner/planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "geometry/assert.hpp"
@@ -135,6 +136,17 @@ bool Planner<D>::search(const View& s, bool record, bool may_bridge, StepPlan<D>
     for (int k = D - 2; k >= 0; --k)
       if ((capped & (1u << (1 + (D - 2 - k)))) != 0 && try_kind(s, degenerate(k), record, plan)) return true;
     cap_ = pdef_.max_candidates;
+  }
+  // Passage (README, "Passage"): still a fixed point. In a corridor 3r wide no point at exactly
+  // R - delta from a robot is in its sight, but nearer points of its geodesic path are: each
+  // robot proposes those, with the larger cap, through the same tests and total order.
+  if (first && pdef_.passage_candidates) {
+    plan.passage = true;
+    cap_ = std::max(pdef_.max_candidates, pdef_.retry_candidates);
+    candidates_.passage_candidates(s, passage_);
+    const bool found = try_kind(s, CandidateStream(passage_), record, plan);
+    cap_ = pdef_.max_candidates;
+    if (found) return true;
   }
   // Bridge (README, "Bridge"): no candidate makes progress, but the motion-clear graph has several
   // components, so some robots can never be reached by a push. A candidate whose viewers lie in

@@ -374,7 +374,7 @@ TEST(Scenario, ResolvedYamlListsEveryKey) {
        {"dim: 2", "builtin: thesis-dense", "seed: 1", "scale: 1", "radius: 10", "delta: 1.5",
         "count: 35", "start: [0, 0]", "density: 8", "max_speed: 1", "position: [150, 250]",
         "radius: auto", "region: auto", "heuristic: geodesic", "mode: centralized", "max_steps: 5000",
-        "tail: deepest", "eta: 1e-06", "max_candidates: 64", "retry_candidates: 2048", "pushes: auto",
+        "tail: deepest", "eta: 1e-06", "max_candidates: 64", "retry_candidates: 2048", "passage: true", "pushes: auto",
         "motion: concurrent", "events: []"})
     EXPECT_NE(yaml.find(key), std::string::npos) << key << "\n" << yaml;
 }

@@ -454,9 +454,11 @@ struct BatchedRun {
   std::vector<BatchStats> stats;
   int cancelled = 0;
   int retried = 0, retried_moved = 0;  // steps that needed the retry pass; of them, moved
+  int passage_moved = 0;               // steps that moved on a passage candidate
 };
 BatchedRun batched_mission(const char* map, int robots, std::uint64_t seed, int steps, int max_candidates,
-                           double loss, double dup, int retry_candidates = PlannerDef{}.retry_candidates) {
+                           double loss, double dup, int retry_candidates = PlannerDef{}.retry_candidates,
+                           bool passage = true) {
   Site<2>& st = site<2>(map, 1);
   const RobotDef robot{st.g.r, 1.0};
   PlacementDef pd;
@@ -468,6 +470,7 @@ BatchedRun batched_mission(const char* map, int robots, std::uint64_t seed, int 
   def.delta = std::max(st.g.r, 0.15 * st.g.R);
   def.max_candidates = max_candidates;
   def.retry_candidates = retry_candidates;
+  def.passage_candidates = passage;
   Planner<2> central(def, robot, *st.env);
   // The retry pass decides as one pass with the larger cap would (the kinds it skips were
   // searched to their end): a planner with that cap and no retry, fed the same positions.
@@ -510,6 +513,9 @@ BatchedRun batched_mission(const char* map, int robots, std::uint64_t seed, int 
     if (a.key != b.key || a.path != b.path) break;
     out.stats.push_back(dec.batch_stats());
     EXPECT_EQ(dec.batch_stats().retried, a.retried);
+    EXPECT_EQ(dec.batch_stats().passage, a.passage);
+    EXPECT_EQ(b.kind, a.kind);
+    out.passage_moved += a.kind == FrontierKind::Passage;
     pos = apply(pos, a);
   }
   EXPECT_EQ(dec.sensor_out_of_range(), 0u);
@@ -566,9 +572,22 @@ TEST(Decentralized, RetryPassEqualsCentralized) {
   EXPECT_EQ(run.cancelled, 0);
   EXPECT_EQ(run.stats.size(), 40u);  // no fixed point: every step moved
   EXPECT_GT(run.retried_moved, 0);
-  const BatchedRun none = batched_mission("rooms", 40, 1, 40, 1, 0, 0, 0);
+  const BatchedRun none = batched_mission("rooms", 40, 1, 40, 1, 0, 0, 0, false);  // no passage pass either
   EXPECT_LT(none.stats.size(), 40u);
   EXPECT_EQ(none.retried, 0);
+}
+
+// The passage pass (README, "Passage") on the maze, whose 3-wide corridors stop every other
+// kind: each agent proposes the points of its own geodesic descent path, and the team decides
+// what the planner decides at every step; without the pass the team stops.
+TEST(Decentralized, PassagePassEqualsCentralized) {
+  const BatchedRun run = batched_mission("maze", 35, 1, 40, PlannerDef{}.max_candidates, 0, 0);
+  EXPECT_EQ(run.cancelled, 0);
+  EXPECT_GT(run.passage_moved, 0);
+  const BatchedRun none = batched_mission("maze", 35, 1, 40, PlannerDef{}.max_candidates, 0, 0,
+                                          PlannerDef{}.retry_candidates, false);
+  EXPECT_EQ(none.passage_moved, 0);
+  EXPECT_LT(none.stats.size(), run.stats.size());
 }
 
 }  // namespace
