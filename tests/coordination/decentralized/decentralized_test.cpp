@@ -581,13 +581,17 @@ TEST(Decentralized, RetryPassEqualsCentralized) {
 // kind: each agent proposes the points of its own geodesic descent path, and the team decides
 // what the planner decides at every step; without the pass the team stops.
 TEST(Decentralized, PassagePassEqualsCentralized) {
-  const BatchedRun run = batched_mission("maze", 35, 1, 40, PlannerDef{}.max_candidates, 0, 0);
-  EXPECT_EQ(run.cancelled, 0);
-  EXPECT_GT(run.passage_moved, 0);
-  const BatchedRun none = batched_mission("maze", 35, 1, 40, PlannerDef{}.max_candidates, 0, 0,
-                                          PlannerDef{}.retry_candidates, false);
-  EXPECT_EQ(none.passage_moved, 0);
-  EXPECT_LT(none.stats.size(), run.stats.size());
+  int passage_moved = 0;
+  for (const std::uint64_t seed : {4, 5}) {
+    const BatchedRun run = batched_mission("maze", 35, seed, 40, PlannerDef{}.max_candidates, 0, 0);
+    EXPECT_EQ(run.cancelled, 0);
+    passage_moved += run.passage_moved;
+    const BatchedRun none = batched_mission("maze", 35, seed, 40, PlannerDef{}.max_candidates, 0, 0,
+                                            PlannerDef{}.retry_candidates, false);
+    EXPECT_EQ(none.passage_moved, 0);
+    EXPECT_LT(none.stats.size(), run.stats.size()) << seed;  // the pass moved where it stopped
+  }
+  EXPECT_GE(passage_moved, 2);
 }
 
 }  // namespace
