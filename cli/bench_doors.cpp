@@ -52,6 +52,7 @@ struct DoorsOptions {
   std::int64_t door = 3;
   std::int64_t corridor = 3;
   std::string pushes = "auto";
+  std::string passage = "on";  // on | off | relay (planner.passage, planner.passage_relay)
   std::int64_t max_steps = 5000;
   std::int64_t jobs = 2;
   std::string out = "bench-out/doors";
@@ -106,7 +107,8 @@ std::string scenario_text(const DoorsMission& m, const DoorsOptions& o) {
          "}\nrobots: {count: " + std::to_string(m.robots) +
          ", seed: " + std::to_string(m.robot_seed) + ", density: " + fmt(m.density) +
          "}\nmode: " + m.mode + "\nmax_steps: " + std::to_string(o.max_steps) +
-         "\nplanner: {pushes: " + o.pushes + "}\n";
+         "\nplanner: {pushes: " + o.pushes +
+         (o.passage == "off" ? ", passage: false" : o.passage == "relay" ? ", passage_relay: true" : "") + "}\n";
 }
 
 // The smallest density >= 8 whose placement disc stays r inside the start room (one decimal).
@@ -375,6 +377,10 @@ std::function<int()> add_doors(CLI::App& bench) {
   s->add_option("--door", o->door, "rooms: door width (3 = 3r)")->capture_default_str();
   s->add_option("--corridor", o->corridor, "maze: corridor width (3 = 3r)")->capture_default_str();
   s->add_option("--pushes", o->pushes, "planner.pushes of every mission: auto | N")
+      ->capture_default_str();
+  s->add_option("--passage", o->passage,
+                "on: the passage pass (default) | off: without it | relay: with planner.passage_relay")
+      ->check(CLI::IsMember({"on", "off", "relay"}))
       ->capture_default_str();
   s->add_option("--max-steps", o->max_steps, "Step limit per mission")->capture_default_str();
   s->add_option("--jobs", o->jobs, "Missions at a time")->capture_default_str();

@@ -47,6 +47,8 @@
 //                                       again with this cap (<= max_candidates: never)
 //     passage: true                     true | false: a would-be fixed point also tries points
 //                                       on each robot's geodesic descent path within R - delta
+//     passage_relay: false              true | false: in that pass a node may touch sensing
+//                                       segments whose two ends both sense it (centralized only)
 //     pushes: auto                      auto | 1..1e5: pushes per step (auto: no cap beyond the
 //                                       candidate cap; resolved to 1 in decentralized and DDS mode)
 //     motion: concurrent                concurrent | sequential: the robots of a step move
@@ -131,6 +133,7 @@ struct PlannerSpec {
   std::int64_t max_candidates = 64;
   std::int64_t retry_candidates = 2048;
   bool passage = true;
+  bool passage_relay = false;
   std::int64_t pushes = 0;  // 0 = auto
   MotionMode motion = MotionMode::Concurrent;
   bool operator==(const PlannerSpec&) const = default;

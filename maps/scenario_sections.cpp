@@ -338,7 +338,7 @@ void parse_goal(const Parser& p, const Fields& top, Scenario& s,
 
 void parse_planner(const Parser& p, const YAML::Node& n, PlannerSpec& pl) {
   const Fields f =
-      p.fields(n, "planner", {"tail", "eta", "max_candidates", "retry_candidates", "passage", "pushes", "motion"});
+      p.fields(n, "planner", {"tail", "eta", "max_candidates", "retry_candidates", "passage", "passage_relay", "pushes", "motion"});
   if (const auto* e = f.find("tail"))
     pl.tail = p.choice<TailRule>(e->second, "planner.tail",
                                  {{"deepest", TailRule::Deepest}, {"naive", TailRule::Naive}});
@@ -351,6 +351,8 @@ void parse_planner(const Parser& p, const YAML::Node& n, PlannerSpec& pl) {
     pl.retry_candidates = p.integer(e->second, "planner.retry_candidates", 0, 100000);
   if (const auto* e = f.find("passage"))
     pl.passage = p.choice<bool>(e->second, "planner.passage", {{"true", true}, {"false", false}});
+  if (const auto* e = f.find("passage_relay"))
+    pl.passage_relay = p.choice<bool>(e->second, "planner.passage_relay", {{"true", true}, {"false", false}});
   if (const auto* e = f.find("pushes")) {
     const YAML::Node& v = e->second;
     if (!(v.IsScalar() && v.Tag() != "!" && v.Scalar() == "auto")) {

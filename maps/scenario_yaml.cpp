@@ -117,6 +117,7 @@ std::string resolved_yaml(const Scenario& s) {
     << "\n  max_candidates: " << s.planner.max_candidates
     << "\n  retry_candidates: " << s.planner.retry_candidates
     << "\n  passage: " << (s.planner.passage ? "true" : "false")
+    << "\n  passage_relay: " << (s.planner.passage_relay ? "true" : "false")
     << "\n  pushes: " << (s.planner.pushes == 0 ? std::string("auto") : std::to_string(s.planner.pushes))
     << "\n  motion: " << to_string(s.planner.motion) << "\n";
   if (s.events.empty()) {

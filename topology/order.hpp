@@ -2,7 +2,7 @@
 // tail, parent). Lattices make equal keys common, so every field below breaks ties in turn:
 //   (key ascending, kind ascending, simplex ids lexicographic, side, sample index).
 // `kind` is the fence dimension order: fence candidates (kind 0) before degenerate-(d-2) ... before
-// degenerate-0; the planner only compares candidates of one kind at a time, but the order is total.
+// degenerate-0 before passage; the planner only compares candidates of one kind at a time, but the order is total.
 #pragma once
 #include <array>
 #include <compare>
@@ -12,7 +12,7 @@ namespace ripsnav {
 
 struct CandidateKey {
   double key = 0.0;                 // heuristic distance to the goal (smaller is better)
-  std::int8_t kind = 0;             // 0 = fence; 1 + (d-2-k) for degenerate-k
+  std::int8_t kind = 0;             // 0 = fence; 1 + (d-2-k) for degenerate-k; d for passage
   std::array<int, 3> simplex{-1, -1, -1};  // vertex ids ascending, unused slots -1
   std::int8_t side = 0;             // Side as int for fences (-1/+1), 0 for degenerate
   int sample = 0;                   // degenerate sampling index, 0 for fences

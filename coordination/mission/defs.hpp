@@ -28,6 +28,9 @@ struct PlannerDef {
   // points on its geodesic descent path within R - delta (kind index D, README "Passage"): in a
   // corridor 3r wide no point at exactly R - delta is in sight, a nearer one on the path is.
   bool passage_candidates = true;
+  // In the passage pass, a node within r of sensing segments is allowed when both ends of each
+  // would sense it (the edge a-b becomes a-f-b). Centralized only: the agents do not mirror it.
+  bool passage_relay = false;
   int max_leaves = 256;     // leaves tried per candidate (speed cap)
   // Degenerate candidates from both half-spaces: the samples ahead along g and those ahead along
   // -g (sample index + 100). g is only a local descent direction; in a pocket the way out can

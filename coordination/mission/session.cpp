@@ -25,6 +25,7 @@ PlannerDef planner_def(const Scenario& s) {
   pd.max_candidates = static_cast<int>(s.planner.max_candidates);
   pd.retry_candidates = static_cast<int>(s.planner.retry_candidates);
   pd.passage_candidates = s.planner.passage;
+  pd.passage_relay = s.planner.passage_relay;
   pd.max_pushes = static_cast<int>(s.planner.pushes);
   return pd;
 }

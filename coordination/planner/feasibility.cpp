@@ -30,7 +30,7 @@ Reject Feasibility<D>::feasible(const StepView<D>& s, const CsrGraph& sensing,
     return Reject::BodyOverlap;
   }
   // Theorem 1 needs the tree's edges to survive: no sensing segment may touch the new body.
-  if (cuts_sensing(pos, sensing, c.p, by)) return Reject::CutsSensingEdge;
+  if (cuts_sensing(pos, sensing, c.p, by, relay ? &s : nullptr)) return Reject::CutsSensingEdge;
   viewers.clear();
   for (const int v : c.key.simplex) {
     if (v < 0 || (!moved.empty() && moved[static_cast<std::size_t>(v)])) continue;
@@ -44,8 +44,16 @@ Reject Feasibility<D>::feasible(const StepView<D>& s, const CsrGraph& sensing,
 // Any cutting segment decides the Reject; which one is recorded may differ between the scan and
 // the index, and a kept verdict only reuses an edge that still cuts p (feasible_vertex).
 template <int D>
+bool Feasibility<D>::senses_node(const StepView<D>& s, int v, const Vec<D>& p) const {
+  const Vec<D>& a = s.pos[static_cast<std::size_t>(v)];
+  // Within R - r: a body touching the segment is then within R of a (one an agent hears).
+  return compare_distance<D>(a, p, s.def.R - s.robot.radius) != Sign::Positive && s.env.sight_clear(a, p) &&
+         !bodies.segment_near_body(a, p, s.robot.radius, false, v, -1);
+}
+
+template <int D>
 bool Feasibility<D>::cuts_sensing(std::span<const Vec<D>> pos, const CsrGraph& sensing,
-                                  const Vec<D>& p, Blocked* by) const {
+                                  const Vec<D>& p, Blocked* by, const StepView<D>* relay_view) const {
   RIPSNAV_ASSERT(seg_graph_ == &sensing && seg_pos_ == pos.data(),
                  "index_sensing() was called for this graph and these positions");
   const double r = seg_r_;
@@ -54,6 +62,8 @@ bool Feasibility<D>::cuts_sensing(std::span<const Vec<D>> pos, const CsrGraph& s
     const Vec<D>& b = pos[static_cast<std::size_t>(w)];
     if (surely_far_from_segment<D>(p, a, b, r)) return false;
     if (compare_point_segment_distance<D>(p, a, b, r) == Sign::Positive) return false;
+    if (relay_view != nullptr && senses_node(*relay_view, v, p) && senses_node(*relay_view, w, p))
+      return false;
     if (by) {
       by->a = v;
       by->b = w;

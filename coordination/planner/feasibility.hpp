@@ -69,6 +69,10 @@ struct Feasibility {
   Reject feasible_kept(const StepView<D>& s, const CsrGraph& sensing, const Candidate<D>& c,
                        Blocked& m, std::vector<int>& viewers, std::span<const std::uint8_t> moved);
 
+  // The passage pass with PlannerDef::passage_relay: a sensing segment a-b within r of the node
+  // does not reject it when both a and b would sense the new body (within R, clear sight, no
+  // other body on the segment): the edge a-b is replaced by a-f-b (README, "Passage").
+  bool relay = false;
   std::vector<std::vector<Blocked>> deg_blocked;  // per cached candidate (Candidates::deg_cache)
   std::vector<Blocked> edge_blocked;              // per Candidates::edge_found entry
   std::vector<Blocked> edge_scratch;              // Candidates::edge_degenerate's merge
@@ -90,7 +94,8 @@ struct Feasibility {
 
  private:
   bool cuts_sensing(std::span<const Vec<D>> pos, const CsrGraph& sensing, const Vec<D>& p,
-                    Blocked* by) const;
+                    Blocked* by, const StepView<D>* relay_view = nullptr) const;
+  bool senses_node(const StepView<D>& s, int v, const Vec<D>& p) const;
   // Lazily built by the sequential search (feasible() is not called concurrently).
   mutable SegmentCells<D> segments_;
   mutable bool seg_indexed_ = false;

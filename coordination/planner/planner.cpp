@@ -144,7 +144,9 @@ bool Planner<D>::search(const View& s, bool record, bool may_bridge, StepPlan<D>
     plan.passage = true;
     cap_ = std::max(pdef_.max_candidates, pdef_.retry_candidates);
     candidates_.passage_candidates(s, passage_);
+    kept_.relay = pdef_.passage_relay;
     const bool found = try_kind(s, CandidateStream(passage_), record, plan);
+    kept_.relay = false;
     cap_ = pdef_.max_candidates;
     if (found) return true;
   }
