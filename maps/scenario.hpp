@@ -48,7 +48,7 @@
 //     passage: true                     true | false: a would-be fixed point also tries points
 //                                       on each robot's geodesic descent path within R - delta
 //     passage_relay: false              true | false: in that pass a node may touch sensing
-//                                       segments whose two ends both sense it (centralized only)
+//                                       segments whose two ends both sense it
 //     pushes: auto                      auto | 1..1e5: pushes per step (auto: no cap beyond the
 //                                       candidate cap; resolved to 1 in decentralized and DDS mode)
 //     motion: concurrent                concurrent | sequential: the robots of a step move

@@ -73,11 +73,13 @@ bool Agent<D>::Impl::known_body_near(const Vec<D>& a, const Vec<D>& b, double c,
 // The tests without sensing come first (here); the sensed ones for all the survivors of a kind
 // go in one batch (sense_pending).
 template <int D>
-bool Agent<D>::Impl::locally_infeasible(const Vec<D>& p, bool sole_viewer) const {
+bool Agent<D>::Impl::locally_infeasible(const Vec<D>& p, bool sole_viewer, bool relay) const {
   const double r = def.robot.radius;
   if (compare_distance<D>(pos, p, 2 * r) == Sign::Negative) return true;
   for (const Nbr& w : view.nbrs)
     if (compare_distance<D>(w.p, p, 2 * r) == Sign::Negative) return true;
+  // A relayed candidate (passage_relay) may touch sensing segments: CHECK decides those.
+  if (relay) return sole_viewer && known_body_near(pos, p, r, false, id, -1);
   for (const int w : view.sens) {
     const Vec<D>& q = nbr(w)->p;
     if (!surely_far_from_segment<D>(p, pos, q, r) &&
@@ -192,13 +194,23 @@ int Agent<D>::Impl::witness(const Current& c, bool ask, std::size_t& at) {
   const int slot = slot_in(c);
   if (slot == 0 && !sensed(SenseKind::BodyFits, p, p)) bits |= kObstacle;
   if (compare_distance<D>(pos, p, 2 * r) == Sign::Negative) bits |= kOverlap;
+  // The planner's passage_relay: an edge within r of the node counts only when one of its ends
+  // does not sense the node (within R - r, clear sight, no body on the way); each end witnesses
+  // for itself, so every end of every cut edge reports.
+  const bool relay = def.planner.passage_relay && c.key.kind == D;
+  bool cut = false;
   for (const int w : view.sens) {
-    if (w < id) continue;
+    if (w < id && !relay) continue;
     const Vec<D>& q = nbr(w)->p;
     if (!surely_far_from_segment<D>(p, pos, q, r) &&
         compare_point_segment_distance<D>(p, pos, q, r) != Sign::Positive)
-      bits |= kCuts;
+      cut = true;
   }
+  if (cut && !relay) bits |= kCuts;
+  if (cut && relay &&
+      !(within<D>(pos, p, R - r) && !known_body_near(pos, p, r, false, id, -1) &&
+        sensed(SenseKind::SightClear, pos, p)))
+    bits |= kCuts;
   if (slot >= 0 && !known_body_near(pos, p, r, false, id, -1) && sensed(SenseKind::SweptClear, pos, p))
     bits |= 1 << (kViewerShift + slot);
   for (int s = 0; s < c.nv; ++s) {
@@ -217,7 +229,7 @@ int Agent<D>::Impl::witness(const Current& c, bool ask, std::size_t& at) {
   template bool Agent<D>::Impl::fences_memo_valid() const;                                            \
   template bool Agent<D>::Impl::known_body_near(const Vec<D>&, const Vec<D>&, double, bool, int, int) \
       const;                                                                                          \
-  template bool Agent<D>::Impl::locally_infeasible(const Vec<D>&, bool) const;                        \
+  template bool Agent<D>::Impl::locally_infeasible(const Vec<D>&, bool, bool) const;                  \
   template void Agent<D>::Impl::sense_pending(int);                                                   \
   template void Agent<D>::Impl::build_fences();                                                       \
   template Vec<D> Agent<D>::Impl::vertex_pos(int) const;                                              \

@@ -68,7 +68,7 @@ void Agent<D>::Impl::build_passage() {
   const double L = def.planner.R - def.planner.delta;
   const std::vector<Vec<D>> pts = h->descent_path(pos, L, 0.5 * def.robot.radius);
   for (std::size_t k = 0; k < pts.size(); ++k) {
-    if (locally_infeasible(pts[k], true)) continue;
+    if (locally_infeasible(pts[k], true, def.planner.passage_relay)) continue;
     Cand cd;
     cd.p = pts[k];
     cd.key.key = h->value(pts[k]);

@@ -163,7 +163,7 @@ struct Agent<D>::Impl {
   bool fences_memo_valid() const;
   bool known_body_near(const Vec<D>& a, const Vec<D>& b, double c, bool strict, int skip_a,
                        int skip_b) const;
-  bool locally_infeasible(const Vec<D>& p, bool sole_viewer) const;
+  bool locally_infeasible(const Vec<D>& p, bool sole_viewer, bool relay = false) const;
   void sense_pending(int k);
   void build_fences();
   Vec<D> vertex_pos(int v) const;

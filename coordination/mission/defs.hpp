@@ -29,7 +29,7 @@ struct PlannerDef {
   // corridor 3r wide no point at exactly R - delta is in sight, a nearer one on the path is.
   bool passage_candidates = true;
   // In the passage pass, a node within r of sensing segments is allowed when both ends of each
-  // would sense it (the edge a-b becomes a-f-b). Centralized only: the agents do not mirror it.
+  // would sense it (the edge a-b becomes a-f-b). Agents: each end witnesses its own sight.
   bool passage_relay = false;
   int max_leaves = 256;     // leaves tried per candidate (speed cap)
   // Degenerate candidates from both half-spaces: the samples ahead along g and those ahead along

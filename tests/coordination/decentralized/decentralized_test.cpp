@@ -458,7 +458,7 @@ struct BatchedRun {
 };
 BatchedRun batched_mission(const char* map, int robots, std::uint64_t seed, int steps, int max_candidates,
                            double loss, double dup, int retry_candidates = PlannerDef{}.retry_candidates,
-                           bool passage = true) {
+                           bool passage = true, bool relay = false) {
   Site<2>& st = site<2>(map, 1);
   const RobotDef robot{st.g.r, 1.0};
   PlacementDef pd;
@@ -471,6 +471,7 @@ BatchedRun batched_mission(const char* map, int robots, std::uint64_t seed, int 
   def.max_candidates = max_candidates;
   def.retry_candidates = retry_candidates;
   def.passage_candidates = passage;
+  def.passage_relay = relay;
   Planner<2> central(def, robot, *st.env);
   // The retry pass decides as one pass with the larger cap would (the kinds it skips were
   // searched to their end): a planner with that cap and no retry, fed the same positions.
@@ -592,6 +593,23 @@ TEST(Decentralized, PassagePassEqualsCentralized) {
     EXPECT_LT(none.stats.size(), run.stats.size()) << seed;  // the pass moved where it stopped
   }
   EXPECT_GE(passage_moved, 2);
+}
+
+// planner.passage_relay: each end of a sensing edge the node touches witnesses its own sight
+// to the node, so the team accepts exactly the planner's relayed candidates. On these maze
+// placements the relayed team moves every one of the 60 steps, the plain pass stops earlier.
+TEST(Decentralized, PassageRelayEqualsCentralized) {
+  int passage_moved = 0;
+  for (const std::uint64_t seed : {4, 5}) {
+    const BatchedRun run = batched_mission("maze", 35, seed, 60, PlannerDef{}.max_candidates, 0, 0,
+                                           PlannerDef{}.retry_candidates, true, true);
+    EXPECT_EQ(run.cancelled, 0);
+    passage_moved += run.passage_moved;
+    const BatchedRun plain = batched_mission("maze", 35, seed, 60, PlannerDef{}.max_candidates, 0, 0,
+                                             PlannerDef{}.retry_candidates, true, false);
+    EXPECT_LT(plain.stats.size(), run.stats.size()) << seed;
+  }
+  EXPECT_GE(passage_moved, 4);
 }
 
 }  // namespace

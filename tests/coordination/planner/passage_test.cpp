@@ -107,7 +107,9 @@ TEST(Passage, CornerStepWhereRingsFail) {
   // It is the least-valued passage candidate that passed: every recorded passage candidate with
   // a smaller key was rejected.
   for (const auto& rec : plan.records) {
-    if (rec.kind == FrontierKind::Passage && rec.key < plan.key) EXPECT_NE(rec.reason, Reject::None);
+    if (rec.kind == FrontierKind::Passage && rec.key < plan.key) {
+      EXPECT_NE(rec.reason, Reject::None);
+    }
   }
   // The moves: head into the node, then each robot into its parent's old place.
   ASSERT_EQ(plan.moves.size(), 3u);
