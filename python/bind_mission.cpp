@@ -81,7 +81,7 @@ void bind_step(py::module_& m) {
       .def_property_readonly("status", [](const PyStep& s) { return plan_status(s.r.status); },
                              "moved | fixed-point | cancelled")
       .def_property_readonly("kind", [](const PyStep& s) { return to_string(s.r.kind); },
-                             "The frontier kind of push 0: fence | degenerate-1 | degenerate-0")
+                             "The frontier kind of push 0: fence | degenerate-1 | degenerate-0 | passage")
       .def_property_readonly("frontier", [](const PyStep& s) { return frontier_of(s.r.frontier, s.dim); },
                              "Push 0's frontier node, float64 (dim,), or None when nothing moved.")
       .def_property_readonly("simplex", [](const PyStep& s) { return s.r.simplex; },
