@@ -126,6 +126,7 @@ struct BatchStats {
   bool cap_in_batch = false;  // the candidate cap ended a kind with candidates of a batch left
   bool retried = false;       // the retry pass ran (PlannerDef::retry_candidates)
   bool token = false;         // the DFS token ran (echo tree: some robot may be a cut vertex)
+  bool passage = false;       // the passage pass ran (PlannerDef::passage_candidates)
 };
 
 struct AgentDef {
