@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <array>
+#include <mutex>
 #include <queue>
 #include <unordered_map>
 
@@ -257,6 +258,74 @@ class Geodesic final : public GoalHeuristic<D> {
     return best;
   }
 
+  // Multi-source BFS over face neighbours from the blocked nodes (and the grid's border).
+  void build_depth() const {
+    const std::size_t n = total();
+    depth_.assign(n, std::numeric_limits<std::uint16_t>::max());
+    std::vector<std::size_t> q;
+    const auto cell_of = [&](std::size_t i) {
+      Cell c;
+      for (int d = 0; d < D; ++d) {
+        c[d] = static_cast<std::int64_t>(i % static_cast<std::size_t>(dims_[d]));
+        i /= static_cast<std::size_t>(dims_[d]);
+      }
+      return c;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      const Cell c = cell_of(i);
+      bool border = false;
+      for (int d = 0; d < D; ++d) border = border || c[d] == 0 || c[d] == dims_[d] - 1;
+      if (!free_[i] || border) {
+        depth_[i] = free_[i] ? 1 : 0;
+        q.push_back(i);
+      }
+    }
+    for (std::size_t h = 0; h < q.size(); ++h) {
+      const std::size_t i = q[h];
+      const Cell c = cell_of(i);
+      std::size_t mul = 1;
+      for (int d = 0; d < D; ++d) {
+        for (const int s : {-1, 1}) {
+          const std::int64_t x = c[d] + s;
+          if (x < 0 || x >= dims_[d]) continue;
+          const std::size_t j = s < 0 ? i - mul : i + mul;
+          if (depth_[j] != std::numeric_limits<std::uint16_t>::max()) continue;
+          depth_[j] = static_cast<std::uint16_t>(std::min<int>(depth_[i] + 1, 65534));
+          q.push_back(j);
+        }
+        mul *= static_cast<std::size_t>(dims_[d]);
+      }
+    }
+  }
+  // From free node i (cell c), up to `steps` moves to the free neighbour (no corner cutting) of
+  // greatest depth_ above the current one, ties by index: the point nearest the middle of a
+  // corridor or a door, where a sight line keeps the most room on both sides.
+  std::pair<std::size_t, Cell> centre(std::size_t i, Cell c, int steps, const std::vector<Cell>& offs) const {
+    for (int k = 0; k < steps; ++k) {
+      std::size_t best = i;
+      Cell bc = c;
+      for (const Cell& off : offs) {
+        const Cell n = c + off;
+        std::size_t idx = 0, mul = 1;
+        bool in = true;
+        for (int d = 0; d < D && in; ++d) {
+          in = n[d] >= 0 && n[d] < dims_[d];
+          idx += static_cast<std::size_t>(n[d]) * mul;
+          mul *= static_cast<std::size_t>(dims_[d]);
+        }
+        if (!in || !free_[idx] || !std::isfinite(field_[idx]) || !corner_free(c, off)) continue;
+        if (depth_[idx] > depth_[best] || (depth_[idx] == depth_[best] && best != i && idx < best)) {
+          best = idx;
+          bc = n;
+        }
+      }
+      if (best == i) break;
+      i = best;
+      c = bc;
+    }
+    return {i, c};
+  }
+
   // A diagonal step needs every axis-aligned intermediate node free (no corner cutting).
   bool corner_free(const Cell& c, const Cell& off) const {
     for (int d = 0; d < D; ++d) {
@@ -279,6 +348,10 @@ class Geodesic final : public GoalHeuristic<D> {
   Cell dims_ = Cell::Ones();
   std::vector<std::uint8_t> free_;
   std::vector<double> field_;
+  // Face-neighbour steps from each free node to the nearest blocked or out-of-range one, built on
+  // the first descent_path call (passage candidates only need it).
+  mutable std::once_flag depth_once_;
+  mutable std::vector<std::uint16_t> depth_;
 };
 
 // The walk starts at the node that gives value(p) (ties: the first in block order) and follows
@@ -317,11 +390,24 @@ std::vector<Vec<D>> Geodesic<D>::descent_path(const Vec<D>& p, double length, do
     }
     if (d == D) break;
   }
+  std::call_once(depth_once_, [this] { build_depth(); });
+  // Each kept node is followed by its centred twin (within 2 step of it) when that differs: the
+  // shortest path hugs inner corners at clearance r, where a sight line round the next turn
+  // grazes the corner; the twin, nearer the corridor's middle, sees further round it.
+  const int climb = std::max(1, static_cast<int>(std::ceil(2 * step / h_)));
+  const auto emit = [&](const Vec<D>& x) {
+    if ((x - p).norm() > length) return;
+    for (const Vec<D>& y : out)
+      if (y == x) return;
+    out.push_back(x);
+  };
   Vec<D> q = at_cell(c);
   double arc = (q - p).norm(), next = step;
   while (arc <= 1.5 * length) {
     if (arc >= next) {
-      if ((q - p).norm() <= length) out.push_back(q);
+      emit(q);
+      const auto [ti, tc] = centre(i, c, climb, offs);
+      if (ti != i) emit(at_cell(tc));
       while (next <= arc) next += step;
     }
     const std::size_t n = steepest(i, c, offs);

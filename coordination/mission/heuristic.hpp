@@ -27,7 +27,8 @@ class GoalHeuristic {
   // Points of the descent path from p towards the goal, in path order, one per `step` of arc
   // length (p itself excluded), while the arc is at most 1.5 * length, keeping those within
   // Euclidean `length` of p. Geodesic: the field's steepest grid walk (Dijkstra parents) from
-  // the node that gives value(p), so every point is a grid node where a body fits. Default: steps
+  // the node that gives value(p), so every point is a grid node where a body fits, each followed
+  // by its centred twin (the node up to 2 `step` away nearest the free space's middle). Default: steps
   // of `step` along descent(), stopping where value() no longer falls (euclidean: the segment).
   virtual std::vector<Vec<D>> descent_path(const Vec<D>& p, double length, double step) const;
   // The smallest value v whose sublevel set {value <= v} holds n bodies' centres pairwise at

@@ -91,7 +91,8 @@ void print_stranded(std::ostringstream& out, const StepPlan<D>& plan, std::span<
       char buf[96];
       std::snprintf(buf, sizeof buf, d < r ? "(clearance %.3g < r = %.3g)" : "(clearance about r = %.3g)",
                     d < r ? d : r, r);
-      out << (lines == 1 ? " is reachable only along" : ",") << " the line " << u << "-" << v
+      const char* verb = members.size() > 1 ? " are reachable only along" : " is reachable only along";
+      out << (lines == 1 ? verb : ",") << " the line " << u << "-" << v
           << ", which grazes an obstacle at " << text_point<D>(p) << " " << buf;
     }
     if (lines > 4) out << " and " << lines - 4 << " more such lines";

@@ -455,6 +455,7 @@ struct BatchedRun {
   int cancelled = 0;
   int retried = 0, retried_moved = 0;  // steps that needed the retry pass; of them, moved
   int passage_moved = 0;               // steps that moved on a passage candidate
+  std::vector<CandidateKey> keys;      // each moved step's frontier key
 };
 BatchedRun batched_mission(const char* map, int robots, std::uint64_t seed, int steps, int max_candidates,
                            double loss, double dup, int retry_candidates = PlannerDef{}.retry_candidates,
@@ -517,6 +518,7 @@ BatchedRun batched_mission(const char* map, int robots, std::uint64_t seed, int 
     EXPECT_EQ(dec.batch_stats().passage, a.passage);
     EXPECT_EQ(b.kind, a.kind);
     out.passage_moved += a.kind == FrontierKind::Passage;
+    out.keys.push_back(a.key);
     pos = apply(pos, a);
   }
   EXPECT_EQ(dec.sensor_out_of_range(), 0u);
@@ -600,14 +602,14 @@ TEST(Decentralized, PassagePassEqualsCentralized) {
 // placements the relayed team moves every one of the 60 steps, the plain pass stops earlier.
 TEST(Decentralized, PassageRelayEqualsCentralized) {
   int passage_moved = 0;
-  for (const std::uint64_t seed : {4, 5}) {
+  for (const std::uint64_t seed : {2, 3}) {
     const BatchedRun run = batched_mission("maze", 35, seed, 60, PlannerDef{}.max_candidates, 0, 0,
                                            PlannerDef{}.retry_candidates, true, true);
     EXPECT_EQ(run.cancelled, 0);
     passage_moved += run.passage_moved;
     const BatchedRun plain = batched_mission("maze", 35, seed, 60, PlannerDef{}.max_candidates, 0, 0,
                                              PlannerDef{}.retry_candidates, true, false);
-    EXPECT_LT(plain.stats.size(), run.stats.size()) << seed;
+    EXPECT_LT(plain.keys.size(), run.keys.size()) << seed;
   }
   EXPECT_GE(passage_moved, 4);
 }

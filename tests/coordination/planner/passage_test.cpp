@@ -37,28 +37,37 @@ TEST(Passage, EuclideanPathIsTheSegment) {
   }
 }
 
-// The geodesic path follows the corridor round the corner: body-fitting grid nodes, values
-// falling along it, all within Euclidean 8.5, about 0.5 of arc apart, the last past the turn.
-TEST(Passage, GeodesicPathTurnsTheCorner) {
+// The geodesic path follows the corridor round the corner, and each node is followed by its
+// centred twin: body-fitting grid nodes (spacing 0.25 here) within Euclidean 8.5, no point
+// twice. Up the vertical leg (x in [17, 20], centres in [18, 19]) the shortest path hugs the
+// inner edge x = 18 (clearance exactly r), its twins lie on the leg's axis x = 18.5 (1.5).
+TEST(Passage, GeodesicPathTurnsTheCornerWithCentredTwins) {
   const World2 world = l_corridor();
   WorldEnvironment<2> env(world, 1.0, 10.0);
   const auto h = make_geodesic<2>(env, Vec2(18.5, 38), {}, 1.0);
   const Vec2 p(14, 11.5);
   const std::vector<Vec2> pts = h->descent_path(p, 8.5, 0.5);
-  ASSERT_GE(pts.size(), 12u);
-  double last = h->value(p);
-  for (const Vec2& q : pts) {
+  ASSERT_GE(pts.size(), 24u);
+  int edge = 0, axis = 0;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const Vec2& q = pts[k];
     EXPECT_TRUE(env.body_fits(q)) << q.transpose();
     EXPECT_LE((q - p).norm(), 8.5);
-    EXPECT_LT(h->value(q), last);
-    last = h->value(q);
+    EXPECT_LT(h->value(q), h->value(p));
+    for (std::size_t j = 0; j < k; ++j) EXPECT_NE(pts[j], q);
+    if (q.y() < 13) continue;
+    if (q.x() == 18.0) {
+      ++edge;
+      EXPECT_DOUBLE_EQ(env.clearance(q), 1.0) << q.transpose();
+    } else {
+      EXPECT_EQ(q.x(), 18.5) << q.transpose();
+      EXPECT_DOUBLE_EQ(env.clearance(q), 1.5) << q.transpose();
+      ++axis;
+    }
   }
-  for (std::size_t k = 1; k < pts.size(); ++k) {
-    EXPECT_GE((pts[k] - pts[k - 1]).norm(), 0.25 - 1e-12);
-    EXPECT_LE((pts[k] - pts[k - 1]).norm(), 0.5 + 0.36);  // one diagonal grid step past 0.5
-  }
-  EXPECT_GE(pts.back().y(), 14.0);  // up the vertical leg
-  EXPECT_GE(pts.back().x(), 18.0 - 1e-12);
+  EXPECT_GE(edge, 10);
+  EXPECT_GE(axis, 10);
+  EXPECT_GE(pts.back().y(), 18.0);  // up the vertical leg
   // The same doubles every time (agents generate their own and must agree).
   EXPECT_EQ(h->descent_path(p, 8.5, 0.5), pts);
 }
@@ -67,7 +76,8 @@ TEST(Passage, GeodesicPathTurnsTheCorner) {
 // it) from a robot is in a wall, on another body, out of sight round the corner or behind the
 // team: without the passage pass the step is a fixed point. With it the front robot's path
 // point just before the corner wins (the farthest one it sees with clearance r), and the chain
-// follows it: tail 0, path 0 -> 1 -> 2.
+// follows it: tail 0, path 0 -> 1 -> 2. The winner is a centred twin, on the vertical leg's axis:
+// it sees further round the corner than the path nodes on the inner edge.
 TEST(Passage, CornerStepWhereRingsFail) {
   const World2 world = l_corridor();
   WorldEnvironment<2> env(world, 1.0, 10.0);
@@ -91,19 +101,19 @@ TEST(Passage, CornerStepWhereRingsFail) {
   EXPECT_EQ(plan.simplex, (std::vector<int>{2}));
   EXPECT_EQ(plan.tail, 0);
   EXPECT_EQ(plan.path, (std::vector<int>{0, 1, 2}));
-  // Nearer than R - delta, in the corner cell, and in sight of robot 2 with clearance r (the
-  // inner corner (17, 13) stays >= 1 from the move).
+  // Nearer than R - delta and in sight of robot 2 with clearance r.
   const Vec2 f = plan.frontier;
   EXPECT_LT((f - pos[2]).norm(), 8.5);
-  EXPECT_GE(f.x(), 18.0 - 1e-12);
-  EXPECT_LE(f.x(), 19.0 + 1e-12);
-  EXPECT_LT(f.y(), 13.0);
   EXPECT_TRUE(env.swept_clear(pos[2], f));
-  // By hand: robot 2's path runs up the corner's inner edge x = 18 on the 0.25 grid; from
-  // (16, 11.5) the line to (18, 12.25) keeps 1.05 from the corner (17, 13), the one to (18, 12.5)
-  // only 0.89 < r. The farthest node in sight wins (the least value).
-  EXPECT_EQ(f, Vec2(18, 12.25));
+  // By hand: from (16, 11.5) the line to the twin (18.5, 12.5) keeps 2.75 / sqrt(7.25) = 1.021
+  // from the inner corner (17, 13); the next twin up, (18.5, 13), only 2.25 / sqrt(8.5) = 0.772,
+  // and the path node (18, 12.5) 0.894. The path node (18, 12.25) is in sight too but has the
+  // larger value (25.91 against 25.5): the farthest point in sight wins.
+  EXPECT_EQ(f, Vec2(18.5, 12.5));
+  EXPECT_FALSE(env.swept_clear(pos[2], Vec2(18.5, 13)));
   EXPECT_FALSE(env.swept_clear(pos[2], Vec2(18, 12.5)));
+  EXPECT_TRUE(env.swept_clear(pos[2], Vec2(18, 12.25)));
+  EXPECT_LT(h->value(f), h->value(Vec2(18, 12.25)));
   // It is the least-valued passage candidate that passed: every recorded passage candidate with
   // a smaller key was rejected.
   for (const auto& rec : plan.records) {
