@@ -52,7 +52,7 @@ struct DoorsOptions {
   std::int64_t door = 3;
   std::int64_t corridor = 3;
   std::string pushes = "auto";
-  std::string passage = "on";  // on | off | relay (planner.passage, planner.passage_relay)
+  std::string passage = "on";  // on | plain | off (planner.passage, planner.passage_relay)
   std::int64_t max_steps = 5000;
   std::int64_t jobs = 2;
   std::string out = "bench-out/doors";
@@ -108,7 +108,7 @@ std::string scenario_text(const DoorsMission& m, const DoorsOptions& o) {
          ", seed: " + std::to_string(m.robot_seed) + ", density: " + fmt(m.density) +
          "}\nmode: " + m.mode + "\nmax_steps: " + std::to_string(o.max_steps) +
          "\nplanner: {pushes: " + o.pushes +
-         (o.passage == "off" ? ", passage: false" : o.passage == "relay" ? ", passage_relay: true" : "") + "}\n";
+         (o.passage == "off" ? ", passage: false" : o.passage == "plain" ? ", passage_relay: false" : "") + "}\n";
 }
 
 // The smallest density >= 8 whose placement disc stays r inside the start room (one decimal).
@@ -379,8 +379,8 @@ std::function<int()> add_doors(CLI::App& bench) {
   s->add_option("--pushes", o->pushes, "planner.pushes of every mission: auto | N")
       ->capture_default_str();
   s->add_option("--passage", o->passage,
-                "on: the passage pass (default) | off: without it | relay: with planner.passage_relay")
-      ->check(CLI::IsMember({"on", "off", "relay"}))
+                "on: the passage pass with relay (the defaults) | plain: without planner.passage_relay | off: without the pass")
+      ->check(CLI::IsMember({"on", "plain", "off"}))
       ->capture_default_str();
   s->add_option("--max-steps", o->max_steps, "Step limit per mission")->capture_default_str();
   s->add_option("--jobs", o->jobs, "Missions at a time")->capture_default_str();

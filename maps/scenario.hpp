@@ -47,8 +47,8 @@
 //                                       again with this cap (<= max_candidates: never)
 //     passage: true                     true | false: a would-be fixed point also tries points
 //                                       on each robot's geodesic descent path within R - delta
-//     passage_relay: false              true | false: in that pass a node may touch sensing
-//                                       segments whose two ends both sense it
+//     passage_relay: true               true | false: in that pass a node may touch sensing
+//                                       segments whose two ends both sense it (false: never)
 //     pushes: auto                      auto | 1..1e5: pushes per step (auto: no cap beyond the
 //                                       candidate cap; resolved to 1 in decentralized and DDS mode)
 //     motion: concurrent                concurrent | sequential: the robots of a step move
@@ -133,7 +133,7 @@ struct PlannerSpec {
   std::int64_t max_candidates = 64;
   std::int64_t retry_candidates = 2048;
   bool passage = true;
-  bool passage_relay = false;
+  bool passage_relay = true;
   std::int64_t pushes = 0;  // 0 = auto
   MotionMode motion = MotionMode::Concurrent;
   bool operator==(const PlannerSpec&) const = default;

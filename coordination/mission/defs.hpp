@@ -30,7 +30,7 @@ struct PlannerDef {
   bool passage_candidates = true;
   // In the passage pass, a node within r of sensing segments is allowed when both ends of each
   // would sense it (the edge a-b becomes a-f-b). Agents: each end witnesses its own sight.
-  bool passage_relay = false;
+  bool passage_relay = true;
   int max_leaves = 256;     // leaves tried per candidate (speed cap)
   // Degenerate candidates from both half-spaces: the samples ahead along g and those ahead along
   // -g (sample index + 100). g is only a local descent direction; in a pocket the way out can
