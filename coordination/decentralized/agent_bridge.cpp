@@ -96,11 +96,13 @@ bool Agent<D>::Impl::viewers_span_components() const {
   return spans;
 }
 
-// Root: one component is a fixed point; several start the bridge pass.
+// Root: several components start the bridge pass; one goes on to the passage pass (or a fixed
+// point) in next_query.
 template <int D>
 void Agent<D>::Impl::count_done() {
   if (bridge.count <= 1) {
-    decide_fixed();
+    bridge.active = false;
+    next_query();
     return;
   }
   start_kind(0);  // the bridge pass: every kind again, its own candidate cap (batches of one)

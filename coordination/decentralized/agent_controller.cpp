@@ -25,20 +25,24 @@ void Agent<D>::Impl::next_query() {
       next_query();
       return;
     }
-    // Still a fixed point: the planner's passage pass (kind index D, the larger cap).
-    if (!bridge.active && !ctl.passage && def.planner.passage_candidates) {
+    ctl.in_passage = false;
+    ctl.cap = def.planner.max_candidates;  // the bridge pass has the base cap
+    // Would-be fixed point: the bridge pass (planner.cpp) when the motion-clear graph has
+    // several components; first label them (least id), then count them (count_done). It comes
+    // before the passage pass, as in the planner.
+    if (!bridge.active && !ctl.passage && bridge.mlabel < 0 && def.planner.bridge_components &&
+        def.planner.tail == TailRule::Deepest) {
+      root_round(kLabel, {down_msg(kLabel)});
+      return;
+    }
+    // Still a fixed point (no bridge, or it found nothing): the planner's passage pass (kind
+    // index D, the larger cap). Its QUERY tells every robot that this is no bridge pass.
+    if (!ctl.passage && def.planner.passage_candidates) {
+      bridge.active = false;
       ctl.passage = ctl.in_passage = ctl.stats.passage = true;
       ctl.cap = std::max(def.planner.max_candidates, def.planner.retry_candidates);
       start_kind(D);
       next_query();
-      return;
-    }
-    ctl.in_passage = false;
-    ctl.cap = def.planner.max_candidates;  // the bridge pass has the base cap
-    // Would-be fixed point: the bridge pass (planner.cpp) when the motion-clear graph has
-    // several components; first label them (least id), then count them.
-    if (!bridge.active && def.planner.bridge_components && def.planner.tail == TailRule::Deepest) {
-      root_round(kLabel, {down_msg(kLabel)});
       return;
     }
     decide_fixed();

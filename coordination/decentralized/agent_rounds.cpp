@@ -213,6 +213,7 @@ void Agent<D>::Impl::start_query(const Message& m) {
   query.list.clear();
   const int k = m.ids[0];
   ctl.ki = k;
+  if (k == D) bridge.active = false;  // the passage pass (after a bridge pass that found nothing)
   build_owned(k);
   const bool hl = m.ids[1] != 0;
   const CandidateKey lk = get_key(m);

@@ -137,9 +137,24 @@ bool Planner<D>::search(const View& s, bool record, bool may_bridge, StepPlan<D>
       if ((capped & (1u << (1 + (D - 2 - k)))) != 0 && try_kind(s, degenerate(k), record, plan)) return true;
     cap_ = pdef_.max_candidates;
   }
-  // Passage (README, "Passage"): still a fixed point. In a corridor 3r wide no point at exactly
-  // R - delta from a robot is in its sight, but nearer points of its geodesic path are: each
-  // robot proposes those, with the larger cap, through the same tests and total order.
+  // Bridge (README, "Bridge"): no candidate makes progress, but the motion-clear graph has several
+  // components, so some robots can never be reached by a push. A candidate whose viewers lie in
+  // two or more of them joins them: its node keeps swept-clear, body-free lines to those viewers.
+  // The tail is a leaf of a motion-clear tree (not a cut vertex of the sensing graph, as always)
+  // and needs no progress; afterwards those components are one and pushes can reach their robots.
+  // It comes before the passage pass: stranded robots are joined first (progress on passage
+  // points would only carry the rest of the team away from them).
+  if (may_bridge) {
+    bridging_ = true;
+    bool found = try_kind(s, CandidateStream(cands_), record, plan);
+    for (int k = D - 2; k >= 0 && !found; --k) found = try_kind(s, degenerate(k), record, plan);
+    bridging_ = false;
+    if (found) return true;
+  }
+  // Passage (README, "Passage"): still a fixed point, after the bridge if any. In a corridor 3r
+  // wide no point at exactly R - delta from a robot is in its sight, but nearer points of its
+  // geodesic path are: each robot proposes those, with the larger cap, through the same tests
+  // and total order.
   if (first && pdef_.passage_candidates) {
     plan.passage = true;
     cap_ = std::max(pdef_.max_candidates, pdef_.retry_candidates);
@@ -150,17 +165,7 @@ bool Planner<D>::search(const View& s, bool record, bool may_bridge, StepPlan<D>
     cap_ = pdef_.max_candidates;
     if (found) return true;
   }
-  // Bridge (README, "Bridge"): no candidate makes progress, but the motion-clear graph has several
-  // components, so some robots can never be reached by a push. A candidate whose viewers lie in
-  // two or more of them joins them: its node keeps swept-clear, body-free lines to those viewers.
-  // The tail is a leaf of a motion-clear tree (not a cut vertex of the sensing graph, as always)
-  // and needs no progress; afterwards those components are one and pushes can reach their robots.
-  if (!may_bridge) return false;
-  bridging_ = true;
-  bool found = try_kind(s, CandidateStream(cands_), record, plan);
-  for (int k = D - 2; k >= 0 && !found; --k) found = try_kind(s, degenerate(k), record, plan);
-  bridging_ = false;
-  return found;
+  return false;
 }
 
 template <int D>

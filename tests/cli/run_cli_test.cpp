@@ -168,15 +168,13 @@ TEST_F(RunCli, StressRegressionOneRobotPathStaysConnected) {
 // no candidate progressed (fixed point, `rendezvous`; since the swept-clearance reuse fix the
 // team gets there one step later). The bridge step puts a robot on the
 // fence node of {18, 61}, which both see along swept-clear lines; then the team gathers.
-// Since the passage pass (which comes before the bridge) steps 265-317 move on passage
-// candidates where they can, and the bridge joins the components at step 318.
 TEST_F(RunCli, BridgeJoinsMotionComponentsAndTheTeamGathers) {
   const json s = mission("bridge", {kPresets + "thesis-sparse.yaml", "--robots", "100", "--seed", "1",
                                     "--pushes", "1"});
   EXPECT_EQ(s["status"], "reached") << "after " << s["steps"] << " steps";
   EXPECT_EQ(s["violations"], 0);
   const std::string events = slurp(dir_ / "bridge" / "events.jsonl");
-  EXPECT_NE(events.find(R"({"event":"bridge","step":318})"), std::string::npos) << events;
+  EXPECT_NE(events.find(R"({"event":"bridge","step":265})"), std::string::npos) << events;
   EXPECT_NE(events.find(R"("event":"gathered")"), std::string::npos);
   expect_check_clean("bridge");
 }
