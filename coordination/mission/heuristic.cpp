@@ -191,18 +191,7 @@ class Geodesic final : public GoalHeuristic<D> {
         pq.push({v, i});
       }
     });
-    std::vector<std::pair<std::ptrdiff_t, double>> nbrs;
-    std::vector<Cell> offs;
-    Cell o = Cell::Constant(-1);
-    while (true) {
-      if (!o.isZero()) offs.push_back(o);
-      int d = 0;
-      for (; d < D; ++d) {
-        if (++o[d] <= 1) break;
-        o[d] = -1;
-      }
-      if (d == D) break;
-    }
+    const std::vector<Cell> offs = neighbour_offsets();
     while (!pq.empty()) {
       const auto [dist, i] = pq.top();
       pq.pop();
@@ -258,6 +247,22 @@ class Geodesic final : public GoalHeuristic<D> {
     return best;
   }
 
+  // The 3^D - 1 offsets to a node's face, edge and corner neighbours, in odometer order (the
+  // order the field's Dijkstra and the descent walk break ties in).
+  static std::vector<Cell> neighbour_offsets() {
+    std::vector<Cell> offs;
+    Cell o = Cell::Constant(-1);
+    while (true) {
+      if (!o.isZero()) offs.push_back(o);
+      int d = 0;
+      for (; d < D; ++d) {
+        if (++o[d] <= 1) break;
+        o[d] = -1;
+      }
+      if (d == D) break;
+    }
+    return offs;
+  }
   // Multi-source BFS over face neighbours from the blocked nodes (and the grid's border).
   void build_depth() const {
     const std::size_t n = total();
@@ -379,17 +384,7 @@ std::vector<Vec<D>> Geodesic<D>::descent_path(const Vec<D>& p, double length, do
     }
   });
   if (i == static_cast<std::size_t>(-1)) return out;
-  std::vector<Cell> offs;
-  Cell o = Cell::Constant(-1);
-  while (true) {
-    if (!o.isZero()) offs.push_back(o);
-    int d = 0;
-    for (; d < D; ++d) {
-      if (++o[d] <= 1) break;
-      o[d] = -1;
-    }
-    if (d == D) break;
-  }
+  const std::vector<Cell> offs = neighbour_offsets();
   std::call_once(depth_once_, [this] { build_depth(); });
   // Each kept node is followed by its centred twin (within 2 step of it) when that differs: the
   // shortest path hugs inner corners at clearance r, where a sight line round the next turn
