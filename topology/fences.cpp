@@ -62,73 +62,145 @@ class ApexFinder {
   int first_ = -1, second_ = -1, stamp2_ = -1;
 };
 
+// Appends ridge's fence to out when it is one.
+template <int D>
+void add_fence(const std::array<int, D>& ridge, ApexFinder<D>& finder, std::span<const Vec<D>> pts,
+               double R, double delta, std::vector<Fence<D>>& out) {
+  std::array<Vec<D>, D> v;
+  for (int m = 0; m < D; ++m) v[m] = pts[ridge[m]];
+  const std::span<const Vec<D>> fence(v);
+  if (!affinely_independent<D>(fence)) return;
+  bool pos = false, neg = false;
+  for (int a : finder.find(ridge)) {
+    const Side s = side_of_fence<D>(fence, pts[a]);
+    pos |= s == Side::Positive;
+    neg |= s == Side::Negative;
+    if (pos && neg) return;
+  }
+  Fence<D>& f = out.emplace_back();
+  f.simplex = ridge;
+  f.outer_positive = !pos;
+  f.outer_negative = !neg;
+  if (f.outer_positive) f.node_positive = virtual_node<D>(fence, Side::Positive, R, delta);
+  if (f.outer_negative) f.node_negative = virtual_node<D>(fence, Side::Negative, R, delta);
+}
+
+// The ridges of cx among the vertices of `set` (ascending ids, stamped in mark), appended to out.
+// local / start: scratch for the set's induced adjacency (higher neighbours only).
+template <int D>
+void ridges_within(const RipsComplex<D>& cx, std::span<const int> set, std::vector<int>& mark,
+                   int stamp, std::vector<int>& local, std::vector<int>& start,
+                   std::vector<std::array<int, D>>& out) {
+  for (const int v : set) mark[static_cast<std::size_t>(v)] = stamp;
+  local.clear();
+  start.assign(1, 0);
+  for (const int a : set) {
+    for (const int b : cx.neighbors(a))
+      if (b > a && mark[static_cast<std::size_t>(b)] == stamp) local.push_back(b);
+    start.push_back(static_cast<int>(local.size()));
+  }
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    const int* lo = local.data() + start[i];
+    const int* hi = local.data() + start[i + 1];
+    for (const int* b = lo; b != hi; ++b) {
+      if constexpr (D == 2) {
+        out.push_back({set[i], *b});
+      } else {
+        // Common higher neighbours of a and b inside the set: merge a's list after b with b's.
+        const auto j = static_cast<std::size_t>(std::lower_bound(set.begin(), set.end(), *b) - set.begin());
+        const int* p = b + 1;
+        const int* q = local.data() + start[j];
+        const int* qe = local.data() + start[j + 1];
+        while (p != hi && q != qe) {
+          if (*p < *q) ++p;
+          else if (*q < *p) ++q;
+          else {
+            out.push_back({set[i], *b, *p});
+            ++p, ++q;
+          }
+        }
+      }
+    }
+  }
+}
+
+// Sorts and dedupes simplices by one 64-bit key each (ids below 2^(64/D), lexicographic order
+// kept), several times faster than comparing arrays; larger ids compare arrays.
+template <int D>
+void sort_unique(std::vector<std::array<int, D>>& s, int n) {
+  constexpr int kBits = 64 / D;
+  if (n > 0 && static_cast<std::uint64_t>(n - 1) >> kBits == 0) {
+    static thread_local std::vector<std::uint64_t> keys;
+    keys.clear();
+    for (const auto& r : s) {
+      std::uint64_t k = 0;
+      for (int m = 0; m < D; ++m) k = (k << kBits) | static_cast<std::uint64_t>(r[m]);
+      keys.push_back(k);
+    }
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    constexpr std::uint64_t kMask = (std::uint64_t{1} << kBits) - 1;
+    s.resize(keys.size());
+    for (std::size_t i = 0; i < keys.size(); ++i)
+      for (int m = 0; m < D; ++m)
+        s[i][m] = static_cast<int>((keys[i] >> (kBits * (D - 1 - m))) & kMask);
+    return;
+  }
+  std::sort(s.begin(), s.end());
+  s.erase(std::unique(s.begin(), s.end()), s.end());
+}
+
 }  // namespace
 
 template <int D>
+void ridges_to_recompute(const RipsComplex<D>& cx, std::span<const std::uint8_t> moved,
+                         std::span<const std::array<int, 2>> old_edges,
+                         std::vector<std::array<int, D>>& out) {
+  RIPSNAV_ASSERT(moved.size() == static_cast<std::size_t>(cx.num_vertices()), "moved flags per vertex");
+  out.clear();
+  static thread_local std::vector<std::array<int, 2>> old_nbrs;  // (mover, old neighbour)
+  static thread_local std::vector<int> mark, set, local, start;
+  old_nbrs.clear();
+  for (const auto& e : old_edges) {
+    if (moved[static_cast<std::size_t>(e[0])]) old_nbrs.push_back({e[0], e[1]});
+    if (moved[static_cast<std::size_t>(e[1])]) old_nbrs.push_back({e[1], e[0]});
+  }
+  std::sort(old_nbrs.begin(), old_nbrs.end());
+  mark.assign(moved.size(), -1);
+  int stamp = 0;
+  std::size_t k = 0;
+  for (int m = 0; m < cx.num_vertices(); ++m) {
+    if (!moved[static_cast<std::size_t>(m)]) continue;
+    // After the move: the ridges through m and those among its neighbours.
+    set.clear();
+    const auto nb = cx.neighbors(m);
+    const auto at = std::lower_bound(nb.begin(), nb.end(), m);
+    set.insert(set.end(), nb.begin(), at);
+    set.push_back(m);
+    set.insert(set.end(), at, nb.end());
+    ridges_within<D>(cx, set, mark, stamp++, local, start, out);
+    // Before: the ridges (of cx) among its old neighbours.
+    set.clear();
+    while (k < old_nbrs.size() && old_nbrs[k][0] < m) ++k;
+    for (; k < old_nbrs.size() && old_nbrs[k][0] == m; ++k) set.push_back(old_nbrs[k][1]);
+    ridges_within<D>(cx, set, mark, stamp++, local, start, out);
+  }
+  sort_unique<D>(out, cx.num_vertices());
+}
+
+template <int D>
 std::vector<Fence<D>> find_fences(const RipsComplex<D>& cx, std::span<const Vec<D>> pts, double R,
-                                  double delta, std::span<const std::uint8_t> dirty,
-                                  std::span<const Fence<D>> previous) {
+                                  double delta) {
   RIPSNAV_ASSERT(static_cast<int>(pts.size()) == cx.num_vertices(),
                  "fence points must be the complex's vertices");
-  RIPSNAV_ASSERT(dirty.empty() || dirty.size() == pts.size(), "dirty flags per vertex");
   const auto ridges = cx.ridges();
-  const auto clean = [&](const std::array<int, D>& r) {
-    if (dirty.empty()) return false;
-    for (int m = 0; m < D; ++m)
-      if (dirty[static_cast<std::size_t>(r[m])]) return false;
-    return true;
-  };
-  const auto by_simplex = [](const Fence<D>& f, const std::array<int, D>& r) { return f.simplex < r; };
-  // A step that moved few robots has few dirty ridges: the clean ones are copies, too little
-  // work for a thread team (on a shared machine its spinning costs more than the copies).
-  int work = static_cast<int>(ridges.size());
-  if (!dirty.empty()) {
-    work = 0;
-    for (const auto& r : ridges) work += clean(r) ? 0 : 1;
-  }
   std::vector<Fence<D>> fences;
-  detail::collect_chunks_work(
-      static_cast<int>(ridges.size()), work,
+  detail::collect_chunks(
+      static_cast<int>(ridges.size()),
       [&](int lo, int hi, std::vector<Fence<D>>& out) {
         static thread_local std::vector<int> mark, mark2;
         ApexFinder<D> finder(cx, mark, mark2);
-        // A clean ridge is a fence now iff it was one before (its vertices, their edges and its
-        // apexes are unchanged), so the clean fences of this chunk's ridge range are the previous
-        // ones with clean simplices there: copied in order between the recomputed dirty ridges,
-        // without looking each clean ridge up.
-        auto prev = lo < hi ? std::lower_bound(previous.begin(), previous.end(), ridges[lo], by_simplex)
-                            : previous.end();
-        const auto stop = hi < static_cast<int>(ridges.size())
-                              ? std::lower_bound(prev, previous.end(), ridges[hi], by_simplex)
-                              : previous.end();
-        const auto copy_before = [&](const std::array<int, D>* upto) {
-          for (; prev != stop && (upto == nullptr || prev->simplex < *upto); ++prev)
-            if (clean(prev->simplex)) out.push_back(*prev);
-        };
-        for (int r = lo; r < hi; ++r) {
-          const std::array<int, D>& ridge = ridges[r];
-          if (clean(ridge)) continue;
-          copy_before(&ridge);
-          std::array<Vec<D>, D> v;
-          for (int m = 0; m < D; ++m) v[m] = pts[ridge[m]];
-          const std::span<const Vec<D>> fence(v);
-          if (!affinely_independent<D>(fence)) continue;
-          bool pos = false, neg = false;
-          for (int a : finder.find(ridge)) {
-            const Side s = side_of_fence<D>(fence, pts[a]);
-            pos |= s == Side::Positive;
-            neg |= s == Side::Negative;
-            if (pos && neg) break;
-          }
-          if (pos && neg) continue;
-          Fence<D>& f = out.emplace_back();
-          f.simplex = ridge;
-          f.outer_positive = !pos;
-          f.outer_negative = !neg;
-          if (f.outer_positive) f.node_positive = virtual_node<D>(fence, Side::Positive, R, delta);
-          if (f.outer_negative) f.node_negative = virtual_node<D>(fence, Side::Negative, R, delta);
-        }
-        copy_before(nullptr);
+        for (int r = lo; r < hi; ++r) add_fence<D>(ridges[r], finder, pts, R, delta, out);
       },
       fences);
   return fences;
@@ -136,19 +208,56 @@ std::vector<Fence<D>> find_fences(const RipsComplex<D>& cx, std::span<const Vec<
 
 template <int D>
 std::vector<Fence<D>> find_fences(const RipsComplex<D>& cx, std::span<const Vec<D>> pts, double R,
-                                  double delta) {
-  return find_fences<D>(cx, pts, R, delta, {}, {});
+                                  double delta, std::span<const std::uint8_t> moved,
+                                  std::span<const std::array<int, D>> recompute,
+                                  std::span<const Fence<D>> previous) {
+  RIPSNAV_ASSERT(static_cast<int>(pts.size()) == cx.num_vertices(),
+                 "fence points must be the complex's vertices");
+  RIPSNAV_ASSERT(moved.size() == pts.size(), "moved flags per vertex");
+  static thread_local std::vector<Fence<D>> fresh;
+  detail::collect_chunks(
+      static_cast<int>(recompute.size()),
+      [&](int lo, int hi, std::vector<Fence<D>>& out) {
+        static thread_local std::vector<int> mark, mark2;
+        ApexFinder<D> finder(cx, mark, mark2);
+        for (int r = lo; r < hi; ++r) add_fence<D>(recompute[r], finder, pts, R, delta, out);
+      },
+      fresh);
+  // Merge the kept previous fences with the recomputed ones, in simplex order.
+  const auto kept = [&](const Fence<D>& f) {
+    for (int m = 0; m < D; ++m)
+      if (moved[static_cast<std::size_t>(f.simplex[m])]) return false;
+    return !std::binary_search(recompute.begin(), recompute.end(), f.simplex);
+  };
+  std::vector<Fence<D>> fences;
+  fences.reserve(previous.size() + fresh.size());
+  auto n = fresh.begin();
+  for (const Fence<D>& f : previous) {
+    if (!kept(f)) continue;
+    for (; n != fresh.end() && n->simplex < f.simplex; ++n) fences.push_back(*n);
+    fences.push_back(f);
+  }
+  fences.insert(fences.end(), n, fresh.end());
+  return fences;
 }
 
 template std::vector<Fence<2>> find_fences<2>(const RipsComplex<2>&, std::span<const Vec<2>>,
                                               double, double, std::span<const std::uint8_t>,
+                                              std::span<const std::array<int, 2>>,
                                               std::span<const Fence<2>>);
 template std::vector<Fence<3>> find_fences<3>(const RipsComplex<3>&, std::span<const Vec<3>>,
                                               double, double, std::span<const std::uint8_t>,
+                                              std::span<const std::array<int, 3>>,
                                               std::span<const Fence<3>>);
 template std::vector<Fence<2>> find_fences<2>(const RipsComplex<2>&, std::span<const Vec<2>>,
                                               double, double);
 template std::vector<Fence<3>> find_fences<3>(const RipsComplex<3>&, std::span<const Vec<3>>,
                                               double, double);
+template void ridges_to_recompute<2>(const RipsComplex<2>&, std::span<const std::uint8_t>,
+                                     std::span<const std::array<int, 2>>,
+                                     std::vector<std::array<int, 2>>&);
+template void ridges_to_recompute<3>(const RipsComplex<3>&, std::span<const std::uint8_t>,
+                                     std::span<const std::array<int, 2>>,
+                                     std::vector<std::array<int, 3>>&);
 
 }  // namespace ripsnav

@@ -30,13 +30,25 @@ template <int D>
 std::vector<Fence<D>> find_fences(const RipsComplex<D>& cx, std::span<const Vec<D>> pts, double R,
                                   double delta);
 
-// The same, reusing `previous` (this function's result on the points before some moved): a ridge
-// none of whose vertices is flagged `dirty` keeps its previous verdict. Sound when dirty covers
-// every moved vertex and every vertex adjacent to one before or after the move: then the ridge,
-// its coface apexes and their positions are all unchanged. Empty dirty = compute everything.
+// The ridges whose fence verdict can change when the vertices flagged in `moved` move: every
+// ridge of cx (the complex after the move) with a moved vertex, and every ridge all of whose
+// vertices are neighbours of one moved vertex before the move (old_edges: the complex's edges
+// then) or after it (cx). A ridge of unmoved vertices keeps its vertices, its edges and the
+// positions of its unmoved apexes, and only a mover adjacent to all its vertices can join or
+// leave its apexes. Lexicographic order, no repeats; out is reused.
+template <int D>
+void ridges_to_recompute(const RipsComplex<D>& cx, std::span<const std::uint8_t> moved,
+                         std::span<const std::array<int, 2>> old_edges,
+                         std::vector<std::array<int, D>>& out);
+
+// The same as find_fences(cx, pts, R, delta), reusing `previous` (this function's result on the
+// points before the move): a ridge with no moved vertex that is not in `recompute` (sorted, a
+// superset of ridges_to_recompute's list) keeps its previous verdict, and the previous fences
+// with a moved vertex are dropped. Costs the recomputed ridges plus one pass over `previous`.
 template <int D>
 std::vector<Fence<D>> find_fences(const RipsComplex<D>& cx, std::span<const Vec<D>> pts, double R,
-                                  double delta, std::span<const std::uint8_t> dirty,
+                                  double delta, std::span<const std::uint8_t> moved,
+                                  std::span<const std::array<int, D>> recompute,
                                   std::span<const Fence<D>> previous);
 
 }  // namespace ripsnav

@@ -18,7 +18,8 @@ void Candidates<D>::fence_candidates(const StepView<D>& s, const EdgeFacts<D>& f
                                      std::vector<Candidate<D>>& out, int& nf) {
   const double R = s.def.R, delta = s.def.delta;
   std::vector<Fence<D>> fences =
-      facts.have_prev ? find_fences<D>(facts.cx, s.pos, R, delta, facts.dirty, prev_fences)
+      facts.have_prev ? find_fences<D>(facts.cx, s.pos, R, delta, facts.moved_now,
+                                       facts.changed_ridges, prev_fences)
                       : find_fences<D>(facts.cx, s.pos, R, delta);
   // Both lists are in the lexicographic order of their simplices: merge them for known keys.
   keys_scratch.assign(fences.size(), {kNoKey, kNoKey});

@@ -87,11 +87,15 @@ void EdgeFacts<D>::update_complex(const StepView<D>& s) {
 }
 
 // dirty: moved robots and their neighbours before and after the move (prev_edges / the new
-// complex). Everything about an edge or ridge with no dirty vertex is unchanged.
+// complex). Everything about an edge with no dirty vertex is unchanged. changed_ridges: the
+// ridges whose fence verdict can change (topology/fences.hpp), a much smaller set than the
+// ridges with a dirty vertex.
 template <int D>
 void EdgeFacts<D>::mark_dirty() {
   dirty = moved_now;
+  changed_ridges.clear();
   if (!have_prev) return;
+  ridges_to_recompute<D>(cx, moved_now, prev_edges, changed_ridges);
   const auto spread = [&](const std::vector<std::array<int, 2>>& edges) {
     for (const auto& e : edges) {
       if (moved_now[static_cast<std::size_t>(e[0])]) dirty[static_cast<std::size_t>(e[1])] = 1;

@@ -11,6 +11,7 @@
 #include "coordination/planner/later_push.hpp"
 #include "coordination/planner/step_view.hpp"
 #include "geometry/point_grid.hpp"
+#include "topology/fences.hpp"
 #include "topology/graph.hpp"
 #include "topology/rips.hpp"
 
@@ -47,6 +48,7 @@ struct EdgeFacts {
   std::vector<int> labels;  // scratch for plan()'s component counts
   std::vector<std::array<int, 2>> later_edges;  // scratch of build_later_graphs
   std::vector<std::uint8_t> moved_now, dirty;
+  std::vector<std::array<int, D>> changed_ridges;  // mark_dirty(): ridges to recompute fences of
   bool have_prev = false;
   std::size_t num_moved = 0;
 

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <array>
+#include <cstdio>
 #include <cstring>
 #include <vector>
 
@@ -264,51 +267,59 @@ TEST(Fences, ThreadCountIndependent) {
   expect_thread_independent<3>(testing::mixed_points<3>(22, 5000, 9.0, 1.0), 1.0);
 }
 
-// An incremental call runs serially when few ridges are dirty and in parallel when many are:
-// both give the 1-thread bits, and a clean ridge keeps its previous fence.
+// An incremental call runs serially when few ridges are recomputed and in parallel when many
+// are: both give the 1-thread bits, and a ridge that is not recomputed keeps its previous fence.
 TEST(Fences, IncrementalThreadCountIndependent) {
   const auto pts = testing::mixed_points<3>(23, 3000, 8.0, 1.0);
   const auto cx = RipsComplex<3>::build(pts, 1.0);
   const auto previous = find_fences<3>(cx, pts, 1.0, kDelta);
-  ASSERT_GT(cx.ridges().size(), 2000u);
+  const auto ridges = cx.ridges();
+  ASSERT_GT(ridges.size(), 2000u);
+  const std::vector<std::uint8_t> none(pts.size(), 0);
   const int saved = omp_get_max_threads();
-  for (const std::size_t every : {1000u, 2u}) {  // 3 dirty points (serial), half of them
-    std::vector<std::uint8_t> dirty(pts.size(), 0);
-    for (std::size_t i = 0; i < pts.size(); i += every) dirty[i] = 1;
+  for (const std::size_t every : {1000u, 2u}) {  // 3 ridges (serial), half of them
+    std::vector<std::array<int, 3>> recompute;
+    for (std::size_t i = 0; i < ridges.size(); i += every) recompute.push_back(ridges[i]);
     omp_set_num_threads(1);
-    const auto ref = find_fences<3>(cx, pts, 1.0, kDelta, dirty, previous);
+    const auto ref = find_fences<3>(cx, pts, 1.0, kDelta, none, recompute, previous);
     EXPECT_TRUE(same_bits<3>(ref, previous));  // same points: the same fences
     omp_set_num_threads(2);
-    EXPECT_TRUE(same_bits<3>(find_fences<3>(cx, pts, 1.0, kDelta, dirty, previous), ref)) << every;
+    EXPECT_TRUE(same_bits<3>(find_fences<3>(cx, pts, 1.0, kDelta, none, recompute, previous), ref))
+        << every;
   }
   omp_set_num_threads(saved);
 }
 
-// Rounds of moves: some points move, dirty = moved points and their neighbours before and after
-// (as the planner marks them); the incremental fences on the new points, from the last round's,
-// equal a fresh computation bit for bit.
+// Rounds of moves: some points move, the planner's rule lists the ridges to recompute, and the
+// incremental fences on the new points, from the last round's, equal a fresh computation bit for
+// bit. The list is also shorter than the ridges with a vertex next to a mover.
 template <int D>
 void expect_incremental_equals_fresh(std::uint64_t seed, double box) {
   std::vector<Vec<D>> pts = testing::mixed_points<D>(seed, 2500, box, 1.0);
   RipsComplex<D> before = RipsComplex<D>::build(pts, 1.0);
   std::vector<Fence<D>> previous = find_fences<D>(before, pts, 1.0, kDelta);
   Rng rng(seed);
-  std::size_t compared = 0;
+  std::size_t compared = 0, listed = 0, near = 0;
+  std::vector<std::array<int, D>> recompute;
   for (int round = 0; round < 5; ++round) {
     std::vector<Vec<D>> next = pts;
-    std::vector<std::uint8_t> dirty(pts.size(), 0);
+    std::vector<std::uint8_t> moved(pts.size(), 0);
     for (std::size_t i = rng.below(30); i < pts.size(); i += 40 + static_cast<std::size_t>(round)) {
-      dirty[i] = 1;
+      moved[i] = 1;
       for (int d = 0; d < D; ++d) next[i][d] += rng.uniform(-0.4, 0.4);
     }
     const RipsComplex<D> cx = RipsComplex<D>::build(next, 1.0);
-    const std::vector<std::uint8_t> moved = dirty;
+    ridges_to_recompute<D>(cx, moved, before.edges(), recompute);
+    std::vector<std::uint8_t> dirty = moved;
     for (const auto* edges : {&before.edges(), &cx.edges()})
       for (const auto& e : *edges) {
         if (moved[static_cast<std::size_t>(e[0])]) dirty[static_cast<std::size_t>(e[1])] = 1;
         if (moved[static_cast<std::size_t>(e[1])]) dirty[static_cast<std::size_t>(e[0])] = 1;
       }
-    std::vector<Fence<D>> got = find_fences<D>(cx, next, 1.0, kDelta, dirty, previous);
+    for (const auto& r : cx.ridges())
+      near += std::any_of(r.begin(), r.end(), [&](int v) { return dirty[static_cast<std::size_t>(v)] != 0; });
+    listed += recompute.size();
+    std::vector<Fence<D>> got = find_fences<D>(cx, next, 1.0, kDelta, moved, recompute, previous);
     ASSERT_TRUE(same_bits<D>(got, find_fences<D>(cx, next, 1.0, kDelta))) << round;
     compared += got.size();
     pts = next;
@@ -316,6 +327,40 @@ void expect_incremental_equals_fresh(std::uint64_t seed, double box) {
     previous = std::move(got);
   }
   EXPECT_GT(compared, 1000u);
+  EXPECT_GT(listed, 0u);
+  EXPECT_LT(listed, near);
+  std::printf("D=%d recomputed %zu of %zu ridges near a mover\n", D, listed, near);
+}
+
+// A ridge of unmoved vertices whose apexes change: a point moves to the other side of the edge
+// 0-1 in 2D, which stops being a fence although neither of its vertices moved. Its old apex 2
+// stays, so only the rule "a mover adjacent to every vertex" lists the edge.
+TEST(Fences, MoverJoiningTheApexesRecomputesTheRidge) {
+  std::vector<Vec<2>> pts = {Vec<2>(0, 0), Vec<2>(0.6, 0), Vec<2>(0.3, 0.5), Vec<2>(5, 5)};
+  const RipsComplex<2> before = RipsComplex<2>::build(pts, 1.0);
+  const auto previous = find_fences<2>(before, pts, 1.0, kDelta);
+  const auto is_fence = [](const std::vector<Fence<2>>& fs, std::array<int, 2> r) {
+    return std::any_of(fs.begin(), fs.end(), [&](const Fence<2>& f) { return f.simplex == r; });
+  };
+  ASSERT_TRUE(is_fence(previous, {0, 1}));
+  pts[3] = Vec<2>(0.3, -0.5);
+  const RipsComplex<2> cx = RipsComplex<2>::build(pts, 1.0);
+  const std::vector<std::uint8_t> moved = {0, 0, 0, 1};
+  std::vector<std::array<int, 2>> recompute;
+  ridges_to_recompute<2>(cx, moved, before.edges(), recompute);
+  // Listed although neither 0 nor 1 moved: 3 is now adjacent to both.
+  EXPECT_TRUE(std::binary_search(recompute.begin(), recompute.end(), std::array<int, 2>{0, 1}));
+  const auto got = find_fences<2>(cx, pts, 1.0, kDelta, moved, recompute, previous);
+  EXPECT_FALSE(is_fence(got, {0, 1}));
+  EXPECT_TRUE(same_bits<2>(got, find_fences<2>(cx, pts, 1.0, kDelta)));
+  // Moving the point far away again: 0-1 lost the apex 3 and is a fence again.
+  pts[3] = Vec<2>(5, 5);
+  const RipsComplex<2> after = RipsComplex<2>::build(pts, 1.0);
+  ridges_to_recompute<2>(after, moved, cx.edges(), recompute);
+  EXPECT_TRUE(std::binary_search(recompute.begin(), recompute.end(), std::array<int, 2>{0, 1}));
+  const auto back = find_fences<2>(after, pts, 1.0, kDelta, moved, recompute, got);
+  EXPECT_TRUE(is_fence(back, {0, 1}));
+  EXPECT_TRUE(same_bits<2>(back, previous));
 }
 
 TEST(Fences, IncrementalEqualsFreshAfterMoves) {
