@@ -193,14 +193,37 @@ std::vector<Fence<D>> find_fences(const RipsComplex<D>& cx, std::span<const Vec<
                                   double delta) {
   RIPSNAV_ASSERT(static_cast<int>(pts.size()) == cx.num_vertices(),
                  "fence points must be the complex's vertices");
-  const auto ridges = cx.ridges();
+  // The ridges are enumerated from the adjacency (per lowest vertex, lexicographically), so that
+  // a complex that does not list its triangles (RipsComplex::set_triangles) works too.
   std::vector<Fence<D>> fences;
   detail::collect_chunks(
-      static_cast<int>(ridges.size()),
+      cx.num_vertices(),
       [&](int lo, int hi, std::vector<Fence<D>>& out) {
         static thread_local std::vector<int> mark, mark2;
         ApexFinder<D> finder(cx, mark, mark2);
-        for (int r = lo; r < hi; ++r) add_fence<D>(ridges[r], finder, pts, R, delta, out);
+        for (int a = lo; a < hi; ++a) {
+          const auto na = cx.neighbors(a);
+          const int* up = std::upper_bound(na.data(), na.data() + na.size(), a);
+          const int* end = na.data() + na.size();
+          for (const int* b = up; b != end; ++b) {
+            if constexpr (D == 2) {
+              add_fence<D>({a, *b}, finder, pts, R, delta, out);
+            } else {
+              const auto nb = cx.neighbors(*b);
+              const int* p = b + 1;
+              const int* q = std::upper_bound(nb.data(), nb.data() + nb.size(), *b);
+              const int* qe = nb.data() + nb.size();
+              while (p != end && q != qe) {
+                if (*p < *q) ++p;
+                else if (*q < *p) ++q;
+                else {
+                  add_fence<D>({a, *b, *p}, finder, pts, R, delta, out);
+                  ++p, ++q;
+                }
+              }
+            }
+          }
+        }
       },
       fences);
   return fences;

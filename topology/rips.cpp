@@ -152,7 +152,12 @@ void RipsComplex<D>::rebuild(std::span<const Vec<D>> pts, double R) {
   static thread_local std::vector<int> up_count, up_begin;
   collect_edges<D>(pts, R, edges_, up_count);
   build_adjacency(edges_, up_count, adj_start_, adj_, up_begin);
-  collect_cofaces<D>(adj_start_, adj_, up_begin, triangles_, tetrahedra_, tets_);
+  if (tris_) {
+    collect_cofaces<D>(adj_start_, adj_, up_begin, triangles_, tetrahedra_, tets_);
+  } else {
+    triangles_.clear();
+    tetrahedra_.clear();
+  }
 }
 
 namespace {
@@ -202,6 +207,7 @@ void RipsComplex<D>::update(std::span<const Vec<D>> pts, std::span<const std::ui
   up_count.assign(static_cast<std::size_t>(n), 0);
   for (const auto& e : edges_) ++up_count[static_cast<std::size_t>(e[0])];
   build_adjacency(edges_, up_count, adj_start_, adj_, up_begin);
+  if (!tris_) return;
   // Cofaces with a moved vertex, each emitted by its smallest moved vertex m: m's neighbours,
   // marked, and their common upper neighbours close triangles (and tetrahedra).
   mark.assign(static_cast<std::size_t>(n), -1);

@@ -32,6 +32,17 @@ class RipsComplex {
     tets_ = on;
     if (!on) tetrahedra_.clear();
   }
+  // Whether later builds and updates list the triangles (default on). Off, triangles(),
+  // tetrahedra() and in 3D ridges() are empty: the planner needs only the edges and the
+  // adjacency (find_fences enumerates ridges from it), and at 10,000 robots in 3D merging half a
+  // million triangles was most of update().
+  void set_triangles(bool on) {
+    tris_ = on;
+    if (!on) {
+      triangles_.clear();
+      tetrahedra_.clear();
+    }
+  }
 
   int num_vertices() const { return static_cast<int>(adj_start_.size()) - 1; }
   double radius() const { return R_; }
@@ -54,6 +65,7 @@ class RipsComplex {
  private:
   double R_ = 0.0;
   bool tets_ = true;
+  bool tris_ = true;
   std::vector<int> adj_start_{0};
   std::vector<int> adj_;
   std::vector<std::array<int, 2>> edges_;

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "coordination/planner/feasibility.hpp"
+#include "geometry/assert.hpp"
 #include "geometry/virtual_node.hpp"
 
 namespace ripsnav::planner_detail {
@@ -14,8 +15,22 @@ constexpr double kNoKey = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
 template <int D>
+void OrderedOnDemand<D>::order_next_block() {
+  RIPSNAV_ASSERT(sorted < items.size(), "read past the end of a candidate list");
+  const auto less = [](const Candidate<D>& a, const Candidate<D>& b) { return a.key < b.key; };
+  const std::size_t end = std::min(items.size(), sorted + std::max<std::size_t>(64, sorted));
+  const auto first = items.begin() + static_cast<std::ptrdiff_t>(sorted);
+  const auto mid = items.begin() + static_cast<std::ptrdiff_t>(end);
+  if (end < items.size()) std::nth_element(first, mid, items.end(), less);
+  std::sort(first, mid, less);
+  sorted = end;
+}
+
+template <int D>
 void Candidates<D>::fence_candidates(const StepView<D>& s, const EdgeFacts<D>& facts,
-                                     std::vector<Candidate<D>>& out, int& nf) {
+                                     OrderedOnDemand<D>& list, int& nf) {
+  list.reset();
+  std::vector<Candidate<D>>& out = list.items;
   const double R = s.def.R, delta = s.def.delta;
   std::vector<Fence<D>> fences =
       facts.have_prev ? find_fences<D>(facts.cx, s.pos, R, delta, facts.moved_now,
@@ -25,7 +40,6 @@ void Candidates<D>::fence_candidates(const StepView<D>& s, const EdgeFacts<D>& f
   keys_scratch.assign(fences.size(), {kNoKey, kNoKey});
   std::size_t j = 0;
   const bool reuse = facts.have_prev && prev_keys.size() == prev_fences.size();
-  out.clear();
   for (std::size_t i = 0; i < fences.size(); ++i) {
     const Fence<D>& f = fences[i];
     if (reuse)
@@ -59,8 +73,6 @@ void Candidates<D>::fence_candidates(const StepView<D>& s, const EdgeFacts<D>& f
   prev_fences.swap(fences);
   prev_keys.swap(keys_scratch);
   nf = static_cast<int>(prev_fences.size());
-  std::sort(out.begin(), out.end(),
-            [](const Candidate<D>& a, const Candidate<D>& b) { return a.key < b.key; });
 }
 
 namespace {
@@ -99,6 +111,7 @@ int CandidateStream<D>::first_open(int list, int from) {
 template <int D>
 std::int64_t CandidateStream<D>::remaining() const {
   if (list_ != nullptr) return static_cast<std::int64_t>(list_->size() - at_);
+  if (ordered_ != nullptr) return static_cast<std::int64_t>(ordered_->items.size() - at_);
   if (flat_ != nullptr) return static_cast<std::int64_t>(flat_->size() - at_);
   std::int64_t n = 0;
   for (const Head& h : heap_)
@@ -113,6 +126,11 @@ bool CandidateStream<D>::next(Candidate<D>& c) {
   if (list_ != nullptr) {
     if (at_ == list_->size()) return false;
     c = (*list_)[at_++];
+    return true;
+  }
+  if (ordered_ != nullptr) {
+    if (at_ == ordered_->items.size()) return false;
+    c = ordered_->at(at_++);
     return true;
   }
   if (flat_ != nullptr) {
@@ -307,6 +325,8 @@ void Candidates<D>::passage_candidates(const StepView<D>& s, std::vector<Candida
 
 template class CandidateStream<2>;
 template class CandidateStream<3>;
+template struct OrderedOnDemand<2>;
+template struct OrderedOnDemand<3>;
 template struct Candidates<2>;
 template struct Candidates<3>;
 

@@ -25,6 +25,25 @@ struct Candidate {
 template <int D>
 struct Feasibility;  // its kept verdicts let a stream pass over known-blocked entries
 
+// A candidate list put in key order on demand: [0, sorted) is in order and no later entry is
+// smaller, and reading past it orders the next block (twice as long each time) by nth_element
+// and sort. Keys are distinct, so the sequence equals that of sorting everything, and a step that
+// examines the first few of 40,000 fence candidates pays for few.
+template <int D>
+struct OrderedOnDemand {
+  std::vector<Candidate<D>> items;
+  std::size_t sorted = 0;
+  void reset() {
+    items.clear();
+    sorted = 0;
+  }
+  const Candidate<D>& at(std::size_t i) {
+    while (i >= sorted) order_next_block();
+    return items[i];
+  }
+  void order_next_block();
+};
+
 // One kind's candidates in key order: a sorted list, or a k-way merge of per-robot sorted lists
 // (vertex candidates: 44 per robot, so sorting all 440,000 at 10k robots cost more than the few
 // thousand a step examines).
@@ -32,6 +51,7 @@ template <int D>
 class CandidateStream {
  public:
   explicit CandidateStream(const std::vector<Candidate<D>>& list) : list_(&list) {}
+  explicit CandidateStream(OrderedOnDemand<D>& list) : ordered_(&list) {}
   // One sorted list of kept candidates (3D edges: Candidates::edge_found, verdicts in
   // skip_known->edge_blocked), passing over the known-blocked ones like the merge below.
   CandidateStream(const std::vector<DegenerateFrontierCandidate<D>>& flat, FrontierKind kind,
@@ -61,6 +81,7 @@ class CandidateStream {
     int list, index;
   };
   const std::vector<Candidate<D>>* list_ = nullptr;
+  OrderedOnDemand<D>* ordered_ = nullptr;
   const std::vector<DegenerateFrontierCandidate<D>>* flat_ = nullptr;
   std::size_t at_ = 0;
   const std::vector<std::vector<DegenerateFrontierCandidate<D>>>* lists_ = nullptr;
@@ -74,9 +95,9 @@ class CandidateStream {
 
 template <int D>
 struct Candidates {
-  // This step's fence candidates, sorted; nf: the number of fences.
-  void fence_candidates(const StepView<D>& s, const EdgeFacts<D>& facts,
-                        std::vector<Candidate<D>>& out, int& nf);
+  // This step's fence candidates, ordered on demand; nf: the number of fences.
+  void fence_candidates(const StepView<D>& s, const EdgeFacts<D>& facts, OrderedOnDemand<D>& out,
+                        int& nf);
   // k == 1 (3D): streams edge_found in place; k == 0: the per-robot vertex candidates. Both pass
   // over kept's known-blocked ones with skip_known (verdicts of regenerated entries reset).
   // A later push passes `moved`: simplices of moved robots only propose nothing (they have no

@@ -80,7 +80,7 @@ void EdgeFacts<D>::detect_moves(std::span<const Vec<D>> pos) {
 template <int D>
 void EdgeFacts<D>::update_complex(const StepView<D>& s) {
   // Incremental while few moved (a push moves one path); rebuilding is cheaper past that.
-  cx.set_tetrahedra(false);  // nothing here reads them
+  cx.set_triangles(false);  // nothing here reads them (nor the tetrahedra)
   if (have_prev && num_moved * 8 < s.pos.size()) cx.update(s.pos, moved_now);
   else cx.rebuild(s.pos, s.def.R);
   mark_dirty();
@@ -208,11 +208,26 @@ void EdgeFacts<D>::sense_edges(const StepView<D>& s, const PointGrid<D>& bodies)
 
 template <int D>
 int EdgeFacts<D>::build_graphs(int n) {
-  sensing.assign(n, sens_edges);
-  motion.assign(n, motion_edges);
-  push.assign(n, push_edges);
-  articulation_points(sensing, is_cut);
-  return connected_components(motion, motion_label);
+  // Two independent halves, each writing only its own outputs: the same results on any number
+  // of threads, and about half the time on two for a large team.
+  int motion_count = 0;
+#pragma omp parallel sections if (sens_edges.size() > kParallelEdges)
+  {
+#pragma omp section
+    {
+      sensing.assign(n, sens_edges);
+      articulation_points(sensing, is_cut);
+      sensing_components = connected_components(sensing, labels);
+    }
+#pragma omp section
+    {
+      motion.assign(n, motion_edges);
+      push.assign(n, push_edges);
+      motion_count = connected_components(motion, motion_label);
+      comm_components = count_components(n, cx.edges(), comm_labels);
+    }
+  }
+  return motion_count;
 }
 
 template <int D>

@@ -29,8 +29,8 @@ struct EdgeFacts {
   // Every edge's facts, reused or recomputed (bodies: the robots at s.pos), and the edge lists;
   // the step's edges and facts become last step's.
   void sense_edges(const StepView<D>& s, const PointGrid<D>& bodies);
-  // The three graphs, cut vertices of the sensing graph, motion labels; returns the number of
-  // motion components.
+  // The three graphs, cut vertices of the sensing graph, motion labels, and the numbers of
+  // sensing and communication components; returns the number of motion components.
   int build_graphs(int n);
   // The graphs of a later push (README, "Several pushes per step"): sensing = the edges that
   // count (ctx's nodes keep only their established lines), motion and push restricted to the
@@ -45,7 +45,8 @@ struct EdgeFacts {
   CsrGraph sensing, motion, push;
   std::vector<std::uint8_t> is_cut;
   std::vector<int> motion_label;
-  std::vector<int> labels;  // scratch for plan()'s component counts
+  std::vector<int> labels, comm_labels;  // scratch of build_graphs()
+  int sensing_components = 0, comm_components = 0;  // set by build_graphs()
   std::vector<std::array<int, 2>> later_edges;  // scratch of build_later_graphs
   std::vector<std::uint8_t> moved_now, dirty;
   std::vector<std::array<int, D>> changed_ridges;  // mark_dirty(): ridges to recompute fences of

@@ -178,9 +178,8 @@ StepPlan<D> Planner<D>::plan(std::span<const Vec<D>> pos, bool record) {
   later_ = nullptr;
   anchors_.clear();
   sense(s);
-  plan.comm_components =
-      count_components(static_cast<int>(pos.size()), facts_.cx.edges(), facts_.labels);
-  plan.sensing_components = connected_components(facts_.sensing, facts_.labels);
+  plan.comm_components = facts_.comm_components;
+  plan.sensing_components = facts_.sensing_components;
   plan.motion_components = static_cast<int>(tails_.comp_best.size());
   if (record) {
     plan.component_best = tails_.comp_best;

@@ -105,7 +105,7 @@ class Planner final : public StepPlanner<D> {
   std::vector<Vec<D>> cur_;  // C_{j-1}: the step's positions after the earlier pushes
   StepPlan<D> scratch_;      // a later push, before it joins the step's plan
   std::vector<int> anchors_;
-  std::vector<Candidate> cands_;  // this search's fence candidates (every pass streams them)
+  planner_detail::OrderedOnDemand<D> cands_;  // this search's fence candidates (every pass streams them)
   std::vector<Candidate> passage_;  // the passage pass's candidates
   StepPlan<D>* lap_plan_ = nullptr;
   std::chrono::steady_clock::time_point lap_t_;
