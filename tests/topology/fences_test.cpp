@@ -267,6 +267,26 @@ TEST(Fences, ThreadCountIndependent) {
   expect_thread_independent<3>(testing::mixed_points<3>(22, 5000, 9.0, 1.0), 1.0);
 }
 
+// find_fences enumerates ridges from the adjacency: a complex that lists no triangles gives the
+// same fences, bit for bit, in 2D and 3D.
+template <int D>
+void expect_same_without_triangles(std::uint64_t seed, double box) {
+  const auto pts = testing::mixed_points<D>(seed, 2500, box, 1.0);
+  const auto full = RipsComplex<D>::build(pts, 1.0);
+  RipsComplex<D> bare;
+  bare.set_triangles(false);
+  bare.rebuild(pts, 1.0);
+  ASSERT_TRUE(bare.triangles().empty());
+  const auto ref = find_fences<D>(full, pts, 1.0, kDelta);
+  ASSERT_GT(ref.size(), 100u);
+  EXPECT_TRUE(same_bits<D>(find_fences<D>(bare, pts, 1.0, kDelta), ref));
+}
+
+TEST(Fences, ComplexWithoutTrianglesGivesTheSameFences) {
+  expect_same_without_triangles<2>(41, 40.0);
+  expect_same_without_triangles<3>(42, 9.0);
+}
+
 // An incremental call runs serially when few ridges are recomputed and in parallel when many
 // are: both give the 1-thread bits, and a ridge that is not recomputed keeps its previous fence.
 TEST(Fences, IncrementalThreadCountIndependent) {

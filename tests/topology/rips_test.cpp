@@ -162,11 +162,14 @@ TEST(Rips, ThreadCountIndependent) {
 // update() after moving a random subset (including moves onto other points, onto exact-R
 // distances, and sets where every vertex moved) equals a fresh build, several steps in a row.
 // Without tetrahedra (set_tetrahedra(false)): the same edges and triangles, no tetrahedra.
+// Without triangles (set_triangles(false)): the same edges and adjacency, no triangles.
 template <int D>
-void expect_update_equals_build(std::uint64_t seed, int n, double extent, bool tets = true) {
+void expect_update_equals_build(std::uint64_t seed, int n, double extent, bool tets = true,
+                                bool tris = true) {
   std::vector<Vec<D>> pts = testing::mixed_points<D>(seed, n, extent, 1.0);
   RipsComplex<D> cx;
   cx.set_tetrahedra(tets);
+  cx.set_triangles(tris);
   cx.rebuild(pts, 1.0);
   Rng rng(seed * 7 + 1);
   for (int step = 0; step < 12; ++step) {
@@ -190,6 +193,11 @@ void expect_update_equals_build(std::uint64_t seed, int n, double extent, bool t
     cx.update(pts, moved);
     const auto ref = RipsComplex<D>::build(pts, 1.0);
     ASSERT_EQ(cx.edges(), ref.edges());
+    if (!tris) {
+      ASSERT_TRUE(cx.triangles().empty() && cx.tetrahedra().empty());
+      for (int i = 0; i < cx.num_vertices(); ++i) ASSERT_EQ(nbrs(cx, i), nbrs(ref, i));
+      continue;
+    }
     ASSERT_EQ(cx.triangles(), ref.triangles());
     if (tets) {
       ASSERT_EQ(cx.tetrahedra(), ref.tetrahedra());
@@ -211,6 +219,11 @@ TEST(Rips, UpdateEqualsBuild3D) {
 TEST(Rips, UpdateWithoutTetrahedraEqualsBuild3D) {
   expect_update_equals_build<3>(4, 300, 3.0, false);
   expect_update_equals_build<3>(5, 300, 3.0, false);
+}
+
+TEST(Rips, UpdateWithoutTrianglesEqualsBuild) {
+  expect_update_equals_build<2>(6, 400, 8.0, true, false);
+  expect_update_equals_build<3>(7, 300, 3.0, true, false);
 }
 
 TEST(Rips, UpdateWithNothingMovedKeepsTheComplex) {

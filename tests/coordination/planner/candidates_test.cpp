@@ -81,6 +81,39 @@ TEST(PlannerCandidateStream, SortedListIsStreamedAsIs) {
 
 // Known-blocked entries (an obstacle, or a body unmoved since the verdict) are passed over and
 // counted; a body that moved since, or a sensing edge, keeps its entry in the stream.
+// Ordered on demand: the stream gives exactly the fully sorted sequence, through several blocks,
+// and a second stream over the same (now partly ordered) list gives it again.
+TEST(PlannerCandidateStream, OrderedOnDemandEqualsFullSort) {
+  Rng rng(17);
+  OrderedOnDemand<2> list;
+  for (int i = 0; i < 1000; ++i) {
+    Candidate<2> c;
+    c.key.key = static_cast<double>(rng.below(20));  // many equal doubles
+    c.key.simplex = {i, -1, -1};
+    c.kind = FrontierKind::Fence;
+    c.p = Vec<2>(i, 0);
+    list.items.push_back(c);
+  }
+  const std::vector<Candidate<2>> unordered = list.items;
+  std::vector<Candidate<2>> ref = list.items;
+  std::sort(ref.begin(), ref.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
+  for (int pass = 0; pass < 2; ++pass) {
+    CandidateStream<2> s(list);
+    std::vector<int> got;
+    for (Candidate<2> c; s.next(c);) got.push_back(c.key.simplex[0]);
+    ASSERT_EQ(got.size(), ref.size());
+    for (std::size_t i = 0; i < ref.size(); ++i) ASSERT_EQ(got[i], ref[i].key.simplex[0]) << pass << " " << i;
+  }
+  // A stream that stops early orders only a prefix.
+  list.items = unordered;
+  list.sorted = 0;
+  CandidateStream<2> s(list);
+  Candidate<2> c;
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(s.next(c));
+  EXPECT_LT(list.sorted, list.items.size());
+  EXPECT_EQ(c.key.simplex[0], ref[9].key.simplex[0]);
+}
+
 TEST(PlannerCandidateStream, SkipsKnownBlockedEntries) {
   const Lists lists = random_lists(7, 30);
   Feasibility<2> kept;
