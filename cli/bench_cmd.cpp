@@ -9,8 +9,8 @@
 //                 averaged over the missions that reached the goal, as the steps are; the pushes
 //                 per step (pushes_total / steps) over every mission, as the compute time is.
 //   bench scale   one mission per robot count (and per mode of --mode) on a scaled sparse map,
-//                 uncertified, for per-step planning time, peak memory and, decentralized, the
-//                 median messages per robot per step: scale.csv.
+//                 uncertified unless --certify, for per-step and per-push planning time, peak
+//                 memory and, decentralized, the median messages per robot per step: scale.csv.
 //   bench fig6.1  (cli/bench_fig61.cpp) eight snapshots of the thesis-dense mission, one montage.
 //   bench stress  (cli/bench_stress.cpp) seeded random certified missions: stress.csv.
 //   bench doors   (cli/bench_doors.cpp) issue 18's sweep over the grid maps: results.csv.
@@ -54,7 +54,8 @@ constexpr const char* kSummaryHeader =
     "compute_ms_per_step_std,messages_per_robot_per_step_mean,messages_per_robot_per_step_std,"
     "makespan_ratio_mean,makespan_ratio_std,pushes_per_step_mean,pushes_per_step_std";
 constexpr const char* kScaleHeader =
-    "robots,dim,mode,steps,step_ms_median,step_ms_p90,peak_rss_mb,messages_per_robot_per_step";
+    "robots,dim,mode,steps,step_ms_median,step_ms_p90,peak_rss_mb,messages_per_robot_per_step,"
+    "pushes_per_step,push_ms_median,certify_ms_median";
 
 // The decentralized network of every mission (`ripsnav run --latency/--loss/--dup`); unset flags
 // keep run's defaults.
@@ -84,6 +85,8 @@ struct ScaleOptions {
   std::int64_t steps = 200;
   std::string mode = "centralized";
   std::string consensus = "tree";  // decentralized missions: ripsnav run --consensus
+  std::string pushes = "auto";      // planner.pushes of every mission
+  bool certify = false;             // certify every step (certify_ms_median); off times the planner alone
   std::string out = "bench-out/scale";
 };
 
@@ -462,14 +465,21 @@ struct ScaleRun {
 };
 
 // The scale.csv row of a finished mission, or {} when it failed (failure then says why).
-std::vector<std::string> scale_row(const ScaleRun& run, int dim, const std::string& base,
-                                   const ChildExit& ex, std::string& failure) {
+std::vector<std::string> scale_row(const ScaleRun& run, int dim, bool certified,
+                                   const std::string& base, const ChildExit& ex,
+                                   std::string& failure) {
   const auto s = read_summary_fields(base + "/summary.json");
   const auto steps = read_csv(base + "/steps.csv");
   const auto ms = column_values(steps, "compute_ms");
   // Decentralized steps.csv has messages_per_robot per step; the median is robust to the few
   // steps that re-discover the team after a change.
   const auto msg = column_values(steps, "messages_per_robot");
+  const auto pushes = column_values(steps, "pushes");
+  const auto cert = column_values(steps, "certify_ms");
+  // Per push: each step's planning time over its pushes (steps that pushed nothing left out).
+  std::vector<double> per_push;
+  for (std::size_t i = 0; i < ms.size() && i < pushes.size(); ++i)
+    if (pushes[i] > 0) per_push.push_back(ms[i] / pushes[i]);
   const bool dec = run.mode == "decentralized";
   if (ex.exit_code != 0 || s.find("status") == s.end() || ms.empty() || (dec && msg.empty())) {
     failure = "bench: " + run.name + " failed (exit " + std::to_string(ex.exit_code) +
@@ -483,7 +493,10 @@ std::vector<std::string> scale_row(const ScaleRun& run, int dim, const std::stri
           fmt(quantile(ms, 0.5)),
           fmt(quantile(ms, 0.9)),
           fmt(static_cast<double>(ex.max_rss_kib) / 1024.0),
-          dec ? fmt(quantile(msg, 0.5)) : ""};
+          dec ? fmt(quantile(msg, 0.5)) : "",
+          pushes.empty() ? "" : fmt(mean(pushes)),
+          per_push.empty() ? "" : fmt(quantile(per_push, 0.5)),
+          certified && !cert.empty() ? fmt(quantile(cert, 0.5)) : ""};
 }
 
 // The printed table: the rows, the log-log slope of the median per mode, and with both modes
@@ -491,16 +504,18 @@ std::vector<std::string> scale_row(const ScaleRun& run, int dim, const std::stri
 std::string scale_table(const std::vector<std::vector<std::string>>& rows) {
   std::string table;
   char line[200];
-  const char* fmt_row = "%8s %4s %14s %6s %15s %12s %12s %28s\n";
+  const char* fmt_row = "%8s %4s %14s %6s %15s %12s %12s %28s %15s %15s %18s\n";
   std::snprintf(line, sizeof line, fmt_row, "robots", "dim", "mode", "steps", "step_ms_median",
-                "step_ms_p90", "peak_rss_mb", "messages_per_robot_per_step");
+                "step_ms_p90", "peak_rss_mb", "messages_per_robot_per_step", "pushes_per_step",
+                "push_ms_median", "certify_ms_median");
   table += line;
   std::map<std::string, std::vector<double>> xs, medians;
   std::map<std::string, std::map<std::string, double>> by_n;  // robots -> mode -> median
   for (const auto& r : rows) {
     std::snprintf(line, sizeof line, fmt_row, r[0].c_str(), r[1].c_str(), r[2].c_str(),
                   r[3].c_str(), r[4].c_str(), r[5].c_str(), r[6].c_str(),
-                  r[7].empty() ? "-" : r[7].c_str());
+                  r[7].empty() ? "-" : r[7].c_str(), r[8].empty() ? "-" : r[8].c_str(),
+                  r[9].empty() ? "-" : r[9].c_str(), r[10].empty() ? "-" : r[10].c_str());
     table += line;
     xs[r[2]].push_back(std::stod(r[0]));
     medians[r[2]].push_back(std::stod(r[4]));
@@ -529,6 +544,7 @@ int run_scale(const ScaleOptions& opt) {
     throw InputError("--dim", "expected 2 or 3, got " + std::to_string(opt.dim));
   check_range("--steps", opt.steps, 1, kMaxScenarioSteps);
   const auto counts = parse_int_list("--robots", opt.robots, 1, kMaxScenarioRobots);
+  check_pushes("--pushes", opt.pushes);
   const fs::path dir(opt.out);
   fs::create_directories(dir / "runs");
 
@@ -549,7 +565,8 @@ int run_scale(const ScaleOptions& opt) {
                      "dim: " + std::to_string(opt.dim) + "\nmap: {builtin: " + map +
                          ", seed: 1, scale: " + scale + "}\nrobots: {count: " + std::to_string(n) +
                          ", seed: 1}\nheuristic: euclidean\nmode: " + mode +
-                         "\nmax_steps: " + std::to_string(opt.steps) + "\n");
+                         "\nmax_steps: " + std::to_string(opt.steps) +
+                         "\nplanner: {pushes: " + opt.pushes + "}\n");
       runs.push_back({n, mode, name});
     }
   }
@@ -570,12 +587,13 @@ int run_scale(const ScaleOptions& opt) {
     fs::remove_all(base);
     // One mission at a time: its timings and peak memory are its own.
     std::vector<std::string> args = {"run", base + ".yaml", "--out", base, "--quiet",
-                                     "--progress", "never", "--no-certify"};
+                                     "--progress", "never"};
+    if (!opt.certify) args.push_back("--no-certify");
     if (runs[i].mode == "decentralized") args.insert(args.end(), {"--consensus", opt.consensus});
     const pid_t pid = spawn_self(args, base + ".log", {});
     const ChildExit ex = wait_child(pid);
     std::string failure;
-    const auto row = scale_row(runs[i], opt.dim, base, ex, failure);
+    const auto row = scale_row(runs[i], opt.dim, opt.certify, base, ex, failure);
     if (row.empty()) {
       failures.push_back(failure);
       continue;
@@ -646,6 +664,10 @@ Command register_bench(CLI::App& parent) {
   s->add_option("--consensus", sc->consensus,
                 "Decentralized missions: tree convergecast or the thesis's flooding")
       ->check(CLI::IsMember({"tree", "flood"}))->capture_default_str();
+  s->add_option("--pushes", sc->pushes, "planner.pushes of every mission: auto | N")
+      ->capture_default_str();
+  s->add_flag("--certify", sc->certify,
+              "Certify every step and report the certificate's median (default: planner only)");
   s->add_option("--out", sc->out, "Output folder")->capture_default_str();
 
   const auto stress = add_stress(*app);

@@ -175,9 +175,7 @@ std::vector<DoorsMission> plan(const DoorsOptions& o) {
   for (const auto& m : modes)
     if (m != "centralized" && m != "decentralized")
       throw InputError("--mode", "expected centralized and/or decentralized, got '" + m + "'");
-  if (o.pushes != "auto" && parse_int_list("--pushes", o.pushes, 1, 100000).size() != 1)
-    throw InputError("--pushes",
-                     "expected auto or one integer in [1, 100000], got '" + o.pushes + "'");
+  check_pushes("--pushes", o.pushes);
   std::vector<DoorsMission> out;
   for (const auto& map : maps) {
     for (const auto seed : seeds) {

@@ -59,6 +59,11 @@ std::vector<std::int64_t> parse_int_list(const std::string& option, const std::s
   return out;
 }
 
+void check_pushes(const std::string& option, const std::string& text) {
+  if (text != "auto" && parse_int_list(option, text, 1, 100000).size() != 1)
+    throw InputError(option, "expected auto or one integer in [1, 100000], got '" + text + "'");
+}
+
 std::vector<std::string> parse_name_list(const std::string& option, const std::string& text) {
   std::vector<std::string> out;
   for (const auto& item : split(text, ',')) {

@@ -17,6 +17,8 @@ std::vector<std::int64_t> parse_int_list(const std::string& option, const std::s
                                          std::int64_t lo, std::int64_t hi);
 // "a,b" -> {"a", "b"}; empty entries and duplicates are an InputError naming `option`.
 std::vector<std::string> parse_name_list(const std::string& option, const std::string& text);
+// A planner.pushes value for a bench option: "auto" or one integer in [1, 100000]; else throws.
+void check_pushes(const std::string& option, const std::string& text);
 
 std::vector<std::string> split(const std::string& s, char sep);
 

@@ -310,10 +310,10 @@ TEST_F(BenchCli, ScaleWritesOneRowOfPositiveNumbers) {
   const Csv csv = read_csv(out / "scale.csv");
   EXPECT_EQ(csv.header,
             "robots,dim,mode,steps,step_ms_median,step_ms_p90,peak_rss_mb,"
-            "messages_per_robot_per_step");
+            "messages_per_robot_per_step,pushes_per_step,push_ms_median,certify_ms_median");
   ASSERT_EQ(csv.rows.size(), 1u);
   const auto& row = csv.rows[0];
-  ASSERT_EQ(row.size(), 8u);
+  ASSERT_EQ(row.size(), 11u);
   EXPECT_EQ(row[0], "200");
   EXPECT_EQ(row[1], "2");
   EXPECT_EQ(row[2], "centralized");
@@ -324,6 +324,32 @@ TEST_F(BenchCli, ScaleWritesOneRowOfPositiveNumbers) {
   EXPECT_GE(p90, median);
   EXPECT_GT(rss, 0.0);
   EXPECT_EQ(row[7], "");
+  EXPECT_GT(std::stod(row[8]), 1.0);  // pushes: auto at 200 robots pushes several chains
+  EXPECT_GT(std::stod(row[9]), 0.0);
+  EXPECT_LT(std::stod(row[9]), median);
+  EXPECT_EQ(row[10], "");  // not certified
+}
+
+// --pushes 1 pins one push per step; --certify adds the certificate's median; a bad --pushes is
+// one clear line and exit code 2.
+TEST_F(BenchCli, ScalePushesAndCertify) {
+  const fs::path out = dir_ / "scale1";
+  const CliResult r = run_cli(dir_, {"bench", "scale", "--robots", "200", "--steps", "4",
+                                     "--pushes", "1", "--certify", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Csv csv = read_csv(out / "scale.csv");
+  ASSERT_EQ(csv.rows.size(), 1u);
+  const auto& row = csv.rows[0];
+  EXPECT_EQ(row[8], "1");
+  EXPECT_EQ(row[9], row[4]);  // one push: the step is the push
+  EXPECT_GT(std::stod(row[10]), 0.0);
+  EXPECT_NE(slurp(out / "runs" / "2d-200-centralized.yaml").find("planner: {pushes: 1}"),
+            std::string::npos);
+  const CliResult bad =
+      run_cli(dir_, {"bench", "scale", "--pushes", "0", "--out", (dir_ / "bad").string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(line_count(bad.err), 1) << bad.err;
+  EXPECT_NE(bad.err.find("--pushes"), std::string::npos) << bad.err;
 }
 
 TEST_F(BenchCli, ScaleBothModesWritesOneRowEachWithMessagesForDecentralized) {
