@@ -3,6 +3,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <variant>
 
 #include "coordination/mission/certificate.hpp"
@@ -212,10 +213,22 @@ std::span<const double> as_doubles(std::span<const Vec<D>> p) {
 }  // namespace
 
 // One dimension's mission: everything the run needs, owned in construction order.
+// world.json of the run folder, written on its own thread while the environment, certificate and
+// heuristic are built (a scanned building of 700,000 triangles writes about 100 MB); an invalid
+// future without a run folder.
+template <int D>
+std::future<void> start_world_json(const SessionOptions& o, const WorldOf<D>& world) {
+  if (o.out.empty()) return {};
+  std::filesystem::create_directories(o.out);
+  return std::async(std::launch::async,
+                    [path = o.out + "/world.json", &world] { write_world_json(path, world); });
+}
+
 template <int D>
 struct SessionDim {
   SessionDim(const Scenario& s, const WorldOf<D>& world, const SessionOptions& o, PlannerSource& src);
 
+  std::future<void> world_json;  // first: the writing overlaps everything below
   WorldEnvironment<D> env;
   MissionDef<D> def;
   std::unique_ptr<GoalHeuristic<D>> h;
@@ -228,7 +241,9 @@ struct SessionDim {
 template <int D>
 SessionDim<D>::SessionDim(const Scenario& s, const WorldOf<D>& world, const SessionOptions& o,
                           PlannerSource& src)
-    : env(world, s.robots.radius, s.radius), cert(world, CertDef{s.radius, s.robots.radius, s.robots.max_speed}) {
+    : world_json(start_world_json<D>(o, world)),
+      env(world, s.robots.radius, s.radius),
+      cert(world, CertDef{s.radius, s.robots.radius, s.robots.max_speed}) {
   std::vector<Vec<D>> pos = initial_positions<D>(s, env);
   def.planner = planner_def(s);
   def.robot = RobotDef{s.robots.radius, s.robots.max_speed};
@@ -273,9 +288,8 @@ SessionDim<D>::SessionDim(const Scenario& s, const WorldOf<D>& world, const Sess
   meta.trajectory_every = o.trajectory_every;
   std::unique_ptr<RunFolderSink<D>> folder;
   if (!o.out.empty()) {
-    std::filesystem::create_directories(o.out);
     write_resolved_scenario(o.out + "/scenario.resolved.yaml", s, o.version);
-    write_world_json(o.out + "/world.json", world);
+    world_json.get();  // rethrows a failed write
     folder = std::make_unique<RunFolderSink<D>>(o.out, meta);
   }
   sink = std::make_unique<SessionSink<D>>(std::move(folder), o.on_warning);

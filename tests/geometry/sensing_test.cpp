@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "geometry/predicates.hpp"
@@ -302,6 +303,47 @@ TEST(SensingGraph, RandomDegenerateWorldsMatchBruteForce) {
         ASSERT_EQ(scene.line_of_sight(e[0], e[1]), scene.line_of_sight(e[1], e[0]));
     }
   }
+}
+
+// Scenes of one world with the same radius share their static obstacle scene (built once): a
+// scene built after another, used after that one is gone, answers like the brute-force
+// reference, like a scene of the same radius on a copy of the world (its own static scene) and
+// like scenes of other radii (other margins, so other static scenes). 2D and 3D.
+TEST(SensingGraph, ScenesSharingTheStaticSceneAnswerAlike) {
+  const RandomCase2 rc = random_case2(7, 25, 120);
+  const std::vector<Edge> comm = pairs_within<2>(rc.robots, 4.0);
+  std::vector<Edge> want;
+  for (const Edge& e : comm)
+    if (reference_los(rc.world, rc.robots, e[0], e[1], 0.5)) want.push_back(e);
+  auto first = std::make_unique<SensingScene2>(rc.world, 0.5);
+  SensingScene2 second(rc.world, 0.5, SensingDef{.rebuild_every_update = true});
+  SensingScene2 wide(rc.world, 30.0);  // scale 30: another margin
+  first->update_robots(rc.robots);
+  EXPECT_EQ(first->sensing_edges(comm), want);
+  first.reset();
+  second.update_robots(rc.robots);
+  EXPECT_EQ(second.sensing_edges(comm), want);
+  const World2 copy = rc.world;
+  SensingScene2 own(copy, 0.5);
+  own.update_robots(rc.robots);
+  EXPECT_EQ(own.sensing_edges(comm), want);
+  wide.update_robots(std::vector<Vec2>{Vec2(0.5, 0.5), Vec2(21.5, 21.5)});
+  EXPECT_EQ(wide.robot_count(), 2);
+
+  const World3 w3 = World3::create(Aabb3{{-5, -5, -5}, {5, 5, 5}}, cube({0, 0, 0}, {1, 1, 1}), "cube");
+  const std::vector<Vec3> robots3 = {Vec3(-1, 0.5, 0.5), Vec3(2, 0.5, 0.5), Vec3(-1, 3, 0.5),
+                                     Vec3(2, 3, 0.5)};
+  const std::vector<Edge> pairs3 = {{0, 1}, {0, 2}, {1, 3}, {2, 3}, {0, 3}};
+  std::vector<Edge> got3[2];
+  for (int k = 0; k < 2; ++k) {
+    auto a = std::make_unique<SensingScene3>(w3, 0.25);
+    SensingScene3 b(w3, 0.25);
+    a.reset();
+    b.update_robots(robots3);
+    got3[k] = b.sensing_edges(pairs3);
+  }
+  EXPECT_EQ(got3[0], got3[1]);
+  EXPECT_EQ(got3[0], (std::vector<Edge>{{0, 2}, {1, 3}, {2, 3}, {0, 3}}));  // the cube blocks 0-1
 }
 
 // update_robots re-flags only the movers and the robots near them; a scene carried through many
