@@ -57,6 +57,59 @@ double min_separation(std::span<const Vec<D>> pos, double R, double probe) {
 }
 
 template <int D>
+void SeparationTracker<D>::nearest(std::span<const Vec<D>> pos, std::size_t i) {
+  const double R2 = R_ * R_;
+  const Vec<D> m = Vec<D>::Constant(R_);
+  double best = std::numeric_limits<double>::infinity();
+  int who = -1;
+  grid_.for_each_in_box(pos[i] - m, pos[i] + m, [&](int j) {
+    if (static_cast<std::size_t>(j) == i) return;
+    const double d2 = (pos[i] - pos[static_cast<std::size_t>(j)]).squaredNorm();
+    if (d2 <= R2 && d2 < best) best = d2, who = j;
+  });
+  nn2_[i] = best;
+  nn_[i] = who;
+}
+
+template <int D>
+double SeparationTracker<D>::update(std::span<const Vec<D>> pos, double R) {
+  const std::size_t n = pos.size();
+  const bool fresh = n != prev_.size() || R != R_;
+  R_ = R;
+  grid_.build(pos, R);
+  moved_.assign(n, fresh ? 1 : 0);
+  redo_.clear();
+  if (fresh) {
+    nn2_.assign(n, std::numeric_limits<double>::infinity());
+    nn_.assign(n, -1);
+    for (std::size_t i = 0; i < n; ++i) redo_.push_back(i);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) moved_[i] = pos[i] != prev_[i];
+    for (std::size_t i = 0; i < n; ++i)
+      if (moved_[i] || (nn_[i] >= 0 && moved_[static_cast<std::size_t>(nn_[i])])) redo_.push_back(i);
+  }
+  for (const std::size_t i : redo_) nearest(pos, i);
+  if (!fresh) {
+    // Everyone else kept its neighbours but may now have a mover closer.
+    const double R2 = R * R;
+    const Vec<D> m = Vec<D>::Constant(R);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!moved_[k]) continue;
+      grid_.for_each_in_box(pos[k] - m, pos[k] + m, [&](int j) {
+        const auto u = static_cast<std::size_t>(j);
+        if (u == k) return;
+        const double d2 = (pos[u] - pos[k]).squaredNorm();
+        if (d2 <= R2 && d2 < nn2_[u]) nn2_[u] = d2, nn_[u] = static_cast<int>(k);
+      });
+    }
+  }
+  prev_.assign(pos.begin(), pos.end());
+  double best2 = std::numeric_limits<double>::infinity();
+  for (const double d2 : nn2_) best2 = std::min(best2, d2);
+  return std::min(R, std::sqrt(best2));
+}
+
+template <int D>
 TeamEnvironment<D>::TeamEnvironment(Environment<D>& world, double robot_radius, double R)
     : world_(world), r_(robot_radius), R_(R) {}
 
@@ -145,5 +198,7 @@ template std::vector<int> sensing_components<3>(std::span<const Vec3>,
                                                 std::span<const std::uint8_t>, double,
                                                 Environment<3>&);
 template double min_separation<2>(std::span<const Vec2>, double, double);
+template class SeparationTracker<2>;
+template class SeparationTracker<3>;
 template double min_separation<3>(std::span<const Vec3>, double, double);
 }  // namespace ripsnav

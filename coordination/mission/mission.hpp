@@ -268,4 +268,25 @@ std::vector<int> sensing_components(std::span<const Vec<D>> pos,
 template <int D>
 double min_separation(std::span<const Vec<D>> pos, double R, double probe = 0);
 
+// min_separation(pos, R) of a team that moves a little at a time, the same value bit for bit:
+// it keeps each robot's nearest neighbour within R and recomputes only the movers and the robots
+// whose nearest neighbour moved (the others can only get closer to a mover), so a step that
+// moves a few hundred of 10,000 robots costs their neighbourhoods, not the team. A new robot
+// count or R starts over.
+template <int D>
+class SeparationTracker {
+ public:
+  double update(std::span<const Vec<D>> pos, double R);
+
+ private:
+  void nearest(std::span<const Vec<D>> pos, std::size_t i);
+  std::vector<Vec<D>> prev_;
+  std::vector<double> nn2_;  // squared distance to the nearest other robot within R, else inf
+  std::vector<int> nn_;      // that robot, -1 if none
+  std::vector<std::uint8_t> moved_;
+  std::vector<std::size_t> redo_;
+  PointGrid<D> grid_;
+  double R_ = -1;
+};
+
 }  // namespace ripsnav

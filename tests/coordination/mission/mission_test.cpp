@@ -128,6 +128,63 @@ TEST(Mission, MinSeparationIsTheClosestPairCappedAtR) {
   expect_min_separation_exact<3>(6);
 }
 
+// The tracker gives min_separation's value bit for bit through rounds of moves: movers onto
+// another robot (separation 0) and, the round after, the same movers away again (the closest
+// pair breaks up: its unmoved end must look again), movers to exactly R from a robot, a round
+// where everyone moves, a team that grows (a fresh start), and a different R. Then a hand-built
+// case: the closest pair separates by one robot's move.
+template <int D>
+void expect_tracker_equals_min_separation(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 40.0);
+  std::vector<Vec<D>> pos(300);
+  for (auto& p : pos)
+    for (int d = 0; d < D; ++d) p[d] = u(rng);
+  SeparationTracker<D> t;
+  std::vector<std::size_t> last;
+  for (int round = 0; round < 40; ++round) {
+    const double R = round < 30 ? 10.0 : 7.5;
+    if (round == 20) pos.push_back(pos[0] + Vec<D>::Constant(0.25));  // grows
+    std::vector<std::size_t> movers;
+    if (round % 4 == 2) {
+      movers = last;
+    } else {
+      const std::size_t every = round == 10 ? 1 : 25;
+      for (std::size_t i = static_cast<std::size_t>(round) % 7; i < pos.size(); i += every)
+        movers.push_back(i);
+    }
+    for (const std::size_t i : movers) {
+      const std::size_t j = static_cast<std::size_t>(rng() % pos.size());
+      if (round % 4 == 1) {
+        pos[i] = pos[j];
+      } else if (round % 4 == 3) {
+        pos[i] = pos[j];
+        pos[i][0] += R;
+      } else {
+        for (int d = 0; d < D; ++d) pos[i][d] = u(rng);
+      }
+    }
+    last = movers;
+    ASSERT_EQ(t.update(pos, R), min_separation<D>(pos, R)) << round;
+  }
+  std::vector<Vec<D>> three(3, Vec<D>::Zero());
+  three[1][0] = 1.0;
+  three[2][0] = 4.0;
+  SeparationTracker<D> h;
+  EXPECT_EQ(h.update(three, 10.0), 1.0);
+  three[0][0] = -5.0;  // 0 leaves 1, which keeps its place: now 1-2 at 3
+  EXPECT_EQ(h.update(three, 10.0), 3.0);
+  three[2][0] = 20.0;  // 2 leaves too: 0-1 at 6
+  EXPECT_EQ(h.update(three, 10.0), 6.0);
+  three[1][0] = 30.0;  // nobody within R
+  EXPECT_EQ(h.update(three, 10.0), 10.0);
+}
+
+TEST(Mission, SeparationTrackerEqualsMinSeparation) {
+  expect_tracker_equals_min_separation<2>(7);
+  expect_tracker_equals_min_separation<3>(8);
+}
+
 TEST(Mission, FreeBoxTeamReachesGoal2D) {
   test::FreeBox<2> env(200, 1.0);
   MissionDef<2> def;
