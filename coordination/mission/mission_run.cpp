@@ -130,7 +130,7 @@ struct MissionRun<D>::State {
   int msg_steps = 0;
   EventRunner<D> events;
   std::uint64_t h_changes = 0;  // goal events so far (a new heuristic each)
-  double last_separation = 0;
+  SeparationTracker<D> separation;  // steps.csv's min_separation, incrementally
   double best_team = std::numeric_limits<double>::infinity();
   int best_step = 0;
   bool corridor = false;
@@ -196,8 +196,7 @@ EventEffects<D> MissionRun<D>::State::apply(int step) {
 template <int D>
 void MissionRun<D>::State::fill_stats(StepStats& st) {
   const double R = def.planner.R;
-  st.min_separation = min_separation<D>(team.pos, R, 1.25 * last_separation);
-  last_separation = st.min_separation;
+  st.min_separation = separation.update(team.pos, R);
   st.min_clearance = std::numeric_limits<double>::infinity();
   for (const double c : clearance_of.values(team.pos, 1, [&](const Vec<D>& p) { return env.clearance(p); }))
     st.min_clearance = std::min(st.min_clearance, c);
@@ -393,8 +392,7 @@ MissionRun<D>::MissionRun(const MissionDef<D>& def, Environment<D>& env, const G
   const EventEffects<D> first = s.apply(0);  // step-0 events shape the initial configuration
   sink.begin(s.team.pos, s.team.state);
   s.start = s.team.pos;
-  s.sum.min_separation = min_separation<D>(s.team.pos, def.planner.R);
-  s.last_separation = s.sum.min_separation;
+  s.sum.min_separation = s.separation.update(s.team.pos, def.planner.R);
   s.sum.min_clearance = min_clearance<D>(s.team.pos, env);
   s.sum.status = MissionStatus::MaxSteps;
   if (first.failed && s.ends_after_failure(0)) {
