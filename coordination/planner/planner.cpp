@@ -228,7 +228,7 @@ void Planner<D>::later_pushes(std::span<const Vec<D>> pos, bool record, StepPlan
   const int n = static_cast<int>(pos.size());
   ctx_.start(n, facts_.sensing);  // C0's sensing graph: build_graphs() left it there
   ctx_.add(plan.path, plan.viewers, anchors_.front());
-  tails_.begin_later(static_cast<std::size_t>(n));
+  tails_.begin_later(ctx_.g0);
   cur_.assign(pos.begin(), pos.end());
   for (const Move<D>& mv : plan.moves) cur_[static_cast<std::size_t>(mv.robot)] = mv.to;
   StepPlan<D>& q = scratch_;
@@ -267,7 +267,7 @@ StepPlan<D> Planner<D>::plan_push(std::span<const Vec<D>> pos, const LaterPushCo
   lap_plan_ = &q;
   lap_t_ = std::chrono::steady_clock::now();
   anchors_.clear();
-  tails_.begin_later(pos.size());
+  tails_.begin_later(ctx.g0);
   const View s{pdef_, rdef_, env_, *h_, pos};
   if (later_push(s, ctx, record, q)) {
     anchors_.push_back(tails_.anchor);

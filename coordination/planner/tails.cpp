@@ -254,6 +254,51 @@ int Tails<D>::anchor_for(const StepView<D>& s, const PointGrid<D>& bodies, const
   return found;
 }
 
+// A robot's link is its g0 neighbours and the g0 edges among them, so it can change only when
+// an edge at the robot changed or an edge between two of its neighbours did: for every changed
+// edge v-w, v, w and their common neighbours before and after are forgotten.
+template <int D>
+void Tails<D>::begin_later(const CsrGraph& g0) {
+  const int n = g0.num_vertices();
+  if (memo_g0.num_vertices() != n || link_memo.size() != static_cast<std::size_t>(n)) {
+    link_memo.assign(static_cast<std::size_t>(n), 0);
+    memo_g0 = g0;
+    return;
+  }
+  const auto forget_common = [&](const CsrGraph& g, int v, int w) {
+    const auto a = g.neighbors(v), b = g.neighbors(w);
+    std::size_t i = 0, j = 0;
+    while (i < a.size() && j < b.size()) {
+      if (a[i] < b[j]) ++i;
+      else if (b[j] < a[i]) ++j;
+      else link_memo[static_cast<std::size_t>(a[i])] = 0, ++i, ++j;
+    }
+  };
+  const auto changed = [&](int v, int w) {
+    link_memo[static_cast<std::size_t>(v)] = 0;
+    link_memo[static_cast<std::size_t>(w)] = 0;
+    forget_common(memo_g0, v, w);
+    forget_common(g0, v, w);
+  };
+  for (int v = 0; v < n; ++v) {
+    const auto was = memo_g0.neighbors(v), now = g0.neighbors(v);
+    if (std::equal(was.begin(), was.end(), now.begin(), now.end())) continue;
+    // The symmetric difference, each edge once (from its smaller end).
+    std::size_t i = 0, j = 0;
+    while (i < was.size() || j < now.size()) {
+      int w;
+      if (j == now.size() || (i < was.size() && was[i] < now[j])) w = was[i++];
+      else if (i == was.size() || now[j] < was[i]) w = now[j++];
+      else {
+        ++i, ++j;
+        continue;
+      }
+      if (v < w) changed(v, w);
+    }
+  }
+  memo_g0 = g0;
+}
+
 template <int D>
 bool Tails<D>::link_ok(int k) {
   std::uint8_t& m = link_memo[static_cast<std::size_t>(k)];

@@ -24,8 +24,9 @@ struct Tails {
   // hk and comp_best for this step (after facts.build_graphs, which found `components`; for a
   // later push set `later` first, after facts.build_later_graphs).
   void prepare(const StepView<D>& s, const EdgeFacts<D>& facts, int components);
-  // A new step's later pushes (their C0 graph): forgets the memoized links.
-  void begin_later(std::size_t n) { link_memo.assign(n, 0); }
+  // A new step's later pushes on C0's sensing graph g0: forgets the memoized links that g0's
+  // changes since the last call can have changed (link_ok depends on g0 alone), keeps the rest.
+  void begin_later(const CsrGraph& g0);
   // On success fills plan's move fields and returns None. bridging: the bridge pass of plan(),
   // no progress test, motion-clear trees only. bodies: the robots at s.pos.
   Reject find_tail(const StepView<D>& s, const EdgeFacts<D>& facts, const PointGrid<D>& bodies,
@@ -77,7 +78,8 @@ struct Tails {
   bool want_reason = true;
   // Set while a later push is planned (README, "Several pushes per step").
   const LaterPushContext* later = nullptr;
-  std::vector<std::uint8_t> link_memo;  // [robot] 0 unknown, 1 link connected in C0, 2 not
+  std::vector<std::uint8_t> link_memo;  // [robot] 0 unknown, 1 link connected in memo_g0, 2 not
+  CsrGraph memo_g0;                     // the g0 that link_memo describes
   std::vector<std::uint8_t> link_seen;  // scratch of link_connected
   std::vector<int> link_queue;
 };

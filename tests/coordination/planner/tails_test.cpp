@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+
+#include "geometry/rng.hpp"
+
 #include "tests/coordination/test_env.hpp"
 
 namespace ripsnav::planner_detail {
@@ -84,6 +89,48 @@ TEST(PlannerTails, AnchoredNeedsALinkWithinRMinusR) {
   // Robot 1 at 8.5 / 9.5 of the node; the sight line passes the leaving robot's place.
   EXPECT_TRUE(Tails<2>::anchored(s, t.bodies, Vec<2>(0, 14.5), 2, {2}));
   EXPECT_FALSE(Tails<2>::anchored(s, t.bodies, Vec<2>(0, 15.5), 2, {2}));
+}
+
+// The link memo kept across steps: after each begin_later(g0) of a sequence of random graphs
+// (a few edges added or removed each time, as a step changes the sensing graph near its movers),
+// every robot's link_ok equals link_connected on that graph. Robots are asked in a random subset
+// each round, so stale entries would survive to be read later.
+TEST(PlannerTails, LinkMemoKeptAcrossStepsEqualsFresh) {
+  Rng rng(5);
+  const int n = 60;
+  std::vector<std::array<int, 2>> edges;
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b)
+      if (rng.below(8) == 0) edges.push_back({a, b});
+  Tails<2> tails;
+  LaterPushContext ctx;
+  std::vector<std::uint8_t> seen;
+  std::vector<int> queue;
+  int forgotten_and_changed = 0;
+  for (int round = 0; round < 200; ++round) {
+    for (int k = 0; k < 3; ++k) {  // toggle a few edges
+      const int a = static_cast<int>(rng.below(n)), b = static_cast<int>(rng.below(n));
+      if (a == b) continue;
+      const std::array<int, 2> e{std::min(a, b), std::max(a, b)};
+      const auto it = std::find(edges.begin(), edges.end(), e);
+      if (it == edges.end()) edges.push_back(e);
+      else edges.erase(it);
+    }
+    ctx.start(n, CsrGraph::from_edges(n, edges));
+    const std::vector<std::uint8_t> before = tails.link_memo;
+    tails.begin_later(ctx.g0);
+    tails.later = &ctx;
+    for (int t = 0; t < n; ++t) {
+      const bool fresh = link_connected(ctx.g0, t, seen, queue);
+      if (!before.empty() && before[static_cast<std::size_t>(t)] != 0 &&
+          tails.link_memo[static_cast<std::size_t>(t)] == 0 &&
+          (before[static_cast<std::size_t>(t)] == 1) != fresh)
+        ++forgotten_and_changed;
+      if (rng.below(3) == 0) ASSERT_EQ(tails.link_ok(t), fresh) << round << " " << t;
+    }
+    tails.later = nullptr;
+  }
+  EXPECT_GT(forgotten_and_changed, 10);  // the rounds did change links that had been memoized
 }
 
 }  // namespace
