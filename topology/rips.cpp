@@ -95,7 +95,7 @@ void build_adjacency(const std::vector<std::array<int, 2>>& edges, const std::ve
 template <int D>
 void collect_cofaces(const std::vector<int>& start, const std::vector<int>& adj_v,
                      const std::vector<int>& up_begin, std::vector<std::array<int, 3>>& triangles,
-                     std::vector<std::array<int, 4>>& tetrahedra, bool with_tets) {
+                     std::vector<std::array<int, 4>>& tetrahedra) {
   const int n = static_cast<int>(up_begin.size());
   const int* adj = adj_v.data();
   const int* up_end = start.data() + 1;  // up_end[i] = end of i's list
@@ -124,7 +124,6 @@ void collect_cofaces(const std::vector<int>& start, const std::vector<int>& adj_
               const int k = common[a];
               tris.push_back({i, j, k});
               if constexpr (D == 3) {
-                if (!with_tets) continue;
                 const int nc2 = intersect_into(common.data() + a + 1, common.data() + nc,
                                                adj + up_begin[k], adj + up_end[k], common2.data());
                 for (int b = 0; b < nc2; ++b) tets.push_back({i, j, k, common2[b]});
@@ -153,7 +152,7 @@ void RipsComplex<D>::rebuild(std::span<const Vec<D>> pts, double R) {
   collect_edges<D>(pts, R, edges_, up_count);
   build_adjacency(edges_, up_count, adj_start_, adj_, up_begin);
   if (tris_) {
-    collect_cofaces<D>(adj_start_, adj_, up_begin, triangles_, tetrahedra_, tets_);
+    collect_cofaces<D>(adj_start_, adj_, up_begin, triangles_, tetrahedra_);
   } else {
     triangles_.clear();
     tetrahedra_.clear();
@@ -234,7 +233,6 @@ void RipsComplex<D>::update(std::span<const Vec<D>> pts, std::span<const std::ui
         std::sort(t.begin(), t.end());
         if (first_moved(t) == m) new_tris.push_back(t);
         if constexpr (D == 3) {
-          if (!tets_) continue;
           const auto nk = neighbors(k);
           const int nc2 = intersect_into(common.data() + a + 1, common.data() + nc, nk.data(),
                                          nk.data() + nk.size(), common2.data());
@@ -252,7 +250,6 @@ void RipsComplex<D>::update(std::span<const Vec<D>> pts, std::span<const std::ui
   merge_kept(triangles_, all_still, new_tris, tris);
   triangles_.swap(tris);
   if constexpr (D == 3) {
-    if (!tets_) return;
     std::sort(new_tets.begin(), new_tets.end());
     merge_kept(tetrahedra_, all_still, new_tets, tets);
     tetrahedra_.swap(tets);

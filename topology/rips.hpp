@@ -25,15 +25,8 @@ class RipsComplex {
   // with a moved vertex recomputed. Equal to rebuild(pts, radius()); O(E + T) plus the moved
   // vertices' neighbourhoods, sequential.
   void update(std::span<const Vec<D>> pts, std::span<const std::uint8_t> moved);
-  // 3D: whether later builds and updates list the tetrahedra (default on). Off, tetrahedra() is
-  // empty (the planner reads only edges and triangles, and at 10,000 robots enumerating the
-  // tetrahedra at every push was most of update()).
-  void set_tetrahedra(bool on) {
-    tets_ = on;
-    if (!on) tetrahedra_.clear();
-  }
-  // Whether later builds and updates list the triangles (default on). Off, triangles(),
-  // tetrahedra() and in 3D ridges() are empty: the planner needs only the edges and the
+  // Whether later builds and updates list the triangles and tetrahedra (default on). Off,
+  // triangles(), tetrahedra() and in 3D ridges() are empty: the planner needs only the edges and the
   // adjacency (find_fences enumerates ridges from it), and at 10,000 robots in 3D merging half a
   // million triangles was most of update().
   void set_triangles(bool on) {
@@ -64,7 +57,6 @@ class RipsComplex {
 
  private:
   double R_ = 0.0;
-  bool tets_ = true;
   bool tris_ = true;
   std::vector<int> adj_start_{0};
   std::vector<int> adj_;

@@ -210,9 +210,6 @@ std::span<const double> as_doubles(std::span<const Vec<D>> p) {
   return {p.empty() ? nullptr : p[0].data(), p.size() * D};
 }
 
-}  // namespace
-
-// One dimension's mission: everything the run needs, owned in construction order.
 // world.json of the run folder, written on its own thread while the environment, certificate and
 // heuristic are built (a scanned building of 700,000 triangles writes about 100 MB); an invalid
 // future without a run folder.
@@ -224,6 +221,9 @@ std::future<void> start_world_json(const SessionOptions& o, const WorldOf<D>& wo
                     [path = o.out + "/world.json", &world] { write_world_json(path, world); });
 }
 
+}  // namespace
+
+// One dimension's mission: everything the run needs, owned in construction order.
 template <int D>
 struct SessionDim {
   SessionDim(const Scenario& s, const WorldOf<D>& world, const SessionOptions& o, PlannerSource& src);

@@ -161,14 +161,12 @@ TEST(Rips, ThreadCountIndependent) {
 
 // update() after moving a random subset (including moves onto other points, onto exact-R
 // distances, and sets where every vertex moved) equals a fresh build, several steps in a row.
-// Without tetrahedra (set_tetrahedra(false)): the same edges and triangles, no tetrahedra.
-// Without triangles (set_triangles(false)): the same edges and adjacency, no triangles.
+// Without triangles (set_triangles(false)): the same edges and adjacency, no triangles and no
+// tetrahedra.
 template <int D>
-void expect_update_equals_build(std::uint64_t seed, int n, double extent, bool tets = true,
-                                bool tris = true) {
+void expect_update_equals_build(std::uint64_t seed, int n, double extent, bool tris = true) {
   std::vector<Vec<D>> pts = testing::mixed_points<D>(seed, n, extent, 1.0);
   RipsComplex<D> cx;
-  cx.set_tetrahedra(tets);
   cx.set_triangles(tris);
   cx.rebuild(pts, 1.0);
   Rng rng(seed * 7 + 1);
@@ -199,11 +197,7 @@ void expect_update_equals_build(std::uint64_t seed, int n, double extent, bool t
       continue;
     }
     ASSERT_EQ(cx.triangles(), ref.triangles());
-    if (tets) {
-      ASSERT_EQ(cx.tetrahedra(), ref.tetrahedra());
-    } else {
-      ASSERT_TRUE(cx.tetrahedra().empty());
-    }
+    ASSERT_EQ(cx.tetrahedra(), ref.tetrahedra());
     for (int i = 0; i < cx.num_vertices(); ++i) ASSERT_EQ(nbrs(cx, i), nbrs(ref, i));
   }
 }
@@ -216,14 +210,9 @@ TEST(Rips, UpdateEqualsBuild3D) {
   for (std::uint64_t seed = 1; seed <= 3; ++seed) expect_update_equals_build<3>(seed, 300, 3.0);
 }
 
-TEST(Rips, UpdateWithoutTetrahedraEqualsBuild3D) {
-  expect_update_equals_build<3>(4, 300, 3.0, false);
-  expect_update_equals_build<3>(5, 300, 3.0, false);
-}
-
 TEST(Rips, UpdateWithoutTrianglesEqualsBuild) {
-  expect_update_equals_build<2>(6, 400, 8.0, true, false);
-  expect_update_equals_build<3>(7, 300, 3.0, true, false);
+  expect_update_equals_build<2>(6, 400, 8.0, false);
+  expect_update_equals_build<3>(7, 300, 3.0, false);
 }
 
 TEST(Rips, UpdateWithNothingMovedKeepsTheComplex) {

@@ -126,7 +126,9 @@ TEST(PlannerTails, LinkMemoKeptAcrossStepsEqualsFresh) {
           tails.link_memo[static_cast<std::size_t>(t)] == 0 &&
           (before[static_cast<std::size_t>(t)] == 1) != fresh)
         ++forgotten_and_changed;
-      if (rng.below(3) == 0) ASSERT_EQ(tails.link_ok(t), fresh) << round << " " << t;
+      if (rng.below(3) == 0) {
+        ASSERT_EQ(tails.link_ok(t), fresh) << round << " " << t;
+      }
     }
     tails.later = nullptr;
   }
