@@ -63,7 +63,8 @@ class Geodesic final : public GoalHeuristic<D> {
     for (int d = 0; d < D; ++d) c0[d] = static_cast<std::int64_t>(std::floor((p[d] - min_[d]) / h_)) - 1;
     // The node's position from its cell, not node_pos(i): the same doubles without the divisions.
     visit_block_cells(c0, 4, [&](std::size_t i, const Cell& c) {
-      if (!std::isfinite(field_[i])) return;
+      // field + distance >= field: a node no nearer than the best cannot lower it (exactly).
+      if (!(field_[i] < best)) return;
       Vec<D> q;
       for (int d = 0; d < D; ++d) q[d] = min_[d] + static_cast<double>(c[d]) * h_;
       best = std::min(best, field_[i] + (p - q).norm());

@@ -101,7 +101,7 @@ CandidateStream<D>::CandidateStream(
 template <int D>
 int CandidateStream<D>::first_open(int list, int from) {
   const auto size = static_cast<int>((*lists_)[static_cast<std::size_t>(list)].size());
-  while (skip_ != nullptr && from < size && skip_->known_blocked(list, from)) {
+  while (skip_ != nullptr && from < size && skip_->known_rejected(list, from)) {
     ++from;
     ++skipped_;
   }
@@ -134,7 +134,7 @@ bool CandidateStream<D>::next(Candidate<D>& c) {
     return true;
   }
   if (flat_ != nullptr) {
-    while (skip_ != nullptr && at_ < flat_->size() && skip_->edge_known_blocked(at_)) {
+    while (skip_ != nullptr && at_ < flat_->size() && skip_->edge_known_rejected(at_)) {
       ++at_;
       ++skipped_;
     }
@@ -268,6 +268,9 @@ void Candidates<D>::edge_degenerate(const StepView<D>& s, const EdgeFacts<D>& fa
 // descent there): those of robots that did not move are kept from earlier steps (at 10k robots,
 // generating them all was most of a step once the band gathers near the goal). Each robot's list
 // is sorted by key; CandidateStream merges them in the same total order as sorting the union.
+// A robot's list depends on its position only (the simplex id orders nothing within one list),
+// and a push moves each path robot exactly onto its parent's place: such a robot takes the list
+// its parent made there (ids renamed) instead of evaluating the heuristic 44 times again.
 template <int D>
 void Candidates<D>::vertex_degenerate(const StepView<D>& s, const PointKeyFn<D>& key, double half,
                                       Feasibility<D>& kept, std::span<const std::uint8_t> moved) {
@@ -279,27 +282,48 @@ void Candidates<D>::vertex_degenerate(const StepView<D>& s, const PointKeyFn<D>&
     deg_pos.assign(n, Vec<D>::Constant(std::numeric_limits<double>::quiet_NaN()));
     deg_of = &s.h;
   }
+  deg_todo.clear();
+  for (std::size_t v = 0; v < n; ++v)  // NaN never equals: computed once
+    if (!(deg_pos[v] == pos[v]) && (moved.empty() || !moved[v])) deg_todo.push_back(static_cast<int>(v));
+  // The old lists of the robots to redo, by the place they were made for (places are distinct).
+  const auto by_place = [&](int a, int b) {
+    const Vec<D>& p = deg_pos[static_cast<std::size_t>(a)];
+    const Vec<D>& q = deg_pos[static_cast<std::size_t>(b)];
+    return std::lexicographical_compare(p.data(), p.data() + D, q.data(), q.data() + D);
+  };
+  deg_donors.assign(deg_todo.begin(), deg_todo.end());
+  std::sort(deg_donors.begin(), deg_donors.end(), by_place);
+  deg_old.resize(deg_donors.size());
+  for (std::size_t k = 0; k < deg_donors.size(); ++k)
+    deg_old[k].swap(deg_cache[static_cast<std::size_t>(deg_donors[k])]);
   const PlannerDef& d = s.def;
   const GoalHeuristic<D>& h = s.h;
-#pragma omp parallel for schedule(dynamic, 64) if (n > kParallelEdges)
-  for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-    const auto v = static_cast<std::size_t>(i);
-    if (deg_pos[v] == pos[v]) continue;  // NaN never equals: computed once
-    if (!moved.empty() && moved[v]) continue;  // not streamed in this push (stays stale)
+#pragma omp parallel for schedule(dynamic, 64) if (deg_todo.size() > kParallelEdges / 64)
+  for (std::int64_t t = 0; t < static_cast<std::int64_t>(deg_todo.size()); ++t) {
+    const int id = deg_todo[static_cast<std::size_t>(t)];
+    const auto v = static_cast<std::size_t>(id);
     auto& c = deg_cache[v];
     c.clear();
-    const Vec<D> g = h.descent(pos[v]);
-    const int id = static_cast<int>(i);
-    vertex_degenerate_candidates<D>(id, pos[v], g, d.R, d.delta, key, 0, c);
-    if (d.degenerate_both_ways) vertex_degenerate_candidates<D>(id, pos[v], Vec<D>(-g), d.R, d.delta, key, 100, c);
-    if (d.degenerate_short_ring) {
-      vertex_degenerate_candidates<D>(id, pos[v], g, d.R, half, key, 200, c);
-      if (d.degenerate_both_ways) vertex_degenerate_candidates<D>(id, pos[v], Vec<D>(-g), d.R, half, key, 300, c);
+    const auto it = std::lower_bound(deg_donors.begin(), deg_donors.end(), pos[v], [&](int a, const Vec<D>& q) {
+      const Vec<D>& p = deg_pos[static_cast<std::size_t>(a)];
+      return std::lexicographical_compare(p.data(), p.data() + D, q.data(), q.data() + D);
+    });
+    if (it != deg_donors.end() && deg_pos[static_cast<std::size_t>(*it)] == pos[v]) {
+      c = deg_old[static_cast<std::size_t>(it - deg_donors.begin())];
+      for (auto& e : c) e.key.simplex[0] = id;
+    } else {
+      const Vec<D> g = h.descent(pos[v]);
+      vertex_degenerate_candidates<D>(id, pos[v], g, d.R, d.delta, key, 0, c);
+      if (d.degenerate_both_ways) vertex_degenerate_candidates<D>(id, pos[v], Vec<D>(-g), d.R, d.delta, key, 100, c);
+      if (d.degenerate_short_ring) {
+        vertex_degenerate_candidates<D>(id, pos[v], g, d.R, half, key, 200, c);
+        if (d.degenerate_both_ways) vertex_degenerate_candidates<D>(id, pos[v], Vec<D>(-g), d.R, half, key, 300, c);
+      }
+      std::sort(c.begin(), c.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
     }
-    std::sort(c.begin(), c.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
     kept.forget(v, c.size());
-    deg_pos[v] = pos[v];
   }
+  for (const int id : deg_todo) deg_pos[static_cast<std::size_t>(id)] = pos[static_cast<std::size_t>(id)];
 }
 
 template <int D>

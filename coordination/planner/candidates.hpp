@@ -57,8 +57,9 @@ class CandidateStream {
   CandidateStream(const std::vector<DegenerateFrontierCandidate<D>>& flat, FrontierKind kind,
                   const Feasibility<D>* skip_known)
       : flat_(&flat), kind_(kind), skip_(skip_known) {}
-  // With `skip_known`, entries whose kept verdict is an obstacle or an unmoved body are passed
-  // over without a heap visit (counted in skipped()): they would be rejected in their turn.
+  // With `skip_known`, entries whose kept verdict still rejects them (an obstacle, an unmoved
+  // body, a sensing edge still there: Feasibility::known_rejected) are passed over without a heap
+  // visit (counted in skipped()): they would be rejected in their turn.
   // Lists flagged in `skip_lists` (a later push: robots that moved in the step, never viewers)
   // are left out.
   CandidateStream(const std::vector<std::vector<DegenerateFrontierCandidate<D>>>& lists,
@@ -125,6 +126,8 @@ struct Candidates {
   // Vertex degenerate candidates per robot, and the position and heuristic they were made for.
   std::vector<std::vector<DegenerateFrontierCandidate<D>>> deg_cache;
   std::vector<Vec<D>> deg_pos;
+  std::vector<int> deg_todo, deg_donors;  // scratch of vertex_degenerate()
+  std::vector<std::vector<DegenerateFrontierCandidate<D>>> deg_old;
   const GoalHeuristic<D>* deg_of = nullptr;
   // Edge degenerate candidates (3D), sorted, and the ends' positions and moved flags they were
   // made for (a later push's candidates of an edge whose ends all moved are none). Their kept

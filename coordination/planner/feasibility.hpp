@@ -2,6 +2,7 @@
 // segments) and which robots of its simplex link to it; for the kept vertex candidates, the
 // verdicts of earlier steps, reused while what decided them stands.
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -41,10 +42,21 @@ struct Feasibility {
   bool known_blocked(const Blocked& m) const {
     return m.reason == Reject::Obstacle || (m.reason == Reject::BodyOverlap && unmoved_since(m.a, m.made));
   }
-  bool known_blocked(int list, int index) const {
-    return known_blocked(deg_blocked[static_cast<std::size_t>(list)][static_cast<std::size_t>(index)]);
+  // What a stream may pass over (CandidateStream): known_blocked, or a sensing edge whose ends
+  // have not moved and that is still an edge of the graph given to index_sensing(). feasible()
+  // rejects such a candidate too, for that edge or for a body that has come within 2r since, so
+  // only the reason could differ (recorded plans pass over nothing).
+  bool known_rejected(const Blocked& m) const {
+    if (known_blocked(m)) return true;
+    if (m.reason != Reject::CutsSensingEdge || !unmoved_since(m.a, m.made) || !unmoved_since(m.b, m.made))
+      return false;
+    const auto nb = seg_graph_->neighbors(m.a);
+    return std::binary_search(nb.begin(), nb.end(), m.b);
   }
-  bool edge_known_blocked(std::size_t i) const { return known_blocked(edge_blocked[i]); }
+  bool known_rejected(int list, int index) const {
+    return known_rejected(deg_blocked[static_cast<std::size_t>(list)][static_cast<std::size_t>(index)]);
+  }
+  bool edge_known_rejected(std::size_t i) const { return known_rejected(edge_blocked[i]); }
 
   // bodies must hold s.pos; sensing is the step's sensing graph (a later push's counted one),
   // indexed by index_sensing() at s.pos.

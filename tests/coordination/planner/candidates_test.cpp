@@ -123,27 +123,34 @@ TEST(PlannerCandidateStream, SkipsKnownBlockedEntries) {
   kept.note_moves(std::vector<std::uint8_t>(30, 0), true);  // plan 2: nobody moved
   std::vector<std::uint8_t> moved(30, 0);
   moved[5] = 1;
+  // The sensing graph of plan 3: edges 1-2 and 5-6; 1-3 is none (any more).
+  const std::vector<std::array<int, 2>> edges{{1, 2}, {5, 6}};
+  const CsrGraph sensing = CsrGraph::from_edges(30, edges);
+  const std::vector<Vec2> pos(30, Vec2::Zero());
   Rng rng(99);
   std::vector<CandidateKey> open;
   int blocked = 0;
   for (std::size_t v = 0; v < lists.size(); ++v) {
     for (std::size_t i = 0; i < lists[v].size(); ++i) {
       Blocked& b = kept.deg_blocked[v][i];
-      const auto pick = rng.below(5);
+      const auto pick = rng.below(7);
       if (pick == 0) b = {Reject::Obstacle, -1, -1, 2};
       if (pick == 1) b = {Reject::BodyOverlap, 4, -1, 2};      // robot 4 never moves
-      if (pick == 2) b = {Reject::BodyOverlap, 5, -1, 2};      // robot 5 moves in plan 3
-      if (pick == 3) b = {Reject::CutsSensingEdge, 1, 2, 2};   // needs a test, never skipped
-      if (pick <= 1) ++blocked;
+      if (pick == 2) b = {Reject::CutsSensingEdge, 1, 2, 2};   // still an edge, ends unmoved
+      if (pick == 3) b = {Reject::BodyOverlap, 5, -1, 2};      // robot 5 moves in plan 3
+      if (pick == 4) b = {Reject::CutsSensingEdge, 1, 3, 2};   // no edge any more
+      if (pick == 5) b = {Reject::CutsSensingEdge, 5, 6, 2};   // an end moved
+      if (pick <= 2) ++blocked;
       else open.push_back(lists[v][i].key);
     }
   }
   kept.note_moves(moved, true);  // plan 3: robot 5 moved
+  kept.index_sensing(pos, sensing, 0.5, 10);
   std::sort(open.begin(), open.end());
   CandidateStream<2> s(lists, FrontierKind::Degenerate0, &kept);
   std::vector<CandidateKey> got;
   for (Candidate<2> c; s.next(c);) {
-    EXPECT_FALSE(kept.known_blocked(s.last_list(), s.last_index()));
+    EXPECT_FALSE(kept.known_rejected(s.last_list(), s.last_index()));
     got.push_back(c.key);
   }
   EXPECT_EQ(got, open);
@@ -220,6 +227,59 @@ TEST(PlannerCandidates, KeptEdgeCandidatesEqualFreshOnes) {
 // steps (robots move) and later pushes (robots flagged), give the Reject a fresh feasible() gives
 // on the same positions, for every candidate; those the stream passes over are rejected afresh
 // for the same reason. A cramped box, so that obstacles, bodies and sensing edges all block.
+// Kept vertex candidates equal a fresh Candidates' on the same positions: rounds of pushes that
+// move robots onto their parents' places (lists taken over, ids renamed), a head onto a new
+// place, robots flagged as moved (a later push), both rings and both ways.
+TEST(PlannerCandidates, KeptVertexCandidatesEqualFreshOnes) {
+  PlannerDef def;
+  def.degenerate_both_ways = true;
+  def.degenerate_short_ring = true;
+  const RobotDef robot{0.5, 1.0};
+  test::FreeBox<2> env{100, 0.5};
+  const auto h = make_euclidean<2>(Vec2(60, 10));
+  Rng rng(23);
+  std::vector<Vec2> pos(80);
+  for (Vec2& p : pos) p = Vec2(rng.uniform(-20, 20), rng.uniform(-20, 20));
+  Candidates<2> kept_c;
+  Feasibility<2> kept_f;
+  int taken_over = 0;
+  for (int round = 0; round < 8; ++round) {
+    std::vector<std::uint8_t> moved;
+    if (round % 3 == 2) {  // a later push: some flagged, positions as they are
+      moved.assign(pos.size(), 0);
+      for (std::size_t v = 0; v < pos.size(); v += 3) moved[v] = 1;
+    } else if (round > 0) {  // a push along a random path: each robot onto the next one's place
+      std::vector<int> path;
+      for (int k = 0; k < 12; ++k) path.push_back(static_cast<int>(rng.below(pos.size())));
+      std::sort(path.begin(), path.end());
+      path.erase(std::unique(path.begin(), path.end()), path.end());
+      for (std::size_t k = 0; k + 1 < path.size(); ++k)
+        pos[static_cast<std::size_t>(path[k])] = pos[static_cast<std::size_t>(path[k + 1])];
+      pos[static_cast<std::size_t>(path.back())] = Vec2(rng.uniform(-20, 20), rng.uniform(-20, 20));
+      taken_over += static_cast<int>(path.size()) - 1;
+    }
+    EdgeFacts<2> facts;
+    const StepView<2> s{def, robot, env, *h, pos};
+    kept_c.degenerate_candidates(s, facts, 0, kept_f, false, moved);
+    Candidates<2> fresh_c;
+    Feasibility<2> fresh_f;
+    fresh_c.degenerate_candidates(s, facts, 0, fresh_f, false, moved);
+    for (std::size_t v = 0; v < pos.size(); ++v) {
+      if (!moved.empty() && moved[v]) continue;  // not streamed in a later push
+      const auto& a = kept_c.deg_cache[v];
+      const auto& b = fresh_c.deg_cache[v];
+      ASSERT_EQ(a.size(), b.size()) << round << " " << v;
+      ASSERT_EQ(kept_f.deg_blocked[v].size(), a.size());
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a[i].key, b[i].key) << round << " " << v << " " << i;
+        ASSERT_EQ(a[i].key.key, b[i].key.key);
+        ASSERT_EQ(a[i].p, b[i].p);
+      }
+    }
+  }
+  EXPECT_GT(taken_over, 20);
+}
+
 TEST(PlannerCandidates, KeptEdgeVerdictsEqualFreshOnes) {
   PlannerDef def;
   def.degenerate_both_ways = true;
@@ -283,7 +343,13 @@ TEST(PlannerCandidates, KeptEdgeVerdictsEqualFreshOnes) {
       if (streamed[i]) continue;
       const auto& dc = cands.edge_found[i];
       const Candidate<3> c{dc.key, FrontierKind::Degenerate1, dc.p};
-      ASSERT_EQ(fresh.feasible(s, sensing, c, vb, nullptr, moved), kept.edge_blocked[i].reason);
+      // Passed over: rejected for the kept reason, or (a kept sensing edge) for a body that came
+      // within 2r since; never feasible.
+      const Reject got = fresh.feasible(s, sensing, c, vb, nullptr, moved);
+      const Reject was = kept.edge_blocked[i].reason;
+      if (!(was == Reject::CutsSensingEdge && got == Reject::BodyOverlap)) {
+        ASSERT_EQ(got, was) << round << " " << i;
+      }
       ++skipped;
     }
     EXPECT_EQ(stream.skipped(), static_cast<int>(streamed.size()) -

@@ -78,9 +78,9 @@ TEST(PlannerFeasibility, KeptBodyVerdictStandsUntilTheBodyMoves) {
   s.kept.forget(0, 1);
   const Candidate<2> c = at(Vec<2>(7, 1), {1, -1, -1});
   std::vector<int> viewers;
-  EXPECT_FALSE(s.kept.known_blocked(0, 0));
+  EXPECT_FALSE(s.kept.known_rejected(0, 0));
   EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::BodyOverlap);
-  EXPECT_TRUE(s.kept.known_blocked(0, 0));
+  EXPECT_TRUE(s.kept.known_rejected(0, 0));
   // Robot 1 leaves unflagged: the kept verdict is reused, not recomputed.
   const CsrGraph only_02 = CsrGraph::from_edges(3, std::vector<std::array<int, 2>>{{0, 2}});
   s.move(1, Vec<2>(20, 0), false);
@@ -89,7 +89,7 @@ TEST(PlannerFeasibility, KeptBodyVerdictStandsUntilTheBodyMoves) {
   // Flagged as moved: recomputed, and the node is fine now.
   s.move(1, Vec<2>(20, 0), true);
   s.index(only_02);
-  EXPECT_FALSE(s.kept.known_blocked(0, 0));
+  EXPECT_FALSE(s.kept.known_rejected(0, 0));
   EXPECT_EQ(s.kept.feasible_vertex(s.view(), only_02, c, 0, 0, viewers), Reject::None);
   EXPECT_EQ(viewers, (std::vector<int>{1}));
   EXPECT_EQ(s.kept.deg_blocked[0][0].reason, Reject::None);
@@ -102,7 +102,10 @@ TEST(PlannerFeasibility, KeptEdgeVerdictNeedsUnmovedEndsAndTheEdge) {
   const Candidate<2> c = at(Vec<2>(3, -0.5), {0, -1, -1});
   std::vector<int> viewers;
   EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::CutsSensingEdge);
-  EXPECT_FALSE(s.kept.known_blocked(0, 0));  // an edge verdict always needs a look
+  // feasible_vertex() looks again (a close body would change the reason); a stream passes over it
+  // while 0-1 is an edge of the indexed graph and neither end moved.
+  EXPECT_FALSE(s.kept.known_blocked(s.kept.deg_blocked[0][0]));
+  EXPECT_TRUE(s.kept.known_rejected(0, 0));
   // Robot 1 leaves unflagged and 0-1 is still a sensing edge: the verdict is reused (a fresh test
   // on these positions finds the node fine).
   s.move(1, Vec<2>(6, 10), false);
@@ -111,8 +114,22 @@ TEST(PlannerFeasibility, KeptEdgeVerdictNeedsUnmovedEndsAndTheEdge) {
   // No longer a sensing edge: recomputed.
   const CsrGraph only_02 = CsrGraph::from_edges(3, std::vector<std::array<int, 2>>{{0, 2}});
   s.index(only_02);
+  EXPECT_FALSE(s.kept.known_rejected(0, 0));
   EXPECT_EQ(s.kept.feasible_vertex(s.view(), only_02, c, 0, 0, viewers), Reject::None);
   EXPECT_EQ(viewers, (std::vector<int>{0}));
+}
+
+TEST(PlannerFeasibility, KeptEdgeVerdictLapsesWhenAnEndMoves) {
+  Scene s;
+  s.kept.forget_all(1);
+  s.kept.forget(0, 1);
+  const Candidate<2> c = at(Vec<2>(3, -0.5), {0, -1, -1});
+  std::vector<int> viewers;
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::CutsSensingEdge);
+  EXPECT_TRUE(s.kept.known_rejected(0, 0));
+  s.move(1, Vec<2>(6, 10), true);  // 0-1 is still in the graph given, but robot 1 moved
+  EXPECT_FALSE(s.kept.known_rejected(0, 0));
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::None);
 }
 
 TEST(PlannerFeasibility, KeptEdgeVerdictYieldsToACloseBody) {
@@ -123,6 +140,7 @@ TEST(PlannerFeasibility, KeptEdgeVerdictYieldsToACloseBody) {
   std::vector<int> viewers;
   EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::CutsSensingEdge);
   s.move(2, Vec<2>(3, -2), true);  // within 2r of the node; the edge's ends did not move
+  EXPECT_TRUE(s.kept.known_rejected(0, 0));  // rejected either way: only the reason changes
   EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::BodyOverlap);
   EXPECT_EQ(s.kept.deg_blocked[0][0].a, 2);
 }
