@@ -232,18 +232,30 @@ int EdgeFacts<D>::build_graphs(int n) {
 
 template <int D>
 int EdgeFacts<D>::build_later_graphs(int n, const LaterPushContext& ctx) {
-  counted_sensing_edges(sens_edges, ctx, later_edges);
-  sensing.assign(n, later_edges);
-  const auto unmoved = [&](const std::vector<std::array<int, 2>>& edges) {
-    later_edges.clear();
-    for (const auto& e : edges)
-      if (!ctx.moved[static_cast<std::size_t>(e[0])] && !ctx.moved[static_cast<std::size_t>(e[1])])
-        later_edges.push_back(e);
-    return std::span<const std::array<int, 2>>(later_edges);
-  };
-  motion.assign(n, unmoved(motion_edges));
-  push.assign(n, unmoved(push_edges));
-  return connected_components(motion, motion_label);
+  // Two halves with their own scratch, as in build_graphs().
+  int motion_count = 0;
+#pragma omp parallel sections if (sens_edges.size() > kParallelEdges)
+  {
+#pragma omp section
+    {
+      counted_sensing_edges(sens_edges, ctx, later_edges);
+      sensing.assign(n, later_edges);
+    }
+#pragma omp section
+    {
+      const auto unmoved = [&](const std::vector<std::array<int, 2>>& edges) {
+        later_unmoved.clear();
+        for (const auto& e : edges)
+          if (!ctx.moved[static_cast<std::size_t>(e[0])] && !ctx.moved[static_cast<std::size_t>(e[1])])
+            later_unmoved.push_back(e);
+        return std::span<const std::array<int, 2>>(later_unmoved);
+      };
+      motion.assign(n, unmoved(motion_edges));
+      push.assign(n, unmoved(push_edges));
+      motion_count = connected_components(motion, motion_label);
+    }
+  }
+  return motion_count;
 }
 
 template struct EdgeFacts<2>;

@@ -47,7 +47,7 @@ struct EdgeFacts {
   std::vector<int> motion_label;
   std::vector<int> labels, comm_labels;  // scratch of build_graphs()
   int sensing_components = 0, comm_components = 0;  // set by build_graphs()
-  std::vector<std::array<int, 2>> later_edges;  // scratch of build_later_graphs
+  std::vector<std::array<int, 2>> later_edges, later_unmoved;  // scratch of build_later_graphs
   std::vector<std::uint8_t> moved_now, dirty;
   std::vector<std::array<int, D>> changed_ridges;  // mark_dirty(): ridges to recompute fences of
   bool have_prev = false;

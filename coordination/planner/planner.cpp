@@ -38,26 +38,59 @@ void Planner<D>::sense(const View& s) {
   tails_.prepare(s, facts_, components);
 }
 
+namespace {
+// A tree search's result, found into its own plan, becomes the step's push.
+template <int D>
+void adopt(StepPlan<D>& plan, StepPlan<D>& found) {
+  plan.status = found.status;
+  plan.kind = found.kind;
+  plan.key = found.key;
+  plan.frontier = found.frontier;
+  plan.simplex.swap(found.simplex);
+  plan.viewers.swap(found.viewers);
+  plan.tail = found.tail;
+  plan.bridge = found.bridge;
+  plan.path.swap(found.path);
+  plan.moves.swap(found.moves);
+}
+}  // namespace
+
+// Everything before a candidate's tree search, in stream order (it may update kept verdicts):
+// None when the candidate needs a tree. The bridge pass skips the progress tests.
+template <int D>
+Reject Planner<D>::screen(const View& s, const CandidateStream& cands, const Candidate& c,
+                          bool prune, std::vector<int>& viewers) {
+  // A later push's viewers are robots that have not moved in the step.
+  const std::span<const std::uint8_t> moved =
+      later_ != nullptr ? std::span<const std::uint8_t>(later_->moved) : std::span<const std::uint8_t>();
+  if (!moved.empty() && std::all_of(c.key.simplex.begin(), c.key.simplex.end(), [&](int v) {
+        return v < 0 || moved[static_cast<std::size_t>(v)] != 0;
+      }))
+    return Reject::NotVisible;
+  if (prune && !tails_.simplex_may_progress(pdef_, facts_, c, moved)) return Reject::NoProgress;
+  Reject why;
+  if (cands.merged())
+    why = kept_.feasible_vertex(s, facts_.sensing, c, cands.last_list(), cands.last_index(), viewers, moved);
+  else if (cands.flat())
+    why = kept_.feasible_edge(s, facts_.sensing, c, static_cast<std::size_t>(cands.last_index()), viewers, moved);
+  else why = kept_.feasible(s, facts_.sensing, c, viewers, nullptr, moved);
+  if (why == Reject::None && !bridging_ && !tails_.may_progress(pdef_, facts_, c, viewers))
+    why = Reject::NoProgress;
+  return why;
+}
+
 template <int D>
 bool Planner<D>::try_kind(const View& s, CandidateStream cands, bool record, StepPlan<D>& plan) {
-  std::vector<int> viewers;
+  // Without records only the chosen candidate matters: a candidate that cannot progress is
+  // rejected before feasible() (whose verdict would not change that), and once the stream's keys
+  // reach the best tail of every component, all the rest are (counted as examined, as before).
+  if (!record && !bridging_) return try_kind_batched(s, cands, plan);
+  std::vector<int>& viewers = pending_[0].viewers;
   int searched = 0;
   const auto finish = [&](bool found) {
     if (!bridging_) plan.candidates_examined += cands.skipped();
     return found;
   };
-  // A later push's viewers are robots that have not moved in the step.
-  const std::span<const std::uint8_t> moved =
-      later_ != nullptr ? std::span<const std::uint8_t>(later_->moved) : std::span<const std::uint8_t>();
-  const auto all_moved = [&](const Candidate& c) {
-    for (const int v : c.key.simplex)
-      if (v >= 0 && !moved[static_cast<std::size_t>(v)]) return false;
-    return true;
-  };
-  // Without records only the chosen candidate matters: a candidate that cannot progress is
-  // rejected before feasible() (whose verdict would not change that), and once the stream's keys
-  // reach the best tail of every component, all the rest are (counted as examined, as before).
-  const bool prune = !record && !bridging_;
   for (Candidate c; cands.next(c);) {
     Reject why;
     if (searched >= cap_) {
@@ -65,29 +98,17 @@ bool Planner<D>::try_kind(const View& s, CandidateStream cands, bool record, Ste
       cap_hit_ = true;
     } else {
       ++plan.candidates_examined;
-      if (prune && !(tails_.best_any > c.key.key + pdef_.eta)) {
-        plan.candidates_examined += static_cast<int>(cands.remaining());
-        return finish(false);
-      }
-      if (!moved.empty() && all_moved(c)) why = Reject::NotVisible;
-      else if (prune && !tails_.simplex_may_progress(pdef_, facts_, c, moved)) why = Reject::NoProgress;
-      else if (cands.merged())
-        why = kept_.feasible_vertex(s, facts_.sensing, c, cands.last_list(), cands.last_index(),
-                                    viewers, moved);
-      else if (cands.flat())
-        why = kept_.feasible_edge(s, facts_.sensing, c, static_cast<std::size_t>(cands.last_index()),
-                                  viewers, moved);
-      else why = kept_.feasible(s, facts_.sensing, c, viewers, nullptr, moved);
+      why = screen(s, cands, c, false, viewers);
       // The bridge pass looks only at candidates whose viewers lie in several motion components.
       if (bridging_ && (why != Reject::None || !tails_.spans_components(facts_, viewers))) {
         --plan.candidates_examined;
         continue;
       }
-      if (why == Reject::None && !bridging_ && !tails_.may_progress(pdef_, facts_, c, viewers))
-        why = Reject::NoProgress;
       if (why == Reject::None) {
         ++searched;
-        why = tails_.find_tail(s, facts_, kept_.bodies, push_, c, viewers, bridging_, plan);
+        if (!bridging_) tails_.push_labels(facts_);
+        why = tails_.find_tail(s, facts_, kept_.bodies, searches_[0], c, viewers, bridging_, plan);
+        tails_.anchor = searches_[0].anchor;
       }
     }
     if (record) plan.records.push_back({c.key, c.kind, c.p, why});
@@ -95,6 +116,69 @@ bool Planner<D>::try_kind(const View& s, CandidateStream cands, bool record, Ste
     if (why == Reject::CapReached && !record) return finish(false);
   }
   return finish(false);
+}
+
+// try_kind() without records: the candidates are screened one by one in stream order, and those
+// that need a tree wait in a batch (1, 2, then kMaxTrees, whatever the thread count) whose trees
+// are searched at once, each with its own scratch; the batch is then committed in stream order,
+// so the first candidate whose tree finds a tail wins, with the counts it would have alone.
+// Candidates screened past the winner only leave kept verdicts, which hold for this
+// configuration like any other.
+template <int D>
+bool Planner<D>::try_kind_batched(const View& s, CandidateStream& cands, StepPlan<D>& plan) {
+  int searched = 0, batch = 1, waiting = 0;
+  log_.clear();  // per screened candidate: its batch slot (or -1) and the stream's skipped()
+  const auto commit = [&]() {
+    tails_.push_labels(facts_);
+#pragma omp parallel for schedule(dynamic, 1) if (waiting > 1)
+    for (int i = 0; i < waiting; ++i) {
+      Pending& w = pending_[static_cast<std::size_t>(i)];
+      w.found.trees_skipped = 0;
+      w.why = tails_.find_tail(s, facts_, kept_.bodies, searches_[static_cast<std::size_t>(i)], w.c,
+                               w.viewers, false, w.found);
+    }
+    for (const auto& [slot, skipped] : log_) {
+      ++plan.candidates_examined;
+      if (slot < 0) continue;
+      ++searched;
+      Pending& w = pending_[static_cast<std::size_t>(slot)];
+      plan.trees_skipped += w.found.trees_skipped;
+      if (w.why == Reject::None) {
+        adopt(plan, w.found);
+        tails_.anchor = searches_[static_cast<std::size_t>(slot)].anchor;
+        plan.candidates_examined += skipped;
+        return true;
+      }
+    }
+    log_.clear();
+    waiting = 0;
+    batch = std::min(2 * batch, kMaxTrees);
+    return false;
+  };
+  for (Candidate c; cands.next(c);) {
+    if (searched + waiting >= cap_) {
+      if (commit()) return true;
+      cap_hit_ = true;
+      plan.candidates_examined += cands.skipped();
+      return false;
+    }
+    if (!(tails_.best_any > c.key.key + pdef_.eta)) {
+      if (commit()) return true;
+      plan.candidates_examined += 1 + static_cast<int>(cands.remaining()) + cands.skipped();
+      return false;
+    }
+    Pending& w = pending_[static_cast<std::size_t>(waiting)];
+    if (screen(s, cands, c, true, w.viewers) != Reject::None) {
+      log_.push_back({-1, 0});
+      continue;
+    }
+    w.c = c;
+    log_.push_back({waiting, cands.skipped()});
+    if (++waiting == batch && commit()) return true;
+  }
+  if (commit()) return true;
+  plan.candidates_examined += cands.skipped();
+  return false;
 }
 
 template <int D>

@@ -80,6 +80,9 @@ class Planner final : public StepPlanner<D> {
   // tail: fills plan's first-push fields.
   bool search(const View& s, bool record, bool may_bridge, StepPlan<D>& plan);
   bool try_kind(const View& s, CandidateStream cands, bool record, StepPlan<D>& plan);
+  bool try_kind_batched(const View& s, CandidateStream& cands, StepPlan<D>& plan);
+  Reject screen(const View& s, const CandidateStream& cands, const Candidate& c, bool prune,
+                std::vector<int>& viewers);
   // One later push on s.pos with later_ = &ctx, into q.
   bool later_push(const View& s, const LaterPushContext& ctx, bool record, StepPlan<D>& q);
   // Pushes 1, 2, ... after plan's first, appended to plan.later and plan.moves.
@@ -95,7 +98,18 @@ class Planner final : public StepPlanner<D> {
   planner_detail::Candidates<D> candidates_;
   planner_detail::Feasibility<D> kept_;
   planner_detail::Tails<D> tails_;
-  planner_detail::PushCheck<D> push_;
+  // The tree searches of try_kind_batched(), at most kMaxTrees at once: each candidate's
+  // viewers, verdict and push, and each search's scratch (slot 0 also serves try_kind()).
+  static constexpr int kMaxTrees = 4;
+  struct Pending {
+    Candidate c;
+    std::vector<int> viewers;
+    Reject why = Reject::None;
+    StepPlan<D> found;
+  };
+  std::array<Pending, kMaxTrees> pending_;
+  std::array<planner_detail::TreeSearch<D>, kMaxTrees> searches_;
+  std::vector<std::pair<int, int>> log_;
   bool bridging_ = false;  // the bridge pass of plan(): no progress test, motion-clear trees only
   // The current pass's tree-search cap, and whether a kind stopped at it with candidates left.
   int cap_ = 0;

@@ -4,6 +4,7 @@
 #include <array>
 #include <limits>
 
+#include "geometry/assert.hpp"
 #include "geometry/predicates.hpp"
 
 namespace ripsnav::planner_detail {
@@ -49,11 +50,19 @@ void Tails<D>::prepare(const StepView<D>& s, const EdgeFacts<D>& facts, int comp
 }
 
 template <int D>
+void Tails<D>::push_labels(const EdgeFacts<D>& facts) {
+  if (push_label_ok) return;
+  connected_components(facts.push, push_label);
+  push_label_ok = true;
+}
+
+template <int D>
 Reject Tails<D>::find_tail(const StepView<D>& s, const EdgeFacts<D>& facts,
-                           const PointGrid<D>& bodies, PushCheck<D>& push, const Candidate<D>& c,
-                           const std::vector<int>& viewers, bool bridging, StepPlan<D>& plan) {
+                           const PointGrid<D>& bodies, TreeSearch<D>& ts, const Candidate<D>& c,
+                           const std::vector<int>& viewers, bool bridging, StepPlan<D>& plan) const {
+  PushCheck<D>& push = ts.push;
   const auto in = [&](const CsrGraph& g) {
-    return tail_in(g, s, facts, bodies, push, c, viewers, bridging, plan);
+    return tail_in(g, s, facts, bodies, ts, c, viewers, bridging, plan);
   };
   // Every path of a tree rooted at the viewers begins with a viewer's move to the node. When all
   // of those are blocked, so is every push: the candidate is rejected as the trees would reject
@@ -79,8 +88,12 @@ Reject Tails<D>::find_tail(const StepView<D>& s, const EdgeFacts<D>& facts,
 
 template <int D>
 Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFacts<D>& facts,
-                         const PointGrid<D>& bodies, PushCheck<D>& push, const Candidate<D>& c,
-                         const std::vector<int>& viewers, bool bridging, StepPlan<D>& plan) {
+                         const PointGrid<D>& bodies, TreeSearch<D>& ts, const Candidate<D>& c,
+                         const std::vector<int>& viewers, bool bridging, StepPlan<D>& plan) const {
+  HopTree& tree = ts.tree;
+  std::vector<int>& leaves = ts.leaves;
+  std::vector<std::uint8_t>& wanted = ts.wanted;
+  PushCheck<D>& push = ts.push;
   const std::span<const Vec<D>> pos = s.pos;
   const PlannerDef& pdef = s.def;
   const int n = static_cast<int>(pos.size());
@@ -110,10 +123,7 @@ Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFact
     // Only a non-cut robot farther from the goal than the node by eta can be the tail (the loop
     // below skips the others), so the tree is grown only as far as those robots need. Robots of
     // other components are never reached: wanting them would grow the whole tree.
-    if (&g == &facts.push && !push_label_ok) {
-      connected_components(facts.push, push_label);
-      push_label_ok = true;
-    }
+    RIPSNAV_ASSERT(&g != &facts.push || push_label_ok, "push_labels() ran for this step");
     const std::vector<int>& label = &g == &facts.push ? push_label : facts.motion_label;
     // The viewers' components (at most a few distinct labels).
     std::array<int, 4> vl{};
@@ -161,11 +171,13 @@ Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFact
   const double hf = c.key.key;
   bool any_progress = false;
   int tried = 0;
-  std::vector<int> path;
+  std::vector<int>& path = ts.path;
   push.begin_tree(static_cast<std::size_t>(n));
+  constexpr double kNone = -std::numeric_limits<double>::infinity();
   for (const int leaf : leaves) {
     if (!bridging && !(hk[static_cast<std::size_t>(leaf)] > hf + pdef.eta)) continue;
-    if (pdef.tail == TailRule::Deepest && !possible_tail(leaf)) continue;
+    // possible_tail(leaf), read from tail_hk (prepare() ran every link test): no memo written.
+    if (pdef.tail == TailRule::Deepest && tail_hk[static_cast<std::size_t>(leaf)] == kNone) continue;
     any_progress = true;
     if (++tried > pdef.max_leaves) break;
     path.clear();
@@ -190,7 +202,7 @@ Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFact
     plan.tail = leaf;
     plan.bridge = bridging;
     plan.path = path;
-    anchor = a;
+    ts.anchor = a;
     return Reject::None;
   }
   return any_progress ? Reject::PushBlocked : Reject::NoProgress;

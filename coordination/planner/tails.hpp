@@ -19,6 +19,17 @@ namespace ripsnav::planner_detail {
 // anchor_for(): the node needs no anchor (another viewer links it), or none was found.
 inline constexpr int kNoAnchorNeeded = -1, kNoAnchor = -2;
 
+// One tree search's scratch and its anchor (Planner::try_kind runs several at once, each with
+// its own).
+template <int D>
+struct TreeSearch {
+  HopTree tree;
+  std::vector<std::uint8_t> wanted;  // possible tails of the candidate being searched
+  std::vector<int> leaves, path;
+  PushCheck<D> push;
+  int anchor = kNoAnchorNeeded;  // of the tail found (a one-robot path's anchor)
+};
+
 template <int D>
 struct Tails {
   // hk and comp_best for this step (after facts.build_graphs, which found `components`; for a
@@ -27,15 +38,19 @@ struct Tails {
   // A new step's later pushes on C0's sensing graph g0: forgets the memoized links that g0's
   // changes since the last call can have changed (link_ok depends on g0 alone), keeps the rest.
   void begin_later(const CsrGraph& g0);
-  // On success fills plan's move fields and returns None. bridging: the bridge pass of plan(),
-  // no progress test, motion-clear trees only. bodies: the robots at s.pos.
+  // On success fills plan's move fields and ts.anchor and returns None. bridging: the bridge
+  // pass of plan(), no progress test, motion-clear trees only. bodies: the robots at s.pos.
+  // Reads this step's state only (after prepare() and, unless bridging, push_labels()), so
+  // searches with their own ts and plan may run at once.
   Reject find_tail(const StepView<D>& s, const EdgeFacts<D>& facts, const PointGrid<D>& bodies,
-                   PushCheck<D>& push, const Candidate<D>& c, const std::vector<int>& viewers,
-                   bool bridging, StepPlan<D>& plan);
+                   TreeSearch<D>& ts, const Candidate<D>& c, const std::vector<int>& viewers,
+                   bool bridging, StepPlan<D>& plan) const;
   // find_tail() on one graph (facts.push or facts.motion).
   Reject tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFacts<D>& facts,
-                 const PointGrid<D>& bodies, PushCheck<D>& push, const Candidate<D>& c,
-                 const std::vector<int>& viewers, bool bridging, StepPlan<D>& plan);
+                 const PointGrid<D>& bodies, TreeSearch<D>& ts, const Candidate<D>& c,
+                 const std::vector<int>& viewers, bool bridging, StepPlan<D>& plan) const;
+  // The components of facts.push, which trees of the push graph need: once per prepare().
+  void push_labels(const EdgeFacts<D>& facts);
   static bool anchored(const StepView<D>& s, const PointGrid<D>& bodies, const Vec<D>& p,
                        int leaving, const std::vector<int>& viewers) {
     return anchor_for(s, bodies, p, leaving, viewers) != kNoAnchor;
@@ -65,13 +80,10 @@ struct Tails {
   std::vector<double> comp_best;  // per motion component: best possible tail heuristic
   double best_any = 0;            // the largest of comp_best (-inf without components)
   std::vector<double> tail_hk;    // [robot] hk if it may be the tail (possible_tail), else -inf
-  HopTree tree;
-  std::vector<std::uint8_t> wanted;  // possible tails of the candidate being searched
   // [robot] possible_tail() but for the link test (a cheap first filter): computed by prepare().
   std::vector<std::uint8_t> maybe_tail;
   std::vector<int> push_label;       // components of facts.push, computed once a step needs them
   bool push_label_ok = false;
-  std::vector<int> leaves;
   int anchor = kNoAnchorNeeded;  // of the last tail found (a one-robot path's anchor)
   // Whether a rejected candidate's reason is wanted (a recorded plan: explain). Without it a
   // candidate whose every viewer's move to the node is blocked is rejected without a tree.

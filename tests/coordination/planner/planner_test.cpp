@@ -1,6 +1,7 @@
 #include "coordination/planner/planner.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "coordination/mission/placement.hpp"
 #include "coordination/mission/world_env.hpp"
@@ -305,7 +306,7 @@ TEST(Planner, UnrecordedPlanEqualsRecordedPlan) {
   Planner<2> quiet(def, robot, env), recorded(def, robot, env);
   quiet.set_heuristic(h.get());
   recorded.set_heuristic(h.get());
-  long skipped = 0;
+  long skipped = 0, after_failed_tree = 0;
   for (int s = 0; s < 60; ++s) {
     SCOPED_TRACE(s);
     const StepPlan<2> a = quiet.plan(pos, false);
@@ -319,10 +320,79 @@ TEST(Planner, UnrecordedPlanEqualsRecordedPlan) {
       EXPECT_EQ(a.moves[k].to, b.moves[k].to);
       EXPECT_EQ(a.moves[k].push, b.moves[k].push);
     }
+    // Winners after a failed tree of the same push and kind: the quiet plan searched those
+    // trees in batches of several and committed a later slot.
+    for (std::size_t k = 1; k < b.records.size(); ++k) {
+      const auto& r = b.records[k];
+      if (r.reason != Reject::None) continue;
+      for (std::size_t q = k; q-- > 0;) {
+        const auto& e = b.records[q];
+        if (e.push != r.push || e.kind != r.kind) break;
+        if (e.reason == Reject::PushBlocked) {
+          ++after_failed_tree;
+          break;
+        }
+      }
+    }
     if (a.status != PlanStatus::Moved) break;
     pos = apply(pos, a);
   }
   EXPECT_GT(skipped, 0);
+  EXPECT_GT(after_failed_tree, 5);
+}
+
+// The quiet plan's batched tree searches run concurrently: the same pushes and the same counts
+// with 1 and 2 threads, with the default candidate cap and with a cap that cuts batches.
+TEST(Planner, SamePlansAtAnyThreadCount) {
+  const Generated<2> g = generate2(GeneratorDef{"thesis-dense", 1, 1.0});
+  WorldEnvironment<2> env(g.world, g.r, g.R);
+  const RobotDef robot{g.r, 1.0};
+  PlacementDef pd;
+  pd.count = 60;
+  pd.seed = 1;
+  const std::vector<Vec2> start = place_robots<2>(pd, g.start, g.R, robot, env);
+  const auto h = make_geodesic<2>(env, g.goal, {}, g.r);
+  const int saved = omp_get_max_threads();
+  for (const int cap : {64, 3}) {
+    SCOPED_TRACE(cap);
+    PlannerDef def;
+    def.R = g.R;
+    def.delta = std::max(g.r, 0.15 * g.R);
+    def.max_pushes = 0;
+    def.max_candidates = cap;
+    std::vector<std::vector<StepPlan<2>>> runs;
+    for (const int t : {1, 2}) {
+      omp_set_num_threads(t);
+      Planner<2> planner(def, robot, env);
+      planner.set_heuristic(h.get());
+      std::vector<Vec2> pos = start;
+      runs.emplace_back();
+      for (int s = 0; s < 40; ++s) {
+        runs.back().push_back(planner.plan(pos, false));
+        if (runs.back().back().status != PlanStatus::Moved) break;
+        pos = ripsnav::apply(pos, runs.back().back());
+      }
+    }
+    omp_set_num_threads(saved);
+    ASSERT_EQ(runs[0].size(), runs[1].size());
+    long trees = 0;
+    for (std::size_t s = 0; s < runs[0].size(); ++s) {
+      const StepPlan<2>& a = runs[0][s];
+      const StepPlan<2>& b = runs[1][s];
+      ASSERT_EQ(a.status, b.status) << s;
+      EXPECT_EQ(a.candidates_examined, b.candidates_examined) << s;
+      EXPECT_EQ(a.trees_skipped, b.trees_skipped) << s;
+      EXPECT_EQ(a.later.size(), b.later.size()) << s;
+      ASSERT_EQ(a.moves.size(), b.moves.size()) << s;
+      for (std::size_t k = 0; k < a.moves.size(); ++k) {
+        EXPECT_EQ(a.moves[k].robot, b.moves[k].robot);
+        EXPECT_EQ(a.moves[k].to, b.moves[k].to);
+      }
+      trees += a.trees_skipped;
+    }
+    EXPECT_GT(runs[0].size(), 10u);
+    EXPECT_GT(trees, 0);
+  }
 }
 
 TEST(Planner, IncrementalSenseEqualsFresh3D) {

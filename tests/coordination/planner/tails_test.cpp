@@ -22,7 +22,7 @@ struct Chain {
   std::vector<Vec<2>> pos{Vec<2>(0, 0), Vec<2>(0, 6), Vec<2>(0, 12)};
   EdgeFacts<2> facts;
   PointGrid<2> bodies;
-  PushCheck<2> push;
+  TreeSearch<2> search;  // a tree search's scratch
   Tails<2> tails;
   Chain() {
     const StepView<2> s = view();
@@ -31,6 +31,7 @@ struct Chain {
     bodies.build(pos, def.R);
     facts.sense_edges(s, bodies);
     tails.prepare(s, facts, facts.build_graphs(3));
+    tails.push_labels(facts);
   }
   StepView<2> view() { return {def, robot, env, *h, pos}; }
 };
@@ -57,7 +58,7 @@ TEST(PlannerTails, DeepestNonCutLeafIsPushedHeadFirst) {
   Chain t;
   StepPlan<2> plan;
   const Candidate<2> c = ahead(82);
-  ASSERT_EQ(t.tails.find_tail(t.view(), t.facts, t.bodies, t.push, c, {2}, false, plan),
+  ASSERT_EQ(t.tails.find_tail(t.view(), t.facts, t.bodies, t.search, c, {2}, false, plan),
             Reject::None);
   EXPECT_EQ(plan.status, PlanStatus::Moved);
   EXPECT_EQ(plan.tail, 0);
@@ -68,7 +69,7 @@ TEST(PlannerTails, DeepestNonCutLeafIsPushedHeadFirst) {
   EXPECT_EQ(plan.moves[2].to, Vec<2>(0, 6));
   // No robot is farther from the goal than the node.
   StepPlan<2> none;
-  EXPECT_EQ(t.tails.find_tail(t.view(), t.facts, t.bodies, t.push, ahead(150), {2}, false, none),
+  EXPECT_EQ(t.tails.find_tail(t.view(), t.facts, t.bodies, t.search, ahead(150), {2}, false, none),
             Reject::NoProgress);
   EXPECT_EQ(none.status, PlanStatus::FixedPoint);
 }
