@@ -79,6 +79,11 @@ struct MissionDef {
   double goal_region_spacing = 0.0;
   int max_steps = 5000;
   bool certify = true;
+  // Certify step t (with its schedule and statistics) on a second thread while the planner plans
+  // step t + 1 from the positions t leaves; t's verdict still comes before t + 1 is applied, and a
+  // plan made ahead of a failed step is dropped, so every output is the same. Only for a mission
+  // without events and a planner that depends on nothing but the positions (the centralized one).
+  bool overlap_certificate = false;
   // Concurrent: every move gets its times from the schedule rule (schedule.hpp); sequential: one
   // move after the other (the thesis's push), each as soon as the one before ended.
   MotionMode motion = MotionMode::Concurrent;

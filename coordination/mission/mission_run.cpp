@@ -1,6 +1,7 @@
 // The mission runner (mission.hpp): MissionRun's step loop, and run_mission over it.
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <cmath>
 #include <limits>
 
@@ -146,6 +147,16 @@ struct MissionRun<D>::State {
   StepPlan<D> last_plan;
   StepStats last_stats;
   double radius = region_radius(def, *hc);  // the goal region's, for the current goal
+  // The next step's plan, made while this step was certified (MissionDef::overlap_certificate),
+  // with its planning time and the positions it was made from.
+  StepPlan<D> ahead;
+  double ahead_ms = 0;
+  std::vector<Vec<D>> ahead_pos;
+  bool have_ahead = false;
+  bool plans_ahead(int step) const {
+    return def.overlap_certificate && def.certify && certify && def.events.empty() &&
+           step < def.max_steps && planner != nullptr;
+  }
 
   // The robots' distances to the goal in the region's metric (active robots, planner order).
   std::span<const double> goal_distances() {
@@ -298,11 +309,18 @@ void MissionRun<D>::State::run_step(int step) {
     planner = def.make_planner(tenv);
     planner->set_heuristic(hc);
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  StepPlan<D> plan = planner->plan(team.apos);
+  StepPlan<D> plan;
   StepStats st;
   st.step = step;
-  st.compute_ms = ms_since(t0);
+  if (have_ahead && !eff.team && !eff.goal && ahead_pos == team.apos) {
+    plan = std::move(ahead);  // planned from these positions while step - 1 was certified
+    st.compute_ms = ahead_ms;
+  } else {
+    const auto t0 = std::chrono::steady_clock::now();
+    plan = planner->plan(team.apos);
+    st.compute_ms = ms_since(t0);
+  }
+  have_ahead = false;
   sum.compute_ms_total += st.compute_ms;
   if (plan.decentralized) {
     sum.messages_total += plan.net.messages;
@@ -343,13 +361,29 @@ void MissionRun<D>::State::run_step(int step) {
     team.pos[static_cast<std::size_t>(team.ids[static_cast<std::size_t>(mv.robot)])] = mv.to;
   }
   to_robot_ids<D>(plan, team.ids);
-  st.duration_s = schedule(before, plan.moves);
   st.pushes = push_count(plan);
-  sum.makespan_s += st.duration_s;
   sum.pushes_total += st.pushes;
   sum.steps = step;
-  fill_stats(st);
-  const CertifyResult<D> cr = certified(step, before, plan.moves, st, {team.active, {}});
+  const TeamFlags flags{team.active, {}};
+  // The schedule, the statistics and the verdict of this step; nothing the planner reads.
+  const auto settle = [&] {
+    st.duration_s = schedule(before, plan.moves);
+    fill_stats(st);
+    return certified(step, before, plan.moves, st, flags);
+  };
+  CertifyResult<D> cr;
+  if (plans_ahead(step)) {
+    std::future<CertifyResult<D>> settled = std::async(std::launch::async, settle);
+    const auto t0 = std::chrono::steady_clock::now();
+    ahead = planner->plan(team.apos);
+    ahead_ms = ms_since(t0);
+    ahead_pos = team.apos;
+    have_ahead = true;
+    cr = settled.get();
+  } else {
+    cr = settle();
+  }
+  sum.makespan_s += st.duration_s;
   record(plan, st);
   if (!cr.ok) {
     report_violation(step, cr, before);

@@ -263,6 +263,7 @@ SessionDim<D>::SessionDim(const Scenario& s, const WorldOf<D>& world, const Sess
   }
   def.max_steps = static_cast<int>(s.max_steps);
   def.certify = o.certify;
+  def.overlap_certificate = src.plans_ahead;
   def.motion = s.planner.motion;
   if (src.validate) src.validate(static_cast<int>(pos.size()));
   const PlannerFactory<D>& make = [&src]() -> const PlannerFactory<D>& {

@@ -39,6 +39,9 @@ struct PlannerSource {
   // The most pushes per step these planners plan (0 = any): the decentralized and DDS runtimes
   // plan one push per step until they plan several (the scenario's `auto` resolves to this).
   int max_pushes = 0;
+  // plan() depends on the positions alone (the centralized Planner): a step may be planned while
+  // the one before is certified (MissionDef::overlap_certificate).
+  bool plans_ahead = false;
 };
 
 struct SessionOptions {

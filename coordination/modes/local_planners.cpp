@@ -32,6 +32,7 @@ PlannerSource local_planners(const Scenario& s, const NetworkOptions& net) {
   if (s.mode != PlannerMode::Decentralized) {
     out.make2 = centralized<2>();
     out.make3 = centralized<3>();
+    out.plans_ahead = true;
     return out;
   }
   if (net.consensus != "tree" && net.consensus != "flood")

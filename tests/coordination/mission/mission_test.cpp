@@ -204,6 +204,78 @@ TEST(Mission, FreeBoxTeamReachesGoal2D) {
   EXPECT_EQ(static_cast<int>(sink.traj.size()), s.steps + 1);
 }
 
+// Counts the plans its Planner makes (a plan made ahead of a failed step is one of them).
+struct CountingPlanner final : StepPlanner<2> {
+  Planner<2> inner;
+  int* plans;
+  CountingPlanner(const MissionDef<2>& def, Environment<2>& e, int* count)
+      : inner(def.planner, def.robot, e), plans(count) {}
+  void set_heuristic(const GoalHeuristic<2>* h) override { inner.set_heuristic(h); }
+  StepPlan<2> plan(std::span<const Vec2> pos, bool record) override {
+    ++*plans;
+    return inner.plan(pos, record);
+  }
+};
+
+// With the certificate beside the next plan (MissionDef::overlap_certificate) every record,
+// event and summary figure is the same as one step after the other, also when a step fails the
+// certificate: the mission ends there, and the plan made ahead of it is dropped.
+TEST(Mission, CertificateBesideTheNextPlanGivesTheSameRun) {
+  test::FreeBox<2> env(200, 1.0);
+  PlacementDef pd;
+  pd.count = 20;
+  MissionDef<2> base;
+  const auto pos = place_robots<2>(pd, Vec2(0, 0), base.planner.R, base.robot, env);
+  for (const int fail_at : {0, 9}) {
+    SCOPED_TRACE(fail_at);
+    std::vector<MemorySink<2>> sinks(2);
+    std::vector<MissionSummary> sums;
+    std::vector<int> plans(2, 0);
+    for (int overlap = 0; overlap < 2; ++overlap) {
+      MissionDef<2> def;
+      def.goal = Vec2(0, 120);
+      def.goal_radius = goal_radius_auto(2, 20, def.planner.R - def.planner.delta);
+      def.max_steps = 2000;
+      def.overlap_certificate = overlap == 1;
+      int* count = &plans[static_cast<std::size_t>(overlap)];
+      def.make_planner = [&def, count](Environment<2>& e) -> std::unique_ptr<StepPlanner<2>> {
+        return std::make_unique<CountingPlanner>(def, e, count);
+      };
+      const CertifyFn<2> inner = simple_certificate<2>(def.planner.R, 1.0);
+      const CertifyFn<2> cert = [&inner, fail_at](int step, std::span<const Vec2> b,
+                                                  std::span<const Move<2>> m, std::span<const Vec2> a,
+                                                  const TeamFlags& f) {
+        CertifyResult<2> r = inner(step, b, m, a, f);
+        if (step == fail_at) {
+          r.ok = false;
+          r.kind = "injected";
+        }
+        return r;
+      };
+      auto h = make_euclidean<2>(def.goal);
+      sums.push_back(run_mission<2>(def, env, *h, pos, cert, sinks[static_cast<std::size_t>(overlap)]));
+    }
+    const MissionSummary& a = sums[0];
+    const MissionSummary& b = sums[1];
+    EXPECT_EQ(a.status, fail_at > 0 ? MissionStatus::Violation : MissionStatus::Reached);
+    EXPECT_EQ(a.status, b.status);
+    EXPECT_EQ(a.steps, b.steps);
+    EXPECT_EQ(a.violations, b.violations);
+    EXPECT_EQ(a.makespan_s, b.makespan_s);
+    EXPECT_EQ(a.pushes_total, b.pushes_total);
+    EXPECT_EQ(a.min_separation, b.min_separation);
+    EXPECT_EQ(a.min_clearance, b.min_clearance);
+    EXPECT_EQ(sinks[0].traj, sinks[1].traj);
+    EXPECT_EQ(sinks[0].kinds, sinks[1].kinds);
+    EXPECT_EQ(sinks[0].events, sinks[1].events);
+    if (fail_at > 0) EXPECT_EQ(a.steps, fail_at);
+    EXPECT_GT(a.steps, 5);
+    // Ahead, the step after the last one recorded (gathered, or failed) was planned too.
+    EXPECT_EQ(plans[0], a.steps);
+    EXPECT_EQ(plans[1], a.steps + 1);
+  }
+}
+
 // --- Scenario events -------------------------------------------------------------------------
 
 // A small free-box mission with events: 12 robots from the origin towards `goal`.
