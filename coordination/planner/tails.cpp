@@ -151,11 +151,21 @@ Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFact
     wanted.resize(static_cast<std::size_t>(n));
     int num = 0;
     const double beat = c.key.key + pdef.eta;
-    for (int i = 0; i < n; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      const bool tail = tail_hk[k] > beat && seen(i);
-      wanted[k] = tail ? 1 : 0;
-      num += tail;
+    if (!many && nvl == 1) {
+      // The usual case, every viewer in one component: the same flags without branches.
+      const int l0 = vl[0];
+      for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k) {
+        const auto tail = static_cast<std::uint8_t>((tail_hk[k] > beat) & (label[k] == l0));
+        wanted[k] = tail;
+        num += tail;
+      }
+    } else {
+      for (int i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        const bool tail = tail_hk[k] > beat && seen(i);
+        wanted[k] = tail ? 1 : 0;
+        num += tail;
+      }
     }
     if (num == 0) return Reject::NoProgress;
     bfs_hop_tree_until(g, viewers, hk, wanted, num, tree);

@@ -95,13 +95,21 @@ TEST(PlannerFeasibility, KeptBodyVerdictStandsUntilTheBodyMoves) {
   EXPECT_EQ(s.kept.deg_blocked[0][0].reason, Reject::None);
 }
 
-TEST(PlannerFeasibility, KeptEdgeVerdictNeedsUnmovedEndsAndTheEdge) {
-  Scene s;
+// The scene's one kept vertex candidate, 0.5 from segment 0-1 and more than 2r from every body,
+// after its first test: kept as cut by the sensing edge 0-1.
+Candidate<2> cut_by_01(Scene& s) {
   s.kept.forget_all(1);
   s.kept.forget(0, 1);
   const Candidate<2> c = at(Vec<2>(3, -0.5), {0, -1, -1});
   std::vector<int> viewers;
   EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::CutsSensingEdge);
+  return c;
+}
+
+TEST(PlannerFeasibility, KeptEdgeVerdictNeedsUnmovedEndsAndTheEdge) {
+  Scene s;
+  const Candidate<2> c = cut_by_01(s);
+  std::vector<int> viewers;
   // feasible_vertex() looks again (a close body would change the reason); a stream passes over it
   // while 0-1 is an edge of the indexed graph and neither end moved.
   EXPECT_FALSE(s.kept.known_blocked(s.kept.deg_blocked[0][0]));
@@ -121,11 +129,8 @@ TEST(PlannerFeasibility, KeptEdgeVerdictNeedsUnmovedEndsAndTheEdge) {
 
 TEST(PlannerFeasibility, KeptEdgeVerdictLapsesWhenAnEndMoves) {
   Scene s;
-  s.kept.forget_all(1);
-  s.kept.forget(0, 1);
-  const Candidate<2> c = at(Vec<2>(3, -0.5), {0, -1, -1});
+  const Candidate<2> c = cut_by_01(s);
   std::vector<int> viewers;
-  EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::CutsSensingEdge);
   EXPECT_TRUE(s.kept.known_rejected(0, 0));
   s.move(1, Vec<2>(6, 10), true);  // 0-1 is still in the graph given, but robot 1 moved
   EXPECT_FALSE(s.kept.known_rejected(0, 0));
@@ -134,11 +139,8 @@ TEST(PlannerFeasibility, KeptEdgeVerdictLapsesWhenAnEndMoves) {
 
 TEST(PlannerFeasibility, KeptEdgeVerdictYieldsToACloseBody) {
   Scene s;
-  s.kept.forget_all(1);
-  s.kept.forget(0, 1);
-  const Candidate<2> c = at(Vec<2>(3, -0.5), {0, -1, -1});
+  const Candidate<2> c = cut_by_01(s);
   std::vector<int> viewers;
-  EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::CutsSensingEdge);
   s.move(2, Vec<2>(3, -2), true);  // within 2r of the node; the edge's ends did not move
   EXPECT_TRUE(s.kept.known_rejected(0, 0));  // rejected either way: only the reason changes
   EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::BodyOverlap);

@@ -290,19 +290,32 @@ TEST(Planner, IncrementalSenseEqualsFresh2D) {
 // An unrecorded plan rejects a candidate whose viewers all have a blocked move to the node
 // without growing its trees; a recorded plan grows them to name the reason. Both must choose the
 // same pushes. A packed team with several pushes per step makes such candidates common.
-TEST(Planner, UnrecordedPlanEqualsRecordedPlan) {
-  const Generated<2> g = generate2(GeneratorDef{"thesis-dense", 1, 1.0});
-  WorldEnvironment<2> env(g.world, g.r, g.R);
-  const RobotDef robot{g.r, 1.0};
-  PlacementDef pd;
-  pd.count = 60;
-  pd.seed = 1;
-  std::vector<Vec2> pos = place_robots<2>(pd, g.start, g.R, robot, env);
+// 60 robots packed at thesis-dense's start, several pushes per step, geodesic.
+struct PackedTeam {
+  Generated<2> g = generate2(GeneratorDef{"thesis-dense", 1, 1.0});
+  WorldEnvironment<2> env{g.world, g.r, g.R};
+  RobotDef robot{g.r, 1.0};
+  std::vector<Vec2> start;
   PlannerDef def;
-  def.R = g.R;
-  def.delta = std::max(g.r, 0.15 * g.R);
-  def.max_pushes = 0;
-  const auto h = make_geodesic<2>(env, g.goal, {}, g.r);
+  std::unique_ptr<GoalHeuristic<2>> h = make_geodesic<2>(env, g.goal, {}, g.r);
+  PackedTeam() {
+    PlacementDef pd;
+    pd.count = 60;
+    pd.seed = 1;
+    start = place_robots<2>(pd, g.start, g.R, robot, env);
+    def.R = g.R;
+    def.delta = std::max(g.r, 0.15 * g.R);
+    def.max_pushes = 0;
+  }
+};
+
+TEST(Planner, UnrecordedPlanEqualsRecordedPlan) {
+  PackedTeam t;
+  WorldEnvironment<2>& env = t.env;
+  const RobotDef& robot = t.robot;
+  const PlannerDef& def = t.def;
+  const auto& h = t.h;
+  std::vector<Vec2> pos = t.start;
   Planner<2> quiet(def, robot, env), recorded(def, robot, env);
   quiet.set_heuristic(h.get());
   recorded.set_heuristic(h.get());
@@ -344,28 +357,18 @@ TEST(Planner, UnrecordedPlanEqualsRecordedPlan) {
 // The quiet plan's batched tree searches run concurrently: the same pushes and the same counts
 // with 1 and 2 threads, with the default candidate cap and with a cap that cuts batches.
 TEST(Planner, SamePlansAtAnyThreadCount) {
-  const Generated<2> g = generate2(GeneratorDef{"thesis-dense", 1, 1.0});
-  WorldEnvironment<2> env(g.world, g.r, g.R);
-  const RobotDef robot{g.r, 1.0};
-  PlacementDef pd;
-  pd.count = 60;
-  pd.seed = 1;
-  const std::vector<Vec2> start = place_robots<2>(pd, g.start, g.R, robot, env);
-  const auto h = make_geodesic<2>(env, g.goal, {}, g.r);
+  PackedTeam team;
   const int saved = omp_get_max_threads();
   for (const int cap : {64, 3}) {
     SCOPED_TRACE(cap);
-    PlannerDef def;
-    def.R = g.R;
-    def.delta = std::max(g.r, 0.15 * g.R);
-    def.max_pushes = 0;
+    PlannerDef def = team.def;
     def.max_candidates = cap;
     std::vector<std::vector<StepPlan<2>>> runs;
     for (const int t : {1, 2}) {
       omp_set_num_threads(t);
-      Planner<2> planner(def, robot, env);
-      planner.set_heuristic(h.get());
-      std::vector<Vec2> pos = start;
+      Planner<2> planner(def, team.robot, team.env);
+      planner.set_heuristic(team.h.get());
+      std::vector<Vec2> pos = team.start;
       runs.emplace_back();
       for (int s = 0; s < 40; ++s) {
         runs.back().push_back(planner.plan(pos, false));
