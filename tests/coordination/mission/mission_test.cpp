@@ -268,7 +268,9 @@ TEST(Mission, CertificateBesideTheNextPlanGivesTheSameRun) {
     EXPECT_EQ(sinks[0].traj, sinks[1].traj);
     EXPECT_EQ(sinks[0].kinds, sinks[1].kinds);
     EXPECT_EQ(sinks[0].events, sinks[1].events);
-    if (fail_at > 0) EXPECT_EQ(a.steps, fail_at);
+    if (fail_at > 0) {
+      EXPECT_EQ(a.steps, fail_at);
+    }
     EXPECT_GT(a.steps, 5);
     // Ahead, the step after the last one recorded (gathered, or failed) was planned too.
     EXPECT_EQ(plans[0], a.steps);
