@@ -287,9 +287,7 @@ void Candidates<D>::vertex_degenerate(const StepView<D>& s, const PointKeyFn<D>&
     if (!(deg_pos[v] == pos[v]) && (moved.empty() || !moved[v])) deg_todo.push_back(static_cast<int>(v));
   // The old lists of the robots to redo, by the place they were made for (places are distinct).
   const auto by_place = [&](int a, int b) {
-    const Vec<D>& p = deg_pos[static_cast<std::size_t>(a)];
-    const Vec<D>& q = deg_pos[static_cast<std::size_t>(b)];
-    return std::lexicographical_compare(p.data(), p.data() + D, q.data(), q.data() + D);
+    return coords_less<D>(deg_pos[static_cast<std::size_t>(a)], deg_pos[static_cast<std::size_t>(b)]);
   };
   deg_donors.assign(deg_todo.begin(), deg_todo.end());
   std::sort(deg_donors.begin(), deg_donors.end(), by_place);
@@ -305,8 +303,7 @@ void Candidates<D>::vertex_degenerate(const StepView<D>& s, const PointKeyFn<D>&
     auto& c = deg_cache[v];
     c.clear();
     const auto it = std::lower_bound(deg_donors.begin(), deg_donors.end(), pos[v], [&](int a, const Vec<D>& q) {
-      const Vec<D>& p = deg_pos[static_cast<std::size_t>(a)];
-      return std::lexicographical_compare(p.data(), p.data() + D, q.data(), q.data() + D);
+      return coords_less<D>(deg_pos[static_cast<std::size_t>(a)], q);
     });
     if (it != deg_donors.end() && deg_pos[static_cast<std::size_t>(*it)] == pos[v]) {
       c = deg_old[static_cast<std::size_t>(it - deg_donors.begin())];

@@ -18,14 +18,6 @@ namespace {
 constexpr double kNearChanged = 3.0;
 constexpr std::uint8_t kLos = 1, kClear = 2, kPush = 4;
 
-// Lexicographic order of coordinates (exact), to find a place again.
-template <int D>
-bool coords_less(const Vec<D>& p, const Vec<D>& q) {
-  for (int d = 0; d < D; ++d)
-    if (p[d] != q[d]) return p[d] < q[d];
-  return false;
-}
-
 template <int D>
 double segment_distance2(const Vec<D>& p, const Vec<D>& a, const Vec<D>& b) {
   const Vec<D> e = b - a;

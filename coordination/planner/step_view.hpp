@@ -14,6 +14,15 @@ namespace ripsnav::planner_detail {
 // e.g. parallel benchmark jobs, pay for every thread wake-up).
 inline constexpr std::size_t kParallelEdges = 8192, kParallelChecks = 256;
 
+// Lexicographic order of coordinates (exact): a push moves robots onto places exactly, and
+// phases find a place again by it.
+template <int D>
+bool coords_less(const Vec<D>& p, const Vec<D>& q) {
+  for (int d = 0; d < D; ++d)
+    if (p[d] != q[d]) return p[d] < q[d];
+  return false;
+}
+
 template <int D>
 struct StepView {
   const PlannerDef& def;

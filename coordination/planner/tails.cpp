@@ -86,6 +86,62 @@ Reject Tails<D>::find_tail(const StepView<D>& s, const EdgeFacts<D>& facts,
   return first == Reject::PushBlocked || second == Reject::PushBlocked ? Reject::PushBlocked : second;
 }
 
+// The possible tails a tree from `viewers` in g may end at, flagged in `wanted`; returns how many.
+// Only a non-cut robot farther from the goal than the node by eta can be the tail (tail_in skips
+// the others), so the tree is grown only as far as those robots need. Robots of other components
+// are never reached: wanting them would grow the whole tree.
+template <int D>
+int Tails<D>::want_tails(const CsrGraph& g, const EdgeFacts<D>& facts, const Candidate<D>& c,
+                         const std::vector<int>& viewers, double eta,
+                         std::vector<std::uint8_t>& wanted) const {
+  RIPSNAV_ASSERT(&g != &facts.push || push_label_ok, "push_labels() ran for this step");
+  const std::vector<int>& label = &g == &facts.push ? push_label : facts.motion_label;
+  // The viewers' components (at most a few distinct labels).
+  std::array<int, 4> vl{};
+  std::size_t nvl = 0;
+  bool many = false;
+  for (const int v : viewers) {
+    const int l = label[static_cast<std::size_t>(v)];
+    if (std::find(vl.begin(), vl.begin() + static_cast<std::ptrdiff_t>(nvl), l) !=
+        vl.begin() + static_cast<std::ptrdiff_t>(nvl))
+      continue;
+    if (nvl == vl.size()) many = true;
+    else vl[nvl++] = l;
+  }
+  const auto seen = [&](int i) {
+    const int l = label[static_cast<std::size_t>(i)];
+    if (many) {
+      for (const int v : viewers)
+        if (label[static_cast<std::size_t>(v)] == l) return true;
+      return false;
+    }
+    for (std::size_t q = 0; q < nvl; ++q)
+      if (vl[q] == l) return true;
+    return false;
+  };
+  const int n = static_cast<int>(tail_hk.size());
+  wanted.resize(static_cast<std::size_t>(n));
+  int num = 0;
+  const double beat = c.key.key + eta;
+  if (!many && nvl == 1) {
+    // The usual case, every viewer in one component: the same flags without branches.
+    const int l0 = vl[0];
+    for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k) {
+      const auto tail = static_cast<std::uint8_t>((tail_hk[k] > beat) & (label[k] == l0));
+      wanted[k] = tail;
+      num += tail;
+    }
+  } else {
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const bool tail = tail_hk[k] > beat && seen(i);
+      wanted[k] = tail ? 1 : 0;
+      num += tail;
+    }
+  }
+  return num;
+}
+
 template <int D>
 Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFacts<D>& facts,
                          const PointGrid<D>& bodies, TreeSearch<D>& ts, const Candidate<D>& c,
@@ -120,53 +176,7 @@ Reject Tails<D>::tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFact
       return a < b;
     });
   } else {
-    // Only a non-cut robot farther from the goal than the node by eta can be the tail (the loop
-    // below skips the others), so the tree is grown only as far as those robots need. Robots of
-    // other components are never reached: wanting them would grow the whole tree.
-    RIPSNAV_ASSERT(&g != &facts.push || push_label_ok, "push_labels() ran for this step");
-    const std::vector<int>& label = &g == &facts.push ? push_label : facts.motion_label;
-    // The viewers' components (at most a few distinct labels).
-    std::array<int, 4> vl{};
-    std::size_t nvl = 0;
-    bool many = false;
-    for (const int v : viewers) {
-      const int l = label[static_cast<std::size_t>(v)];
-      if (std::find(vl.begin(), vl.begin() + static_cast<std::ptrdiff_t>(nvl), l) !=
-          vl.begin() + static_cast<std::ptrdiff_t>(nvl))
-        continue;
-      if (nvl == vl.size()) many = true;
-      else vl[nvl++] = l;
-    }
-    const auto seen = [&](int i) {
-      const int l = label[static_cast<std::size_t>(i)];
-      if (many) {
-        for (const int v : viewers)
-          if (label[static_cast<std::size_t>(v)] == l) return true;
-        return false;
-      }
-      for (std::size_t q = 0; q < nvl; ++q)
-        if (vl[q] == l) return true;
-      return false;
-    };
-    wanted.resize(static_cast<std::size_t>(n));
-    int num = 0;
-    const double beat = c.key.key + pdef.eta;
-    if (!many && nvl == 1) {
-      // The usual case, every viewer in one component: the same flags without branches.
-      const int l0 = vl[0];
-      for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k) {
-        const auto tail = static_cast<std::uint8_t>((tail_hk[k] > beat) & (label[k] == l0));
-        wanted[k] = tail;
-        num += tail;
-      }
-    } else {
-      for (int i = 0; i < n; ++i) {
-        const auto k = static_cast<std::size_t>(i);
-        const bool tail = tail_hk[k] > beat && seen(i);
-        wanted[k] = tail ? 1 : 0;
-        num += tail;
-      }
-    }
+    const int num = want_tails(g, facts, c, viewers, pdef.eta, wanted);
     if (num == 0) return Reject::NoProgress;
     bfs_hop_tree_until(g, viewers, hk, wanted, num, tree);
     for (const int i : tree.order)

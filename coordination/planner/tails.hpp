@@ -49,6 +49,9 @@ struct Tails {
   Reject tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFacts<D>& facts,
                  const PointGrid<D>& bodies, TreeSearch<D>& ts, const Candidate<D>& c,
                  const std::vector<int>& viewers, bool bridging, StepPlan<D>& plan) const;
+  // tail_in()'s possible tails for candidate c, flagged in wanted; returns how many.
+  int want_tails(const CsrGraph& g, const EdgeFacts<D>& facts, const Candidate<D>& c,
+                 const std::vector<int>& viewers, double eta, std::vector<std::uint8_t>& wanted) const;
   // The components of facts.push, which trees of the push graph need: once per prepare().
   void push_labels(const EdgeFacts<D>& facts);
   static bool anchored(const StepView<D>& s, const PointGrid<D>& bodies, const Vec<D>& p,
