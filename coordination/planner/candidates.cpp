@@ -87,7 +87,7 @@ bool later(const H& a, const H& b) {
 template <int D>
 CandidateStream<D>::CandidateStream(
     const std::vector<std::vector<DegenerateFrontierCandidate<D>>>& lists, FrontierKind kind,
-    const Feasibility<D>* skip_known, std::span<const std::uint8_t> skip_lists)
+    Feasibility<D>* skip_known, std::span<const std::uint8_t> skip_lists)
     : lists_(&lists), kind_(kind), skip_(skip_known) {
   for (std::size_t l = 0; l < lists.size(); ++l) {
     if (!skip_lists.empty() && skip_lists[l]) continue;
@@ -270,7 +270,8 @@ void Candidates<D>::edge_degenerate(const StepView<D>& s, const EdgeFacts<D>& fa
 // is sorted by key; CandidateStream merges them in the same total order as sorting the union.
 // A robot's list depends on its position only (the simplex id orders nothing within one list),
 // and a push moves each path robot exactly onto its parent's place: such a robot takes the list
-// its parent made there (ids renamed) instead of evaluating the heuristic 44 times again.
+// its parent made there (ids renamed) instead of evaluating the heuristic 44 times again, with
+// the parent's kept verdicts (they follow places).
 template <int D>
 void Candidates<D>::vertex_degenerate(const StepView<D>& s, const PointKeyFn<D>& key, double half,
                                       Feasibility<D>& kept, std::span<const std::uint8_t> moved) {
@@ -292,8 +293,12 @@ void Candidates<D>::vertex_degenerate(const StepView<D>& s, const PointKeyFn<D>&
   deg_donors.assign(deg_todo.begin(), deg_todo.end());
   std::sort(deg_donors.begin(), deg_donors.end(), by_place);
   deg_old.resize(deg_donors.size());
-  for (std::size_t k = 0; k < deg_donors.size(); ++k)
-    deg_old[k].swap(deg_cache[static_cast<std::size_t>(deg_donors[k])]);
+  deg_old_blocked.resize(deg_donors.size());
+  for (std::size_t k = 0; k < deg_donors.size(); ++k) {
+    const auto v = static_cast<std::size_t>(deg_donors[k]);
+    deg_old[k].swap(deg_cache[v]);
+    deg_old_blocked[k].swap(kept.deg_blocked[v]);
+  }
   const PlannerDef& d = s.def;
   const GoalHeuristic<D>& h = s.h;
 #pragma omp parallel for schedule(dynamic, 64) if (deg_todo.size() > kParallelEdges / 64)
@@ -306,18 +311,21 @@ void Candidates<D>::vertex_degenerate(const StepView<D>& s, const PointKeyFn<D>&
       return coords_less<D>(deg_pos[static_cast<std::size_t>(a)], q);
     });
     if (it != deg_donors.end() && deg_pos[static_cast<std::size_t>(*it)] == pos[v]) {
-      c = deg_old[static_cast<std::size_t>(it - deg_donors.begin())];
+      // Verdicts name robots but are about places (Feasibility::occupied_since): they come too.
+      const auto k = static_cast<std::size_t>(it - deg_donors.begin());
+      c = deg_old[k];
       for (auto& e : c) e.key.simplex[0] = id;
-    } else {
-      const Vec<D> g = h.descent(pos[v]);
-      vertex_degenerate_candidates<D>(id, pos[v], g, d.R, d.delta, key, 0, c);
-      if (d.degenerate_both_ways) vertex_degenerate_candidates<D>(id, pos[v], Vec<D>(-g), d.R, d.delta, key, 100, c);
-      if (d.degenerate_short_ring) {
-        vertex_degenerate_candidates<D>(id, pos[v], g, d.R, half, key, 200, c);
-        if (d.degenerate_both_ways) vertex_degenerate_candidates<D>(id, pos[v], Vec<D>(-g), d.R, half, key, 300, c);
-      }
-      std::sort(c.begin(), c.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
+      kept.deg_blocked[v] = deg_old_blocked[k];
+      continue;
     }
+    const Vec<D> g = h.descent(pos[v]);
+    vertex_degenerate_candidates<D>(id, pos[v], g, d.R, d.delta, key, 0, c);
+    if (d.degenerate_both_ways) vertex_degenerate_candidates<D>(id, pos[v], Vec<D>(-g), d.R, d.delta, key, 100, c);
+    if (d.degenerate_short_ring) {
+      vertex_degenerate_candidates<D>(id, pos[v], g, d.R, half, key, 200, c);
+      if (d.degenerate_both_ways) vertex_degenerate_candidates<D>(id, pos[v], Vec<D>(-g), d.R, half, key, 300, c);
+    }
+    std::sort(c.begin(), c.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
     kept.forget(v, c.size());
   }
   for (const int id : deg_todo) deg_pos[static_cast<std::size_t>(id)] = pos[static_cast<std::size_t>(id)];

@@ -22,6 +22,15 @@ struct Candidate {
   Vec<D> p;
 };
 
+// Why a vertex candidate was infeasible, and what made it so: Obstacle (static), BodyOverlap
+// (body a), CutsSensingEdge (edge a-b). In a gathered band most of the 440,000 vertex
+// candidates are infeasible for a body or an edge that has not moved since.
+struct Blocked {
+  Reject reason = Reject::None;
+  int a = -1, b = -1;
+  std::uint32_t made = 0;  // plan number it was decided in
+};
+
 template <int D>
 struct Feasibility;  // its kept verdicts let a stream pass over known-blocked entries
 
@@ -55,7 +64,7 @@ class CandidateStream {
   // One sorted list of kept candidates (3D edges: Candidates::edge_found, verdicts in
   // skip_known->edge_blocked), passing over the known-blocked ones like the merge below.
   CandidateStream(const std::vector<DegenerateFrontierCandidate<D>>& flat, FrontierKind kind,
-                  const Feasibility<D>* skip_known)
+                  Feasibility<D>* skip_known)
       : flat_(&flat), kind_(kind), skip_(skip_known) {}
   // With `skip_known`, entries whose kept verdict still rejects them (an obstacle, an unmoved
   // body, a sensing edge still there: Feasibility::known_rejected) are passed over without a heap
@@ -63,7 +72,7 @@ class CandidateStream {
   // Lists flagged in `skip_lists` (a later push: robots that moved in the step, never viewers)
   // are left out.
   CandidateStream(const std::vector<std::vector<DegenerateFrontierCandidate<D>>>& lists,
-                  FrontierKind kind, const Feasibility<D>* skip_known = nullptr,
+                  FrontierKind kind, Feasibility<D>* skip_known = nullptr,
                   std::span<const std::uint8_t> skip_lists = {});
   bool next(Candidate<D>& c);
   // The robot and index in its list of the candidate next() gave (merged streams only).
@@ -89,7 +98,7 @@ class CandidateStream {
   FrontierKind kind_ = FrontierKind::Degenerate0;
   std::vector<Head> heap_;
   int last_list_ = -1, last_index_ = -1;
-  const Feasibility<D>* skip_ = nullptr;
+  Feasibility<D>* skip_ = nullptr;  // its kept verdicts follow places (rewritten as read)
   int skipped_ = 0;
   int first_open(int list, int from);  // first index >= from not skipped (size if none)
 };
@@ -128,6 +137,7 @@ struct Candidates {
   std::vector<Vec<D>> deg_pos;
   std::vector<int> deg_todo, deg_donors;  // scratch of vertex_degenerate()
   std::vector<std::vector<DegenerateFrontierCandidate<D>>> deg_old;
+  std::vector<std::vector<Blocked>> deg_old_blocked;
   const GoalHeuristic<D>* deg_of = nullptr;
   // Edge degenerate candidates (3D), sorted, and the ends' positions and moved flags they were
   // made for (a later push's candidates of an edge whose ends all moved are none). Their kept

@@ -8,14 +8,26 @@
 namespace ripsnav::planner_detail {
 
 template <int D>
-void Feasibility<D>::note_moves(std::span<const std::uint8_t> moved_now, bool have_prev) {
+void Feasibility<D>::note_moves(std::span<const std::uint8_t> moved_now, bool have_prev,
+                               std::span<const int> origin) {
   ++plan_no;
   if (!have_prev) {
     last_moved.assign(moved_now.size(), plan_no);
+    prev_moved.assign(moved_now.size(), plan_no);
+    taker.assign(moved_now.size(), -1);
     return;
   }
-  for (std::size_t i = 0; i < moved_now.size(); ++i)
-    if (moved_now[i]) last_moved[i] = plan_no;
+  for (std::size_t i = 0; i < moved_now.size(); ++i) {
+    if (!moved_now[i]) continue;
+    prev_moved[i] = last_moved[i];
+    last_moved[i] = plan_no;
+    taker[i] = -1;
+  }
+  // A mover at a place another robot left took it (that robot moved too, in this plan).
+  for (std::size_t i = 0; i < origin.size(); ++i) {
+    const int o = origin[i];
+    if (moved_now[i] && o >= 0 && o != static_cast<int>(i)) taker[static_cast<std::size_t>(o)] = static_cast<int>(i);
+  }
 }
 
 template <int D>
@@ -94,15 +106,16 @@ bool Feasibility<D>::cuts_sensing(std::span<const Vec<D>> pos, const CsrGraph& s
 }
 
 // feasible() for a kept vertex or edge candidate, reusing an earlier verdict while what decided
-// it stands: an obstacle always; a body while it has not moved; a sensing edge while neither end moved and
-// it is still an edge, once no body has come within 2r (that test comes first in feasible()).
+// it stands: an obstacle always; a body while a robot stands at its place; a sensing edge while
+// robots stand at both end places and it is still an edge, once no body has come within 2r (that
+// test comes first in feasible()).
 // The same Reject as feasible() every time.
 template <int D>
 Reject Feasibility<D>::feasible_kept(const StepView<D>& s, const CsrGraph& sensing,
                                      const Candidate<D>& c, Blocked& m, std::vector<int>& viewers,
                                      std::span<const std::uint8_t> moved) {
   if (known_blocked(m)) return m.reason;
-  if (m.reason == Reject::CutsSensingEdge && unmoved_since(m.a, m.made) && unmoved_since(m.b, m.made) &&
+  if (m.reason == Reject::CutsSensingEdge && edge_ends_stand(m) &&
       !bodies.any_closer_than(c.p, 2 * s.robot.radius)) {
     const auto nb = sensing.neighbors(m.a);
     if (std::binary_search(nb.begin(), nb.end(), m.b)) return m.reason;

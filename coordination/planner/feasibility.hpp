@@ -17,20 +17,13 @@
 
 namespace ripsnav::planner_detail {
 
-// Why a vertex candidate was infeasible, and what made it so: Obstacle (static), BodyOverlap
-// (body a), CutsSensingEdge (edge a-b). In a gathered band most of the 440,000 vertex
-// candidates are infeasible for a body or an edge that has not moved since.
-struct Blocked {
-  Reject reason = Reject::None;
-  int a = -1, b = -1;
-  std::uint32_t made = 0;  // plan number it was decided in
-};
-
 template <int D>
 struct Feasibility {
   // A new plan number; the robots flagged in moved_now were last seen moved in it (all of them
-  // without a last step).
-  void note_moves(std::span<const std::uint8_t> moved_now, bool have_prev);
+  // without a last step). origin[i] (EdgeFacts::origin): who stood at robot i's place last time,
+  // itself if unmoved, -1 at a new place; empty: no mover took anybody's place.
+  void note_moves(std::span<const std::uint8_t> moved_now, bool have_prev,
+                  std::span<const int> origin = {});
   // The kept verdicts of vertex candidates: n robots' lists, none yet; robot v's list of size.
   void forget_all(std::size_t n) { deg_blocked.assign(n, {}); }
   void forget(std::size_t v, std::size_t size) { deg_blocked[v].assign(size, Blocked{}); }
@@ -38,25 +31,45 @@ struct Feasibility {
   bool unmoved_since(int v, std::uint32_t made) const {
     return last_moved[static_cast<std::size_t>(v)] <= made;
   }
-  // A kept verdict that stands without any test: an obstacle, or a body that has not moved.
-  bool known_blocked(const Blocked& m) const {
-    return m.reason == Reject::Obstacle || (m.reason == Reject::BodyOverlap && unmoved_since(m.a, m.made));
+  // Whether a robot stands now exactly where robot v stood in plan `made`. A verdict is about
+  // places, and places persist: a push moves each path robot onto the place its parent left.
+  // Follows who took v's place while each robot moved once since it arrived there (further moves
+  // are not remembered: false), and rewrites (v, made) to the robot standing there now and the
+  // plan it arrived in, so a chain is walked once.
+  bool occupied_since(int& v, std::uint32_t& made) const {
+    for (;;) {
+      const auto k = static_cast<std::size_t>(v);
+      if (last_moved[k] <= made) return true;
+      if (prev_moved[k] > made || taker[k] < 0) return false;
+      made = last_moved[k];
+      v = taker[k];
+    }
   }
-  // What a stream may pass over (CandidateStream): known_blocked, or a sensing edge whose ends
-  // have not moved and that is still an edge of the graph given to index_sensing(). feasible()
-  // rejects such a candidate too, for that edge or for a body that has come within 2r since, so
-  // only the reason could differ (recorded plans pass over nothing).
-  bool known_rejected(const Blocked& m) const {
+  // The kept sensing edge of m joins two robots standing where its ends stood (m rewritten to them).
+  bool edge_ends_stand(Blocked& m) const {
+    std::uint32_t ma = m.made, mb = m.made;
+    if (!occupied_since(m.a, ma) || !occupied_since(m.b, mb)) return false;
+    m.made = std::max(ma, mb);  // both have stood there since then
+    return true;
+  }
+  // A kept verdict that stands without any test: an obstacle, or a body at the same place.
+  bool known_blocked(Blocked& m) const {
+    return m.reason == Reject::Obstacle || (m.reason == Reject::BodyOverlap && occupied_since(m.a, m.made));
+  }
+  // What a stream may pass over (CandidateStream): known_blocked, or a sensing edge whose end
+  // places are still occupied and that is still an edge of the graph given to index_sensing().
+  // feasible() rejects such a candidate too, for that edge or for a body that has come within 2r
+  // since, so only the reason could differ (recorded plans pass over nothing).
+  bool known_rejected(Blocked& m) const {
     if (known_blocked(m)) return true;
-    if (m.reason != Reject::CutsSensingEdge || !unmoved_since(m.a, m.made) || !unmoved_since(m.b, m.made))
-      return false;
+    if (m.reason != Reject::CutsSensingEdge || !edge_ends_stand(m)) return false;
     const auto nb = seg_graph_->neighbors(m.a);
     return std::binary_search(nb.begin(), nb.end(), m.b);
   }
-  bool known_rejected(int list, int index) const {
+  bool known_rejected(int list, int index) {
     return known_rejected(deg_blocked[static_cast<std::size_t>(list)][static_cast<std::size_t>(index)]);
   }
-  bool edge_known_rejected(std::size_t i) const { return known_rejected(edge_blocked[i]); }
+  bool edge_known_rejected(std::size_t i) { return known_rejected(edge_blocked[i]); }
 
   // bodies must hold s.pos; sensing is the step's sensing graph (a later push's counted one),
   // indexed by index_sensing() at s.pos.
@@ -89,6 +102,8 @@ struct Feasibility {
   std::vector<Blocked> edge_blocked;              // per Candidates::edge_found entry
   std::vector<Blocked> edge_scratch;              // Candidates::edge_degenerate's merge
   std::vector<std::uint32_t> last_moved;          // [robot] plan number it was last seen moved
+  std::vector<std::uint32_t> prev_moved;          // [robot] the move before that
+  std::vector<int> taker;  // [robot] who took its place in its last move, -1: nobody (vacated)
   std::uint32_t plan_no = 0;
   PointGrid<D> bodies;  // the robots at this step's positions
   // feasible()'s "does the new body cut a sensing segment" test for the sensing graph at pos,

@@ -26,7 +26,7 @@ template <int D>
 void Planner<D>::sense(const View& s) {
   const int n = static_cast<int>(s.pos.size());
   facts_.detect_moves(s.pos);
-  kept_.note_moves(facts_.moved_now, facts_.have_prev);
+  kept_.note_moves(facts_.moved_now, facts_.have_prev, facts_.origin);
   facts_.update_complex(s);
   lap(PlanPhase::Complex);
   kept_.bodies.build(s.pos, pdef_.R);

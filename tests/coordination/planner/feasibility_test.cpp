@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "coordination/planner/edge_facts.hpp"
 #include "geometry/rng.hpp"
 
 #include "tests/coordination/test_env.hpp"
@@ -145,6 +146,161 @@ TEST(PlannerFeasibility, KeptEdgeVerdictYieldsToACloseBody) {
   EXPECT_TRUE(s.kept.known_rejected(0, 0));  // rejected either way: only the reason changes
   EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::BodyOverlap);
   EXPECT_EQ(s.kept.deg_blocked[0][0].a, 2);
+}
+
+// Verdicts are about places: a body's or an edge's verdict stands while robots stand where the
+// robots that decided it stood, whoever they are now.
+TEST(PlannerFeasibility, KeptVerdictsFollowTheirPlaces) {
+  Scene s;
+  s.kept.forget_all(1);
+  s.kept.forget(0, 1);
+  const Candidate<2> c = at(Vec<2>(7, 1), {1, -1, -1});
+  std::vector<int> viewers;
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::BodyOverlap);
+  EXPECT_EQ(s.kept.deg_blocked[0][0].a, 1);
+  // A push: robot 1 leaves (6, 0) and robot 2 takes exactly that place.
+  const auto push = [&](std::vector<std::pair<int, Vec<2>>> moves, std::vector<int> origin) {
+    std::vector<std::uint8_t> moved(3, 0);
+    for (const auto& [k, to] : moves) {
+      s.pos[static_cast<std::size_t>(k)] = to;
+      moved[static_cast<std::size_t>(k)] = 1;
+    }
+    s.kept.note_moves(moved, true, origin);
+    s.kept.bodies.build(s.pos, s.def.R);
+    s.index(s.sensing);
+  };
+  push({{1, Vec<2>(0, -20)}, {2, Vec<2>(6, 0)}}, {0, -1, 1});
+  EXPECT_TRUE(s.kept.known_rejected(0, 0));
+  EXPECT_EQ(s.kept.deg_blocked[0][0].a, 2);  // rewritten to who stands there now
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::BodyOverlap);
+  EXPECT_EQ(s.kept.feasible(s.view(), s.sensing, c, viewers), Reject::BodyOverlap);
+  // Robot 2 leaves and nobody takes its place: the verdict lapses and the node is fine.
+  push({{2, Vec<2>(0, 30)}}, {0, 1, -1});
+  EXPECT_FALSE(s.kept.known_rejected(0, 0));
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::None);
+}
+
+// Only one move since a robot arrived is remembered: robot 1 leaves (6, 0) vacated, then leaves
+// (0, -20), which robot 2 takes; robot 2 is not where robot 1 stood when the verdict was made.
+TEST(PlannerFeasibility, KeptVerdictLapsesAfterTwoMovesOfItsRobot) {
+  Scene s;
+  s.kept.forget_all(1);
+  s.kept.forget(0, 1);
+  const Candidate<2> c = at(Vec<2>(7, 1), {1, -1, -1});
+  std::vector<int> viewers;
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::BodyOverlap);
+  s.pos[1] = Vec<2>(0, -20);
+  s.kept.note_moves(std::vector<std::uint8_t>{0, 1, 0}, true, std::vector<int>{0, -1, 2});
+  s.pos[1] = Vec<2>(0, -30);
+  s.pos[2] = Vec<2>(0, -20);
+  s.kept.note_moves(std::vector<std::uint8_t>{0, 1, 1}, true, std::vector<int>{0, -1, 1});
+  s.kept.bodies.build(s.pos, s.def.R);
+  s.index(s.sensing);
+  EXPECT_FALSE(s.kept.known_rejected(0, 0));
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), s.sensing, c, 0, 0, viewers), Reject::None);
+}
+
+TEST(PlannerFeasibility, KeptEdgeVerdictFollowsItsEndPlaces) {
+  Scene s;
+  const Candidate<2> c = cut_by_01(s);
+  std::vector<int> viewers;
+  // Robot 1 leaves (6, 0) for (0, -3) and robot 2 takes (6, 0): the segment is 0-2 now.
+  s.pos[1] = Vec<2>(0, -3);
+  s.pos[2] = Vec<2>(6, 0);
+  s.kept.note_moves(std::vector<std::uint8_t>{0, 1, 1}, true, std::vector<int>{0, -1, 1});
+  s.kept.bodies.build(s.pos, s.def.R);
+  const CsrGraph g = CsrGraph::from_edges(3, std::vector<std::array<int, 2>>{{0, 1}, {0, 2}});
+  s.index(g);
+  EXPECT_TRUE(s.kept.known_rejected(0, 0));
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), g, c, 0, 0, viewers), Reject::CutsSensingEdge);
+  EXPECT_EQ(s.kept.feasible(s.view(), g, c, viewers), Reject::CutsSensingEdge);
+  // Not an edge of the graph given: passed over no more.
+  const CsrGraph only_01 = CsrGraph::from_edges(3, std::vector<std::array<int, 2>>{{0, 1}});
+  s.index(only_01);
+  EXPECT_FALSE(s.kept.known_rejected(0, 0));
+  EXPECT_EQ(s.kept.feasible_vertex(s.view(), only_01, c, 0, 0, viewers), Reject::None);
+}
+
+// Seeded random pushes (each path robot onto the next one's place, the head onto a new one;
+// EdgeFacts::detect_moves finds who took whose place) in a cramped box: every candidate a stream
+// gives has the Reject a fresh feasible() gives, and every one it passes over is rejected afresh.
+// Verdicts are rewritten to the robots now at their places (counted, so the test is not vacuous).
+TEST(PlannerFeasibility, VerdictsFollowingPlacesEqualFreshOnes) {
+  PlannerDef def;
+  def.degenerate_both_ways = true;
+  const RobotDef robot{0.5, 1.0};
+  test::FreeBox<2> env{14, 0.5};
+  const auto h = make_euclidean<2>(Vec<2>(60, 10));
+  Rng rng(31);
+  std::vector<Vec<2>> pos;
+  while (pos.size() < 70) {
+    const Vec<2> p(rng.uniform(-12, 12), rng.uniform(-12, 12));
+    bool apart = true;
+    for (const auto& q : pos) apart = apart && (p - q).norm() > 1.05;
+    if (apart) pos.push_back(p);
+  }
+  Candidates<2> cands;
+  Feasibility<2> kept;
+  EdgeFacts<2> facts;
+  int followed = 0, passed = 0, streamed_total = 0;
+  for (int round = 0; round < 12; ++round) {
+    if (round > 0) {
+      std::vector<int> path;
+      for (int k = 0; k < 10; ++k) path.push_back(static_cast<int>(rng.below(pos.size())));
+      std::sort(path.begin(), path.end());
+      path.erase(std::unique(path.begin(), path.end()), path.end());
+      for (std::size_t k = 0; k + 1 < path.size(); ++k)
+        pos[static_cast<std::size_t>(path[k])] = pos[static_cast<std::size_t>(path[k + 1])];
+      pos[static_cast<std::size_t>(path.back())] = Vec<2>(rng.uniform(-12, 12), rng.uniform(-12, 12));
+    }
+    facts.detect_moves(pos);
+    kept.note_moves(facts.moved_now, facts.have_prev, facts.origin);
+    facts.cx = RipsComplex<2>::build(pos, def.R);
+    facts.prev_pos = pos;
+    const CsrGraph sensing = CsrGraph::from_edges(static_cast<int>(pos.size()), facts.cx.edges());
+    kept.bodies.build(pos, def.R);
+    kept.index_sensing(pos, sensing, robot.radius, def.R);
+    Feasibility<2> fresh;
+    fresh.note_moves(std::vector<std::uint8_t>(pos.size(), 1), false);
+    fresh.bodies.build(pos, def.R);
+    fresh.index_sensing(pos, sensing, robot.radius, def.R);
+    const StepView<2> s{def, robot, env, *h, pos};
+    const std::vector<std::vector<Blocked>> before = kept.deg_blocked;
+    CandidateStream<2> stream = cands.degenerate_candidates(s, facts, 0, kept, true);
+    std::vector<std::vector<std::uint8_t>> seen(pos.size());
+    for (std::size_t v = 0; v < pos.size(); ++v) seen[v].assign(cands.deg_cache[v].size(), 0);
+    std::vector<int> va, vb;
+    for (Candidate<2> c; stream.next(c);) {
+      const auto l = static_cast<std::size_t>(stream.last_list());
+      const auto i = static_cast<std::size_t>(stream.last_index());
+      seen[l][i] = 1;
+      ++streamed_total;
+      const Reject want = fresh.feasible(s, sensing, c, vb);
+      ASSERT_EQ(kept.feasible_vertex(s, sensing, c, stream.last_list(), stream.last_index(), va), want)
+          << round << " " << l << " " << i;
+      if (want == Reject::None) {
+        ASSERT_EQ(va, vb);
+      }
+    }
+    for (std::size_t v = 0; v < pos.size(); ++v) {
+      for (std::size_t i = 0; i < seen[v].size(); ++i) {
+        const Blocked& m = kept.deg_blocked[v][i];
+        if (v < before.size() && i < before[v].size() && before[v][i].reason == m.reason &&
+            m.reason != Reject::None && before[v][i].a != m.a)
+          ++followed;
+        if (seen[v][i]) continue;
+        const auto& dc = cands.deg_cache[v][i];
+        const Reject got = fresh.feasible(s, sensing, Candidate<2>{dc.key, FrontierKind::Degenerate0, dc.p}, vb);
+        if (!(m.reason == Reject::CutsSensingEdge && got == Reject::BodyOverlap)) {
+          ASSERT_EQ(got, m.reason) << round << " " << v << " " << i;
+        }
+        ++passed;
+      }
+    }
+  }
+  EXPECT_GT(followed, 20);
+  EXPECT_GT(passed, 500);
+  EXPECT_GT(streamed_total, 500);
 }
 
 // The first tests after index_sensing() scan the robots' edges, later ones use the segment index:
