@@ -9,6 +9,20 @@
 
 namespace ripsnav::planner_detail {
 
+namespace {
+// A counting sort of the robots by label: start[l] .. start[l + 1] in out are label l's, ascending.
+void group_by_label(const std::vector<int>& label, int labels, std::vector<int>& start,
+                    std::vector<int>& out, std::vector<int>& at) {
+  start.assign(static_cast<std::size_t>(labels) + 1, 0);
+  for (const int l : label) ++start[static_cast<std::size_t>(l) + 1];
+  for (std::size_t l = 0; l < static_cast<std::size_t>(labels); ++l) start[l + 1] += start[l];
+  out.resize(label.size());
+  at.assign(start.begin(), start.end() - 1);  // the next free slot per label
+  for (std::size_t k = 0; k < label.size(); ++k)
+    out[static_cast<std::size_t>(at[static_cast<std::size_t>(label[k])]++)] = static_cast<int>(k);
+}
+}  // namespace
+
 template <int D>
 void Tails<D>::prepare(const StepView<D>& s, const EdgeFacts<D>& facts, int components) {
   const std::span<const Vec<D>> pos = s.pos;
@@ -46,13 +60,21 @@ void Tails<D>::prepare(const StepView<D>& s, const EdgeFacts<D>& facts, int comp
   }
   best_any = kNone;
   for (const double b : comp_best) best_any = std::max(best_any, b);
+  group_motion(facts, components);
   push_label_ok = false;
+}
+
+
+template <int D>
+void Tails<D>::group_motion(const EdgeFacts<D>& facts, int components) {
+  group_by_label(facts.motion_label, components, member_start[0], members[0], member_fill);
 }
 
 template <int D>
 void Tails<D>::push_labels(const EdgeFacts<D>& facts) {
   if (push_label_ok) return;
-  connected_components(facts.push, push_label);
+  const int count = connected_components(facts.push, push_label);
+  group_by_label(push_label, count, member_start[1], members[1], member_fill);
   push_label_ok = true;
 }
 
@@ -108,28 +130,29 @@ int Tails<D>::want_tails(const CsrGraph& g, const EdgeFacts<D>& facts, const Can
     if (nvl == vl.size()) many = true;
     else vl[nvl++] = l;
   }
-  const auto seen = [&](int i) {
+  const auto seen = [&](int i) {  // many: i's component is some viewer's
     const int l = label[static_cast<std::size_t>(i)];
-    if (many) {
-      for (const int v : viewers)
-        if (label[static_cast<std::size_t>(v)] == l) return true;
-      return false;
-    }
-    for (std::size_t q = 0; q < nvl; ++q)
-      if (vl[q] == l) return true;
+    for (const int v : viewers)
+      if (label[static_cast<std::size_t>(v)] == l) return true;
     return false;
   };
   const int n = static_cast<int>(tail_hk.size());
   wanted.resize(static_cast<std::size_t>(n));
   int num = 0;
   const double beat = c.key.key + eta;
-  if (!many && nvl == 1) {
-    // The usual case, every viewer in one component: the same flags without branches.
-    const int l0 = vl[0];
-    for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k) {
-      const auto tail = static_cast<std::uint8_t>((tail_hk[k] > beat) & (label[k] == l0));
-      wanted[k] = tail;
-      num += tail;
+  if (!many) {
+    // The robots of the viewers' components only (a few hundred of 10,000 in a later push).
+    const std::size_t which = &g == &facts.push ? 1 : 0;
+    const std::vector<int>& start = member_start[which];
+    const std::vector<int>& robots = members[which];
+    for (std::size_t q = 0; q < nvl; ++q) {
+      const auto l = static_cast<std::size_t>(vl[q]);
+      for (int j = start[l]; j < start[l + 1]; ++j) {
+        const auto k = static_cast<std::size_t>(robots[static_cast<std::size_t>(j)]);
+        const auto tail = static_cast<std::uint8_t>(tail_hk[k] > beat);
+        wanted[k] = tail;
+        num += tail;
+      }
     }
   } else {
     for (int i = 0; i < n; ++i) {

@@ -2,6 +2,7 @@
 // motion-clear) graph from its viewers and the first qualifying leaf whose push is clear, as the
 // tail; the per-step heuristic values and the per-component bound that skips hopeless candidates.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -49,11 +50,15 @@ struct Tails {
   Reject tail_in(const CsrGraph& g, const StepView<D>& s, const EdgeFacts<D>& facts,
                  const PointGrid<D>& bodies, TreeSearch<D>& ts, const Candidate<D>& c,
                  const std::vector<int>& viewers, bool bridging, StepPlan<D>& plan) const;
-  // tail_in()'s possible tails for candidate c, flagged in wanted; returns how many.
+  // tail_in()'s possible tails for candidate c, flagged in wanted; returns how many. wanted is
+  // exact on the viewers' components of g (every vertex a tree from them visits) and may hold
+  // stale flags elsewhere.
   int want_tails(const CsrGraph& g, const EdgeFacts<D>& facts, const Candidate<D>& c,
                  const std::vector<int>& viewers, double eta, std::vector<std::uint8_t>& wanted) const;
   // The components of facts.push, which trees of the push graph need: once per prepare().
   void push_labels(const EdgeFacts<D>& facts);
+  // members[0] from facts.motion_label (prepare() calls it).
+  void group_motion(const EdgeFacts<D>& facts, int components);
   static bool anchored(const StepView<D>& s, const PointGrid<D>& bodies, const Vec<D>& p,
                        int leaving, const std::vector<int>& viewers) {
     return anchor_for(s, bodies, p, leaving, viewers) != kNoAnchor;
@@ -87,6 +92,11 @@ struct Tails {
   std::vector<std::uint8_t> maybe_tail;
   std::vector<int> push_label;       // components of facts.push, computed once a step needs them
   bool push_label_ok = false;
+  // The robots of each component of the motion graph (index 0, by prepare()) and of the push
+  // graph (1, by push_labels()), ascending within one (CSR: start per label, then robots): a
+  // tree from some viewers visits only their components, so want_tails() flags those alone.
+  std::array<std::vector<int>, 2> member_start, members;
+  std::vector<int> member_fill;  // scratch of the grouping
   int anchor = kNoAnchorNeeded;  // of the last tail found (a one-robot path's anchor)
   // Whether a rejected candidate's reason is wanted (a recorded plan: explain). Without it a
   // candidate whose every viewer's move to the node is blocked is rejected without a tree.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 
 #include "geometry/rng.hpp"
 
@@ -134,6 +135,65 @@ TEST(PlannerTails, LinkMemoKeptAcrossStepsEqualsFresh) {
     tails.later = nullptr;
   }
   EXPECT_GT(forgotten_and_changed, 10);  // the rounds did change links that had been memoized
+}
+
+// want_tails() flags the possible tails of the viewers' components only, from the robots grouped
+// by component: on seeded random motion and push graphs (several components, viewers in one to
+// six of them, the wanted flags reused between calls) it equals the flags of every robot there.
+TEST(PlannerTails, WantedTailsAreThoseOfTheViewersComponents) {
+  Rng rng(41);
+  const int n = 90;
+  EdgeFacts<2> facts;
+  Tails<2> tails;
+  std::vector<std::uint8_t> wanted;
+  int multi = 0, many = 0, flagged = 0;
+  for (int round = 0; round < 40; ++round) {
+    std::vector<std::array<int, 2>> motion, push;
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b)
+        if (rng.below(60) == 0) {
+          motion.push_back({a, b});
+          if (rng.below(3) != 0) push.push_back({a, b});
+        }
+    facts.motion = CsrGraph::from_edges(n, motion);
+    facts.push = CsrGraph::from_edges(n, push);
+    tails.group_motion(facts, connected_components(facts.motion, facts.motion_label));
+    tails.push_label_ok = false;
+    tails.push_labels(facts);
+    tails.tail_hk.assign(static_cast<std::size_t>(n), -std::numeric_limits<double>::infinity());
+    for (double& v : tails.tail_hk)
+      if (rng.below(4) != 0) v = rng.uniform(0, 100);
+    for (int trial = 0; trial < 30; ++trial) {
+      std::vector<int> viewers;
+      const int nv = 1 + static_cast<int>(rng.below(6));
+      for (int k = 0; k < nv; ++k) viewers.push_back(static_cast<int>(rng.below(n)));
+      Candidate<2> c{};
+      c.key.key = rng.uniform(0, 100);
+      for (const CsrGraph* g : {&facts.motion, &facts.push}) {
+        const std::vector<int>& label = g == &facts.push ? tails.push_label : facts.motion_label;
+        std::vector<int> comps;
+        for (const int v : viewers) comps.push_back(label[static_cast<std::size_t>(v)]);
+        std::sort(comps.begin(), comps.end());
+        comps.erase(std::unique(comps.begin(), comps.end()), comps.end());
+        multi += comps.size() > 1;
+        many += comps.size() > 4;
+        const int num = tails.want_tails(*g, facts, c, viewers, 0.5, wanted);
+        int expect = 0;
+        for (int k = 0; k < n; ++k) {
+          const auto kk = static_cast<std::size_t>(k);
+          if (!std::binary_search(comps.begin(), comps.end(), label[kk])) continue;
+          const bool tail = tails.tail_hk[kk] > c.key.key + 0.5;
+          ASSERT_EQ(wanted[kk] != 0, tail) << round << " " << trial << " " << k;
+          expect += tail;
+        }
+        ASSERT_EQ(num, expect);
+        flagged += expect;
+      }
+    }
+  }
+  EXPECT_GT(multi, 100);
+  EXPECT_GT(many, 5);
+  EXPECT_GT(flagged, 1000);
 }
 
 }  // namespace
