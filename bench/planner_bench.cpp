@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -112,25 +113,33 @@ void certify_bench(benchmark::State& state) {
 // A whole certified mission step through the mission API (Session: events, plan, execute,
 // certify, statistics), as `ripsnav run` takes it, without a run folder: wall time per step, and
 // the medians of its planning and certificate parts.
-void session_step_bench(benchmark::State& state, int dim) {
-  static std::map<std::pair<int, int>, std::unique_ptr<Session>> cache;
+// pushes: the scenario's planner.pushes (0: auto, its default). With the centralized planner the
+// certificate of a step runs beside the plan of the next (MissionDef::overlap_certificate), so
+// the wall time per step is the mission's, not planning plus certificate.
+void session_step_bench(benchmark::State& state, int dim, int pushes_per_step = 0) {
+  static std::map<std::array<int, 3>, std::unique_ptr<Session>> cache;
   const int n = static_cast<int>(state.range(0));
-  auto& slot = cache[{dim, n}];
+  auto& slot = cache[{dim, n, pushes_per_step}];
   if (!slot) {
     Scenario sc = bench_team::scenario(dim, n);
+    sc.planner.pushes = pushes_per_step;
     sc.max_steps = 100000;
     slot = std::make_unique<Session>(open_session(sc, SessionOptions{}));
   }
-  std::vector<double> plan_ms, cert_ms;
+  std::vector<double> plan_ms, cert_ms, step_ms;
   long pushes = 0;
   for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
     const StepResult& r = slot->step();
+    step_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     plan_ms.push_back(r.stats.compute_ms);
     cert_ms.push_back(r.stats.certify_ms);
     pushes += r.stats.pushes;
   }
   std::sort(plan_ms.begin(), plan_ms.end());
   std::sort(cert_ms.begin(), cert_ms.end());
+  std::sort(step_ms.begin(), step_ms.end());
+  state.counters["step_median_ms"] = step_ms[step_ms.size() / 2];
   state.counters["plan_median_ms"] = plan_ms[plan_ms.size() / 2];
   state.counters["certify_median_ms"] = cert_ms[cert_ms.size() / 2];
   state.counters["pushes_per_step"] = static_cast<double>(pushes) / static_cast<double>(plan_ms.size());
@@ -138,6 +147,9 @@ void session_step_bench(benchmark::State& state, int dim) {
 }
 void BM_SessionStep2D(benchmark::State& s) { session_step_bench(s, 2); }
 void BM_SessionStep3D(benchmark::State& s) { session_step_bench(s, 3); }
+// planner.pushes: 1, concurrent motion: issue 21's certified step, as `ripsnav run` takes it.
+void BM_SessionStepOnePush2D(benchmark::State& s) { session_step_bench(s, 2, 1); }
+void BM_SessionStepOnePush3D(benchmark::State& s) { session_step_bench(s, 3, 1); }
 
 void BM_PlannerStep2D(benchmark::State& s) { step_bench<2>(s, false); }
 // planner.pushes: auto (the default of a scenario): every push a step can take.
@@ -152,6 +164,8 @@ void BM_Certify3D(benchmark::State& s) { certify_bench<3>(s); }
 // the same sequence of steps (steps 1..K of the mission).
 BENCHMARK(BM_SessionStep2D)->Arg(1000)->Arg(10000)->Iterations(30)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SessionStep3D)->Arg(1000)->Iterations(30)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SessionStepOnePush2D)->Arg(1000)->Arg(10000)->Iterations(60)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SessionStepOnePush3D)->Arg(1000)->Iterations(60)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlannerStep2D)->Arg(100)->Arg(1000)->Arg(10000)->Iterations(60)
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlannerStepPushes2D)->Arg(1000)->Arg(10000)->Iterations(6)
