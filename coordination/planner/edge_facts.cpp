@@ -71,31 +71,30 @@ void EdgeFacts<D>::detect_moves(std::span<const Vec<D>> pos) {
 
 template <int D>
 void EdgeFacts<D>::update_complex(const StepView<D>& s) {
+  // dirty: moved robots and their neighbours before the move (the complex as it was) and after.
+  dirty = moved_now;
+  const auto spread = [&]() {
+    for (std::size_t v = 0; v < moved_now.size(); ++v)
+      if (moved_now[v])
+        for (const int u : cx.neighbors(static_cast<int>(v))) dirty[static_cast<std::size_t>(u)] = 1;
+  };
+  if (have_prev) spread();
   // Incremental while few moved (a push moves one path); rebuilding is cheaper past that.
   cx.set_triangles(false);  // nothing here reads them (nor the tetrahedra)
   if (have_prev && num_moved * 8 < s.pos.size()) cx.update(s.pos, moved_now);
   else cx.rebuild(s.pos, s.def.R);
+  if (have_prev) spread();
   mark_dirty();
 }
 
-// dirty: moved robots and their neighbours before and after the move (prev_edges / the new
-// complex). Everything about an edge with no dirty vertex is unchanged. changed_ridges: the
-// ridges whose fence verdict can change (topology/fences.hpp), a much smaller set than the
-// ridges with a dirty vertex.
+// Everything about an edge with no dirty vertex (update_complex()) is unchanged.
+// changed_ridges: the ridges whose fence verdict can change (topology/fences.hpp), a much
+// smaller set than the ridges with a dirty vertex.
 template <int D>
 void EdgeFacts<D>::mark_dirty() {
-  dirty = moved_now;
   changed_ridges.clear();
   if (!have_prev) return;
   ridges_to_recompute<D>(cx, moved_now, prev_edges, changed_ridges);
-  const auto spread = [&](const std::vector<std::array<int, 2>>& edges) {
-    for (const auto& e : edges) {
-      if (moved_now[static_cast<std::size_t>(e[0])]) dirty[static_cast<std::size_t>(e[1])] = 1;
-      if (moved_now[static_cast<std::size_t>(e[1])]) dirty[static_cast<std::size_t>(e[0])] = 1;
-    }
-  };
-  spread(prev_edges);
-  spread(cx.edges());
 }
 
 template <int D>
@@ -216,9 +215,11 @@ int EdgeFacts<D>::build_graphs(int n) {
       motion.assign(n, motion_edges);
       push.assign(n, push_edges);
       motion_count = connected_components(motion, motion_label);
-      comm_components = count_components(n, cx.edges(), comm_labels);
     }
   }
+  // The communication edges (the complex's) include the sensing edges: one sensing component
+  // means one communication component.
+  comm_components = sensing_components == 1 ? 1 : count_components(n, cx.edges(), comm_labels);
   return motion_count;
 }
 

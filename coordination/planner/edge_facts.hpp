@@ -21,9 +21,10 @@ template <int D>
 struct EdgeFacts {
   // The robots that moved since last step (all of them without a last step).
   void detect_moves(std::span<const Vec<D>> pos);
-  // The complex on pos (updated when few moved, else rebuilt), then mark_dirty().
+  // The complex on pos (updated when few moved, else rebuilt), the dirty robots, then
+  // mark_dirty().
   void update_complex(const StepView<D>& s);
-  void mark_dirty();
+  void mark_dirty();  // changed_ridges
   // reuse[e] for every edge of the complex (needs detect_moves, update_complex).
   void classify_edges(const StepView<D>& s);
   // Every edge's facts, reused or recomputed (bodies: the robots at s.pos), and the edge lists;

@@ -89,5 +89,34 @@ TEST(PlannerEdgeFacts, EdgeListsFollowTheFacts) {
   EXPECT_EQ(f.motion_label[3], f.motion_label[4]);
 }
 
+// Communication components count the complex's edges (sight or not), sensing components the
+// sensing edges: robots 0-1-2 6 apart and 3-4 far away, with the sensing edges given by hand.
+TEST(PlannerEdgeFacts, CommunicationComponentsCountEveryEdgeOfTheComplex) {
+  const std::vector<Vec<2>> pos{Vec<2>(0, 0), Vec<2>(6, 0), Vec<2>(12, 0), Vec<2>(40, 0), Vec<2>(46, 0)};
+  EdgeFacts<2> f;
+  f.cx = RipsComplex<2>::build(pos, 10);
+  const auto graphs = [&](std::vector<std::array<int, 2>> sensing) {
+    f.sens_edges = sensing;
+    f.motion_edges = sensing;
+    f.push_edges.clear();
+    f.build_graphs(static_cast<int>(pos.size()));
+  };
+  graphs({{0, 1}, {1, 2}, {3, 4}});
+  EXPECT_EQ(f.sensing_components, 2);
+  EXPECT_EQ(f.comm_components, 2);
+  graphs({{0, 1}, {3, 4}});  // no sight 1-2: two sensing components there, still one group
+  EXPECT_EQ(f.sensing_components, 3);
+  EXPECT_EQ(f.comm_components, 2);
+  // Robots 0-2 alone: one group whether or not 1-2 has sight.
+  f.cx = RipsComplex<2>::build(std::vector<Vec<2>>(pos.begin(), pos.begin() + 3), 10);
+  for (const auto& sensing : {std::vector<std::array<int, 2>>{{0, 1}}, std::vector<std::array<int, 2>>{{0, 1}, {1, 2}}}) {
+    f.sens_edges = sensing;
+    f.motion_edges = sensing;
+    f.build_graphs(3);
+    EXPECT_EQ(f.sensing_components, 3 - static_cast<int>(sensing.size()));
+    EXPECT_EQ(f.comm_components, 1);
+  }
+}
+
 }  // namespace
 }  // namespace ripsnav::planner_detail
