@@ -41,6 +41,18 @@ struct Scene {
   }
 };
 
+// n seeded random points in [-half, half]^2, pairwise farther apart than gap.
+std::vector<Vec<2>> apart_team(Rng& rng, std::size_t n, double half, double gap) {
+  std::vector<Vec<2>> pos;
+  while (pos.size() < n) {
+    const Vec<2> p(rng.uniform(-half, half), rng.uniform(-half, half));
+    bool apart = true;
+    for (const auto& q : pos) apart = apart && (p - q).norm() > gap;
+    if (apart) pos.push_back(p);
+  }
+  return pos;
+}
+
 Candidate<2> at(const Vec<2>& p, std::array<int, 3> simplex) {
   Candidate<2> c{};
   c.kind = FrontierKind::Degenerate0;
@@ -232,13 +244,7 @@ TEST(PlannerFeasibility, VerdictsFollowingPlacesEqualFreshOnes) {
   test::FreeBox<2> env{14, 0.5};
   const auto h = make_euclidean<2>(Vec<2>(60, 10));
   Rng rng(31);
-  std::vector<Vec<2>> pos;
-  while (pos.size() < 70) {
-    const Vec<2> p(rng.uniform(-12, 12), rng.uniform(-12, 12));
-    bool apart = true;
-    for (const auto& q : pos) apart = apart && (p - q).norm() > 1.05;
-    if (apart) pos.push_back(p);
-  }
+  std::vector<Vec<2>> pos = apart_team(rng, 70, 12, 1.05);
   Candidates<2> cands;
   Feasibility<2> kept;
   EdgeFacts<2> facts;
@@ -311,13 +317,7 @@ TEST(PlannerFeasibility, ScanAndSegmentIndexAgree) {
   test::FreeBox<2> env{60, 0.5};
   const auto h = make_euclidean<2>(Vec<2>(0, 100));
   Rng rng(11);
-  std::vector<Vec<2>> pos;
-  while (pos.size() < 40) {
-    const Vec<2> p(rng.uniform(-15, 15), rng.uniform(-15, 15));
-    bool apart = true;
-    for (const auto& q : pos) apart = apart && (p - q).norm() > 1.2;
-    if (apart) pos.push_back(p);
-  }
+  std::vector<Vec<2>> pos = apart_team(rng, 40, 15, 1.2);
   std::vector<std::array<int, 2>> edges;
   for (int v = 0; v < 40; ++v)
     for (int w = v + 1; w < 40; ++w)
