@@ -28,9 +28,6 @@ struct Feasibility {
   void forget_all(std::size_t n) { deg_blocked.assign(n, {}); }
   void forget(std::size_t v, std::size_t size) { deg_blocked[v].assign(size, Blocked{}); }
 
-  bool unmoved_since(int v, std::uint32_t made) const {
-    return last_moved[static_cast<std::size_t>(v)] <= made;
-  }
   // Whether a robot stands now exactly where robot v stood in plan `made`. A verdict is about
   // places, and places persist: a push moves each path robot onto the place its parent left.
   // Follows who took v's place while each robot moved once since it arrived there (further moves
@@ -47,9 +44,10 @@ struct Feasibility {
   }
   // The kept sensing edge of m joins two robots standing where its ends stood (m rewritten to them).
   bool edge_ends_stand(Blocked& m) const {
+    int a = m.a, b = m.b;
     std::uint32_t ma = m.made, mb = m.made;
-    if (!occupied_since(m.a, ma) || !occupied_since(m.b, mb)) return false;
-    m.made = std::max(ma, mb);  // both have stood there since then
+    if (!occupied_since(a, ma) || !occupied_since(b, mb)) return false;
+    m = {m.reason, a, b, std::max(ma, mb)};  // both have stood there since then
     return true;
   }
   // A kept verdict that stands without any test: an obstacle, or a body at the same place.
