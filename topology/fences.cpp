@@ -169,6 +169,37 @@ void ridges_to_recompute(const RipsComplex<D>& cx, std::span<const std::uint8_t>
   mark.assign(moved.size(), -1);
   int stamp = 0;
   std::size_t k = 0;
+  if constexpr (D == 2) {
+    // The ridges are the complex's edges: flag them by index, and the list comes out in order
+    // and without repeats, with no sort (neighbouring movers share most of their ridges).
+    static thread_local std::vector<std::uint8_t> listed;
+    listed.assign(cx.edges().size(), 0);
+    const auto flag_within = [&](std::span<const int> within) {
+      for (const int v : within) mark[static_cast<std::size_t>(v)] = stamp;
+      for (const int a : within) {
+        const auto nb = cx.neighbors(a);
+        const int* up = std::upper_bound(nb.data(), nb.data() + nb.size(), a);
+        const int first = cx.first_edge(a);
+        for (const int* b = up; b != nb.data() + nb.size(); ++b)
+          if (mark[static_cast<std::size_t>(*b)] == stamp) listed[static_cast<std::size_t>(first + (b - up))] = 1;
+      }
+      ++stamp;
+    };
+    for (int m = 0; m < cx.num_vertices(); ++m) {
+      if (!moved[static_cast<std::size_t>(m)]) continue;
+      set.assign(cx.neighbors(m).begin(), cx.neighbors(m).end());
+      set.push_back(m);
+      flag_within(set);
+      set.clear();
+      while (k < old_nbrs.size() && old_nbrs[k][0] < m) ++k;
+      for (; k < old_nbrs.size() && old_nbrs[k][0] == m; ++k) set.push_back(old_nbrs[k][1]);
+      flag_within(set);
+    }
+    const auto& edges = cx.edges();
+    for (std::size_t e = 0; e < edges.size(); ++e)
+      if (listed[e]) out.push_back(edges[e]);
+    return;
+  }
   for (int m = 0; m < cx.num_vertices(); ++m) {
     if (!moved[static_cast<std::size_t>(m)]) continue;
     // After the move: the ridges through m and those among its neighbours.

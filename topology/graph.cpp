@@ -16,26 +16,47 @@ CsrGraph CsrGraph::from_edges(int n, std::span<const std::array<int, 2>> edges) 
 void CsrGraph::assign(int n, std::span<const std::array<int, 2>> edges) {
   RIPSNAV_ASSERT(n >= 0, "vertex count must be >= 0");
   start.assign(static_cast<std::size_t>(n) + 1, 0);
+  bool sorted = true;  // lexicographically, each edge as (a < b): the Rips edge lists
+  std::array<int, 2> last{-1, -1};
   for (const auto& e : edges) {
     RIPSNAV_ASSERT(e[0] >= 0 && e[0] < n && e[1] >= 0 && e[1] < n, "edge vertex out of range");
     RIPSNAV_ASSERT(e[0] != e[1], "self-loop in edge list");
     ++start[e[0] + 1];
     ++start[e[1] + 1];
+    sorted = sorted && e[0] < e[1] && last < e;
+    last = e;
   }
   for (int v = 0; v < n; ++v) start[v + 1] += start[v];
   adj.resize(start[n]);
   static thread_local std::vector<int> fill;
   fill.assign(start.begin(), start.end() - 1);
+  if (sorted) {
+    // Vertex a's lower neighbours all come from earlier runs, so its own run (its upper
+    // neighbours, ascending) lands after them: every list comes out ascending, and a's cursor
+    // is not incremented once per edge (a store-to-load chain in the general loop below).
+    const std::size_t m = edges.size();
+    for (std::size_t k = 0; k < m;) {
+      const int a = edges[k][0];
+      int* out = adj.data() + fill[a];
+      const std::size_t first = k;
+      for (; k < m && edges[k][0] == a; ++k) {
+        const int b = edges[k][1];
+        out[k - first] = b;
+        adj[fill[b]++] = a;
+      }
+      fill[a] += static_cast<int>(k - first);
+    }
+    return;
+  }
   for (const auto& e : edges) {
     adj[fill[e[0]]++] = e[1];
     adj[fill[e[1]]++] = e[0];
   }
-  // Lexicographically sorted input (the Rips edge lists) already gives ascending lists.
   for (int v = 0; v < n; ++v) {
     const auto first = adj.begin() + start[v];
-    const auto last = adj.begin() + start[v + 1];
-    if (!std::is_sorted(first, last)) std::sort(first, last);
-    RIPSNAV_ASSERT(std::adjacent_find(first, last) == last, "duplicate edge in edge list");
+    const auto end = adj.begin() + start[v + 1];
+    if (!std::is_sorted(first, end)) std::sort(first, end);
+    RIPSNAV_ASSERT(std::adjacent_find(first, end) == end, "duplicate edge in edge list");
   }
 }
 
@@ -188,41 +209,51 @@ void bfs_hop_tree_until(const CsrGraph& g, std::span<const int> root_links,
       out.is_leaf[static_cast<std::size_t>(v)] = out.has_child[static_cast<std::size_t>(v)] ? 0 : 1;
 }
 
-void articulation_points(const CsrGraph& g, std::vector<std::uint8_t>& is_cut) {
+int articulation_points(const CsrGraph& g, std::vector<std::uint8_t>& is_cut) {
   const int n = g.num_vertices();
   is_cut.assign(n, 0);
-  std::vector<int> disc(n, -1), low(n, 0), parent(n, -1), next(g.start.begin(), g.start.end() - 1);
-  std::vector<int> stack;
-  stack.reserve(n);
-  int timer = 0;
+  static thread_local std::vector<int> disc, low, parent, next, stack;  // reused between calls
+  disc.assign(n, -1);
+  low.assign(n, 0);
+  parent.assign(n, -1);
+  next.assign(g.start.begin(), g.start.end() - 1);
+  stack.clear();
+  int timer = 0, components = 0;
   // Iterative Tarjan: next[v] is the position of the next neighbour of v to explore.
   for (int s = 0; s < n; ++s) {
     if (disc[s] != -1) continue;
+    ++components;
     disc[s] = low[s] = timer++;
     stack.push_back(s);
     int root_children = 0;
     while (!stack.empty()) {
       const int v = stack.back();
-      if (next[v] < g.start[v + 1]) {
-        const int u = g.adj[next[v]++];
+      const int pv = parent[v], end = g.start[v + 1];
+      int lowv = low[v];
+      bool descended = false;
+      // Scan on to v's next undiscovered neighbour without going back to the stack.
+      for (int& at = next[v]; at < end;) {
+        const int u = g.adj[at++];
         if (disc[u] == -1) {
           parent[u] = v;
           disc[u] = low[u] = timer++;
           stack.push_back(u);
           if (v == s) ++root_children;
-        } else if (u != parent[v]) {
-          low[v] = std::min(low[v], disc[u]);
+          descended = true;
+          break;
         }
-        continue;
+        if (u != pv) lowv = std::min(lowv, disc[u]);
       }
+      low[v] = lowv;
+      if (descended) continue;
       stack.pop_back();
-      const int p = parent[v];
-      if (p == -1) continue;
-      low[p] = std::min(low[p], low[v]);
-      if (p != s && low[v] >= disc[p]) is_cut[p] = 1;
+      if (pv == -1) continue;
+      low[pv] = std::min(low[pv], lowv);
+      if (pv != s && lowv >= disc[pv]) is_cut[pv] = 1;
     }
     if (root_children > 1) is_cut[s] = 1;
   }
+  return components;
 }
 
 }  // namespace ripsnav

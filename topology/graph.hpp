@@ -59,7 +59,8 @@ void bfs_hop_tree_until(const CsrGraph& g, std::span<const int> root_links,
                         std::span<const double> key, std::span<const std::uint8_t> wanted,
                         int num_wanted, HopTree& out);
 
-// is_cut[v] = 1 iff removing v increases the number of connected components.
-void articulation_points(const CsrGraph& g, std::vector<std::uint8_t>& is_cut);
+// is_cut[v] = 1 iff removing v increases the number of connected components; returns that
+// number (of the whole graph).
+int articulation_points(const CsrGraph& g, std::vector<std::uint8_t>& is_cut);
 
 }  // namespace ripsnav

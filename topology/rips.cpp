@@ -64,10 +64,14 @@ void collect_edges(std::span<const Vec<D>> pts, double R, std::vector<std::array
 }
 
 // CSR adjacency: lower neighbours (ascending, as edges are scanned in order) followed by the upper
-// ones; up_begin[i] is where the upper part of i starts.
+// ones; up_begin[i] is where the upper part of i starts, edge_start[i] the index of i's first edge.
 void build_adjacency(const std::vector<std::array<int, 2>>& edges, const std::vector<int>& up_count,
-                     std::vector<int>& start, std::vector<int>& adj, std::vector<int>& up_begin) {
+                     std::vector<int>& start, std::vector<int>& adj, std::vector<int>& up_begin,
+                     std::vector<int>& edge_start) {
   const int n = static_cast<int>(up_count.size());
+  edge_start.resize(static_cast<std::size_t>(n) + 1);
+  edge_start[0] = 0;
+  for (int i = 0; i < n; ++i) edge_start[i + 1] = edge_start[i] + up_count[i];
   static thread_local std::vector<int> low_fill;
   low_fill.assign(n, 0);
   for (const auto& e : edges) ++low_fill[e[1]];
@@ -150,7 +154,7 @@ void RipsComplex<D>::rebuild(std::span<const Vec<D>> pts, double R) {
   R_ = R;
   static thread_local std::vector<int> up_count, up_begin;
   collect_edges<D>(pts, R, edges_, up_count);
-  build_adjacency(edges_, up_count, adj_start_, adj_, up_begin);
+  build_adjacency(edges_, up_count, adj_start_, adj_, up_begin, edge_start_);
   if (tris_) {
     collect_cofaces<D>(adj_start_, adj_, up_begin, triangles_, tetrahedra_);
   } else {
@@ -205,7 +209,7 @@ void RipsComplex<D>::update(std::span<const Vec<D>> pts, std::span<const std::ui
   edges_.swap(edges);
   up_count.assign(static_cast<std::size_t>(n), 0);
   for (const auto& e : edges_) ++up_count[static_cast<std::size_t>(e[0])];
-  build_adjacency(edges_, up_count, adj_start_, adj_, up_begin);
+  build_adjacency(edges_, up_count, adj_start_, adj_, up_begin, edge_start_);
   if (!tris_) return;
   // Cofaces with a moved vertex, each emitted by its smallest moved vertex m: m's neighbours,
   // marked, and their common upper neighbours close triangles (and tetrahedra).

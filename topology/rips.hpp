@@ -45,6 +45,9 @@ class RipsComplex {
   }
   // All simplices with ascending vertex ids, each list sorted lexicographically.
   const std::vector<std::array<int, 2>>& edges() const { return edges_; }
+  // Index in edges() of the first edge (i, j > i): i's k-th higher neighbour is the edge
+  // first_edge(i) + k.
+  int first_edge(int i) const { return edge_start_[static_cast<std::size_t>(i)]; }
   const std::vector<std::array<int, 3>>& triangles() const { return triangles_; }
   const std::vector<std::array<int, 4>>& tetrahedra() const { return tetrahedra_; }  // 3D only
 
@@ -60,6 +63,7 @@ class RipsComplex {
   bool tris_ = true;
   std::vector<int> adj_start_{0};
   std::vector<int> adj_;
+  std::vector<int> edge_start_{0};
   std::vector<std::array<int, 2>> edges_;
   std::vector<std::array<int, 3>> triangles_;
   std::vector<std::array<int, 4>> tetrahedra_;

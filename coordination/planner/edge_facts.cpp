@@ -71,25 +71,15 @@ void EdgeFacts<D>::detect_moves(std::span<const Vec<D>> pos) {
 
 template <int D>
 void EdgeFacts<D>::update_complex(const StepView<D>& s) {
-  // dirty: moved robots and their neighbours before the move (the complex as it was) and after.
-  dirty = moved_now;
-  const auto spread = [&]() {
-    for (std::size_t v = 0; v < moved_now.size(); ++v)
-      if (moved_now[v])
-        for (const int u : cx.neighbors(static_cast<int>(v))) dirty[static_cast<std::size_t>(u)] = 1;
-  };
-  if (have_prev) spread();
   // Incremental while few moved (a push moves one path); rebuilding is cheaper past that.
   cx.set_triangles(false);  // nothing here reads them (nor the tetrahedra)
   if (have_prev && num_moved * 8 < s.pos.size()) cx.update(s.pos, moved_now);
   else cx.rebuild(s.pos, s.def.R);
-  if (have_prev) spread();
   mark_dirty();
 }
 
-// Everything about an edge with no dirty vertex (update_complex()) is unchanged.
 // changed_ridges: the ridges whose fence verdict can change (topology/fences.hpp), a much
-// smaller set than the ridges with a dirty vertex.
+// smaller set than the ridges with a vertex next to a mover.
 template <int D>
 void EdgeFacts<D>::mark_dirty() {
   changed_ridges.clear();
@@ -98,18 +88,14 @@ void EdgeFacts<D>::mark_dirty() {
 }
 
 template <int D>
-void EdgeFacts<D>::classify_edges(const StepView<D>& s) {
+void EdgeFacts<D>::classify_edges(const StepView<D>& s, const PointGrid<D>& bodies) {
   const std::span<const Vec<D>> pos = s.pos;
   const auto& edges = cx.edges();
   const std::size_t m = edges.size();
-  const double near = kNearChanged * s.robot.radius;
-  // A changed point within near of a segment of length <= R is within R of an endpoint when
-  // near <= R * sqrt(3) / 2 (with slack here), so it is that endpoint's neighbour: edges with no
-  // dirty endpoint need no geometric test.
-  const bool dirty_filter = near < 0.8 * s.def.R;
-  changed.build(changed_pts, std::max(near, s.def.R));
   // prev_index[e]: the edge between the same two places last time, else -1 (a new place).
+  // reuse[e]: 2 = every fact, 1 = swept clearance only, 0 = nothing.
   prev_index.assign(m, -1);
+  reuse.assign(m, 0);
   std::size_t q = 0;
   for (std::size_t e = 0; e < m && have_prev; ++e) {
     const auto& ed = edges[e];
@@ -118,32 +104,29 @@ void EdgeFacts<D>::classify_edges(const StepView<D>& s) {
     if (!moved_now[static_cast<std::size_t>(ed[0])] && !moved_now[static_cast<std::size_t>(ed[1])]) {
       while (q < prev_edges.size() && prev_edges[q] < ed) ++q;
       if (q < prev_edges.size() && prev_edges[q] == ed) prev_index[e] = static_cast<std::int64_t>(q);
-      continue;
+    } else {
+      const std::array<int, 2> was{std::min(a, b), std::max(a, b)};
+      const auto it = std::lower_bound(prev_edges.begin(), prev_edges.end(), was);
+      if (it != prev_edges.end() && *it == was) prev_index[e] = it - prev_edges.begin();
     }
-    const std::array<int, 2> was{std::min(a, b), std::max(a, b)};
-    const auto it = std::lower_bound(prev_edges.begin(), prev_edges.end(), was);
-    if (it != prev_edges.end() && *it == was) prev_index[e] = it - prev_edges.begin();
+    if (prev_index[e] >= 0) reuse[e] = 2;
   }
-  // reuse[e]: 2 = every fact, 1 = swept clearance only, 0 = nothing.
-  reuse.assign(m, 0);
+  // An edge within near of a changed place keeps only its swept clearance. Such an edge (length
+  // <= R) has both ends within R + near of the place: scan the edges of the robots there, from
+  // the few changed places, instead of testing every edge.
+  const double near = kNearChanged * s.robot.radius;
   const double near2 = near * near;
-#pragma omp parallel for schedule(dynamic, 1024) if (m > kParallelEdges)
-  for (std::int64_t e = 0; e < static_cast<std::int64_t>(m); ++e) {
-    const std::size_t k = static_cast<std::size_t>(e);
-    if (prev_index[k] < 0) continue;
-    const int i = edges[k][0], j = edges[k][1];
-    if (dirty_filter && !dirty[static_cast<std::size_t>(i)] && !dirty[static_cast<std::size_t>(j)]) {
-      reuse[k] = 2;
-      continue;
-    }
-    const Vec<D>& a = pos[i];
-    const Vec<D>& b = pos[j];
-    const Vec<D> pad = Vec<D>::Constant(near);
-    bool close = false;
-    changed.for_each_in_box(a.cwiseMin(b) - pad, a.cwiseMax(b) + pad, [&](int c) {
-      if (!close && segment_distance2<D>(changed_pts[static_cast<std::size_t>(c)], a, b) <= near2) close = true;
+  const Vec<D> pad = Vec<D>::Constant((s.def.R + near) * (1 + 1e-9));
+  for (const Vec<D>& c : changed_pts) {
+    bodies.for_each_in_box(c - pad, c + pad, [&](int i) {
+      const auto nb = cx.neighbors(i);
+      const int* up = std::upper_bound(nb.data(), nb.data() + nb.size(), i);
+      const int first = cx.first_edge(i);
+      for (const int* j = up; j != nb.data() + nb.size(); ++j) {
+        const auto k = static_cast<std::size_t>(first + (j - up));
+        if (reuse[k] == 2 && segment_distance2<D>(c, pos[i], pos[*j]) <= near2) reuse[k] = 1;
+      }
     });
-    reuse[k] = close ? 1 : 2;
   }
 }
 
@@ -152,7 +135,7 @@ void EdgeFacts<D>::sense_edges(const StepView<D>& s, const PointGrid<D>& bodies)
   const std::span<const Vec<D>> pos = s.pos;
   const auto& edges = cx.edges();
   const std::size_t m = edges.size();
-  classify_edges(s);
+  classify_edges(s, bodies);
   flags.assign(m, 0);
   todo.clear();
   todo_edges.clear();
@@ -207,8 +190,7 @@ int EdgeFacts<D>::build_graphs(int n) {
 #pragma omp section
     {
       sensing.assign(n, sens_edges);
-      articulation_points(sensing, is_cut);
-      sensing_components = connected_components(sensing, labels);
+      sensing_components = articulation_points(sensing, is_cut);
     }
 #pragma omp section
     {

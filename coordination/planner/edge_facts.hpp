@@ -21,12 +21,12 @@ template <int D>
 struct EdgeFacts {
   // The robots that moved since last step (all of them without a last step).
   void detect_moves(std::span<const Vec<D>> pos);
-  // The complex on pos (updated when few moved, else rebuilt), the dirty robots, then
-  // mark_dirty().
+  // The complex on pos (updated when few moved, else rebuilt), then mark_dirty().
   void update_complex(const StepView<D>& s);
   void mark_dirty();  // changed_ridges
-  // reuse[e] for every edge of the complex (needs detect_moves, update_complex).
-  void classify_edges(const StepView<D>& s);
+  // reuse[e] for every edge of the complex (needs detect_moves, update_complex; bodies: the
+  // robots at s.pos).
+  void classify_edges(const StepView<D>& s, const PointGrid<D>& bodies);
   // Every edge's facts, reused or recomputed (bodies: the robots at s.pos), and the edge lists;
   // the step's edges and facts become last step's.
   void sense_edges(const StepView<D>& s, const PointGrid<D>& bodies);
@@ -46,10 +46,10 @@ struct EdgeFacts {
   CsrGraph sensing, motion, push;
   std::vector<std::uint8_t> is_cut;
   std::vector<int> motion_label;
-  std::vector<int> labels, comm_labels;  // scratch of build_graphs()
+  std::vector<int> comm_labels;  // scratch of build_graphs()
   int sensing_components = 0, comm_components = 0;  // set by build_graphs()
   std::vector<std::array<int, 2>> later_edges, later_unmoved;  // scratch of build_later_graphs
-  std::vector<std::uint8_t> moved_now, dirty;
+  std::vector<std::uint8_t> moved_now;
   std::vector<std::array<int, D>> changed_ridges;  // mark_dirty(): ridges to recompute fences of
   bool have_prev = false;
   std::size_t num_moved = 0;
@@ -63,7 +63,6 @@ struct EdgeFacts {
   std::vector<std::array<int, 2>> prev_edges, todo_edges;
   std::vector<std::uint8_t> prev_flags, flags, reuse, los;
   std::vector<std::int64_t> prev_index, todo;
-  PointGrid<D> changed;
 };
 
 }  // namespace ripsnav::planner_detail

@@ -383,6 +383,42 @@ TEST(Fences, MoverJoiningTheApexesRecomputesTheRidge) {
   EXPECT_TRUE(same_bits<2>(back, previous));
 }
 
+// The list by its definition, pair by pair: every edge of the complex after the move with a
+// moved vertex, or with both vertices neighbours of one mover before the move or after it.
+TEST(Fences, RidgesToRecomputeMatchTheirDefinition2D) {
+  std::vector<Vec<2>> pts = testing::mixed_points<2>(41, 600, 14.0, 1.0);
+  Rng rng(41);
+  for (int round = 0; round < 4; ++round) {
+    const RipsComplex<2> before = RipsComplex<2>::build(pts, 1.0);
+    std::vector<Vec<2>> next = pts;
+    std::vector<std::uint8_t> moved(pts.size(), 0);
+    for (std::size_t i = rng.below(7); i < pts.size(); i += 9 + static_cast<std::size_t>(round)) {
+      moved[i] = 1;
+      for (int d = 0; d < 2; ++d) next[i][d] += rng.uniform(-0.6, 0.6);
+    }
+    const RipsComplex<2> cx = RipsComplex<2>::build(next, 1.0);
+    std::vector<std::array<int, 2>> got;
+    ridges_to_recompute<2>(cx, moved, before.edges(), got);
+    const auto adjacent = [](const RipsComplex<2>& c, int a, int b) {
+      const auto nb = c.neighbors(a);
+      return std::binary_search(nb.begin(), nb.end(), b);
+    };
+    std::vector<std::array<int, 2>> want;
+    for (const auto& e : cx.edges()) {
+      bool listed = moved[static_cast<std::size_t>(e[0])] || moved[static_cast<std::size_t>(e[1])];
+      for (int m = 0; m < cx.num_vertices() && !listed; ++m)
+        listed = moved[static_cast<std::size_t>(m)] &&
+                 ((adjacent(before, m, e[0]) && adjacent(before, m, e[1])) ||
+                  (adjacent(cx, m, e[0]) && adjacent(cx, m, e[1])));
+      if (listed) want.push_back(e);
+    }
+    ASSERT_FALSE(want.empty());
+    ASSERT_LT(want.size(), cx.edges().size());
+    EXPECT_EQ(got, want) << round;
+    pts = next;
+  }
+}
+
 TEST(Fences, IncrementalEqualsFreshAfterMoves) {
   expect_incremental_equals_fresh<2>(31, 40.0);
   expect_incremental_equals_fresh<3>(32, 9.0);

@@ -298,8 +298,9 @@ TEST(Graph, ArticulationPointsHandBuilt) {
   articulation_points(CsrGraph::from_edges(3, Edges{{0, 1}, {1, 2}, {0, 2}}), cut);
   EXPECT_EQ(cut, (std::vector<std::uint8_t>{0, 0, 0}));
   // Two triangles sharing vertex 2, plus a pendant 5 on 0 and an isolated 6.
-  articulation_points(
-      CsrGraph::from_edges(7, Edges{{0, 1}, {1, 2}, {0, 2}, {2, 3}, {3, 4}, {2, 4}, {0, 5}}), cut);
+  EXPECT_EQ(articulation_points(
+                CsrGraph::from_edges(7, Edges{{0, 1}, {1, 2}, {0, 2}, {2, 3}, {3, 4}, {2, 4}, {0, 5}}), cut),
+            2);  // it also counts the components: the isolated 6 is one
   EXPECT_EQ(cut, (std::vector<std::uint8_t>{1, 0, 1, 0, 0, 0, 0}));
   // Star centred at 0 (the DFS root): a cut vertex through the root rule.
   articulation_points(CsrGraph::from_edges(4, Edges{{0, 1}, {0, 2}, {0, 3}}), cut);
@@ -328,6 +329,27 @@ int components_without(const CsrGraph& g, int removed) {
   return count;
 }
 
+// Lexicographic edge lists (the Rips complex's) take a faster fill: the same graph as from the
+// same edges in any order or orientation.
+TEST(Graph, SortedEdgeListsGiveTheSameGraph) {
+  std::mt19937_64 rng(7);
+  for (int rep = 0; rep < 40; ++rep) {
+    const int n = 3 + rep % 25;
+    Edges sorted = random_graph(rng, n, (1.0 + rep % 5) / n);
+    for (auto& e : sorted) e = {std::min(e[0], e[1]), std::max(e[0], e[1])};
+    std::sort(sorted.begin(), sorted.end());
+    Edges shuffled = sorted;
+    std::shuffle(shuffled.begin(), shuffled.end(), rng);
+    for (auto& e : shuffled)
+      if (rng() % 2) std::swap(e[0], e[1]);
+    const CsrGraph a = CsrGraph::from_edges(n, sorted), b = CsrGraph::from_edges(n, shuffled);
+    ASSERT_EQ(a.start, b.start) << rep;
+    ASSERT_EQ(a.adj, b.adj) << rep;
+    for (int v = 0; v < n; ++v)
+      ASSERT_TRUE(std::is_sorted(a.neighbors(v).begin(), a.neighbors(v).end())) << rep;
+  }
+}
+
 TEST(Graph, ArticulationPointsMatchBruteForce) {
   std::mt19937_64 rng(99);
   for (int rep = 0; rep < 60; ++rep) {
@@ -335,9 +357,10 @@ TEST(Graph, ArticulationPointsMatchBruteForce) {
     const double p = (1.0 + rep % 4) / n;
     const auto g = CsrGraph::from_edges(n, random_graph(rng, n, p));
     std::vector<std::uint8_t> cut;
-    articulation_points(g, cut);
+    const int counted = articulation_points(g, cut);
     std::vector<int> label;
     const int base = connected_components(g, label);
+    ASSERT_EQ(counted, base) << "rep " << rep;
     for (int v = 0; v < n; ++v)
       ASSERT_EQ(cut[v], components_without(g, v) > base ? 1 : 0) << "rep " << rep << " v " << v;
   }
@@ -349,7 +372,7 @@ TEST(Graph, ArticulationPointsLongPathNoRecursion) {
   Edges e;
   for (int i = 0; i + 1 < n; ++i) e.push_back({i, i + 1});
   std::vector<std::uint8_t> cut;
-  articulation_points(CsrGraph::from_edges(n, e), cut);
+  EXPECT_EQ(articulation_points(CsrGraph::from_edges(n, e), cut), 1);
   EXPECT_EQ(cut[0], 0);
   EXPECT_EQ(cut[n - 1], 0);
   EXPECT_EQ(std::count(cut.begin(), cut.end(), 1), n - 2);

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "geometry/rng.hpp"
+
 #include "tests/coordination/test_env.hpp"
 
 namespace ripsnav::planner_detail {
@@ -49,13 +51,11 @@ TEST(PlannerEdgeFacts, ReusesFactsOfEdgesNothingMovedNear) {
   EXPECT_TRUE(f.have_prev);
   EXPECT_EQ(f.num_moved, 1u);
   EXPECT_EQ(f.moved_now, (std::vector<std::uint8_t>{0, 0, 0, 1, 0, 0}));
-  // Neighbours of 3 before (2) and after (1, 2).
-  EXPECT_EQ(f.dirty, (std::vector<std::uint8_t>{0, 1, 1, 1, 0, 0}));
-  EXPECT_EQ(reuse_of(f, {0, 1}), 2);  // dirty end, but 8 or more from (18,0) and (14,1)
+  EXPECT_EQ(reuse_of(f, {0, 1}), 2);  // next to a mover, but 8 or more from (18,0) and (14,1)
   EXPECT_EQ(reuse_of(f, {1, 2}), 1);  // (14,1) is 2.2 from it: swept clearance only
   EXPECT_EQ(reuse_of(f, {1, 3}), 0);  // a moved end
   EXPECT_EQ(reuse_of(f, {2, 3}), 0);
-  EXPECT_EQ(reuse_of(f, {4, 5}), 2);  // no dirty end
+  EXPECT_EQ(reuse_of(f, {4, 5}), 2);  // far from both places
   // The same graphs as a first step on these positions.
   EdgeFacts<2> fresh;
   sc.sense(fresh, pos);
@@ -116,6 +116,62 @@ TEST(PlannerEdgeFacts, CommunicationComponentsCountEveryEdgeOfTheComplex) {
     EXPECT_EQ(f.sensing_components, 3 - static_cast<int>(sensing.size()));
     EXPECT_EQ(f.comm_components, 1);
   }
+}
+
+// Seeded pushes (a path moves into its parents' places, the head to a new place): every edge's
+// reuse class equals its definition, pair by pair. 0: an end place is new or the two places had
+// no edge; 1: a vacated or new place lies within 3r of the segment (the same double formula as
+// the planner's); 2: otherwise.
+TEST(PlannerEdgeFacts, ReuseClassesMatchTheirDefinition) {
+  Scene sc;
+  Rng rng(5);
+  std::vector<Vec<2>> pos;
+  for (int i = 0; i < 220; ++i) pos.push_back(Vec<2>(rng.uniform(2, 58), rng.uniform(2, 58)));
+  EdgeFacts<2> f;
+  sc.sense(f, pos);
+  std::size_t ones = 0, twos = 0;
+  for (int round = 0; round < 12; ++round) {
+    const std::vector<Vec<2>> old = pos;
+    const RipsComplex<2> old_cx = f.cx;
+    std::vector<int> path;  // tail first
+    while (path.size() < 6) {
+      const int k = static_cast<int>(rng.below(pos.size()));
+      if (std::find(path.begin(), path.end(), k) == path.end()) path.push_back(k);
+    }
+    for (std::size_t k = 0; k + 1 < path.size(); ++k) pos[static_cast<std::size_t>(path[k])] = old[static_cast<std::size_t>(path[k + 1])];
+    pos[static_cast<std::size_t>(path.back())] = Vec<2>(rng.uniform(2, 58), rng.uniform(2, 58));
+    sc.sense(f, pos);
+    const auto index_of = [](const std::vector<Vec<2>>& at, const Vec<2>& p) {
+      for (std::size_t i = 0; i < at.size(); ++i)
+        if (at[i] == p) return static_cast<int>(i);
+      return -1;
+    };
+    std::vector<Vec<2>> changed;
+    for (const Vec<2>& p : pos)
+      if (index_of(old, p) < 0) changed.push_back(p);
+    for (const Vec<2>& p : old)
+      if (index_of(pos, p) < 0) changed.push_back(p);
+    ASSERT_EQ(changed.size(), 2u);
+    const auto& edges = f.cx.edges();
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+      const Vec<2>& a = pos[static_cast<std::size_t>(edges[e][0])];
+      const Vec<2>& b = pos[static_cast<std::size_t>(edges[e][1])];
+      const int oa = index_of(old, a), ob = index_of(old, b);
+      const auto& was = old_cx.edges();
+      const std::array<int, 2> w{std::min(oa, ob), std::max(oa, ob)};
+      int want = oa >= 0 && ob >= 0 && std::find(was.begin(), was.end(), w) != was.end() ? 2 : 0;
+      for (const Vec<2>& c : changed) {
+        const Vec<2> d = b - a;
+        const double t = std::clamp((c - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        if (want == 2 && (c - (a + t * d)).squaredNorm() <= 9.0) want = 1;
+      }
+      ASSERT_EQ(static_cast<int>(f.reuse[e]), want) << "round " << round << " edge " << e;
+      ones += want == 1;
+      twos += want == 2;
+    }
+  }
+  EXPECT_GT(ones, 50u);
+  EXPECT_GT(twos, 1000u);
 }
 
 }  // namespace
