@@ -1,5 +1,6 @@
 // The mission runner (mission.hpp): MissionRun's step loop, and run_mission over it.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <future>
 #include <cmath>
@@ -373,9 +374,16 @@ void MissionRun<D>::State::run_step(int step) {
   };
   CertifyResult<D> cr;
   if (plans_ahead(step)) {
-    std::future<CertifyResult<D>> settled = std::async(std::launch::async, settle);
+    std::atomic<bool> certifying{true};
+    std::future<CertifyResult<D>> settled = std::async(std::launch::async, [&] {
+      CertifyResult<D> r = settle();
+      certifying.store(false, std::memory_order_relaxed);
+      return r;
+    });
     const auto t0 = std::chrono::steady_clock::now();
+    planner->share_cores_with(&certifying);
     ahead = planner->plan(team.apos);
+    planner->share_cores_with(nullptr);
     ahead_ms = ms_since(t0);
     ahead_pos = team.apos;
     have_ahead = true;

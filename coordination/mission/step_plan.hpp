@@ -2,6 +2,7 @@
 // agents, the DDS team): the plan's types and the StepPlanner interface the mission runs. It is
 // planner-free, so the DDS world process (ripsnav::mission only) links no Planner.
 #pragma once
+#include <atomic>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -128,6 +129,10 @@ class StepPlanner {
   virtual ~StepPlanner() = default;
   virtual void set_heuristic(const GoalHeuristic<D>* h) = 0;
   virtual StepPlan<D> plan(std::span<const Vec<D>> pos, bool record = false) = 0;
+  // While *busy reads true, another thread of this process works beside the plans (the previous
+  // step's certificate), so a planner with parallel loops leaves it a core. A speed hint only:
+  // plans are the same at any thread count. nullptr: nobody.
+  virtual void share_cores_with(const std::atomic<bool>* busy) { (void)busy; }
 };
 
 }  // namespace ripsnav

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include <omp.h>
+
 #include "geometry/assert.hpp"
 
 namespace ripsnav {
@@ -16,6 +18,9 @@ void Planner<D>::lap(PlanPhase p) {
     lap_plan_->phase_ms[static_cast<std::size_t>(p)] +=
         std::chrono::duration<double, std::milli>(now - lap_t_).count();
   lap_t_ = now;
+  const int want = beside_ != nullptr && beside_->load(std::memory_order_relaxed) ? std::max(1, threads_ - 1)
+                                                                                 : threads_;
+  if (want != threads_now_ && want > 0) omp_set_num_threads(threads_now_ = want);
 }
 
 template <int D>
@@ -259,6 +264,8 @@ StepPlan<D> Planner<D>::plan(std::span<const Vec<D>> pos, bool record) {
   const View s{pdef_, rdef_, env_, *h_, pos};
   lap_plan_ = &plan;
   lap_t_ = std::chrono::steady_clock::now();
+  threads_ = threads_now_ = omp_get_max_threads();
+  lap(PlanPhase::Complex);  // nothing timed yet: fits the thread count
   later_ = nullptr;
   anchors_.clear();
   sense(s);
@@ -287,6 +294,7 @@ StepPlan<D> Planner<D>::plan(std::span<const Vec<D>> pos, bool record) {
   }
   lap(PlanPhase::Search);
   lap_plan_ = nullptr;
+  if (threads_now_ != threads_) omp_set_num_threads(threads_now_ = threads_);
   return plan;
 }
 
@@ -350,6 +358,7 @@ StepPlan<D> Planner<D>::plan_push(std::span<const Vec<D>> pos, const LaterPushCo
   StepPlan<D> q;
   lap_plan_ = &q;
   lap_t_ = std::chrono::steady_clock::now();
+  threads_ = threads_now_ = omp_get_max_threads();
   anchors_.clear();
   tails_.begin_later(ctx.g0);
   const View s{pdef_, rdef_, env_, *h_, pos};
@@ -359,6 +368,7 @@ StepPlan<D> Planner<D>::plan_push(std::span<const Vec<D>> pos, const LaterPushCo
   }
   for (CandidateRecord<D>& rec : q.records) rec.push = ctx.push;
   lap_plan_ = nullptr;
+  if (threads_now_ != threads_) omp_set_num_threads(threads_now_ = threads_);
   return q;
 }
 

@@ -53,6 +53,8 @@ class Planner final : public StepPlanner<D> {
   // (CandidateRecord::push says for which push). With def.max_pushes != 1 the first push is
   // followed by later ones (plan_push below) until none qualifies or max_pushes is reached.
   StepPlan<D> plan(std::span<const Vec<D>> pos, bool record = false) override;
+  // Checked at every phase boundary: while *busy, the parallel loops use one thread fewer.
+  void share_cores_with(const std::atomic<bool>* busy) override { beside_ = busy; }
   // Push ctx.push of a step, planned on pos = C_{ctx.push - 1}, the positions the earlier pushes
   // leave (README, "Several pushes per step"): today's rules recomputed on pos, restricted by
   // ctx, never the bridge pass. The push is in the returned plan's first-push fields (status
@@ -75,7 +77,9 @@ class Planner final : public StepPlanner<D> {
   using View = planner_detail::StepView<D>;
   // Edge facts and graphs (a later push's with later_ set), then what the later phases keep.
   void sense(const View& s);
-  void lap(PlanPhase p);  // adds the time since the last lap to the current plan's phase p
+  // Adds the time since the last lap to the current plan's phase p, and fits the thread count
+  // to share_cores_with().
+  void lap(PlanPhase p);
   // Candidates of every kind in order (with may_bridge, then the bridge pass) until one yields a
   // tail: fills plan's first-push fields.
   bool search(const View& s, bool record, bool may_bridge, StepPlan<D>& plan);
@@ -123,6 +127,8 @@ class Planner final : public StepPlanner<D> {
   std::vector<Candidate> passage_;  // the passage pass's candidates
   StepPlan<D>* lap_plan_ = nullptr;
   std::chrono::steady_clock::time_point lap_t_;
+  const std::atomic<bool>* beside_ = nullptr;
+  int threads_ = 0, threads_now_ = 0;  // OpenMP threads at plan()'s start, and in use now
 };
 
 }  // namespace ripsnav
