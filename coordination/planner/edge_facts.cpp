@@ -167,14 +167,24 @@ void EdgeFacts<D>::sense_edges(const StepView<D>& s, const PointGrid<D>& bodies)
     }
     flags[k] = f;
   }
-  sens_edges.clear();
-  motion_edges.clear();
-  push_edges.clear();
+  // Every edge is written to all three lists and kept where its flag is set: no branch on the
+  // flags, which are set for about half of the edges in no pattern.
+  sens_edges.resize(m);
+  motion_edges.resize(m);
+  push_edges.resize(m);
+  std::size_t ns = 0, nm = 0, np = 0;
   for (std::size_t e = 0; e < m; ++e) {
-    if (flags[e] & kLos) sens_edges.push_back(edges[e]);
-    if (flags[e] & kClear) motion_edges.push_back(edges[e]);
-    if (flags[e] & kPush) push_edges.push_back(edges[e]);
+    const std::uint8_t f = flags[e];
+    sens_edges[ns] = edges[e];
+    motion_edges[nm] = edges[e];
+    push_edges[np] = edges[e];
+    ns += (f & kLos) != 0;
+    nm += (f & kClear) != 0;
+    np += (f & kPush) != 0;
   }
+  sens_edges.resize(ns);
+  motion_edges.resize(nm);
+  push_edges.resize(np);
   prev_pos.assign(pos.begin(), pos.end());
   prev_edges.assign(edges.begin(), edges.end());
   prev_flags.swap(flags);
