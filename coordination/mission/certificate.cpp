@@ -101,6 +101,7 @@ struct Certifier<D>::Impl {
   void sight_flags(std::span<const Vec<D>> pos, const TeamFlags& team, bool incremental);
   bool graphs_from_scratch(std::span<const Vec<D>> pos, const TeamFlags& team);
   void mark_near_movers(std::span<const Vec<D>> pos);
+  int left_from(const Vec<D>& p) const;
   // Whether the graph `comm` (flags `keep`, or all) is connected in every group, decided locally
   // around the edges `lost` since the last check (whose graph was connected), if that is cheap.
   bool still_connected(std::span<const Vec<D>> pos, const TeamFlags& team,
@@ -136,8 +137,10 @@ struct Certifier<D>::Impl {
   // Per-check scratch, reused.
   std::vector<Edge> comm, fresh, comm_removed, sensing_removed, sub;
   std::vector<std::uint8_t> los, moved, suspect, sub_los;
-  std::vector<int> movers, first_edge, ask, ask_seen, comm_seen, fresh_seen;
-  std::vector<Vec<D>> mover_pts;  // old and new centres of the robots that moved
+  std::vector<int> movers, first_edge, ask, relabelled, comm_seen, fresh_seen;
+  std::vector<std::size_t> left;   // the movers, by their centre at the last check
+  std::vector<Vec<D>> arrived;     // the movers' centres now, sorted (scratch)
+  std::vector<Vec<D>> mover_pts;   // the changed places: old or new centres, not both
   cert::LocalReach<D> reach;
 };
 
@@ -287,8 +290,8 @@ std::optional<Edge> Certifier<D>::Impl::first_collision(std::span<const Vec<D>> 
   return coll_pairs.front();
 }
 
-// Whether this graph check must be from scratch; otherwise fills `moved`, `movers` and
-// `mover_pts` against the last check.
+// Whether this graph check must be from scratch; otherwise fills `moved`, `movers`, `left`
+// (the movers by their old centre) and `mover_pts` (the changed places) against the last check.
 template <int D>
 bool Certifier<D>::Impl::graphs_from_scratch(std::span<const Vec<D>> pos, const TeamFlags& team) {
   const std::size_t n = pos.size();
@@ -305,15 +308,52 @@ bool Certifier<D>::Impl::graphs_from_scratch(std::span<const Vec<D>> pos, const 
     return true;
   moved.assign(n, 0);
   movers.clear();
-  mover_pts.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (same_bits<D>(pos[i], seen_pos[i])) continue;
     moved[i] = 1;
     movers.push_back(static_cast<int>(i));
-    mover_pts.push_back(seen_pos[i]);
-    mover_pts.push_back(pos[i]);
   }
-  return movers.size() > n / 4;
+  if (movers.size() > n / 4) return true;
+  // The robots that did not move stand where they stood, so the bodies' places changed only
+  // where the movers' old and new centres differ as multisets (a push moves robots into places
+  // others left: most of them are both).
+  const auto place_less = [](const Vec<D>& a, const Vec<D>& b) {
+    return std::lexicographical_compare(a.data(), a.data() + D, b.data(), b.data() + D);
+  };
+  left.clear();
+  arrived.clear();
+  for (const int i : movers) {
+    left.push_back(static_cast<std::size_t>(i));
+    arrived.push_back(pos[static_cast<std::size_t>(i)]);
+  }
+  std::sort(left.begin(), left.end(), [&](std::size_t a, std::size_t b) {
+    return place_less(seen_pos[a], seen_pos[b]) || (!place_less(seen_pos[b], seen_pos[a]) && a < b);
+  });
+  std::sort(arrived.begin(), arrived.end(), place_less);
+  mover_pts.clear();
+  std::size_t a = 0, b = 0;
+  while (a < left.size() || b < arrived.size()) {
+    if (b == arrived.size() || (a < left.size() && place_less(seen_pos[left[a]], arrived[b]))) {
+      mover_pts.push_back(seen_pos[left[a++]]);
+    } else if (a == left.size() || place_less(arrived[b], seen_pos[left[a]])) {
+      mover_pts.push_back(arrived[b++]);
+    } else {
+      ++a, ++b;  // the same bits left and arrived: that body's place did not change
+    }
+  }
+  return false;
+}
+
+// The mover that stood at p at the last check (the smallest id if several), or -1.
+template <int D>
+int Certifier<D>::Impl::left_from(const Vec<D>& p) const {
+  const auto place_less = [](const Vec<D>& x, const Vec<D>& y) {
+    return std::lexicographical_compare(x.data(), x.data() + D, y.data(), y.data() + D);
+  };
+  const auto it = std::lower_bound(left.begin(), left.end(), p, [&](std::size_t m, const Vec<D>& q) {
+    return place_less(seen_pos[m], q);
+  });
+  return it != left.end() && same_bits<D>(seen_pos[*it], p) ? static_cast<int>(*it) : -1;
 }
 
 template <int D>
@@ -410,17 +450,13 @@ std::optional<CertificateResult> Certifier<D>::Impl::check_graphs(int step,
                   cert::disconnection_detail(*d, "sensing", grouped));
 }
 
-// suspect[k] = 1 for the edges k of `comm` between two robots that did not move whose closed
-// segment lies within r of a mover's old or new centre (its verdict may have changed). Such an
-// edge has both end points within R + r of that centre, so a box of half-width R + r (padded far
-// above the rounding of its corners) around it holds its first end point; decided exactly.
+// suspect[k] = 1 for the edges k of `comm` whose closed segment lies within r of a changed
+// place (graphs_from_scratch; its verdict may have changed). Such an edge has both end points
+// within R + r of that place, so a box of half-width R + r (padded far above the rounding of its
+// corners) around it holds its first end point; decided exactly.
 template <int D>
 void Certifier<D>::Impl::mark_near_movers(std::span<const Vec<D>> pos) {
   suspect.assign(comm.size(), 0);
-  // A push moves robots into places others left: many old centres are new ones.
-  std::sort(mover_pts.begin(), mover_pts.end(), [](const Vec<D>& a, const Vec<D>& b) {
-    return std::lexicographical_compare(a.data(), a.data() + D, b.data(), b.data() + D);
-  });
   mover_pts.erase(std::unique(mover_pts.begin(), mover_pts.end(),
                               [](const Vec<D>& a, const Vec<D>& b) { return same_bits<D>(a, b); }),
                   mover_pts.end());
@@ -431,11 +467,11 @@ void Certifier<D>::Impl::mark_near_movers(std::span<const Vec<D>> pos) {
     comm_grid.for_each_in_box(c - m, c + m, [&](int i) {
       const auto u = static_cast<std::size_t>(i);
       // The segment's end point u is within R + r of c (the padding dwarfs the rounding).
-      if (moved[u] || (pos[u] - c).squaredNorm() > h * h) return;
+      if ((pos[u] - c).squaredNorm() > h * h) return;
       for (int k = first_edge[u]; k < first_edge[u + 1]; ++k) {
         const auto kk = static_cast<std::size_t>(k);
         const auto j = static_cast<std::size_t>(comm[kk][1]);
-        if (suspect[kk] || moved[j] || surely_far_from_segment<D>(c, pos[u], pos[j], r)) continue;
+        if (suspect[kk] || surely_far_from_segment<D>(c, pos[u], pos[j], r)) continue;
         if (compare_point_segment_distance<D>(c, pos[u], pos[j], r) != Sign::Positive)
           suspect[kk] = 1;
       }
@@ -452,35 +488,52 @@ void Certifier<D>::Impl::sight_flags(std::span<const Vec<D>> pos, const TeamFlag
     return;
   }
   mark_near_movers(pos);
-  // An edge keeps its verdict when no end point moved (so it existed: build_comm) and no mover
-  // came or left near it; obstacles are static.
+  // Sight is a function of the two end places and of the bodies within r of the segment
+  // (obstacles are static). An edge with no changed place near it keeps the verdict of the last
+  // check's edge between the same two places: its own when no end moved (so it existed:
+  // build_comm), else the one between the robots that stood there.
   los.assign(comm.size(), 0);
   ask.clear();
-  ask_seen.clear();
+  relabelled.clear();
+  const auto stood = [&](int i) { return moved[static_cast<std::size_t>(i)] ? left_from(pos[static_cast<std::size_t>(i)]) : i; };
   for (std::size_t k = 0; k < comm.size(); ++k) {
     const Edge& e = comm[k];
-    const bool kept = !suspect[k] && !moved[static_cast<std::size_t>(e[0])] &&
-                      !moved[static_cast<std::size_t>(e[1])];
-    if (kept) {
-      los[k] = seen_los[static_cast<std::size_t>(comm_seen[k])];
-    } else {
+    if (suspect[k]) {
       ask.push_back(static_cast<int>(k));
-      ask_seen.push_back(comm_seen[k]);
+      continue;
     }
+    if (!moved[static_cast<std::size_t>(e[0])] && !moved[static_cast<std::size_t>(e[1])]) {
+      los[k] = seen_los[static_cast<std::size_t>(comm_seen[k])];
+      continue;
+    }
+    const int a = stood(e[0]), b = stood(e[1]);
+    const Edge was{std::min(a, b), std::max(a, b)};
+    const auto it = std::lower_bound(seen_edges.begin(), seen_edges.end(), was, cert::edge_less);
+    if (a < 0 || b < 0 || a == b || it == seen_edges.end() || cert::edge_key(*it) != cert::edge_key(was)) {
+      ask.push_back(static_cast<int>(k));
+      continue;
+    }
+    los[k] = seen_los[static_cast<std::size_t>(it - seen_edges.begin())];
+    relabelled.push_back(static_cast<int>(k));
   }
-  if (ask.empty()) return;
-  sub.clear();
-  for (const int k : ask) sub.push_back(comm[static_cast<std::size_t>(k)]);
-  few_scene.update_robots(pos);
-  few_scene.sensing_flags(sub, sub_los);
-  // An edge that kept its verdict kept its sight; an asked one that had sight may have lost it.
-  for (std::size_t a = 0; a < ask.size(); ++a) {
-    const Edge& e = sub[a];
-    if (!sub_los[a] && ask_seen[a] >= 0 && seen_los[static_cast<std::size_t>(ask_seen[a])] &&
+  if (!ask.empty()) {
+    sub.clear();
+    for (const int k : ask) sub.push_back(comm[static_cast<std::size_t>(k)]);
+    few_scene.update_robots(pos);
+    few_scene.sensing_flags(sub, sub_los);
+    for (std::size_t a = 0; a < ask.size(); ++a) los[static_cast<std::size_t>(ask[a])] = sub_los[a];
+  }
+  // An edge between two robots that had sight at the last check may have lost it: asked again,
+  // or now between other places.
+  const auto lost_sight = [&](int k) {
+    const Edge& e = comm[static_cast<std::size_t>(k)];
+    const int o = comm_seen[static_cast<std::size_t>(k)];
+    if (!los[static_cast<std::size_t>(k)] && o >= 0 && seen_los[static_cast<std::size_t>(o)] &&
         cert::group_of(team, e[0]) == cert::group_of(team, e[1]))
       sensing_removed.push_back(e);
-  }
-  for (std::size_t a = 0; a < ask.size(); ++a) los[static_cast<std::size_t>(ask[a])] = sub_los[a];
+  };
+  for (const int k : ask) lost_sight(k);
+  for (const int k : relabelled) lost_sight(k);
 }
 
 template <int D>

@@ -3,9 +3,9 @@
 // and 3D (a jittered lattice whose robots move a few at a time, onto sight lines and away from
 // them; a failure event; a declared partition in the last quarter), every check equals a fresh
 // from-scratch certificate (verdict, kind, robots, detail). Each sequence injects every kind of
-// violation the static check reports, cuts a satellite's only sight line for three steps, and
+// violation the static check reports, cuts a satellite's only sight line for three steps,
 // holds sight flips that only a mover's old centre explains (and flips only its new centre
-// explains). Certifiers that skip the re-check of a lost edge or sight line, keep a stale
+// explains), and shifts chains of robots by one place as a push does. Certifiers that skip the re-check of a lost edge or sight line, keep a stale
 // collision pair or clearance verdict, or skip either centre fail these tests.
 #include <gtest/gtest.h>
 
@@ -72,7 +72,7 @@ struct Sequence {
 
   // Counts over the sequence (that the comparison is not vacuous).
   int kinds[5] = {0, 0, 0, 0, 0};  // OutOfBounds, ObstacleClearance, Collision, Comm, Sensing
-  int clean = 0, old_only_flips = 0, new_only_flips = 0;
+  int clean = 0, old_only_flips = 0, new_only_flips = 0, shifts = 0;
 
   explicit Sequence(Rng& rng) {
     const int side = D == 2 ? kSide2 : kSide3;
@@ -134,6 +134,39 @@ struct Sequence {
       movers.push_back(k);
       return;
     }
+  }
+
+  // A push: a chain of lattice robots, each within R of the next, moves one place along (each
+  // onto the exact place the next one left) and the last steps to a new place near its home.
+  // Edges between places that did not change keep their sight under other robots' ids.
+  void shift_chain(Rng& rng, std::vector<int>& movers) {
+    const auto unmoved_walker = [&](int k) { return walker(k) && !std::count(movers.begin(), movers.end(), k); };
+    std::vector<int> chain;
+    for (int tries = 0; chain.empty() && tries < 50; ++tries) {
+      const int k = static_cast<int>(rng.below(static_cast<std::uint64_t>(a)));
+      if (unmoved_walker(k)) chain.push_back(k);
+    }
+    for (int tries = 0; !chain.empty() && chain.size() < 5 && tries < 200; ++tries) {
+      const int k = static_cast<int>(rng.below(static_cast<std::uint64_t>(a)));
+      if (unmoved_walker(k) && !std::count(chain.begin(), chain.end(), k) &&
+          (pos[static_cast<std::size_t>(k)] - pos[static_cast<std::size_t>(chain.back())]).norm() <= kR)
+        chain.push_back(k);
+    }
+    if (chain.size() < 2) return;
+    std::vector<Vec<D>> was;
+    for (const int k : chain) was.push_back(pos[static_cast<std::size_t>(k)]);
+    for (std::size_t i = 0; i + 1 < chain.size(); ++i) pos[static_cast<std::size_t>(chain[i])] = was[i + 1];
+    const int last = chain.back();
+    for (int attempt = 0; attempt < 30; ++attempt) {
+      Vec<D> q = home[static_cast<std::size_t>(last)];
+      for (int d = 0; d < D; ++d) q[d] += rng.uniform(-0.45, 0.45) * kSpacing;
+      if (!clear_of_others(q, last) || (q - pos[static_cast<std::size_t>(a)]).norm() < kR + 1) continue;
+      pos[static_cast<std::size_t>(last)] = q;
+      movers.insert(movers.end(), chain.begin(), chain.end());
+      ++shifts;
+      return;
+    }
+    for (std::size_t i = 0; i < chain.size(); ++i) pos[static_cast<std::size_t>(chain[i])] = was[i];
   }
 
   std::vector<std::array<int, 2>> comm() const {
@@ -247,7 +280,7 @@ void run_sequence(std::uint64_t seed, int steps) {
     ASSERT_EQ(nb, 1);
   }
   int injected = -1;
-  Vec<D> injected_from;
+  Vec<D> injected_from = Vec<D>::Zero();
   int checked_old_only_case = 0, sensing_cut = 0;
   for (int t = 1; t <= steps; ++t) {
     const std::vector<Vec<D>> before = s.pos;
@@ -276,6 +309,7 @@ void run_sequence(std::uint64_t seed, int steps) {
           movers.push_back(k);
         }
     }
+    if (rng.below(2) == 0) s.shift_chain(rng, movers);
     for (int m = 0; m < extra; ++m) s.random_move(rng, movers, grouped);
     if (phase == 5 || phase == 7 || phase == 9 || phase == 11 || phase == 13) {
       int k = 0;
@@ -325,6 +359,7 @@ void run_sequence(std::uint64_t seed, int steps) {
     sensing_cut += want.violation.kind == VK::SensingDisconnected && !want.ok() && !groups.empty();
   }
   EXPECT_GT(s.clean, steps / 4);
+  EXPECT_GT(s.shifts, steps / 4);
   for (int k = 0; k < 5; ++k) EXPECT_GT(s.kinds[k], 0) << "static violation kind " << k;
   EXPECT_GT(s.old_only_flips, 0);
   EXPECT_GT(s.new_only_flips, 0);
@@ -374,8 +409,40 @@ TEST(CertificateIncremental, MoverKeepsItsEdgeButLosesSight) {
     const CertificateResult res = c.configuration(t, pos, team);
     expect_same(res, certify_configuration<2>(w, def, t, pos, team), t, "mover sight");
     EXPECT_EQ(res.ok(), t % 2 == 0) << t;
-    if (t % 2) EXPECT_EQ(res.violation.kind, VK::SensingDisconnected) << t;
+    if (t % 2) {
+      EXPECT_EQ(res.violation.kind, VK::SensingDisconnected) << t;
+    }
   }
+}
+
+// A push that keeps its places but relabels the robots on them, and disconnects the sensing
+// graph (a wall between two clusters, a bridge robot that leaves): the two old sight edges that
+// crossed the cut are now between places whose edge never had sight, verdicts the check takes
+// over by place. It must count them as lost sight lines, or it reports the step clean.
+//
+//   a2 (-3, 4) -- m (0, 11.5) -- b1 (3, 4)     robots 0 a1, 1 a2, 2 m, 3 b1, 4 b2, then
+//   a1 (-3,-4)   | wall x = 0 |  b2 (3,-4)     3 a1, 1 a2, 2 n (-6, 0), 0 b1, 4 b2
+TEST(CertificateIncremental, RelabelledEdgesThatLoseSightDisconnect) {
+  Polygon wall{{{-0.25, -10}, {0.25, -10}, {0.25, 10}, {-0.25, 10}}, {}};
+  const World2 w = World2::create(Aabb2{{-20, -20}, {20, 20}}, {wall}, "relabel");
+  const CertDef def{.R = 10, .r = 1};
+  Certifier<2> c(w, def);
+  const Vec2 a1(-3, -4), a2(-3, 4), m(0, 11.5), b1(3, 4), b2(3, -4), n(-6, 0);
+  std::vector<Vec2> pos{a1, a2, m, b1, b2};
+  for (int k = 0; k < 9; ++k) pos.push_back(Vec2(-16 + 4 * k, -18));  // failed robots, far away
+  std::vector<std::uint8_t> active(pos.size(), 0);
+  for (int k = 0; k < 5; ++k) active[static_cast<std::size_t>(k)] = 1;
+  const TeamFlags team{active, {}};
+  const CertificateResult first = c.configuration(0, pos, team);
+  expect_same(first, certify_configuration<2>(w, def, 0, pos, team), 0, "before");
+  ASSERT_TRUE(first.ok()) << first.violation.detail;
+  pos[0] = b1;
+  pos[3] = a1;
+  pos[2] = n;
+  const CertificateResult want = certify_configuration<2>(w, def, 1, pos, team);
+  ASSERT_FALSE(want.ok());
+  EXPECT_EQ(want.violation.kind, VK::SensingDisconnected) << want.violation.detail;
+  expect_same(c.configuration(1, pos, team), want, 1, "relabelled");
 }
 
 }  // namespace
