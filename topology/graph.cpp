@@ -60,6 +60,45 @@ void CsrGraph::assign(int n, std::span<const std::array<int, 2>> edges) {
   }
 }
 
+void CsrGraph::assign_without(const CsrGraph& g, std::span<const std::array<int, 2>> removed) {
+  RIPSNAV_ASSERT(&g != this, "assign_without needs another graph");
+  const int n = g.num_vertices();
+  static thread_local std::vector<std::array<int, 2>> half;  // (vertex, removed neighbour)
+  half.clear();
+  for (const auto& e : removed) {
+    RIPSNAV_ASSERT(e[0] >= 0 && e[0] < n && e[1] >= 0 && e[1] < n && e[0] != e[1], "removed edge out of range");
+    half.push_back({e[0], e[1]});
+    half.push_back({e[1], e[0]});
+  }
+  std::sort(half.begin(), half.end());
+  start.resize(static_cast<std::size_t>(n) + 1);
+  RIPSNAV_ASSERT(half.size() <= g.adj.size(), "more edges removed than the graph has");
+  adj.resize(g.adj.size() - half.size());
+  int out = 0;
+  std::size_t h = 0;
+  for (int v = 0; v < n;) {
+    // Vertices v .. w - 1 lose nothing: one block copy of their lists.
+    const int w = h < half.size() ? half[h][0] : n;
+    const int shift = g.start[v] - out;
+    for (int x = v; x < w; ++x) start[x] = g.start[x] - shift;
+    std::copy(g.adj.begin() + g.start[v], g.adj.begin() + g.start[w], adj.begin() + out);
+    out += g.start[w] - g.start[v];
+    if (w == n) break;
+    start[w] = out;
+    for (const int u : g.neighbors(w)) {
+      if (h < half.size() && half[h][0] == w && half[h][1] == u) {
+        ++h;
+        continue;
+      }
+      adj[static_cast<std::size_t>(out++)] = u;
+    }
+    RIPSNAV_ASSERT(h == half.size() || half[h][0] != w, "removed edge not in the graph");
+    v = w + 1;
+  }
+  start[static_cast<std::size_t>(n)] = out;
+  RIPSNAV_ASSERT(static_cast<std::size_t>(out) == adj.size(), "removed edge not in the graph");
+}
+
 int count_components(int n, std::span<const std::array<int, 2>> edges, std::vector<int>& scratch) {
   std::vector<int>& up = scratch;
   up.resize(static_cast<std::size_t>(n));

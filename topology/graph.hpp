@@ -20,6 +20,10 @@ struct CsrGraph {
   static CsrGraph from_edges(int n, std::span<const std::array<int, 2>> edges);
   // The same into this graph's storage (no allocation once grown).
   void assign(int n, std::span<const std::array<int, 2>> edges);
+  // This graph = g without the edges `removed` (each an edge of g, once), the same as assign()
+  // from g's other edges: block copies of g's lists, in about the time of copying g when few
+  // are removed.
+  void assign_without(const CsrGraph& g, std::span<const std::array<int, 2>> removed);
 };
 
 // Number of connected components of the graph on n vertices with these edges (union-find;

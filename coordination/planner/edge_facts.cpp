@@ -172,19 +172,23 @@ void EdgeFacts<D>::sense_edges(const StepView<D>& s, const PointGrid<D>& bodies)
   sens_edges.resize(m);
   motion_edges.resize(m);
   push_edges.resize(m);
-  std::size_t ns = 0, nm = 0, np = 0;
+  sight_only.resize(m);
+  std::size_t ns = 0, nm = 0, np = 0, no = 0;
   for (std::size_t e = 0; e < m; ++e) {
     const std::uint8_t f = flags[e];
     sens_edges[ns] = edges[e];
     motion_edges[nm] = edges[e];
     push_edges[np] = edges[e];
+    sight_only[no] = edges[e];
     ns += (f & kLos) != 0;
     nm += (f & kClear) != 0;
     np += (f & kPush) != 0;
+    no += (f & (kLos | kClear)) == kLos;
   }
   sens_edges.resize(ns);
   motion_edges.resize(nm);
   push_edges.resize(np);
+  sight_only.resize(no);
   prev_pos.assign(pos.begin(), pos.end());
   prev_edges.assign(edges.begin(), edges.end());
   prev_flags.swap(flags);
@@ -195,16 +199,21 @@ int EdgeFacts<D>::build_graphs(int n) {
   // Two independent halves, each writing only its own outputs: the same results on any number
   // of threads, and about half the time on two for a large team.
   int motion_count = 0;
+  // Swept clearance fails for few sensing edges (those near obstacles): the motion graph is the
+  // sensing graph without them, copied in blocks.
+  const bool derive = sight_only.size() * 8 < sens_edges.size();
+  if (derive) sensing.assign(n, sens_edges);
 #pragma omp parallel sections if (sens_edges.size() > kParallelEdges)
   {
 #pragma omp section
     {
-      sensing.assign(n, sens_edges);
+      if (!derive) sensing.assign(n, sens_edges);
       sensing_components = articulation_points(sensing, is_cut);
     }
 #pragma omp section
     {
-      motion.assign(n, motion_edges);
+      if (derive) motion.assign_without(sensing, sight_only);
+      else motion.assign(n, motion_edges);
       push.assign(n, push_edges);
       motion_count = connected_components(motion, motion_label);
     }

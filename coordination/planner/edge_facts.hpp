@@ -41,6 +41,7 @@ struct EdgeFacts {
 
   RipsComplex<D> cx;
   std::vector<std::array<int, 2>> sens_edges, motion_edges, push_edges;
+  std::vector<std::array<int, 2>> sight_only;  // sensing edges that are not motion-clear
   // push: motion-clear edges that also keep 2r from every other body at the current positions;
   // trees from it rarely need a push rejected (tried first, then motion).
   CsrGraph sensing, motion, push;

@@ -350,6 +350,29 @@ TEST(Graph, SortedEdgeListsGiveTheSameGraph) {
   }
 }
 
+// A graph without some of its edges, copied in blocks, equals the graph built from the others;
+// an edge that is not in the graph is refused.
+TEST(Graph, AssignWithoutEqualsTheGraphOfTheOtherEdges) {
+  std::mt19937_64 rng(11);
+  for (int rep = 0; rep < 40; ++rep) {
+    const int n = 2 + rep % 30;
+    Edges all = random_graph(rng, n, (1.0 + rep % 5) / n);
+    std::shuffle(all.begin(), all.end(), rng);
+    const std::size_t cut = all.empty() ? 0 : rng() % (all.size() + 1);
+    const Edges removed(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(cut));
+    const Edges kept(all.begin() + static_cast<std::ptrdiff_t>(cut), all.end());
+    const CsrGraph g = CsrGraph::from_edges(n, all);
+    CsrGraph h = CsrGraph::from_edges(3, Edges{{0, 1}});  // reused storage
+    h.assign_without(g, removed);
+    const CsrGraph want = CsrGraph::from_edges(n, kept);
+    ASSERT_EQ(h.start, want.start) << rep;
+    ASSERT_EQ(h.adj, want.adj) << rep;
+  }
+  const CsrGraph path = CsrGraph::from_edges(3, Edges{{0, 1}, {1, 2}});
+  CsrGraph h;
+  EXPECT_DEATH(h.assign_without(path, Edges{{0, 2}}), "not in the graph");
+}
+
 TEST(Graph, ArticulationPointsMatchBruteForce) {
   std::mt19937_64 rng(99);
   for (int rep = 0; rep < 60; ++rep) {
