@@ -1,6 +1,8 @@
 #include "coordination/planner/planner.hpp"
 
 #include <gtest/gtest.h>
+
+#include <atomic>
 #include <omp.h>
 
 #include "coordination/mission/placement.hpp"
@@ -396,6 +398,41 @@ TEST(Planner, SamePlansAtAnyThreadCount) {
     EXPECT_GT(runs[0].size(), 10u);
     EXPECT_GT(trees, 0);
   }
+}
+
+// While another thread works beside it (share_cores_with, a flag that reads true), the planner
+// runs its loops with one thread fewer and restores the count after each plan; its plans are
+// those of a planner without the flag. With 2 threads, the flag goes back to false mid-mission.
+TEST(Planner, SharingCoresKeepsPlansAndRestoresTheThreadCount) {
+  PackedTeam team;
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(2);
+  Planner<2> alone(team.def, team.robot, team.env), beside(team.def, team.robot, team.env);
+  alone.set_heuristic(team.h.get());
+  beside.set_heuristic(team.h.get());
+  std::atomic<bool> busy{true};
+  beside.share_cores_with(&busy);
+  std::vector<Vec2> pos = team.start;
+  int moved = 0;
+  for (int s = 0; s < 30; ++s) {
+    if (s == 15) busy.store(false);
+    const StepPlan<2> a = alone.plan(pos, false);
+    const StepPlan<2> b = beside.plan(pos, false);
+    EXPECT_EQ(omp_get_max_threads(), 2) << s;
+    ASSERT_EQ(a.status, b.status) << s;
+    EXPECT_EQ(a.candidates_examined, b.candidates_examined) << s;
+    ASSERT_EQ(a.moves.size(), b.moves.size()) << s;
+    for (std::size_t k = 0; k < a.moves.size(); ++k) {
+      EXPECT_EQ(a.moves[k].robot, b.moves[k].robot) << s;
+      EXPECT_EQ(a.moves[k].to, b.moves[k].to) << s;
+    }
+    if (a.status != PlanStatus::Moved) break;
+    ++moved;
+    pos = ripsnav::apply(pos, a);
+  }
+  beside.share_cores_with(nullptr);
+  omp_set_num_threads(saved);
+  EXPECT_GT(moved, 15);
 }
 
 TEST(Planner, IncrementalSenseEqualsFresh3D) {
