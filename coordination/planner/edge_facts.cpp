@@ -18,6 +18,11 @@ namespace {
 constexpr double kNearChanged = 3.0;
 constexpr std::uint8_t kLos = 1, kClear = 2, kPush = 4;
 
+// Two int compares: std::array's == calls memcmp here, a few percent of a one-push step.
+bool same_edge(const std::array<int, 2>& x, const std::array<int, 2>& y) {
+  return x[0] == y[0] && x[1] == y[1];
+}
+
 template <int D>
 double segment_distance2(const Vec<D>& p, const Vec<D>& a, const Vec<D>& b) {
   const Vec<D> e = b - a;
@@ -103,11 +108,11 @@ void EdgeFacts<D>::classify_edges(const StepView<D>& s, const PointGrid<D>& bodi
     if (a < 0 || b < 0) continue;
     if (!moved_now[static_cast<std::size_t>(ed[0])] && !moved_now[static_cast<std::size_t>(ed[1])]) {
       while (q < prev_edges.size() && prev_edges[q] < ed) ++q;
-      if (q < prev_edges.size() && prev_edges[q] == ed) prev_index[e] = static_cast<std::int64_t>(q);
+      if (q < prev_edges.size() && same_edge(prev_edges[q], ed)) prev_index[e] = static_cast<std::int64_t>(q);
     } else {
       const std::array<int, 2> was{std::min(a, b), std::max(a, b)};
       const auto it = std::lower_bound(prev_edges.begin(), prev_edges.end(), was);
-      if (it != prev_edges.end() && *it == was) prev_index[e] = it - prev_edges.begin();
+      if (it != prev_edges.end() && same_edge(*it, was)) prev_index[e] = it - prev_edges.begin();
     }
     if (prev_index[e] >= 0) reuse[e] = 2;
   }
