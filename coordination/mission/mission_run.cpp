@@ -177,6 +177,7 @@ struct MissionRun<D>::State {
   void still_step(int step, const TeamFlags& flags);
   bool ends_after_failure(int step);
   void run_step(int step);
+  CertifyResult<D> settle(int step, StepPlan<D>& plan, StepStats& st, const TeamFlags& flags);
   double schedule(std::span<const Vec<D>> start, std::span<Move<D>> moves);
   void record(const StepPlan<D>& plan, const StepStats& st) {
     sink.step(plan, st, team.pos, team.state);
@@ -291,6 +292,34 @@ double MissionRun<D>::State::schedule(std::span<const Vec<D>> start, std::span<M
 }
 
 // One step of the loop; sets `over` where the mission ends.
+// The schedule, the statistics and the verdict of this step (nothing the planner reads); with
+// plans_ahead, on a thread of their own while the next step is planned from the positions
+// this one leaves, the planner leaving that thread a core.
+template <int D>
+CertifyResult<D> MissionRun<D>::State::settle(int step, StepPlan<D>& plan, StepStats& st,
+                                              const TeamFlags& flags) {
+  const auto verdict = [&] {
+    st.duration_s = schedule(before, plan.moves);
+    fill_stats(st);
+    return certified(step, before, plan.moves, st, flags);
+  };
+  if (!plans_ahead(step)) return verdict();
+  std::atomic<bool> certifying{true};
+  std::future<CertifyResult<D>> settled = std::async(std::launch::async, [&] {
+    CertifyResult<D> r = verdict();
+    certifying.store(false, std::memory_order_relaxed);
+    return r;
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  planner->share_cores_with(&certifying);
+  ahead = planner->plan(team.apos);
+  planner->share_cores_with(nullptr);
+  ahead_ms = ms_since(t0);
+  ahead_pos = team.apos;
+  have_ahead = true;
+  return settled.get();
+}
+
 template <int D>
 void MissionRun<D>::State::run_step(int step) {
   step_no = step;
@@ -366,31 +395,7 @@ void MissionRun<D>::State::run_step(int step) {
   sum.pushes_total += st.pushes;
   sum.steps = step;
   const TeamFlags flags{team.active, {}};
-  // The schedule, the statistics and the verdict of this step; nothing the planner reads.
-  const auto settle = [&] {
-    st.duration_s = schedule(before, plan.moves);
-    fill_stats(st);
-    return certified(step, before, plan.moves, st, flags);
-  };
-  CertifyResult<D> cr;
-  if (plans_ahead(step)) {
-    std::atomic<bool> certifying{true};
-    std::future<CertifyResult<D>> settled = std::async(std::launch::async, [&] {
-      CertifyResult<D> r = settle();
-      certifying.store(false, std::memory_order_relaxed);
-      return r;
-    });
-    const auto t0 = std::chrono::steady_clock::now();
-    planner->share_cores_with(&certifying);
-    ahead = planner->plan(team.apos);
-    planner->share_cores_with(nullptr);
-    ahead_ms = ms_since(t0);
-    ahead_pos = team.apos;
-    have_ahead = true;
-    cr = settled.get();
-  } else {
-    cr = settle();
-  }
+  const CertifyResult<D> cr = settle(step, plan, st, flags);
   sum.makespan_s += st.duration_s;
   record(plan, st);
   if (!cr.ok) {
