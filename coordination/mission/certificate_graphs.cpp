@@ -10,6 +10,14 @@ namespace ripsnav {
 using cert_detail::same_bits;
 using cert_detail::violated;
 
+namespace {
+// One order of places for the movers' old and new centres (coordinates, lexicographically).
+template <int D>
+bool place_less(const Vec<D>& a, const Vec<D>& b) {
+  return std::lexicographical_compare(a.data(), a.data() + D, b.data(), b.data() + D);
+}
+}  // namespace
+
 // Whether this graph check must be from scratch; otherwise fills `moved`, `movers`, `left`
 // (the movers by their old centre) and `mover_pts` (the changed places) against the last check.
 template <int D>
@@ -37,9 +45,6 @@ bool Certifier<D>::Impl::graphs_from_scratch(std::span<const Vec<D>> pos, const 
   // The robots that did not move stand where they stood, so the bodies' places changed only
   // where the movers' old and new centres differ as multisets (a push moves robots into places
   // others left: most of them are both).
-  const auto place_less = [](const Vec<D>& a, const Vec<D>& b) {
-    return std::lexicographical_compare(a.data(), a.data() + D, b.data(), b.data() + D);
-  };
   left.clear();
   arrived.clear();
   for (const int i : movers) {
@@ -47,15 +52,15 @@ bool Certifier<D>::Impl::graphs_from_scratch(std::span<const Vec<D>> pos, const 
     arrived.push_back(pos[static_cast<std::size_t>(i)]);
   }
   std::sort(left.begin(), left.end(), [&](std::size_t a, std::size_t b) {
-    return place_less(seen_pos[a], seen_pos[b]) || (!place_less(seen_pos[b], seen_pos[a]) && a < b);
+    return place_less<D>(seen_pos[a], seen_pos[b]) || (!place_less<D>(seen_pos[b], seen_pos[a]) && a < b);
   });
-  std::sort(arrived.begin(), arrived.end(), place_less);
+  std::sort(arrived.begin(), arrived.end(), place_less<D>);
   mover_pts.clear();
   std::size_t a = 0, b = 0;
   while (a < left.size() || b < arrived.size()) {
-    if (b == arrived.size() || (a < left.size() && place_less(seen_pos[left[a]], arrived[b]))) {
+    if (b == arrived.size() || (a < left.size() && place_less<D>(seen_pos[left[a]], arrived[b]))) {
       mover_pts.push_back(seen_pos[left[a++]]);
-    } else if (a == left.size() || place_less(arrived[b], seen_pos[left[a]])) {
+    } else if (a == left.size() || place_less<D>(arrived[b], seen_pos[left[a]])) {
       mover_pts.push_back(arrived[b++]);
     } else {
       ++a, ++b;  // the same bits left and arrived: that body's place did not change
@@ -67,11 +72,8 @@ bool Certifier<D>::Impl::graphs_from_scratch(std::span<const Vec<D>> pos, const 
 // The mover that stood at p at the last check (the smallest id if several), or -1.
 template <int D>
 int Certifier<D>::Impl::left_from(const Vec<D>& p) const {
-  const auto place_less = [](const Vec<D>& x, const Vec<D>& y) {
-    return std::lexicographical_compare(x.data(), x.data() + D, y.data(), y.data() + D);
-  };
   const auto it = std::lower_bound(left.begin(), left.end(), p, [&](std::size_t m, const Vec<D>& q) {
-    return place_less(seen_pos[m], q);
+    return place_less<D>(seen_pos[m], q);
   });
   return it != left.end() && same_bits<D>(seen_pos[*it], p) ? static_cast<int>(*it) : -1;
 }
