@@ -53,6 +53,9 @@
 //                                       candidate cap; resolved to 1 in decentralized and DDS mode)
 //     motion: concurrent                concurrent | sequential: the robots of a step move
 //                                       together on the timed schedule, or one after another
+//     later_cap: push                   push | component: a later push stops at
+//                                       max_candidates tree searches in all, or in each motion
+//                                       component of the unmoved robots
 //   events:                             [] ; a list of one-key maps, steps in 0..max_steps:
 //     - fail: {step: 10, robots: [3, 4]}         or {step, count}: that many random robots
 //     - insert: {step: 20, positions: [[x, y]]}  or {step, count}: placed by the simulator
@@ -136,6 +139,7 @@ struct PlannerSpec {
   bool passage_relay = true;
   std::int64_t pushes = 0;  // 0 = auto
   MotionMode motion = MotionMode::Concurrent;
+  bool later_cap_per_component = false;  // later_cap: component
   bool operator==(const PlannerSpec&) const = default;
 };
 

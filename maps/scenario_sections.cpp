@@ -338,7 +338,7 @@ void parse_goal(const Parser& p, const Fields& top, Scenario& s,
 
 void parse_planner(const Parser& p, const YAML::Node& n, PlannerSpec& pl) {
   const Fields f =
-      p.fields(n, "planner", {"tail", "eta", "max_candidates", "retry_candidates", "passage", "passage_relay", "pushes", "motion"});
+      p.fields(n, "planner", {"tail", "eta", "max_candidates", "retry_candidates", "passage", "passage_relay", "pushes", "motion", "later_cap"});
   if (const auto* e = f.find("tail"))
     pl.tail = p.choice<TailRule>(e->second, "planner.tail",
                                  {{"deepest", TailRule::Deepest}, {"naive", TailRule::Naive}});
@@ -368,6 +368,9 @@ void parse_planner(const Parser& p, const YAML::Node& n, PlannerSpec& pl) {
     pl.motion = p.choice<MotionMode>(
         e->second, "planner.motion",
         {{"concurrent", MotionMode::Concurrent}, {"sequential", MotionMode::Sequential}});
+  if (const auto* e = f.find("later_cap"))
+    pl.later_cap_per_component =
+        p.choice<bool>(e->second, "planner.later_cap", {{"push", false}, {"component", true}});
 }
 
 void parse_events(const Parser& p, const YAML::Node& n, Scenario& s) {

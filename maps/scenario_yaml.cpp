@@ -119,7 +119,8 @@ std::string resolved_yaml(const Scenario& s) {
     << "\n  passage: " << (s.planner.passage ? "true" : "false")
     << "\n  passage_relay: " << (s.planner.passage_relay ? "true" : "false")
     << "\n  pushes: " << (s.planner.pushes == 0 ? std::string("auto") : std::to_string(s.planner.pushes))
-    << "\n  motion: " << to_string(s.planner.motion) << "\n";
+    << "\n  motion: " << to_string(s.planner.motion)
+    << "\n  later_cap: " << (s.planner.later_cap_per_component ? "component" : "push") << "\n";
   if (s.events.empty()) {
     o << "events: []\n";
   } else {

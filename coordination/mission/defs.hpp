@@ -47,6 +47,10 @@ struct PlannerDef {
   // cap (scenario `planner.pushes: auto`). Later pushes follow the rules of README, "Several
   // pushes per step".
   int max_pushes = 1;
+  // A later push's candidate cap counts the tree searches per motion component of the unmoved
+  // robots (a component that spent it holds no tail for the rest of the kind) instead of in all
+  // (scenario `planner.later_cap: component`; README, "Several pushes per step").
+  bool later_cap_per_component = false;
 };
 
 }  // namespace ripsnav

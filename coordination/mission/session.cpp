@@ -28,6 +28,7 @@ PlannerDef planner_def(const Scenario& s) {
   pd.passage_candidates = s.planner.passage;
   pd.passage_relay = s.planner.passage_relay;
   pd.max_pushes = static_cast<int>(s.planner.pushes);
+  pd.later_cap_per_component = s.planner.later_cap_per_component;
   return pd;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 
 #include <omp.h>
 
@@ -91,6 +92,7 @@ bool Planner<D>::try_kind(const View& s, CandidateStream cands, bool record, Ste
   // reach the best tail of every component, all the rest are (counted as examined, as before).
   if (!record && !bridging_) return try_kind_batched(s, cands, plan);
   std::vector<int>& viewers = pending_[0].viewers;
+  const ComponentCaps caps(this);
   int searched = 0;
   const auto finish = [&](bool found) {
     if (!bridging_) plan.candidates_examined += cands.skipped();
@@ -98,7 +100,7 @@ bool Planner<D>::try_kind(const View& s, CandidateStream cands, bool record, Ste
   };
   for (Candidate c; cands.next(c);) {
     Reject why;
-    if (searched >= cap_) {
+    if (!per_comp_ && searched >= cap_) {
       why = Reject::CapReached;
       cap_hit_ = true;
     } else {
@@ -111,6 +113,7 @@ bool Planner<D>::try_kind(const View& s, CandidateStream cands, bool record, Ste
       }
       if (why == Reject::None) {
         ++searched;
+        if (per_comp_) charge_components(viewers);
         if (!bridging_) tails_.push_labels(facts_);
         why = tails_.find_tail(s, facts_, kept_.bodies, searches_[0], c, viewers, bridging_, plan);
         tails_.anchor = searches_[0].anchor;
@@ -123,6 +126,47 @@ bool Planner<D>::try_kind(const View& s, CandidateStream cands, bool record, Ste
   return finish(false);
 }
 
+// A later push with PlannerDef::later_cap_per_component: each motion component of the unmoved
+// robots gets cap_ tree searches per kind (a tree counts for every component of its viewers);
+// a component that spent them counts as holding no tail, so the progress bounds pass over its
+// candidates, and the search ends when no component with budget can beat the stream's key.
+template <int D>
+void Planner<D>::begin_component_caps() {
+  per_comp_ = later_ != nullptr && pdef_.later_cap_per_component;
+  if (!per_comp_) return;
+  comp_saved_ = tails_.comp_best;
+  saved_best_ = tails_.best_any;
+  comp_trees_.assign(tails_.comp_best.size(), 0);
+}
+
+template <int D>
+void Planner<D>::end_component_caps() {
+  if (!per_comp_) return;
+  tails_.comp_best.swap(comp_saved_);
+  tails_.best_any = saved_best_;
+  per_comp_ = false;
+}
+
+template <int D>
+void Planner<D>::charge_components(const std::vector<int>& viewers) {
+  bool spent = false;
+  for (std::size_t i = 0; i < viewers.size(); ++i) {
+    const int l = facts_.motion_label[static_cast<std::size_t>(viewers[i])];
+    bool dup = false;
+    for (std::size_t j = 0; j < i && !dup; ++j)
+      dup = facts_.motion_label[static_cast<std::size_t>(viewers[j])] == l;
+    if (dup) continue;
+    if (++comp_trees_[static_cast<std::size_t>(l)] == cap_) {
+      tails_.comp_best[static_cast<std::size_t>(l)] = -std::numeric_limits<double>::infinity();
+      spent = true;
+    }
+  }
+  if (!spent) return;
+  cap_hit_ = true;
+  tails_.best_any = -std::numeric_limits<double>::infinity();
+  for (const double b : tails_.comp_best) tails_.best_any = std::max(tails_.best_any, b);
+}
+
 // try_kind() without records: the candidates are screened one by one in stream order, and those
 // that need a tree wait in a batch (1, 2, then kMaxTrees, whatever the thread count) whose trees
 // are searched at once, each with its own scratch; the batch is then committed in stream order,
@@ -131,6 +175,7 @@ bool Planner<D>::try_kind(const View& s, CandidateStream cands, bool record, Ste
 // configuration like any other.
 template <int D>
 bool Planner<D>::try_kind_batched(const View& s, CandidateStream& cands, StepPlan<D>& plan) {
+  const ComponentCaps caps(this);
   int searched = 0, batch = 1, waiting = 0;
   log_.clear();  // per screened candidate: its batch slot (or -1) and the stream's skipped()
   const auto commit = [&]() {
@@ -161,7 +206,7 @@ bool Planner<D>::try_kind_batched(const View& s, CandidateStream& cands, StepPla
     return false;
   };
   for (Candidate c; cands.next(c);) {
-    if (searched + waiting >= cap_) {
+    if (!per_comp_ && searched + waiting >= cap_) {
       if (commit()) return true;
       cap_hit_ = true;
       plan.candidates_examined += cands.skipped();
@@ -178,6 +223,7 @@ bool Planner<D>::try_kind_batched(const View& s, CandidateStream& cands, StepPla
       continue;
     }
     w.c = c;
+    if (per_comp_) charge_components(w.viewers);
     log_.push_back({waiting, cands.skipped()});
     if (++waiting == batch && commit()) return true;
   }

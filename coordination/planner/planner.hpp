@@ -92,6 +92,23 @@ class Planner final : public StepPlanner<D> {
   // Pushes 1, 2, ... after plan's first, appended to plan.later and plan.moves.
   void later_pushes(std::span<const Vec<D>> pos, bool record, StepPlan<D>& plan);
 
+  // Later pushes: the candidate cap per motion component of the unmoved robots (PlannerDef::
+  // later_cap_per_component): a component that spent it counts as holding no tail.
+  void begin_component_caps();
+  void end_component_caps();
+  void charge_components(const std::vector<int>& viewers);
+  struct ComponentCaps {  // one kind's search: comp_best is restored however it ends
+    explicit ComponentCaps(Planner* p) : planner(p) { planner->begin_component_caps(); }
+    ~ComponentCaps() { planner->end_component_caps(); }
+    ComponentCaps(const ComponentCaps&) = delete;
+    ComponentCaps& operator=(const ComponentCaps&) = delete;
+    Planner* planner;
+  };
+  bool per_comp_ = false;
+  std::vector<int> comp_trees_;
+  std::vector<double> comp_saved_;
+  double saved_best_ = 0;
+
   PlannerDef pdef_;
   RobotDef rdef_;
   Environment<D>& env_;

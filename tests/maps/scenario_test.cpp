@@ -98,7 +98,8 @@ TEST(Scenario, EveryKeyParsed) {
       "heuristic: euclidean\n"
       "mode: decentralized\n"
       "max_steps: 77\n"
-      "planner: {tail: naive, eta: 1e-9, max_candidates: 8, retry_candidates: 0, pushes: 3, motion: sequential}\n"
+      "planner: {tail: naive, eta: 1e-9, max_candidates: 8, retry_candidates: 0, pushes: 3, motion: sequential,\n"
+      "          later_cap: component}\n"
       "events:\n"
       "  - fail: {step: 10, robots: [3, 4]}\n"
       "  - fail: {step: 11, count: 2}\n"
@@ -123,6 +124,8 @@ TEST(Scenario, EveryKeyParsed) {
   EXPECT_EQ(s.planner.retry_candidates, 0);
   EXPECT_EQ(s.planner.pushes, 3);
   EXPECT_EQ(s.planner.motion, MotionMode::Sequential);
+  EXPECT_TRUE(s.planner.later_cap_per_component);
+  EXPECT_FALSE(parse_scenario(kMinimal, "s.yaml").planner.later_cap_per_component);
   EXPECT_EQ(parse_scenario(kMinimal + "planner: {pushes: auto}\n", "s.yaml").planner.pushes, 0);
   ASSERT_EQ(s.events.size(), 5u);
   EXPECT_EQ(std::get<FailEvent>(s.events[0]), (FailEvent{10, {3, 4}, 0}));
@@ -183,6 +186,8 @@ TEST(ScenarioErrors, OutOfRange) {
                  "planner.pushes: expected auto or an integer in [1, 100000], got ");
   expect_error(kMinimal + "planner: {motion: together}\n", 4, 19,
                "planner.motion: expected one of concurrent sequential, got 'together'");
+  expect_error(kMinimal + "planner: {later_cap: step}\n", 4, 22,
+               "planner.later_cap: expected one of push component, got 'step'");
 }
 
 TEST(ScenarioErrors, DeltaBelowRobotRadiusOrAboveHalfR) {
@@ -375,7 +380,7 @@ TEST(Scenario, ResolvedYamlListsEveryKey) {
         "count: 35", "start: [0, 0]", "density: 8", "max_speed: 1", "position: [150, 250]",
         "radius: auto", "region: auto", "heuristic: geodesic", "mode: centralized", "max_steps: 5000",
         "tail: deepest", "eta: 1e-06", "max_candidates: 64", "retry_candidates: 2048", "passage: true", "pushes: auto",
-        "motion: concurrent", "events: []"})
+        "motion: concurrent", "later_cap: push", "events: []"})
     EXPECT_NE(yaml.find(key), std::string::npos) << key << "\n" << yaml;
 }
 

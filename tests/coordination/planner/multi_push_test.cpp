@@ -166,6 +166,88 @@ TEST(PlannerMultiPush, LaterPushesEqualAFreshPlannerOnTheirConfiguration3D) {
   EXPECT_GT(expect_pushes_equal_fresh<3>(mission<3>("3d-window", 1, 30, 1), 0, 15, false), 30);
 }
 
+// A later push's cap counts tree searches per motion component of the unmoved robots
+// (PlannerDef::later_cap_per_component). Within one candidate kind a per-push cap stops at `cap`
+// trees in all, and until then no component has spent its own cap: the per-component planner
+// searches the same candidates in the same order and finds the same winner. Where the per-push
+// cap stopped a kind, it can find one there, before the next kind. So from the same C0 the two
+// plans' pushes agree up to the first that differs, which is one the per-push planner did not
+// find or one of an earlier kind than the per-push planner's. A small cap makes that common.
+template <int D>
+void expect_component_caps_extend(Mission<D>& m, int cap, int steps, int min_differ) {
+  PlannerDef per_push = m.def, per_comp = m.def;
+  per_push.max_pushes = per_comp.max_pushes = 0;
+  per_push.max_candidates = per_comp.max_candidates = cap;
+  per_push.later_cap_per_component = false;
+  per_comp.later_cap_per_component = true;
+  Planner<D> a(per_push, m.robot, m.env), b(per_comp, m.robot, m.env);
+  a.set_heuristic(m.h.get());
+  b.set_heuristic(m.h.get());
+  const auto kind_of = [](const StepPlan<D>& p, int k) {
+    return k == 0 ? p.kind : p.later[static_cast<std::size_t>(k - 1)].kind;
+  };
+  std::vector<Vec<D>> pos = m.pos;
+  int differ = 0, more = 0, pushes_a = 0, pushes_b = 0;
+  for (int step = 0; step < steps; ++step) {
+    SCOPED_TRACE(step);
+    const StepPlan<D> pa = a.plan(pos), pb = b.plan(pos);
+    ASSERT_EQ(pa.status, pb.status);
+    if (pb.status != PlanStatus::Moved) break;
+    int k = 0;
+    while (k < push_count(pa) && k < push_count(pb) && path_of(pa, k) == path_of(pb, k) &&
+           kind_of(pa, k) == kind_of(pb, k))
+      ++k;
+    ASSERT_GT(k, 0) << "the first push has one cap";
+    if (k < push_count(pb)) {
+      ++differ;
+      if (k < push_count(pa)) {
+        EXPECT_LT(kind_of(pb, k), kind_of(pa, k)) << "push " << k;
+      }
+    } else {
+      EXPECT_EQ(k, push_count(pa)) << "the per-component planner stopped first";
+    }
+    more += push_count(pb) > push_count(pa);
+    pushes_a += push_count(pa);
+    pushes_b += push_count(pb);
+    apply<D>(pos, pb.moves);
+  }
+  EXPECT_GE(differ, min_differ) << pushes_a << " against " << pushes_b << " pushes";
+  EXPECT_GT(more, 0);
+}
+
+TEST(PlannerMultiPush, ComponentCapsExtendThePerPushCap2D) {
+  expect_component_caps_extend<2>(mission<2>("thesis-sparse", 3, 60, 3), 1, 30, 8);
+}
+
+TEST(PlannerMultiPush, ComponentCapsExtendThePerPushCap3D) {
+  expect_component_caps_extend<3>(mission<3>("3d-window", 1, 30, 1), 1, 12, 3);
+}
+
+// With the per-component cap (a cap of one tree, so that it binds), every later push is still
+// what a fresh planner decides on its configuration, recorded or not, and a recorded plan (the
+// sequential search of explain) makes the same pushes as the batched one.
+TEST(PlannerMultiPush, ComponentCapPushesEqualAFreshPlannerAndTheRecordedPlan2D) {
+  Mission<2>& m = mission<2>("thesis-sparse", 3, 60, 5);
+  m.def.later_cap_per_component = true;
+  m.def.max_candidates = 1;
+  EXPECT_GT(expect_pushes_equal_fresh<2>(m, 0, 25, false), 50);
+  EXPECT_GT(expect_pushes_equal_fresh<2>(m, 0, 10, true), 20);
+  auto quiet = m.planner(0), recorded = m.planner(0);
+  std::vector<Vec2> pos = m.pos;
+  for (int step = 0; step < 25; ++step) {
+    SCOPED_TRACE(step);
+    const StepPlan<2> a = quiet->plan(pos), b = recorded->plan(pos, true);
+    ASSERT_EQ(a.moves.size(), b.moves.size());
+    for (std::size_t k = 0; k < a.moves.size(); ++k) {
+      EXPECT_EQ(a.moves[k].robot, b.moves[k].robot);
+      EXPECT_EQ(a.moves[k].to, b.moves[k].to);
+      EXPECT_EQ(a.moves[k].push, b.moves[k].push);
+    }
+    if (a.status != PlanStatus::Moved) break;
+    apply<2>(pos, a.moves);
+  }
+}
+
 // Requirement 2: the step's pushes, one after another, are a clean sequential schedule; every
 // intermediate configuration C_j and the step's end are connected.
 template <int D>
