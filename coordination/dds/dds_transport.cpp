@@ -63,14 +63,17 @@ std::optional<Vec3> DdsTransport::state(int robot) const {
 
 std::size_t DdsTransport::poll(double timeout_ms, std::size_t max_samples) {
   Impl& I = *impl_;
-  if (timeout_ms > 0) {
+  if (timeout_ms > 0 && I.loopback_head == I.loopback.size()) {
     const auto ns = static_cast<dds_duration_t>(std::min(timeout_ms, 1e9) * 1e6);
     check(dds_waitset_wait(I.waitset, nullptr, 0, ns), "dds_waitset_wait");
   }
   // States first: a pose published before a message should decide that message's range.
   I.take_states();
   std::size_t delivered = 0;
-  I.take_messages(max_samples, delivered);
+  const std::size_t looped = I.take_loopback(max_samples, delivered);
+  I.take_messages(max_samples - looped, delivered);
+  // Replies that the DDS samples' handlers sent to local robots.
+  I.take_loopback(max_samples, delivered);
   return delivered;
 }
 

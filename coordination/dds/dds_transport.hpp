@@ -7,7 +7,9 @@
 // Topics (types in coordination/dds/ripsnav_msgs.idl, in the DDS partition DdsDef::partition):
 //  * "rt/ripsnav/msg"          ripsnav::dds::Msg, the fields of Message one to one. Every process
 //    receives every sample and keeps those addressed to its local robots or to kBroadcast (a
-//    robot does not receive its own broadcast). QoS: reliable, keep-all, volatile.
+//    robot does not receive its own broadcast). QoS: reliable, keep-all, volatile. Samples
+//    between two robots of one process do not go through DDS: poll() delivers them from an
+//    in-process queue, with the same range rule (a broadcast is still written, for the others).
 //  * "rt/ripsnav/robot_state"  ripsnav::dds::RobotState {id (key), epoch, x, y, z}, the latest
 //    pose of each robot, written by publish_state. QoS: reliable, keep-last 1 per robot,
 //    transient-local (a process that joins late still learns every robot's last pose).
@@ -79,6 +81,7 @@ struct DdsCounters {
   std::uint64_t unknown_position = 0;  // copies dropped: sender's or receiver's pose unknown
   std::uint64_t malformed = 0;         // samples with sender/receiver ids outside the team
   std::uint64_t states = 0;            // robot_state samples taken
+  std::uint64_t looped = 0;            // samples delivered in process (a local receiver), not by DDS
 };
 
 class DdsTransport final : public Transport {

@@ -113,6 +113,12 @@ struct DdsTransport::Impl {
   // readiness timeout (they are filled from what discovery knows already).
   dds_entity_t pub_info = 0, sub_info = 0;
   std::vector<char> local;  // [robot] hosted here
+  int local_count = 0;
+  // Samples between robots of this process, delivered by poll() without DDS: a unicast to a
+  // local robot is never written, a broadcast is written for the other processes and queued
+  // here for the local ones (its own copy that comes back from DDS is then skipped).
+  std::vector<ripsnav_dds_Msg> loopback;
+  std::size_t loopback_head = 0;
   std::vector<Handler> handlers;
   std::vector<std::optional<Vec3>> pos;
   std::vector<std::uint64_t> pos_epoch;  // [robot] epoch of pos (meaningful when pos is set)
@@ -142,6 +148,8 @@ struct DdsTransport::Impl {
   std::size_t take_messages(std::size_t max_samples, std::size_t& delivered);
   void deliver(const ripsnav_dds_Msg& s, std::size_t& delivered);
   void deliver_to(int robot, const ripsnav_dds_Msg& s, std::size_t& delivered);
+  // Delivers queued loopback samples (and those their handlers queue) up to max_samples.
+  std::size_t take_loopback(std::size_t max_samples, std::size_t& delivered);
   // dds_transport_discovery.cpp
   std::vector<std::string> foreign_types();
 };

@@ -30,6 +30,7 @@ void DdsTransport::Impl::init_team(const DdsDef& d) {
     check_robot(r);
     RIPSNAV_ASSERT(local[static_cast<std::size_t>(r)] == 0, "local robot listed twice");
     local[static_cast<std::size_t>(r)] = 1;
+    ++local_count;
   }
   handlers.resize(static_cast<std::size_t>(def.robots));
   pos.resize(static_cast<std::size_t>(def.robots));

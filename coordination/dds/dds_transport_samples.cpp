@@ -36,8 +36,33 @@ Message dds_detail::to_message(const ripsnav_dds_Msg& s) {
 void DdsTransport::Impl::write(int from, std::int32_t to, const Message& m) {
   check_local(from);
   const ripsnav_dds_Msg s = to_sample(from, to, m);
-  check(dds_write(msg_writer, &s), "dds_write(msg)");
   ++counters.sent;
+  const bool to_local = to != kBroadcast && to >= 0 && to < def.robots && local[static_cast<std::size_t>(to)] != 0;
+  if (to_local || (to == kBroadcast && local_count > 1)) {
+    loopback.push_back(s);
+    ++counters.looped;
+  }
+  if (!to_local) check(dds_write(msg_writer, &s), "dds_write(msg)");
+}
+
+std::size_t DdsTransport::Impl::take_loopback(std::size_t max_samples, std::size_t& delivered) {
+  std::size_t total = 0;
+  // Handlers may send: what they queue is delivered in this call too, up to max_samples.
+  while (loopback_head < loopback.size() && total < max_samples) {
+    const ripsnav_dds_Msg s = loopback[loopback_head++];
+    ++total;
+    if (s.receiver != kBroadcast) {
+      deliver_to(s.receiver, s, delivered);
+      continue;
+    }
+    for (int r : def.local_robots)
+      if (r != s.sender) deliver_to(r, s, delivered);
+  }
+  if (loopback_head == loopback.size()) {
+    loopback.clear();
+    loopback_head = 0;
+  }
+  return total;
 }
 
 std::size_t DdsTransport::Impl::take_states() {
@@ -100,6 +125,8 @@ void DdsTransport::Impl::deliver(const ripsnav_dds_Msg& s, std::size_t& delivere
     if (local[static_cast<std::size_t>(s.receiver)] != 0) deliver_to(s.receiver, s, delivered);
     return;
   }
+  // Our own broadcast: its local copies went through the loopback.
+  if (local[static_cast<std::size_t>(s.sender)] != 0) return;
   for (int r : def.local_robots)
     if (r != s.sender) deliver_to(r, s, delivered);
 }
@@ -128,7 +155,7 @@ std::size_t DdsTransport::Impl::take_messages(std::size_t max_samples, std::size
     const dds_return_t n =
         check(dds_take(msg_reader, ptr.data(), info.data(), want, static_cast<uint32_t>(want)),
               "dds_take(msg)");
-    // Handlers may send; their samples to local robots land in the reader, not in `buf`.
+    // Handlers may send; their samples to local robots go to the loopback (poll delivers them).
     for (dds_return_t i = 0; i < n; ++i) {
       if (!info[static_cast<std::size_t>(i)].valid_data) continue;
       ++counters.taken;
@@ -137,7 +164,7 @@ std::size_t DdsTransport::Impl::take_messages(std::size_t max_samples, std::size
       deliver(buf[static_cast<std::size_t>(i)], delivered);
     }
     total += static_cast<std::size_t>(n);
-    if (n == 0) break;  // not n < want: the handlers of this batch may have sent to local robots
+    if (n == 0) break;  // not n < want: more may have arrived meanwhile
   }
   return total;
 }
