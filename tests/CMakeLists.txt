@@ -45,6 +45,12 @@ if(TARGET ripsnav_dds)
   gtest_discover_tests(dds_transport_tests DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS unit TIMEOUT 30)
 endif()
+# The agent side's memory of its own sensing (header-only, no DDS traffic).
+if(TARGET ripsnav_dds_agent)
+  add_executable(dds_agent_tests coordination/dds/sense_memory_test.cpp)
+  target_link_libraries(dds_agent_tests PRIVATE ripsnav::dds_agent GTest::gtest_main)
+  gtest_discover_tests(dds_agent_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 30)
+endif()
 # The DDS mode's world side (DdsPlanner) against a scripted agent in the same process.
 if(TARGET ripsnav_dds_world)
   add_executable(dds_planner_tests coordination/dds/dds_planner_test.cpp)

@@ -15,6 +15,7 @@
 
 #include "coordination/dds/dds_transport.hpp"
 #include "coordination/dds/dds_world_protocol.hpp"
+#include "coordination/dds/sense_memory.hpp"
 #include "geometry/assert.hpp"
 #include "geometry/predicates.hpp"
 #include "geometry/rng.hpp"
@@ -133,6 +134,7 @@ struct Robot {
   std::unique_ptr<Port<D>> port;
   std::unique_ptr<Agent<D>> agent;
   std::vector<std::uint64_t> heard;  // [sender] the last step a message of it was delivered here
+  SenseMemory<D> memory;  // its own sensing answers (static obstacles): batches it need not ask
 };
 
 template <int D>
@@ -236,6 +238,11 @@ class Host {
   // ---- used by RemoteSensor and Port
   // One sensing batch: its QUERY parts, then one wait for its ANSWER chunks.
   void query(int robot, std::span<const SenseQuery<D>> qs, std::vector<std::uint8_t>& out) {
+    SenseMemory<D>& memory = robot_of(robot).memory;
+    if (memory.recall(qs, out)) {
+      ++prof_.recalled;
+      return;
+    }
     const auto t0 = Clock::now();
     ++prof_.queries;
     struct Done {  // the round trip, however query() leaves
@@ -283,7 +290,10 @@ class Host {
         got += static_cast<std::size_t>(it->ids[3]);
         it = world_inbox_.erase(it);
       }
-      if (got >= qs.size()) return;
+      if (got >= qs.size()) {
+        memory.remember(qs, out);
+        return;
+      }
       if (def_.stop && def_.stop()) throw std::runtime_error("stopped while sensing");
       // World messages only: a team message would reach an Agent in the middle of its query.
       if (world_delay_)
@@ -500,6 +510,7 @@ class Host {
   struct Profile {
     double agent_ms = 0, sense_ms = 0, write_ms = 0;
     std::uint64_t queries = 0;
+    std::uint64_t recalled = 0;  // batches answered from the robot's memory, no round trip
     std::uint64_t steps = 0;
     Clock::time_point first_start;
   };
@@ -525,9 +536,10 @@ class Host {
     const double rest = total - prof_.agent_ms - prof_.sense_ms - prof_.write_ms;
     std::fprintf(stderr,
                  "profile: %llu steps, %.1f ms since the first START: agents %.1f ms, sensing %.1f ms "
-                 "(%llu round trips), DDS writes %.1f ms, taking and waiting %.1f ms\n",
+                 "(%llu round trips, %llu batches from memory), DDS writes %.1f ms, taking and waiting %.1f ms\n",
                  static_cast<unsigned long long>(prof_.steps), total, prof_.agent_ms, prof_.sense_ms,
-                 static_cast<unsigned long long>(prof_.queries), prof_.write_ms, rest);
+                 static_cast<unsigned long long>(prof_.queries), static_cast<unsigned long long>(prof_.recalled),
+                 prof_.write_ms, rest);
   }
  private:
   Profile prof_;
