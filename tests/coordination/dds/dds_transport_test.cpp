@@ -145,14 +145,25 @@ TEST(DdsTransport, WireFieldsSurviveDdsBitForBit) {
   EXPECT_EQ(a.counters().taken, 301u);  // every process takes every sample, keeps its own
 }
 
+// Robot 0 in transport a, robots 1 and 2 in transport b (one process here), R = 10.
+struct OneAndTwo {
+  static DdsDef def(std::vector<int> local) {
+    DdsDef d = make_def(1, std::move(local), 3);
+    d.R = 10;
+    return d;
+  }
+  DdsTransport a{def({0})};
+  DdsTransport b{def({1, 2})};
+  std::vector<int> heard = std::vector<int>(3, 0);
+  bool ready() { return a.wait_for_transports(2, 10000) == WaitStatus::Ready; }
+};
+
 TEST(DdsTransport, RangeFilterUsesPublishedStatesInOneProcess) {
-  DdsDef da = make_def(1, {0}, 3);
-  DdsDef db = make_def(1, {1, 2}, 3);
-  da.R = db.R = 10;
-  DdsTransport a(da);
-  DdsTransport b(db);
-  ASSERT_EQ(a.wait_for_transports(2, 10000), WaitStatus::Ready);
-  std::vector<int> heard(3, 0);
+  OneAndTwo t;
+  ASSERT_TRUE(t.ready());
+  DdsTransport& a = t.a;
+  DdsTransport& b = t.b;
+  std::vector<int>& heard = t.heard;
   b.on_receive(1, [&](const Message&) { ++heard[1]; });
   b.on_receive(2, [&](const Message&) { ++heard[2]; });
 
@@ -181,47 +192,42 @@ TEST(DdsTransport, RangeFilterUsesPublishedStatesInOneProcess) {
 // by DDS and the process's other robot once, in process (its own DDS copy is skipped); and a
 // reply sent from a handler is delivered by the same poll.
 TEST(DdsTransport, RobotsOfOneProcessTalkInProcess) {
-  DdsDef da = make_def(1, {0}, 3);
-  DdsDef db = make_def(1, {1, 2}, 3);
-  da.R = db.R = 10;
-  DdsTransport a(da);
-  DdsTransport b(db);
-  ASSERT_EQ(a.wait_for_transports(2, 10000), WaitStatus::Ready);
-  std::vector<int> heard(3, 0);
-  a.on_receive(0, [&](const Message&) { ++heard[0]; });
-  b.on_receive(1, [&](const Message&) { ++heard[1]; });
-  b.on_receive(2, [&](const Message& m) {
-    ++heard[2];
-    if (m.stage == 5) b.send(2, 1, Message{});  // a reply from inside the handler
+  OneAndTwo t;
+  ASSERT_TRUE(t.ready());
+  t.a.on_receive(0, [&](const Message&) { ++t.heard[0]; });
+  t.b.on_receive(1, [&](const Message&) { ++t.heard[1]; });
+  t.b.on_receive(2, [&](const Message& m) {
+    ++t.heard[2];
+    if (m.stage == 5) t.b.send(2, 1, Message{});  // a reply from inside the handler
   });
-  a.publish_state(0, Vec3(0, 0, 0));
-  b.publish_state(1, Vec3(5, 0, 0));
-  b.publish_state(2, Vec3(20, 0, 0));  // 15 from robot 1: out of range
-  ASSERT_TRUE(pump({&a, &b}, [&] { return a.state(1).has_value() && b.state(0).has_value(); }));
+  t.a.publish_state(0, Vec3(0, 0, 0));
+  t.b.publish_state(1, Vec3(5, 0, 0));
+  t.b.publish_state(2, Vec3(20, 0, 0));  // 15 from robot 1: out of range
+  ASSERT_TRUE(pump({&t.a, &t.b}, [&] { return t.a.state(1).has_value() && t.b.state(0).has_value(); }));
 
-  b.send(1, 2, Message{});
-  b.poll(0);
-  EXPECT_EQ(heard, (std::vector<int>{0, 0, 0}));
-  EXPECT_EQ(b.counters().out_of_range, 1u);
-  b.publish_state(2, Vec3(8, 0, 0));
+  t.b.send(1, 2, Message{});
+  t.b.poll(0);
+  EXPECT_EQ(t.heard, (std::vector<int>{0, 0, 0}));
+  EXPECT_EQ(t.b.counters().out_of_range, 1u);
+  t.b.publish_state(2, Vec3(8, 0, 0));
   Message m;
   m.stage = 5;
-  b.send(1, 2, m);
-  b.poll(0);
-  EXPECT_EQ(heard, (std::vector<int>{0, 1, 1}));  // the message and the handler's reply
-  EXPECT_EQ(b.counters().looped, 3u);
-  EXPECT_EQ(b.counters().taken, 0u);  // nothing went through DDS
+  t.b.send(1, 2, m);
+  t.b.poll(0);
+  EXPECT_EQ(t.heard, (std::vector<int>{0, 1, 1}));  // the message and the handler's reply
+  EXPECT_EQ(t.b.counters().looped, 3u);
+  EXPECT_EQ(t.b.counters().taken, 0u);  // nothing went through DDS
 
-  b.broadcast(1, Message{});
-  ASSERT_TRUE(pump({&a, &b}, [&] { return heard[0] == 1 && b.counters().taken == 1; }));
+  t.b.broadcast(1, Message{});
+  ASSERT_TRUE(pump({&t.a, &t.b}, [&] { return t.heard[0] == 1 && t.b.counters().taken == 1; }));
   for (int k = 0; k < 5; ++k) {
-    a.poll(2);
-    b.poll(2);
+    t.a.poll(2);
+    t.b.poll(2);
   }
-  EXPECT_EQ(heard, (std::vector<int>{1, 1, 2}));  // robot 2 once, robot 1 not its own
-  EXPECT_EQ(b.counters().looped, 4u);
-  EXPECT_EQ(b.counters().taken, 1u);  // its own broadcast came back and was skipped
-  EXPECT_EQ(b.counters().sent, 4u);
+  EXPECT_EQ(t.heard, (std::vector<int>{1, 1, 2}));  // robot 2 once, robot 1 not its own
+  EXPECT_EQ(t.b.counters().looped, 4u);
+  EXPECT_EQ(t.b.counters().taken, 1u);  // its own broadcast came back and was skipped
+  EXPECT_EQ(t.b.counters().sent, 4u);
 }
 
 // Hearing a peer is not reaching it: its writer can be matched while its reader is not (here:
