@@ -70,10 +70,10 @@ std::size_t DdsTransport::poll(double timeout_ms, std::size_t max_samples) {
   // States first: a pose published before a message should decide that message's range.
   I.take_states();
   std::size_t delivered = 0;
-  const std::size_t looped = I.take_loopback(max_samples, delivered);
-  I.take_messages(max_samples - looped, delivered);
+  std::size_t used = I.take_loopback(max_samples, delivered);
+  used += I.take_messages(max_samples - used, delivered);
   // Replies that the DDS samples' handlers sent to local robots.
-  I.take_loopback(max_samples, delivered);
+  I.take_loopback(max_samples - used, delivered);
   return delivered;
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "coordination/decentralized/agent.hpp"
+#include "geometry/rng.hpp"
 
 namespace ripsnav {
 
@@ -47,9 +48,9 @@ class SenseMemory {
   using Key = std::array<std::uint64_t, 1 + 2 * D>;
   struct Hash {
     std::size_t operator()(const Key& k) const {
-      std::uint64_t h = 0x9e3779b97f4a7c15ULL;
-      for (const std::uint64_t w : k) h = (h ^ w) * 0xff51afd7ed558ccdULL + (h >> 29);
-      return static_cast<std::size_t>(h ^ (h >> 32));
+      std::uint64_t h = 0;
+      for (const std::uint64_t w : k) h = Rng::mix(h, w);
+      return static_cast<std::size_t>(h);
     }
   };
   static bool skipped(std::span<const SenseQuery<D>> qs, const std::vector<std::uint8_t>& out,
