@@ -114,6 +114,7 @@ class Port final : public AgentNet, public Actuator<D> {
   void start_push(int head, std::uint64_t epoch) override;
   void decided(std::uint64_t epoch, int tail, const CandidateKey& key, const Vec<D>& f,
                std::span<const int> viewers, int examined, bool bridge) override;
+  void sent_all(int robot, std::uint64_t epoch, SentPart part) override;
   std::array<std::uint64_t, 7> sent{};  // this step's protocol messages, by stage
 
  private:
@@ -128,7 +129,7 @@ template <int D>
 struct Robot {
   int id = -1;
   std::uint64_t epoch = 0;  // the step it runs (0: none yet)
-  std::uint64_t reported = 0;  // the last step it reported (a broadcast END arrives per robot)
+  std::uint64_t reported = 0;  // the last step whose neighbour lists it sent (with its first REPORT)
   std::uint64_t refused = 0;   // the last step it told the world it refused
   std::unique_ptr<RemoteSensor<D>> sensor;
   std::unique_ptr<Port<D>> port;
@@ -436,7 +437,6 @@ class Host {
       if (m.sender != world_id_) continue;
       switch (m.ids[5]) {
         case ddsrun::kStart: start(m); break;
-        case ddsrun::kEnd: report(m.epoch); break;
         case ddsrun::kQuit: return true;
         case ddsrun::kGoal: set_goal(m); break;
         default: break;  // a late ANSWER
@@ -481,29 +481,47 @@ class Host {
     retry_waiting();
   }
 
-  void report(std::uint64_t epoch) {
-    for (Robot<D>& r : robots_) {
-      if (r.epoch != epoch || r.reported == epoch) continue;
+  // The robot has sent all that `part` makes it send in its step (Actuator::sent_all): its counts
+  // so far, and with its first report the neighbour lists. The world needs no END round trip.
+ public:
+  void report(int robot, std::uint64_t epoch, SentPart part) {
+    Robot<D>& r = robot_of(robot);
+    if (r.epoch != epoch) return;
+    if (r.reported != epoch) {
       r.reported = epoch;
       const std::span<const int> lists[3] = {r.agent->communication_neighbours(),
                                              r.agent->sensing_neighbours(),
                                              r.agent->motion_neighbours()};
-      for (int l = 0; l < 3; ++l) {
-        for (std::size_t at = 0; at < lists[l].size(); at += Message::kSlots) {
-          Message nm = world_msg(ddsrun::kNbrs, epoch);
-          const std::size_t cnt = std::min(Message::kSlots, lists[l].size() - at);
-          nm.ids[0] = l;
-          nm.ids[1] = static_cast<std::int32_t>(cnt);
-          for (std::size_t i = 0; i < cnt; ++i) nm.values[i] = lists[l][at + i];
-          world_->send(r.id, world_id_, nm);
-        }
+      // One entry per neighbour: id * 8 + the lists it is on (bit l); few messages on the path's
+      // critical stretch, where these reports are written.
+      nbr_entries_.clear();
+      for (int l = 0; l < 3; ++l)
+        for (const int j : lists[l]) nbr_entries_.push_back({j, 1 << l});
+      std::sort(nbr_entries_.begin(), nbr_entries_.end());
+      std::size_t out = 0;
+      for (std::size_t i = 0; i < nbr_entries_.size(); ++i) {
+        if (out > 0 && nbr_entries_[out - 1].first == nbr_entries_[i].first) nbr_entries_[out - 1].second |= nbr_entries_[i].second;
+        else nbr_entries_[out++] = nbr_entries_[i];
       }
-      Message rep = world_msg(ddsrun::kReport, epoch);
-      rep.ids[0] = r.agent->owned_fences();
-      for (std::size_t s = 0; s < 7; ++s) rep.values[s] = static_cast<double>(r.port->sent[s]);
-      world_->send(r.id, world_id_, rep);
+      nbr_entries_.resize(out);
+      for (std::size_t at = 0; at < nbr_entries_.size(); at += ddsrun::kNbrsPerMessage) {
+        Message nm = world_msg(ddsrun::kNbrs, epoch);
+        const std::size_t cnt = std::min<std::size_t>(ddsrun::kNbrsPerMessage, nbr_entries_.size() - at);
+        for (std::size_t i = 0; i < cnt; ++i) {
+          const auto [j, lists_of] = nbr_entries_[at + i];
+          ddsrun::put_nbr(nm, static_cast<int>(i), j, lists_of);
+        }
+        ddsrun::put_nbr_count(nm, static_cast<int>(cnt));
+        to_world(r.id, nm);
+      }
     }
+    Message rep = world_msg(ddsrun::kReport, epoch);
+    rep.ids[0] = r.agent->owned_fences();
+    rep.ids[1] = part == SentPart::Decide ? ddsrun::kReportDecide : ddsrun::kReportPath;
+    for (std::size_t s = 0; s < 7; ++s) rep.values[s] = static_cast<double>(r.port->sent[s]);
+    to_world(r.id, rep);
   }
+ private:
 
   // Where this process's wall time goes (printed at exit): inside the Agents (their own work),
   // sensing round trips to the world, DDS writes; the rest is taking samples and waiting.
@@ -555,6 +573,7 @@ class Host {
   std::unique_ptr<DdsTransport> team_, world_;
   std::vector<int> local_;  // [robot] index into robots_, or -1
   std::vector<Robot<D>> robots_;
+  std::vector<std::pair<int, int>> nbr_entries_;  // report(): (neighbour, its lists)
   std::deque<Message> world_inbox_;
   std::vector<std::pair<int, Message>> waiting_;
   std::priority_queue<Timer, std::vector<Timer>, std::greater<Timer>> timers_;
@@ -613,6 +632,11 @@ void Port<D>::commit_move(int robot, std::uint64_t epoch, const Move<D>& mv) {
     m.values[static_cast<std::size_t>(3 + d)] = mv.to[d];
   }
   host_.to_world(id_, m);
+}
+template <int D>
+void Port<D>::sent_all(int robot, std::uint64_t epoch, SentPart part) {
+  RIPSNAV_ASSERT(robot == id_, "an agent reports only its own traffic");
+  host_.report(id_, epoch, part);
 }
 template <int D>
 void Port<D>::start_push(int head, std::uint64_t epoch) {

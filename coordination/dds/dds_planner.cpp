@@ -58,11 +58,12 @@ struct DdsPlanner<D>::Impl {
   Vec<D> f = Vec<D>::Zero();
   std::map<int, Move<D>> committed;
   std::vector<int> viewers;
-  int reports = 0;
   std::vector<std::vector<int>> nbr_lists[3];
   std::vector<int> fences;
-  std::vector<char> reported;  // [robot] its REPORT of this step arrived
-  std::array<std::uint64_t, 7> by_stage{};
+  // [robot] the parts its REPORTs of this step covered (bit 0 Decide, bit 1 Path), and its
+  // counts per stage (the last report's: one writer per process delivers in order).
+  std::vector<std::uint8_t> reported;
+  std::vector<std::array<std::uint64_t, 7>> counts;
 
   Impl(const PlannerDef& p, const RobotDef& r, Environment<D>& e, const DdsRunDef& d)
       : pdef(p), rdef(r), env(e), def(d) {
@@ -247,18 +248,20 @@ struct DdsPlanner<D>::Impl {
                        "DECIDED before all its VIEWERS chunks (one writer delivers in order)");
         break;
       case ddsrun::kNbrs:
-        if (reported[r] != 0) break;
-        RIPSNAV_ASSERT(m.ids[0] >= 0 && m.ids[0] < 3, "unknown neighbour list");
-        for (int i = 0; i < m.ids[1]; ++i)
-          nbr_lists[m.ids[0]][r].push_back(static_cast<int>(m.values[static_cast<std::size_t>(i)]));
+        if (reported[r] != 0) break;  // the lists come once, before the first REPORT
+        RIPSNAV_ASSERT(ddsrun::nbr_count(m) >= 0 && ddsrun::nbr_count(m) <= ddsrun::kNbrsPerMessage,
+                       "a NBRS message holds at most kNbrsPerMessage neighbours");
+        for (int i = 0; i < ddsrun::nbr_count(m); ++i) {
+          const auto [j, lists] = ddsrun::get_nbr(m, i);
+          for (int l = 0; l < 3; ++l)
+            if ((lists >> l & 1) != 0) nbr_lists[l][r].push_back(j);
+        }
         break;
       case ddsrun::kReport:
-        if (reported[r] != 0) break;
-        reported[r] = 1;
+        reported[r] |= m.ids[1] == ddsrun::kReportPath ? 2 : 1;
         fences[r] = m.ids[0];
-        for (std::size_t s = 0; s < by_stage.size(); ++s)
-          by_stage[s] += static_cast<std::uint64_t>(m.values[s]);
-        ++reports;
+        for (std::size_t s = 0; s < counts[r].size(); ++s)
+          counts[r][s] = static_cast<std::uint64_t>(m.values[s]);
         break;
       default: break;
     }
@@ -297,12 +300,11 @@ struct DdsPlanner<D>::Impl {
     bridge = false;
     committed.clear();
     viewers.clear();
-    reports = 0;
+    counts.assign(static_cast<std::size_t>(n), {});
     for (auto& l : nbr_lists)
       for (auto& v : l) v.clear();
     std::fill(fences.begin(), fences.end(), 0);
     reported.assign(static_cast<std::size_t>(n), 0);
-    by_stage.fill(0);
     cancel_reason.clear();
 
     if (goal != agents_goal) {
@@ -352,13 +354,17 @@ struct DdsPlanner<D>::Impl {
       plan.status = PlanStatus::Cancelled;
       return plan;
     }
-    // Reporting (component counts, traffic), as DecentralizedPlanner reads from its agents.
-    Message end;
-    end.stage = ddsrun::kWorldStage;
-    end.epoch = epoch;
-    end.ids[5] = ddsrun::kEnd;
-    tr->broadcast(world, end);
-    if (!wait([&] { return reports == n; }, deadline, "the agents' step reports")) {
+    // Reporting (component counts, traffic), as DecentralizedPlanner reads from its agents: every
+    // robot's Decide report, and the Path report of each robot of the push.
+    const auto all_reported = [&] {
+      for (int i = 0; i < n; ++i) {
+        const auto r = static_cast<std::size_t>(i);
+        const std::uint8_t want = committed.count(i) != 0 ? 3 : 1;
+        if ((reported[r] & want) != want) return false;
+      }
+      return true;
+    };
+    if (!wait(all_reported, deadline, "the agents' step reports")) {
       plan.status = PlanStatus::Cancelled;
       return plan;
     }
@@ -387,6 +393,9 @@ struct DdsPlanner<D>::Impl {
     int total = 0;
     for (const int x : fences) total += x;
     plan.num_fences = total;
+    std::array<std::uint64_t, 7> by_stage{};
+    for (const auto& c : counts)
+      for (std::size_t s = 0; s < by_stage.size(); ++s) by_stage[s] += c[s];
     plan.net.by_stage = by_stage;
     plan.net.messages = 0;
     for (const auto x : by_stage) plan.net.messages += x;

@@ -23,13 +23,17 @@
 //   robot -> world        DECIDED ids[0] tail, ids[1] key.kind, ids[2..4] key.simplex,
 //                                 values[0] key.key, [1..3] f, [4] examined, [5] sample,
 //                                 [6] side, [7] viewers (sent after its VIEWERS chunks)
-//   world -> all          END     the step is over: report
 //   world -> all          GOAL    values[0..2] the new goal (a goal event; before the START of
 //                                 the first step that uses it)
-//   robot -> world        NBRS    ids[0] = list (0 comm, 1 sensing, 2 motion), ids[1] = count,
-//                                 values[0..7] neighbour ids
-//   robot -> world        REPORT  ids[0] = owned fences, values[0..6] = messages sent per stage
-//                                 (sent after its NBRS messages)
+//   robot -> world        NBRS    up to kNbrsPerMessage neighbours (put_nbr, get_nbr): each as
+//                                 id * 8 + its lists (bit 0 comm, 1 sensing, 2 motion), in
+//                                 values[0..7], then ids[0..4], ids[6] (ids[7] = count); all
+//                                 before the robot's first REPORT of the step
+//   robot -> world        REPORT  ids[0] = owned fences, ids[1] = kReportDecide or kReportPath,
+//                                 values[0..6] = messages sent per stage so far. Unasked: every
+//                                 robot sends one once it has sent all its DECIDE part makes it
+//                                 send, the push's robots one more after their last path message
+//                                 (Actuator::sent_all); the world takes each robot's last counts
 //   robot -> world        REFUSED the robot refused the step (Agent::poisoned: a late HELLO);
 //                                 the step cannot decide, the world cancels it at once
 // Once per process, before the first step:
@@ -44,6 +48,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <utility>
 
 namespace ripsnav::ddsrun {
 
@@ -57,7 +62,7 @@ enum Kind : std::int32_t {
   kPush = 5,
   kViewers = 6,
   kDecided = 7,
-  kEnd = 8,
+  // 8 was END (the world asked for the reports; they now come unasked).
   kNbrs = 9,
   kReport = 10,
   kReady = 11,
@@ -65,6 +70,29 @@ enum Kind : std::int32_t {
   kRefused = 13,
   kGoal = 14,
 };
+
+// NBRS entries: 8 in values, 6 in ids (ids[5] is the kind, ids[7] the count).
+inline constexpr int kNbrsPerMessage = 14;
+inline int nbr_id_slot(int i) { return i < 5 ? i : 6; }  // entry 8 + i
+template <class M>
+void put_nbr(M& m, int i, int id, int lists) {
+  const std::int64_t e = std::int64_t{id} * 8 + lists;
+  if (i < 8) m.values[static_cast<std::size_t>(i)] = static_cast<double>(e);
+  else m.ids[static_cast<std::size_t>(nbr_id_slot(i - 8))] = static_cast<std::int32_t>(e);
+}
+template <class M>
+void put_nbr_count(M& m, int count) { m.ids[7] = count; }
+template <class M>
+int nbr_count(const M& m) { return m.ids[7]; }
+// (id, lists) of entry i.
+template <class M>
+std::pair<int, int> get_nbr(const M& m, int i) {
+  const std::int64_t e = i < 8 ? static_cast<std::int64_t>(m.values[static_cast<std::size_t>(i)])
+                               : std::int64_t{m.ids[static_cast<std::size_t>(nbr_id_slot(i - 8))]};
+  return {static_cast<int>(e / 8), static_cast<int>(e % 8)};
+}
+
+enum ReportPart : std::int32_t { kReportDecide = 0, kReportPath = 1 };
 
 enum QueryKind : std::int32_t { kBodyFits = 0, kSweptClear = 1, kSightClear = 2 };
 inline constexpr std::int32_t kIfPrev = 16;  // QUERY: asked only when the previous one held

@@ -91,6 +91,7 @@ void Agent<D>::Impl::begin(std::uint64_t e, int roster_min) {
   ctl.stats = BatchStats{};
   ctl.has_last = false;
   path.child = -1;
+  sent = Sent{};
   discover_start();
 }
 

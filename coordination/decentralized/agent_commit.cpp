@@ -2,7 +2,8 @@
 // path decide their moves from their hop tree (the head moves to the frontier node, every other
 // robot into its parent's position) and commit in order: PREPARE tail -> head, COMMIT head ->
 // tail (each robot commits its move as COMMIT reaches it), READY tail -> head. Nobody moves
-// before READY reached the head, which then starts the push.
+// before READY reached the head, which then starts the push. Also what a robot has finished
+// sending (Actuator::sent_all).
 #include "coordination/decentralized/agent_impl.hpp"
 
 namespace ripsnav {
@@ -25,6 +26,7 @@ void Agent<D>::Impl::start_path(int g) {
   if (bfs[g].depth == 1) {  // tail = head
     commit(g);
     act.start_push(id, epoch);
+    act.sent_all(id, epoch, SentPart::Path);
     return;
   }
   Message m = msg(Stage::Path, kPrepare);
@@ -67,6 +69,7 @@ void Agent<D>::Impl::on_commit(const Message& m) {
     Message rd = msg(Stage::Path, kReady);
     rd.ids[0] = g;
     net.send(tail.tree[g].parent, rd);
+    act.sent_all(id, epoch, SentPart::Path);  // the tail
   }
 }
 
@@ -75,11 +78,31 @@ void Agent<D>::Impl::on_ready(const Message& m) {
   const int g = m.ids[0];
   if (bfs[g].depth == 1) {
     act.start_push(id, epoch);
+    act.sent_all(id, epoch, SentPart::Path);
     return;
   }
   Message rd = msg(Stage::Path, kReady);
   rd.ids[0] = g;
   net.send(tail.tree[g].parent, rd);
+  act.sent_all(id, epoch, SentPart::Path);
+}
+
+template <int D>
+void Agent<D>::Impl::sent_dfs() {
+  sent.dfs = true;
+  if (sent.decide && !sent.reported) {
+    sent.reported = true;
+    act.sent_all(id, epoch, SentPart::Decide);
+  }
+}
+
+template <int D>
+void Agent<D>::Impl::sent_decide() {
+  sent.decide = true;
+  if (sent.dfs && !sent.reported) {
+    sent.reported = true;
+    act.sent_all(id, epoch, SentPart::Decide);
+  }
 }
 
 #define RIPSNAV_AGENT_COMMIT(D)                              \
@@ -88,7 +111,9 @@ void Agent<D>::Impl::on_ready(const Message& m) {
   template void Agent<D>::Impl::commit(int);                 \
   template void Agent<D>::Impl::on_prepare(const Message&);  \
   template void Agent<D>::Impl::on_commit(const Message&);   \
-  template void Agent<D>::Impl::on_ready(const Message&);
+  template void Agent<D>::Impl::on_ready(const Message&);    \
+  template void Agent<D>::Impl::sent_dfs();                  \
+  template void Agent<D>::Impl::sent_decide();
 RIPSNAV_AGENT_COMMIT(2)
 RIPSNAV_AGENT_COMMIT(3)
 #undef RIPSNAV_AGENT_COMMIT

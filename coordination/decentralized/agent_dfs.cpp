@@ -64,6 +64,7 @@ void Agent<D>::Impl::dfs_advance() {
       atree.resume = nullptr;
       (this->*fn)();
     }
+    sent_dfs();
     return;
   }
   Message m = msg(Stage::Tree, kReturn);
@@ -74,6 +75,7 @@ void Agent<D>::Impl::dfs_advance() {
   m.values[4] = dfs.max_h;
   net.send(dfs.parent, m);
   if (!def.echo_tree) tree_done();
+  sent_dfs();  // every neighbour was tried: no token comes back here this epoch
 }
 
 // This robot's place in the aggregation tree is final (its children are known).

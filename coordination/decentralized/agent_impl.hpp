@@ -426,6 +426,14 @@ struct Agent<D>::Impl {
     int graph = 0, child = -1;
   };
   Path path;
+  // What this robot has finished sending this epoch (Actuator::sent_all): its DFS token work,
+  // the DECIDE convergecast's UP, and Decide already reported.
+  struct Sent {
+    bool dfs = false, decide = false, reported = false;
+  };
+  Sent sent;
+  void sent_dfs();
+  void sent_decide();
 
   Move<D> my_move(int g) const;
   void start_path(int g);

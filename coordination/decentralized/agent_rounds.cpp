@@ -356,7 +356,9 @@ void Agent<D>::Impl::maybe_up() {
   if (rnd.up_sent || poisoned || !rnd.own_ready || rnd.ups_pending > 0) return;
   rnd.up_sent = true;
   if (id == root) {
+    const bool decide = rnd.kind == kDecide;
     round_done();
+    if (decide) sent_decide();
     return;
   }
   std::vector<Message> out;
@@ -398,6 +400,7 @@ void Agent<D>::Impl::maybe_up() {
     out.push_back(m);
   }
   for (const Message& m : out) net.send(atree.parent, m);
+  if (rnd.kind == kDecide) sent_decide();
 }
 
 #define RIPSNAV_AGENT_ROUNDS(D)                                                                     \

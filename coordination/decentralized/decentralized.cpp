@@ -135,6 +135,26 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
     if (tail < 0) done_ms_ = net->now();
   }
 
+  // Actuator::sent_all, checked (sent_check): per robot the parts it said and its sent count then.
+  std::vector<std::uint8_t> said_;
+  std::vector<std::uint64_t> sent_at_;
+  void sent_all(int robot, std::uint64_t e, SentPart part) override {
+    if (e != epoch) return;
+    const auto r = static_cast<std::size_t>(robot);
+    said_[r] |= part == SentPart::Decide ? 1 : 2;
+    sent_at_[r] = net->counters().robot(robot).sent;
+  }
+  SentCheck sent_check() const {
+    SentCheck c;
+    for (int i = 0; i < net->robots(); ++i) {
+      const auto r = static_cast<std::size_t>(i);
+      if ((said_[r] & 1) == 0) ++c.no_decide;
+      if (committed_.count(i) != 0 && (said_[r] & 2) == 0) ++c.no_path;
+      c.late += net->counters().robot(i).sent - sent_at_[r];
+    }
+    return c;
+  }
+
   void build(int n) {
     for (const auto& s : sensors) {
       retired_queries += s->queries();
@@ -182,6 +202,8 @@ struct DecentralizedPlanner<D>::Impl final : public Actuator<D> {
     tail_ = head_ = -1;
     committed_.clear();
     net->reset_counters();
+    said_.assign(static_cast<std::size_t>(n), 0);
+    sent_at_.assign(static_cast<std::size_t>(n), 0);
     link->cancel_before(epoch);
     for (auto& a : agents) a->begin_epoch(epoch, 0);
     net->run_until_idle();
@@ -285,6 +307,10 @@ std::string DecentralizedPlanner<D>::agent_debug(int robot) const {
 template <int D>
 BatchStats DecentralizedPlanner<D>::batch_stats() const {
   return impl_->agents.empty() ? BatchStats{} : impl_->agents.front()->batch_stats();
+}
+template <int D>
+auto DecentralizedPlanner<D>::sent_check() const -> SentCheck {
+  return impl_->sent_check();
 }
 template <int D>
 const SimNetwork& DecentralizedPlanner<D>::network() const {

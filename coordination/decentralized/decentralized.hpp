@@ -70,6 +70,15 @@ class DecentralizedPlanner final : public StepPlanner<D> {
   // The last step's critical path: simulated ms from its first send to the push's start (the
   // head's READY) or the fixed point; converge_sim_ms also counts messages still in flight.
   double push_sim_ms() const;
+  // The last step against Actuator::sent_all, which lets a host report a robot's message counts
+  // without asking: robots that never said Decide, robots of the push that never said Path, and
+  // messages sent after the robot's last word (0, 0, 0 on a lossless network; the link layer's
+  // acknowledgments come later by design).
+  struct SentCheck {
+    int no_decide = 0, no_path = 0;
+    std::uint64_t late = 0;
+  };
+  SentCheck sent_check() const;
 
  private:
   struct Impl;

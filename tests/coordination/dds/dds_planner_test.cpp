@@ -37,7 +37,7 @@ Message world_msg(ddsrun::Kind k, std::uint64_t epoch) {
 // The one agent process of a one-robot team (robot 0; the world is robot 1). It says READY as
 // soon as its writer matched the world's reader, but opens its reader only `late_ms` later (as
 // discovery under load may match it late). Every START gets a fixed point (DECIDED, tail -1),
-// every END a REPORT; QUIT ends it. `starts` counts the STARTs it received.
+// and a REPORT; QUIT ends it. `starts` counts the STARTs it received.
 void scripted_agent(const std::string& partition, double late_ms, std::atomic<int>& starts,
                     std::atomic<bool>& quit) {
   DdsDef d;
@@ -56,8 +56,9 @@ void scripted_agent(const std::string& partition, double late_ms, std::atomic<in
       Message dec = world_msg(ddsrun::kDecided, epoch);
       dec.ids[0] = -1;  // no tail: a fixed point, no VIEWERS
       t.send(0, 1, dec);
-    } else if (m.ids[5] == ddsrun::kEnd) {
-      t.send(0, 1, world_msg(ddsrun::kReport, m.epoch));
+      Message rep = world_msg(ddsrun::kReport, epoch);  // unasked, as the agents' sent_all
+      rep.ids[1] = ddsrun::kReportDecide;
+      t.send(0, 1, rep);
     } else if (m.ids[5] == ddsrun::kQuit) {
       quit = true;
     }
