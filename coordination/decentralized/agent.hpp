@@ -111,8 +111,8 @@ class Actuator {
   // The root's outcome of epoch e: the frontier and tail, or a fixed point (tail = -1).
   virtual void decided(std::uint64_t epoch, int tail, const CandidateKey& key, const Vec<D>& f,
                        std::span<const int> viewers, int candidates_examined, bool bridge) = 0;
-  // Robot has sent every message of epoch e that `part` makes it send: Decide once it passed the
-  // DECIDE convergecast up and its DFS token work is over (every robot), Path once its last
+  // Robot has sent every message of epoch e that `part` makes it send: Decide once it passed
+  // DECIDE on to its children and its DFS token work is over (every robot), Path once its last
   // message of the push is out (the push's robots). Reporting only: the DDS world takes each
   // robot's message counts then instead of asking for them after the step.
   virtual void sent_all(int robot, std::uint64_t epoch, SentPart part) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "coordination/decentralized/agent_impl.hpp"
+#include "geometry/assert.hpp"
 
 namespace ripsnav {
 
@@ -170,7 +171,7 @@ void Agent<D>::Impl::round_done() {
     case kCap:
       tree_result(tail.cap_count < def.planner.max_leaves);
       return;
-    case kDecide: return;
+    case kDecide: RIPSNAV_ASSERT(false, "DECIDE has no convergecast");
   }
 }
 

@@ -427,7 +427,7 @@ struct Agent<D>::Impl {
   };
   Path path;
   // What this robot has finished sending this epoch (Actuator::sent_all): its DFS token work,
-  // the DECIDE convergecast's UP, and Decide already reported.
+  // DECIDE passed on to its children, and Decide already reported.
   struct Sent {
     bool dfs = false, decide = false, reported = false;
   };

@@ -191,9 +191,10 @@ void Agent<D>::Impl::start_round() {
     case kTreeRound: start_tree(m); break;
     case kCap: start_cap(m); break;
     case kDecide:
-      rnd.own_ready = true;
+      // Nobody waits for an answer, so no convergecast: DECIDE only goes down (forwarded above).
       if (m.ids[0] == 1 && m.ids[1] == id) start_path(m.ids[2]);
-      break;
+      sent_decide();
+      return;
     case kLabel:
       bridge.active = true;
       label_start();
@@ -356,9 +357,7 @@ void Agent<D>::Impl::maybe_up() {
   if (rnd.up_sent || poisoned || !rnd.own_ready || rnd.ups_pending > 0) return;
   rnd.up_sent = true;
   if (id == root) {
-    const bool decide = rnd.kind == kDecide;
     round_done();
-    if (decide) sent_decide();
     return;
   }
   std::vector<Message> out;
@@ -400,7 +399,6 @@ void Agent<D>::Impl::maybe_up() {
     out.push_back(m);
   }
   for (const Message& m : out) net.send(atree.parent, m);
-  if (rnd.kind == kDecide) sent_decide();
 }
 
 #define RIPSNAV_AGENT_ROUNDS(D)                                                                     \

@@ -1,5 +1,5 @@
 // Actuator::sent_all (agent_commit.cpp): a robot says when it has sent everything of its epoch,
-// Decide for every robot once its DECIDE convergecast is up and its token work is over, Path for
+// Decide for every robot once it passed DECIDE on and its token work is over, Path for
 // the push's robots after their last path message. The DDS world takes each robot's message
 // counts then instead of asking after the step, so no message may follow the last word.
 #include <gtest/gtest.h>
