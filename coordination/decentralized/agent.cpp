@@ -90,6 +90,7 @@ void Agent<D>::Impl::begin(std::uint64_t e, int roster_min) {
   ctl.next = 0;
   ctl.stats = BatchStats{};
   ctl.has_last = false;
+  if (id == root) ctl.incapable.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
   path.child = -1;
   sent = Sent{};
   discover_start();

@@ -136,6 +136,7 @@ struct BatchStats {
   bool retried = false;       // the retry pass ran (PlannerDef::retry_candidates)
   bool token = false;         // the DFS token ran (echo tree: some robot may be a cut vertex)
   bool passage = false;       // the passage pass ran (PlannerDef::passage_candidates)
+  int floods_skipped = 0;     // tail searches not flooded: the viewers' components are known incapable
 };
 
 struct AgentDef {

@@ -81,6 +81,20 @@ void Agent<D>::Impl::next_kind() {
   next_query();
 }
 
+// Root: a flood from c's viewers (check.viewers, as check_passes set them) would find no capable
+// robot, because an earlier flood of this step from each of them found none at a key no greater
+// than c's: their motion components hold no non-cut robot with h > that key + eta. The
+// centralized planner's per-component bound (Tails::may_progress) skips the same candidates.
+template <int D>
+bool Agent<D>::Impl::known_incapable(const Current& c) const {
+  if (check.viewers == 0) return false;
+  for (int v = 0; v < c.nv; ++v)
+    if ((check.viewers >> v & 1) != 0 &&
+        !(ctl.incapable[static_cast<std::size_t>(c.key.simplex[static_cast<std::size_t>(v)])] <= c.key.key))
+      return false;
+  return true;
+}
+
 // The current candidate failed (CHECK, progress or tail): the batch's next one.
 template <int D>
 void Agent<D>::Impl::reject_current() {
@@ -108,10 +122,13 @@ void Agent<D>::Impl::scan_batch() {
     // the flood would find no capable robot. Not in the bridge pass (no progress test).
     const double key = batch.c[static_cast<std::size_t>(i)].key.key;
     if (!bridge.active && !(dfs.max_h > key + def.planner.eta)) continue;
-    if (check_passes(i)) {
-      bfs_round(kMotion, i);
-      return;
+    if (!check_passes(i)) continue;
+    if (!bridge.active && known_incapable(batch.c[static_cast<std::size_t>(i)])) {
+      ++ctl.stats.floods_skipped;
+      continue;
     }
+    bfs_round(kMotion, i);
+    return;
   }
   ctl.has_last = true;
   ctl.last = batch.c.back().key;
@@ -204,6 +221,11 @@ void Agent<D>::Impl::flood_done() {
     return;
   }
   if (!wave.capable) {  // no tail can progress in the viewers' motion components
+    for (int v = 0; v < cur.nv; ++v)
+      if ((check.viewers >> v & 1) != 0) {
+        double& k = ctl.incapable[static_cast<std::size_t>(cur.key.simplex[static_cast<std::size_t>(v)])];
+        k = std::min(k, cur.key.key);
+      }
     reject_current();
     return;
   }
@@ -274,6 +296,7 @@ void Agent<D>::Impl::decide_fixed() {
   template void Agent<D>::Impl::next_kind();             \
   template void Agent<D>::Impl::start_kind(int);         \
   template void Agent<D>::Impl::reject_current();        \
+  template bool Agent<D>::Impl::known_incapable(const Current&) const; \
   template void Agent<D>::Impl::scan_batch();            \
   template bool Agent<D>::Impl::check_passes(int);       \
   template void Agent<D>::Impl::round_done();            \

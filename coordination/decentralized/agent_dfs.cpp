@@ -2,7 +2,10 @@
 // parent and children) and whether it is a cut vertex (Tarjan's low values), from the token
 // messages over its sensing edges: TOKEN (visit me), BOUNCE (already visited), RETURN (a child's
 // low and subtree sums), VISITED (a neighbour's discovery number). The root then checks that the
-// token reached the whole roster and starts the rounds.
+// token reached the whole roster and starts the rounds. A robot's first token message after its
+// visit (TOKEN to the next neighbour, or RETURN) goes to all its sensing neighbours and names its
+// addressee: to the others it is the VISITED news (ids[2] addressee, ids[3] sender's number), so
+// no separate VISITED is sent (one message less per robot; the news arrives as before).
 #include <algorithm>
 
 #include "coordination/decentralized/agent_impl.hpp"
@@ -17,8 +20,7 @@ void Agent<D>::Impl::dfs_start() {
   dfs.disc = 0;
   dfs.low = 0;
   dfs.counter = 1;
-  dfs_visited_broadcast();
-  dfs_advance();
+  dfs_advance(true);
 }
 
 template <int D>
@@ -28,8 +30,18 @@ void Agent<D>::Impl::dfs_visited_broadcast() {
   if (!view.sens.empty()) net.broadcast_to(m, view.sens);
 }
 
+// announce: the robot was just visited, so this message also tells its other sensing
+// neighbours (a multicast to all of them, naming the addressee).
 template <int D>
-void Agent<D>::Impl::dfs_advance() {
+void Agent<D>::Impl::dfs_send(Message& m, int to, bool announce) {
+  m.ids[2] = to;
+  m.ids[3] = dfs.disc;
+  if (announce) net.broadcast_to(m, view.sens);
+  else net.send(to, m);
+}
+
+template <int D>
+void Agent<D>::Impl::dfs_advance(bool announce) {
   const std::vector<int>& sens = view.sens;
   while (dfs.next_try < sens.size() && (dfs.sens_disc[dfs.next_try] >= 0 || dfs.sens_child[dfs.next_try])) ++dfs.next_try;
   if (dfs.next_try < sens.size()) {
@@ -38,9 +50,12 @@ void Agent<D>::Impl::dfs_advance() {
     Message m = msg(Stage::Tree, kToken);
     m.ids[0] = dfs.counter;
     m.ids[1] = dfs.disc;
-    net.send(dfs.trying, m);
+    dfs_send(m, dfs.trying, announce);
     return;
   }
+  // A root with no neighbour left to try at its start has no neighbour (or all were visited):
+  // the news still goes out as before.
+  if (announce && id == root) dfs_visited_broadcast();
   // Finished: back edges lower low; the parent learns low with the token.
   for (std::size_t k = 0; k < sens.size(); ++k)
     if (sens[k] != dfs.parent && !dfs.sens_child[k] && dfs.sens_disc[k] >= 0) dfs.low = std::min(dfs.low, dfs.sens_disc[k]);
@@ -73,7 +88,7 @@ void Agent<D>::Impl::dfs_advance() {
   for (int k = 0; k < 4; ++k) m.values[static_cast<std::size_t>(k)] = dfs.agg[k];
   if (!dfs.is_cut) dfs.max_h = std::max(dfs.max_h, hv);
   m.values[4] = dfs.max_h;
-  net.send(dfs.parent, m);
+  dfs_send(m, dfs.parent, announce);
   if (!def.echo_tree) tree_done();
   sent_dfs();  // every neighbour was tried: no token comes back here this epoch
 }
@@ -230,6 +245,10 @@ void Agent<D>::Impl::echo_root_done() {
 
 template <int D>
 void Agent<D>::Impl::on_token(const Message& m) {
+  if (m.ids[2] != id) {  // a neighbour's first message after its visit, addressed to another
+    note_visited(m.sender, m.ids[3]);
+    return;
+  }
   if (dfs.disc >= 0) {
     Message b = msg(Stage::Tree, kBounce);
     b.ids[0] = dfs.disc;
@@ -246,14 +265,18 @@ void Agent<D>::Impl::on_token(const Message& m) {
   dfs.counter = dfs.disc + 1;
   dfs.parent = m.sender;
   dfs.sens_disc[static_cast<std::size_t>(k)] = m.ids[1];
-  dfs_visited_broadcast();
-  dfs_advance();
+  dfs_advance(true);
 }
 
 template <int D>
 void Agent<D>::Impl::on_visited(const Message& m) {
-  const int k = index_of(view.sens, m.sender);
-  if (k >= 0 && !dfs.sens_child[static_cast<std::size_t>(k)]) dfs.sens_disc[static_cast<std::size_t>(k)] = m.ids[0];
+  note_visited(m.sender, m.ids[0]);
+}
+
+template <int D>
+void Agent<D>::Impl::note_visited(int sender, int disc) {
+  const int k = index_of(view.sens, sender);
+  if (k >= 0 && !dfs.sens_child[static_cast<std::size_t>(k)]) dfs.sens_disc[static_cast<std::size_t>(k)] = disc;
 }
 
 template <int D>
@@ -262,11 +285,15 @@ void Agent<D>::Impl::on_bounce(const Message& m) {
   const int k = index_of(view.sens, m.sender);
   dfs.sens_disc[static_cast<std::size_t>(k)] = m.ids[0];
   dfs.trying = -1;
-  dfs_advance();
+  dfs_advance(false);
 }
 
 template <int D>
 void Agent<D>::Impl::on_return(const Message& m) {
+  if (m.ids[2] != id) {  // a neighbour returning to its parent right after its visit
+    note_visited(m.sender, m.ids[3]);
+    return;
+  }
   if (m.sender != dfs.trying) return;
   const int k = index_of(view.sens, m.sender);
   dfs.sens_child[static_cast<std::size_t>(k)] = 1;
@@ -279,13 +306,15 @@ void Agent<D>::Impl::on_return(const Message& m) {
   for (int q = 0; q < 4; ++q) dfs.agg[q] += m.values[static_cast<std::size_t>(q)];
   dfs.max_h = std::max(dfs.max_h, m.values[4]);
   dfs.trying = -1;
-  dfs_advance();
+  dfs_advance(false);
 }
 
 #define RIPSNAV_AGENT_DFS(D)                                 \
   template void Agent<D>::Impl::dfs_start();                 \
   template void Agent<D>::Impl::dfs_visited_broadcast();     \
-  template void Agent<D>::Impl::dfs_advance();               \
+  template void Agent<D>::Impl::dfs_advance(bool);           \
+  template void Agent<D>::Impl::dfs_send(Message&, int, bool); \
+  template void Agent<D>::Impl::note_visited(int, int);      \
   template void Agent<D>::Impl::on_token(const Message&);    \
   template void Agent<D>::Impl::on_visited(const Message&);  \
   template void Agent<D>::Impl::on_bounce(const Message&);   \

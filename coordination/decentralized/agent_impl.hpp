@@ -203,7 +203,9 @@ struct Agent<D>::Impl {
 
   void dfs_start();
   void dfs_visited_broadcast();
-  void dfs_advance();
+  void dfs_advance(bool announce);
+  void dfs_send(Message& m, int to, bool announce);
+  void note_visited(int sender, int disc);
   void on_token(const Message& m);
   void on_visited(const Message& m);
   void on_bounce(const Message& m);
@@ -297,6 +299,9 @@ struct Agent<D>::Impl {
     std::vector<int> graphs_left;
     std::uint64_t push_edges = 0, motion_edges = 0;
     BatchStats stats;
+    // Root, this step: per robot the least key at which a flood from it (among the viewers) found
+    // no capable robot (+inf: none yet); see known_incapable.
+    std::vector<double> incapable;
   };
   Controller ctl;
 
@@ -304,6 +309,7 @@ struct Agent<D>::Impl {
   void next_kind();
   void start_kind(int ki);
   void reject_current();
+  bool known_incapable(const Current& c) const;
   void scan_batch();
   bool check_passes(int i);
   void round_done();

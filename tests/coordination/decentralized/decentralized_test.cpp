@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <map>
 #include <memory>
 #include <string>
@@ -37,9 +39,10 @@ struct Case {
 };
 
 // Runs the centralized planner's mission and, at every step, the decentralized runtime on the
-// same positions; asserts equal decisions. Returns the steps that moved.
+// same positions; asserts equal decisions. Returns the steps that moved; `skipped` (if given)
+// sums the tail searches the root did not flood (BatchStats::floods_skipped).
 template <int D>
-int expect_equal_decisions(const Case& c) {
+int expect_equal_decisions(const Case& c, int* skipped = nullptr) {
   const Generated<D> g = [&] {
     if constexpr (D == 2) return generate2(GeneratorDef{c.map, c.map_seed, 1.0});
     else return generate3(GeneratorDef{c.map, c.map_seed, 1.0});
@@ -67,6 +70,7 @@ int expect_equal_decisions(const Case& c) {
                                     << " seed " << c.seed << " " << c.latency << " step " << s);
     const StepPlan<D> a = central.plan(pos);
     const StepPlan<D> b = dec.plan(pos);
+    if (skipped != nullptr) *skipped += dec.batch_stats().floods_skipped;
     EXPECT_EQ(a.status, b.status);
     EXPECT_EQ(a.sensing_components, b.sensing_components);
     EXPECT_EQ(a.comm_components, b.comm_components);
@@ -99,6 +103,19 @@ int expect_equal_decisions(const Case& c) {
 TEST(Decentralized, EqualsCentralizedOnThesisDense) {
   const Case c{"thesis-dense", 1, 20, 1, 40, "uniform:0.1:1.0"};
   EXPECT_GT(expect_equal_decisions<2>(c), 20);
+}
+
+// thesis-sparse's 100-robot mission, seed 1, through its chain phase and a retry pass (steps
+// 220-265): degenerate steps whose candidates' viewers sit in a motion component that an earlier
+// flood of the step found incapable. The root skips those
+// floods (as the centralized planner's per-component bound skips their trees), with the same
+// decisions; a root that skipped on a lower key than the failed one would decide otherwise.
+TEST(Decentralized, KnownIncapableComponentsSkipTheirFloods) {
+  int skipped = 0;
+  const int moved = expect_equal_decisions<2>({"thesis-sparse", 1, 100, 1, 270, "uniform:0.1:1.0"}, &skipped);
+  std::printf("moved %d steps, floods skipped %d\n", moved, skipped);
+  EXPECT_GT(moved, 150);
+  EXPECT_GT(skipped, 50);
 }
 
 TEST(Decentralized, EqualsCentralizedAcrossMapsLatenciesAndDimensions) {
