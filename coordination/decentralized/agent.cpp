@@ -50,6 +50,7 @@ void Agent<D>::Impl::begin(std::uint64_t e, int roster_min) {
   view.graph_nbrs[1].clear();
   view.deferred.clear();
   cands.owned_fences = 0;
+  cands.dropped = 0;
   dfs.disc = -1;
   dfs.low = 0;
   dfs.parent = -1;
@@ -91,6 +92,8 @@ void Agent<D>::Impl::begin(std::uint64_t e, int roster_min) {
   ctl.stats = BatchStats{};
   ctl.has_last = false;
   if (id == root) ctl.incapable.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
+  ctl.notice = false;
+  my_incapable = std::numeric_limits<double>::infinity();
   path.child = -1;
   sent = Sent{};
   discover_start();
@@ -194,6 +197,10 @@ std::span<const int> Agent<D>::motion_neighbours() const {
 template <int D>
 int Agent<D>::owned_fences() const {
   return impl_->cands.owned_fences;
+}
+template <int D>
+int Agent<D>::dropped_candidates() const {
+  return impl_->cands.dropped;
 }
 
 template <int D>

@@ -199,6 +199,9 @@ class Agent {
   std::span<const int> sensing_neighbours() const;
   std::span<const int> motion_neighbours() const;
   int owned_fences() const;
+  // Candidates this robot left out of its QUERY replies this epoch because they cannot win (once
+  // per reply; reporting and tests).
+  int dropped_candidates() const;
   BatchStats batch_stats() const;  // the root's; zeros at other robots
 
  private:

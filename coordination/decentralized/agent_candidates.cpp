@@ -211,8 +211,10 @@ int Agent<D>::Impl::witness(const Current& c, bool ask, std::size_t& at) {
       !(within<D>(pos, p, R - r) && !known_body_near(pos, p, r, false, id, -1) &&
         sensed(SenseKind::SightClear, pos, p)))
     bits |= kCuts;
-  if (slot >= 0 && !known_body_near(pos, p, r, false, id, -1) && sensed(SenseKind::SweptClear, pos, p))
+  if (slot >= 0 && !known_body_near(pos, p, r, false, id, -1) && sensed(SenseKind::SweptClear, pos, p)) {
     bits |= 1 << (kViewerShift + slot);
+    if (!(my_incapable <= c.key.key)) bits |= kMaybeCapable;
+  }
   for (int s = 0; s < c.nv; ++s) {
     const int v = c.key.simplex[static_cast<std::size_t>(s)];
     if (v == id) continue;

@@ -123,7 +123,8 @@ void Agent<D>::Impl::scan_batch() {
     const double key = batch.c[static_cast<std::size_t>(i)].key.key;
     if (!bridge.active && !(dfs.max_h > key + def.planner.eta)) continue;
     if (!check_passes(i)) continue;
-    if (!bridge.active && known_incapable(batch.c[static_cast<std::size_t>(i)])) {
+    if (!bridge.active && ((batch.bits[static_cast<std::size_t>(i)] & kMaybeCapable) == 0 ||
+                           known_incapable(batch.c[static_cast<std::size_t>(i)]))) {
       ++ctl.stats.floods_skipped;
       continue;
     }
@@ -226,6 +227,8 @@ void Agent<D>::Impl::flood_done() {
         double& k = ctl.incapable[static_cast<std::size_t>(cur.key.simplex[static_cast<std::size_t>(v)])];
         k = std::min(k, cur.key.key);
       }
+    ctl.notice = true;  // told with the next QUERY, BFS or LABEL: the robots it reached
+    ctl.notice_key = cur.key.key;
     reject_current();
     return;
   }

@@ -15,7 +15,7 @@ using namespace agent_detail;
 template <int D>
 void Agent<D>::Impl::start_bfs(const Message& m) {
   const int g = m.ids[0];
-  select(m.ids[2] >> 8);
+  select((m.ids[2] >> 8) & 63);
   tail.graph = g;
   check.viewers = m.ids[1];
   check.head_block = m.ids[2] & 7;

@@ -149,6 +149,7 @@ struct Agent<D>::Impl {
     // (sense_pending); sole: the owner is the only possible viewer (its swept move is asked too).
     std::vector<std::pair<Cand, bool>> pending;
     int owned_fences = 0;
+    int dropped = 0;  // this epoch: left out of QUERY (owner_drops)
     // Last epoch's fences (kept across epochs, see fences_memo_valid).
     std::vector<Cand> memo_fences;
     int memo_owned_fences = 0;
@@ -267,6 +268,9 @@ struct Agent<D>::Impl {
   void on_down(const Message& m);
   void start_round();
   void start_query(const Message& m);
+  bool owner_drops(const CandidateKey& k) const;
+  // This step: the least key at which a flood that reached me found no capable robot (+inf).
+  double my_incapable = std::numeric_limits<double>::infinity();
   void start_check();
   void reset_tail_state();
   void select(int idx);
@@ -302,6 +306,9 @@ struct Agent<D>::Impl {
     // Root, this step: per robot the least key at which a flood from it (among the viewers) found
     // no capable robot (+inf: none yet); see known_incapable.
     std::vector<double> incapable;
+    // Root: the last flood found no capable robot at notice_key; not yet told (root_round).
+    bool notice = false;
+    double notice_key = 0;
   };
   Controller ctl;
 

@@ -8,12 +8,16 @@
 //                              ids[2] chunks, ids[3] entries; values[k] two ids (even entry times
 //                              2^26 plus odd entry); 3 bits per entry in ids[0] (entries 0-7) and
 //                              ids[4] (8-15).
-//   VISITED  (to sensing)      ids[0] my DFS discovery number.
-//   TOKEN    (to one)          ids[0] the receiver's discovery number, ids[1] mine.
+//   VISITED  (to sensing)      ids[0] my DFS discovery number (only a root that has nobody to
+//                              try; everybody else's first TOKEN or RETURN carries the news).
+//   TOKEN    (to one, or to sensing as my first after my visit) ids[0] the receiver's discovery
+//                              number, ids[1] mine, ids[2] the receiver, ids[3] mine again.
 //   BOUNCE   (to the sender)   ids[0] my discovery number (already visited).
-//   RETURN   (to DFS parent)   ids[0] the counter, ids[1] my low, values[0..3] my subtree's sums
-//                              (robots, motion edges, push edges, fences), values[4] its largest
-//                              h of a robot that is not a cut vertex.
+//   RETURN   (to DFS parent, or to sensing as my first after my visit) ids[0] the counter, ids[1]
+//                              my low, ids[2] the parent, ids[3] my discovery number,
+//                              values[0..3] my subtree's sums (robots, motion edges, push edges,
+//                              fences), values[4] its largest h of a robot that is not a cut
+//                              vertex.
 //   DOWN     (to DFS children, one multicast) a round: ids[4] its number, ids[3] its kind (Rk,
 //                              and for CHECK the part << 4), then per kind
 //                              QUERY/FLOOD ids[0] kind index, ids[1] has a last key, ids[2] exact
@@ -28,10 +32,13 @@
 //                                    leaf, values[1] bridge pass;
 //                              DECIDE ids[0] 1 = a tail (ids[1] tail, ids[2] graph), 0 = fixed point;
 //                              WAVE, LABEL, COUNT nothing.
+//                              QUERY, FLOOD, BFS and LABEL may carry the root's notice that the
+//                              last hop-depth flood found no capable robot: ids[2] bit
+//                              kNoticeBit, its key in values[notice_slot(kind)].
 //   UP       (to DFS parent)   a round's subtree result: ids[4] round, ids[3] kind, then
 //                              QUERY the subtree's k least candidates (a candidate list);
 //                              CHECK per candidate of the batch its witness bits (OR), four per
-//                                    double in values (12 bits each), ids[0..2] slot labels (max;
+//                                    double in values (13 bits each), ids[0..2] slot labels (max;
 //                                    the bridge pass, one candidate per batch);
 //                              BFS/WAVE ids[0] capable, ids[1] pending sends, values[1] DEPTH
 //                                    sent, values[2] DEPTH received;
@@ -91,6 +98,10 @@ enum Mt : std::int32_t {
 };
 // Rounds on the aggregation tree.
 enum Rk : int { kQuery = 1, kCheck, kBfs, kTreeRound, kCap, kDecide, kLabel, kCount, kWave, kFlood };
+// The incapable-flood notice (above): which DOWNs carry it, and where its key goes.
+constexpr std::int32_t kNoticeBit = 1 << 20;
+inline bool carries_notice(int rk) { return rk == kQuery || rk == kFlood || rk == kBfs || rk == kLabel; }
+inline std::size_t notice_slot(int rk) { return rk == kQuery || rk == kFlood ? 7 : 0; }
 // Waves of the hop-tree flood's termination detection before the root gives the step up.
 constexpr int kMaxWaves = 256;
 constexpr int kMotion = 0, kPush = 1;  // the two hop-tree graphs
@@ -103,10 +114,13 @@ constexpr double kMetaShift = 4194304.0;  // 2^22: a candidate's kind/side/nv/sa
 // CHECK witness bits.
 constexpr int kObstacle = 1, kOverlap = 2, kCuts = 4;
 constexpr int kViewerShift = 3, kHeadShift = 6, kAnchorShift = 9;
+// Some viewer does not know its motion component incapable at the candidate's key (no notice of
+// a failed flood at a key no greater reached it): without it the root floods nothing.
+constexpr int kMaybeCapable = 1 << 12;
 
 // A CHECK carries at most kMaxBatch candidates (four witness sets per double of its UP).
 constexpr int kMaxBatch = 32;
-constexpr int kWitnessBits = 12;
+constexpr int kWitnessBits = 13;  // four per double: below 2^52, exact
 // A tail-stage serial is round * kSerialStride + 1 + the candidate's index (the CHECK itself: + 0).
 constexpr int kSerialStride = kMaxBatch + 1;
 

@@ -135,6 +135,11 @@ Stage Agent<D>::Impl::round_stage(int rk) const {
 template <int D>
 void Agent<D>::Impl::root_round(int rk, std::vector<Message> parts) {
   const int next = rnd.round + 1;
+  if (ctl.notice && carries_notice(rk)) {
+    parts[0].ids[2] |= kNoticeBit;
+    parts[0].values[notice_slot(rk)] = ctl.notice_key;
+    ctl.notice = false;
+  }
   for (Message& m : parts) {
     m.ids[4] = next;
     m.ids[3] = (m.ids[3] & ~15) | rk;
@@ -182,6 +187,11 @@ void Agent<D>::Impl::start_round() {
   rnd.own_ready = false;
   rnd.up_sent = false;
   const Message& m = rnd.down_parts[0];
+  // The last hop-depth flood found no capable robot: if it reached me, neither does any flood at
+  // a key at least as large (the motion components it covered hold none). Read before the next
+  // flood resets the depths.
+  if (carries_notice(rnd.kind) && (m.ids[2] & kNoticeBit) != 0 && bfs[kMotion].depth != kInf)
+    my_incapable = std::min(my_incapable, m.values[notice_slot(rnd.kind)]);
   switch (rnd.kind) {
     case kFlood:
     case kQuery: start_query(m); break;
@@ -208,6 +218,27 @@ void Agent<D>::Impl::start_round() {
   maybe_up();
 }
 
+// An owned candidate whose possible viewers (its vertices) all lie in my motion component (me,
+// or my motion neighbours) and that cannot win: in the bridge pass (it wants viewers in two
+// components), or because its tail search cannot succeed: a flood of this step reached me and
+// found no capable robot at a key no greater, or I am its only vertex and alone in my motion
+// component (a flood from me reaches only me) and no tail myself (a cut vertex, known once my
+// token work is over, or h <= key + eta). Its owner leaves it out of QUERY: at the root it
+// would be rejected without a tree search either way, and the cap counts only those.
+template <int D>
+bool Agent<D>::Impl::owner_drops(const CandidateKey& k) const {
+  bool alone = true;  // every vertex is me; else each other one is a motion neighbour (my component)
+  for (const int v : k.simplex) {
+    if (v < 0 || v == id) continue;
+    alone = false;
+    if (index_of(view.graph_nbrs[kMotion], v) < 0) return false;
+  }
+  // The bridge pass wants viewers in two motion components or more: these lie in one.
+  if (bridge.active) return true;
+  if (my_incapable <= k.key) return true;
+  return alone && view.graph_nbrs[kMotion].empty() && sent.dfs && (dfs.is_cut || !(hv > k.key + def.planner.eta));
+}
+
 // My k least untried owned candidates of the kind (above the last key), or the flood's winner.
 template <int D>
 void Agent<D>::Impl::start_query(const Message& m) {
@@ -219,9 +250,13 @@ void Agent<D>::Impl::start_query(const Message& m) {
   const bool hl = m.ids[1] != 0;
   const CandidateKey lk = get_key(m);
   const bool exact = (m.ids[2] & 1) != 0;  // fetch the flood's winner from its owner
-  query.k = std::clamp(m.ids[2] >> 1, 1, kMaxBatch);
+  query.k = std::clamp((m.ids[2] >> 1) & 63, 1, kMaxBatch);
   for (const Cand& c : cands.owned[k]) {
     if (static_cast<int>(query.list.size()) >= query.k) break;
+    if (!exact && owner_drops(c.key)) {
+      ++cands.dropped;
+      continue;
+    }
     if (exact ? c.key == lk : (!hl || lk < c.key)) query.list.push_back(owned_current(c));
     if (exact && !query.list.empty()) break;
   }
@@ -372,7 +407,7 @@ void Agent<D>::Impl::maybe_up() {
         std::int64_t w[8] = {0, 0, 0, 0, 0, 0, 0, 0};
         for (std::size_t i = 0; i < batch.bits.size(); ++i)
           w[i / 4] |= static_cast<std::int64_t>(batch.bits[i]) << (kWitnessBits * (i % 4));
-        for (std::size_t j = 0; j < 8; ++j) m.values[j] = static_cast<double>(w[j]);  // below 2^48: exact
+        for (std::size_t j = 0; j < 8; ++j) m.values[j] = static_cast<double>(w[j]);  // below 2^52: exact
         for (int q = 0; q < 3; ++q) m.ids[static_cast<std::size_t>(q)] = check.slot_labels[q];
         break;
       }
@@ -415,6 +450,7 @@ void Agent<D>::Impl::maybe_up() {
   template void Agent<D>::Impl::on_down(const Message&);                                            \
   template void Agent<D>::Impl::start_round();                                                      \
   template void Agent<D>::Impl::start_query(const Message&);                                        \
+  template bool Agent<D>::Impl::owner_drops(const CandidateKey&) const;                    \
   template void Agent<D>::Impl::start_check();                                                      \
   template void Agent<D>::Impl::reset_tail_state();                                                 \
   template void Agent<D>::Impl::select(int);                                                        \

@@ -309,6 +309,12 @@ BatchStats DecentralizedPlanner<D>::batch_stats() const {
   return impl_->agents.empty() ? BatchStats{} : impl_->agents.front()->batch_stats();
 }
 template <int D>
+int DecentralizedPlanner<D>::dropped_candidates() const {
+  int d = 0;
+  for (const auto& a : impl_->agents) d += a->dropped_candidates();
+  return d;
+}
+template <int D>
 auto DecentralizedPlanner<D>::sent_check() const -> SentCheck {
   return impl_->sent_check();
 }

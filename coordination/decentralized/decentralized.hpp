@@ -79,6 +79,8 @@ class DecentralizedPlanner final : public StepPlanner<D> {
     std::uint64_t late = 0;
   };
   SentCheck sent_check() const;
+  // The last step: candidates their owners left out of QUERY because they cannot win.
+  int dropped_candidates() const;
 
  private:
   struct Impl;

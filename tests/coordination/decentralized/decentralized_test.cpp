@@ -39,10 +39,11 @@ struct Case {
 };
 
 // Runs the centralized planner's mission and, at every step, the decentralized runtime on the
-// same positions; asserts equal decisions. Returns the steps that moved; `skipped` (if given)
-// sums the tail searches the root did not flood (BatchStats::floods_skipped).
+// same positions; asserts equal decisions. Returns the steps that moved; `skipped` and `dropped`
+// (if given) sum the tail searches the root did not flood (BatchStats::floods_skipped) and the
+// candidates their owners left out (DecentralizedPlanner::dropped_candidates).
 template <int D>
-int expect_equal_decisions(const Case& c, int* skipped = nullptr) {
+int expect_equal_decisions(const Case& c, int* skipped = nullptr, int* dropped = nullptr) {
   const Generated<D> g = [&] {
     if constexpr (D == 2) return generate2(GeneratorDef{c.map, c.map_seed, 1.0});
     else return generate3(GeneratorDef{c.map, c.map_seed, 1.0});
@@ -71,6 +72,7 @@ int expect_equal_decisions(const Case& c, int* skipped = nullptr) {
     const StepPlan<D> a = central.plan(pos);
     const StepPlan<D> b = dec.plan(pos);
     if (skipped != nullptr) *skipped += dec.batch_stats().floods_skipped;
+    if (dropped != nullptr) *dropped += dec.dropped_candidates();
     EXPECT_EQ(a.status, b.status);
     EXPECT_EQ(a.sensing_components, b.sensing_components);
     EXPECT_EQ(a.comm_components, b.comm_components);
@@ -105,17 +107,21 @@ TEST(Decentralized, EqualsCentralizedOnThesisDense) {
   EXPECT_GT(expect_equal_decisions<2>(c), 20);
 }
 
-// thesis-sparse's 100-robot mission, seed 1, through its chain phase and a retry pass (steps
-// 220-265): degenerate steps whose candidates' viewers sit in a motion component that an earlier
-// flood of the step found incapable. The root skips those
-// floods (as the centralized planner's per-component bound skips their trees), with the same
-// decisions; a root that skipped on a lower key than the failed one would decide otherwise.
+// thesis-sparse's 100-robot mission, seed 1, through its chain phase, a retry pass and a bridge
+// pass (steps 220-265): candidates whose viewers sit in a motion component that an earlier flood
+// of the step found incapable. Their owners leave them out of QUERY (the robots the flood
+// reached are told with the next round), and the root floods none whose viewers all know it or
+// that it knows itself; the bridge pass's owners leave out the candidates whose vertices share
+// their motion component. The centralized planner's per-component bound skips the same trees:
+// the decisions are equal at every step. A root that skipped at any key, not only at keys no
+// lower than the failed one, would decide otherwise.
 TEST(Decentralized, KnownIncapableComponentsSkipTheirFloods) {
-  int skipped = 0;
-  const int moved = expect_equal_decisions<2>({"thesis-sparse", 1, 100, 1, 270, "uniform:0.1:1.0"}, &skipped);
-  std::printf("moved %d steps, floods skipped %d\n", moved, skipped);
-  EXPECT_GT(moved, 150);
+  int skipped = 0, dropped = 0;
+  const int moved = expect_equal_decisions<2>({"thesis-sparse", 1, 100, 1, 270, "uniform:0.1:1.0"}, &skipped, &dropped);
+  std::printf("moved %d steps, floods skipped %d, candidates dropped by their owners %d\n", moved, skipped, dropped);
+  EXPECT_GT(moved, 250);
   EXPECT_GT(skipped, 50);
+  EXPECT_GT(dropped, 1000);
 }
 
 TEST(Decentralized, EqualsCentralizedAcrossMapsLatenciesAndDimensions) {
