@@ -87,22 +87,13 @@ void Agent<D>::Impl::on_ready(const Message& m) {
   act.sent_all(id, epoch, SentPart::Path);
 }
 
+// Decide is said once both are over, whichever ends last.
 template <int D>
-void Agent<D>::Impl::sent_dfs() {
-  sent.dfs = true;
-  if (sent.decide && !sent.reported) {
-    sent.reported = true;
-    act.sent_all(id, epoch, SentPart::Decide);
-  }
-}
-
-template <int D>
-void Agent<D>::Impl::sent_decide() {
-  sent.decide = true;
-  if (sent.dfs && !sent.reported) {
-    sent.reported = true;
-    act.sent_all(id, epoch, SentPart::Decide);
-  }
+void Agent<D>::Impl::sent_part(bool& done) {
+  done = true;
+  if (!sent.dfs || !sent.decide || sent.reported) return;
+  sent.reported = true;
+  act.sent_all(id, epoch, SentPart::Decide);
 }
 
 #define RIPSNAV_AGENT_COMMIT(D)                              \
@@ -112,8 +103,7 @@ void Agent<D>::Impl::sent_decide() {
   template void Agent<D>::Impl::on_prepare(const Message&);  \
   template void Agent<D>::Impl::on_commit(const Message&);   \
   template void Agent<D>::Impl::on_ready(const Message&);    \
-  template void Agent<D>::Impl::sent_dfs();                  \
-  template void Agent<D>::Impl::sent_decide();
+  template void Agent<D>::Impl::sent_part(bool&);
 RIPSNAV_AGENT_COMMIT(2)
 RIPSNAV_AGENT_COMMIT(3)
 #undef RIPSNAV_AGENT_COMMIT

@@ -445,8 +445,9 @@ struct Agent<D>::Impl {
     bool dfs = false, decide = false, reported = false;
   };
   Sent sent;
-  void sent_dfs();
-  void sent_decide();
+  void sent_part(bool& done);  // sent.dfs or sent.decide
+  void sent_dfs() { sent_part(sent.dfs); }
+  void sent_decide() { sent_part(sent.decide); }
 
   Move<D> my_move(int g) const;
   void start_path(int g);

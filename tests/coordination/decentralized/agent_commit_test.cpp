@@ -12,42 +12,38 @@
 #include <vector>
 
 #include "coordination/decentralized/decentralized.hpp"
+#include "coordination/planner/planner.hpp"
 #include "coordination/mission/placement.hpp"
 #include "coordination/mission/world_env.hpp"
 #include "geometry/rng.hpp"
 #include "maps/generators.hpp"
+#include "tests/coordination/decentralized/thesis_maps.hpp"
 
 namespace ripsnav {
 namespace {
+
+void expect_every_word_last(const DecentralizedPlanner<2>::SentCheck& c) {
+  EXPECT_EQ(c.no_decide, 0);
+  EXPECT_EQ(c.no_path, 0);
+  EXPECT_EQ(c.late, 0u);
+}
 
 // Seeded missions on the thesis maps with the three aggregation trees (DFS; echo with the token
 // always; echo with the token only when needed, where the token may still run after DECIDE)
 // and five latency laws, lossless: every step, every robot said Decide, every robot of the push
 // said Path, and nobody sent a message after its last word.
 TEST(AgentSentAll, NoMessageFollowsARobotsLastWord) {
-  static const char* maps[] = {"thesis-free", "thesis-sparse", "thesis-dense"};
-  static const char* lat[] = {"const:0", "const:1", "uniform:0.1:1.0", "uniform:0:5", "exp:0.5"};
-  struct MapOf {
-    Generated<2> g;
-    std::unique_ptr<WorldEnvironment<2>> env;
-    std::unique_ptr<GoalHeuristic<2>> h;
-  };
-  std::map<std::string, std::unique_ptr<MapOf>> worlds;
+  test::ThesisMaps worlds;
   Rng rng(2512);
   int steps = 0, moved = 0, long_paths = 0, fixed = 0;
   for (int k = 0; k < 24; ++k) {
-    const char* map = maps[rng.below(3)];
+    const char* map = test::kThesisMaps[rng.below(3)];
     const std::uint64_t map_seed = 1 + rng.below(2);
     const int robots = 6 + static_cast<int>(rng.below(30));
     const std::uint64_t place = 1 + rng.below(1000);
-    const char* latency = lat[rng.below(5)];
+    const char* latency = test::kLatencies[rng.below(5)];
     const int tree = k % 3;  // 0 DFS, 1 echo and token, 2 echo and token when needed
-    auto& w = worlds[std::string(map) + "/" + std::to_string(map_seed)];
-    if (!w) {
-      w = std::make_unique<MapOf>(MapOf{generate2(GeneratorDef{map, map_seed, 1.0}), nullptr, nullptr});
-      w->env = std::make_unique<WorldEnvironment<2>>(w->g.world, w->g.r, w->g.R);
-      w->h = make_geodesic<2>(*w->env, w->g.goal, {}, w->g.r);
-    }
+    test::ThesisMap* w = &worlds.get(map, map_seed);
     const RobotDef robot{w->g.r, 1.0};
     PlacementDef pd;
     pd.count = robots;
@@ -68,10 +64,7 @@ TEST(AgentSentAll, NoMessageFollowsARobotsLastWord) {
                                       << place << " " << latency << " tree " << tree << " step " << s);
       const StepPlan<2> plan = dec.plan(pos);
       ASSERT_NE(plan.status, PlanStatus::Cancelled);
-      const auto c = dec.sent_check();
-      EXPECT_EQ(c.no_decide, 0);
-      EXPECT_EQ(c.no_path, 0);
-      EXPECT_EQ(c.late, 0u);
+      expect_every_word_last(dec.sent_check());
       ++steps;
       if (plan.status != PlanStatus::Moved) {
         ++fixed;
@@ -88,25 +81,32 @@ TEST(AgentSentAll, NoMessageFollowsARobotsLastWord) {
   EXPECT_GT(long_paths, 20);
 }
 
-// A team of one: it decides alone (a fixed point or a one-robot push) and says so.
-TEST(AgentSentAll, ALoneRobotSaysItsWord) {
-  const World2 world = World2::create(Aabb2{{-50, -50}, {50, 1050}}, {}, "test");
-  WorldEnvironment<2> env(world, 1.0, 10.0);
-  auto h = make_euclidean<2>(Vec2(0, 1000));
-  PlannerDef def;
-  def.R = 10;
-  def.delta = 1.5;
-  DecentralizedDef dd;
-  dd.echo_tree = true;
-  DecentralizedPlanner<2> dec(def, RobotDef{}, env, dd);
-  dec.set_heuristic(h.get());
-  const std::vector<Vec2> pos = {Vec2(0, 0)};
-  const StepPlan<2> plan = dec.plan(pos);
-  ASSERT_NE(plan.status, PlanStatus::Cancelled);
-  const auto c = dec.sent_check();
-  EXPECT_EQ(c.no_decide, 0);
-  EXPECT_EQ(c.no_path, 0);
-  EXPECT_EQ(c.late, 0u);
+// Hand-built teams on an empty strip, with both trees: a lone robot (a fixed point it decides
+// alone), a pair, a chain of three (its middle is a cut vertex) and a square (no cut vertex):
+// the centralized planner's decision, every robot says its word, the push's robots their
+// second, and nothing follows.
+TEST(AgentSentAll, HandBuiltTeamsSayTheirWords) {
+  test::OpenStrip strip;
+  const std::vector<std::vector<Vec2>> teams = {
+      {{0, 0}}, {{0, 0}, {0, 8}}, {{0, 0}, {0, 8}, {0, 16}}, {{0, 0}, {8, 0}, {8, 8}, {0, 8}}};
+  int moved = 0;
+  for (const bool echo : {false, true})
+    for (const auto& team : teams) {
+      SCOPED_TRACE(testing::Message() << team.size() << " robots, echo tree " << echo);
+      DecentralizedDef dd;
+      dd.echo_tree = echo;
+      DecentralizedPlanner<2> dec(strip.def, RobotDef{}, strip.env, dd);
+      dec.set_heuristic(strip.h.get());
+      const StepPlan<2> plan = dec.plan(team);
+      Planner<2> central(strip.def, RobotDef{}, strip.env);
+      central.set_heuristic(strip.h.get());
+      const StepPlan<2> c = central.plan(team);
+      ASSERT_EQ(plan.status, c.status);  // a lone robot has no candidate: a fixed point
+      EXPECT_EQ(plan.path, c.path);
+      moved += plan.status == PlanStatus::Moved ? 1 : 0;
+      expect_every_word_last(dec.sent_check());
+    }
+  EXPECT_EQ(moved, 6);
 }
 
 }  // namespace

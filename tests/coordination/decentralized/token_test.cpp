@@ -17,6 +17,7 @@
 #include "coordination/planner/planner.hpp"
 #include "geometry/rng.hpp"
 #include "maps/generators.hpp"
+#include "tests/coordination/decentralized/thesis_maps.hpp"
 
 namespace ripsnav {
 namespace {
@@ -52,12 +53,10 @@ struct Hand {
 // square of side 8 and a hexagon of side 8 (no cut vertex, but no robot sees a way around it:
 // its neighbours list sight halves to a robot it does not hear), the square with a pendant chain.
 TEST(Token, RunsOnlyWhenSomeRobotCannotDecideAlone) {
-  const World2 world = World2::create(Aabb2{{-50, -50}, {50, 1050}}, {}, "test");
-  WorldEnvironment<2> env(world, 1.0, 10.0);
-  auto h = make_euclidean<2>(Vec2(0, 1000));
-  PlannerDef def;
-  def.R = 10;
-  def.delta = 1.5;
+  test::OpenStrip strip;
+  WorldEnvironment<2>& env = strip.env;
+  const auto& h = strip.h;
+  const PlannerDef& def = strip.def;
   const Hand hands[] = {
       {"triangle", {{0, 0}, {6, 0}, {3, 5}}, false},
       {"clique of 5", {{0, 0}, {4, 0}, {4, 4}, {0, 4}, {2, 6}}, false},
@@ -100,30 +99,17 @@ TEST(Token, RunsOnlyWhenSomeRobotCannotDecideAlone) {
 // lossy links) decide with the token when needed what they decide with the token always, step
 // by step; some steps run the token, some do not.
 TEST(Token, WhenNeededDecidesWhatTheTokenDecides) {
-  static const char* maps[] = {"thesis-free", "thesis-sparse", "thesis-dense"};
-  static const char* lat[] = {"const:0", "const:1", "uniform:0.1:1.0", "uniform:0:5", "exp:0.5"};
-  struct MapOf {
-    Generated<2> g;
-    std::unique_ptr<WorldEnvironment<2>> env;
-    std::unique_ptr<GoalHeuristic<2>> h;
-  };
-  std::map<std::string, std::unique_ptr<MapOf>> worlds;
+  test::ThesisMaps worlds;
   Rng rng(1717);
   int compared = 0, with_token = 0, without = 0;
   for (int k = 0; k < 30; ++k) {
-    const char* map = maps[rng.below(3)];
+    const char* map = test::kThesisMaps[rng.below(3)];
     const std::uint64_t map_seed = 1 + rng.below(3);
     const int robots = 8 + static_cast<int>(rng.below(40));
     const std::uint64_t place = 1 + rng.below(1000);
-    const char* latency = lat[rng.below(5)];
+    const char* latency = test::kLatencies[rng.below(5)];
     const bool lossy = k % 5 == 4;
-    // Each map's world and geodesic field are built once (most of the test's time otherwise).
-    auto& w = worlds[std::string(map) + "/" + std::to_string(map_seed)];
-    if (!w) {
-      w = std::make_unique<MapOf>(MapOf{generate2(GeneratorDef{map, map_seed, 1.0}), nullptr, nullptr});
-      w->env = std::make_unique<WorldEnvironment<2>>(w->g.world, w->g.r, w->g.R);
-      w->h = make_geodesic<2>(*w->env, w->g.goal, {}, w->g.r);
-    }
+    test::ThesisMap* w = &worlds.get(map, map_seed);
     const Generated<2>& g = w->g;
     WorldEnvironment<2>& env = *w->env;
     const auto& h = w->h;
