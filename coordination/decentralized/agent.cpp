@@ -65,6 +65,7 @@ void Agent<D>::Impl::begin(std::uint64_t e, int roster_min) {
   std::fill(std::begin(dfs.agg), std::end(dfs.agg), 0.0);
   dfs.max_h = std::numeric_limits<double>::lowest();
   rnd.round = -1;
+  early_ups.clear();
   for (int k = 0; k < 4; ++k) {
     cands.owned[k].clear();
     cands.built[k] = false;

@@ -111,7 +111,8 @@ template <int D>
 void Agent<D>::Impl::root_start() {
   if ((!def.echo_tree && !atree.dfs_done) || !atree.done || poisoned) return;
   start_kind(0);
-  next_query();
+  if (implicit_first_query()) start_first_query();
+  else next_query();
 }
 
 // Root: `fn` needs the token's results (the cut vertices' largest h, the roster check, the edge
@@ -184,6 +185,7 @@ void Agent<D>::Impl::echo_check() {
   e.values[3] = atree.max_h;
   e.ids[0] = atree.unsure;
   net.send(atree.parent, e);
+  if (implicit_first_query() && !poisoned) start_first_query();
 }
 
 template <int D>

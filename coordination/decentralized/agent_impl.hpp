@@ -268,6 +268,9 @@ struct Agent<D>::Impl {
   void on_down(const Message& m);
   void start_round();
   void start_query(const Message& m);
+  void start_first_query();
+  bool implicit_first_query() const { return def.echo_tree && def.consensus == Consensus::Tree; }
+  std::vector<Message> early_ups;  // round 0's UPs that came before my echo was over
   bool owner_drops(const CandidateKey& k) const;
   // This step: the least key at which a flood that reached me found no capable robot (+inf).
   double my_incapable = std::numeric_limits<double>::infinity();

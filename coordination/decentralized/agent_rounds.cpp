@@ -239,6 +239,27 @@ bool Agent<D>::Impl::owner_drops(const CandidateKey& k) const {
   return alone && view.graph_nbrs[kMotion].empty() && sent.dfs && (dfs.is_cut || !(hv > k.key + def.planner.eta));
 }
 
+// On the echo tree the first QUERY (the fences, k = 1) needs no DOWN: every robot starts it as
+// round 0 once its echo is over (its children known), the root once the echo is back, and the
+// UPs climb the tree while the echo finishes. A child's UP that came before its ECHO waited.
+template <int D>
+void Agent<D>::Impl::start_first_query() {
+  Message m = down_msg(kQuery);
+  m.ids[0] = 0;  // the fences, no last key
+  m.ids[2] = 1 << 1;
+  m.ids[4] = 0;
+  m.sender = atree.parent;
+  rnd.round = 0;
+  rnd.kind = kQuery;
+  rnd.down_parts.assign(1, m);
+  rnd.down_expected = 1;
+  rnd.started = true;
+  start_round();
+  std::vector<Message> early;
+  early.swap(early_ups);
+  for (const Message& u : early) on_up(u);
+}
+
 // My k least untried owned candidates of the kind (above the last key), or the flood's winner.
 template <int D>
 void Agent<D>::Impl::start_query(const Message& m) {
@@ -332,6 +353,10 @@ bool Agent<D>::Impl::tail_candidate() const {
 
 template <int D>
 void Agent<D>::Impl::on_up(const Message& m) {
+  if (m.ids[4] == 0 && rnd.round < 0) {  // the first QUERY's, before my echo is over
+    early_ups.push_back(m);
+    return;
+  }
   if (m.ids[4] != rnd.round || rnd.up_sent) return;
   auto it = std::find(atree.children.begin(), atree.children.end(), m.sender);
   if (it == atree.children.end()) return;
@@ -450,6 +475,7 @@ void Agent<D>::Impl::maybe_up() {
   template void Agent<D>::Impl::on_down(const Message&);                                            \
   template void Agent<D>::Impl::start_round();                                                      \
   template void Agent<D>::Impl::start_query(const Message&);                                        \
+  template void Agent<D>::Impl::start_first_query();                                                \
   template bool Agent<D>::Impl::owner_drops(const CandidateKey&) const;                    \
   template void Agent<D>::Impl::start_check();                                                      \
   template void Agent<D>::Impl::reset_tail_state();                                                 \
